@@ -1,0 +1,89 @@
+//! The command line (clap derive). `rta --help` and `rta render --help` are generated
+//! from the comments here.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// rta — a ray tracer after RTA, the 1990 UNAM thesis system on illumination models.
+#[derive(Parser, Debug)]
+#[command(name = "rta", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene to an image file.
+    Render(RenderArgs),
+    /// Parse and validate a scene, and print a summary of it.
+    Check {
+        /// The scene file (.rta).
+        scene: PathBuf,
+    },
+    /// List the illumination models.
+    Models,
+}
+
+/// Flags of `rta render`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RenderArgs {
+    /// The scene file (.rta). Without one, the embedded default scene is rendered.
+    pub scene: Option<PathBuf>,
+
+    /// Output image; the format follows the extension: .png (8-bit), .exr (linear
+    /// float, unclamped), .ppm (8-bit).
+    #[arg(short, long, default_value = "rta.png")]
+    pub output: PathBuf,
+
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub width: u32,
+
+    /// Image height in pixels. The image plane is one unit tall, so a wider image
+    /// sees more at the sides.
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub height: u32,
+
+    /// Samples per pixel: 1 traces the thesis's single ray through the pixel centre;
+    /// more are stratified and jittered (deterministic for a seed).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp: u32,
+
+    /// Maximum recursion depth of mirror and refracted rays.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=256))]
+    pub max_depth: u32,
+
+    /// Worker threads (default: one per core). The image does not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+
+    /// Seed for the sample positions.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+
+    /// Illumination model (see `rta models`).
+    #[arg(long, default_value = "thesis")]
+    pub model: String,
+
+    /// How linear values become 8-bit values in .png and .ppm: `srgb` applies the sRGB
+    /// curve (what screens expect); `direct` writes round(255·v), the thesis's direct
+    /// values. Both clamp to [0, 1]. EXR always stores the linear values.
+    #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
+    pub encoding: EncodingArg,
+
+    /// Print rays by kind, time per phase and rays per second to stderr.
+    #[arg(long)]
+    pub stats: bool,
+}
+
+/// `--encoding` values.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EncodingArg {
+    /// The sRGB transfer curve.
+    Srgb,
+    /// round(255 · v), the thesis's direct values.
+    Direct,
+}

@@ -1,0 +1,33 @@
+//! Errors the program reports: bad input (exit code 2) or a failure to write (1).
+
+use std::fmt;
+
+/// What went wrong, already phrased for the user, pointing at the input.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Error {
+    /// The scene, a mesh or a flag is malformed: `path:line:col: expected …`. Exit 2.
+    Input(String),
+    /// The input was fine but the work could not be done (an output could not be
+    /// written). Exit 1.
+    Runtime(String),
+}
+
+impl Error {
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Input(_) => 2,
+            Error::Runtime(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Input(m) | Error::Runtime(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for Error {}

@@ -1,0 +1,162 @@
+//! # RTA — the main program
+//!
+//! The thesis's module RTA "is the main program; it coordinates the others and builds the
+//! scene database from a text file" (thesis §4.3). Its main loop, beside the thesis's
+//! pseudo-code:
+//!
+//! ```text
+//! build the scene database                         scene::load
+//! for j in rows, for i in columns:                 render::render (tiles, in parallel)
+//!     make the ray through the centre of (i, j)        rta1::trace::Tracer::pixel
+//!     trace it; get the pixel's colour
+//!     light that pixel on the display                  rta2::PixelSink::put_block
+//! store the image with its palette                 rta2::PixelSink::finish_frame
+//! ```
+//!
+//! - [`cli`] — the command line.
+//! - [`scene`] — the scene database and its loaders.
+//! - [`render`] — the main loop.
+
+pub mod cli;
+pub mod error;
+pub mod render;
+pub mod scene;
+
+pub use error::Error;
+
+use clap::Parser;
+use cli::{Cli, Command, EncodingArg, RenderArgs};
+use rta1::material::Surface;
+use rta1::scene::{Primitive, Scene};
+use rta2::image::Encoding;
+use rta2::store::{FileSink, Format};
+use std::ffi::OsString;
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Runs the program with `args` (the first is the program name) and returns its exit
+/// code: 0 on success, 2 for bad input or flags, 1 when output could not be written.
+pub fn main_with_args<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(e.exit_code().clamp(0, 255) as u8);
+        }
+    };
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("rta: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// Carries out a parsed command line.
+pub fn run(cli: &Cli) -> Result<(), Error> {
+    match &cli.command {
+        Command::Render(args) => render_command(args),
+        Command::Check { scene } => {
+            let s = scene::load(Some(scene))?;
+            print!("{}", summary(&scene.display().to_string(), &s));
+            Ok(())
+        }
+        Command::Models => {
+            for name in rta1::illum::NAMES {
+                let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
+                println!("{name:<18} {section:<8} {about}");
+            }
+            Ok(())
+        }
+    }
+}
+
+fn render_command(args: &RenderArgs) -> Result<(), Error> {
+    let t0 = Instant::now();
+    let scene = scene::load(args.scene.as_deref())?;
+    let parse_time = t0.elapsed();
+    let format = Format::from_path(&args.output).ok_or_else(|| {
+        Error::Input(format!(
+            "{}: unknown image format; known extensions: {}",
+            args.output.display(),
+            Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
+        ))
+    })?;
+    let model = rta1::illum::create(&args.model).map_err(|e| Error::Input(e.to_string()))?;
+    let encoding = match args.encoding {
+        EncodingArg::Srgb => Encoding::Srgb,
+        EncodingArg::Direct => Encoding::Direct,
+    };
+    let settings = render::Settings {
+        width: args.width,
+        height: args.height,
+        spp: args.spp,
+        max_depth: args.max_depth,
+        threads: args.threads.map(|t| t as usize),
+        seed: args.seed,
+        progress: std::io::stderr().is_terminal(),
+    };
+    let mut sink = FileSink::new(&args.output, format, encoding);
+    let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
+    if args.stats {
+        eprint!("{}", render::stats_text(&report, parse_time));
+    }
+    Ok(())
+}
+
+/// The one-screen summary `rta check` prints.
+pub fn summary(name: &str, s: &Scene) -> String {
+    let v = |d: glam::DVec3| format!("({}, {}, {})", d.x, d.y, d.z);
+    let c = &s.camera;
+    let mut out = String::new();
+    let _ = writeln!(out, "{name}: ok");
+    let _ = writeln!(
+        out,
+        "camera    eye {}  direction {}  focal {}  (vertical fov {:.1}°{})",
+        v(c.eye),
+        v(c.dir),
+        c.focal,
+        c.vertical_fov_degrees(),
+        if c.uses_fallback_up() { ", looking along the zenith: up is +Y" } else { "" }
+    );
+    let count = |f: fn(&Primitive) -> bool| s.objects.iter().filter(|o| f(&o.shape)).count();
+    let _ = writeln!(
+        out,
+        "objects   {} cylinders, {} ellipsoids, {} spheres",
+        count(|p| matches!(p, Primitive::Cylinder(_))),
+        count(|p| matches!(p, Primitive::Ellipsoid(_))),
+        count(|p| matches!(p, Primitive::Sphere(_)))
+    );
+    let by = |f: fn(&Surface) -> bool| s.objects.iter().filter(|o| f(&o.material.surface)).count();
+    let _ = writeln!(
+        out,
+        "surfaces  {} diffuse, {} mirror, {} highlight, {} mixed, {} transparent",
+        by(|t| matches!(t, Surface::Diffuse)),
+        by(|t| matches!(t, Surface::Mirror)),
+        by(|t| matches!(t, Surface::Highlight)),
+        by(|t| matches!(t, Surface::Mixed { .. })),
+        by(|t| matches!(t, Surface::Transparent { .. }))
+    );
+    let _ = writeln!(out, "lamps     {}", s.lamps.len());
+    for l in &s.lamps {
+        let _ = writeln!(out, "          at {}  intensity {}  radius {}", v(l.position), v(l.colour), l.radius);
+    }
+    let p = s.plan();
+    let yn = |b: bool| if b { "yes" } else { "no" };
+    let _ = writeln!(
+        out,
+        "needs     reflection {}, refraction {}, highlights {}, visible lamps {}",
+        yn(p.reflection),
+        yn(p.refraction),
+        yn(p.highlights),
+        yn(p.visible_lamps)
+    );
+    out
+}

@@ -1,0 +1,180 @@
+//! The main loop (thesis §4.3): every pixel's ray traced, every finished block handed
+//! to the display.
+//!
+//! The image is cut into 16 × 16 tiles that worker threads render in any order. Each
+//! pixel draws its samples from a generator seeded by the render seed and the pixel's
+//! index, and ray counts are sums, so the image and the statistics are the same bits
+//! whatever the number of threads. Workers send finished tiles to the calling thread,
+//! which alone talks to the [`PixelSink`]; a display therefore needs no locking.
+
+use crate::Error;
+use rta1::illum::IlluminationModel;
+use rta1::scene::Scene;
+use rta1::trace::{RayCounts, Tracer};
+use rta2::{Block, FrameInfo, Linear, PixelSink};
+use std::fmt::Write as _;
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+/// Side of a square tile, in pixels.
+pub const TILE: u32 = 16;
+
+/// Stack size of a worker thread: recursion to the deepest `--max-depth` fits.
+const WORKER_STACK: usize = 64 * 1024 * 1024;
+
+/// How to render.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Settings {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Maximum recursion depth.
+    pub max_depth: u32,
+    /// Worker threads; `None`: one per core.
+    pub threads: Option<usize>,
+    /// Seed of the sample positions.
+    pub seed: u64,
+    /// Show a progress bar on stderr.
+    pub progress: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Settings {
+        Settings { width: 640, height: 480, spp: 1, max_depth: 5, threads: None, seed: 0, progress: false }
+    }
+}
+
+/// What a render did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Report {
+    /// Rays by kind.
+    pub counts: RayCounts,
+    /// Time spent tracing.
+    pub render: Duration,
+    /// Time the sink took to finish (store the file, say).
+    pub finish: Duration,
+    /// Threads used.
+    pub threads: usize,
+}
+
+/// Renders `scene` with `model` into `sink`.
+pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: &mut dyn PixelSink) -> Result<Report, Error> {
+    let tracer = Tracer::new(scene, model, s.max_depth);
+    let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
+    if let Some(n) = s.threads {
+        builder = builder.num_threads(n);
+    }
+    let pool = builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
+    let threads = pool.current_num_threads();
+    let tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
+        .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+        .collect();
+    let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
+    sink.begin_frame(&FrameInfo { width: s.width, height: s.height }).map_err(sink_err)?;
+    let bar = progress_bar(s.progress, tiles.len() as u64);
+
+    let start = Instant::now();
+    let (tx, rx) = mpsc::channel::<Tile>();
+    let mut counts = RayCounts::default();
+    let mut failure = None;
+    std::thread::scope(|scope| {
+        let tiles = &tiles;
+        let tracer = &tracer;
+        scope.spawn(move || {
+            pool.install(|| {
+                use rayon::prelude::*;
+                tiles.par_iter().for_each_with(tx, |tx, &(x, y)| {
+                    let _ = tx.send(render_tile(tracer, s, x, y));
+                });
+            });
+        });
+        for tile in rx {
+            counts += tile.counts;
+            if failure.is_none() {
+                let block = Block { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: &tile.pixels };
+                failure = sink.put_block(&block).err();
+            }
+            if let Some(b) = &bar {
+                b.inc(1);
+            }
+        }
+    });
+    let render_time = start.elapsed();
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if let Some(e) = failure {
+        return Err(sink_err(e));
+    }
+    let t1 = Instant::now();
+    sink.finish_frame().map_err(sink_err)?;
+    Ok(Report { counts, render: render_time, finish: t1.elapsed(), threads })
+}
+
+/// A finished tile.
+struct Tile {
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    pixels: Vec<Linear>,
+    counts: RayCounts,
+}
+
+fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
+    let width = TILE.min(s.width - x);
+    let height = TILE.min(s.height - y);
+    let mut counts = RayCounts::default();
+    let mut pixels = Vec::with_capacity((width * height) as usize);
+    for j in y..y + height {
+        for i in x..x + width {
+            let c = tracer.pixel(i, j, s.width, s.height, s.spp, s.seed, &mut counts);
+            pixels.push([c.x as f32, c.y as f32, c.z as f32]);
+        }
+    }
+    Tile { x, y, width, height, pixels, counts }
+}
+
+fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
+    if !show {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    let style = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {eta}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    bar.set_style(style);
+    Some(bar)
+}
+
+/// The `--stats` report.
+pub fn stats_text(r: &Report, parse: Duration) -> String {
+    let c = &r.counts;
+    let secs = r.render.as_secs_f64();
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "rays      camera {}  shadow {}  reflection {}  refraction {}  total {}",
+        c.camera,
+        c.shadow,
+        c.reflection,
+        c.refraction,
+        c.total()
+    );
+    if c.depth_limited > 0 || c.non_finite > 0 {
+        let _ = writeln!(out, "limits    depth-limited rays {}  non-finite samples {}", c.depth_limited, c.non_finite);
+    }
+    let _ = writeln!(
+        out,
+        "time      parse {:.3} s  render {:.3} s  write {:.3} s  ({} threads)",
+        parse.as_secs_f64(),
+        secs,
+        r.finish.as_secs_f64(),
+        r.threads
+    );
+    let rate = if secs > 0.0 { c.total() as f64 / secs / 1e6 } else { 0.0 };
+    let _ = writeln!(out, "speed     {rate:.2} Mrays/s");
+    out
+}

@@ -1,0 +1,67 @@
+//! The thesis's floor: the plane z = 0 with a checkerboard of unit squares in two colours.
+//!
+//! The hit point's z is set to exactly 0, so its error bound is zero (the x and y errors
+//! only move it along the plane). The checker parity is taken from `⌊x⌋ + ⌊y⌋` in `f64`,
+//! which keeps fractional bits out to 2⁵² units; the far field therefore aliases rather
+//! than collapsing (hard case P2).
+
+use crate::quadric::SurfacePoint;
+use crate::ray::Ray;
+use crate::Rgb;
+use glam::DVec3;
+
+/// The floor plane z = 0 and its two colours.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Floor {
+    /// Colour of the squares where `⌊x⌋ + ⌊y⌋` is even.
+    pub colour1: Rgb,
+    /// Colour of the other squares.
+    pub colour2: Rgb,
+}
+
+impl Floor {
+    /// Distance along the ray to the plane, if it lies in `(0, t_max)`. A ray parallel
+    /// to the plane misses (hard case P1).
+    pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        let t = -ray.origin.z / ray.dir.z;
+        (t > 0.0 && t < t_max).then_some(t)
+    }
+
+    /// The exact point on the plane below or above `p`, with the normal facing the side
+    /// `from` lies on (the floor has two sides).
+    pub fn surface_at(&self, p: DVec3, from: DVec3) -> SurfacePoint {
+        let normal = if from.z < 0.0 { -DVec3::Z } else { DVec3::Z };
+        SurfacePoint { point: DVec3::new(p.x, p.y, 0.0), normal, err: 0.0 }
+    }
+
+    /// The checker colour at `p`.
+    pub fn colour_at(&self, p: DVec3) -> Rgb {
+        let parity = (p.x.floor() + p.y.floor()).rem_euclid(2.0);
+        if parity < 1.0 {
+            self.colour1
+        } else {
+            self.colour2
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ray_parallel_to_the_floor_misses_on_and_off_the_plane() {
+        let f = Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO };
+        assert_eq!(f.intersect(&Ray::new(DVec3::new(0.0, 0.0, 1.0), DVec3::X), f64::INFINITY), None);
+        assert_eq!(f.intersect(&Ray::new(DVec3::ZERO, DVec3::X), f64::INFINITY), None);
+    }
+
+    #[test]
+    fn squares_alternate_across_unit_edges() {
+        let f = Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO };
+        assert_eq!(f.colour_at(DVec3::new(0.5, 0.5, 0.0)), Rgb::ONE);
+        assert_eq!(f.colour_at(DVec3::new(1.5, 0.5, 0.0)), Rgb::ZERO);
+        assert_eq!(f.colour_at(DVec3::new(-0.5, 0.5, 0.0)), Rgb::ZERO);
+        assert_eq!(f.colour_at(DVec3::new(-0.5, -0.5, 0.0)), Rgb::ONE);
+    }
+}

@@ -1,0 +1,52 @@
+//! Pieces shared by the illumination models, as free functions named after their terms.
+
+use crate::optics::{reflect, refract};
+use crate::material::Surface;
+use crate::scene::SurfaceHit;
+use crate::trace::{Context, LampLight, RayKind};
+use crate::{Rgb, ZENITH};
+use glam::DVec3;
+
+/// The thesis's ambient term (§4.3.9): `[(N·ZENITH) + k1] · k2 · IA · C`. The extra
+/// `N·ZENITH` imitates a sun at the zenith: surfaces facing up get more ambient light.
+pub fn ambient(n: DVec3, k1: f64, k2: f64, ia: Rgb, c: Rgb) -> Rgb {
+    ((n.dot(ZENITH) + k1) * k2).max(0.0) * ia * c
+}
+
+/// Lambert's diffuse term from one lamp with the thesis's atmospheric attenuation
+/// (§4.3.9): `S_n · (LP̂·N) / |LP|² · I_n · C`.
+pub fn lambert(light: &LampLight, n: DVec3, c: Rgb) -> Rgb {
+    light.shadow * (light.dir.dot(n).max(0.0) / light.dist2) * light.intensity * c
+}
+
+/// The thesis's highlight test (§4.3.8): the point is in a highlight zone of a lamp when
+/// the lamp direction lies within the angle whose cosine is `cos_limit` of the mirror
+/// direction, `LP̂ · R̂ > cos(13°)`.
+pub fn in_highlight(light_dir: DVec3, reflected: DVec3, cos_limit: f64) -> bool {
+    light_dir.dot(reflected) > cos_limit
+}
+
+/// Light arriving from the mirror direction (§4.3.7): traces the reflected ray.
+pub fn mirror(hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+    let r = reflect(hit.incident, hit.facing_normal());
+    ctx.trace(hit.spawn(r), RayKind::Reflection)
+}
+
+/// Light arriving through a transparent surface of refractive index `ior` (§4.4):
+/// the ray bends by Snell's law, entering or leaving depending on which side it came
+/// from (the outside is air). Under total internal reflection the mirror direction is
+/// traced instead, as the thesis prescribes.
+pub fn transmitted(hit: &SurfaceHit, ior: f64, ctx: &mut Context<'_>) -> Rgb {
+    let entering = hit.normal.dot(hit.incident) < 0.0;
+    let (n, eta) = if entering { (hit.normal, 1.0 / ior) } else { (-hit.normal, ior) };
+    let dir = refract(hit.incident, n, eta).unwrap_or_else(|| reflect(hit.incident, n));
+    ctx.trace(hit.spawn(dir), RayKind::Refraction)
+}
+
+/// The refractive index of a surface, if it is transparent.
+pub fn ior(surface: &Surface) -> Option<f64> {
+    match surface {
+        Surface::Transparent { ior } => Some(*ior),
+        _ => None,
+    }
+}

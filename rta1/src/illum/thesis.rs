@@ -1,0 +1,111 @@
+//! The thesis's illumination model (thesis §4.1, §4.3.7–4.3.9, §4.4).
+//!
+//! ```text
+//! I = [(N·ZENITH + k1) k2] IA C
+//!   + Kd Σn Sn [ (1 − Bn) (LPn·N)/|LPn|² C + Bn ] In
+//!   + Ks Iref C
+//!   + Kt Itra C
+//! ```
+//!
+//! `Sn` is the shadow function of lamp n (light through transparent objects is filtered
+//! by their colour), `Bn` the highlight function (1 when `LP̂n · R̂ > cos 13°`), `Iref` the
+//! light traced along the mirror direction and `Itra` along the refracted one.
+//!
+//! The model is split into its procedures, and a surface computes only the ones its
+//! type has:
+//!
+//! | type | ambient | Kd | highlights | Ks | Kt |
+//! |---|---|---|---|---|---|
+//! | 0 diffuse | yes | 1 | — | 0 | 0 |
+//! | 1 mirror | — | 0 | — | 1 | 0 |
+//! | 2 diffuse + highlights | yes | 1 | yes | 0 | 0 |
+//! | 3 mixed | yes | kd | — | ks | 0 |
+//! | 4 transparent | — | 0 | yes, weight 1 | [`Thesis::glass_ks`] | 1 − glass_ks |
+//!
+//! A glass surface has no diffuse part, so its highlight term `Bn In` is weighted 1
+//! rather than by `Kd`: a polished glass ball shows the lamps' glints.
+//!
+//! **k1 and k2.** `N·ZENITH` runs from −1 (facing down) to 1 (facing up). The defaults
+//! `k1 = 1`, `k2 = 0.5` map that to an ambient factor from 0 to 1: a surface facing up
+//! receives the full ambient light `IA`, a vertical one half, one facing down none.
+
+use super::terms::{ambient, in_highlight, lambert, mirror, transmitted};
+use super::IlluminationModel;
+use crate::material::Surface;
+use crate::scene::SurfaceHit;
+use crate::trace::Context;
+use crate::Rgb;
+
+/// Parameters of the thesis model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Thesis {
+    /// Ambient offset `k1` (default 1).
+    pub k1: f64,
+    /// Ambient scale `k2` (default 0.5).
+    pub k2: f64,
+    /// Half-angle of the highlight zone in degrees (default 13, thesis §4.3.8).
+    pub highlight_degrees: f64,
+    /// Mirror weight of a transparent surface (default 0.1); it transmits the rest.
+    pub glass_ks: f64,
+}
+
+impl Default for Thesis {
+    fn default() -> Thesis {
+        Thesis { k1: 1.0, k2: 0.5, highlight_degrees: 13.0, glass_ks: 0.1 }
+    }
+}
+
+/// The weights of the procedures a surface type uses.
+struct Weights {
+    ambient: bool,
+    kd: f64,
+    kh: f64,
+    ks: f64,
+    kt: f64,
+}
+
+impl Thesis {
+    fn weights(&self, surface: &Surface) -> Weights {
+        match *surface {
+            Surface::Diffuse => Weights { ambient: true, kd: 1.0, kh: 0.0, ks: 0.0, kt: 0.0 },
+            Surface::Mirror => Weights { ambient: false, kd: 0.0, kh: 0.0, ks: 1.0, kt: 0.0 },
+            Surface::Highlight => Weights { ambient: true, kd: 1.0, kh: 1.0, ks: 0.0, kt: 0.0 },
+            Surface::Mixed { ks, kd } => Weights { ambient: true, kd, kh: 0.0, ks, kt: 0.0 },
+            Surface::Transparent { .. } => {
+                Weights { ambient: false, kd: 0.0, kh: 1.0, ks: self.glass_ks, kt: 1.0 - self.glass_ks }
+            }
+        }
+    }
+}
+
+impl IlluminationModel for Thesis {
+    fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+        let w = self.weights(&hit.surface);
+        let n = hit.facing_normal();
+        let c = hit.colour;
+        let mut i = Rgb::ZERO;
+        if w.ambient {
+            i += ambient(n, self.k1, self.k2, ctx.scene().ambient, c);
+        }
+        if w.kd > 0.0 || w.kh > 0.0 {
+            let r = crate::optics::reflect(hit.incident, n);
+            let cos_limit = self.highlight_degrees.to_radians().cos();
+            ctx.for_each_lamp(hit, |light| {
+                if w.kh > 0.0 && in_highlight(light.dir, r, cos_limit) {
+                    i += w.kh * light.shadow * light.intensity;
+                } else if w.kd > 0.0 {
+                    i += w.kd * lambert(&light, n, c);
+                }
+            });
+        }
+        if w.ks > 0.0 {
+            i += w.ks * mirror(hit, ctx) * c;
+        }
+        if w.kt > 0.0 {
+            if let Some(ior) = super::terms::ior(&hit.surface) {
+                i += w.kt * transmitted(hit, ior, ctx) * c;
+            }
+        }
+        i
+    }
+}

@@ -1,0 +1,51 @@
+//! # RTA1 — primitives, vectors, tracing and illumination
+//!
+//! This crate is the thesis's module RTA1: "the data structures for the graphic
+//! primitives, the scene, the observer and a flat surface, and all the routines for
+//! ray tracing, illumination and vectors. *This is the module to edit when one wants
+//! to change the illumination model.*" (thesis §4.3).
+//!
+//! Reading order for a first visit:
+//!
+//! 1. [`camera`] — how a pixel becomes a ray (thesis §4.3.1–4.3.3).
+//! 2. [`quadric`] and [`floor`] — where a ray meets a surface (§4.3.5–4.3.6).
+//! 3. [`scene`] — the scene database the tracer walks, and its [`scene::Plan`].
+//! 4. [`trace`] — the tracer, which owns recursion, shadows, the sky and the depth limit.
+//! 5. [`illum`] — illumination models; [`illum::thesis`] is the thesis's own (§4.4).
+//!
+//! ## Precision
+//!
+//! Geometry and shading use `f64` ([`glam::DVec3`]). The thesis's scenes mix a floor that
+//! runs to the horizon with small spheres; in `f32` a checkerboard loses its fractional
+//! bits beyond 2²³ units, a sphere of radius 1e-2 at distance 1e4 is misclassified by the
+//! textbook quadratic, and hit points far from the origin need offsets larger than the
+//! features they separate. In `f64` all of these move out past any scene a user writes,
+//! and the cost on a CPU is small: the hot loops are bound by branches and memory, not by
+//! vector width. Pixels leave this crate as `f32` linear RGB.
+//!
+//! ## What this crate promises
+//!
+//! It does no I/O and does not fail: every function returns a value or an `Option`.
+//! Non-finite inputs (a NaN in a ray) give "no hit", never a NaN pixel.
+
+pub mod camera;
+pub mod floor;
+pub mod illum;
+pub mod material;
+pub mod optics;
+pub mod quadric;
+pub mod ray;
+pub mod sampling;
+pub mod scene;
+pub mod trace;
+
+pub use glam::DVec3;
+
+/// A linear RGB colour (or intensity) in `f64`.
+///
+/// Colours are plain vectors so that the illumination formulas read as in the thesis:
+/// `kd * c * i` is a component-wise product.
+pub type Rgb = DVec3;
+
+/// The world's up direction: the thesis's scenes are z-up (`CENIT = (0, 0, 1)`).
+pub const ZENITH: DVec3 = DVec3::Z;

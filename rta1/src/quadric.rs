@@ -1,0 +1,208 @@
+//! The thesis's primitives: sphere, axis-aligned ellipsoid and infinite cylinder.
+//!
+//! Thesis §4.3.5: every primitive is a quadric `a(x−x0)² + b(y−y0)² + c(z−z0)² + d = 0`;
+//! substituting the ray `o + t·d` gives a quadratic in `t`, and the smallest positive root
+//! is the hit. §4.3.6: the normal is the normalized gradient
+//! `(2a(x−x0), 2b(y−y0), 2c(z−z0))`.
+//!
+//! All three reduce to one computation, [`unit_roots`]: the roots of `|f + t·d|² = r²`.
+//! A sphere uses `f = o − c`; an ellipsoid divides `f` and `d` by its radii and uses
+//! `r = 1`; a cylinder along z drops the z components. The textbook form
+//! `b² − 4ac` cancels catastrophically for small or distant spheres and grazing rays,
+//! so the discriminant is computed from the ray's perpendicular distance to the centre
+//! and the roots with the stable (`q`) form (Haines, Günther, Akenine-Möller, Ray Tracing
+//! Gems ch. 7; the hard cases S1–S5 test it).
+//!
+//! Hit points are then projected back onto the surface, which leaves an error of a few
+//! ULPs of the centre's and the radius's magnitude; that bound travels with the hit
+//! (see [`crate::ray`]).
+
+use crate::ray::{point_error, Ray};
+use glam::DVec3;
+
+/// The surface point a ray hit, with the outward unit normal and an error bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The hit point, projected onto the surface.
+    pub point: DVec3,
+    /// Unit normal pointing out of the solid.
+    pub normal: DVec3,
+    /// Bound on the distance of `point` from the true surface.
+    pub err: f64,
+}
+
+/// A shape the tracer can intersect.
+pub trait Shape {
+    /// The two parametric distances where the ray's line meets the surface, nearest
+    /// first, or `None` when it does not.
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)>;
+
+    /// Where, exactly, on the surface the ray's point `p` lies, and its normal.
+    fn surface_at(&self, p: DVec3) -> SurfacePoint;
+
+    /// The nearest hit with `0 < t < t_max`.
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        let (t0, t1) = self.roots(ray)?;
+        if t0 > 0.0 && t0 < t_max {
+            Some(t0)
+        } else if t1 > 0.0 && t1 < t_max {
+            Some(t1)
+        } else {
+            None
+        }
+    }
+}
+
+/// Roots of `|f + t·d|² = r²`, nearest first.
+///
+/// With `a = d·d` and `b = f·d`, the textbook discriminant `b² − a(f·f − r²)` equals
+/// `a(r² − |l|²)`, where `l = f − (b/a)·d` is the perpendicular from the centre to the
+/// ray's line; it is evaluated as `a(r − |l|)(r + |l|)`, which keeps its relative
+/// accuracy when the ray passes far from the centre or grazes the surface. The roots
+/// are `q/a` and `c/q` with `q = −(b + sign(b)·√disc)`, which never subtracts two
+/// nearly equal numbers. Returns `None` for a parallel (`a = 0`) or non-finite ray.
+pub fn unit_roots(f: DVec3, d: DVec3, r: f64) -> Option<(f64, f64)> {
+    let a = d.dot(d);
+    if !(a > 0.0) || !a.is_finite() {
+        return None;
+    }
+    let b = f.dot(d);
+    let l = (f - (b / a) * d).length();
+    let disc = a * ((r - l) * (r + l));
+    if !(disc >= 0.0) {
+        return None;
+    }
+    let fl = f.length();
+    let c = (fl - r) * (fl + r);
+    let q = -(b + b.signum() * disc.sqrt());
+    if q == 0.0 {
+        // Only when b = 0 and disc = 0: the line touches the surface at t = 0.
+        return Some((0.0, 0.0));
+    }
+    let (t0, t1) = (c / q, q / a);
+    Some(if t0 <= t1 { (t0, t1) } else { (t1, t0) })
+}
+
+/// A sphere (thesis: `a = b = c = 1`, `d = −r²`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sphere {
+    /// Centre.
+    pub centre: DVec3,
+    /// Radius, > 0.
+    pub radius: f64,
+}
+
+impl Shape for Sphere {
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        unit_roots(ray.origin - self.centre, ray.dir, self.radius)
+    }
+
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        let q = p - self.centre;
+        let normal = q.normalize_or(DVec3::Z);
+        SurfacePoint {
+            point: self.centre + normal * self.radius,
+            normal,
+            err: point_error(self.centre, self.radius),
+        }
+    }
+}
+
+/// An ellipsoid with axes along x, y and z (thesis: `a = 1/rx²`, `b = 1/ry²`, `c = 1/rz²`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Ellipsoid {
+    /// Centre.
+    pub centre: DVec3,
+    /// Semi-axes along x, y, z; each > 0.
+    pub radii: DVec3,
+}
+
+impl Shape for Ellipsoid {
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        unit_roots((ray.origin - self.centre) / self.radii, ray.dir / self.radii, 1.0)
+    }
+
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        // Project in the space where the ellipsoid is the unit sphere; the gradient
+        // there, divided once more by the radii, is the normal (inverse transpose).
+        let q = ((p - self.centre) / self.radii).normalize_or(DVec3::Z);
+        SurfacePoint {
+            point: self.centre + q * self.radii,
+            normal: (q / self.radii).normalize_or(DVec3::Z),
+            err: point_error(self.centre, self.radii.max_element()),
+        }
+    }
+}
+
+/// A cylinder of infinite length along z through `centre` (thesis: `c = 0`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cylinder {
+    /// A point on the axis; only x and y matter.
+    pub centre: DVec3,
+    /// Radius, > 0.
+    pub radius: f64,
+}
+
+impl Shape for Cylinder {
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        let xy = DVec3::new(1.0, 1.0, 0.0);
+        unit_roots((ray.origin - self.centre) * xy, ray.dir * xy, self.radius)
+    }
+
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        // Only x and y are projected: an error in z moves the point along the surface.
+        let q = DVec3::new(p.x - self.centre.x, p.y - self.centre.y, 0.0);
+        let normal = q.normalize_or(DVec3::X);
+        let on = self.centre.truncate() + normal.truncate() * self.radius;
+        SurfacePoint {
+            point: DVec3::new(on.x, on.y, p.z),
+            normal,
+            err: point_error(self.centre * DVec3::new(1.0, 1.0, 0.0), self.radius),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ray_through_the_centre_of_a_sphere_hits_at_distance_minus_radius() {
+        let s = Sphere { centre: DVec3::new(0.0, 0.0, 10.0), radius: 2.0 };
+        let r = Ray::new(DVec3::ZERO, DVec3::Z);
+        assert_eq!(s.roots(&r), Some((8.0, 12.0)));
+        assert_eq!(s.intersect(&r, f64::INFINITY), Some(8.0));
+    }
+
+    #[test]
+    fn a_ray_from_inside_returns_the_far_root() {
+        let s = Sphere { centre: DVec3::ZERO, radius: 1.0 };
+        let r = Ray::new(DVec3::new(0.25, 0.0, 0.0), DVec3::X);
+        assert_eq!(s.intersect(&r, f64::INFINITY), Some(0.75));
+    }
+
+    #[test]
+    fn a_ray_parallel_to_the_cylinder_axis_never_hits_its_side() {
+        let c = Cylinder { centre: DVec3::ZERO, radius: 1.0 };
+        assert_eq!(c.roots(&Ray::new(DVec3::new(0.5, 0.0, -3.0), DVec3::Z)), None);
+        assert_eq!(c.roots(&Ray::new(DVec3::new(5.0, 0.0, -3.0), -DVec3::Z)), None);
+    }
+
+    #[test]
+    fn the_ellipsoid_normal_is_the_normalized_gradient() {
+        let e = Ellipsoid { centre: DVec3::ZERO, radii: DVec3::new(2.0, 1.0, 1.0) };
+        let p = DVec3::new(2.0f64.sqrt(), 0.5f64.sqrt(), 0.0);
+        let sp = e.surface_at(p);
+        let grad = DVec3::new(2.0 * p.x / 4.0, 2.0 * p.y, 0.0).normalize();
+        assert!((sp.normal - grad).length() < 1e-15);
+    }
+
+    #[test]
+    fn non_finite_rays_miss() {
+        let s = Sphere { centre: DVec3::ZERO, radius: 1.0 };
+        let r = Ray { origin: DVec3::new(f64::NAN, 0.0, 0.0), dir: DVec3::X };
+        assert_eq!(s.roots(&r), None);
+        let r = Ray { origin: DVec3::new(-5.0, 0.0, 0.0), dir: DVec3::ZERO };
+        assert_eq!(s.roots(&r), None);
+    }
+}

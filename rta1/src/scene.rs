@@ -1,0 +1,272 @@
+//! The scene database the tracer walks (thesis §4.3: "primitives, scene, observer and a
+//! flat surface"), and the [`Plan`] that says which machinery a scene needs.
+
+use crate::camera::Camera;
+use crate::floor::Floor;
+use crate::material::{Material, Surface};
+use crate::quadric::{Cylinder, Ellipsoid, Shape, Sphere, SurfacePoint};
+use crate::ray::Ray;
+use crate::{Rgb, ZENITH};
+use glam::DVec3;
+
+/// A scene: observer, primitives, lamps, floor, ambient light and sky.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// The observer.
+    pub camera: Camera,
+    /// The primitives, in file order (cylinders, then ellipsoids, then spheres for `.rta`).
+    pub objects: Vec<Object>,
+    /// Point lamps.
+    pub lamps: Vec<Lamp>,
+    /// The checkerboard floor z = 0, if the scene has one.
+    pub floor: Option<Floor>,
+    /// Ambient light `IA`.
+    pub ambient: Rgb,
+    /// The sky seen by rays that miss everything.
+    pub sky: Sky,
+}
+
+/// One primitive with its material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Object {
+    /// Its geometry.
+    pub shape: Primitive,
+    /// Its colour and surface type.
+    pub material: Material,
+}
+
+/// The thesis's three quadrics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Primitive {
+    /// A sphere.
+    Sphere(Sphere),
+    /// An axis-aligned ellipsoid.
+    Ellipsoid(Ellipsoid),
+    /// An infinite cylinder along z.
+    Cylinder(Cylinder),
+}
+
+impl Primitive {
+    /// The shape behind the variant.
+    pub fn shape(&self) -> &dyn Shape {
+        match self {
+            Primitive::Sphere(s) => s,
+            Primitive::Ellipsoid(e) => e,
+            Primitive::Cylinder(c) => c,
+        }
+    }
+}
+
+/// A lamp: a point light of intensity `I_n` (its colour, which may exceed 1 because its
+/// light falls off as 1/d²).
+///
+/// **Radius.** A lamp with radius > 0 is also *seen*: camera, mirror and refracted rays
+/// that reach its sphere before any object show the lamp's colour scaled so that its
+/// largest component is 1 (a small glowing ball). It does not block light, and it
+/// lights the scene as a point at its centre; soft shadows from the radius belong to
+/// distributed ray tracing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lamp {
+    /// Position.
+    pub position: DVec3,
+    /// Intensity `I_n` per channel, ≥ 0.
+    pub colour: Rgb,
+    /// Radius of its visible sphere, ≥ 0 (0: invisible point).
+    pub radius: f64,
+}
+
+impl Lamp {
+    /// The colour the lamp's sphere shows: its intensity normalized to a largest
+    /// component of 1.
+    pub fn glow(&self) -> Rgb {
+        let m = self.colour.max_element();
+        if m > 0.0 {
+            self.colour / m
+        } else {
+            Rgb::ZERO
+        }
+    }
+}
+
+/// The thesis sky: "the pixel's intensity is a function of the ray's inclination,
+/// interpolating between the colour at the zenith and the colour at the horizon."
+///
+/// The weight is the sine of the ray's elevation, `max(d·ZENITH, 0)`: rays going down
+/// that miss the floor see the horizon colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sky {
+    /// Colour at the horizon.
+    pub horizon: Rgb,
+    /// Colour at the zenith.
+    pub zenith: Rgb,
+}
+
+impl Sky {
+    /// The sky colour seen along the unit direction `dir`.
+    pub fn colour(&self, dir: DVec3) -> Rgb {
+        let s = dir.dot(ZENITH).clamp(0.0, 1.0);
+        self.horizon.lerp(self.zenith, s)
+    }
+}
+
+/// What a ray hit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HitId {
+    /// Object number `n` of [`Scene::objects`].
+    Object(u32),
+    /// The floor.
+    Floor,
+    /// The visible sphere of lamp number `n`.
+    Lamp(u32),
+}
+
+/// A hit, fully described for an illumination model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit {
+    /// What was hit.
+    pub id: HitId,
+    /// Distance along the ray.
+    pub t: f64,
+    /// The point on the surface.
+    pub point: DVec3,
+    /// Unit geometric normal, pointing out of the solid (for the floor: to the side the
+    /// ray came from).
+    pub normal: DVec3,
+    /// Bound on the point's distance from the true surface.
+    pub err: f64,
+    /// Unit direction of the incoming ray (`I`).
+    pub incident: DVec3,
+    /// Surface colour `C` at the point.
+    pub colour: Rgb,
+    /// Surface type.
+    pub surface: Surface,
+}
+
+impl SurfaceHit {
+    /// The normal turned to face the incoming ray: the side that is lit and seen.
+    pub fn facing_normal(&self) -> DVec3 {
+        if self.normal.dot(self.incident) > 0.0 {
+            -self.normal
+        } else {
+            self.normal
+        }
+    }
+
+    /// A ray leaving the surface along the unit direction `dir`, offset so it cannot
+    /// hit this surface again at its own origin.
+    pub fn spawn(&self, dir: DVec3) -> Ray {
+        Ray::spawn(self.point, self.normal, self.err, dir)
+    }
+
+    /// The mirror direction `R = I − 2(N·I)N`.
+    pub fn reflected(&self) -> DVec3 {
+        crate::optics::reflect(self.incident, self.normal)
+    }
+}
+
+/// Which machinery a scene needs, decided once before rendering ("model only what a
+/// scene needs"): a scene without glass never pays for refraction or for filtered
+/// shadow rays, a scene without mirrors never spawns a reflection ray.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Plan {
+    /// Some surface reflects (types 1, 3 and 4).
+    pub reflection: bool,
+    /// Some surface is transparent (type 4): refraction and light through glass.
+    pub refraction: bool,
+    /// Some surface shows lamp highlights (types 2 and 4).
+    pub highlights: bool,
+    /// Some lamp has a visible sphere (radius > 0).
+    pub visible_lamps: bool,
+}
+
+impl Scene {
+    /// The plan for this scene.
+    pub fn plan(&self) -> Plan {
+        let any = |f: fn(&Surface) -> bool| self.objects.iter().any(|o| f(&o.material.surface));
+        Plan {
+            reflection: any(Surface::reflects),
+            refraction: any(Surface::is_transparent),
+            highlights: any(|s| matches!(s, Surface::Highlight | Surface::Transparent { .. })),
+            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0),
+        }
+    }
+
+    /// The nearest thing along `ray` closer than `t_max`: the thesis's loop over every
+    /// primitive list, keeping the smallest positive `t`. Ties keep the lower index, so
+    /// the winner is deterministic. Lamp spheres count only when `see_lamps` is true.
+    pub fn closest(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let mut best: Option<(f64, HitId)> = None;
+        let mut t_best = t_max;
+        for (n, o) in self.objects.iter().enumerate() {
+            if let Some(t) = o.shape.shape().intersect(ray, t_best) {
+                t_best = t;
+                best = Some((t, HitId::Object(n as u32)));
+            }
+        }
+        if let Some(t) = self.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
+            t_best = t;
+            best = Some((t, HitId::Floor));
+        }
+        if see_lamps {
+            for (n, l) in self.lamps.iter().enumerate() {
+                if l.radius > 0.0 {
+                    let s = Sphere { centre: l.position, radius: l.radius };
+                    if let Some(t) = s.intersect(ray, t_best) {
+                        t_best = t;
+                        best = Some((t, HitId::Lamp(n as u32)));
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// Everything an illumination model needs about the hit `(t, id)` of `ray`.
+    pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
+        let p = ray.at(t);
+        let (sp, colour, surface) = match id {
+            HitId::Object(n) => {
+                let o = &self.objects[n as usize];
+                (o.shape.shape().surface_at(p), o.material.colour, o.material.surface)
+            }
+            HitId::Floor => match &self.floor {
+                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
+                None => (SurfacePoint { point: p, normal: -ray.dir, err: 0.0 }, Rgb::ZERO, Surface::Diffuse),
+            },
+            HitId::Lamp(n) => {
+                let l = &self.lamps[n as usize];
+                let s = Sphere { centre: l.position, radius: l.radius };
+                (s.surface_at(p), l.glow(), Surface::Diffuse)
+            }
+        };
+        SurfaceHit { id, t, point: sp.point, normal: sp.normal, err: sp.err, incident: ray.dir, colour, surface }
+    }
+
+    /// How much of a lamp's light passes along the shadow ray `ray` up to `t_max`:
+    /// zero when an opaque surface (or the floor) blocks it; otherwise the product of
+    /// the colours of the transparent objects it crosses, each counted once (the
+    /// thesis's light through transparent objects). With `refraction` false the scene
+    /// has no glass, and the first blocker ends the search.
+    pub fn transmittance(&self, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
+        if !ray.is_valid() {
+            return Rgb::ZERO;
+        }
+        if self.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
+            return Rgb::ZERO;
+        }
+        let mut through = Rgb::ONE;
+        for o in &self.objects {
+            if o.shape.shape().intersect(ray, t_max).is_some() {
+                if refraction && o.material.surface.is_transparent() {
+                    through *= o.material.colour;
+                } else {
+                    return Rgb::ZERO;
+                }
+            }
+        }
+        through
+    }
+}

@@ -1,0 +1,205 @@
+//! The tracer: it owns the loop, recursion, shadow rays, the sky and the depth limit;
+//! an illumination model only says how a hit becomes a colour (thesis §4.3.4).
+//!
+//! ```text
+//! trace(ray, depth):
+//!     depth > max_depth            → black
+//!     nearest hit among primitives → model.shade(hit, context)
+//!     no hit                       → sky(ray direction)
+//! ```
+//!
+//! A model asks the [`Context`] for everything beyond its own formula: secondary rays
+//! ([`Context::trace`]), the lamps that light a point ([`Context::for_each_lamp`]) and
+//! the sky. The context counts the rays it follows, by kind, for `--stats`.
+
+use crate::illum::IlluminationModel;
+use crate::ray::Ray;
+use crate::sampling::{PixelSampler, Rng};
+use crate::scene::{HitId, Plan, Scene, SurfaceHit};
+use crate::Rgb;
+use glam::DVec3;
+use std::ops::AddAssign;
+
+/// Rays followed, by kind.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayCounts {
+    /// Rays from the eye through the pixels.
+    pub camera: u64,
+    /// Rays towards lamps.
+    pub shadow: u64,
+    /// Mirror rays.
+    pub reflection: u64,
+    /// Transmitted rays (including the mirror rays that replace them under total
+    /// internal reflection).
+    pub refraction: u64,
+    /// Secondary rays not followed because the depth limit was reached.
+    pub depth_limited: u64,
+    /// Samples whose value was not finite and was replaced by black.
+    pub non_finite: u64,
+}
+
+impl RayCounts {
+    /// All rays traced.
+    pub fn total(&self) -> u64 {
+        self.camera + self.shadow + self.reflection + self.refraction
+    }
+}
+
+impl AddAssign for RayCounts {
+    fn add_assign(&mut self, o: RayCounts) {
+        self.camera += o.camera;
+        self.shadow += o.shadow;
+        self.reflection += o.reflection;
+        self.refraction += o.refraction;
+        self.depth_limited += o.depth_limited;
+        self.non_finite += o.non_finite;
+    }
+}
+
+/// The kind of a secondary ray, for counting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RayKind {
+    /// A mirror ray.
+    Reflection,
+    /// A transmitted ray.
+    Refraction,
+}
+
+/// What a render traces: the scene, its plan, the model and the depth limit.
+pub struct Tracer<'a> {
+    /// The scene database.
+    pub scene: &'a Scene,
+    /// What the scene needs.
+    pub plan: Plan,
+    /// The illumination model.
+    pub model: &'a dyn IlluminationModel,
+    /// Maximum recursion depth: a camera ray has depth 0, and secondary rays deeper
+    /// than this are not traced.
+    pub max_depth: u32,
+}
+
+impl<'a> Tracer<'a> {
+    /// A tracer for `scene` with `model`.
+    pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
+        Tracer { scene, plan: scene.plan(), model, max_depth }
+    }
+
+    /// The colour of pixel `(i, j)` of an `nx × ny` image: the mean of `spp` samples
+    /// placed by [`PixelSampler`], drawn from the pixel's own generator.
+    pub fn pixel(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts) -> Rgb {
+        let mut rng = Rng::for_pixel(seed, u64::from(j) * u64::from(nx) + u64::from(i));
+        let sampler = PixelSampler::new(spp, &mut rng);
+        let mut sum = Rgb::ZERO;
+        for k in 0..spp.max(1) {
+            let (dx, dy) = sampler.offset(k, &mut rng);
+            let ray = self.scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
+            counts.camera += 1;
+            let c = Context { tracer: self, depth: 0, counts }.radiance(&ray);
+            if c.is_finite() {
+                sum += c;
+            } else {
+                counts.non_finite += 1;
+            }
+        }
+        sum / f64::from(spp.max(1))
+    }
+}
+
+/// A lamp as seen from a surface point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LampLight {
+    /// Index of the lamp in [`Scene::lamps`].
+    pub index: usize,
+    /// Unit vector from the point towards the lamp (`LP̂`).
+    pub dir: DVec3,
+    /// Squared distance to the lamp (`|LP|²`).
+    pub dist2: f64,
+    /// The lamp's intensity `I_n`.
+    pub intensity: Rgb,
+    /// The shadow function `S_n`: 1 in full light, 0 in shadow, a colour when the light
+    /// passed through transparent objects.
+    pub shadow: Rgb,
+}
+
+/// What an illumination model may ask of the tracer while it shades one hit.
+pub struct Context<'t> {
+    tracer: &'t Tracer<'t>,
+    depth: u32,
+    counts: &'t mut RayCounts,
+}
+
+impl<'t> Context<'t> {
+    /// The scene being rendered.
+    pub fn scene(&self) -> &Scene {
+        self.tracer.scene
+    }
+
+    /// What the scene needs.
+    pub fn plan(&self) -> Plan {
+        self.tracer.plan
+    }
+
+    /// Recursion depth of the ray being shaded (0 for a camera ray).
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
+
+    /// The ray counters.
+    pub fn counts(&mut self) -> &mut RayCounts {
+        self.counts
+    }
+
+    /// Follows a secondary ray one level deeper and returns the light it brings back;
+    /// black once the depth limit is reached.
+    pub fn trace(&mut self, ray: Ray, kind: RayKind) -> Rgb {
+        if self.depth >= self.tracer.max_depth {
+            self.counts.depth_limited += 1;
+            return Rgb::ZERO;
+        }
+        match kind {
+            RayKind::Reflection => self.counts.reflection += 1,
+            RayKind::Refraction => self.counts.refraction += 1,
+        }
+        Context { tracer: self.tracer, depth: self.depth + 1, counts: &mut *self.counts }.radiance(&ray)
+    }
+
+    /// The sky colour along a unit direction.
+    pub fn sky(&self, dir: DVec3) -> Rgb {
+        self.tracer.scene.sky.colour(dir)
+    }
+
+    /// Calls `f` for every lamp that lights `hit`: lamps on the lit side of the surface
+    /// (behind it: no shadow ray is cast) whose shadow ray is not fully blocked.
+    pub fn for_each_lamp(&mut self, hit: &SurfaceHit, mut f: impl FnMut(LampLight)) {
+        let n = hit.facing_normal();
+        let scene = self.tracer.scene;
+        for (index, lamp) in scene.lamps.iter().enumerate() {
+            let lp = lamp.position - hit.point;
+            let dist2 = lp.length_squared();
+            let dir = lp / dist2.sqrt();
+            if !(n.dot(dir) > 0.0) {
+                continue;
+            }
+            self.counts.shadow += 1;
+            let ray = hit.spawn(dir);
+            let t_max = (lamp.position - ray.origin).length();
+            let shadow = scene.transmittance(&ray, t_max, self.tracer.plan.refraction);
+            if shadow != Rgb::ZERO {
+                f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
+            }
+        }
+    }
+
+    /// The light arriving along `ray` at this context's depth.
+    fn radiance(&mut self, ray: &Ray) -> Rgb {
+        let scene = self.tracer.scene;
+        match scene.closest(ray, f64::INFINITY, self.tracer.plan.visible_lamps) {
+            None => self.sky(ray.dir),
+            Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
+            Some((t, id)) => {
+                let hit = scene.surface_hit(ray, t, id);
+                self.tracer.model.shade(&hit, self)
+            }
+        }
+    }
+}
