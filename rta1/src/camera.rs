@@ -37,6 +37,13 @@ pub struct Camera {
     pub focal: f64,
 }
 
+impl Default for Camera {
+    /// The thesis camera at the origin looking along +Y with focal distance 1.
+    fn default() -> Camera {
+        Camera::thesis(DVec3::ZERO, DVec3::Y, 1.0)
+    }
+}
+
 impl Camera {
     /// The camera of a `.rta` scene. `dir` must be non-zero and `focal` > 0 (the scene
     /// loader checks both); `dir` need not be normalized.

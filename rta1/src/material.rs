@@ -11,9 +11,10 @@ use crate::Rgb;
 /// | 2 | [`Highlight`](Surface::Highlight) | diffuse with highlights from the lamps ("brillos") |
 /// | 3 | [`Mixed`](Surface::Mixed) | `ks`·specular + `kd`·diffuse, `ks + kd = 1` |
 /// | 4 | [`Transparent`](Surface::Transparent) | transparent, with a refractive index |
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Surface {
     /// Type 0.
+    #[default]
     Diffuse,
     /// Type 1.
     Mirror,
@@ -57,7 +58,7 @@ impl Surface {
 }
 
 /// A surface type with its colour `C`, components in [0, 1].
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Material {
     /// The surface colour `C`.
     pub colour: Rgb,

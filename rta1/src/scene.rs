@@ -10,7 +10,10 @@ use crate::{Rgb, ZENITH};
 use glam::DVec3;
 
 /// A scene: observer, primitives, lamps, floor, ambient light and sky.
-#[derive(Clone, Debug, PartialEq)]
+///
+/// Build one with `Scene { camera, objects, ..Scene::default() }`: fields added later
+/// (by new features) always have a neutral default.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Scene {
     /// The observer.
     pub camera: Camera,
@@ -27,7 +30,7 @@ pub struct Scene {
 }
 
 /// One primitive with its material.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Object {
     /// Its geometry.
     pub shape: Primitive,
@@ -44,6 +47,13 @@ pub enum Primitive {
     Ellipsoid(Ellipsoid),
     /// An infinite cylinder along z.
     Cylinder(Cylinder),
+}
+
+impl Default for Primitive {
+    /// A unit sphere at the origin.
+    fn default() -> Primitive {
+        Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: 1.0 })
+    }
 }
 
 impl Primitive {
@@ -65,7 +75,7 @@ impl Primitive {
 /// largest component is 1 (a small glowing ball). It does not block light, and it
 /// lights the scene as a point at its centre; soft shadows from the radius belong to
 /// distributed ray tracing.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Lamp {
     /// Position.
     pub position: DVec3,
@@ -93,7 +103,7 @@ impl Lamp {
 ///
 /// The weight is the sine of the ray's elevation, `max(d·ZENITH, 0)`: rays going down
 /// that miss the floor see the horizon colour.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sky {
     /// Colour at the horizon.
     pub horizon: Rgb,

@@ -57,28 +57,28 @@ pub fn parse(name: &str, text: &str) -> Result<Scene, Error> {
         let colour = r.vec3("cylinder colour", Range::Unit)?;
         let radius = r.number("cylinder radius", Range::Positive)?;
         let surface = r.surface("cylinder")?;
-        objects.push(Object { shape: Primitive::Cylinder(Cylinder { centre, radius }), material: Material { colour, surface } });
+        objects.push(Object { shape: Primitive::Cylinder(Cylinder { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
     }
     for _ in 0..r.count("number of ellipsoids")? {
         let centre = r.vec3("ellipsoid position", Range::Any)?;
         let colour = r.vec3("ellipsoid colour", Range::Unit)?;
         let radii = r.vec3("ellipsoid radii", Range::Positive)?;
         let surface = r.surface("ellipsoid")?;
-        objects.push(Object { shape: Primitive::Ellipsoid(Ellipsoid { centre, radii }), material: Material { colour, surface } });
+        objects.push(Object { shape: Primitive::Ellipsoid(Ellipsoid { centre, radii }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
     }
     for _ in 0..r.count("number of spheres")? {
         let centre = r.vec3("sphere position", Range::Any)?;
         let colour = r.vec3("sphere colour", Range::Unit)?;
         let radius = r.number("sphere radius", Range::Positive)?;
         let surface = r.surface("sphere")?;
-        objects.push(Object { shape: Primitive::Sphere(Sphere { centre, radius }), material: Material { colour, surface } });
+        objects.push(Object { shape: Primitive::Sphere(Sphere { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
     }
     let mut lamps = Vec::new();
     for _ in 0..r.count("number of lamps")? {
         let position = r.vec3("lamp position", Range::Any)?;
         let colour = r.vec3("lamp colour", Range::NonNegative)?;
         let radius = r.number("lamp radius", Range::NonNegative)?;
-        lamps.push(Lamp { position, colour, radius });
+        lamps.push(Lamp { position, colour, radius, ..Lamp::default() });
     }
     let colour1 = r.vec3("floor colour 1", Range::Unit)?;
     let colour2 = r.vec3("floor colour 2", Range::Unit)?;
@@ -95,6 +95,7 @@ pub fn parse(name: &str, text: &str) -> Result<Scene, Error> {
         floor: Some(Floor { colour1, colour2 }),
         ambient,
         sky: Sky { horizon, zenith },
+        ..Scene::default()
     })
 }
 
