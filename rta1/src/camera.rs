@@ -74,9 +74,9 @@ impl Camera {
         let t = 1.0 / f64::from(ny);
         let x = (px - f64::from(nx) / 2.0) * t;
         let y = (f64::from(ny) / 2.0 - py) * t;
-        let o = self.eye + self.focal * self.dir;
-        let p = o + y * self.v + x * self.u;
-        Ray::new(self.eye, p - self.eye)
+        // `P − EYE` without forming `P`: adding the eye and subtracting it again would
+        // lose the direction's small components to the eye's magnitude (hard case K2).
+        Ray::new(self.eye, self.focal * self.dir + y * self.v + x * self.u)
     }
 }
 

@@ -32,6 +32,7 @@ pub mod camera;
 pub mod floor;
 pub mod illum;
 pub mod material;
+pub mod medium;
 pub mod optics;
 pub mod quadric;
 pub mod ray;

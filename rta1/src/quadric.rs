@@ -40,6 +40,19 @@ pub trait Shape {
     /// Where, exactly, on the surface the ray's point `p` lies, and its normal.
     fn surface_at(&self, p: DVec3) -> SurfacePoint;
 
+    /// True when `p` lies strictly inside the solid the surface bounds. Used to find
+    /// the medium around a point (nested glass, [`crate::medium`]); a shape that
+    /// bounds no solid keeps the default, `false`.
+    fn contains(&self, _p: DVec3) -> bool {
+        false
+    }
+
+    /// The volume of the solid (infinite for an unbounded one): of two nested solids
+    /// the smaller is the inner one.
+    fn volume(&self) -> f64 {
+        f64::INFINITY
+    }
+
     /// The nearest hit with `0 < t < t_max`.
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         let (t0, t1) = self.roots(ray)?;
@@ -106,6 +119,14 @@ impl Shape for Sphere {
             err: point_error(self.centre, self.radius),
         }
     }
+
+    fn contains(&self, p: DVec3) -> bool {
+        (p - self.centre).length_squared() < self.radius * self.radius
+    }
+
+    fn volume(&self) -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3)
+    }
 }
 
 /// An ellipsoid with axes along x, y and z (thesis: `a = 1/rx²`, `b = 1/ry²`, `c = 1/rz²`).
@@ -131,6 +152,14 @@ impl Shape for Ellipsoid {
             normal: (q / self.radii).normalize_or(DVec3::Z),
             err: point_error(self.centre, self.radii.max_element()),
         }
+    }
+
+    fn contains(&self, p: DVec3) -> bool {
+        ((p - self.centre) / self.radii).length_squared() < 1.0
+    }
+
+    fn volume(&self) -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * self.radii.x * self.radii.y * self.radii.z
     }
 }
 
@@ -159,6 +188,10 @@ impl Shape for Cylinder {
             normal,
             err: point_error(self.centre * DVec3::new(1.0, 1.0, 0.0), self.radius),
         }
+    }
+
+    fn contains(&self, p: DVec3) -> bool {
+        (p - self.centre).truncate().length_squared() < self.radius * self.radius
     }
 }
 
