@@ -22,6 +22,9 @@ pub enum Command {
     Check {
         /// The scene file (.rta).
         scene: PathBuf,
+        /// Resource limits.
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// List the illumination models.
     Models,
@@ -77,6 +80,57 @@ pub struct RenderArgs {
     /// Print rays by kind, time per phase and rays per second to stderr.
     #[arg(long)]
     pub stats: bool,
+
+    /// Save finished tiles to FILE every `--checkpoint-every` seconds and when
+    /// interrupted (Ctrl-C, SIGTERM: exit code 130); removed once the image is stored.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+
+    /// Continue from the tiles in the `--checkpoint` file (the image is bit-identical
+    /// to an uninterrupted render).
+    #[arg(long, requires = "checkpoint")]
+    pub resume: bool,
+
+    /// Seconds between checkpoint saves.
+    #[arg(long, default_value_t = 30.0, value_parser = parse_seconds)]
+    pub checkpoint_every: f64,
+
+    /// Resource limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+/// Limits checked before any work, each with the flag that raises it.
+#[derive(clap::Args, Debug, Clone)]
+pub struct LimitArgs {
+    /// Largest scene file read, in bytes.
+    #[arg(long, default_value_t = crate::scene::MAX_SCENE_BYTES)]
+    pub max_scene_bytes: u64,
+
+    /// Most primitives and lamps a scene may declare.
+    #[arg(long, default_value_t = crate::scene::MAX_OBJECTS)]
+    pub max_objects: u64,
+
+    /// Largest image, in pixels (width × height).
+    #[arg(long, default_value_t = MAX_PIXELS)]
+    pub max_pixels: u64,
+}
+
+/// Default of `--max-pixels`: 8192 × 8192.
+pub const MAX_PIXELS: u64 = 8192 * 8192;
+
+impl LimitArgs {
+    /// The scene-loading limits.
+    pub fn scene(&self) -> crate::scene::Limits {
+        crate::scene::Limits { max_bytes: self.max_scene_bytes, max_objects: self.max_objects }
+    }
+}
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!("expected a number of seconds of at least 0, found \"{s}\"")),
+    }
 }
 
 /// `--encoding` values.

@@ -1,4 +1,5 @@
-//! Errors the program reports: bad input (exit code 2) or a failure to write (1).
+//! Errors the program reports: bad input (exit code 2), a failure to write (1) or an
+//! interrupt (130).
 
 use std::fmt;
 
@@ -10,6 +11,9 @@ pub enum Error {
     /// The input was fine but the work could not be done (an output could not be
     /// written). Exit 1.
     Runtime(String),
+    /// The user interrupted the render (Ctrl-C, SIGTERM); finished tiles may have been
+    /// saved to a checkpoint. Exit 130, as a shell reports a process stopped by SIGINT.
+    Interrupted(String),
 }
 
 impl Error {
@@ -18,6 +22,7 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Runtime(_) => 1,
+            Error::Interrupted(_) => 130,
         }
     }
 }
@@ -25,7 +30,7 @@ impl Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Input(m) | Error::Runtime(m) => f.write_str(m),
+            Error::Input(m) | Error::Runtime(m) | Error::Interrupted(m) => f.write_str(m),
         }
     }
 }

@@ -16,9 +16,13 @@
 //! - [`cli`] — the command line.
 //! - [`scene`] — the scene database and its loaders.
 //! - [`render`] — the main loop.
+//! - [`checkpoint`] — finished tiles saved on interrupt, and `--resume`.
+//! - [`fuzzing`] — byte-level entry points that never panic, for `fuzz/`.
 
+pub mod checkpoint;
 pub mod cli;
 pub mod error;
+pub mod fuzzing;
 pub mod render;
 pub mod scene;
 
@@ -63,8 +67,8 @@ where
 pub fn run(cli: &Cli) -> Result<(), Error> {
     match &cli.command {
         Command::Render(args) => render_command(args),
-        Command::Check { scene } => {
-            let s = scene::load(Some(scene))?;
+        Command::Check { scene, limits } => {
+            let s = scene::load_with(Some(scene), &limits.scene())?;
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
@@ -79,8 +83,15 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
 }
 
 fn render_command(args: &RenderArgs) -> Result<(), Error> {
+    let pixels = u64::from(args.width) * u64::from(args.height);
+    if pixels > args.limits.max_pixels {
+        return Err(Error::Input(format!(
+            "an image of {} × {} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
+            args.width, args.height, args.limits.max_pixels
+        )));
+    }
     let t0 = Instant::now();
-    let scene = scene::load(args.scene.as_deref())?;
+    let scene = scene::load_with(args.scene.as_deref(), &args.limits.scene())?;
     let parse_time = t0.elapsed();
     let format = Format::from_path(&args.output).ok_or_else(|| {
         Error::Input(format!(
@@ -102,7 +113,19 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
+        checkpoint: None,
     };
+    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
+        path: path.clone(),
+        resume: args.resume,
+        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
+        key: checkpoint::key(&format!(
+            "{scene:?}|{}|{}x{}|{}|{}|{}",
+            args.model, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
+        )),
+    });
+    let settings = render::Settings { checkpoint, ..settings };
+    checkpoint::catch_interrupts();
     let mut sink = FileSink::new(&args.output, format, encoding);
     let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
     if args.stats {

@@ -7,6 +7,7 @@
 //! whatever the number of threads. Workers send finished tiles to the calling thread,
 //! which alone talks to the [`PixelSink`]; a display therefore needs no locking.
 
+use crate::checkpoint::{self, SavedTile};
 use crate::Error;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
@@ -39,11 +40,13 @@ pub struct Settings {
     pub seed: u64,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
+    pub checkpoint: Option<checkpoint::Spec>,
 }
 
 impl Default for Settings {
     fn default() -> Settings {
-        Settings { width: 640, height: 480, spp: 1, max_depth: 5, threads: None, seed: 0, progress: false }
+        Settings { width: 640, height: 480, spp: 1, max_depth: 5, threads: None, seed: 0, progress: false, checkpoint: None }
     }
 }
 
@@ -69,12 +72,32 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
     }
     let pool = builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
     let threads = pool.current_num_threads();
-    let tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
+    let mut tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
         .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
         .collect();
+    let total_tiles = tiles.len();
     let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
     sink.begin_frame(&FrameInfo { width: s.width, height: s.height }).map_err(sink_err)?;
     let bar = progress_bar(s.progress, tiles.len() as u64);
+
+    // Nothing lost: tiles saved by an earlier, interrupted run go straight to the sink.
+    let mut saved: Vec<SavedTile> = Vec::new();
+    if let Some(spec) = s.checkpoint.as_ref().filter(|c| c.resume) {
+        saved = checkpoint::load(spec, s.width, s.height)?;
+        for t in &saved {
+            let block = Block { x: t.x, y: t.y, width: t.width, height: t.height, pixels: &t.pixels };
+            sink.put_block(&block).map_err(sink_err)?;
+        }
+        let done: std::collections::HashSet<(u32, u32)> = saved.iter().map(|t| (t.x, t.y)).collect();
+        tiles.retain(|t| !done.contains(t));
+        if let Some(b) = &bar {
+            b.inc(saved.len() as u64);
+        }
+    }
+    let loaded = saved.len();
+    let mut received = 0usize;
+    let mut last_save = Instant::now();
+    let mut save_failure = None;
 
     let start = Instant::now();
     let (tx, rx) = mpsc::channel::<Tile>();
@@ -87,11 +110,15 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
             pool.install(|| {
                 use rayon::prelude::*;
                 tiles.par_iter().for_each_with(tx, |tx, &(x, y)| {
+                    if checkpoint::interrupted() {
+                        return;
+                    }
                     let _ = tx.send(render_tile(tracer, s, x, y));
                 });
             });
         });
         for tile in rx {
+            received += 1;
             counts += tile.counts;
             if failure.is_none() {
                 let block = Block { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: &tile.pixels };
@@ -99,6 +126,13 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
             }
             if let Some(b) = &bar {
                 b.inc(1);
+            }
+            if let Some(spec) = &s.checkpoint {
+                saved.push(SavedTile { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: tile.pixels });
+                if last_save.elapsed() >= spec.every && save_failure.is_none() {
+                    save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
+                    last_save = Instant::now();
+                }
             }
         }
     });
@@ -109,8 +143,28 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
     if let Some(e) = failure {
         return Err(sink_err(e));
     }
+    if let Some(e) = save_failure {
+        return Err(e);
+    }
+    let finished = loaded + received;
+    if checkpoint::interrupted() && finished < total_tiles {
+        return Err(match &s.checkpoint {
+            Some(spec) => {
+                checkpoint::save(spec, s.width, s.height, &saved)?;
+                Error::Interrupted(format!(
+                    "interrupted; {finished} of {total_tiles} tiles saved in {} (continue with --resume)",
+                    spec.path.display()
+                ))
+            }
+            None => Error::Interrupted("interrupted (--checkpoint FILE keeps finished tiles)".to_owned()),
+        });
+    }
     let t1 = Instant::now();
     sink.finish_frame().map_err(sink_err)?;
+    if let Some(spec) = &s.checkpoint {
+        // The image is stored: the checkpoint has done its work.
+        let _ = std::fs::remove_file(&spec.path);
+    }
     Ok(Report { counts, render: render_time, finish: t1.elapsed(), threads })
 }
 

@@ -41,7 +41,14 @@ pub const MAX_COUNT: u64 = 10_000_000;
 
 /// Parses the text of a `.rta` file; `name` is the path used in messages.
 pub fn parse(name: &str, text: &str) -> Result<Scene, Error> {
-    let mut r = Reader { name, text, pos: 0, line: 1, col: 1 };
+    parse_limited(name, text, MAX_COUNT)
+}
+
+/// [`parse`], refusing scenes that declare more than `max_objects` primitives and
+/// lamps in all; the error points at the count that crosses the limit and names the
+/// flag that raises it.
+pub fn parse_limited(name: &str, text: &str, max_objects: u64) -> Result<Scene, Error> {
+    let mut r = Reader { name, text, pos: 0, line: 1, col: 1, declared: 0, max_objects };
     let eye = r.vec3("eye position", Range::Any)?;
     let dir_at = r.peek_location();
     let dir = r.vec3("view direction", Range::Any)?;
@@ -186,11 +193,17 @@ struct Reader<'a> {
     pos: usize,
     line: usize,
     col: usize,
+    /// Primitives and lamps declared so far, and the most allowed.
+    declared: u64,
+    max_objects: u64,
 }
 
 impl<'a> Reader<'a> {
     fn error_at(&self, at: Location, expected: &str, found: &str) -> Error {
-        Error::Input(format!("{}:{}:{}: expected {expected}, found \"{}\"", self.name, at.line, at.col, found.escape_debug()))
+        // A runaway token (a file that is one long word) is cut to keep the message short.
+        let shown: String = found.chars().take(40).collect();
+        let more = if shown.len() < found.len() { "…" } else { "" };
+        Error::Input(format!("{}:{}:{}: expected {expected}, found \"{}\"{more}", self.name, at.line, at.col, shown.escape_debug()))
     }
 
     fn eof_error(&self, expected: &str) -> Error {
@@ -264,7 +277,16 @@ impl<'a> Reader<'a> {
         let expected = format!("{what} (a whole number from 0 to {MAX_COUNT})");
         let tok = self.next_token().ok_or_else(|| self.eof_error(&expected))?;
         match tok.text.parse::<u64>() {
-            Ok(n) if n <= MAX_COUNT => Ok(n),
+            Ok(n) if n <= MAX_COUNT => {
+                self.declared += n;
+                if self.declared > self.max_objects {
+                    return Err(Error::Input(format!(
+                        "{}:{}:{}: {what} {n} brings the scene to {} primitives and lamps, over the limit of {} (raise it with --max-objects)",
+                        self.name, tok.at.line, tok.at.col, self.declared, self.max_objects
+                    )));
+                }
+                Ok(n)
+            }
             _ => Err(self.error_at(tok.at, &expected, tok.text)),
         }
     }

@@ -1,0 +1,156 @@
+//! Nothing lost: a render's finished tiles saved to a checkpoint file, periodically and
+//! when the user interrupts (Ctrl-C, SIGTERM), so that `--resume` continues where it
+//! stopped.
+//!
+//! Pixels are deterministic (each has its own random stream, see
+//! [`rta1::sampling`]), and a checkpoint stores them as the exact `f32` bits the sink
+//! received, so a resumed render is bit-identical to an uninterrupted one.
+//!
+//! The file (little-endian):
+//!
+//! ```text
+//! "RTACKPT1"                     magic
+//! key: u64                       hash of the scene, the model and the settings
+//! width, height: u32
+//! then per finished tile:  x, y, w, h: u32,  w·h·3 f32 (linear RGB, row by row)
+//! ```
+//!
+//! A checkpoint whose key does not match the render asked for is refused: resuming a
+//! different scene or size would mix two images. The file is written atomically
+//! (temporary file + rename), so an interrupt during a save leaves the previous one.
+
+use crate::Error;
+use rta2::Linear;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+const MAGIC: &[u8; 8] = b"RTACKPT1";
+
+/// Where and how often to save, and whether to continue from an earlier save.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Spec {
+    /// The checkpoint file.
+    pub path: PathBuf,
+    /// Load the finished tiles from `path` first.
+    pub resume: bool,
+    /// Time between saves.
+    pub every: Duration,
+    /// Identifies the render: see [`key`].
+    pub key: u64,
+}
+
+/// A finished tile as stored.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SavedTile {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// `width × height` pixels.
+    pub pixels: Vec<Linear>,
+}
+
+/// The key of a render: an FNV-1a hash of everything that decides its pixels (the
+/// scene's full description, the model's name, size, samples, seed and depth).
+pub fn key(parts: &str) -> u64 {
+    parts.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Writes the tiles to `spec.path` atomically.
+pub fn save(spec: &Spec, width: u32, height: u32, tiles: &[SavedTile]) -> Result<(), Error> {
+    rta2::store::write_atomic(&spec.path, |w| {
+        w.write_all(MAGIC)?;
+        w.write_all(&spec.key.to_le_bytes())?;
+        w.write_all(&width.to_le_bytes())?;
+        w.write_all(&height.to_le_bytes())?;
+        for t in tiles {
+            for v in [t.x, t.y, t.width, t.height] {
+                w.write_all(&v.to_le_bytes())?;
+            }
+            for p in &t.pixels {
+                for c in p {
+                    w.write_all(&c.to_le_bytes())?;
+                }
+            }
+        }
+        Ok(())
+    })
+    .map_err(|e| Error::Runtime(format!("{}: cannot write checkpoint: {e}", spec.path.display())))
+}
+
+/// Reads the tiles saved for this render. A missing file is an empty checkpoint (the
+/// render starts from scratch); a file for another render, or a damaged one, is an
+/// input error.
+pub fn load(spec: &Spec, width: u32, height: u32) -> Result<Vec<SavedTile>, Error> {
+    let name = spec.path.display();
+    let bytes = match std::fs::read(&spec.path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(Error::Input(format!("{name}: cannot read checkpoint: {e}"))),
+    };
+    let mut r = Bytes { b: &bytes, pos: 0 };
+    let damaged = |what: &str| Error::Input(format!("{name}: not a usable checkpoint: {what}"));
+    if r.take(8) != Some(MAGIC.as_slice()) {
+        return Err(damaged("expected it to start with RTACKPT1"));
+    }
+    let (k, w, h) = (r.u64(), r.u32(), r.u32());
+    if k != Some(spec.key) || w != Some(width) || h != Some(height) {
+        return Err(Error::Input(format!(
+            "{name}: the checkpoint was made for another scene, model or settings; remove it or drop --resume"
+        )));
+    }
+    let mut tiles = Vec::new();
+    while r.pos < bytes.len() {
+        let (Some(x), Some(y), Some(tw), Some(th)) = (r.u32(), r.u32(), r.u32(), r.u32()) else {
+            return Err(damaged("a tile header is cut short"));
+        };
+        if tw == 0 || th == 0 || x.checked_add(tw).map_or(true, |e| e > width) || y.checked_add(th).map_or(true, |e| e > height) {
+            return Err(damaged("a tile lies outside the image"));
+        }
+        let n = tw as usize * th as usize;
+        let Some(raw) = r.take(n * 12) else { return Err(damaged("a tile's pixels are cut short")) };
+        let f = |i: usize| f32::from_le_bytes([raw[i], raw[i + 1], raw[i + 2], raw[i + 3]]);
+        let pixels = (0..n).map(|p| [f(p * 12), f(p * 12 + 4), f(p * 12 + 8)]).collect();
+        tiles.push(SavedTile { x, y, width: tw, height: th, pixels });
+    }
+    Ok(tiles)
+}
+
+struct Bytes<'a> {
+    b: &'a [u8],
+    pos: usize,
+}
+
+impl<'a> Bytes<'a> {
+    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+        let s = self.b.get(self.pos..self.pos.checked_add(n)?)?;
+        self.pos += n;
+        Some(s)
+    }
+    fn u32(&mut self) -> Option<u32> {
+        self.take(4).and_then(|s| s.try_into().ok()).map(u32::from_le_bytes)
+    }
+    fn u64(&mut self) -> Option<u64> {
+        self.take(8).and_then(|s| s.try_into().ok()).map(u64::from_le_bytes)
+    }
+}
+
+static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+static HANDLER: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
+/// Catches Ctrl-C, SIGTERM and SIGHUP from now on: they set a flag the render loop
+/// polls instead of killing the process. Safe to call more than once.
+pub fn catch_interrupts() {
+    HANDLER.get_or_init(|| ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)).is_ok());
+}
+
+/// True once an interrupt has arrived.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(Ordering::Relaxed)
+}
+
