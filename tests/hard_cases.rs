@@ -8,7 +8,7 @@
 //! machinery rta does not have (cylinder caps, transforms with negative scale, Fresnel
 //! weights), the row says so and tests what exists.
 
-mod dd;
+pub mod dd;
 
 use dd::{Dd, V3};
 use glam::DVec3;

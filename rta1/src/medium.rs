@@ -33,7 +33,7 @@ pub fn ior_beyond(scene: &Scene, hit: &SurfaceHit) -> f64 {
             continue;
         }
         let v = shape.volume();
-        if best.map_or(true, |(bv, _)| v < bv) {
+        if best.is_none_or(|(bv, _)| v < bv) {
             best = Some((v, ior));
         }
     }
