@@ -27,7 +27,7 @@ pub use error::Error;
 use clap::Parser;
 use cli::{Cli, Command, EncodingArg, RenderArgs};
 use rta1::material::Surface;
-use rta1::scene::{Primitive, Scene};
+use rta1::scene::Scene;
 use rta2::image::Encoding;
 use rta2::store::{FileSink, Format};
 use std::ffi::OsString;
@@ -126,13 +126,13 @@ pub fn summary(name: &str, s: &Scene) -> String {
         c.vertical_fov_degrees(),
         if c.uses_fallback_up() { ", looking along the zenith: up is +Y" } else { "" }
     );
-    let count = |f: fn(&Primitive) -> bool| s.objects.iter().filter(|o| f(&o.shape)).count();
+    let count = |kind: &str| s.objects.iter().filter(|o| o.shape.kind() == kind).count();
     let _ = writeln!(
         out,
         "objects   {} cylinders, {} ellipsoids, {} spheres",
-        count(|p| matches!(p, Primitive::Cylinder(_))),
-        count(|p| matches!(p, Primitive::Ellipsoid(_))),
-        count(|p| matches!(p, Primitive::Sphere(_)))
+        count("cylinder"),
+        count("ellipsoid"),
+        count("sphere")
     );
     let by = |f: fn(&Surface) -> bool| s.objects.iter().filter(|o| f(&o.material.surface)).count();
     let _ = writeln!(

@@ -29,6 +29,9 @@ pub struct Camera {
     pub eye: DVec3,
     /// Unit viewing direction (`DIRVISION`).
     pub dir: DVec3,
+    /// The viewing direction as the scene gave it, before normalization; kept so that a
+    /// scene is written back exactly as it was read.
+    pub look: DVec3,
     /// Right vector `u` of the image plane.
     pub u: DVec3,
     /// Up vector `v` of the image plane.
@@ -47,15 +50,15 @@ impl Default for Camera {
 impl Camera {
     /// The camera of a `.rta` scene. `dir` must be non-zero and `focal` > 0 (the scene
     /// loader checks both); `dir` need not be normalized.
-    pub fn thesis(eye: DVec3, dir: DVec3, focal: f64) -> Camera {
-        let dir = dir.normalize_or(DVec3::Y);
+    pub fn thesis(eye: DVec3, look: DVec3, focal: f64) -> Camera {
+        let dir = look.normalize_or(DVec3::Y);
         let mut u = dir.cross(ZENITH);
         if u.length() < 1e-9 {
             u = dir.cross(DVec3::Y);
         }
         let u = u.normalize();
         let v = u.cross(dir).normalize();
-        Camera { eye, dir, u, v, focal }
+        Camera { eye, dir, look, u, v, focal }
     }
 
     /// True when the eye looks along the zenith and the +Y fallback up vector is used.

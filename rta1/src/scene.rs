@@ -57,6 +57,15 @@ impl Default for Primitive {
 }
 
 impl Primitive {
+    /// The kind's name, as the scene formats spell it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Primitive::Sphere(_) => "sphere",
+            Primitive::Ellipsoid(_) => "ellipsoid",
+            Primitive::Cylinder(_) => "cylinder",
+        }
+    }
+
     /// The shape behind the variant.
     pub fn shape(&self) -> &dyn Shape {
         match self {

@@ -86,6 +86,7 @@ impl<'a> Tracer<'a> {
 
     /// The colour of pixel `(i, j)` of an `nx × ny` image: the mean of `spp` samples
     /// placed by [`PixelSampler`], drawn from the pixel's own generator.
+    #[allow(clippy::too_many_arguments)]
     pub fn pixel(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts) -> Rgb {
         let mut rng = Rng::for_pixel(seed, u64::from(j) * u64::from(nx) + u64::from(i));
         let sampler = PixelSampler::new(spp, &mut rng);

@@ -112,16 +112,11 @@ pub fn write(scene: &Scene) -> String {
     };
     let mut out = String::new();
     let c = &scene.camera;
-    let _ = writeln!(out, "{}        # eye\n{}        # view direction\n{}        # focal distance", v(c.eye), v(c.dir), c.focal);
-    let pick = |f: fn(&Primitive) -> bool| scene.objects.iter().filter(move |o| f(&o.shape));
-    let groups: [(&str, fn(&Primitive) -> bool); 3] = [
-        ("cylinders", |p| matches!(p, Primitive::Cylinder(_))),
-        ("ellipsoids", |p| matches!(p, Primitive::Ellipsoid(_))),
-        ("spheres", |p| matches!(p, Primitive::Sphere(_))),
-    ];
-    for (label, f) in groups {
-        let _ = writeln!(out, "{}        # {label}", pick(f).count());
-        for o in pick(f) {
+    let _ = writeln!(out, "{}        # eye\n{}        # view direction\n{}        # focal distance", v(c.eye), v(c.look), c.focal);
+    for kind in ["cylinder", "ellipsoid", "sphere"] {
+        let pick = || scene.objects.iter().filter(move |o| o.shape.kind() == kind);
+        let _ = writeln!(out, "{}        # {kind}s", pick().count());
+        for o in pick() {
             let (pos, size) = match o.shape {
                 Primitive::Cylinder(s) => (s.centre, s.radius.to_string()),
                 Primitive::Ellipsoid(e) => (e.centre, v(e.radii)),

@@ -1,0 +1,61 @@
+//! Helpers shared by the test modules: running the command, scratch directories and
+//! reading images back.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default()
+}
+
+/// Runs `rta ARGS…` from the workspace root, with a stable environment (no backtraces).
+pub fn rta(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rta-under-test"))
+        .args(args)
+        .current_dir(root())
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run rta: {e}"))
+}
+
+/// The standard error of a run, as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The standard output of a run, as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A fresh, empty scratch directory for one test.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rta-tests-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+    dir
+}
+
+/// Writes `text` to `dir/name` and returns the path as a string.
+pub fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap_or_else(|e| panic!("cannot write {}: {e}", p.display()));
+    p.display().to_string()
+}
+
+/// Reads an EXR back as linear RGB pixels, with its size.
+pub fn read_exr(path: &Path) -> (u32, u32, Vec<[f32; 3]>) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).into_rgb32f();
+    let (w, h) = img.dimensions();
+    (w, h, img.pixels().map(|p| p.0).collect())
+}
+
+/// Reads a PNG back as 8-bit RGB pixels, with its size.
+pub fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).into_rgb8();
+    let (w, h) = img.dimensions();
+    (w, h, img.pixels().map(|p| p.0).collect())
+}
