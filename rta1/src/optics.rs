@@ -62,6 +62,28 @@ mod tests {
     }
 
     #[test]
+    fn exactly_at_the_critical_angle_the_answer_is_finite_and_grazing() {
+        let c = critical_angle(1.5, 1.0);
+        let i = DVec3::new(c.sin(), -c.cos(), 0.0);
+        match refract(i, DVec3::Y, 1.5) {
+            None => {}
+            Some(t) => {
+                assert!(t.is_finite());
+                assert!(t.y.abs() < 1e-6, "a transmitted ray at the critical angle grazes the surface: {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn refraction_is_reversible() {
+        let theta = 25f64.to_radians();
+        let i = DVec3::new(theta.sin(), -theta.cos(), 0.0);
+        let t = refract(i, DVec3::Y, 1.0 / 1.52).unwrap_or_default();
+        let back = refract(-t, -DVec3::Y, 1.52).unwrap_or_default();
+        assert!((back + i).length() < 1e-15);
+    }
+
+    #[test]
     fn normal_incidence_passes_straight_through() {
         let t = refract(-DVec3::Y, DVec3::Y, 1.0 / 1.33);
         assert_eq!(t, Some(-DVec3::Y));

@@ -50,3 +50,45 @@ pub fn ior(surface: &Surface) -> Option<f64> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit vector at `deg` degrees from +Z, in the xz plane.
+    fn at_angle(deg: f64) -> DVec3 {
+        let a = deg.to_radians();
+        DVec3::new(a.sin(), 0.0, a.cos())
+    }
+
+    #[test]
+    fn the_highlight_zone_is_thirteen_degrees_around_the_mirror_direction() {
+        let cos13 = 13f64.to_radians().cos();
+        let r = DVec3::Z;
+        for (deg, inside) in [(0.0, true), (12.0, true), (12.999, true), (13.001, false), (14.0, false), (90.0, false)] {
+            assert_eq!(in_highlight(at_angle(deg), r, cos13), inside, "{deg}°");
+        }
+    }
+
+    #[test]
+    fn the_ambient_term_follows_the_zenith() {
+        let (ia, c) = (Rgb::splat(0.5), Rgb::new(1.0, 0.5, 0.25));
+        assert_eq!(ambient(DVec3::Z, 1.0, 0.5, ia, c), Rgb::new(0.5, 0.25, 0.125));
+        assert_eq!(ambient(DVec3::X, 1.0, 0.5, ia, c), Rgb::new(0.25, 0.125, 0.0625));
+        assert_eq!(ambient(-DVec3::Z, 1.0, 0.5, ia, c), Rgb::ZERO);
+    }
+
+    #[test]
+    fn lambert_is_cosine_over_distance_squared() {
+        let light = LampLight {
+            index: 0,
+            dir: at_angle(60.0),
+            dist2: 4.0,
+            intensity: Rgb::splat(8.0),
+            shadow: Rgb::new(1.0, 1.0, 0.5),
+        };
+        let got = lambert(&light, DVec3::Z, Rgb::ONE);
+        let want = 60f64.to_radians().cos() / 4.0 * 8.0;
+        assert!((got - Rgb::new(want, want, want / 2.0)).abs().max_element() < 1e-15);
+    }
+}
