@@ -53,25 +53,19 @@ pub fn parse(name: &str, text: &str) -> Result<Scene, Error> {
 
     let mut objects = Vec::new();
     for _ in 0..r.count("number of cylinders")? {
-        let centre = r.vec3("cylinder position", Range::Any)?;
-        let colour = r.vec3("cylinder colour", Range::Unit)?;
-        let radius = r.number("cylinder radius", Range::Positive)?;
-        let surface = r.surface("cylinder")?;
-        objects.push(Object { shape: Primitive::Cylinder(Cylinder { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+        objects.push(r.object("cylinder", |r, centre| {
+            Ok(Primitive::Cylinder(Cylinder { centre, radius: r.number("cylinder radius", Range::Positive)? }))
+        })?);
     }
     for _ in 0..r.count("number of ellipsoids")? {
-        let centre = r.vec3("ellipsoid position", Range::Any)?;
-        let colour = r.vec3("ellipsoid colour", Range::Unit)?;
-        let radii = r.vec3("ellipsoid radii", Range::Positive)?;
-        let surface = r.surface("ellipsoid")?;
-        objects.push(Object { shape: Primitive::Ellipsoid(Ellipsoid { centre, radii }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+        objects.push(r.object("ellipsoid", |r, centre| {
+            Ok(Primitive::Ellipsoid(Ellipsoid { centre, radii: r.vec3("ellipsoid radii", Range::Positive)? }))
+        })?);
     }
     for _ in 0..r.count("number of spheres")? {
-        let centre = r.vec3("sphere position", Range::Any)?;
-        let colour = r.vec3("sphere colour", Range::Unit)?;
-        let radius = r.number("sphere radius", Range::Positive)?;
-        let surface = r.surface("sphere")?;
-        objects.push(Object { shape: Primitive::Sphere(Sphere { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+        objects.push(r.object("sphere", |r, centre| {
+            Ok(Primitive::Sphere(Sphere { centre, radius: r.number("sphere radius", Range::Positive)? }))
+        })?);
     }
     let mut lamps = Vec::new();
     for _ in 0..r.count("number of lamps")? {
@@ -262,6 +256,19 @@ impl<'a> Reader<'a> {
             Ok(n) if n <= MAX_COUNT => Ok(n),
             _ => Err(self.error_at(tok.at, &expected, tok.text)),
         }
+    }
+
+    /// One primitive: position, colour, its size (read by `size`), surface type.
+    fn object(
+        &mut self,
+        kind: &str,
+        size: impl FnOnce(&mut Self, DVec3) -> Result<Primitive, Error>,
+    ) -> Result<Object, Error> {
+        let centre = self.vec3(&format!("{kind} position"), Range::Any)?;
+        let colour = self.vec3(&format!("{kind} colour"), Range::Unit)?;
+        let shape = size(self, centre)?;
+        let surface = self.surface(kind)?;
+        Ok(Object { shape, material: Material { colour, surface, ..Material::default() }, ..Object::default() })
     }
 
     fn surface(&mut self, kind: &str) -> Result<Surface, Error> {
