@@ -3,12 +3,12 @@
 //! panic, and the same stderr whatever `RUST_BACKTRACE` says. Resource limits are
 //! checked before the work and name the flag that raises them.
 
-use crate::support::{rta, root, scratch};
+use crate::support::{rta_command, root, scratch};
 use std::process::Output;
 
 fn run(args: &[&str], backtrace: &str) -> Output {
-    let mut cmd = rta(args.iter().copied());
-    cmd.current_dir(root()).env("RUST_BACKTRACE", backtrace);
+    let mut cmd = rta_command(args.iter().copied());
+    cmd.env("RUST_BACKTRACE", backtrace);
     cmd.output().unwrap_or_else(|e| panic!("cannot start the child: {e}"))
 }
 

@@ -2,7 +2,7 @@
 //! and resumed once more stores the same bytes as one uninterrupted render; each
 //! interrupt exits with code 130 and says how many tiles it saved.
 
-use crate::support::{rta, root, scratch};
+use crate::support::{rta_command, scratch};
 use std::path::Path;
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
@@ -47,8 +47,7 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
     let dir = scratch("resume");
     let (full, part, ckpt) = (dir.join("full.exr"), dir.join("part.exr"), dir.join("render.ckpt"));
     let spawn = |args: Vec<String>| {
-        rta(args)
-            .current_dir(root())
+        rta_command(args)
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -73,8 +72,7 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
     assert_eq!(o.as_ref().map(|o| o.status.code()).ok().flatten(), Some(0), "{o:?}");
     assert!(!ckpt.exists(), "the checkpoint is removed once the image is stored");
 
-    let o = rta(["render", "--width", "320", "--height", "240", "--spp", "100", "--threads", "2", "-o", &full.display().to_string()])
-        .current_dir(root())
+    let o = rta_command(["render", "--width", "320", "--height", "240", "--spp", "100", "--threads", "2", "-o", &full.display().to_string()])
         .output();
     assert_eq!(o.as_ref().map(|o| o.status.code()).ok().flatten(), Some(0), "{o:?}");
     let (a, b) = (std::fs::read(&full).unwrap_or_default(), std::fs::read(&part).unwrap_or_default());
@@ -88,8 +86,7 @@ fn a_checkpoint_from_another_render_is_refused() {
     let ckpt = dir.join("c.ckpt");
     let _ = std::fs::write(&ckpt, b"RTACKPT1\0\0\0\0\0\0\0\0\x08\0\0\0\x06\0\0\0");
     let out = dir.join("o.png").display().to_string();
-    let o = rta(["render", "--width", "8", "--height", "6", "-o", &out, "--checkpoint", &ckpt.display().to_string(), "--resume"])
-        .current_dir(root())
+    let o = rta_command(["render", "--width", "8", "--height", "6", "-o", &out, "--checkpoint", &ckpt.display().to_string(), "--resume"])
         .output();
     let (code, msg) = o.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
     assert_eq!(code, Some(2), "{msg}");

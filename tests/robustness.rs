@@ -4,7 +4,7 @@
 //! worker's stack.
 
 use crate::hard_cases::{acne_count, non_finite, render_image, scaled_scene};
-use crate::support::{rta, root, scratch};
+use crate::support::{rta_command, scratch};
 use glam::DVec3;
 use rta1::quadric::Shape;
 use rta1::scene::HitId;
@@ -86,8 +86,7 @@ fn a_hall_of_mirrors_stops_at_depth_256_in_the_cli() {
     let text = "0.1 0 10.2\n0.3 1 0.1\n1\n0\n0\n1\n 0 0 10  0.99 0.99 0.99  5  1\n1\n 0 0 13  5 5 5  0\n1 1 1\n0 0 0\n0.2 0.2 0.2\n1 1 1\n0 0 1\n";
     let _ = std::fs::write(&scene, text);
     let out = dir.join("hall.png");
-    let o = rta(["render", &scene.display().to_string(), "-o", &out.display().to_string(), "--width", "24", "--height", "16", "--max-depth", "256", "--stats"])
-        .current_dir(root())
+    let o = rta_command(["render", &scene.display().to_string(), "-o", &out.display().to_string(), "--width", "24", "--height", "16", "--max-depth", "256", "--stats"])
         .output();
     let (code, err) = o.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
     println!("{err}");

@@ -1,54 +1,74 @@
-//! Running rta as a separate process, for tests of exit codes, stderr and signals.
-//!
-//! The `rta` binary is `fn main() { rta::main_with_args(std::env::args_os()) }`. A test
-//! in package `rta-tests` cannot name that binary (`CARGO_BIN_EXE_rta` exists only in
-//! package `rta`), and a `target/<profile>/rta` found on disk may be older than the code
-//! under test. So the child process is this test executable itself, re-run with only the
-//! ignored test [`child_main`] selected, which calls `rta::main_with_args` with the
-//! arguments passed in `RTA_CHILD_ARGS` and exits with its code: the same entry point,
-//! always built from the current sources, in a real process that gets real signals.
+//! Helpers shared by the test modules: running the command, scratch directories and
+//! reading images back.
 
-use std::path::PathBuf;
-use std::process::Command;
+#![allow(dead_code)]
 
-const ARGS_VAR: &str = "RTA_CHILD_ARGS";
-const SEP: char = '\u{1f}';
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
-/// A command that runs `rta ARGS…` in a child process.
-pub fn rta<I, S>(args: I) -> Command
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<str>,
-{
-    let exe = std::env::current_exe().unwrap_or_default();
-    let joined: Vec<String> = args.into_iter().map(|a| a.as_ref().to_owned()).collect();
-    let mut cmd = Command::new(exe);
-    cmd.args(["--ignored", "--exact", "support::child_main", "--nocapture", "--test-threads=1", "-q"])
-        .env(ARGS_VAR, joined.join(&SEP.to_string()));
-    cmd
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default()
 }
 
-/// A fresh scratch directory for one test.
+/// Runs `rta ARGS…` from the workspace root, with a stable environment (no backtraces).
+pub fn rta(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rta-under-test"))
+        .args(args)
+        .current_dir(root())
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run rta: {e}"))
+}
+
+/// The standard error of a run, as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The standard output of a run, as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A fresh, empty scratch directory for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rta-tests-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::create_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
     dir
 }
 
-/// The repository root (for `scenes/` and `tests/data/`).
-pub fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+/// Writes `text` to `dir/name` and returns the path as a string.
+pub fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap_or_else(|e| panic!("cannot write {}: {e}", p.display()));
+    p.display().to_string()
 }
 
-/// The child side: not a test of its own (hence ignored), only run by [`rta`].
-#[test]
-#[ignore = "entry point of child processes started by support::rta"]
-fn child_main() {
-    let Ok(joined) = std::env::var(ARGS_VAR) else { return };
-    let args = std::iter::once("rta".to_owned()).chain(joined.split(SEP).filter(|a| !a.is_empty()).map(str::to_owned));
-    let code = rta::main_with_args(args);
-    // ExitCode has no accessor; compare against the codes rta uses.
-    let code = [0u8, 1, 2, 130].into_iter().find(|&c| std::process::ExitCode::from(c) == code).map_or(101, i32::from);
-    std::process::exit(code);
+/// Reads an EXR back as linear RGB pixels, with its size.
+pub fn read_exr(path: &Path) -> (u32, u32, Vec<[f32; 3]>) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).into_rgb32f();
+    let (w, h) = img.dimensions();
+    (w, h, img.pixels().map(|p| p.0).collect())
+}
+
+/// Reads a PNG back as 8-bit RGB pixels, with its size.
+pub fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).into_rgb8();
+    let (w, h) = img.dimensions();
+    (w, h, img.pixels().map(|p| p.0).collect())
+}
+
+/// A [`Command`] for `rta ARGS…` from the workspace root, for tests that spawn and
+/// signal it or set its environment themselves (`RUST_BACKTRACE` is removed; set it
+/// again to check that stderr does not depend on it).
+pub fn rta_command<I, S>(args: I) -> Command
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rta-under-test"));
+    cmd.args(args).current_dir(root()).env_remove("RUST_BACKTRACE");
+    cmd
 }

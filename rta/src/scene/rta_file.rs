@@ -41,7 +41,7 @@ pub const MAX_COUNT: u64 = 10_000_000;
 
 /// Parses the text of a `.rta` file; `name` is the path used in messages.
 pub fn parse(name: &str, text: &str) -> Result<Scene, Error> {
-    parse_limited(name, text, MAX_COUNT)
+    parse_limited(name, text, u64::MAX)
 }
 
 /// [`parse`], refusing scenes that declare more than `max_objects` primitives and
@@ -60,25 +60,19 @@ pub fn parse_limited(name: &str, text: &str, max_objects: u64) -> Result<Scene, 
 
     let mut objects = Vec::new();
     for _ in 0..r.count("number of cylinders")? {
-        let centre = r.vec3("cylinder position", Range::Any)?;
-        let colour = r.vec3("cylinder colour", Range::Unit)?;
-        let radius = r.number("cylinder radius", Range::Positive)?;
-        let surface = r.surface("cylinder")?;
-        objects.push(Object { shape: Primitive::Cylinder(Cylinder { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+        objects.push(r.object("cylinder", |r, centre| {
+            Ok(Primitive::Cylinder(Cylinder { centre, radius: r.number("cylinder radius", Range::Positive)? }))
+        })?);
     }
     for _ in 0..r.count("number of ellipsoids")? {
-        let centre = r.vec3("ellipsoid position", Range::Any)?;
-        let colour = r.vec3("ellipsoid colour", Range::Unit)?;
-        let radii = r.vec3("ellipsoid radii", Range::Positive)?;
-        let surface = r.surface("ellipsoid")?;
-        objects.push(Object { shape: Primitive::Ellipsoid(Ellipsoid { centre, radii }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+        objects.push(r.object("ellipsoid", |r, centre| {
+            Ok(Primitive::Ellipsoid(Ellipsoid { centre, radii: r.vec3("ellipsoid radii", Range::Positive)? }))
+        })?);
     }
     for _ in 0..r.count("number of spheres")? {
-        let centre = r.vec3("sphere position", Range::Any)?;
-        let colour = r.vec3("sphere colour", Range::Unit)?;
-        let radius = r.number("sphere radius", Range::Positive)?;
-        let surface = r.surface("sphere")?;
-        objects.push(Object { shape: Primitive::Sphere(Sphere { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+        objects.push(r.object("sphere", |r, centre| {
+            Ok(Primitive::Sphere(Sphere { centre, radius: r.number("sphere radius", Range::Positive)? }))
+        })?);
     }
     let mut lamps = Vec::new();
     for _ in 0..r.count("number of lamps")? {
@@ -119,16 +113,11 @@ pub fn write(scene: &Scene) -> String {
     };
     let mut out = String::new();
     let c = &scene.camera;
-    let _ = writeln!(out, "{}        # eye\n{}        # view direction\n{}        # focal distance", v(c.eye), v(c.dir), c.focal);
-    let pick = |f: fn(&Primitive) -> bool| scene.objects.iter().filter(move |o| f(&o.shape));
-    let groups: [(&str, fn(&Primitive) -> bool); 3] = [
-        ("cylinders", |p| matches!(p, Primitive::Cylinder(_))),
-        ("ellipsoids", |p| matches!(p, Primitive::Ellipsoid(_))),
-        ("spheres", |p| matches!(p, Primitive::Sphere(_))),
-    ];
-    for (label, f) in groups {
-        let _ = writeln!(out, "{}        # {label}", pick(f).count());
-        for o in pick(f) {
+    let _ = writeln!(out, "{}        # eye\n{}        # view direction\n{}        # focal distance", v(c.eye), v(c.look), c.focal);
+    for kind in ["cylinder", "ellipsoid", "sphere"] {
+        let pick = || scene.objects.iter().filter(move |o| o.shape.kind() == kind);
+        let _ = writeln!(out, "{}        # {kind}s", pick().count());
+        for o in pick() {
             let (pos, size) = match o.shape {
                 Primitive::Cylinder(s) => (s.centre, s.radius.to_string()),
                 Primitive::Ellipsoid(e) => (e.centre, v(e.radii)),
@@ -289,6 +278,19 @@ impl<'a> Reader<'a> {
             }
             _ => Err(self.error_at(tok.at, &expected, tok.text)),
         }
+    }
+
+    /// One primitive: position, colour, its size (read by `size`), surface type.
+    fn object(
+        &mut self,
+        kind: &str,
+        size: impl FnOnce(&mut Self, DVec3) -> Result<Primitive, Error>,
+    ) -> Result<Object, Error> {
+        let centre = self.vec3(&format!("{kind} position"), Range::Any)?;
+        let colour = self.vec3(&format!("{kind} colour"), Range::Unit)?;
+        let shape = size(self, centre)?;
+        let surface = self.surface(kind)?;
+        Ok(Object { shape, material: Material { colour, surface, ..Material::default() }, ..Object::default() })
     }
 
     fn surface(&mut self, kind: &str) -> Result<Surface, Error> {
