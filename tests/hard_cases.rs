@@ -8,6 +8,10 @@
 //! machinery rta does not have (cylinder caps, transforms with negative scale, Fresnel
 //! weights), the row says so and tests what exists.
 
+// Scenes are built with `..Scene::default()` even when every field is given, so that
+// fields added later never break them (as in the workspace lints).
+#![allow(clippy::needless_update)]
+
 pub mod dd;
 
 use dd::{Dd, V3};
@@ -166,7 +170,7 @@ fn s4_origin_inside(rows: &mut Vec<Row>) {
                 let sp = s.surface_at(ray.at(t));
                 let far = dd::roots(V3::from(o) - V3::from(centre), V3::from(ray.dir), Dd::from(r)).1.map_or(0.0, |(_, t1)| t1.to_f64());
                 // The far root, not a zero-t self-hit: t agrees with the reference far root.
-                if !(t > sp.err) || (t - far).abs() > 1e-9 * r.max(centre.length()) {
+                if t <= sp.err || (t - far).abs() > 1e-9 * r.max(centre.length()) {
                     bad_t += 1;
                 }
                 let mag = sp.point.abs().max_element().max(centre.abs().max_element()).max(r);

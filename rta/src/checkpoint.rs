@@ -109,7 +109,7 @@ pub fn load(spec: &Spec, width: u32, height: u32) -> Result<Vec<SavedTile>, Erro
         let (Some(x), Some(y), Some(tw), Some(th)) = (r.u32(), r.u32(), r.u32(), r.u32()) else {
             return Err(damaged("a tile header is cut short"));
         };
-        if tw == 0 || th == 0 || x.checked_add(tw).map_or(true, |e| e > width) || y.checked_add(th).map_or(true, |e| e > height) {
+        if tw == 0 || th == 0 || x.checked_add(tw).is_none_or(|e| e > width) || y.checked_add(th).is_none_or(|e| e > height) {
             return Err(damaged("a tile lies outside the image"));
         }
         let n = tw as usize * th as usize;
