@@ -93,13 +93,19 @@ pub fn load(spec: &Spec, width: u32, height: u32) -> Result<Vec<SavedTile>, Erro
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(Error::Input(format!("{name}: cannot read checkpoint: {e}"))),
     };
-    let mut r = Bytes { b: &bytes, pos: 0 };
+    parse(&name.to_string(), &bytes, spec.key, width, height)
+}
+
+/// The tiles in the checkpoint file contents `bytes` (named `name` in messages), if
+/// it belongs to the render with `key` and size `width × height`. Never panics.
+pub fn parse(name: &str, bytes: &[u8], key: u64, width: u32, height: u32) -> Result<Vec<SavedTile>, Error> {
+    let mut r = Bytes { b: bytes, pos: 0 };
     let damaged = |what: &str| Error::Input(format!("{name}: not a usable checkpoint: {what}"));
     if r.take(8) != Some(MAGIC.as_slice()) {
         return Err(damaged("expected it to start with RTACKPT1"));
     }
     let (k, w, h) = (r.u64(), r.u32(), r.u32());
-    if k != Some(spec.key) || w != Some(width) || h != Some(height) {
+    if k != Some(key) || w != Some(width) || h != Some(height) {
         return Err(Error::Input(format!(
             "{name}: the checkpoint was made for another scene, model or settings; remove it or drop --resume"
         )));
@@ -154,3 +160,54 @@ pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::Relaxed)
 }
 
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(name: &str) -> Spec {
+        let dir = std::env::temp_dir().join(format!("rta-ckpt-{}-{name}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        Spec { path: dir.join("c.ckpt"), resume: true, every: Duration::ZERO, key: 42 }
+    }
+
+    #[test]
+    fn saved_tiles_come_back_bit_for_bit() {
+        let s = spec("roundtrip");
+        let tiles = vec![
+            SavedTile { x: 0, y: 0, width: 2, height: 1, pixels: vec![[0.1, -0.0, f32::MAX], [1e-40, 7.0, 0.5]] },
+            SavedTile { x: 2, y: 0, width: 1, height: 1, pixels: vec![[3.0, 2.0, 1.0]] },
+        ];
+        assert!(save(&s, 3, 1, &tiles).is_ok());
+        let back = load(&s, 3, 1).unwrap_or_default();
+        let bits = |t: &[SavedTile]| t.iter().flat_map(|t| t.pixels.iter().flatten().map(|v| v.to_bits())).collect::<Vec<_>>();
+        assert_eq!(bits(&back), bits(&tiles));
+        assert_eq!(back.len(), 2);
+    }
+
+    #[test]
+    fn a_missing_checkpoint_is_an_empty_one_and_a_damaged_one_an_error() {
+        let s = spec("damaged");
+        let _ = std::fs::remove_file(&s.path);
+        assert_eq!(load(&s, 4, 4).map(|t| t.len()), Ok(0));
+        let mut good = Vec::new();
+        good.extend_from_slice(MAGIC);
+        good.extend_from_slice(&42u64.to_le_bytes());
+        good.extend_from_slice(&4u32.to_le_bytes());
+        good.extend_from_slice(&4u32.to_le_bytes());
+        let cases: Vec<(Vec<u8>, &str)> = vec![
+            (b"nonsense".to_vec(), "start with RTACKPT1"),
+            ([good.clone(), vec![0, 0, 0]].concat(), "header is cut short"),
+            ([good.clone(), [3u32, 0, 2, 1].iter().flat_map(|v| v.to_le_bytes()).collect()].concat(), "outside the image"),
+            ([good.clone(), [0u32, 0, 1, 1].iter().flat_map(|v| v.to_le_bytes()).collect(), vec![0; 5]].concat(), "pixels are cut short"),
+        ];
+        for (bytes, want) in cases {
+            let _ = std::fs::write(&s.path, &bytes);
+            let msg = load(&s, 4, 4).err().map(|e| e.to_string()).unwrap_or_default();
+            assert!(msg.contains(want), "{msg}");
+        }
+        let _ = std::fs::write(&s.path, &good);
+        let other = Spec { key: 7, ..s.clone() };
+        assert!(load(&other, 4, 4).is_err(), "another render's checkpoint is refused");
+    }
+}

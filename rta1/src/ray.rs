@@ -7,6 +7,24 @@
 //! on its distance from the true surface, and [`Ray::spawn`] moves the origin along the
 //! normal by a little more than that bound, to the side the new ray travels
 //! (pbrt-v4 `OffsetRayOrigin`; Wächter & Binder, Ray Tracing Gems ch. 6).
+//!
+//! ## The offset floor
+//!
+//! A quadric's hit point carries `err = 8ε(‖c‖∞ + r)` ([`point_error`]; the floor's is 0
+//! because its z is set exactly), and [`offset_origin`] moves by `2·err + 4ε‖p‖∞`. With
+//! `M` the magnitude of the coordinates involved, the offset is therefore about
+//! `20ε·M ≈ 4.4·10⁻¹⁵·M`: at `M = 10⁵` a ray starts some `4·10⁻¹⁰` units off its surface.
+//! This is the **offset floor**, and what follows from it is a limit of `f64`, not of
+//! the method:
+//!
+//! - two surfaces closer than the floor (a gap, a shell, a contact) can be jumped over
+//!   by a spawned ray; anything wider is resolved — the test suite checks gaps of
+//!   `10⁻⁴·scale` at scales `10⁻³…10⁴` moved `10⁵` from the origin (hard case A2), and
+//!   shows images of a scene translated by `10⁵` or scaled by `10⁻³`/`10⁴` equal to the
+//!   original within 1 in 8 bits (`tests/robustness.rs`);
+//! - a point within `err` of a surface is *on* it: a ray that starts in that band may
+//!   find the surface or not (hard case C2), and a ray exactly tangent to a surface may
+//!   hit or miss (S5) — but `intersect` and the shadow test always agree.
 
 use glam::DVec3;
 
