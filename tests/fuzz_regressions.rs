@@ -11,6 +11,19 @@ fn files(dir: &Path) -> Vec<std::path::PathBuf> {
     v
 }
 
+/// `load_render` crash: a lamp of intensity 8.9e99 (a finite f64) lit pixels beyond
+/// f32's range, which became infinite in the image. Pixels now saturate at f32::MAX.
+#[test]
+fn regression_a_lamp_brighter_than_f32_gives_finite_pixels() {
+    let path = crate::support::root().join("tests/data/fuzz/load_render-lamp-intensity-1e99.rta");
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let images = rta::fuzzing::load_and_render("fuzz.rta", &bytes).unwrap_or_default();
+    assert!(!images.is_empty(), "the scene parses and renders");
+    let brightest = images.iter().flat_map(|i| i.pixels.iter().flatten()).fold(0.0f32, |a, &b| a.max(b));
+    assert!(images.iter().all(|i| i.pixels.iter().flatten().all(|v| v.is_finite())));
+    assert_eq!(brightest, f32::MAX, "the lamp's light saturates rather than overflowing");
+}
+
 #[test]
 fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
     let root = crate::support::root();

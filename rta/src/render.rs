@@ -186,10 +186,22 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
     for j in y..y + height {
         for i in x..x + width {
             let c = tracer.pixel(i, j, s.width, s.height, s.spp, s.seed, &mut counts);
-            pixels.push([c.x as f32, c.y as f32, c.z as f32]);
+            pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
         }
     }
     Tile { x, y, width, height, pixels, counts }
+}
+
+/// A linear `f64` value as the `f32` a pixel holds. Values beyond `f32`'s range (a lamp
+/// of intensity 1e99 is legal in a scene) saturate at `±f32::MAX` instead of becoming
+/// infinite, and a NaN (which the tracer already replaces per sample) becomes 0, so no
+/// pixel is ever NaN or infinite (found by the `load_render` fuzzer).
+fn to_f32(v: f64) -> f32 {
+    if v.is_nan() {
+        0.0
+    } else {
+        v.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32
+    }
 }
 
 fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
