@@ -10,6 +10,7 @@
 use crate::hard_cases::dd::{Dd, V3};
 use glam::DVec3;
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use rta1::quadric::{Cylinder, Ellipsoid, Shape, Sphere};
 use rta1::ray::Ray;
 
@@ -102,7 +103,13 @@ fn aimed_ray(s: &Solid, aim: DVec3, from: DVec3, dist: f64) -> Option<(Ray, rta1
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4000, ..ProptestConfig::default() })]
+    // Failing cases found so far are kept in tests/data/proptest/ (cargo runs the tests
+    // from the `tests/` directory) and re-run first.
+    #![proptest_config(ProptestConfig {
+        cases: 4000,
+        failure_persistence: Some(Box::new(FileFailurePersistence::Direct("data/proptest/intersection_props.txt"))),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn hit_points_lie_on_the_surface_within_their_error_bound(s in solid(), aim in unit(), from in unit(), dist in 2.0f64..1e3) {
@@ -148,4 +155,22 @@ proptest! {
             }
         }
     }
+}
+
+/// The properties above are only as good as the rays that hit: check that the
+/// generated set-ups almost always do (so the properties are not vacuous).
+#[test]
+fn the_generated_rays_nearly_always_hit() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let strategy = (solid(), unit(), unit(), 2.0f64..1e3);
+    let n = 2000;
+    let hits = (0..n)
+        .filter(|_| {
+            let (s, aim, from, dist) = strategy.new_tree(&mut runner).map(|t| t.current()).unwrap_or_else(|_| unreachable!());
+            aimed_ray(&s, aim * 0.99, from, dist).is_some()
+        })
+        .count();
+    println!("{hits} of {n} generated rays hit their solid");
+    assert!(hits * 10 >= n * 9, "only {hits} of {n} generated rays hit");
 }
