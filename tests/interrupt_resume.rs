@@ -92,3 +92,22 @@ fn a_checkpoint_from_another_render_is_refused() {
     assert_eq!(code, Some(2), "{msg}");
     assert_eq!(msg, format!("rta: {}: the checkpoint was made for another scene, model or settings; remove it or drop --resume\n", ckpt.display()));
 }
+
+#[test]
+fn an_interrupt_without_a_checkpoint_exits_130_and_stores_nothing() {
+    let dir = scratch("no-ckpt");
+    let out = dir.join("o.png");
+    // About a minute of work on one thread; it is interrupted after 1.5 s.
+    let child = rta_command(["render", "--width", "320", "--height", "240", "--spp", "1000", "--threads", "1", "-o", &out.display().to_string()])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
+    std::thread::sleep(Duration::from_millis(1500));
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let o = child.wait_with_output();
+    let (code, msg) = o.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
+    assert_eq!(code, Some(130), "{msg}");
+    assert_eq!(msg, "rta: interrupted (--checkpoint FILE keeps finished tiles)\n");
+    assert!(!out.exists());
+}
