@@ -735,8 +735,14 @@ fn k2_fov_extremes(rows: &mut Vec<Row>) {
         for (nx, ny) in [(1u32, 1u32), (3, 5), (640, 480), (7, 2)] {
             for (i, j) in [(0, 0), (nx - 1, ny - 1), (nx / 2, ny / 2)] {
                 let r = c.ray(f64::from(i) + 0.5, f64::from(j) + 0.5, nx, ny);
-                // Closed form: df·D + ((ny/2 − j − ½)/ny)·v + ((i + ½ − nx/2)/ny)·u.
-                let want = (c.dir * focal + c.v * ((f64::from(ny) / 2.0 - f64::from(j) - 0.5) / f64::from(ny)) + c.u * ((f64::from(i) + 0.5 - f64::from(nx) / 2.0) / f64::from(ny))).normalize();
+                // Closed form df·D + ((ny/2 − j − ½)/ny)·v + ((i + ½ − nx/2)/ny)·u, in
+                // double-double from the camera's own basis.
+                let (yy, xx) = (
+                    (Dd::from(f64::from(ny)) / Dd::from(2.0) - Dd::from(f64::from(j) + 0.5)) / Dd::from(f64::from(ny)),
+                    (Dd::from(f64::from(i) + 0.5) - Dd::from(f64::from(nx)) / Dd::from(2.0)) / Dd::from(f64::from(ny)),
+                );
+                let w = V3::from(c.dir).scale(Dd::from(c.focal)) + V3::from(c.v).scale(yy) + V3::from(c.u).scale(xx);
+                let want = w.scale(Dd::from(1.0) / w.length()).to_f64();
                 worst = worst.max(if r.dir.is_finite() { (r.dir - want).length() } else { f64::INFINITY });
             }
         }
