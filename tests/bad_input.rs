@@ -72,12 +72,13 @@ fn resource_limits_are_checked_up_front_and_name_their_flag() {
     let _ = std::fs::write(&scene, text);
     let scene = scene.display().to_string();
     let png = dir.join("x.png").display().to_string();
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
         (&["check", &scene, "--max-objects", "2"], "--max-objects"),
         (&["check", &scene, "--max-scene-bytes", "10"], "--max-scene-bytes"),
         (&["render", &scene, "-o", &png, "--width", "5000", "--height", "5000", "--max-pixels", "1000000"], "--max-pixels"),
         (&["render", &scene, "-o", &png, "--width", "40000"], "--width"),
         (&["render", &scene, "-o", &png, "--max-depth", "257"], "--max-depth"),
+        (&["render", &scene, "-o", &png, "--checkpoint", &png, "--checkpoint-every", "1e300"], "--checkpoint-every"),
     ];
     for (args, flag) in cases {
         let o = run(args, "1");

@@ -128,8 +128,9 @@ impl LimitArgs {
 
 fn parse_seconds(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        _ => Err(format!("expected a number of seconds of at least 0, found \"{s}\"")),
+        // The upper bound keeps `Duration::from_secs_f64` from overflowing.
+        Ok(x) if (0.0..=1e9).contains(&x) => Ok(x),
+        _ => Err(format!("expected a number of seconds from 0 to 1e9, found \"{s}\"")),
     }
 }
 
