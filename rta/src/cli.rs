@@ -38,14 +38,14 @@ pub struct RenderArgs {
     #[arg(short, long, default_value = "rta.png")]
     pub output: PathBuf,
 
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=32768))]
-    pub width: u32,
+    /// Image width in pixels [default: the screen's, 640 for truecolor].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub width: Option<u32>,
 
-    /// Image height in pixels. The image plane is one unit tall, so a wider image
-    /// sees more at the sides.
-    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=32768))]
-    pub height: u32,
+    /// Image height in pixels [default: the screen's, 480 for truecolor]. The image
+    /// plane is one unit tall, so a wider image sees more at the sides.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub height: Option<u32>,
 
     /// Samples per pixel: 1 traces the thesis's single ray through the pixel centre;
     /// more are stratified and jittered (deterministic for a seed).
@@ -74,9 +74,75 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
     pub encoding: EncodingArg,
 
-    /// Print rays by kind, time per phase and rays per second to stderr.
+    /// Print rays by kind, time per phase and rays per second to stderr (and, with a
+    /// palette screen, the palette and its quantisation error).
     #[arg(long)]
     pub stats: bool,
+
+    /// Where to show the image while it renders: `window` (stays open until closed),
+    /// `terminal` (ANSI colour half blocks on stdout), `none` (the file only).
+    /// Default: `window` when a display server is set (DISPLAY) and rta runs in a
+    /// terminal, else `none`. The file is always written.
+    #[arg(long, value_enum)]
+    pub display: Option<DisplayArg>,
+
+    /// The screen of the thesis to show the image on (appendix A): its resolution is the
+    /// default size and its palette limits the colours: vga (320×200, 256 colours of 64
+    /// levels per channel), pcrt (1024×1024, 128 colours, 16 levels), sparc (1152×900,
+    /// 256 colours), sparc-grey (256 greys), truecolor (no palette). With a palette a
+    /// .png is stored indexed, with the palette; .ppm and .exr keep the true colours.
+    #[arg(long, default_value = "truecolor", value_parser = clap::builder::PossibleValuesParser::new(rta2::screen::NAMES))]
+    pub screen: String,
+
+    /// How the palette of a palette screen is made: adaptive (median cut over the
+    /// image, snapped to the screen's levels), cube (the uniform colour cube), grey (a
+    /// grey ramp).
+    #[arg(long, default_value = "adaptive", value_parser = clap::builder::PossibleValuesParser::new(rta2::palette::NAMES))]
+    pub palette: String,
+
+    /// How pixels are mapped to the palette: none (nearest colour), ordered (Bayer
+    /// 8×8), floyd-steinberg (error diffusion).
+    #[arg(long, default_value = "none", value_parser = clap::builder::PossibleValuesParser::new(rta2::dither::NAMES))]
+    pub dither: String,
+
+    /// With `--display window`, close the window when the image is done instead of
+    /// waiting for it to be closed.
+    #[arg(long)]
+    pub exit_when_done: bool,
+
+    /// Colours of `--display terminal`: truecolor (24-bit) or 256 (xterm's palette).
+    /// Default: truecolor when COLORTERM is truecolor or 24bit, else 256.
+    #[arg(long, value_enum)]
+    pub terminal_colors: Option<TerminalColorsArg>,
+}
+
+/// `--display` values.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DisplayArg {
+    /// A window (X11) showing the image as it renders.
+    Window,
+    /// ANSI colour in the terminal.
+    Terminal,
+    /// No display: the file only.
+    None,
+}
+
+/// `--terminal-colors` values.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TerminalColorsArg {
+    /// 24-bit colour sequences.
+    Truecolor,
+    /// xterm's 256 colours.
+    #[value(name = "256")]
+    Xterm256,
+}
+
+impl RenderArgs {
+    /// The image size: `--width`/`--height`, else the screen profile's.
+    pub fn size(&self) -> (u32, u32) {
+        let screen = rta2::screen::Screen::by_name(&self.screen).unwrap_or_else(rta2::screen::Screen::truecolor);
+        (self.width.unwrap_or(screen.width), self.height.unwrap_or(screen.height))
+    }
 }
 
 /// `--encoding` values.

@@ -18,6 +18,7 @@
 //! - [`render`] — the main loop.
 
 pub mod cli;
+pub mod display;
 pub mod error;
 pub mod render;
 pub mod scene;
@@ -29,7 +30,7 @@ use cli::{Cli, Command, EncodingArg, RenderArgs};
 use rta1::material::Surface;
 use rta1::scene::{Primitive, Scene};
 use rta2::image::Encoding;
-use rta2::store::{FileSink, Format};
+use rta2::store::Format;
 use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -61,8 +62,13 @@ where
 
 /// Carries out a parsed command line.
 pub fn run(cli: &Cli) -> Result<(), Error> {
+    run_with_stdout(cli, &mut std::io::stdout())
+}
+
+/// [`run`], with what `rta render --display terminal` draws going to `stdout`.
+pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
-        Command::Render(args) => render_command(args),
+        Command::Render(args) => render_command(args, stdout),
         Command::Check { scene } => {
             let s = scene::load(Some(scene))?;
             print!("{}", summary(&scene.display().to_string(), &s));
@@ -78,7 +84,7 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
     }
 }
 
-fn render_command(args: &RenderArgs) -> Result<(), Error> {
+fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     let t0 = Instant::now();
     let scene = scene::load(args.scene.as_deref())?;
     let parse_time = t0.elapsed();
@@ -94,19 +100,21 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
     };
+    let (width, height) = args.size();
     let settings = render::Settings {
-        width: args.width,
-        height: args.height,
+        width,
+        height,
         spp: args.spp,
         max_depth: args.max_depth,
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
     };
-    let mut sink = FileSink::new(&args.output, format, encoding);
+    let mut sink = display::build(args, format, encoding, stdout)?;
     let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
+        eprint!("{}", sink.stats_text());
     }
     Ok(())
 }

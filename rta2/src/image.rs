@@ -103,7 +103,7 @@ mod tests {
         assert_eq!(Encoding::Srgb.encode(0.0), 0);
         assert_eq!(Encoding::Srgb.encode(1.0), 255);
         assert_eq!(Encoding::Srgb.encode(0.5), 188); // 0.7354 · 255 = 187.5
-        assert_eq!(Encoding::Srgb.encode(0.2140), 128);
+        assert_eq!(Encoding::Srgb.encode(0.2159), 128); // 128/255 decodes to 0.21586
         assert_eq!(Encoding::Direct.encode(0.5), 128);
         assert_eq!(Encoding::Direct.encode(7.0), 255);
         assert_eq!(Encoding::Direct.encode(f32::NAN), 0);

@@ -12,9 +12,27 @@
 //! - [`image`] — [`ImageSink`](image::ImageSink), a sink that keeps the whole frame in
 //!   memory, and the linear → 8-bit [`Encoding`](image::Encoding).
 //! - [`store`] — writing PNG, EXR and PPM files atomically (temporary file + rename).
+//! - [`screen`] — the thesis's screens as profiles (`vga`, `pcrt`, `sparc`, …).
+//! - [`palette`] — making the palette for an image and a screen (median cut, colour
+//!   cube, grey ramp); [`dither`] — mapping pixels to it (none, Bayer, Floyd–Steinberg)
+//!   and the error that costs.
+//! - [`display`] — [`Display`](display::Display), RTA2 as a whole: a sink that knows
+//!   the screen, feeds the outputs, makes the palette when the frame is done.
+//! - [`palette_png`] — storing an image with its palette (indexed PNG).
+//! - [`window`] and [`terminal`] — two displays: a window (minifb) and ANSI colour in a
+//!   terminal.
+//! - [`porting`] — the chapter *Porting rta2 to a new display*.
 
+pub mod dither;
+pub mod display;
 pub mod image;
+pub mod palette;
+pub mod palette_png;
+pub mod porting;
+pub mod screen;
 pub mod store;
+pub mod terminal;
+pub mod window;
 
 use std::fmt;
 
@@ -90,6 +108,14 @@ pub trait PixelSink {
     fn finish_frame(&mut self) -> Result<(), SinkError> {
         Ok(())
     }
+
+    /// Called after the last block and before [`finish_frame`](PixelSink::finish_frame)
+    /// when the screen has a palette: the whole frame as the palette screen shows it.
+    /// A display shows these colours instead of the true ones; a file stores the
+    /// palette with the image. Sinks that only show true colour ignore it.
+    fn put_palette_image(&mut self, _image: &palette::IndexedImage) -> Result<(), SinkError> {
+        Ok(())
+    }
 }
 
 impl<S: PixelSink + ?Sized> PixelSink for &mut S {
@@ -101,6 +127,24 @@ impl<S: PixelSink + ?Sized> PixelSink for &mut S {
     }
     fn finish_frame(&mut self) -> Result<(), SinkError> {
         (**self).finish_frame()
+    }
+    fn put_palette_image(&mut self, image: &palette::IndexedImage) -> Result<(), SinkError> {
+        (**self).put_palette_image(image)
+    }
+}
+
+impl<S: PixelSink + ?Sized> PixelSink for Box<S> {
+    fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
+        (**self).put_block(block)
+    }
+    fn begin_frame(&mut self, info: &FrameInfo) -> Result<(), SinkError> {
+        (**self).begin_frame(info)
+    }
+    fn finish_frame(&mut self) -> Result<(), SinkError> {
+        (**self).finish_frame()
+    }
+    fn put_palette_image(&mut self, image: &palette::IndexedImage) -> Result<(), SinkError> {
+        (**self).put_palette_image(image)
     }
 }
 
@@ -116,5 +160,8 @@ impl PixelSink for Tee<'_> {
     }
     fn finish_frame(&mut self) -> Result<(), SinkError> {
         self.0.iter_mut().try_for_each(|s| s.finish_frame())
+    }
+    fn put_palette_image(&mut self, image: &palette::IndexedImage) -> Result<(), SinkError> {
+        self.0.iter_mut().try_for_each(|s| s.put_palette_image(image))
     }
 }

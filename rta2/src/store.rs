@@ -99,18 +99,21 @@ pub fn save(image: &ImageSink, path: &Path, format: Format, encoding: Encoding) 
     write_atomic(path, |w| w.write_all(&bytes))
 }
 
-/// A sink that stores the frame in a file when it is finished.
+/// A sink that stores the frame in a file when it is finished. Given a palette image
+/// ([`PixelSink::put_palette_image`]), a `.png` is stored indexed with that palette;
+/// `.ppm` and `.exr` keep the true colours.
 pub struct FileSink {
     path: PathBuf,
     format: Format,
     encoding: Encoding,
     image: ImageSink,
+    indexed: Option<crate::palette::IndexedImage>,
 }
 
 impl FileSink {
     /// A sink writing `path` in `format`.
     pub fn new(path: impl Into<PathBuf>, format: Format, encoding: Encoding) -> FileSink {
-        FileSink { path: path.into(), format, encoding, image: ImageSink::new() }
+        FileSink { path: path.into(), format, encoding, image: ImageSink::new(), indexed: None }
     }
 
     /// The frame received so far.
@@ -121,6 +124,7 @@ impl FileSink {
 
 impl PixelSink for FileSink {
     fn begin_frame(&mut self, info: &FrameInfo) -> Result<(), SinkError> {
+        self.indexed = None;
         self.image.begin_frame(info)
     }
 
@@ -129,8 +133,17 @@ impl PixelSink for FileSink {
     }
 
     fn finish_frame(&mut self) -> Result<(), SinkError> {
-        save(&self.image, &self.path, self.format, self.encoding)
-            .map_err(|e| SinkError(format!("{}: cannot write image: {e}", self.path.display())))
+        let result = match (&self.indexed, self.format) {
+            (Some(indexed), Format::Png) => crate::palette_png::encode(indexed, self.encoding)
+                .and_then(|bytes| write_atomic(&self.path, |w| w.write_all(&bytes))),
+            _ => save(&self.image, &self.path, self.format, self.encoding),
+        };
+        result.map_err(|e| SinkError(format!("{}: cannot write image: {e}", self.path.display())))
+    }
+
+    fn put_palette_image(&mut self, image: &crate::palette::IndexedImage) -> Result<(), SinkError> {
+        self.indexed = Some(image.clone());
+        Ok(())
     }
 }
 
