@@ -45,7 +45,7 @@ pub fn build<'a>(
             display.add(TerminalSink::new(stdout, colours, encoding, rta2::terminal::columns_from_env()));
         }
         DisplayArg::Window => {
-            let title = format!("rta — {} — {width}×{height} {}", args.output.display(), screen.name);
+            let title = window_title(args);
             match WindowSink::open(&title, width, height, encoding, !args.exit_when_done) {
                 Ok(window) => display.add(window),
                 Err(e) => eprintln!("rta: {e}; going on without a window (the image still goes to {})", args.output.display()),
@@ -53,6 +53,13 @@ pub fn build<'a>(
         }
     }
     Ok(display)
+}
+
+/// The window's title: `rta — FILE (SCREEN W×H)`.
+pub fn window_title(args: &RenderArgs) -> String {
+    let (width, height) = args.size();
+    let file = args.output.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    format!("rta — {file} ({} {width}×{height})", args.screen)
 }
 
 /// A window when there is a display server and a person at a terminal; otherwise none.

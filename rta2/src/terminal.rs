@@ -66,19 +66,16 @@ pub fn columns_from_env() -> u32 {
     std::env::var("COLUMNS").ok().and_then(|c| c.trim().parse().ok()).filter(|&c| c > 0).unwrap_or(80)
 }
 
-/// The xterm 256-colour index nearest to `c` (cube 16–231 or grey 232–255).
+/// The xterm 256-colour index nearest to `c` (cube 16–231 or grey 232–255; on a tie
+/// the lower index).
 pub fn xterm256(c: Rgb8) -> u8 {
     const LEVELS: [i32; 6] = [0, 95, 135, 175, 215, 255];
-    let nearest_level = |v: u8| -> usize {
-        (0..6).min_by_key(|&i| (LEVELS[i] - i32::from(v)).abs()).unwrap_or(0)
-    };
     let d2 = |a: [i32; 3]| -> i32 { (0..3).map(|k| (a[k] - i32::from(c[k])).pow(2)).sum() };
-    let idx = c.map(nearest_level);
+    // The cube's distance is a sum over channels, so each channel takes its nearest level.
+    let idx = c.map(|v| (0..6).min_by_key(|&i| (LEVELS[i] - i32::from(v)).abs()).unwrap_or(0));
     let cube = [LEVELS[idx[0]], LEVELS[idx[1]], LEVELS[idx[2]]];
-    let mean = (i32::from(c[0]) + i32::from(c[1]) + i32::from(c[2])) / 3;
-    let g = ((mean - 8 + 5) / 10).clamp(0, 23);
-    let grey = 8 + 10 * g;
-    if d2([grey; 3]) < d2(cube) {
+    let g = (0..24).min_by_key(|&g| d2([8 + 10 * g; 3])).unwrap_or(0);
+    if d2([8 + 10 * g; 3]) < d2(cube) {
         232 + g as u8
     } else {
         16 + (36 * idx[0] + 6 * idx[1] + idx[2]) as u8
