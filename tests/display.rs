@@ -262,26 +262,38 @@ impl Drop for XServer {
     }
 }
 
+/// One window test at a time: they may share a server, and they start their own.
+static X_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn x_server() -> XServer {
     if let Some(d) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
         return XServer { display: d, xvfb: None };
     }
-    let n = (70..200).find(|n| !Path::new(&format!("/tmp/.X11-unix/X{n}")).exists() && !Path::new(&format!("/tmp/.X{n}-lock")).exists()).unwrap();
-    let display = format!(":{n}");
-    let child = Command::new("Xvfb")
-        .args([display.as_str(), "-screen", "0", "640x480x24", "-nolisten", "tcp"])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap_or_else(|e| panic!("the window test needs an X server: DISPLAY is unset and Xvfb cannot start ({e}); install the package `xvfb` (apt-get install xvfb, as .ci/run does)"));
-    let server = XServer { display, xvfb: Some(child) };
-    let socket = format!("/tmp/.X11-unix/X{n}");
-    let t0 = Instant::now();
-    while !Path::new(&socket).exists() {
-        assert!(t0.elapsed() < Duration::from_secs(20), "Xvfb {} did not start", server.display);
-        std::thread::sleep(Duration::from_millis(50));
+    // Other test runs may start servers on this machine too: start from a number of
+    // our own, take the first free one, and make sure it is ours that answers.
+    let base = 100 + std::process::id() % 800;
+    for n in (base..base + 200).filter(|n| !Path::new(&format!("/tmp/.X{n}-lock")).exists()) {
+        let display = format!(":{n}");
+        let child = Command::new("Xvfb")
+            .args([display.as_str(), "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap_or_else(|e| panic!("the window test needs an X server: DISPLAY is unset and Xvfb cannot start ({e}); install the package `xvfb` (apt-get install xvfb, as .ci/run does)"));
+        let mut server = XServer { display, xvfb: Some(child) };
+        let socket = format!("/tmp/.X11-unix/X{n}");
+        let t0 = Instant::now();
+        while t0.elapsed() < Duration::from_secs(20) {
+            if let Some(Ok(Some(_))) = server.xvfb.as_mut().map(|c| c.try_wait()) {
+                break; // it exited: the number was taken after all
+            }
+            if Path::new(&socket).exists() {
+                return server;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
     }
-    server
+    panic!("could not start Xvfb on any display from :{base}");
 }
 
 /// A window's pixels grabbed with `xwd` (package x11-apps), or `None` when it is not
@@ -354,6 +366,7 @@ fn wait_with_timeout(child: &mut Child, limit: Duration) -> Option<std::process:
 
 #[test]
 fn the_window_shows_the_image_progressively_and_stays_until_closed() {
+    let _one = X_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let x = x_server();
     let (w, h) = (96u32, 64u32);
     let out = scratch("window.png");
@@ -419,6 +432,7 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
 
 #[test]
 fn the_window_closes_when_done_and_falls_back_without_a_display() {
+    let _one = X_LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let x = x_server();
     let out = scratch("window-exit.png");
     let out_s = out.to_string_lossy().into_owned();
