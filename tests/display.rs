@@ -457,4 +457,63 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     assert!(stderr.contains("rta: cannot open a window (DISPLAY is \":7919\")"), "{stderr}");
     assert!(stderr.contains("going on without a window"), "{stderr}");
     assert!(out2.exists());
+
+    // A palette screen: the held window ends showing the palette image that was stored.
+    let out3 = scratch("window-vga.png");
+    let _ = std::fs::remove_file(&out3);
+    let out3_s = out3.to_string_lossy().into_owned();
+    let args = ["render", "--display", "window", "--screen", "vga", "--width", "64", "--height", "40", "--dither", "ordered", "-o", &out3_s];
+    let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args)).unwrap();
+    let rta::cli::Command::Render(render_args) = &cli.command else { unreachable!() };
+    let title = rta::display::window_title(render_args);
+    let mut child = spawn_rta(&x.display, &args);
+    let t0 = Instant::now();
+    while !out3.exists() {
+        assert!(t0.elapsed() < Duration::from_secs(120), "no image after 2 minutes");
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let shown = grab(&x.display, &title);
+    let _ = child.kill();
+    let _ = child.wait();
+    let stored = read_indexed(&out3);
+    let want: Vec<Rgb8> = stored.indices.iter().map(|&i| stored.palette[usize::from(i)]).collect();
+    let (gw, gh, px) = shown.expect("the vga window is gone");
+    assert_eq!((gw, gh), (64, 40));
+    assert!(px == want, "the window does not show the palette image");
+}
+
+// The quantisation error in --stats.
+
+#[test]
+fn stats_report_the_quantisation_error_against_true_colour() {
+    let (vga, tc) = (scratch("stats-vga.png"), scratch("stats-tc.png"));
+    let (vga_s, tc_s) = (vga.to_string_lossy().into_owned(), tc.to_string_lossy().into_owned());
+    let size = ["--width", "160", "--height", "100"];
+    let mut args = vec!["render", "--display", "none", "--stats", "--screen", "vga", "--dither", "floyd-steinberg", "-o", &vga_s];
+    args.extend_from_slice(&size);
+    let result = spawn_rta("", &args).wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr).into_owned();
+    assert!(result.status.success(), "{stderr}");
+    let mut tc_args = vec!["render", "--display", "none", "-o", &tc_s];
+    tc_args.extend_from_slice(&size);
+    assert_eq!(rta(&tc_args), ExitCode::SUCCESS);
+
+    let line = stderr.lines().find(|l| l.starts_with("quantise  RMSE ")).unwrap_or_else(|| panic!("no quantise line:\n{stderr}"));
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let (rmse, psnr): (f64, f64) = (words[2].parse().unwrap(), words[4].parse().unwrap());
+    assert_eq!(words[5], "dB");
+    assert!(stderr.contains("palette   vga: "), "{stderr}");
+    // The same figures from the two files.
+    let shown = read_indexed(&vga);
+    let truth = image::open(&tc).unwrap().to_rgb8();
+    let sum: f64 = truth
+        .pixels()
+        .zip(&shown.indices)
+        .map(|(t, &i)| (0..3).map(|k| (f64::from(t.0[k]) - f64::from(shown.palette[usize::from(i)][k])).powi(2)).sum::<f64>())
+        .sum();
+    let want = (sum / (160.0 * 100.0 * 3.0)).sqrt();
+    assert!((rmse - want).abs() < 0.0005 + 1e-9, "reported RMSE {rmse}, from the files {want}");
+    assert!((psnr - 20.0 * (255.0 / want).log10()).abs() < 0.005 + 1e-9, "reported PSNR {psnr}");
+    assert!(rmse > 0.5, "a 256-colour image of a render is not exact: RMSE {rmse}");
 }
