@@ -331,6 +331,16 @@ fn parse_xwd(d: &[u8]) -> Option<(u32, u32, Vec<Rgb8>)> {
     Some((w, h, px))
 }
 
+/// A child process killed when dropped, so a failing test leaves no window behind.
+struct Running(Child);
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
 /// Runs `rta` with `args` in a child process on `display` (a child, so that DISPLAY is
 /// its own): this test binary again, running only [`rta_child`].
 fn spawn_rta(display: &str, args: &[&str]) -> Child {
@@ -378,7 +388,8 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let rta::cli::Command::Render(render_args) = &cli.command else { unreachable!() };
     let title = rta::display::window_title(render_args);
 
-    let mut child = spawn_rta(&x.display, &args);
+    let mut running = Running(spawn_rta(&x.display, &args));
+    let child = &mut running.0;
     let mut grabs = Vec::new();
     let t0 = Instant::now();
     let last = loop {
@@ -404,8 +415,7 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let first = last.iter().zip(&want).find(|(a, b)| a != b);
     assert!(differ == 0, "the window does not show the stored image: {differ} pixels differ, first {first:?}");
     assert_eq!(child.try_wait().unwrap(), None, "the window must stay open until closed");
-    let _ = child.kill();
-    let _ = child.wait();
+    drop(running);
 
     // Progressive: some grab had finished tiles beside tiles still black.
     let tile_state = |px: &[Rgb8], tx: u32, ty: u32| -> (bool, bool) {
@@ -437,12 +447,9 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let out = scratch("window-exit.png");
     let out_s = out.to_string_lossy().into_owned();
     let args = ["render", "--display", "window", "--exit-when-done", "--screen", "vga", "-o", &out_s];
-    let mut child = spawn_rta(&x.display, &args);
-    let status = wait_with_timeout(&mut child, Duration::from_secs(120));
-    let Some(status) = status else {
-        let _ = child.kill();
-        panic!("--exit-when-done: rta still running after 2 minutes");
-    };
+    let mut running = Running(spawn_rta(&x.display, &args));
+    let status = wait_with_timeout(&mut running.0, Duration::from_secs(120));
+    let Some(status) = status else { panic!("--exit-when-done: rta still running after 2 minutes") };
     assert!(status.success());
     assert_eq!(read_indexed(&out).width, 320);
 
@@ -466,7 +473,7 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args)).unwrap();
     let rta::cli::Command::Render(render_args) = &cli.command else { unreachable!() };
     let title = rta::display::window_title(render_args);
-    let mut child = spawn_rta(&x.display, &args);
+    let running = Running(spawn_rta(&x.display, &args));
     let t0 = Instant::now();
     while !out3.exists() {
         assert!(t0.elapsed() < Duration::from_secs(120), "no image after 2 minutes");
@@ -474,8 +481,7 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     }
     std::thread::sleep(Duration::from_millis(300));
     let shown = grab(&x.display, &title);
-    let _ = child.kill();
-    let _ = child.wait();
+    drop(running);
     let stored = read_indexed(&out3);
     let want: Vec<Rgb8> = stored.indices.iter().map(|&i| stored.palette[usize::from(i)]).collect();
     let (gw, gh, px) = shown.expect("the vga window is gone");
