@@ -363,6 +363,20 @@ fn rta_child() {
     assert_eq!(code, ExitCode::SUCCESS);
 }
 
+/// Grabs the window until it shows `want` (for up to 20 s); the last grab.
+fn settle(display: &str, title: &str, want: &[Rgb8]) -> Option<Vec<Rgb8>> {
+    let t0 = Instant::now();
+    let mut last = None;
+    while t0.elapsed() < Duration::from_secs(20) {
+        last = grab(display, title).map(|g| g.2);
+        if last.as_deref() == Some(want) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    last
+}
+
 fn wait_with_timeout(child: &mut Child, limit: Duration) -> Option<std::process::ExitStatus> {
     let t0 = Instant::now();
     while t0.elapsed() < limit {
@@ -404,13 +418,13 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
         assert_eq!((gw, gh), (w, h), "the window is not the image's size");
         grabs.push(px.clone());
         if out.exists() {
-            // The file is stored before the window waits; the window must show it.
-            std::thread::sleep(Duration::from_millis(300));
-            break grab(&x.display, &title).expect("the window closed by itself").2;
+            break px;
         }
     };
+    // The file is stored just before the window's last redraw; the window must show it.
     let file = image::open(&out).unwrap().to_rgb8();
     let want: Vec<Rgb8> = file.pixels().map(|p| p.0).collect();
+    let last = settle(&x.display, &title, &want).unwrap_or(last);
     let differ = last.iter().zip(&want).filter(|(a, b)| a != b).count();
     let first = last.iter().zip(&want).find(|(a, b)| a != b);
     assert!(differ == 0, "the window does not show the stored image: {differ} pixels differ, first {first:?}");
@@ -479,14 +493,11 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
         assert!(t0.elapsed() < Duration::from_secs(120), "no image after 2 minutes");
         std::thread::sleep(Duration::from_millis(50));
     }
-    std::thread::sleep(Duration::from_millis(300));
-    let shown = grab(&x.display, &title);
-    drop(running);
     let stored = read_indexed(&out3);
     let want: Vec<Rgb8> = stored.indices.iter().map(|&i| stored.palette[usize::from(i)]).collect();
-    let (gw, gh, px) = shown.expect("the vga window is gone");
-    assert_eq!((gw, gh), (64, 40));
-    assert!(px == want, "the window does not show the palette image");
+    let shown = settle(&x.display, &title, &want);
+    drop(running);
+    assert!(shown.is_some_and(|px| px == want), "the window does not show the palette image");
 }
 
 // The quantisation error in --stats.

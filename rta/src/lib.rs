@@ -16,6 +16,8 @@
 //! - [`cli`] — the command line.
 //! - [`scene`] — the scene database and its loaders.
 //! - [`render`] — the main loop.
+//! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
+//!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 
 pub mod cli;
 pub mod display;
