@@ -24,8 +24,16 @@ fn dependencies(manifest: &str) -> String {
 
 #[test]
 fn rta2_does_not_depend_on_rta1() {
-    let m = dependencies("rta2/Cargo.toml");
-    assert!(!m.contains("rta1"), "rta2/Cargo.toml names rta1: rta2 must receive plain linear RGB only");
+    let root = root();
+    let manifest = std::fs::read_to_string(root.join("rta2/Cargo.toml")).unwrap_or_default();
+    for line in manifest.lines().map(|l| l.split('#').next().unwrap_or("")) {
+        assert!(!line.contains("rta1"), "rta2/Cargo.toml names rta1: {line:?}");
+    }
+    // Nor through anything else: rta2's entry in the lock file lists its dependencies.
+    let lock = std::fs::read_to_string(root.join("Cargo.lock")).unwrap_or_default();
+    let entry = lock.split("[[package]]").find(|p| p.contains("name = \"rta2\"")).unwrap_or_default();
+    assert!(entry.contains("\"png\""), "the lock entry lists rta2's dependencies:{entry}");
+    assert!(!entry.contains("\"rta1\""), "rta2 depends on rta1 in Cargo.lock:{entry}");
 }
 
 #[test]

@@ -20,3 +20,7 @@ mod render_cli;
 
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
+
+// RTA2, the display layer: screens and palettes in indexed PNGs, dithering, the window
+// under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
+mod display;
