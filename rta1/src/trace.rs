@@ -11,7 +11,14 @@
 //! A model asks the [`Context`] for everything beyond its own formula: secondary rays
 //! ([`Context::trace`]), the lamps that light a point ([`Context::for_each_lamp`]) and
 //! the sky. The context counts the rays it follows, by kind, for `--stats`.
+//!
+//! Two services compose with any model: a per-object model table
+//! ([`Tracer::object_models`], used instead of the global model where set) and the
+//! atmospheric attenuation of [`Tracer::atmosphere`], applied to every surface hit.
+//! A path also carries a weight ([`Context::weight`]), the product of the branch
+//! weights given to [`Context::trace_weighted`], for Hall's adaptive depth control.
 
+use crate::illum::atmosphere::Atmosphere;
 use crate::illum::IlluminationModel;
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
@@ -36,6 +43,9 @@ pub struct RayCounts {
     pub depth_limited: u64,
     /// Samples whose value was not finite and was replaced by black.
     pub non_finite: u64,
+    /// Secondary rays a model chose not to trace because their path weight fell below
+    /// the output's colour resolution (Hall's adaptive depth, thesis §3.6.5).
+    pub adaptive_saved: u64,
 }
 
 impl RayCounts {
@@ -53,6 +63,7 @@ impl AddAssign for RayCounts {
         self.refraction += o.refraction;
         self.depth_limited += o.depth_limited;
         self.non_finite += o.non_finite;
+        self.adaptive_saved += o.adaptive_saved;
     }
 }
 
@@ -76,12 +87,29 @@ pub struct Tracer<'a> {
     /// Maximum recursion depth: a camera ray has depth 0, and secondary rays deeper
     /// than this are not traced.
     pub max_depth: u32,
+    /// Per-object models, indexed like [`Scene::objects`]: where an entry is `Some`,
+    /// that object is shaded by it instead of [`Tracer::model`]. Empty by default.
+    pub object_models: Vec<Option<Box<dyn IlluminationModel>>>,
+    /// Atmospheric attenuation applied to the light leaving every surface hit, whatever
+    /// model shaded it (thesis §3.5.2). [`Atmosphere::None`] by default.
+    pub atmosphere: Atmosphere,
 }
 
 impl<'a> Tracer<'a> {
     /// A tracer for `scene` with `model`.
     pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
-        Tracer { scene, plan: scene.plan(), model, max_depth }
+        Tracer { scene, plan: scene.plan(), model, max_depth, object_models: Vec::new(), atmosphere: Atmosphere::None }
+    }
+
+    /// The model that shades what `id` names: the object's own model if it has one.
+    pub fn model_for(&self, id: HitId) -> &dyn IlluminationModel {
+        match id {
+            HitId::Object(n) => match self.object_models.get(n as usize) {
+                Some(Some(m)) => m.as_ref(),
+                _ => self.model,
+            },
+            _ => self.model,
+        }
     }
 
     /// The colour of pixel `(i, j)` of an `nx × ny` image: the mean of `spp` samples
@@ -94,7 +122,7 @@ impl<'a> Tracer<'a> {
             let (dx, dy) = sampler.offset(k, &mut rng);
             let ray = self.scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
             counts.camera += 1;
-            let c = Context { tracer: self, depth: 0, counts }.radiance(&ray);
+            let c = Context { tracer: self, depth: 0, weight: 1.0, counts }.radiance(&ray);
             if c.is_finite() {
                 sum += c;
             } else {
@@ -125,6 +153,7 @@ pub struct LampLight {
 pub struct Context<'t> {
     tracer: &'t Tracer<'t>,
     depth: u32,
+    weight: f64,
     counts: &'t mut RayCounts,
 }
 
@@ -144,6 +173,13 @@ impl<'t> Context<'t> {
         self.depth
     }
 
+    /// The weight of the path being shaded: the product of the branch weights passed to
+    /// [`trace_weighted`](Self::trace_weighted) on the way here (1 for a camera ray).
+    /// It bounds how much this hit can change the pixel, when light does not exceed 1.
+    pub fn weight(&self) -> f64 {
+        self.weight
+    }
+
     /// The ray counters.
     pub fn counts(&mut self) -> &mut RayCounts {
         self.counts
@@ -152,6 +188,12 @@ impl<'t> Context<'t> {
     /// Follows a secondary ray one level deeper and returns the light it brings back;
     /// black once the depth limit is reached.
     pub fn trace(&mut self, ray: Ray, kind: RayKind) -> Rgb {
+        self.trace_weighted(ray, kind, 1.0)
+    }
+
+    /// Like [`trace`](Self::trace), for a branch whose light will be scaled by `weight`
+    /// (say `ks·Fr`): the new path's [`weight`](Self::weight) is this one's times it.
+    pub fn trace_weighted(&mut self, ray: Ray, kind: RayKind, weight: f64) -> Rgb {
         if self.depth >= self.tracer.max_depth {
             self.counts.depth_limited += 1;
             return Rgb::ZERO;
@@ -160,7 +202,8 @@ impl<'t> Context<'t> {
             RayKind::Reflection => self.counts.reflection += 1,
             RayKind::Refraction => self.counts.refraction += 1,
         }
-        Context { tracer: self.tracer, depth: self.depth + 1, counts: &mut *self.counts }.radiance(&ray)
+        let weight = self.weight * weight;
+        Context { tracer: self.tracer, depth: self.depth + 1, weight, counts: &mut *self.counts }.radiance(&ray)
     }
 
     /// The sky colour along a unit direction.
@@ -170,8 +213,20 @@ impl<'t> Context<'t> {
 
     /// Calls `f` for every lamp that lights `hit`: lamps on the lit side of the surface
     /// (behind it: no shadow ray is cast) whose shadow ray is not fully blocked.
-    pub fn for_each_lamp(&mut self, hit: &SurfaceHit, mut f: impl FnMut(LampLight)) {
-        let n = hit.facing_normal();
+    pub fn for_each_lamp(&mut self, hit: &SurfaceHit, f: impl FnMut(LampLight)) {
+        self.lamps_on_side(hit, 1.0, f);
+    }
+
+    /// Calls `f` for every lamp *behind* `hit` as seen from the incoming ray, whose
+    /// light reaches the point through the surface (a transparent surface's
+    /// transmission highlights, Hall–Greenberg §3.6.4). The shadow ray starts on the
+    /// far side, so the object's own colour filters it like any transparent blocker.
+    pub fn for_each_lamp_behind(&mut self, hit: &SurfaceHit, f: impl FnMut(LampLight)) {
+        self.lamps_on_side(hit, -1.0, f);
+    }
+
+    fn lamps_on_side(&mut self, hit: &SurfaceHit, side: f64, mut f: impl FnMut(LampLight)) {
+        let n = side * hit.facing_normal();
         let scene = self.tracer.scene;
         for (index, lamp) in scene.lamps.iter().enumerate() {
             let lp = lamp.position - hit.point;
@@ -198,7 +253,8 @@ impl<'t> Context<'t> {
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
                 let hit = scene.surface_hit(ray, t, id);
-                self.tracer.model.shade(&hit, self)
+                let light = self.tracer.model_for(id).shade(&hit, self);
+                self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }
     }

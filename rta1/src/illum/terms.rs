@@ -50,3 +50,62 @@ pub fn ior(surface: &Surface) -> Option<f64> {
         _ => None,
     }
 }
+
+/// The light a lamp delivers to a point with the thesis's attenuation (§4.3.9):
+/// `Sn · In / |LPn|²`, before the cosine factor.
+pub fn lamp_light(light: &LampLight) -> Rgb {
+    light.shadow * light.intensity / light.dist2
+}
+
+/// The unit vector from the hit towards the viewer (the incoming ray's origin), `V = −I`.
+pub fn view(hit: &SurfaceHit) -> DVec3 {
+    -hit.incident
+}
+
+/// A hit seen from inside a transparent object: the ray that found it travelled
+/// `hit.t` through the material (used for absorption inside glass).
+pub fn seen_from_inside(hit: &SurfaceHit) -> bool {
+    hit.surface.is_transparent() && hit.normal.dot(hit.incident) > 0.0
+}
+
+/// The relative index `η = n_t / n_i` for light arriving at a transparent surface of
+/// index `ior` along the hit's incoming ray (the outside is air).
+pub fn relative_eta(hit: &SurfaceHit, ior: f64) -> f64 {
+    if hit.normal.dot(hit.incident) < 0.0 {
+        ior
+    } else {
+        1.0 / ior
+    }
+}
+
+/// The light a smooth surface sends back from its mirror and refraction directions,
+/// `wr · Ir + wt · It`, tracing only the branches whose weight is not zero (§3.6.4).
+///
+/// `min_weight` is Hall's adaptive depth (§3.6.5): a branch whose path weight
+/// ([`Context::weight`] times the branch's largest component) falls below it is not
+/// traced and is counted in [`RayCounts::adaptive_saved`](crate::trace::RayCounts::adaptive_saved).
+/// 0 traces every branch, down to the depth limit.
+pub fn smooth_branches(hit: &SurfaceHit, wr: Rgb, wt: Rgb, ior: Option<f64>, min_weight: f64, ctx: &mut Context<'_>) -> Rgb {
+    let mut i = Rgb::ZERO;
+    let wr_max = wr.max_element();
+    if wr_max > 0.0 {
+        if ctx.weight() * wr_max < min_weight {
+            ctx.counts().adaptive_saved += 1;
+        } else {
+            let r = reflect(hit.incident, hit.facing_normal());
+            i += wr * ctx.trace_weighted(hit.spawn(r), RayKind::Reflection, wr_max);
+        }
+    }
+    let wt_max = wt.max_element();
+    if let (true, Some(ior)) = (wt_max > 0.0, ior) {
+        if ctx.weight() * wt_max < min_weight {
+            ctx.counts().adaptive_saved += 1;
+        } else {
+            let entering = hit.normal.dot(hit.incident) < 0.0;
+            let (n, eta) = if entering { (hit.normal, 1.0 / ior) } else { (-hit.normal, ior) };
+            let dir = refract(hit.incident, n, eta).unwrap_or_else(|| reflect(hit.incident, n));
+            i += wt * ctx.trace_weighted(hit.spawn(dir), RayKind::Refraction, wt_max);
+        }
+    }
+    i
+}

@@ -108,4 +108,8 @@ impl IlluminationModel for Thesis {
         }
         i
     }
+
+    fn parameters(&self) -> String {
+        format!("k1 = {}, k2 = {}, highlight_degrees = {}, glass_ks = {}", self.k1, self.k2, self.highlight_degrees, self.glass_ks)
+    }
 }

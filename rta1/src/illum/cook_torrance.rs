@@ -1,0 +1,186 @@
+//! Cook and Torrance's energy formulation (thesis §3.7.1–3.7.4).
+//!
+//! ```text
+//! I   = ka IA Ra + Σn In dωn (N·Ln) (kd Rd + ks Rbd)
+//! Rd  = C / π,   Ra = π Rd = C
+//! Rbd = D G F / (π (N·Ln)(N·V))
+//! D   = exp(−(tan α / m)²) / (4 m² cos⁴ α)        Beckmann, Cook–Torrance form
+//! G   = Torrance–Sparrow,   F = colour shift (Cook–Torrance)
+//! ```
+//!
+//! The model works with energy, not intensity: a lamp of intensity `In` seen from the
+//! point under the solid angle `dωn ≈ A cos / r²` delivers `In dωn` per unit area
+//! facing it. For the thesis's point lamps, whose intensity already falls as `1/|LP|²`,
+//! `In dωn = π Sn In / |LPn|²` (see [`illum`](super) "Lamps as energy"): with it
+//! `kd Rd` gives the thesis's Lambert term and the two models agree on diffuse
+//! surfaces. The Fresnel term uses Cook and Torrance's colour shift from the
+//! reflectance colour at normal incidence, which makes a metal's highlight take the
+//! metal's colour and whiten towards grazing angles.
+//!
+//! Energy balance (§3.7.4): `∫ (kd Rd + ks Rbd) cos θ dω ≤ 1` when `kd + ks = 1` — the
+//! test below integrates it over a grid of slopes and incidences.
+//!
+//! Smooth surfaces (mirrors and glass) trace their mirror and refraction directions,
+//! weighted by F(N·V), as in [`torrance_sparrow`](super::torrance_sparrow):
+//!
+//! | type | kd | ks | m | F0 (colour shift) | traced |
+//! |---|---|---|---|---|---|
+//! | 0 diffuse | 1 | 0 (not evaluated) | — | — | — |
+//! | 1 mirror | 0 | 1 | `m_polished` | C (a polished conductor) | mirror · F |
+//! | 2 highlights | 1 | 1 | `m` | `plastic_f0` | — |
+//! | 3 mixed | kd | ks | `m` | C | — |
+//! | 4 transparent | 0 | 1 | `m_polished` | from η: ((η−1)/(η+1))², exact F | mirror · F, refraction · (1 − F) C |
+
+use super::microfacet::{beckmann_cook_torrance, f0_from_eta, g_torrance_sparrow, Fresnel};
+use super::terms::{lamp_light, relative_eta, smooth_branches, view};
+use super::IlluminationModel;
+use crate::material::Surface;
+use crate::scene::SurfaceHit;
+use crate::trace::Context;
+use crate::Rgb;
+use glam::DVec3;
+use std::f64::consts::PI;
+
+/// Parameters of the Cook–Torrance model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CookTorrance {
+    /// Ambient coefficient `ka` (default 1).
+    pub ka: f64,
+    /// Beckmann slope `m` of rough surfaces, types 2 and 3 (default 0.3).
+    pub m: f64,
+    /// Slope of smooth surfaces, types 1 and 4 (default 0.05).
+    pub m_polished: f64,
+    /// Normal reflectance of type-2 surfaces (default 0.04, a plastic of η = 1.5).
+    pub plastic_f0: f64,
+}
+
+impl Default for CookTorrance {
+    fn default() -> CookTorrance {
+        CookTorrance { ka: 1.0, m: 0.3, m_polished: 0.05, plastic_f0: 0.04 }
+    }
+}
+
+/// One surface's reflectance in the Cook–Torrance model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CtLobe {
+    /// Diffuse weight `kd`.
+    pub kd: f64,
+    /// Specular weight `ks`.
+    pub ks: f64,
+    /// Surface colour `C` (so `Rd = C/π`).
+    pub colour: Rgb,
+    /// Beckmann slope `m`.
+    pub m: f64,
+    /// Fresnel term.
+    pub f: Fresnel,
+}
+
+impl CtLobe {
+    /// `kd Rd + ks Rbd` for unit `n`, `l` (to the light) and `v` (to the viewer).
+    pub fn brdf(&self, n: DVec3, l: DVec3, v: DVec3) -> Rgb {
+        let (nl, nv) = (n.dot(l), n.dot(v));
+        if nl <= 0.0 || nv <= 0.0 {
+            return Rgb::ZERO;
+        }
+        let mut f = self.kd * self.colour / PI;
+        if self.ks > 0.0 {
+            let h = (l + v).normalize();
+            let (nh, vh) = (n.dot(h), v.dot(h));
+            let dg = beckmann_cook_torrance(nh, self.m) * g_torrance_sparrow(nh, nv, nl, vh);
+            f += self.ks * dg * self.f.eval(vh) / (PI * nl * nv);
+        }
+        f
+    }
+}
+
+impl CookTorrance {
+    /// The lobe of the hit's surface type (the table above), and whether it is smooth.
+    pub fn lobe(&self, hit: &SurfaceHit) -> (CtLobe, bool) {
+        let c = hit.colour;
+        let lobe = |kd, ks, m, f| CtLobe { kd, ks, colour: c, m, f };
+        match hit.surface {
+            Surface::Diffuse => (lobe(1.0, 0.0, self.m, Fresnel::ColourShift { f0: Rgb::ZERO }), false),
+            Surface::Mirror => (lobe(0.0, 1.0, self.m_polished, Fresnel::ColourShift { f0: c }), true),
+            Surface::Highlight => (lobe(1.0, 1.0, self.m, Fresnel::ColourShift { f0: Rgb::splat(self.plastic_f0) }), false),
+            Surface::Mixed { ks, kd } => (lobe(kd, ks, self.m, Fresnel::ColourShift { f0: c }), false),
+            Surface::Transparent { ior } => {
+                let eta = relative_eta(hit, ior);
+                debug_assert!(f0_from_eta(eta) >= 0.0);
+                (lobe(0.0, 1.0, self.m_polished, Fresnel::Dielectric { eta }), true)
+            }
+        }
+    }
+}
+
+impl IlluminationModel for CookTorrance {
+    fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+        let (lobe, smooth) = self.lobe(hit);
+        let n = hit.facing_normal();
+        let v = view(hit);
+        // Ra = π Rd = C.
+        let mut i = if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
+        ctx.for_each_lamp(hit, |light| {
+            let in_dw = PI * lamp_light(&light);
+            i += in_dw * n.dot(light.dir) * lobe.brdf(n, light.dir, v);
+        });
+        if smooth {
+            let fr = lobe.f.eval(n.dot(v));
+            let (wt, ior) = match hit.surface {
+                Surface::Transparent { ior } => ((Rgb::ONE - fr) * hit.colour, Some(ior)),
+                _ => (Rgb::ZERO, None),
+            };
+            i += smooth_branches(hit, fr, wt, ior, 0.0, ctx);
+        }
+        i
+    }
+
+    fn parameters(&self) -> String {
+        format!(
+            "ka = {}, m = {}, m_polished = {}, plastic_f0 = {}, D = Beckmann (Cook–Torrance form), G = Torrance–Sparrow, F = colour shift",
+            self.ka, self.m, self.m_polished, self.plastic_f0
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::microfacet::Distribution;
+    use super::super::torrance_sparrow::tests::{albedo, ANGLES, SLOPES};
+    use super::super::torrance_sparrow::Lobe;
+    use super::*;
+
+    #[test]
+    fn hemisphere_energy_never_exceeds_one_over_a_grid_of_slopes_and_incidences() {
+        let mut worst: f64 = 0.0;
+        for m in SLOPES {
+            for deg in ANGLES {
+                for (kd, ks, f0) in [(0.0, 1.0, Rgb::ONE), (0.5, 0.5, Rgb::splat(0.04)), (0.3, 0.7, Rgb::new(1.0, 0.78, 0.34))] {
+                    let lobe = CtLobe { kd, ks, colour: Rgb::ONE, m, f: Fresnel::ColourShift { f0 } };
+                    let a = albedo(&|n, l, v| lobe.brdf(n, l, v), deg.to_radians()).max_element();
+                    worst = worst.max(a);
+                    assert!(a <= 1.0 + 1e-3, "m {m} at {deg}° (kd {kd}, ks {ks}): energy {a}");
+                }
+            }
+        }
+        println!("cook-torrance: largest hemisphere energy over the grid {worst:.6}");
+        assert!(worst > 0.9, "{worst}");
+    }
+
+    #[test]
+    fn rbd_equals_the_normalised_microfacet_brdf() {
+        // D_CT/π = D_Beckmann/4, so Cook and Torrance's Rbd is Torrance–Sparrow's BRDF.
+        let d = Distribution::Beckmann { m: 0.25 };
+        let f = Fresnel::ColourShift { f0: Rgb::new(0.9, 0.6, 0.3) };
+        let ct = CtLobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, m: 0.25, f };
+        let ts = Lobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: &d, f };
+        let n = DVec3::Z;
+        for (l, v) in [
+            (DVec3::new(0.3, 0.1, 1.0), DVec3::new(-0.2, 0.0, 1.0)),
+            (DVec3::new(1.0, 0.0, 0.4), DVec3::new(-1.0, 0.2, 0.5)),
+        ] {
+            let (l, v) = (l.normalize(), v.normalize());
+            let (a, b) = (ct.brdf(n, l, v), ts.brdf(n, l, v));
+            assert!((a - b).abs().max_element() < 1e-12 * a.max_element(), "{a} {b}");
+        }
+    }
+}

@@ -1,0 +1,170 @@
+//! Hall and Greenberg's model (thesis §3.6.4–3.6.5), with Kay and Greenberg's
+//! absorption and Hall's adaptive depth control.
+//!
+//! ```text
+//! I = ka C IA + kd C Σn Sn (N·Ln) In
+//!   + ks [ Fr Ir Ar^d + Σn Sn (N·Hn)^n  Fr In ]
+//!   + kt [ Ft It At^d + Σn Sn (N·H'n)^n' Ft In ]
+//! ```
+//!
+//! `In` is lamp n's light at the point (`In/|LPn|²`, the thesis's attenuation). `Fr`
+//! is the Fresnel reflectance — exact for glass, Cook and Torrance's colour shift from
+//! the surface colour for conductors — at `N·V` for the traced mirror ray `Ir` and at
+//! `V·H` for the highlights; `Ft = 1 − Fr`. The second sum is the *incoherent
+//! transmission* highlight: lamps behind a transparent surface, seen through it, with
+//! `H'` the normal of a microfacet that refracts the lamp's light towards the viewer,
+//! `H' ∝ −(nv V + nl L)` (`nv`, `nl` the indices on the viewer's and the lamp's side).
+//!
+//! **Absorption** (Kay–Greenberg): inside a transparent object light is attenuated by
+//! `A^d`, `d` the path length in the material. Here `A` is the object's colour per
+//! [`Hall::absorption_length`]: a hit seen from inside a glass multiplies the light it
+//! sends back by `C^(t / absorption_length)`, `t` the length of the ray that found it —
+//! that is `Ar^d` or `At^d` of the branch that travelled through the glass. (So glass is
+//! coloured by absorption, not by multiplying `It` by `C`.)
+//!
+//! **Adaptive depth** (§3.6.5): every branch carries the product of the weights
+//! (`ks Fr`, `kt Ft`) along its path; when it falls below [`Hall::min_weight`] — the
+//! colour resolution of the output, 1/256 — the branch is not traced. This assumes, as
+//! Hall does, that intensities do not exceed 1. `--stats` reports the rays saved;
+//! `min_weight = 0` traces down to the fixed depth limit.
+//!
+//! | type | kd | ks | kt | F | traced |
+//! |---|---|---|---|---|---|
+//! | 0 diffuse | 1 | 0 (not evaluated) | 0 | — | — |
+//! | 1 mirror | 0 | 1, n = `n_polished` | 0 | colour shift, F0 = C | mirror |
+//! | 2 highlights | 1 | 1 (highlights only), n = `n` | 0 | colour shift, F0 = `glossy_f0` | — |
+//! | 3 mixed | kd | ks, n = `n` | 0 | colour shift, F0 = C | mirror |
+//! | 4 transparent | 0 | 1, n = `n_polished` | 1, n' = `n_transmission` | exact, η of the surface | mirror, refraction |
+
+use super::microfacet::{fresnel, Fresnel};
+use super::terms::{lamp_light, relative_eta, seen_from_inside, smooth_branches, view};
+use super::IlluminationModel;
+use crate::material::Surface;
+use crate::scene::SurfaceHit;
+use crate::trace::Context;
+use crate::Rgb;
+
+/// Parameters of the Hall–Greenberg model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hall {
+    /// Ambient coefficient `ka` (default 1).
+    pub ka: f64,
+    /// Highlight exponent of highlight and mixed surfaces (default 50).
+    pub n: f64,
+    /// Highlight exponent of mirrors and glass (default 300).
+    pub n_polished: f64,
+    /// Exponent `n'` of the incoherent transmission highlight (default 300).
+    pub n_transmission: f64,
+    /// Normal reflectance of type-2 surfaces, a glossy paint (default 0.3).
+    pub glossy_f0: f64,
+    /// Adaptive depth: branches whose path weight falls below this are not traced
+    /// (default 1/256, an 8-bit output's resolution; 0 disables it).
+    pub min_weight: f64,
+    /// Length of glass over which light keeps the fraction `C` of itself (default 1).
+    pub absorption_length: f64,
+}
+
+impl Default for Hall {
+    fn default() -> Hall {
+        Hall {
+            ka: 1.0,
+            n: 50.0,
+            n_polished: 300.0,
+            n_transmission: 300.0,
+            glossy_f0: 0.3,
+            min_weight: 1.0 / 256.0,
+            absorption_length: 1.0,
+        }
+    }
+}
+
+/// Coefficients of one surface type.
+struct Coefficients {
+    kd: f64,
+    ks: f64,
+    kt: f64,
+    n: f64,
+    f: Fresnel,
+    mirror: bool,
+}
+
+impl Hall {
+    fn coefficients(&self, hit: &SurfaceHit) -> Coefficients {
+        let c = hit.colour;
+        let shift = |f0| Fresnel::ColourShift { f0 };
+        let (n, np) = (self.n, self.n_polished);
+        match hit.surface {
+            Surface::Diffuse => Coefficients { kd: 1.0, ks: 0.0, kt: 0.0, n, f: shift(Rgb::ZERO), mirror: false },
+            Surface::Mirror => Coefficients { kd: 0.0, ks: 1.0, kt: 0.0, n: np, f: shift(c), mirror: true },
+            Surface::Highlight => {
+                Coefficients { kd: 1.0, ks: 1.0, kt: 0.0, n, f: shift(Rgb::splat(self.glossy_f0)), mirror: false }
+            }
+            Surface::Mixed { ks, kd } => Coefficients { kd, ks, kt: 0.0, n, f: shift(c), mirror: true },
+            Surface::Transparent { ior } => Coefficients {
+                kd: 0.0,
+                ks: 1.0,
+                kt: 1.0,
+                n: np,
+                f: Fresnel::Dielectric { eta: relative_eta(hit, ior) },
+                mirror: true,
+            },
+        }
+    }
+}
+
+impl IlluminationModel for Hall {
+    fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+        let k = self.coefficients(hit);
+        let n = hit.facing_normal();
+        let v = view(hit);
+        let c = hit.colour;
+        let mut i = if k.kd > 0.0 { self.ka * c * ctx.scene().ambient } else { Rgb::ZERO };
+        if k.kd > 0.0 || k.ks > 0.0 {
+            ctx.for_each_lamp(hit, |light| {
+                let e = lamp_light(&light);
+                if k.kd > 0.0 {
+                    i += k.kd * c * n.dot(light.dir).max(0.0) * e;
+                }
+                if k.ks > 0.0 {
+                    let h = (light.dir + v).normalize_or_zero();
+                    i += k.ks * n.dot(h).max(0.0).powf(k.n) * k.f.eval(v.dot(h)) * e;
+                }
+            });
+        }
+        let fr = k.f.eval(n.dot(v));
+        let ior = match hit.surface {
+            Surface::Transparent { ior } => Some(ior),
+            _ => None,
+        };
+        if let (true, Some(ior)) = (k.kt > 0.0, ior) {
+            // Incoherent transmission: lamps on the far side, seen through the surface.
+            let eta = relative_eta(hit, ior);
+            let (nv, nl) = if hit.normal.dot(hit.incident) < 0.0 { (1.0, ior) } else { (ior, 1.0) };
+            let n_exp = self.n_transmission;
+            ctx.for_each_lamp_behind(hit, |light| {
+                let mut h = -(nv * v + nl * light.dir).normalize_or_zero();
+                if h.dot(n) < 0.0 {
+                    h = -h;
+                }
+                let ft = 1.0 - fresnel(v.dot(h).abs(), eta);
+                i += k.kt * n.dot(h).max(0.0).powf(n_exp) * ft * lamp_light(&light);
+            });
+        }
+        let wr = if k.mirror { k.ks * fr } else { Rgb::ZERO };
+        let wt = if k.kt > 0.0 { k.kt * (Rgb::ONE - fr) } else { Rgb::ZERO };
+        i += smooth_branches(hit, wr, wt, ior, self.min_weight, ctx);
+        if seen_from_inside(hit) && self.absorption_length > 0.0 {
+            // A^d: the light crossed hit.t of the material to get back to the previous point.
+            let d = hit.t / self.absorption_length;
+            i *= Rgb::new(c.x.powf(d), c.y.powf(d), c.z.powf(d));
+        }
+        i
+    }
+
+    fn parameters(&self) -> String {
+        format!(
+            "ka = {}, n = {}, n_polished = {}, n_transmission = {}, glossy_f0 = {}, min_weight = {}, absorption_length = {}",
+            self.ka, self.n, self.n_polished, self.n_transmission, self.glossy_f0, self.min_weight, self.absorption_length
+        )
+    }
+}

@@ -1,0 +1,82 @@
+//! Phong's empirical model (thesis §3.5.3): ambient, diffuse and a highlight from the
+//! reflection of the viewer's vector.
+//!
+//! ```text
+//! I = ka IA C + Σn Sn [ kd (N·Ln) C + ks (Rv·Ln)^n ] In / |LPn|²
+//! ```
+//!
+//! `Rv` is the viewer's vector reflected in the normal (the mirror direction of the
+//! incoming ray). The highlight does not depend on the surface colour, so it is the
+//! colour of the lamp — white for white lamps, as in Phong's paper. The lamps are the
+//! scene's, with the thesis's `1/|LP|²` attenuation and shadow function `Sn`.
+//!
+//! It is a local model: nothing is reflected or transmitted. `.rta` surface types map
+//! to its coefficients as
+//!
+//! | type | kd | ks | n |
+//! |---|---|---|---|
+//! | 0 diffuse | 1 | 0 (not evaluated) | — |
+//! | 1 mirror | 0.25 | 0.75 | [`Phong::n_polished`] |
+//! | 2 highlights | 1 | 1 | [`Phong::n`] |
+//! | 3 mixed | kd | ks | [`Phong::n`] |
+//! | 4 transparent | 0.1 | 0.9 | [`Phong::n_polished`] |
+//!
+//! so a mirror renders as a polished surface of its colour.
+
+use super::terms::{lamp_light, view};
+use super::IlluminationModel;
+use crate::material::Surface;
+use crate::optics::reflect;
+use crate::scene::SurfaceHit;
+use crate::trace::Context;
+use crate::Rgb;
+
+/// Parameters of Phong's model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Phong {
+    /// Ambient coefficient `ka` (default 1).
+    pub ka: f64,
+    /// Highlight exponent of highlight and mixed surfaces (default 20).
+    pub n: f64,
+    /// Highlight exponent of mirrors and glass (default 200).
+    pub n_polished: f64,
+}
+
+impl Default for Phong {
+    fn default() -> Phong {
+        Phong { ka: 1.0, n: 20.0, n_polished: 200.0 }
+    }
+}
+
+/// `(kd, ks, n)` of a surface type.
+pub(crate) fn local_coefficients(surface: &Surface, n: f64, n_polished: f64) -> (f64, f64, f64) {
+    match *surface {
+        Surface::Diffuse => (1.0, 0.0, n),
+        Surface::Mirror => (0.25, 0.75, n_polished),
+        Surface::Highlight => (1.0, 1.0, n),
+        Surface::Mixed { ks, kd } => (kd, ks, n),
+        Surface::Transparent { .. } => (0.1, 0.9, n_polished),
+    }
+}
+
+impl IlluminationModel for Phong {
+    fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+        let (kd, ks, n_exp) = local_coefficients(&hit.surface, self.n, self.n_polished);
+        let n = hit.facing_normal();
+        let c = hit.colour;
+        let rv = reflect(-view(hit), n);
+        let mut i = self.ka * ctx.scene().ambient * c;
+        ctx.for_each_lamp(hit, |light| {
+            let e = lamp_light(&light);
+            i += kd * light.dir.dot(n).max(0.0) * e * c;
+            if ks > 0.0 {
+                i += ks * rv.dot(light.dir).max(0.0).powf(n_exp) * e;
+            }
+        });
+        i
+    }
+
+    fn parameters(&self) -> String {
+        format!("ka = {}, n = {}, n_polished = {}", self.ka, self.n, self.n_polished)
+    }
+}
