@@ -68,6 +68,12 @@ pub struct RenderArgs {
     #[arg(long, default_value = "thesis")]
     pub model: String,
 
+    /// Atmospheric attenuation, with any model (thesis §3.5.2): none, warnock[:D0]
+    /// (1/d beyond D0, default 10), romney:X[,D0] (1/d^X), fog:NEAR,FAR (depth cue into
+    /// the horizon colour).
+    #[arg(long, default_value = "none")]
+    pub atmosphere: String,
+
     /// How linear values become 8-bit values in .png and .ppm: `srgb` applies the sRGB
     /// curve (what screens expect); `direct` writes round(255·v), the thesis's direct
     /// values. Both clamp to [0, 1]. EXR always stores the linear values.

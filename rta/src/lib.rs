@@ -69,10 +69,7 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
             Ok(())
         }
         Command::Models => {
-            for name in rta1::illum::NAMES {
-                let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
-                println!("{name:<18} {section:<8} {about}");
-            }
+            print!("{}", models_text());
             Ok(())
         }
     }
@@ -90,6 +87,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         ))
     })?;
     let model = rta1::illum::create(&args.model).map_err(|e| Error::Input(e.to_string()))?;
+    let atmosphere = rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
@@ -102,6 +100,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
+        atmosphere,
     };
     let mut sink = FileSink::new(&args.output, format, encoding);
     let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
@@ -109,6 +108,20 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         eprint!("{}", render::stats_text(&report, parse_time));
     }
     Ok(())
+}
+
+/// What `rta models` prints: per model its name, thesis section and description, and
+/// on the next line its parameters with their default values.
+pub fn models_text() -> String {
+    let mut out = String::new();
+    for name in rta1::illum::NAMES {
+        let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
+        let _ = writeln!(out, "{name:<34} {section:<16} {about}");
+        if let Ok(model) = rta1::illum::create(name) {
+            let _ = writeln!(out, "{:<34} parameters: {}", "", model.parameters());
+        }
+    }
+    out
 }
 
 /// The one-screen summary `rta check` prints.

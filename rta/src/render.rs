@@ -8,6 +8,7 @@
 //! which alone talks to the [`PixelSink`]; a display therefore needs no locking.
 
 use crate::Error;
+use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
 use rta1::trace::{RayCounts, Tracer};
@@ -23,7 +24,7 @@ pub const TILE: u32 = 16;
 const WORKER_STACK: usize = 64 * 1024 * 1024;
 
 /// How to render.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
     /// Image width.
     pub width: u32,
@@ -39,11 +40,22 @@ pub struct Settings {
     pub seed: u64,
     /// Show a progress bar on stderr.
     pub progress: bool,
+    /// Atmospheric attenuation, applied whatever the model (thesis §3.5.2).
+    pub atmosphere: Atmosphere,
 }
 
 impl Default for Settings {
     fn default() -> Settings {
-        Settings { width: 640, height: 480, spp: 1, max_depth: 5, threads: None, seed: 0, progress: false }
+        Settings {
+            width: 640,
+            height: 480,
+            spp: 1,
+            max_depth: 5,
+            threads: None,
+            seed: 0,
+            progress: false,
+            atmosphere: Atmosphere::None,
+        }
     }
 }
 
@@ -62,7 +74,14 @@ pub struct Report {
 
 /// Renders `scene` with `model` into `sink`.
 pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: &mut dyn PixelSink) -> Result<Report, Error> {
-    let tracer = Tracer::new(scene, model, s.max_depth);
+    let mut tracer = Tracer::new(scene, model, s.max_depth);
+    tracer.atmosphere = s.atmosphere;
+    render_with(&tracer, s, sink)
+}
+
+/// Renders with a tracer prepared by the caller (say, with per-object models in
+/// [`Tracer::object_models`]); `s.max_depth` and `s.atmosphere` are the tracer's own.
+pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) -> Result<Report, Error> {
     let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
     if let Some(n) = s.threads {
         builder = builder.num_threads(n);
@@ -165,6 +184,9 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
     );
     if c.depth_limited > 0 || c.non_finite > 0 {
         let _ = writeln!(out, "limits    depth-limited rays {}  non-finite samples {}", c.depth_limited, c.non_finite);
+    }
+    if c.adaptive_saved > 0 {
+        let _ = writeln!(out, "adaptive  rays saved by adaptive depth {}", c.adaptive_saved);
     }
     let _ = writeln!(
         out,

@@ -122,7 +122,8 @@ impl<'a> Tracer<'a> {
             let (dx, dy) = sampler.offset(k, &mut rng);
             let ray = self.scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
             counts.camera += 1;
-            let c = Context { tracer: self, depth: 0, weight: 1.0, counts }.radiance(&ray);
+            let mut dropped = 0.0;
+            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts }.radiance(&ray);
             if c.is_finite() {
                 sum += c;
             } else {
@@ -154,6 +155,8 @@ pub struct Context<'t> {
     tracer: &'t Tracer<'t>,
     depth: u32,
     weight: f64,
+    /// Sum of the path weights of the branches this sample dropped (adaptive depth).
+    dropped: &'t mut f64,
     counts: &'t mut RayCounts,
 }
 
@@ -180,6 +183,29 @@ impl<'t> Context<'t> {
         self.weight
     }
 
+    /// Hall's adaptive depth (thesis §3.6.5): decides whether to drop a branch of
+    /// weight `weight` instead of tracing it, and counts it in
+    /// [`RayCounts::adaptive_saved`] if so.
+    ///
+    /// A branch is dropped when its path weight (this path's [`weight`](Self::weight)
+    /// times `weight`) is below `min_weight` — Hall's rule — *and* the path weights of
+    /// all branches this sample has dropped, this one included, still sum to less than
+    /// `min_weight`. Hall's rule alone bounds each branch, not their sum: in glass
+    /// every hit splits into a reflected and a transmitted branch (`Fr + Ft = 1`), and a
+    /// pixel can drop hundreds of branches each under the threshold. With the sum kept
+    /// below it, the light a pixel loses is under `min_weight` whenever light does not
+    /// exceed 1 — Hall's assumption of a normalised medium.
+    pub fn drop_branch(&mut self, weight: f64, min_weight: f64) -> bool {
+        let w = self.weight * weight;
+        if w < min_weight && *self.dropped + w < min_weight {
+            *self.dropped += w;
+            self.counts.adaptive_saved += 1;
+            true
+        } else {
+            false
+        }
+    }
+
     /// The ray counters.
     pub fn counts(&mut self) -> &mut RayCounts {
         self.counts
@@ -203,7 +229,8 @@ impl<'t> Context<'t> {
             RayKind::Refraction => self.counts.refraction += 1,
         }
         let weight = self.weight * weight;
-        Context { tracer: self.tracer, depth: self.depth + 1, weight, counts: &mut *self.counts }.radiance(&ray)
+        Context { tracer: self.tracer, depth: self.depth + 1, weight, dropped: &mut *self.dropped, counts: &mut *self.counts }
+            .radiance(&ray)
     }
 
     /// The sky colour along a unit direction.

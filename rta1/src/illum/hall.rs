@@ -25,8 +25,13 @@
 //! **Adaptive depth** (§3.6.5): every branch carries the product of the weights
 //! (`ks Fr`, `kt Ft`) along its path; when it falls below [`Hall::min_weight`] — the
 //! colour resolution of the output, 1/256 — the branch is not traced. This assumes, as
-//! Hall does, that intensities do not exceed 1. `--stats` reports the rays saved;
-//! `min_weight = 0` traces down to the fixed depth limit.
+//! Hall does, that intensities do not exceed 1. Because Hall's rule bounds each branch
+//! but not their sum (a glass splits every path in two), a sample drops branches only
+//! while the weights it has dropped sum to less than `min_weight`
+//! ([`Context::drop_branch`]); on `scenes/mirrors.rta` Hall's rule alone differed from
+//! a depth-64 render by 1.8/256, with the sum bounded by less than 1/256 (test in
+//! `tests/models.rs`). `--stats` reports the rays saved; `min_weight = 0` traces down
+//! to the fixed depth limit.
 //!
 //! | type | kd | ks | kt | F | traced |
 //! |---|---|---|---|---|---|

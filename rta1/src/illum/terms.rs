@@ -83,24 +83,20 @@ pub fn relative_eta(hit: &SurfaceHit, ior: f64) -> f64 {
 ///
 /// `min_weight` is Hall's adaptive depth (§3.6.5): a branch whose path weight
 /// ([`Context::weight`] times the branch's largest component) falls below it is not
-/// traced and is counted in [`RayCounts::adaptive_saved`](crate::trace::RayCounts::adaptive_saved).
-/// 0 traces every branch, down to the depth limit.
+/// traced, as [`Context::drop_branch`] decides. 0 traces every branch, down to the
+/// depth limit.
 pub fn smooth_branches(hit: &SurfaceHit, wr: Rgb, wt: Rgb, ior: Option<f64>, min_weight: f64, ctx: &mut Context<'_>) -> Rgb {
     let mut i = Rgb::ZERO;
     let wr_max = wr.max_element();
     if wr_max > 0.0 {
-        if ctx.weight() * wr_max < min_weight {
-            ctx.counts().adaptive_saved += 1;
-        } else {
+        if !ctx.drop_branch(wr_max, min_weight) {
             let r = reflect(hit.incident, hit.facing_normal());
             i += wr * ctx.trace_weighted(hit.spawn(r), RayKind::Reflection, wr_max);
         }
     }
     let wt_max = wt.max_element();
     if let (true, Some(ior)) = (wt_max > 0.0, ior) {
-        if ctx.weight() * wt_max < min_weight {
-            ctx.counts().adaptive_saved += 1;
-        } else {
+        if !ctx.drop_branch(wt_max, min_weight) {
             let entering = hit.normal.dot(hit.incident) < 0.0;
             let (n, eta) = if entering { (hit.normal, 1.0 / ior) } else { (-hit.normal, ior) };
             let dir = refract(hit.incident, n, eta).unwrap_or_else(|| reflect(hit.incident, n));
