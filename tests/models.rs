@@ -4,6 +4,9 @@
 //! colour step; atmospheric attenuation and per-object models compose with any model;
 //! the example model outside rta1 builds and runs.
 
+// Scene types are built with `..Default::default()` on purpose (see ARCHITECTURE.md).
+#![allow(clippy::needless_update)]
+
 use rta::render::{render, render_with, Settings};
 use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::hall::Hall;

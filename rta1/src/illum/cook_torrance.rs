@@ -162,7 +162,6 @@ mod tests {
                 }
             }
         }
-        println!("cook-torrance: largest hemisphere energy over the grid {worst:.6}");
         assert!(worst > 0.9, "{worst}");
     }
 

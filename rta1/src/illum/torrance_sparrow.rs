@@ -239,7 +239,6 @@ pub(crate) mod tests {
                 }
             }
         }
-        println!("torrance-sparrow: largest hemisphere energy over the grid {worst:.6}");
         assert!(worst > 0.9, "the grid reaches the mirror limit, where the energy is close to 1: {worst}");
     }
 }
