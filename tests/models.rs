@@ -227,3 +227,30 @@ fn the_example_model_outside_rta1_renders_the_default_scene() {
     // Cel shading traces no secondary rays.
     assert_eq!(report.counts.reflection + report.counts.refraction, 0);
 }
+
+#[test]
+fn the_command_line_selects_models_and_atmospheres_and_reports_rays_saved() {
+    use crate::support::{rta, scratch, stderr, stdout};
+    let dir = scratch("models-cli");
+    let out = dir.join("hall.png").display().to_string();
+    let o = rta(&["render", "scenes/mirrors.rta", "--model", "hall", "--max-depth", "40", "--width", "64", "--height", "48", "--stats", "-o", &out]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let saved = stderr(&o).lines().find(|l| l.starts_with("adaptive  rays saved by adaptive depth ")).map(str::to_owned);
+    println!("{}", saved.as_deref().unwrap_or("no adaptive line"));
+    assert!(saved.is_some(), "{}", stderr(&o));
+
+    let fog = dir.join("fog.png").display().to_string();
+    let o = rta(&["render", "--model", "phong", "--atmosphere", "fog:5,30", "--width", "32", "--height", "24", "-o", &fog]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    let o = rta(&["render", "--atmosphere", "mist", "-o", &fog]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        stderr(&o),
+        format!("rta: bad atmosphere \"mist\": unknown attenuation; expected one of: {}\n", rta1::illum::atmosphere::FORMS)
+    );
+
+    let o = rta(&["models"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(stdout(&o), rta::models_text());
+}

@@ -48,6 +48,7 @@ use crate::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+use glam::DVec3;
 
 /// Parameters of the Hall–Greenberg model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -80,6 +81,18 @@ impl Default for Hall {
             min_weight: 1.0 / 256.0,
             absorption_length: 1.0,
         }
+    }
+}
+
+/// The normal `H'` of a microfacet that refracts light from the lamp direction `l`
+/// (in the medium of index `nl`) into the viewer's direction `v` (index `nv`):
+/// `H' ∝ −(nv V + nl L)`, turned to the side of `n`; zero when `nv V + nl L` is zero.
+pub fn transmission_half_vector(v: DVec3, l: DVec3, nv: f64, nl: f64, n: DVec3) -> DVec3 {
+    let h = -(nv * v + nl * l).normalize_or_zero();
+    if h.dot(n) < 0.0 {
+        -h
+    } else {
+        h
     }
 }
 
@@ -147,10 +160,7 @@ impl IlluminationModel for Hall {
             let (nv, nl) = if hit.normal.dot(hit.incident) < 0.0 { (1.0, ior) } else { (ior, 1.0) };
             let n_exp = self.n_transmission;
             ctx.for_each_lamp_behind(hit, |light| {
-                let mut h = -(nv * v + nl * light.dir).normalize_or_zero();
-                if h.dot(n) < 0.0 {
-                    h = -h;
-                }
+                let h = transmission_half_vector(v, light.dir, nv, nl, n);
                 let ft = 1.0 - fresnel(v.dot(h).abs(), eta);
                 i += k.kt * n.dot(h).max(0.0).powf(n_exp) * ft * lamp_light(&light);
             });
@@ -171,5 +181,33 @@ impl IlluminationModel for Hall {
             "ka = {}, n = {}, n_polished = {}, n_transmission = {}, glossy_f0 = {}, min_weight = {}, absorption_length = {}",
             self.ka, self.n, self.n_polished, self.n_transmission, self.glossy_f0, self.min_weight, self.absorption_length
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optics::refract;
+
+    #[test]
+    fn the_transmission_half_vector_is_the_normal_for_light_refracted_exactly_into_the_eye() {
+        // The eye in air at 30° from the normal of glass (η = 1.5); its ray refracts to T
+        // inside, so light from a lamp along T leaves towards the eye: H' = N.
+        let n = DVec3::Z;
+        let th: f64 = 30f64.to_radians();
+        let v = DVec3::new(th.sin(), 0.0, th.cos());
+        let t = refract(-v, n, 1.0 / 1.5).unwrap_or_default();
+        let h = transmission_half_vector(v, t, 1.0, 1.5, n);
+        assert!((h - n).length() < 1e-12, "{h}");
+        // Seen from inside the glass looking out (15°, below the critical angle): the
+        // indices swap, and the facing normal is −z.
+        let th: f64 = 15f64.to_radians();
+        let v_in = DVec3::new(th.sin(), 0.0, -th.cos());
+        let t_out = refract(-v_in, -n, 1.5).unwrap_or_default();
+        let h_in = transmission_half_vector(v_in, t_out, 1.5, 1.0, -n);
+        assert!((h_in + n).length() < 1e-12, "{h_in}");
+        // A lamp off the refracted direction gives a tilted microfacet.
+        let off = (t + DVec3::new(0.2, 0.0, 0.0)).normalize();
+        assert!(transmission_half_vector(v, off, 1.0, 1.5, n).dot(n) < 0.999);
     }
 }

@@ -62,6 +62,23 @@ pub enum Distribution {
     Sum(Vec<(f64, Distribution)>),
 }
 
+impl std::fmt::Display for Distribution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Distribution::Gaussian { m, .. } => write!(f, "Gaussian(m = {m})"),
+            Distribution::Beckmann { m } => write!(f, "Beckmann(m = {m})"),
+            Distribution::TrowbridgeReitz { m } => write!(f, "Trowbridge–Reitz(m = {m})"),
+            Distribution::Phong { n } => write!(f, "Phong(n = {n})"),
+            Distribution::Sum(terms) => {
+                for (k, (w, d)) in terms.iter().enumerate() {
+                    write!(f, "{}{w}·{d}", if k > 0 { " + " } else { "" })?;
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
 impl Distribution {
     /// The normalised Gaussian of slope `m`: `c = 1 / (2π ∫₀^{π/2} exp(−(α/m)²) cos α sin α dα)`.
     pub fn gaussian(m: f64) -> Distribution {

@@ -160,7 +160,7 @@ impl IlluminationModel for TorranceSparrow {
 
     fn parameters(&self) -> String {
         format!(
-            "ka = {}, D = {:?}, polished D = {:?}, conductor F = {:?}, plastic η = {}, G = Torrance–Sparrow",
+            "ka = {}, D = {}, polished D = {}, conductor F = {:?}, plastic η = {}, G = Torrance–Sparrow",
             self.ka, self.distribution, self.polished, self.conductor_fresnel, self.plastic_eta
         )
     }
