@@ -68,9 +68,9 @@ pub struct RenderArgs {
     #[arg(long, default_value = "thesis")]
     pub model: String,
 
-    /// Atmospheric attenuation, with any model (thesis §3.5.2): none, warnock[:D0]
-    /// (1/d beyond D0, default 10), romney:X[,D0] (1/d^X), fog:NEAR,FAR (depth cue into
-    /// the horizon colour).
+    /// Atmospheric attenuation, with any model (thesis §3.5.2): `none`, `warnock[:D0]`
+    /// (1/d beyond D0, default 10), `romney:X[,D0]` (1/d^X), `fog:NEAR,FAR` (depth cue
+    /// into the horizon colour).
     #[arg(long, default_value = "none")]
     pub atmosphere: String,
 

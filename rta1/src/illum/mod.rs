@@ -3,7 +3,7 @@
 //! This is the extension point the thesis was written for ("a system in which the
 //! illumination model in use is under control and can be modified easily"). A model
 //! implements one method, [`IlluminationModel::shade`]; the tracer gives it a
-//! [`Context`](crate::trace::Context) that follows secondary rays, finds the lamps that
+//! [`Context`] that follows secondary rays, finds the lamps that
 //! light a point (with their shadow rays) and knows the sky and the depth limit.
 //! Shared pieces of formulas live in [`terms`] (free functions) and [`microfacet`] (the
 //! D, G and F terms), so that each model's file reads like its formula. The chapter
