@@ -28,9 +28,9 @@
 //! Hall does, that intensities do not exceed 1. Because Hall's rule bounds each branch
 //! but not their sum (a glass splits every path in two), a sample drops branches only
 //! while the weights it has dropped sum to less than `min_weight`
-//! ([`Context::drop_branch`]); on `scenes/mirrors.rta` Hall's rule alone differed from
-//! a depth-64 render by 1.8/256, with the sum bounded by less than 1/256 (test in
-//! `tests/models.rs`). `--stats` reports the rays saved; `min_weight = 0` traces down
+//! ([`Context::drop_branch`]). On `scenes/mirrors.rta` at 120 × 90, Hall's rule alone
+//! differs from a depth-64 render by up to 1.66/256 in a pixel; with the sum bounded,
+//! by 0.88/256, tracing 122,925 rays instead of 1,287,657 (test in `tests/models.rs`). `--stats` reports the rays saved; `min_weight = 0` traces down
 //! to the fixed depth limit.
 //!
 //! | type | kd | ks | kt | F | traced |
