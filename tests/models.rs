@@ -254,3 +254,33 @@ fn the_command_line_selects_models_and_atmospheres_and_reports_rays_saved() {
     assert_eq!(o.status.code(), Some(0));
     assert_eq!(stdout(&o), rta::models_text());
 }
+
+#[test]
+fn surface_model_gives_the_objects_of_one_surface_type_their_own_model() {
+    use crate::support::{rta, read_png, scratch, stderr};
+    let dir = scratch("surface-model");
+    let (a, b) = (dir.join("a.png").display().to_string(), dir.join("b.png").display().to_string());
+    let size = ["--width", "64", "--height", "48"];
+    let o = rta(&[&["render", "-o", &a][..], &size].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // The glass ball (type 4) under Bouknight's model: flat and opaque.
+    let o = rta(&[&["render", "-o", &b, "--surface-model", "4=bouknight"][..], &size].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let (_, _, pa) = read_png(a.as_ref());
+    let (_, _, pb) = read_png(b.as_ref());
+    let changed = pa.iter().zip(&pb).filter(|(p, q)| p != q).count();
+    println!("--surface-model 4=bouknight changed {changed} of {} pixels", pa.len());
+    assert!(changed > 0 && changed < pa.len() / 5, "{changed}");
+
+    for bad in ["5=hall", "4=gouraud", "hall"] {
+        let o = rta(&["render", "-o", &b, "--surface-model", bad]);
+        assert_eq!(o.status.code(), Some(2));
+        assert_eq!(
+            stderr(&o),
+            format!(
+                "rta: --surface-model \"{bad}\": expected TYPE=NAME with TYPE a .rta surface type 0–4 and NAME one of: {}\n",
+                NAMES.join(", ")
+            )
+        );
+    }
+}

@@ -74,6 +74,12 @@ pub struct RenderArgs {
     #[arg(long, default_value = "none")]
     pub atmosphere: String,
 
+    /// Shade every object of `.rta` surface type TYPE (0–4) with model NAME instead of
+    /// `--model` (the floor keeps `--model`); repeat for several types, e.g.
+    /// `--surface-model 4=hall --surface-model 1=whitted`.
+    #[arg(long = "surface-model", value_name = "TYPE=NAME")]
+    pub surface_model: Vec<String>,
+
     /// How linear values become 8-bit values in .png and .ppm: `srgb` applies the sRGB
     /// curve (what screens expect); `direct` writes round(255·v), the thesis's direct
     /// values. Both clamp to [0, 1]. EXR always stores the linear values.

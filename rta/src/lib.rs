@@ -88,6 +88,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
     })?;
     let model = rta1::illum::create(&args.model).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere = rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
+    let by_type = surface_models(&args.surface_model)?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
@@ -103,11 +104,38 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         atmosphere,
     };
     let mut sink = FileSink::new(&args.output, format, encoding);
-    let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
+    let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
+    tracer.atmosphere = settings.atmosphere;
+    if by_type.iter().any(Option::is_some) {
+        tracer.object_models = scene
+            .objects
+            .iter()
+            .map(|o| by_type[usize::from(o.material.surface.type_number())].and_then(|name| rta1::illum::create(name).ok()))
+            .collect();
+    }
+    let report = render::render_with(&tracer, &settings, &mut sink)?;
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
     }
     Ok(())
+}
+
+/// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).
+fn surface_models(specs: &[String]) -> Result<[Option<&'static str>; 5], Error> {
+    let mut by_type = [None; 5];
+    for spec in specs {
+        let bad = || {
+            Error::Input(format!(
+                "--surface-model \"{spec}\": expected TYPE=NAME with TYPE a .rta surface type 0–4 and NAME one of: {}",
+                rta1::illum::NAMES.join(", ")
+            ))
+        };
+        let (t, name) = spec.split_once('=').ok_or_else(bad)?;
+        let t: usize = t.trim().parse().ok().filter(|t| *t < 5).ok_or_else(bad)?;
+        let name = rta1::illum::NAMES.iter().find(|n| **n == name.trim()).ok_or_else(bad)?;
+        by_type[t] = Some(*name);
+    }
+    Ok(by_type)
 }
 
 /// What `rta models` prints: per model its name, thesis section and description, and

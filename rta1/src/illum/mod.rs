@@ -11,7 +11,8 @@
 //!
 //! The registry is [`create`]: one `match` over [`NAMES`]. `rta models` lists them;
 //! `rta render --model NAME` picks one for a render, and
-//! [`Tracer::object_models`](crate::trace::Tracer::object_models) one per object.
+//! [`Tracer::object_models`](crate::trace::Tracer::object_models) one per object (from
+//! the command line, per `.rta` surface type: `--surface-model 4=hall`).
 //! Atmospheric attenuation ([`atmosphere`]) composes with any of them.
 //!
 //! | name | file | thesis |
