@@ -187,7 +187,52 @@ impl IlluminationModel for Hall {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::camera::Camera;
     use crate::optics::refract;
+    use crate::quadric::Sphere;
+    use crate::scene::{Object, Primitive, Scene};
+    use crate::trace::{RayCounts, RayKind, Tracer};
+    use std::sync::Mutex;
+
+    /// Records, at each hit, the depth, the path weight, and at depth 0 the answers of
+    /// five `drop_branch(0.001, 1/256)` calls; then traces one branch of weight 0.5.
+    #[derive(Default)]
+    struct Probe(Mutex<Vec<(u32, f64, Vec<bool>)>>);
+
+    impl IlluminationModel for Probe {
+        fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+            let drops = if ctx.depth() == 0 { (0..5).map(|_| ctx.drop_branch(0.001, 1.0 / 256.0)).collect() } else { Vec::new() };
+            if let Ok(mut log) = self.0.lock() {
+                log.push((ctx.depth(), ctx.weight(), drops));
+            }
+            if ctx.depth() == 0 {
+                ctx.trace_weighted(hit.spawn(hit.facing_normal()), RayKind::Reflection, 0.5);
+            }
+            Rgb::ZERO
+        }
+    }
+
+    #[test]
+    fn branch_weights_multiply_and_drops_stop_once_their_sum_would_reach_the_threshold() {
+        // The eye inside a large sphere: every ray hits it.
+        let scene = Scene {
+            camera: Camera::thesis(DVec3::ZERO, DVec3::Y, 1.0),
+            objects: vec![Object {
+                shape: Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: 10.0 }),
+                ..Default::default()
+            }],
+            ..Default::default()
+        };
+        let probe = Probe::default();
+        let mut counts = RayCounts::default();
+        Tracer::new(&scene, &probe, 5).pixel(0, 0, 1, 1, 1, 0, &mut counts);
+        let log = probe.0.lock().map(|l| l.clone()).unwrap_or_default();
+        // 0.001, 0.002, 0.003 stay below 1/256 = 0.0039; a fourth would reach 0.004.
+        assert_eq!(log[0], (0, 1.0, vec![true, true, true, false, false]));
+        assert_eq!(log[1], (1, 0.5, vec![]));
+        assert_eq!(counts.adaptive_saved, 3);
+        assert_eq!(counts.reflection, 1);
+    }
 
     #[test]
     fn the_transmission_half_vector_is_the_normal_for_light_refracted_exactly_into_the_eye() {
