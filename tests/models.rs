@@ -174,6 +174,9 @@ fn hall_adaptive_depth_traces_fewer_rays_within_one_colour_step_of_a_deep_fixed_
         cut_counts.adaptive_saved,
         d * 256.0
     );
+    // The dropped-weight budget is per sample, so the image is the same for any thread count.
+    let (one_thread, one_counts) = render_scene(&scene, &adaptive, &Settings { threads: Some(1), ..s.clone() });
+    assert!(one_thread == cut && one_counts == cut_counts);
     assert!(cut_counts.total() < deep_counts.total());
     assert!(cut_counts.adaptive_saved > 0);
     assert!(d <= 1.0 / 256.0, "max pixel difference {d}");
