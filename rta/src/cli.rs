@@ -15,6 +15,7 @@ pub struct Cli {
 
 /// The subcommands.
 #[derive(Subcommand, Debug)]
+#[allow(clippy::large_enum_variant)] // parsed once per run; boxing would buy nothing
 pub enum Command {
     /// Render a scene to an image file.
     Render(RenderArgs),
@@ -67,6 +68,18 @@ pub struct RenderArgs {
     /// Illumination model (see `rta models`).
     #[arg(long, default_value = "thesis")]
     pub model: String,
+
+    /// Atmospheric attenuation, with any model (thesis §3.5.2): `none`, `warnock[:D0]`
+    /// (1/d beyond D0, default 10), `romney:X[,D0]` (1/d^X), `fog:NEAR,FAR` (depth cue
+    /// into the horizon colour).
+    #[arg(long, default_value = "none")]
+    pub atmosphere: String,
+
+    /// Shade every object of `.rta` surface type TYPE (0–4) with model NAME instead of
+    /// `--model` (the floor keeps `--model`); repeat for several types, e.g.
+    /// `--surface-model 4=hall --surface-model 1=whitted`.
+    #[arg(long = "surface-model", value_name = "TYPE=NAME")]
+    pub surface_model: Vec<String>,
 
     /// How linear values become 8-bit values in .png and .ppm: `srgb` applies the sRGB
     /// curve (what screens expect); `direct` writes round(255·v), the thesis's direct
