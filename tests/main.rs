@@ -41,3 +41,10 @@ mod intersection_props;
 
 // The fuzz corpus, the bad files and fuzz crashes through the fuzzers' entry points.
 mod fuzz_regressions;
+
+// RTA2, the display layer: screens and palettes in indexed PNGs, dithering, the window
+// under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
+mod display;
+
+// The illumination-model catalogue: every model renders, Hall's adaptive depth, example 07.
+mod models;

@@ -18,9 +18,12 @@
 //! - [`render`] — the main loop.
 //! - [`checkpoint`] — finished tiles saved on interrupt, and `--resume`.
 //! - [`fuzzing`] — byte-level entry points that never panic, for `fuzz/`.
+//! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
+//!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 
 pub mod checkpoint;
 pub mod cli;
+pub mod display;
 pub mod error;
 pub mod fuzzing;
 pub mod render;
@@ -33,7 +36,7 @@ use cli::{Cli, Command, EncodingArg, RenderArgs};
 use rta1::material::Surface;
 use rta1::scene::Scene;
 use rta2::image::Encoding;
-use rta2::store::{FileSink, Format};
+use rta2::store::Format;
 use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -65,29 +68,32 @@ where
 
 /// Carries out a parsed command line.
 pub fn run(cli: &Cli) -> Result<(), Error> {
+    run_with_stdout(cli, &mut std::io::stdout())
+}
+
+/// [`run`], with what `rta render --display terminal` draws going to `stdout`.
+pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
-        Command::Render(args) => render_command(args),
+        Command::Render(args) => render_command(args, stdout),
         Command::Check { scene, limits } => {
             let s = scene::load_with(Some(scene), &limits.scene())?;
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
         Command::Models => {
-            for name in rta1::illum::NAMES {
-                let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
-                println!("{name:<18} {section:<8} {about}");
-            }
+            print!("{}", models_text());
             Ok(())
         }
     }
 }
 
-fn render_command(args: &RenderArgs) -> Result<(), Error> {
-    let pixels = u64::from(args.width) * u64::from(args.height);
+fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
+    let (width, height) = args.size();
+    let pixels = u64::from(width) * u64::from(height);
     if pixels > args.limits.max_pixels {
         return Err(Error::Input(format!(
-            "an image of {} × {} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
-            args.width, args.height, args.limits.max_pixels
+            "an image of {width} × {height} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
+            args.limits.max_pixels
         )));
     }
     let t0 = Instant::now();
@@ -101,37 +107,84 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         ))
     })?;
     let model = rta1::illum::create(&args.model).map_err(|e| Error::Input(e.to_string()))?;
+    let atmosphere = rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
+    let by_type = surface_models(&args.surface_model)?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
     };
+    let (width, height) = args.size();
     let settings = render::Settings {
-        width: args.width,
-        height: args.height,
+        width,
+        height,
         spp: args.spp,
         max_depth: args.max_depth,
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
+        atmosphere,
         checkpoint: None,
     };
     let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
         path: path.clone(),
         resume: args.resume,
         every: std::time::Duration::from_secs_f64(args.checkpoint_every),
+        // Everything that decides the pixels: scene, models, size, samples, depth, seed.
         key: checkpoint::key(&format!(
-            "{scene:?}|{}|{}x{}|{}|{}|{}",
-            args.model, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
+            "{scene:?}|{}|{:?}|{:?}|{}x{}|{}|{}|{}",
+            args.model, args.surface_model, settings.atmosphere, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
         )),
     });
     let settings = render::Settings { checkpoint, ..settings };
     checkpoint::catch_interrupts();
-    let mut sink = FileSink::new(&args.output, format, encoding);
-    let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
+    let mut sink = display::build(args, format, encoding, stdout)?;
+    let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
+    tracer.atmosphere = settings.atmosphere;
+    if by_type.iter().any(Option::is_some) {
+        tracer.object_models = scene
+            .objects
+            .iter()
+            .map(|o| by_type[usize::from(o.material.surface.type_number())].and_then(|name| rta1::illum::create(name).ok()))
+            .collect();
+    }
+    let report = render::render_with(&tracer, &settings, &mut sink)?;
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
+        eprint!("{}", sink.stats_text());
     }
     Ok(())
+}
+
+/// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).
+fn surface_models(specs: &[String]) -> Result<[Option<&'static str>; 5], Error> {
+    let mut by_type = [None; 5];
+    for spec in specs {
+        let bad = || {
+            Error::Input(format!(
+                "--surface-model \"{spec}\": expected TYPE=NAME with TYPE a .rta surface type 0–4 and NAME one of: {}",
+                rta1::illum::NAMES.join(", ")
+            ))
+        };
+        let (t, name) = spec.split_once('=').ok_or_else(bad)?;
+        let t: usize = t.trim().parse().ok().filter(|t| *t < 5).ok_or_else(bad)?;
+        let name = rta1::illum::NAMES.iter().find(|n| **n == name.trim()).ok_or_else(bad)?;
+        by_type[t] = Some(*name);
+    }
+    Ok(by_type)
+}
+
+/// What `rta models` prints: per model its name, thesis section and description, and
+/// on the next line its parameters with their default values.
+pub fn models_text() -> String {
+    let mut out = String::new();
+    for name in rta1::illum::NAMES {
+        let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
+        let _ = writeln!(out, "{name:<34} {section:<16} {about}");
+        if let Ok(model) = rta1::illum::create(name) {
+            let _ = writeln!(out, "{:<34} parameters: {}", "", model.parameters());
+        }
+    }
+    out
 }
 
 /// The one-screen summary `rta check` prints.
