@@ -387,7 +387,11 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let last = loop {
         assert!(t0.elapsed() < Duration::from_secs(120), "no window showing the image after 2 minutes");
         if let Ok(Some(status)) = child.try_wait() {
-            panic!("rta exited ({status}) although the window was not closed");
+            let mut err = String::new();
+            if let Some(mut e) = child.stderr.take() {
+                let _ = std::io::Read::read_to_string(&mut e, &mut err);
+            }
+            panic!("rta exited ({status}) although the window was not closed; its stderr: {err}");
         }
         let Some((gw, gh, px)) = grab(&x.display, &title) else {
             std::thread::sleep(Duration::from_millis(20));
