@@ -20,17 +20,27 @@ pub enum Command {
     Render(RenderArgs),
     /// Parse and validate a scene, and print a summary of it.
     Check {
-        /// The scene file (.rta).
+        /// The scene file (.rta, .toml, or a mesh .obj/.gltf/.glb).
         scene: PathBuf,
     },
     /// List the illumination models.
     Models,
+    /// Convert a scene file to another format (`.rta` → `.toml`), losslessly.
+    Convert {
+        /// The scene to read (.rta or .toml).
+        scene: PathBuf,
+        /// The file to write; its extension chooses the format (.toml or .rta).
+        #[arg(short, long)]
+        output: PathBuf,
+    },
 }
 
 /// Flags of `rta render`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
-    /// The scene file (.rta). Without one, the embedded default scene is rendered.
+    /// The scene file (.rta or .toml), or a mesh file (.obj, .gltf, .glb) shown with an
+    /// automatic camera, lamps, floor and sky. Without one, the embedded default scene
+    /// is rendered. Flags override a TOML scene's [render] settings.
     pub scene: Option<PathBuf>,
 
     /// Output image; the format follows the extension: .png (8-bit), .exr (linear
@@ -38,23 +48,23 @@ pub struct RenderArgs {
     #[arg(short, long, default_value = "rta.png")]
     pub output: PathBuf,
 
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=32768))]
-    pub width: u32,
+    /// Image width in pixels [default: 640].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub width: Option<u32>,
 
     /// Image height in pixels. The image plane is one unit tall, so a wider image
-    /// sees more at the sides.
-    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=32768))]
-    pub height: u32,
+    /// sees more at the sides [default: 480].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub height: Option<u32>,
 
     /// Samples per pixel: 1 traces the thesis's single ray through the pixel centre;
-    /// more are stratified and jittered (deterministic for a seed).
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=65536))]
-    pub spp: u32,
+    /// more are stratified and jittered (deterministic for a seed) [default: 1].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp: Option<u32>,
 
-    /// Maximum recursion depth of mirror and refracted rays.
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=256))]
-    pub max_depth: u32,
+    /// Maximum recursion depth of mirror and refracted rays [default: 5].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=256))]
+    pub max_depth: Option<u32>,
 
     /// Worker threads (default: one per core). The image does not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
@@ -64,9 +74,15 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
 
-    /// Illumination model (see `rta models`).
-    #[arg(long, default_value = "thesis")]
-    pub model: String,
+    /// Illumination model (see `rta models`) [default: thesis].
+    #[arg(long)]
+    pub model: Option<String>,
+
+    /// How triangle meshes are shaded (thesis §3.5.5–3.5.6): `flat` (one normal per
+    /// face), `gouraud` (the model at the vertices, colours interpolated) or `phong`
+    /// (normals interpolated) [default: phong].
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
 
     /// How linear values become 8-bit values in .png and .ppm: `srgb` applies the sRGB
     /// curve (what screens expect); `direct` writes round(255·v), the thesis's direct
@@ -77,6 +93,17 @@ pub struct RenderArgs {
     /// Print rays by kind, time per phase and rays per second to stderr.
     #[arg(long)]
     pub stats: bool,
+}
+
+/// `--shading` values.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShadingArg {
+    /// One normal per triangle.
+    Flat,
+    /// The model at the vertices, colours interpolated.
+    Gouraud,
+    /// Vertex normals interpolated.
+    Phong,
 }
 
 /// `--encoding` values.

@@ -25,7 +25,7 @@ pub mod scene;
 pub use error::Error;
 
 use clap::Parser;
-use cli::{Cli, Command, EncodingArg, RenderArgs};
+use cli::{Cli, Command, EncodingArg, RenderArgs, ShadingArg};
 use rta1::material::Surface;
 use rta1::scene::{Primitive, Scene};
 use rta2::image::Encoding;
@@ -68,6 +68,7 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
+        Command::Convert { scene, output } => convert_command(scene, output),
         Command::Models => {
             for name in rta1::illum::NAMES {
                 let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
@@ -80,8 +81,19 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
 
 fn render_command(args: &RenderArgs) -> Result<(), Error> {
     let t0 = Instant::now();
-    let scene = scene::load(args.scene.as_deref())?;
+    let loaded = scene::load_full(args.scene.as_deref())?;
     let parse_time = t0.elapsed();
+    // Flags override the scene file's [render] settings, which override the defaults.
+    let file = &loaded.settings;
+    let mut scene = loaded.scene;
+    if let Some(s) = args.shading {
+        scene.shading = match s {
+            ShadingArg::Flat => rta1::mesh::Shading::Flat,
+            ShadingArg::Gouraud => rta1::mesh::Shading::Gouraud,
+            ShadingArg::Phong => rta1::mesh::Shading::Phong,
+        };
+    }
+    let model_name = args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
     let format = Format::from_path(&args.output).ok_or_else(|| {
         Error::Input(format!(
             "{}: unknown image format; known extensions: {}",
@@ -89,16 +101,16 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
             Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
         ))
     })?;
-    let model = rta1::illum::create(&args.model).map_err(|e| Error::Input(e.to_string()))?;
+    let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
     };
     let settings = render::Settings {
-        width: args.width,
-        height: args.height,
-        spp: args.spp,
-        max_depth: args.max_depth,
+        width: args.width.or(file.width).unwrap_or(640),
+        height: args.height.or(file.height).unwrap_or(480),
+        spp: args.spp.or(file.spp).unwrap_or(1),
+        max_depth: args.max_depth.or(file.max_depth).unwrap_or(5),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
@@ -109,6 +121,17 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         eprint!("{}", render::stats_text(&report, parse_time));
     }
     Ok(())
+}
+
+/// `rta convert`: reads a scene and writes it in the format of `output`'s extension.
+fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
+    let s = scene::load(Some(input))?;
+    let text = match output.extension().and_then(|e| e.to_str()) {
+        Some("toml") => scene::toml_file::write(&s).map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?,
+        Some("rta") => scene::rta_file::write(&s),
+        _ => return Err(Error::Input(format!("{}: unknown output format; known: .toml, .rta", output.display()))),
+    };
+    std::fs::write(output, text).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
 }
 
 /// The one-screen summary `rta check` prints.
@@ -144,6 +167,16 @@ pub fn summary(name: &str, s: &Scene) -> String {
         by(|t| matches!(t, Surface::Mixed { .. })),
         by(|t| matches!(t, Surface::Transparent { .. }))
     );
+    let tris: usize = s.meshes.iter().map(|m| m.triangles().len()).sum();
+    if !s.meshes.is_empty() || count(|p| matches!(p, Primitive::Plane(_) | Primitive::CappedCylinder(_))) > 0 {
+        let _ = writeln!(
+            out,
+            "          {} meshes ({tris} triangles), {} planes, {} finite cylinders",
+            count(|p| matches!(p, Primitive::Mesh(_))),
+            count(|p| matches!(p, Primitive::Plane(_))),
+            count(|p| matches!(p, Primitive::CappedCylinder(_)))
+        );
+    }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());
     for l in &s.lamps {
         let _ = writeln!(out, "          at {}  intensity {}  radius {}", v(l.position), v(l.colour), l.radius);

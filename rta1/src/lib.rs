@@ -28,16 +28,22 @@
 //! It does no I/O and does not fail: every function returns a value or an `Option`.
 //! Non-finite inputs (a NaN in a ray) give "no hit", never a NaN pixel.
 
+pub mod accel;
+pub mod bvh;
 pub mod camera;
+pub mod capped;
 pub mod floor;
 pub mod illum;
 pub mod material;
+pub mod mesh;
 pub mod optics;
+pub mod plane;
 pub mod quadric;
 pub mod ray;
 pub mod sampling;
 pub mod scene;
 pub mod trace;
+pub mod triangle;
 
 pub use glam::DVec3;
 

@@ -64,4 +64,67 @@ pub struct Material {
     pub colour: Rgb,
     /// The surface type.
     pub surface: Surface,
+    /// Explicit model parameters (none for `.rta` scenes).
+    pub params: Params,
+}
+
+/// The microfacet distribution `D` a model with roughness uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Distribution {
+    /// Beckmann's distribution (Cook–Torrance's choice).
+    #[default]
+    Beckmann,
+    /// The Gaussian of Torrance and Sparrow.
+    Gaussian,
+    /// Trowbridge–Reitz (known as GGX).
+    TrowbridgeReitz,
+}
+
+impl Distribution {
+    /// The names scene files use, in order.
+    pub const NAMES: &'static [&'static str] = &["beckmann", "gaussian", "trowbridge-reitz"];
+
+    /// The distribution called `name`.
+    pub fn from_name(name: &str) -> Option<Distribution> {
+        match name {
+            "beckmann" => Some(Distribution::Beckmann),
+            "gaussian" => Some(Distribution::Gaussian),
+            "trowbridge-reitz" => Some(Distribution::TrowbridgeReitz),
+            _ => None,
+        }
+    }
+
+    /// The name of this distribution.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Distribution::Beckmann => "beckmann",
+            Distribution::Gaussian => "gaussian",
+            Distribution::TrowbridgeReitz => "trowbridge-reitz",
+        }
+    }
+}
+
+/// Explicit parameters for illumination models beyond the thesis's, as scene files
+/// (TOML, MTL, glTF) give them. Every field is optional: a model uses those it knows
+/// and its own defaults for the rest; the thesis model reads none of them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Params {
+    /// Diffuse weight `kd`.
+    pub kd: Option<f64>,
+    /// Specular weight `ks`.
+    pub ks: Option<f64>,
+    /// Phong exponent `n` (shininess).
+    pub shininess: Option<f64>,
+    /// Microfacet roughness `m` (RMS slope).
+    pub roughness: Option<f64>,
+    /// Microfacet distribution `D`.
+    pub distribution: Option<Distribution>,
+    /// Refractive index `η`.
+    pub ior: Option<f64>,
+    /// Reflectance at normal incidence `F0`, per channel.
+    pub f0: Option<Rgb>,
+    /// Absorption per unit length inside the material, per channel.
+    pub absorption: Option<Rgb>,
+    /// Emitted light, per channel.
+    pub emission: Option<Rgb>,
 }

@@ -1,13 +1,18 @@
 //! The scene database the tracer walks (thesis §4.3: "primitives, scene, observer and a
 //! flat surface"), and the [`Plan`] that says which machinery a scene needs.
 
+use crate::accel::{self, Accel, MeshShape, Prepared};
 use crate::camera::Camera;
+use crate::capped::CappedCylinder;
+use crate::plane::Plane;
 use crate::floor::Floor;
 use crate::material::{Material, Surface};
+use crate::mesh::{Mesh, Shading};
 use crate::quadric::{Cylinder, Ellipsoid, Shape, Sphere, SurfacePoint};
 use crate::ray::Ray;
 use crate::{Rgb, ZENITH};
 use glam::DVec3;
+use std::sync::Arc;
 
 /// A scene: observer, primitives, lamps, floor, ambient light and sky.
 ///
@@ -27,6 +32,12 @@ pub struct Scene {
     pub ambient: Rgb,
     /// The sky seen by rays that miss everything.
     pub sky: Sky,
+    /// Triangle meshes, referred to by objects of kind [`Primitive::Mesh`].
+    pub meshes: Vec<Arc<Mesh>>,
+    /// How meshes are shaded (quadrics are always shaded with their exact normal).
+    pub shading: Shading,
+    /// The BVH over the objects, built on first use (see [`crate::accel`]).
+    pub accel: Accel,
 }
 
 /// One primitive with its material.
@@ -38,7 +49,7 @@ pub struct Object {
     pub material: Material,
 }
 
-/// The thesis's three quadrics.
+/// The thesis's three quadrics, and triangle meshes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Primitive {
     /// A sphere.
@@ -47,6 +58,12 @@ pub enum Primitive {
     Ellipsoid(Ellipsoid),
     /// An infinite cylinder along z.
     Cylinder(Cylinder),
+    /// The triangle mesh number `n` of [`Scene::meshes`].
+    Mesh(u32),
+    /// An infinite plane.
+    Plane(Plane),
+    /// A cylinder along z cut to a height range, open or with caps.
+    CappedCylinder(CappedCylinder),
 }
 
 impl Default for Primitive {
@@ -63,6 +80,9 @@ impl Primitive {
             Primitive::Sphere(s) => s,
             Primitive::Ellipsoid(e) => e,
             Primitive::Cylinder(c) => c,
+            Primitive::Mesh(_) => &MeshShape,
+            Primitive::Plane(p) => p,
+            Primitive::CappedCylinder(c) => c,
         }
     }
 }
@@ -128,6 +148,13 @@ pub enum HitId {
     Floor,
     /// The visible sphere of lamp number `n`.
     Lamp(u32),
+    /// Triangle `triangle` of the mesh of object `object`.
+    Triangle {
+        /// Index in [`Scene::objects`].
+        object: u32,
+        /// Index in the mesh's triangle list.
+        triangle: u32,
+    },
 }
 
 /// A hit, fully described for an illumination model.
@@ -208,12 +235,65 @@ impl Scene {
         if !ray.is_valid() {
             return None;
         }
+        let tlas = self.accel.get(&self.objects, &self.meshes);
+        let r = Prepared::new(ray);
+        let (objects, meshes) = (&self.objects, &self.meshes);
+        let mut best = tlas.bvh.closest(&r.slab, t_max, |p, lim| {
+            let n = tlas.bounded[p as usize];
+            accel::object_hit(n, &objects[n as usize], meshes, &r, lim)
+        });
+        for &n in &tlas.unbounded {
+            let lim = best.map_or(t_max, |b| b.0);
+            if let Some((t, k)) = accel::object_hit(n, &objects[n as usize], meshes, &r, lim) {
+                if best.is_none_or(|(bt, bk)| t < bt || (t == bt && k < bk)) {
+                    best = Some((t, k));
+                }
+            }
+        }
+        let mut best: Option<(f64, HitId)> = best.filter(|b| b.0 < t_max).map(|(t, k)| (t, self.hit_id(k)));
+        let mut t_best = best.map_or(t_max, |b| b.0);
+        if let Some(t) = self.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
+            t_best = t;
+            best = Some((t, HitId::Floor));
+        }
+        if see_lamps {
+            for (n, l) in self.lamps.iter().enumerate() {
+                if l.radius > 0.0 {
+                    let s = Sphere { centre: l.position, radius: l.radius };
+                    if let Some(t) = s.intersect(ray, t_best) {
+                        t_best = t;
+                        best = Some((t, HitId::Lamp(n as u32)));
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    /// The thesis's loop over every primitive, without the BVH: what
+    /// [`Scene::closest`] must return, kept as the reference for tests.
+    pub fn closest_brute_force(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        if !ray.is_valid() {
+            return None;
+        }
         let mut best: Option<(f64, HitId)> = None;
         let mut t_best = t_max;
         for (n, o) in self.objects.iter().enumerate() {
-            if let Some(t) = o.shape.shape().intersect(ray, t_best) {
-                t_best = t;
-                best = Some((t, HitId::Object(n as u32)));
+            match o.shape {
+                Primitive::Mesh(m) => {
+                    if let Some((t, tri)) = self.meshes.get(m as usize).and_then(|m| m.closest_brute_force(ray, t_best)) {
+                        if t < t_best {
+                            t_best = t;
+                            best = Some((t, HitId::Triangle { object: n as u32, triangle: tri }));
+                        }
+                    }
+                }
+                _ => {
+                    if let Some(t) = o.shape.shape().intersect(ray, t_best) {
+                        t_best = t;
+                        best = Some((t, HitId::Object(n as u32)));
+                    }
+                }
             }
         }
         if let Some(t) = self.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
@@ -234,6 +314,40 @@ impl Scene {
         best
     }
 
+    /// Builds the acceleration structure now (in parallel) rather than on the first ray.
+    pub fn prepare(&self) {
+        let _ = self.accel.get(&self.objects, &self.meshes);
+    }
+
+    fn hit_id(&self, key: u64) -> HitId {
+        let n = (key >> 32) as u32;
+        match self.objects.get(n as usize).map(|o| o.shape) {
+            Some(Primitive::Mesh(_)) => HitId::Triangle { object: n, triangle: key as u32 },
+            _ => HitId::Object(n),
+        }
+    }
+
+    /// For Gouraud shading of a mesh hit: the three vertices as surface points (vertex
+    /// position and normal) with their barycentric weights; `None` for other hits or
+    /// other shadings.
+    pub fn gouraud_corners(&self, ray: &Ray, hit: &SurfaceHit) -> Option<[(SurfaceHit, f64); 3]> {
+        let HitId::Triangle { object, triangle } = hit.id else { return None };
+        if self.shading != Shading::Gouraud {
+            return None;
+        }
+        let Primitive::Mesh(m) = self.objects.get(object as usize)?.shape else { return None };
+        let mesh = self.meshes.get(m as usize)?;
+        let b = mesh.hit_triangle(ray, triangle).map_or([1.0 / 3.0; 3], |h| h.b);
+        let t = mesh.triangles()[triangle as usize];
+        let corner = |k: usize| {
+            let p = mesh.positions()[t[k] as usize];
+            let n = mesh.normals()[t[k] as usize];
+            let normal = if n == DVec3::ZERO { hit.normal } else { n };
+            (SurfaceHit { point: p, normal, err: crate::ray::point_error(p, 0.0), ..*hit }, b[k])
+        };
+        Some([corner(0), corner(1), corner(2)])
+    }
+
     /// Everything an illumination model needs about the hit `(t, id)` of `ray`.
     pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
         let p = ray.at(t);
@@ -251,6 +365,10 @@ impl Scene {
                 let s = Sphere { centre: l.position, radius: l.radius };
                 (s.surface_at(p), l.glow(), Surface::Diffuse)
             }
+            HitId::Triangle { object, triangle } => {
+                let o = &self.objects[object as usize];
+                (self.triangle_point(ray, &o.shape, triangle, p), o.material.colour, o.material.surface)
+            }
         };
         SurfaceHit { id, t, point: sp.point, normal: sp.normal, err: sp.err, incident: ray.dir, colour, surface }
     }
@@ -267,16 +385,57 @@ impl Scene {
         if self.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
             return Rgb::ZERO;
         }
-        let mut through = Rgb::ONE;
-        for o in &self.objects {
-            if o.shape.shape().intersect(ray, t_max).is_some() {
-                if refraction && o.material.surface.is_transparent() {
-                    through *= o.material.colour;
-                } else {
-                    return Rgb::ZERO;
-                }
+        let tlas = self.accel.get(&self.objects, &self.meshes);
+        let r = Prepared::new(ray);
+        let mut glass: Vec<u32> = Vec::new();
+        let mut blocks = |n: u32| {
+            let o = &self.objects[n as usize];
+            if !accel::object_blocks(o, &self.meshes, &r, t_max) {
+                return false;
             }
+            if refraction && o.material.surface.is_transparent() {
+                glass.push(n);
+                false
+            } else {
+                true
+            }
+        };
+        if tlas.bvh.any(&r.slab, t_max, |p| blocks(tlas.bounded[p as usize])) {
+            return Rgb::ZERO;
+        }
+        if tlas.unbounded.iter().any(|&n| blocks(n)) {
+            return Rgb::ZERO;
+        }
+        // Multiply in object order, as the loop over all objects does (same bits).
+        glass.sort_unstable();
+        let mut through = Rgb::ONE;
+        for n in glass {
+            through *= self.objects[n as usize].material.colour;
         }
         through
+    }
+
+    /// The surface point of triangle `triangle` of mesh object `shape` hit by `ray`
+    /// near `p`: barycentric point with its error bound, and the normal chosen by
+    /// [`Scene::shading`].
+    fn triangle_point(&self, ray: &Ray, shape: &Primitive, triangle: u32, p: DVec3) -> SurfacePoint {
+        let fallback = SurfacePoint { point: p, normal: -ray.dir, err: crate::ray::point_error(p, 0.0) };
+        let Primitive::Mesh(m) = *shape else { return fallback };
+        let Some(mesh) = self.meshes.get(m as usize) else { return fallback };
+        let [a, b, c] = mesh.corners(triangle);
+        let w = mesh.hit_triangle(ray, triangle).map_or([1.0 / 3.0; 3], |h| h.b);
+        let (point, err) = crate::triangle::point_at(w, a, b, c);
+        let Some(ng) = crate::triangle::geometric_normal(a, b, c) else { return fallback };
+        if self.shading == Shading::Flat {
+            return SurfacePoint { point, normal: ng, err };
+        }
+        let t = mesh.triangles()[triangle as usize];
+        let ns = mesh.normals();
+        let n = (w[0] * ns[t[0] as usize] + w[1] * ns[t[1] as usize] + w[2] * ns[t[2] as usize]).normalize_or(ng);
+        // Vertex normals wound against the face are turned to its side; the offset of
+        // a spawned ray along a tilted normal is stretched so that its distance from
+        // the plane is still at least the error bound.
+        let n = if n.dot(ng) < 0.0 { -n } else { n };
+        SurfacePoint { point, normal: n, err: err / n.dot(ng).max(0.05) }
     }
 }

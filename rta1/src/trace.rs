@@ -81,6 +81,7 @@ pub struct Tracer<'a> {
 impl<'a> Tracer<'a> {
     /// A tracer for `scene` with `model`.
     pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
+        scene.prepare();
         Tracer { scene, plan: scene.plan(), model, max_depth }
     }
 
@@ -198,6 +199,10 @@ impl<'t> Context<'t> {
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
                 let hit = scene.surface_hit(ray, t, id);
+                // Gouraud shading of a mesh: the model at the three vertices, blended.
+                if let Some(corners) = scene.gouraud_corners(ray, &hit) {
+                    return corners.iter().map(|(h, w)| *w * self.tracer.model.shade(h, self)).sum();
+                }
                 self.tracer.model.shade(&hit, self)
             }
         }

@@ -126,6 +126,8 @@ pub fn write(scene: &Scene) -> String {
                 Primitive::Cylinder(s) => (s.centre, s.radius.to_string()),
                 Primitive::Ellipsoid(e) => (e.centre, v(e.radii)),
                 Primitive::Sphere(s) => (s.centre, s.radius.to_string()),
+                // Not one of the three groups: never picked.
+                _ => continue,
             };
             let _ = writeln!(out, "  {}   {}   {}   {}", v(pos), v(o.material.colour), size, surface(&o.material.surface));
         }

@@ -1,0 +1,845 @@
+//! The TOML scene format: a readable, modern description of everything a `.rta` file
+//! says and more (meshes, planes, finite cylinders, named materials with explicit
+//! model parameters, directional lights, render settings). `scenes/README.md` documents
+//! it with a complete example; `rta convert scene.rta -o scene.toml` writes any `.rta`
+//! scene in it ([`write`]), losslessly.
+//!
+//! The file is read with serde into plain structs that deny unknown keys; values with a
+//! range (a radius > 0, a colour in [0, 1]) are newtypes that check themselves while
+//! being read, so toml attaches their byte span to the error. Every error therefore
+//! reads `path:line:col: …`, and an unknown key lists the keys allowed there, like
+//! pbrt's report of unused parameters. Checks that involve several keys (a sphere needs
+//! a `radius`; a material named by an object must exist) are made afterwards, with the
+//! span of the value they are about.
+
+use super::import::y_up_to_z_up;
+use crate::Error;
+use glam::{DMat4, DVec3, EulerRot};
+use rta1::camera::Camera;
+use rta1::capped::CappedCylinder;
+use rta1::floor::Floor;
+use rta1::material::{Distribution, Material, Params, Surface};
+use rta1::mesh::Shading;
+use rta1::plane::Plane;
+use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use serde::de::{Deserializer, Error as _};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// A scene as a TOML file describes it: the scene, and what the scene database does not
+/// hold (illumination model per object, render settings, lens).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Loaded {
+    /// The scene.
+    pub scene: Scene,
+    /// The `model` key of each object, by object index (`None`: the render's model).
+    /// Names are checked against [`rta1::illum::NAMES`].
+    pub object_models: Vec<Option<String>>,
+    /// The `[render]` table; command-line flags override it.
+    pub settings: RenderSettings,
+    /// The camera's `aperture` and `focus_distance`, for depth of field.
+    pub lens: Option<Lens>,
+}
+
+/// Render settings from a scene file; `None` where the file says nothing.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct RenderSettings {
+    /// Image width.
+    pub width: Option<u32>,
+    /// Image height.
+    pub height: Option<u32>,
+    /// Samples per pixel.
+    pub spp: Option<u32>,
+    /// Maximum recursion depth.
+    pub max_depth: Option<u32>,
+    /// Illumination model of the render.
+    pub model: Option<String>,
+    /// Mesh shading.
+    pub shading: Option<Shading>,
+}
+
+/// Thin-lens parameters.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lens {
+    /// Lens diameter (0: pinhole).
+    pub aperture: f64,
+    /// Distance to the plane in focus.
+    pub focus_distance: f64,
+}
+
+/// Parses TOML scene bytes; mesh files are read relative to `dir` (`None`: a scene
+/// with meshes is an error). Never panics (the fuzzing entry point, with `dir = None`).
+pub fn parse_bytes(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Loaded, Error> {
+    let text = std::str::from_utf8(bytes)
+        .map_err(|e| Error::Input(format!("{name}: expected UTF-8 text, found a byte that is not (at byte {})", e.valid_up_to())))?;
+    parse(name, text, dir)
+}
+
+/// Parses the text of a TOML scene; `name` is the path used in messages.
+pub fn parse(name: &str, text: &str, dir: Option<&Path>) -> Result<Loaded, Error> {
+    let file: File = toml::from_str(text).map_err(|e| {
+        let msg = rephrase(e.message());
+        match e.span() {
+            Some(s) => at(name, text, s, &msg),
+            None => Error::Input(format!("{name}: {msg}")),
+        }
+    })?;
+    Builder { name, text, dir }.build(file)
+}
+
+/// The location `path:line:col` of byte `offset` in `text` (1-based; columns in characters).
+pub fn location(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+fn at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
+    let (l, c) = location(text, span.start);
+    Error::Input(format!("{name}:{l}:{c}: {msg}"))
+}
+
+/// serde's "unknown field `x`, expected one of `a`, `b`" in this program's words.
+fn rephrase(msg: &str) -> String {
+    let msg = msg.trim_end();
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        if let Some((key, allowed)) = rest.split_once("`, expected one of ") {
+            return format!("unknown key \"{key}\"; allowed keys here: {}", allowed.replace('`', ""));
+        }
+        if let Some((key, allowed)) = rest.split_once("`, expected ") {
+            return format!("unknown key \"{key}\"; allowed keys here: {}", allowed.replace('`', ""));
+        }
+        if let Some(key) = rest.strip_suffix("`, there are no fields") {
+            return format!("unknown key \"{key}\"; no keys are allowed here");
+        }
+    }
+    if let Some(rest) = msg.strip_prefix("missing field `") {
+        return format!("missing key \"{}\"", rest.trim_end_matches('`'));
+    }
+    msg.to_owned()
+}
+
+// ---------------------------------------------------------------------------------
+// The file's structure.
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    render: Option<RenderT>,
+    camera: Spanned<CameraT>,
+    ambient: Option<NonNeg3>,
+    sky: Option<Spanned<SkyT>>,
+    floor: Option<FloorT>,
+    #[serde(default)]
+    material: BTreeMap<String, Spanned<MaterialT>>,
+    #[serde(default)]
+    object: Vec<Spanned<ObjectT>>,
+    #[serde(default)]
+    light: Vec<Spanned<LightT>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RenderT {
+    width: Option<Spanned<u32>>,
+    height: Option<Spanned<u32>>,
+    spp: Option<Spanned<u32>>,
+    max_depth: Option<Spanned<u32>>,
+    model: Option<Spanned<String>>,
+    shading: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraT {
+    eye: Option<Spanned<Vec3>>,
+    direction: Option<Spanned<Vec3>>,
+    focal: Option<Positive>,
+    position: Option<Spanned<Vec3>>,
+    look_at: Option<Spanned<Vec3>>,
+    up: Option<Spanned<Vec3>>,
+    fov: Option<Spanned<f64>>,
+    aperture: Option<NonNeg>,
+    focus_distance: Option<Positive>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SkyT {
+    kind: Option<Spanned<String>>,
+    horizon: Option<NonNeg3>,
+    zenith: Option<NonNeg3>,
+    colour: Option<Spanned<NonNeg3>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FloorT {
+    colour1: Unit3,
+    colour2: Unit3,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialT {
+    colour: Option<Unit3>,
+    surface: Option<Spanned<String>>,
+    ks: Option<Spanned<Unit>>,
+    kd: Option<Spanned<Unit>>,
+    ior: Option<Positive>,
+    shininess: Option<NonNeg>,
+    roughness: Option<Positive>,
+    distribution: Option<Spanned<String>>,
+    f0: Option<Unit3>,
+    absorption: Option<NonNeg3>,
+    emission: Option<NonNeg3>,
+}
+
+/// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is
+/// [`kind_keys`].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectT {
+    kind: Option<Spanned<String>>,
+    material: Option<Spanned<String>>,
+    model: Option<Spanned<String>>,
+    centre: Option<Spanned<Vec3>>,
+    radius: Option<Spanned<Positive>>,
+    radii: Option<Spanned<Pos3>>,
+    point: Option<Spanned<Vec3>>,
+    normal: Option<Spanned<Vec3>>,
+    z_min: Option<Spanned<f64>>,
+    z_max: Option<Spanned<f64>>,
+    caps: Option<Spanned<bool>>,
+    mesh: Option<Spanned<String>>,
+    up: Option<Spanned<String>>,
+    translate: Option<Spanned<Vec3>>,
+    rotate: Option<Spanned<Vec3>>,
+    scale: Option<Spanned<Scale>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightT {
+    kind: Option<Spanned<String>>,
+    position: Option<Spanned<Vec3>>,
+    direction: Option<Spanned<Vec3>>,
+    intensity: NonNeg3,
+    radius: Option<Spanned<NonNeg>>,
+}
+
+/// The object kinds, and the keys each takes besides `kind`, `material` and `model`.
+pub const KINDS: &[(&str, &[&str])] = &[
+    ("sphere", &["centre", "radius"]),
+    ("ellipsoid", &["centre", "radii"]),
+    ("cylinder", &["centre", "radius", "z_min", "z_max", "caps"]),
+    ("plane", &["point", "normal"]),
+    ("mesh", &["mesh", "up", "translate", "rotate", "scale"]),
+];
+
+fn kind_keys(kind: &str) -> Option<&'static [&'static str]> {
+    KINDS.iter().find(|(k, _)| *k == kind).map(|(_, keys)| *keys)
+}
+
+/// The surface types, by name, as in the `.rta` format's numbers 0–4.
+pub const SURFACES: &[&str] = &["diffuse", "mirror", "highlight", "mixed", "transparent"];
+
+// ---------------------------------------------------------------------------------
+// Checked values: each one validates itself while it is read, so errors carry spans.
+
+macro_rules! checked_number {
+    ($name:ident, $ok:expr, $phrase:literal) => {
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        struct $name(f64);
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let x = f64::deserialize(d)?;
+                let ok: fn(f64) -> bool = $ok;
+                if x.is_finite() && ok(x) {
+                    Ok($name(x))
+                } else {
+                    Err(D::Error::custom(format!(concat!("expected ", $phrase, ", found {}"), x)))
+                }
+            }
+        }
+    };
+}
+
+checked_number!(Positive, |x| x > 0.0, "a number greater than 0");
+checked_number!(NonNeg, |x| x >= 0.0, "a number of at least 0");
+checked_number!(Unit, |x| (0.0..=1.0).contains(&x), "a number from 0 to 1");
+
+macro_rules! checked_vec3 {
+    ($name:ident, $ok:expr, $phrase:literal) => {
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        struct $name(DVec3);
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let v = <[f64; 3]>::deserialize(d)
+                    .map_err(|e| D::Error::custom(format!(concat!("expected ", $phrase, ": {}"), e)))?;
+                let ok: fn(f64) -> bool = $ok;
+                match v.iter().find(|x| !(x.is_finite() && ok(**x))) {
+                    None => Ok($name(DVec3::from_array(v))),
+                    Some(bad) => Err(D::Error::custom(format!(concat!("expected ", $phrase, ", found {} in it"), bad))),
+                }
+            }
+        }
+    };
+}
+
+checked_vec3!(Vec3, |_| true, "three numbers [x, y, z]");
+checked_vec3!(Pos3, |x| x > 0.0, "three numbers greater than 0");
+checked_vec3!(NonNeg3, |x| x >= 0.0, "three numbers of at least 0 [r, g, b]");
+checked_vec3!(Unit3, |x| (0.0..=1.0).contains(&x), "three numbers from 0 to 1 [r, g, b]");
+
+/// A scale: one factor or three; every factor non-zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Scale(DVec3);
+
+impl<'de> Deserialize<'de> for Scale {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = toml::Value::deserialize(d)?;
+        let num = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+        let s = match &v {
+            toml::Value::Array(a) if a.len() == 3 => match (num(&a[0]), num(&a[1]), num(&a[2])) {
+                (Some(x), Some(y), Some(z)) => Some(DVec3::new(x, y, z)),
+                _ => None,
+            },
+            other => num(other).map(DVec3::splat),
+        };
+        match s {
+            Some(s) if s.is_finite() && s.min_element().abs() > 0.0 && s.x * s.y * s.z != 0.0 => Ok(Scale(s)),
+            _ => Err(D::Error::custom("expected a scale: a non-zero number or three non-zero numbers [sx, sy, sz]")),
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------
+// From the file's structure to the scene.
+
+struct Builder<'a> {
+    name: &'a str,
+    text: &'a str,
+    dir: Option<&'a Path>,
+}
+
+impl Builder<'_> {
+    fn err(&self, span: Range<usize>, msg: &str) -> Error {
+        at(self.name, self.text, span, msg)
+    }
+
+    fn build(&self, f: File) -> Result<Loaded, Error> {
+        let (camera, lens) = self.camera(&f.camera)?;
+        let mut materials = BTreeMap::new();
+        for (name, m) in &f.material {
+            materials.insert(name.clone(), self.material(m)?);
+        }
+        let mut scene = Scene {
+            camera,
+            ambient: f.ambient.map_or(DVec3::ZERO, |a| a.0),
+            floor: f.floor.map(|fl| Floor { colour1: fl.colour1.0, colour2: fl.colour2.0 }),
+            ..Scene::default()
+        };
+        if let Some(sky) = &f.sky {
+            scene.sky = self.sky(sky)?;
+        }
+        let mut object_models = Vec::new();
+        for o in &f.object {
+            let material = match &o.get_ref().material {
+                None => super::obj::default_material(),
+                Some(m) => *materials.get(m.get_ref()).ok_or_else(|| {
+                    let known: Vec<&str> = materials.keys().map(String::as_str).collect();
+                    self.err(m.span(), &format!("unknown material \"{}\"; materials defined: {}", m.get_ref(), if known.is_empty() { "none".to_owned() } else { known.join(", ") }))
+                })?,
+            };
+            let model = match &o.get_ref().model {
+                None => None,
+                Some(m) => Some(self.model_name(m)?),
+            };
+            let before = scene.objects.len();
+            self.object(o, material, &mut scene)?;
+            for _ in before..scene.objects.len() {
+                object_models.push(model.clone());
+            }
+        }
+        for l in &f.light {
+            scene.lamps.push(self.light(l)?);
+        }
+        let mut settings = RenderSettings::default();
+        if let Some(r) = &f.render {
+            let positive = |v: &Option<Spanned<u32>>, max: u32, what: &str| -> Result<Option<u32>, Error> {
+                match v {
+                    Some(s) if *s.get_ref() < 1 || *s.get_ref() > max => {
+                        Err(self.err(s.span(), &format!("expected {what} from 1 to {max}, found {}", s.get_ref())))
+                    }
+                    Some(s) => Ok(Some(*s.get_ref())),
+                    None => Ok(None),
+                }
+            };
+            settings.width = positive(&r.width, 32768, "a width")?;
+            settings.height = positive(&r.height, 32768, "a height")?;
+            settings.spp = positive(&r.spp, 65536, "a number of samples")?;
+            settings.max_depth = match &r.max_depth {
+                Some(s) if *s.get_ref() > 256 => return Err(self.err(s.span(), &format!("expected a depth from 0 to 256, found {}", s.get_ref()))),
+                other => other.as_ref().map(|s| *s.get_ref()),
+            };
+            if let Some(m) = &r.model {
+                settings.model = Some(self.model_name(m)?);
+            }
+            if let Some(s) = &r.shading {
+                settings.shading = Some(Shading::from_name(s.get_ref()).ok_or_else(|| {
+                    self.err(s.span(), &format!("expected a shading ({}), found \"{}\"", Shading::NAMES.join(", "), s.get_ref()))
+                })?);
+            }
+        }
+        if let Some(s) = settings.shading {
+            scene.shading = s;
+        }
+        Ok(Loaded { scene, object_models, settings, lens })
+    }
+
+    fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
+        if rta1::illum::NAMES.contains(&m.get_ref().as_str()) {
+            Ok(m.get_ref().clone())
+        } else {
+            Err(self.err(m.span(), &format!("unknown illumination model \"{}\"; known models: {}", m.get_ref(), rta1::illum::NAMES.join(", "))))
+        }
+    }
+
+    fn camera(&self, c: &Spanned<CameraT>) -> Result<(Camera, Option<Lens>), Error> {
+        let span = c.span();
+        let c = c.get_ref();
+        let thesis = c.eye.is_some() || c.direction.is_some() || c.focal.is_some();
+        let modern = c.position.is_some() || c.look_at.is_some() || c.up.is_some() || c.fov.is_some();
+        let camera = match (thesis, modern) {
+            (true, true) => {
+                let s = c.position.as_ref().map_or(span.clone(), Spanned::span);
+                return Err(self.err(s, "expected either the thesis camera (eye, direction, focal) or position, look_at, up, fov, found keys of both"));
+            }
+            (true, false) => {
+                let need = |what: &str| self.err(span.clone(), &format!("the camera needs the key \"{what}\" (thesis form: eye, direction, focal)"));
+                let eye = c.eye.as_ref().ok_or_else(|| need("eye"))?.get_ref().0;
+                let dir = c.direction.as_ref().ok_or_else(|| need("direction"))?;
+                let focal = c.focal.ok_or_else(|| need("focal"))?.0;
+                if dir.get_ref().0 == DVec3::ZERO {
+                    return Err(self.err(dir.span(), "expected a non-zero view direction, found [0, 0, 0]"));
+                }
+                Camera::thesis(eye, dir.get_ref().0, focal)
+            }
+            (false, _) => {
+                let need = |what: &str| self.err(span.clone(), &format!("the camera needs the key \"{what}\" (position, look_at, fov; up is optional)"));
+                let eye = c.position.as_ref().ok_or_else(|| need("position"))?.get_ref().0;
+                let look = c.look_at.as_ref().ok_or_else(|| need("look_at"))?;
+                let fov = c.fov.as_ref().ok_or_else(|| need("fov"))?;
+                let f = *fov.get_ref();
+                if !(f > 0.0 && f < 180.0) {
+                    return Err(self.err(fov.span(), &format!("expected a vertical field of view in degrees, between 0 and 180, found {f}")));
+                }
+                let dir = look.get_ref().0 - eye;
+                if dir == DVec3::ZERO || !dir.is_finite() {
+                    return Err(self.err(look.span(), "expected a look_at point different from the position"));
+                }
+                let focal = 0.5 / (0.5 * f.to_radians()).tan();
+                match &c.up {
+                    None => Camera::thesis(eye, dir, focal),
+                    Some(up) => {
+                        let d = dir.normalize();
+                        let u = d.cross(up.get_ref().0);
+                        if !(u.length() > 1e-9) {
+                            return Err(self.err(up.span(), "expected an up vector not parallel to the view direction"));
+                        }
+                        let u = u.normalize();
+                        Camera { eye, dir: d, u, v: u.cross(d).normalize(), focal }
+                    }
+                }
+            }
+        };
+        let lens = match (c.aperture, c.focus_distance) {
+            (None, None) => None,
+            (a, fd) => Some(Lens { aperture: a.map_or(0.0, |a| a.0), focus_distance: fd.map_or(camera.focal, |f| f.0) }),
+        };
+        Ok((camera, lens))
+    }
+
+    fn sky(&self, s: &Spanned<SkyT>) -> Result<Sky, Error> {
+        let span = s.span();
+        let s = s.get_ref();
+        let kind = s.kind.as_ref().map_or("gradient", |k| k.get_ref().as_str());
+        match kind {
+            "gradient" => {
+                if let Some(c) = &s.colour {
+                    return Err(self.err(c.span(), "a gradient sky takes horizon and zenith, not colour"));
+                }
+                let need = |w: &str| self.err(span.clone(), &format!("a gradient sky needs the key \"{w}\""));
+                Ok(Sky { horizon: s.horizon.ok_or_else(|| need("horizon"))?.0, zenith: s.zenith.ok_or_else(|| need("zenith"))?.0 })
+            }
+            "constant" => {
+                if s.horizon.is_some() || s.zenith.is_some() {
+                    return Err(self.err(span, "a constant sky takes colour, not horizon or zenith"));
+                }
+                let c = s.colour.as_ref().ok_or_else(|| self.err(span.clone(), "a constant sky needs the key \"colour\""))?.get_ref().0;
+                Ok(Sky { horizon: c, zenith: c })
+            }
+            other => {
+                let k = s.kind.as_ref().map_or(span, Spanned::span);
+                Err(self.err(k, &format!("expected a sky kind (gradient, constant), found \"{other}\"")))
+            }
+        }
+    }
+
+    fn material(&self, m: &Spanned<MaterialT>) -> Result<Material, Error> {
+        let span = m.span();
+        let m = m.get_ref();
+        let colour = m.colour.map_or(DVec3::splat(0.8), |c| c.0);
+        let kind = m.surface.as_ref().map_or("diffuse", |s| s.get_ref().as_str());
+        let surface = match kind {
+            "diffuse" => Surface::Diffuse,
+            "mirror" => Surface::Mirror,
+            "highlight" => Surface::Highlight,
+            "mixed" => {
+                let need = |w: &str| self.err(span.clone(), &format!("a mixed surface needs the key \"{w}\""));
+                let ks = m.ks.as_ref().ok_or_else(|| need("ks"))?;
+                let kd = m.kd.as_ref().ok_or_else(|| need("kd"))?;
+                let (a, b) = (ks.get_ref().0, kd.get_ref().0);
+                if (a + b - 1.0).abs() > 1e-6 {
+                    return Err(self.err(kd.span(), &format!("expected kd with ks + kd = 1 for a mixed surface (ks is {a}), found {b}")));
+                }
+                Surface::Mixed { ks: a, kd: b }
+            }
+            "transparent" => Surface::Transparent {
+                ior: m.ior.ok_or_else(|| self.err(span.clone(), "a transparent surface needs the key \"ior\""))?.0,
+            },
+            other => {
+                let s = m.surface.as_ref().map_or(span, Spanned::span);
+                return Err(self.err(s, &format!("expected a surface type ({}), found \"{other}\"", SURFACES.join(", "))));
+            }
+        };
+        let distribution = match &m.distribution {
+            None => None,
+            Some(d) => Some(Distribution::from_name(d.get_ref()).ok_or_else(|| {
+                self.err(d.span(), &format!("expected a distribution ({}), found \"{}\"", Distribution::NAMES.join(", "), d.get_ref()))
+            })?),
+        };
+        let params = Params {
+            kd: m.kd.as_ref().map(|k| k.get_ref().0),
+            ks: m.ks.as_ref().map(|k| k.get_ref().0),
+            shininess: m.shininess.map(|s| s.0),
+            roughness: m.roughness.map(|s| s.0),
+            distribution,
+            ior: m.ior.map(|s| s.0),
+            f0: m.f0.map(|s| s.0),
+            absorption: m.absorption.map(|s| s.0),
+            emission: m.emission.map(|s| s.0),
+        };
+        Ok(Material { colour, surface, params, ..Material::default() })
+    }
+
+    fn object(&self, o: &Spanned<ObjectT>, material: Material, scene: &mut Scene) -> Result<(), Error> {
+        let span = o.span();
+        let o = o.get_ref();
+        let (kind, kind_span) = match (&o.kind, &o.mesh) {
+            (Some(k), _) => (k.get_ref().as_str(), k.span()),
+            (None, Some(m)) => ("mesh", m.span()),
+            (None, None) => {
+                let kinds: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
+                return Err(self.err(span, &format!("an object needs the key \"kind\" ({}) or \"mesh\"", kinds.join(", "))));
+            }
+        };
+        let Some(allowed) = kind_keys(kind) else {
+            let kinds: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
+            return Err(self.err(kind_span, &format!("expected an object kind ({}), found \"{kind}\"", kinds.join(", "))));
+        };
+        // Keys of other kinds are errors, with the keys this kind allows.
+        let present: [(&str, Option<Range<usize>>); 13] = [
+            ("centre", o.centre.as_ref().map(Spanned::span)),
+            ("radius", o.radius.as_ref().map(Spanned::span)),
+            ("radii", o.radii.as_ref().map(Spanned::span)),
+            ("point", o.point.as_ref().map(Spanned::span)),
+            ("normal", o.normal.as_ref().map(Spanned::span)),
+            ("z_min", o.z_min.as_ref().map(Spanned::span)),
+            ("z_max", o.z_max.as_ref().map(Spanned::span)),
+            ("caps", o.caps.as_ref().map(Spanned::span)),
+            ("mesh", o.mesh.as_ref().map(Spanned::span)),
+            ("up", o.up.as_ref().map(Spanned::span)),
+            ("translate", o.translate.as_ref().map(Spanned::span)),
+            ("rotate", o.rotate.as_ref().map(Spanned::span)),
+            ("scale", o.scale.as_ref().map(Spanned::span)),
+        ];
+        for (key, s) in &present {
+            if let Some(s) = s {
+                if !allowed.contains(key) {
+                    return Err(self.err(
+                        s.clone(),
+                        &format!("the key \"{key}\" does not belong to a {kind}; allowed keys for a {kind}: kind, material, model, {}", allowed.join(", ")),
+                    ));
+                }
+            }
+        }
+        let need = |key: &str| self.err(span.clone(), &format!("a {kind} needs the key \"{key}\""));
+        let shape = match kind {
+            "sphere" => Primitive::Sphere(Sphere {
+                centre: o.centre.as_ref().ok_or_else(|| need("centre"))?.get_ref().0,
+                radius: o.radius.as_ref().ok_or_else(|| need("radius"))?.get_ref().0,
+            }),
+            "ellipsoid" => Primitive::Ellipsoid(Ellipsoid {
+                centre: o.centre.as_ref().ok_or_else(|| need("centre"))?.get_ref().0,
+                radii: o.radii.as_ref().ok_or_else(|| need("radii"))?.get_ref().0,
+            }),
+            "cylinder" => {
+                let centre = o.centre.as_ref().ok_or_else(|| need("centre"))?.get_ref().0;
+                let radius = o.radius.as_ref().ok_or_else(|| need("radius"))?.get_ref().0;
+                match (&o.z_min, &o.z_max) {
+                    (None, None) => {
+                        if let Some(c) = &o.caps {
+                            return Err(self.err(c.span(), "an infinite cylinder has no caps; give z_min and z_max for a finite one"));
+                        }
+                        Primitive::Cylinder(Cylinder { centre, radius })
+                    }
+                    (Some(a), Some(b)) => {
+                        let (z0, z1) = (*a.get_ref(), *b.get_ref());
+                        if !(z0.is_finite() && z1.is_finite() && z0 < z1) {
+                            return Err(self.err(b.span(), &format!("expected z_max greater than z_min ({z0}), found {z1}")));
+                        }
+                        let caps = o.caps.as_ref().is_none_or(|c| *c.get_ref());
+                        Primitive::CappedCylinder(CappedCylinder { centre, radius, z0, z1, caps })
+                    }
+                    _ => return Err(self.err(span, "a finite cylinder needs both z_min and z_max (or neither, for the thesis's infinite one)")),
+                }
+            }
+            "plane" => {
+                let point = o.point.as_ref().ok_or_else(|| need("point"))?.get_ref().0;
+                let n = o.normal.as_ref().ok_or_else(|| need("normal"))?;
+                let normal = n.get_ref().0.try_normalize().ok_or_else(|| self.err(n.span(), "expected a non-zero normal"))?;
+                Primitive::Plane(Plane { point, normal })
+            }
+            _ => return self.mesh(o, span, material, scene),
+        };
+        scene.objects.push(Object { shape, material, ..Object::default() });
+        Ok(())
+    }
+
+    fn mesh(&self, o: &ObjectT, span: Range<usize>, material: Material, scene: &mut Scene) -> Result<(), Error> {
+        let file = o.mesh.as_ref().ok_or_else(|| self.err(span.clone(), "a mesh needs the key \"mesh\" (a .obj, .gltf or .glb file)"))?;
+        let Some(dir) = self.dir else {
+            return Err(self.err(file.span(), "mesh files cannot be read here (no directory for the scene)"));
+        };
+        let path: PathBuf = dir.join(file.get_ref());
+        let mut imported = super::load_mesh_file(&path).map_err(|e| self.err(file.span(), &format!("in mesh \"{}\": {e}", file.get_ref())))?;
+        let y_up = match &o.up {
+            None => true,
+            Some(u) => match u.get_ref().as_str() {
+                "y" => true,
+                "z" => false,
+                other => return Err(self.err(u.span(), &format!("expected the file's up axis (\"y\" or \"z\"), found \"{other}\""))),
+            },
+        };
+        let t = o.translate.as_ref().map_or(DVec3::ZERO, |t| t.get_ref().0);
+        let r = o.rotate.as_ref().map_or(DVec3::ZERO, |r| r.get_ref().0);
+        let s = o.scale.as_ref().map_or(DVec3::ONE, |s| s.get_ref().0);
+        let rot = DMat4::from_euler(EulerRot::ZYX, r.z.to_radians(), r.y.to_radians(), r.x.to_radians());
+        let up = if y_up { y_up_to_z_up() } else { DMat4::IDENTITY };
+        imported.transform(&(DMat4::from_translation(t) * rot * DMat4::from_scale(s) * up));
+        // An object's material replaces the file's own; without one the file's are kept.
+        if o.material.is_some() {
+            for p in &mut imported.parts {
+                p.material = material;
+            }
+        }
+        imported.cameras.clear();
+        imported.lamps.clear();
+        if imported.add_to(scene) == 0 {
+            return Err(self.err(file.span(), &format!("mesh \"{}\" has no triangles", file.get_ref())));
+        }
+        Ok(())
+    }
+
+    fn light(&self, l: &Spanned<LightT>) -> Result<Lamp, Error> {
+        let span = l.span();
+        let l = l.get_ref();
+        let kind = l.kind.as_ref().map_or("point", |k| k.get_ref().as_str());
+        let colour = l.intensity.0;
+        let need = |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
+        let refuse = |s: Option<Range<usize>>, w: &str| match s {
+            Some(s) => Err(self.err(s, &format!("a {kind} light does not take the key \"{w}\""))),
+            None => Ok(()),
+        };
+        match kind {
+            "point" | "sphere" => {
+                refuse(l.direction.as_ref().map(Spanned::span), "direction")?;
+                let radius = l.radius.as_ref().map_or(0.0, |r| r.get_ref().0);
+                if kind == "point" {
+                    if let Some(r) = &l.radius {
+                        if r.get_ref().0 > 0.0 {
+                            return Err(self.err(r.span(), "a point light has no radius; use kind = \"sphere\""));
+                        }
+                    }
+                } else if !(radius > 0.0) {
+                    return Err(need("radius"));
+                }
+                Ok(Lamp { position: l.position.as_ref().ok_or_else(|| need("position"))?.get_ref().0, colour, radius, ..Lamp::default() })
+            }
+            "directional" => {
+                refuse(l.position.as_ref().map(Spanned::span), "position")?;
+                refuse(l.radius.as_ref().map(Spanned::span), "radius")?;
+                let d = l.direction.as_ref().ok_or_else(|| need("direction"))?;
+                let dir = d.get_ref().0.try_normalize().ok_or_else(|| self.err(d.span(), "expected a non-zero direction"))?;
+                Ok(Lamp { position: -DIRECTIONAL_DISTANCE * dir, colour: colour * DIRECTIONAL_DISTANCE * DIRECTIONAL_DISTANCE, ..Lamp::default() })
+            }
+            other => {
+                let k = l.kind.as_ref().map_or(span, Spanned::span);
+                Err(self.err(k, &format!("expected a light kind (point, sphere, directional), found \"{other}\"")))
+            }
+        }
+    }
+}
+
+/// A directional light is a lamp this far away against its direction, its intensity
+/// multiplied by the square of the distance: over a scene of size `s` its direction
+/// varies by `s/D` radians and its irradiance by `2s/D`, both below 1e-4 for `s ≤ 100`.
+pub const DIRECTIONAL_DISTANCE: f64 = 1e6;
+
+// ---------------------------------------------------------------------------------
+// Writing.
+
+/// Writes `scene` as TOML; [`parse`] reads it back to the same scene. Meshes cannot be
+/// written (they live in their own files): an error names the first mesh object.
+pub fn write(scene: &Scene) -> Result<String, String> {
+    let v = |d: DVec3| format!("[{:?}, {:?}, {:?}]", d.x, d.y, d.z);
+    let mut out = String::new();
+    let c = &scene.camera;
+    let _ = writeln!(out, "ambient = {}\n", v(scene.ambient));
+    let _ = writeln!(out, "[camera]\neye = {}\ndirection = {}\nfocal = {:?}\n", v(c.eye), v(direction_for(c)), c.focal);
+    let _ = writeln!(out, "[sky]\nkind = \"gradient\"\nhorizon = {}\nzenith = {}\n", v(scene.sky.horizon), v(scene.sky.zenith));
+    if let Some(f) = &scene.floor {
+        let _ = writeln!(out, "[floor]\ncolour1 = {}\ncolour2 = {}\n", v(f.colour1), v(f.colour2));
+    }
+    // One named material per distinct material, in order of first use.
+    let mut mats: Vec<Material> = Vec::new();
+    for o in &scene.objects {
+        if !mats.contains(&o.material) {
+            mats.push(o.material);
+        }
+    }
+    for (i, m) in mats.iter().enumerate() {
+        let _ = writeln!(out, "[material.m{}]\ncolour = {}\nsurface = \"{}\"", i + 1, v(m.colour), SURFACES[m.surface.type_number() as usize]);
+        match m.surface {
+            Surface::Mixed { ks, kd } => {
+                let _ = writeln!(out, "ks = {ks:?}\nkd = {kd:?}");
+            }
+            Surface::Transparent { ior } => {
+                let _ = writeln!(out, "ior = {ior:?}");
+            }
+            _ => {}
+        }
+        let p = &m.params;
+        if *p != Params::default() {
+            if !matches!(m.surface, Surface::Mixed { .. }) {
+                if let Some(x) = p.kd {
+                    let _ = writeln!(out, "kd = {x:?}");
+                }
+                if let Some(x) = p.ks {
+                    let _ = writeln!(out, "ks = {x:?}");
+                }
+            }
+            if !matches!(m.surface, Surface::Transparent { .. }) {
+                if let Some(x) = p.ior {
+                    let _ = writeln!(out, "ior = {x:?}");
+                }
+            }
+            for (k, x) in [("shininess", p.shininess), ("roughness", p.roughness)] {
+                if let Some(x) = x {
+                    let _ = writeln!(out, "{k} = {x:?}");
+                }
+            }
+            if let Some(d) = p.distribution {
+                let _ = writeln!(out, "distribution = \"{}\"", d.name());
+            }
+            for (k, x) in [("f0", p.f0), ("absorption", p.absorption), ("emission", p.emission)] {
+                if let Some(x) = x {
+                    let _ = writeln!(out, "{k} = {}", v(x));
+                }
+            }
+        }
+        out.push('\n');
+    }
+    for (n, o) in scene.objects.iter().enumerate() {
+        let mi = mats.iter().position(|m| *m == o.material).map_or(0, |i| i + 1);
+        let _ = writeln!(out, "[[object]]");
+        match o.shape {
+            Primitive::Sphere(s) => {
+                let _ = writeln!(out, "kind = \"sphere\"\ncentre = {}\nradius = {:?}", v(s.centre), s.radius);
+            }
+            Primitive::Ellipsoid(e) => {
+                let _ = writeln!(out, "kind = \"ellipsoid\"\ncentre = {}\nradii = {}", v(e.centre), v(e.radii));
+            }
+            Primitive::Cylinder(c) => {
+                let _ = writeln!(out, "kind = \"cylinder\"\ncentre = {}\nradius = {:?}", v(c.centre), c.radius);
+            }
+            Primitive::CappedCylinder(c) => {
+                let _ = writeln!(
+                    out,
+                    "kind = \"cylinder\"\ncentre = {}\nradius = {:?}\nz_min = {:?}\nz_max = {:?}\ncaps = {}",
+                    v(c.centre),
+                    c.radius,
+                    c.z0,
+                    c.z1,
+                    c.caps
+                );
+            }
+            Primitive::Plane(p) => {
+                let _ = writeln!(out, "kind = \"plane\"\npoint = {}\nnormal = {}", v(p.point), v(p.normal));
+            }
+            Primitive::Mesh(_) => return Err(format!("object {n} is a mesh, which a scene file refers to but cannot hold")),
+        }
+        let _ = writeln!(out, "material = \"m{mi}\"\n");
+    }
+    for l in &scene.lamps {
+        let kind = if l.radius > 0.0 { "sphere" } else { "point" };
+        let _ = writeln!(out, "[[light]]\nkind = \"{kind}\"\nposition = {}\nintensity = {}", v(l.position), v(l.colour));
+        if l.radius > 0.0 {
+            let _ = writeln!(out, "radius = {:?}", l.radius);
+        }
+        out.push('\n');
+    }
+    Ok(out.trim_end().to_owned() + "\n")
+}
+
+/// A view direction that gives back exactly `c` through [`Camera::thesis`]: the camera
+/// keeps its direction normalized, and normalizing again may move it by an ULP, so
+/// nearby scalings are tried (the stored one first).
+fn direction_for(c: &Camera) -> DVec3 {
+    let mut k = 1.0f64;
+    for _ in 0..64 {
+        for w in [c.dir * k, c.dir / k] {
+            if Camera::thesis(c.eye, w, c.focal) == *c {
+                return w;
+            }
+        }
+        k = f64::from_bits(k.to_bits() + 1);
+    }
+    for m in [2.0, 3.0, 5.0, 7.0, 10.0, 0.3, 0.7] {
+        if Camera::thesis(c.eye, c.dir * m, c.focal) == *c {
+            return c.dir * m;
+        }
+    }
+    c.dir
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locations_count_lines_and_characters_from_one() {
+        assert_eq!(location("ab\ncdé f", 0), (1, 1));
+        assert_eq!(location("ab\ncdé f", 3), (2, 1));
+        assert_eq!(location("ab\ncdé f", 7), (2, 4));
+    }
+}
