@@ -127,7 +127,11 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
 fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
     let s = scene::load(Some(input))?;
     let text = match output.extension().and_then(|e| e.to_str()) {
-        Some("toml") => scene::toml_file::write(&s).map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?,
+        Some("toml") => {
+            let body = scene::toml_file::write(&s).map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?;
+            let file = input.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
+            format!("# {file}, converted by `rta convert`. Format: scenes/README.md.\n{body}")
+        }
         Some("rta") => scene::rta_file::write(&s),
         _ => return Err(Error::Input(format!("{}: unknown output format; known: .toml, .rta", output.display()))),
     };

@@ -93,10 +93,14 @@ pub fn intersect(r: &RayShear, p0: DVec3, p1: DVec3, p2: DVec3, t_max: f64) -> O
     }
     let (az, bz, cz) = (a.z * sz, b.z * sz, c.z * sz);
     let t_scaled = e0 * az + e1 * bz + e2 * cz;
-    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+    // Early rejection without the division, with a margin of a few ULPs so that it
+    // never rejects a t that rounds to exactly t_max (ties are decided by index, and
+    // must be seen); the exact test on t follows.
+    let bound = t_max * det * (1.0 + 4.0 * f64::EPSILON);
+    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < bound) {
         return None;
     }
-    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > bound) {
         return None;
     }
     let inv = 1.0 / det;

@@ -62,6 +62,11 @@ pub fn parse(name: &str, bytes: &[u8], mtl: impl Fn(&Path) -> tobj::MTLLoadResul
     Ok(Imported { parts, ..Imported::default() })
 }
 
+/// A material-library loader that finds none (for OBJ text read without files).
+pub fn no_materials(_: &Path) -> tobj::MTLLoadResult {
+    Err(tobj::LoadError::OpenFileFailed)
+}
+
 /// The material of faces without one: diffuse grey 0.8.
 pub fn default_material() -> Material {
     Material { colour: DVec3::splat(0.8), surface: Surface::Diffuse, ..Material::default() }

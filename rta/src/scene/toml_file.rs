@@ -120,8 +120,30 @@ fn rephrase(msg: &str) -> String {
             return format!("unknown key \"{key}\"; no keys are allowed here");
         }
     }
+    if msg.starts_with("invalid type: ") {
+        let expected = msg.split_once(", expected ").map_or("", |(_, e)| e);
+        let expected = match expected {
+            "f64" | "f32" => "a number",
+            "u32" | "u64" | "i64" => "a whole number",
+            "a boolean" => "true or false",
+            "a string" => "a string in quotes",
+            e => e,
+        };
+        return format!("expected {expected}, found {}", found_of(msg));
+    }
     if let Some(rest) = msg.strip_prefix("missing field `") {
         return format!("missing key \"{}\"", rest.trim_end_matches('`'));
+    }
+    msg.to_owned()
+}
+
+/// What serde says it found, from "invalid type: X, expected Y" or "invalid length N, …".
+fn found_of(msg: &str) -> String {
+    if let Some(rest) = msg.strip_prefix("invalid type: ") {
+        return rest.split_once(", expected").map_or(rest, |(f, _)| f).to_owned();
+    }
+    if let Some(rest) = msg.strip_prefix("invalid length ") {
+        return format!("an array of {}", rest.split_once(',').map_or(rest, |(n, _)| n));
     }
     msg.to_owned()
 }
@@ -283,7 +305,7 @@ macro_rules! checked_vec3 {
         impl<'de> Deserialize<'de> for $name {
             fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
                 let v = <[f64; 3]>::deserialize(d)
-                    .map_err(|e| D::Error::custom(format!(concat!("expected ", $phrase, ": {}"), e)))?;
+                    .map_err(|e| D::Error::custom(format!(concat!("expected ", $phrase, ", found {}"), found_of(&e.to_string()))))?;
                 let ok: fn(f64) -> bool = $ok;
                 match v.iter().find(|x| !(x.is_finite() && ok(**x))) {
                     None => Ok($name(DVec3::from_array(v))),
@@ -527,13 +549,16 @@ impl Builder<'_> {
                 self.err(d.span(), &format!("expected a distribution ({}), found \"{}\"", Distribution::NAMES.join(", "), d.get_ref()))
             })?),
         };
+        // What the surface type holds (ks, kd of a mixed surface; η of a transparent one)
+        // is not repeated in the parameters.
+        let mixed = matches!(surface, Surface::Mixed { .. });
         let params = Params {
-            kd: m.kd.as_ref().map(|k| k.get_ref().0),
-            ks: m.ks.as_ref().map(|k| k.get_ref().0),
+            kd: m.kd.as_ref().filter(|_| !mixed).map(|k| k.get_ref().0),
+            ks: m.ks.as_ref().filter(|_| !mixed).map(|k| k.get_ref().0),
             shininess: m.shininess.map(|s| s.0),
             roughness: m.roughness.map(|s| s.0),
             distribution,
-            ior: m.ior.map(|s| s.0),
+            ior: m.ior.filter(|_| !surface.is_transparent()).map(|s| s.0),
             f0: m.f0.map(|s| s.0),
             absorption: m.absorption.map(|s| s.0),
             emission: m.emission.map(|s| s.0),
