@@ -3,7 +3,7 @@
 //! from the origin, and the BVH against the brute-force loop. Each test prints its
 //! figure and asserts the threshold.
 
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::needless_update)]
 
 use glam::DVec3;
 use rta::render::{render, Settings};

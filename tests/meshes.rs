@@ -2,7 +2,7 @@
 //! trimesh), automatic framing, mesh objects in TOML scenes, loader errors, and the
 //! thesis §3.5.5–3.5.6 comparison of flat, Gouraud and Phong shading.
 
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::needless_update)]
 
 use crate::hard_cases_mesh::icosphere;
 use glam::DVec3;
@@ -190,7 +190,7 @@ fn loader_errors_point_at_the_input() {
     let gltf = tmp("bad-index.gltf");
     std::fs::write(&gltf, r#"{"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 3}], "meshes": []}"#).unwrap();
     let e = rta::scene::load(Some(&gltf)).unwrap_err().to_string();
-    assert_eq!(e, format!("{}: nodes[0].mesh: Index out of range", gltf.display()));
+    assert_eq!(e, format!("{}: nodes[0].mesh: Index out of bounds", gltf.display()));
     // Random bytes never panic the loaders (what a fuzzer would feed them).
     let mut rng = rta1::sampling::Rng::for_pixel(3, 0);
     for n in 0..2000 {

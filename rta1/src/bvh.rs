@@ -208,10 +208,8 @@ impl Bvh {
     ) -> Option<(f64, u64)> {
         let mut best: Option<(f64, u64)> = None;
         let mut limit = t_max;
-        let Some(root) = self.nodes.first() else { return None };
-        if ray.enter(&root.bounds, limit).is_none() {
-            return None;
-        }
+        let root = self.nodes.first()?;
+        ray.enter(&root.bounds, limit)?;
         let mut stack = [0u32; 128];
         let mut sp = 0usize;
         let mut at = 0usize;
@@ -426,7 +424,7 @@ fn split(refs: &mut [Ref], bounds: &Aabb) -> Option<usize> {
     let area = bounds.half_area();
     let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins left of the plane)
     for axis in 0..3 {
-        if !(extent[axis] > 0.0) {
+        if extent[axis].partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
             continue;
         }
         let scale = BINS as f64 / extent[axis];

@@ -116,7 +116,7 @@ pub fn intersect(r: &RayShear, p0: DVec3, p1: DVec3, p2: DVec3, t_max: f64) -> O
     let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
     let max_e = e0.abs().max(e1.abs()).max(e2.abs());
     let delta_t = 3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
-    if !(t > delta_t) || t > t_max {
+    if t.is_nan() || t <= delta_t || t > t_max {
         return None;
     }
     Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })

@@ -193,7 +193,7 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
         _ => return Ok(None),
     };
     let normals = normals.filter(|n| n.len() == positions.len());
-    Ok(Some(Part { name: format!("{at}"), positions, triangles, normals, material: material(&prim.material()) }))
+    Ok(Some(Part { name: at.to_string(), positions, triangles, normals, material: material(&prim.material()) }))
 }
 
 /// The thesis material for a glTF material (see the module docs).
