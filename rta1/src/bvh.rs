@@ -97,12 +97,55 @@ impl Aabb {
 
 /// A node: its box, and either two children (`count == 0`: left child at the next
 /// index, right child at `start`) or a leaf of `count` primitives from `start` in the
-/// primitive order.
+/// primitive order. The box is stored in `f32`, rounded outward, so that it still
+/// contains the `f64` box (32 bytes a node instead of 56).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Node {
-    bounds: Aabb,
+    min: [f32; 3],
+    max: [f32; 3],
     start: u32,
     count: u32,
+}
+
+impl Node {
+    fn new(b: &Aabb, start: u32, count: u32) -> Node {
+        Node { min: b.min.to_array().map(down), max: b.max.to_array().map(up), start, count }
+    }
+
+    #[inline]
+    fn bounds(&self) -> Aabb {
+        Aabb { min: DVec3::from_array(self.min.map(f64::from)), max: DVec3::from_array(self.max.map(f64::from)) }
+    }
+}
+
+/// The largest `f32` not above `x`.
+fn down(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        step(f, false)
+    } else {
+        f
+    }
+}
+
+/// The smallest `f32` not below `x`.
+fn up(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x {
+        step(f, true)
+    } else {
+        f
+    }
+}
+
+/// The next `f32` above (`up`) or below a finite `f`.
+fn step(f: f32, up: bool) -> f32 {
+    if f == 0.0 {
+        let tiny = f32::from_bits(1);
+        return if up { tiny } else { -tiny };
+    }
+    let b = f.to_bits();
+    f32::from_bits(if (f > 0.0) == up { b + 1 } else { b - 1 })
 }
 
 /// A bounding volume hierarchy over primitives numbered `0..n`.
@@ -134,17 +177,30 @@ impl SlabRay {
     /// Entry distance into `b` if the ray meets it within `[0, t_max]` (Ize's robust test).
     #[inline]
     pub fn enter(&self, b: &Aabb, t_max: f64) -> Option<f64> {
-        let mut t0 = 0.0f64;
-        let mut t1 = t_max;
-        for k in 0..3 {
-            let (near, far) = if self.neg[k] { (b.max[k], b.min[k]) } else { (b.min[k], b.max[k]) };
-            let tn = (near - self.origin[k]) * self.inv[k];
-            let tf = (far - self.origin[k]) * self.inv[k] * ROBUST;
-            // NaN (origin on the plane, direction 0) is ignored by max/min.
-            t0 = t0.max(tn);
-            t1 = t1.min(tf);
-        }
+        self.enter_arrays(b.min.to_array(), b.max.to_array(), t_max)
+    }
+
+    /// [`SlabRay::enter`] on a box given by its corners, one axis after the other
+    /// (written out: indexing a vector by a variable axis costs a branch per access).
+    #[inline(always)]
+    fn enter_arrays(&self, lo: [f64; 3], hi: [f64; 3], t_max: f64) -> Option<f64> {
+        let slab = |k: usize, o: f64, inv: f64| {
+            let (near, far) = if self.neg[k] { (hi[k], lo[k]) } else { (lo[k], hi[k]) };
+            ((near - o) * inv, (far - o) * inv * ROBUST)
+        };
+        let (nx, fx) = slab(0, self.origin.x, self.inv.x);
+        let (ny, fy) = slab(1, self.origin.y, self.inv.y);
+        let (nz, fz) = slab(2, self.origin.z, self.inv.z);
+        // NaN (origin on the plane, direction 0) is ignored by max/min.
+        let t0 = 0.0f64.max(nx).max(ny).max(nz);
+        let t1 = t_max.min(fx).min(fy).min(fz);
         (t0 <= t1).then_some(t0)
+    }
+
+    /// [`SlabRay::enter`] on a node's `f32` box.
+    #[inline(always)]
+    fn enter_node(&self, n: &Node, t_max: f64) -> Option<f64> {
+        self.enter_arrays(n.min.map(f64::from), n.max.map(f64::from), t_max)
     }
 }
 
@@ -195,7 +251,7 @@ impl Bvh {
 
     /// The box of everything.
     pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, |n| n.bounds)
+        self.nodes.first().map_or(Aabb::EMPTY, Node::bounds)
     }
 
     /// The nearest hit: `hit(prim, t_limit)` returns the primitive's nearest hit with
@@ -209,7 +265,7 @@ impl Bvh {
         let mut best: Option<(f64, u64)> = None;
         let mut limit = t_max;
         let root = self.nodes.first()?;
-        ray.enter(&root.bounds, limit)?;
+        ray.enter_node(root, limit)?;
         let mut stack = [0u32; 128];
         let mut sp = 0usize;
         let mut at = 0usize;
@@ -232,8 +288,8 @@ impl Bvh {
             } else {
                 let (l, r) = (at + 1, node.start as usize);
                 let lim = prune_limit(limit);
-                let tl = ray.enter(&self.nodes[l].bounds, lim);
-                let tr = ray.enter(&self.nodes[r].bounds, lim);
+                let tl = ray.enter_node(&self.nodes[l], lim);
+                let tr = ray.enter_node(&self.nodes[r], lim);
                 match (tl, tr) {
                     (Some(a), Some(b)) => {
                         let (near, far) = if b < a { (r, l) } else { (l, r) };
@@ -270,7 +326,7 @@ impl Bvh {
                 }
                 sp -= 1;
                 let n = stack[sp] as usize;
-                if ray.enter(&self.nodes[n].bounds, prune_limit(limit)).is_some() {
+                if ray.enter_node(&self.nodes[n], prune_limit(limit)).is_some() {
                     at = n;
                     break;
                 }
@@ -287,7 +343,7 @@ impl Bvh {
         hit: &mut impl FnMut(u32, f64) -> Option<(f64, u64)>,
     ) -> Option<(f64, u64)> {
         let n = &self.nodes[node];
-        ray.enter(&n.bounds, prune_limit(t_max))?;
+        ray.enter_node(n, prune_limit(t_max))?;
         if n.count > 0 {
             let s = n.start as usize;
             let mut best = None;
@@ -315,7 +371,7 @@ impl Bvh {
     pub fn any(&self, ray: &SlabRay, t_max: f64, mut f: impl FnMut(u32) -> bool) -> bool {
         let Some(root) = self.nodes.first() else { return false };
         let lim = prune_limit(t_max);
-        if ray.enter(&root.bounds, lim).is_none() {
+        if ray.enter_node(root, lim).is_none() {
             return false;
         }
         let mut stack: Vec<u32> = Vec::new();
@@ -331,8 +387,8 @@ impl Bvh {
                 }
             } else {
                 let (l, r) = (at + 1, node.start as usize);
-                let hl = ray.enter(&self.nodes[l].bounds, lim).is_some();
-                let hr = ray.enter(&self.nodes[r].bounds, lim).is_some();
+                let hl = ray.enter_node(&self.nodes[l], lim).is_some();
+                let hr = ray.enter_node(&self.nodes[r], lim).is_some();
                 match (hl, hr) {
                     (true, true) => {
                         stack.push(r as u32);
@@ -374,34 +430,22 @@ struct Ref {
 }
 
 /// Builds the subtree over `refs` (reordered in place); child and leaf indices in the
-/// result are relative to the start of the returned vector and of `refs`.
+/// result are relative to the start of the returned vector and of `refs`. Large
+/// subtrees build their two halves in parallel and are joined by shifting indices;
+/// small ones are built serially into one vector.
 fn build_node(refs: &mut [Ref]) -> Vec<Node> {
-    let bounds = refs.iter().fold(Aabb::EMPTY, |b, r| b.union(&r.bounds));
-    let n = refs.len();
-    let leaf = || vec![Node { bounds, start: 0, count: n as u32 }];
-    if n <= 1 {
-        return leaf();
+    if refs.len() < PARALLEL_MIN {
+        let mut nodes = Vec::with_capacity(refs.len());
+        build_serial(refs, 0, &mut nodes);
+        return nodes;
     }
-    let mid = match split(refs, &bounds) {
-        Some(mid) => mid,
-        None if n <= MAX_LEAF => return leaf(),
-        None => {
-            // All centroids coincide (or splitting never pays, yet the leaf is too
-            // big): halve by position in a fixed order, which keeps the build
-            // deterministic.
-            refs.sort_unstable_by_key(|r| r.index);
-            n / 2
-        }
-    };
+    let bounds = refs.iter().fold(Aabb::EMPTY, |b, r| b.union(&r.bounds));
+    let mid = split_or_halve(refs, &bounds).unwrap_or(refs.len() / 2);
     let (left, right) = refs.split_at_mut(mid);
-    let (ln, rn) = if n >= PARALLEL_MIN {
-        rayon::join(|| build_node(left), || build_node(right))
-    } else {
-        (build_node(left), build_node(right))
-    };
+    let (ln, rn) = rayon::join(|| build_node(left), || build_node(right));
     let mut nodes = Vec::with_capacity(1 + ln.len() + rn.len());
     let right_at = 1 + ln.len() as u32;
-    nodes.push(Node { bounds, start: right_at, count: 0 });
+    nodes.push(Node::new(&bounds, right_at, 0));
     for node in ln {
         nodes.push(if node.count > 0 { node } else { Node { start: node.start + 1, ..node } });
     }
@@ -415,6 +459,37 @@ fn build_node(refs: &mut [Ref]) -> Vec<Node> {
     nodes
 }
 
+/// Appends the subtree over `refs` (which start at primitive `first`) to `nodes`, with
+/// absolute indices.
+fn build_serial(refs: &mut [Ref], first: u32, nodes: &mut Vec<Node>) {
+    let bounds = refs.iter().fold(Aabb::EMPTY, |b, r| b.union(&r.bounds));
+    let n = refs.len();
+    let Some(mid) = (if n <= 1 { None } else { split_or_halve(refs, &bounds) }) else {
+        nodes.push(Node::new(&bounds, first, n as u32));
+        return;
+    };
+    let at = nodes.len();
+    nodes.push(Node::new(&bounds, 0, 0));
+    let (left, right) = refs.split_at_mut(mid);
+    build_serial(left, first, nodes);
+    nodes[at].start = nodes.len() as u32;
+    build_serial(right, first + mid as u32, nodes);
+}
+
+/// Where to split `refs` (at least 2): the SAH split, or `None` for a leaf; a leaf too
+/// big for [`MAX_LEAF`] whose primitives cannot be separated by their centroids is
+/// halved in index order, which keeps the build deterministic.
+fn split_or_halve(refs: &mut [Ref], bounds: &Aabb) -> Option<usize> {
+    match split(refs, bounds) {
+        Some(mid) => Some(mid),
+        None if refs.len() <= MAX_LEAF => None,
+        None => {
+            refs.sort_unstable_by_key(|r| r.index);
+            Some(refs.len() / 2)
+        }
+    }
+}
+
 /// The best binned-SAH split of `refs`: partitions them and returns the size of the
 /// left part, or `None` when a leaf is cheaper (and allowed) or no split separates them.
 fn split(refs: &mut [Ref], bounds: &Aabb) -> Option<usize> {
@@ -423,10 +498,15 @@ fn split(refs: &mut [Ref], bounds: &Aabb) -> Option<usize> {
     let extent = cb.max - cb.min;
     let area = bounds.half_area();
     let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins left of the plane)
-    for axis in 0..3 {
-        if extent[axis].partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-            continue;
-        }
+    // Bin along the axis of largest centroid extent (Wald 2007).
+    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
+    };
+    if extent[axis] > 0.0 {
         let scale = BINS as f64 / extent[axis];
         let bin_of = |r: &Ref| (((r.centre[axis] - cb.min[axis]) * scale) as usize).min(BINS - 1);
         let mut counts = [0usize; BINS];

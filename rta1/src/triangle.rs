@@ -16,12 +16,14 @@
 //!
 //! **Why it is watertight.** A vertex's translated and sheared coordinates depend only
 //! on the vertex and the ray, so two triangles sharing an edge see the same two
-//! transformed points; the edge function of that edge is evaluated with a
-//! difference-of-products that has the *exact sign* (Kahan's FMA form: the product
-//! `c·d` is split into its rounded value and its exact error, and a zero result is
-//! exact). A ray through a shared edge is therefore inside one triangle or the other —
-//! or both when it lies exactly on the edge — and never slips between them (hard case
-//! T1). A triangle with zero area has `det = 0` and is never hit (T4).
+//! transformed points, and the edge function of that edge is the same two rounded
+//! products subtracted in opposite orders: one triangle's value is exactly the
+//! negation of the other's. An exact zero (the ray through the edge, or a
+//! cancellation) is recomputed with a difference of products that has the exact sign
+//! (Kahan's FMA form), the analogue of the paper's fallback to double precision. A ray
+//! through a shared edge is therefore inside one triangle or the other — or both when
+//! it lies exactly on the edge — and never slips between them (hard case T1). A
+//! triangle with zero area has `det = 0` and is never hit (T4).
 //!
 //! **Distance bound.** `t` is accepted only when it exceeds the bound on its own
 //! rounding error (pbrt-v4 `IntersectTriangle`), so a ray spawned from the triangle
@@ -73,17 +75,16 @@ pub struct TriangleHit {
 /// `0 < t ≤ t_max` (inclusive, so that ties at equal distance are decided by index), or
 /// `None`.
 pub fn intersect(r: &RayShear, p0: DVec3, p1: DVec3, p2: DVec3, t_max: f64) -> Option<TriangleHit> {
-    let [kx, ky, kz] = r.k;
     let [sx, sy, sz] = r.s;
+    let kz = r.k[2];
     let tr = |p: DVec3| {
-        let q = p - r.origin;
-        let z = q[kz];
-        DVec3::new(q[kx] + sx * z, q[ky] + sy * z, z)
+        let q = permute(p - r.origin, kz);
+        DVec3::new(q.x + sx * q.z, q.y + sy * q.z, q.z)
     };
     let (a, b, c) = (tr(p0), tr(p1), tr(p2));
-    let e0 = difference_of_products(b.x, c.y, b.y, c.x);
-    let e1 = difference_of_products(c.x, a.y, c.y, a.x);
-    let e2 = difference_of_products(a.x, b.y, a.y, b.x);
+    let e0 = edge(b.x, c.y, b.y, c.x);
+    let e1 = edge(c.x, a.y, c.y, a.x);
+    let e2 = edge(a.x, b.y, a.y, b.x);
     if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
         return None;
     }
@@ -122,6 +123,32 @@ pub fn intersect(r: &RayShear, p0: DVec3, p1: DVec3, p2: DVec3, t_max: f64) -> O
     Some(TriangleHit { t, b: [e0 * inv, e1 * inv, e2 * inv] })
 }
 
+/// `v` with its axes in the order `kx, ky, kz` (`kz` the ray's dominant axis).
+#[inline]
+fn permute(v: DVec3, kz: usize) -> DVec3 {
+    match kz {
+        0 => DVec3::new(v.y, v.z, v.x),
+        1 => DVec3::new(v.z, v.x, v.y),
+        _ => v,
+    }
+}
+
+/// An edge function `a·b − c·d`. Evaluated plainly it is already consistent between
+/// the two triangles of a shared edge — their products are the same two rounded
+/// numbers subtracted in the opposite order, and rounding is symmetric, so one result
+/// is exactly the negation of the other. Only an exact zero (the ray through the edge,
+/// or a cancellation) is recomputed with the exact-sign difference of products, as
+/// Woop et al. fall back to higher precision.
+#[inline]
+fn edge(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let e = a * b - c * d;
+    if e == 0.0 {
+        difference_of_products(a, b, c, d)
+    } else {
+        e
+    }
+}
+
 /// The point with barycentric weights `b` and the bound on its rounding error
 /// (pbrt-v4: `γ7 · Σ|bi·pi|`, taken as its largest component).
 pub fn point_at(b: [f64; 3], p0: DVec3, p1: DVec3, p2: DVec3) -> (DVec3, f64) {
@@ -147,8 +174,8 @@ pub fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
 
 /// pbrt's `γn = n·ε / (1 − n·ε)` with ε half an ULP of 1: the bound on the relative
 /// error of `n` rounded operations.
-pub fn gamma(n: u32) -> f64 {
-    let e = f64::from(n) * (f64::EPSILON * 0.5);
+pub const fn gamma(n: u32) -> f64 {
+    let e = n as f64 * (f64::EPSILON * 0.5);
     e / (1.0 - e)
 }
 
