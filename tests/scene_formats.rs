@@ -41,14 +41,14 @@ fn every_rta_scene_has_a_toml_twin_that_loads_equal_and_renders_identically() {
     }
     checked.sort();
     println!("twins identical: {checked:?}");
-    assert_eq!(checked, ["default.rta", "pcrt.rta", "sparc.rta"]);
+    assert_eq!(checked, ["default.rta", "mirrors.rta", "pcrt.rta", "sparc.rta"]);
 }
 
 #[test]
 fn the_twins_are_what_rta_convert_writes_today() {
     let dir = std::env::temp_dir().join(format!("rta-convert-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for name in ["default", "sparc", "pcrt"] {
+    for name in ["default", "sparc", "pcrt", "mirrors"] {
         let out = dir.join(format!("{name}.toml"));
         let rta = root().join("scenes").join(format!("{name}.rta"));
         let code = rta::main_with_args(["rta", "convert", rta.to_str().unwrap(), "-o", out.to_str().unwrap()]);

@@ -16,8 +16,11 @@
 //! - [`cli`] — the command line.
 //! - [`scene`] — the scene database and its loaders.
 //! - [`render`] — the main loop.
+//! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
+//!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 
 pub mod cli;
+pub mod display;
 pub mod error;
 pub mod render;
 pub mod scene;
@@ -27,9 +30,9 @@ pub use error::Error;
 use clap::Parser;
 use cli::{Cli, Command, EncodingArg, RenderArgs, ShadingArg};
 use rta1::material::Surface;
-use rta1::scene::{Primitive, Scene};
+use rta1::scene::Scene;
 use rta2::image::Encoding;
-use rta2::store::{FileSink, Format};
+use rta2::store::Format;
 use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -61,8 +64,13 @@ where
 
 /// Carries out a parsed command line.
 pub fn run(cli: &Cli) -> Result<(), Error> {
+    run_with_stdout(cli, &mut std::io::stdout())
+}
+
+/// [`run`], with what `rta render --display terminal` draws going to `stdout`.
+pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
-        Command::Render(args) => render_command(args),
+        Command::Render(args) => render_command(args, stdout),
         Command::Check { scene } => {
             let s = scene::load(Some(scene))?;
             print!("{}", summary(&scene.display().to_string(), &s));
@@ -70,16 +78,13 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
         }
         Command::Convert { scene, output } => convert_command(scene, output),
         Command::Models => {
-            for name in rta1::illum::NAMES {
-                let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
-                println!("{name:<18} {section:<8} {about}");
-            }
+            print!("{}", models_text());
             Ok(())
         }
     }
 }
 
-fn render_command(args: &RenderArgs) -> Result<(), Error> {
+fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     let t0 = Instant::now();
     let loaded = scene::load_full(args.scene.as_deref())?;
     let parse_time = t0.elapsed();
@@ -102,23 +107,39 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         ))
     })?;
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
+    let atmosphere = rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
+    let by_type = surface_models(&args.surface_model)?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
     };
+    let (width, height) = args.size();
+    let width = if args.width.is_none() { file.width.unwrap_or(width) } else { width };
+    let height = if args.height.is_none() { file.height.unwrap_or(height) } else { height };
     let settings = render::Settings {
-        width: args.width.or(file.width).unwrap_or(640),
-        height: args.height.or(file.height).unwrap_or(480),
+        width,
+        height,
         spp: args.spp.or(file.spp).unwrap_or(1),
         max_depth: args.max_depth.or(file.max_depth).unwrap_or(5),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
+        atmosphere,
     };
-    let mut sink = FileSink::new(&args.output, format, encoding);
-    let report = render::render(&scene, model.as_ref(), &settings, &mut sink)?;
+    let mut sink = display::build(args, format, encoding, stdout)?;
+    let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
+    tracer.atmosphere = settings.atmosphere;
+    if by_type.iter().any(Option::is_some) {
+        tracer.object_models = scene
+            .objects
+            .iter()
+            .map(|o| by_type[usize::from(o.material.surface.type_number())].and_then(|name| rta1::illum::create(name).ok()))
+            .collect();
+    }
+    let report = render::render_with(&tracer, &settings, &mut sink)?;
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
+        eprint!("{}", sink.stats_text());
     }
     Ok(())
 }
@@ -138,6 +159,38 @@ fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<
     std::fs::write(output, text).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
 }
 
+/// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).
+fn surface_models(specs: &[String]) -> Result<[Option<&'static str>; 5], Error> {
+    let mut by_type = [None; 5];
+    for spec in specs {
+        let bad = || {
+            Error::Input(format!(
+                "--surface-model \"{spec}\": expected TYPE=NAME with TYPE a .rta surface type 0–4 and NAME one of: {}",
+                rta1::illum::NAMES.join(", ")
+            ))
+        };
+        let (t, name) = spec.split_once('=').ok_or_else(bad)?;
+        let t: usize = t.trim().parse().ok().filter(|t| *t < 5).ok_or_else(bad)?;
+        let name = rta1::illum::NAMES.iter().find(|n| **n == name.trim()).ok_or_else(bad)?;
+        by_type[t] = Some(*name);
+    }
+    Ok(by_type)
+}
+
+/// What `rta models` prints: per model its name, thesis section and description, and
+/// on the next line its parameters with their default values.
+pub fn models_text() -> String {
+    let mut out = String::new();
+    for name in rta1::illum::NAMES {
+        let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
+        let _ = writeln!(out, "{name:<34} {section:<16} {about}");
+        if let Ok(model) = rta1::illum::create(name) {
+            let _ = writeln!(out, "{:<34} parameters: {}", "", model.parameters());
+        }
+    }
+    out
+}
+
 /// The one-screen summary `rta check` prints.
 pub fn summary(name: &str, s: &Scene) -> String {
     let v = |d: glam::DVec3| format!("({}, {}, {})", d.x, d.y, d.z);
@@ -153,13 +206,13 @@ pub fn summary(name: &str, s: &Scene) -> String {
         c.vertical_fov_degrees(),
         if c.uses_fallback_up() { ", looking along the zenith: up is +Y" } else { "" }
     );
-    let count = |f: fn(&Primitive) -> bool| s.objects.iter().filter(|o| f(&o.shape)).count();
+    let count = |kind: &str| s.objects.iter().filter(|o| o.shape.kind() == kind).count();
     let _ = writeln!(
         out,
         "objects   {} cylinders, {} ellipsoids, {} spheres",
-        count(|p| matches!(p, Primitive::Cylinder(_))),
-        count(|p| matches!(p, Primitive::Ellipsoid(_))),
-        count(|p| matches!(p, Primitive::Sphere(_)))
+        count("cylinder"),
+        count("ellipsoid"),
+        count("sphere")
     );
     let by = |f: fn(&Surface) -> bool| s.objects.iter().filter(|o| f(&o.material.surface)).count();
     let _ = writeln!(
@@ -172,13 +225,13 @@ pub fn summary(name: &str, s: &Scene) -> String {
         by(|t| matches!(t, Surface::Transparent { .. }))
     );
     let tris: usize = s.meshes.iter().map(|m| m.triangles().len()).sum();
-    if !s.meshes.is_empty() || count(|p| matches!(p, Primitive::Plane(_) | Primitive::CappedCylinder(_))) > 0 {
+    if !s.meshes.is_empty() || count("plane") + count("finite cylinder") > 0 {
         let _ = writeln!(
             out,
             "          {} meshes ({tris} triangles), {} planes, {} finite cylinders",
-            count(|p| matches!(p, Primitive::Mesh(_))),
-            count(|p| matches!(p, Primitive::Plane(_))),
-            count(|p| matches!(p, Primitive::CappedCylinder(_)))
+            count("mesh"),
+            count("plane"),
+            count("finite cylinder")
         );
     }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());

@@ -94,7 +94,7 @@ pub fn bounds(p: &Primitive, meshes: &[Arc<Mesh>]) -> Option<Aabb> {
             let (lo, hi) = (c.centre * DVec3::new(1.0, 1.0, 0.0) - r, c.centre * DVec3::new(1.0, 1.0, 0.0) + r);
             Some(Aabb { min: DVec3::new(lo.x, lo.y, c.z0), max: DVec3::new(hi.x, hi.y, c.z1) }.padded())
         }
-        Primitive::Mesh(m) => Some(meshes.get(*m as usize).map_or(Aabb::EMPTY, |m| m.bounds())),
+        Primitive::Mesh(m) => Some(meshes.get(*m as usize).map_or(Aabb::EMPTY, |m| m.bounds().padded())),
     }
 }
 

@@ -52,6 +52,7 @@ pub struct Mesh {
     positions: Vec<DVec3>,
     triangles: Vec<[u32; 3]>,
     normals: Vec<DVec3>,
+    bounds: Aabb,
     bvh: Bvh,
 }
 
@@ -76,7 +77,8 @@ impl Mesh {
             .map(|t| Aabb::of_points(&[positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]]).padded())
             .collect();
         let bvh = Bvh::build(&boxes);
-        Mesh { positions, triangles, normals, bvh }
+        let bounds = triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(positions[i as usize]));
+        Mesh { positions, triangles, normals, bounds, bvh }
     }
 
     /// Vertex positions.
@@ -100,9 +102,9 @@ impl Mesh {
         [self.positions[t[0] as usize], self.positions[t[1] as usize], self.positions[t[2] as usize]]
     }
 
-    /// The box around the mesh.
+    /// The exact box of the mesh's triangles (the BVH's own boxes are rounded outward).
     pub fn bounds(&self) -> Aabb {
-        self.bvh.bounds()
+        self.bounds
     }
 
     /// Bytes held by the mesh and its BVH.

@@ -478,7 +478,7 @@ impl Builder<'_> {
                             return Err(self.err(up.span(), "expected an up vector not parallel to the view direction"));
                         }
                         let u = u.normalize();
-                        Camera { eye, dir: d, u, v: u.cross(d).normalize(), focal }
+                        Camera { eye, dir: d, look: dir, u, v: u.cross(d).normalize(), focal }
                     }
                 }
             }
@@ -840,6 +840,9 @@ pub fn write(scene: &Scene) -> Result<String, String> {
 /// keeps its direction normalized, and normalizing again may move it by an ULP, so
 /// nearby scalings are tried (the stored one first).
 fn direction_for(c: &Camera) -> DVec3 {
+    if Camera::thesis(c.eye, c.look, c.focal) == *c {
+        return c.look;
+    }
     let mut k = 1.0f64;
     for _ in 0..64 {
         for w in [c.dir * k, c.dir / k] {
