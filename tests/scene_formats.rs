@@ -251,3 +251,19 @@ fn flags_override_the_scene_files_render_settings() {
     assert_eq!(size(&["--width", "20"]), (20, 17));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_complete_example_in_scenes_readme_loads() {
+    let readme = std::fs::read_to_string(root().join("scenes/README.md")).unwrap();
+    let start = readme.find("```toml\n").unwrap() + "```toml\n".len();
+    let example = &readme[start..start + readme[start..].find("```").unwrap()];
+    let dir = std::env::temp_dir().join(format!("rta-readme-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for f in ["bunny.obj", "bunny.mtl"] {
+        std::fs::copy(root().join("tests/data").join(f), dir.join(f)).unwrap();
+    }
+    let l = toml_file::parse("README.md example", example, Some(&dir)).unwrap();
+    println!("README example: {} objects, {} lamps, {} meshes", l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len());
+    assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (5, 3, 1));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -25,6 +25,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+/// A mesh to measure: name, vertices, triangles.
+type NamedMesh = (&'static str, Vec<DVec3>, Vec<[u32; 3]>);
+
 fn main() {
     let quick = std::env::var_os("RTA_BENCH_QUICK").is_some();
     let reps = if quick { 3 } else { 7 };
@@ -39,7 +42,7 @@ fn main() {
     let (bv, bf) = subdivide(bunny.0.clone(), bunny.1.clone(), levels);
     let n = if quick { 300 } else { 708 };
     let (gv, gf) = height_field(n);
-    let meshes: Vec<(&str, Vec<DVec3>, Vec<[u32; 3]>)> = vec![
+    let meshes: Vec<NamedMesh> = vec![
         ("bunny (3674 tris)", bunny.0.clone(), bunny.1.clone()),
         ("bunny subdivided", bv, bf),
         ("procedural height field", gv, gf),

@@ -55,8 +55,10 @@ impl fmt::Debug for Accel {
 /// The top level: the BVH over bounded objects and the list of the others.
 pub(crate) struct Tlas {
     pub(crate) bvh: Bvh,
-    /// Object index of each BVH primitive.
+    /// Object index of each BVH primitive (in leaf order).
     pub(crate) bounded: Vec<u32>,
+    /// Their primitives, in the same order (contiguous for the traversal).
+    pub(crate) prims: Vec<Primitive>,
     /// Indices of objects without a box, in order.
     pub(crate) unbounded: Vec<u32>,
 }
@@ -80,7 +82,10 @@ fn build(objects: &[Object], meshes: &[Arc<Mesh>]) -> Tlas {
             None => unbounded.push(n as u32),
         }
     }
-    Tlas { bvh: Bvh::build(&boxes), bounded, unbounded }
+    let mut bvh = Bvh::build(&boxes);
+    let bounded: Vec<u32> = bvh.renumber().into_iter().map(|i| bounded[i as usize]).collect();
+    let prims = bounded.iter().map(|&n| objects[n as usize].shape).collect();
+    Tlas { bvh, bounded, prims, unbounded }
 }
 
 /// The box of a primitive, or `None` when it is infinite.
@@ -117,12 +122,12 @@ pub(crate) fn key(object: u32, triangle: u32) -> u64 {
 }
 
 /// The nearest hit of one object with `0 < t ≤ lim`, keyed.
-pub(crate) fn object_hit(n: u32, o: &Object, meshes: &[Arc<Mesh>], r: &Prepared<'_>, lim: f64) -> Option<(f64, u64)> {
-    match o.shape {
+pub(crate) fn object_hit(n: u32, shape: &Primitive, meshes: &[Arc<Mesh>], r: &Prepared<'_>, lim: f64) -> Option<(f64, u64)> {
+    match *shape {
         Primitive::Mesh(m) => {
             meshes.get(m as usize)?.closest(r.ray, &r.slab, &r.shear, lim).map(|(t, tri)| (t, key(n, tri)))
         }
-        _ => o.shape.shape().intersect(r.ray, next_up(lim)).map(|t| (t, key(n, 0))),
+        _ => shape.shape().intersect(r.ray, next_up(lim)).map(|t| (t, key(n, 0))),
     }
 }
 

@@ -246,6 +246,15 @@ impl Bvh {
         self.order.is_empty()
     }
 
+    /// Renumbers the primitives in leaf order (primitive `k` becomes the `k`-th one the
+    /// leaves list) and returns, for each new number, the old one: a caller that stores
+    /// its primitives in that order reads them contiguously during traversal.
+    pub fn renumber(&mut self) -> Vec<u32> {
+        let old = std::mem::take(&mut self.order);
+        self.order = (0..old.len() as u32).collect();
+        old
+    }
+
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
         self.nodes.len()

@@ -251,12 +251,11 @@ impl Scene {
         let r = Prepared::new(ray);
         let (objects, meshes) = (&self.objects, &self.meshes);
         let mut best = tlas.bvh.closest(&r.slab, t_max, |p, lim| {
-            let n = tlas.bounded[p as usize];
-            accel::object_hit(n, &objects[n as usize], meshes, &r, lim)
+            accel::object_hit(tlas.bounded[p as usize], &tlas.prims[p as usize], meshes, &r, lim)
         });
         for &n in &tlas.unbounded {
             let lim = best.map_or(t_max, |b| b.0);
-            if let Some((t, k)) = accel::object_hit(n, &objects[n as usize], meshes, &r, lim) {
+            if let Some((t, k)) = accel::object_hit(n, &objects[n as usize].shape, meshes, &r, lim) {
                 if best.is_none_or(|(bt, bk)| t < bt || (t == bt && k < bk)) {
                     best = Some((t, k));
                 }
