@@ -6,7 +6,8 @@
 //! The meshes and rays are also written to `$TMPDIR/rta-bench/` so that
 //! `embree_peer.py` (beside this file) traces the same rays with Embree.
 //!
-//! Environment: `RTA_BENCH_QUICK=1` runs fewer repetitions and smaller sizes.
+//! Environment: `RTA_BENCH_QUICK=1` runs fewer repetitions and smaller sizes;
+//! `RTA_BENCH_ONLY=scaling` runs only the sphere-scaling tables.
 
 use glam::DVec3;
 use rta1::bvh::SlabRay;
@@ -36,6 +37,13 @@ fn main() {
     println!("rta1 BVH benchmarks ({} repetitions; median [min – max])", reps);
     println!("threads available: {}", std::thread::available_parallelism().map_or(1, |n| n.get()));
 
+    if std::env::var("RTA_BENCH_ONLY").as_deref() != Ok("scaling") {
+        meshes_benchmarks(quick, reps, &out);
+    }
+    scaling(quick, reps);
+}
+
+fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
     // Meshes: the bunny subdivided to ~1M triangles, and a procedural bumpy height field.
     let bunny = read_obj(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/bunny.obj"));
     let levels = if quick { 2 } else { 4 };
@@ -103,14 +111,21 @@ fn main() {
         write_mesh(&out.join(format!("mesh-{k}.bin")), mesh);
     }
     println!("(rays and meshes written to {} for embree_peer.py)", out.display());
+}
 
-    println!("\n## Scaling: render time for N spheres (320 x 240, 1 spp, one thread, thesis model)");
+fn scaling(quick: bool, reps: usize) {
+
+    for (layout, about) in [
+        (Layout::Field, "a field of spheres of radius 0.3 on the floor at constant density (the field grows with N)"),
+        (Layout::Cloud, "a cloud in a fixed 12 x 12 x 4 box, radius ∝ N^(-1/2) (constant total cross-section)"),
+    ] {
+    println!("\n## Scaling: render time for N spheres (320 x 240, 1 spp, one thread, thesis model): {about}");
     println!("{:>8} {:>26} {:>14} {:>10} {:>10} {:>12}", "spheres", "render ms", "vs 10", "build ms", "rays", "ns/ray vs 10");
     let mut base_ray = 0.0;
     let mut base = 0.0;
     let sizes: &[usize] = if quick { &[10, 100, 1000, 10_000] } else { &[10, 100, 1000, 10_000, 100_000] };
     for &n in sizes {
-        let scene = spheres(n);
+        let scene = spheres(n, layout);
         let t0 = Instant::now();
         scene.prepare();
         let build = t0.elapsed().as_secs_f64();
@@ -142,6 +157,18 @@ fn main() {
             per_ray / base_ray
         );
     }
+    }
+}
+
+/// How the spheres of the scaling benchmark are laid out.
+#[derive(Clone, Copy)]
+enum Layout {
+    /// Constant density on the floor: a ray meets about the same number of spheres
+    /// before its first hit whatever N; what grows is the tree's depth.
+    Field,
+    /// A fixed volume with shrinking spheres: a ray passes through ~N^(1/3) leaf boxes
+    /// of the cloud before it meets a sphere or leaves, for any BVH.
+    Cloud,
 }
 
 fn unreachable_model() -> Box<dyn rta1::illum::IlluminationModel> {
@@ -254,15 +281,22 @@ fn random_rays(mesh: &Mesh, n: usize) -> Vec<Ray> {
         .collect()
 }
 
-/// N random small spheres in a fixed box over the floor, two lamps. The radius goes as
-/// N^(-1/2), so the spheres' total cross-section — how much of the image they cover,
-/// and so how many secondary rays there are — stays about the same for every N.
-fn spheres(n: usize) -> Scene {
+/// N random spheres over the floor, two lamps, laid out as `layout` says. In the cloud
+/// the radius goes as N^(-1/2), so the spheres' total cross-section — how much of the
+/// image they cover, and so how many secondary rays there are — stays about the same.
+fn spheres(n: usize, layout: Layout) -> Scene {
     let mut rng = Rng::for_pixel(7, n as u64);
-    let r = 0.6 * (10.0 / n as f64).sqrt();
+    let side = (n as f64).sqrt() * 1.5;
+    let r = match layout {
+        Layout::Cloud => 0.6 * (10.0 / n as f64).sqrt(),
+        Layout::Field => 0.3,
+    };
     let objects = (0..n)
         .map(|k| {
-            let c = DVec3::new(12.0 * rng.next_f64() - 6.0, 12.0 * rng.next_f64() - 2.0, 0.3 + 4.0 * rng.next_f64());
+            let c = match layout {
+                Layout::Cloud => DVec3::new(12.0 * rng.next_f64() - 6.0, 12.0 * rng.next_f64() - 2.0, 0.3 + 4.0 * rng.next_f64()),
+                Layout::Field => DVec3::new(side * (rng.next_f64() - 0.5), -6.0 + side * rng.next_f64(), 0.3),
+            };
             let surface = if k % 7 == 0 { Surface::Mirror } else { Surface::Highlight };
             Object {
                 shape: Primitive::Sphere(Sphere { centre: c, radius: r }),
