@@ -267,3 +267,25 @@ fn the_complete_example_in_scenes_readme_loads() {
     assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (5, 3, 1));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_image_sky_is_looked_up_by_direction() {
+    // An 8 × 4 lat-long EXR: the upper half (towards the zenith) red, the lower half blue.
+    let dir = std::env::temp_dir().join(format!("rta-envmap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let img = image::Rgb32FImage::from_fn(8, 4, |_, y| if y < 2 { image::Rgb([2.0, 0.0, 0.0]) } else { image::Rgb([0.0, 0.0, 0.5]) });
+    image::DynamicImage::ImageRgb32F(img).save(dir.join("sky.exr")).unwrap();
+    let text = "[camera]\neye = [0, 0, 1]\ndirection = [0, 0.01, 1]\nfocal = 1.0\n[sky]\nkind = \"image\"\nfile = \"sky.exr\"\n";
+    let up = toml_file::parse("env.toml", text, Some(&dir)).unwrap().scene;
+    let down = toml_file::parse("env.toml", &text.replace("[0, 0.01, 1]", "[0, 0.01, -1]"), Some(&dir)).unwrap().scene;
+    let (a, b) = (pixels(&up), pixels(&down));
+    let centre = 36 * 96 + 48;
+    println!("image sky: looking up {:?}, looking down {:?}", a[centre], b[centre]);
+    assert_eq!(a[centre], [2.0, 0.0, 0.0]);
+    assert_eq!(b[centre], [0.0, 0.0, 0.5]);
+    assert_eq!(
+        error("[camera]\neye = [0, 0, 1]\ndirection = [0, 1, 0]\nfocal = 1.0\n[sky]\nkind = \"image\"\nfile = \"sky.exr\"\n"),
+        "s.toml:7:8: image files cannot be read here (no directory for the scene)"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -32,6 +32,7 @@ pub mod accel;
 pub mod bvh;
 pub mod camera;
 pub mod capped;
+pub mod environment;
 pub mod floor;
 pub mod illum;
 pub mod material;

@@ -36,6 +36,8 @@ pub struct Scene {
     pub meshes: Vec<Arc<Mesh>>,
     /// How meshes are shaded (quadrics are always shaded with their exact normal).
     pub shading: Shading,
+    /// An environment image that replaces the sky's colours when present.
+    pub environment: Option<Arc<crate::environment::Environment>>,
     /// The BVH over the objects, built on first use (see [`crate::accel`]).
     pub accel: Accel,
 }

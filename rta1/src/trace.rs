@@ -237,7 +237,10 @@ impl<'t> Context<'t> {
 
     /// The sky colour along a unit direction.
     pub fn sky(&self, dir: DVec3) -> Rgb {
-        self.tracer.scene.sky.colour(dir)
+        match &self.tracer.scene.environment {
+            Some(env) => env.colour(dir),
+            None => self.tracer.scene.sky.colour(dir),
+        }
     }
 
     /// Calls `f` for every lamp that lights `hit`: lamps on the lit side of the surface

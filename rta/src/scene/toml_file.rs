@@ -199,6 +199,7 @@ struct SkyT {
     horizon: Option<NonNeg3>,
     zenith: Option<NonNeg3>,
     colour: Option<Spanned<NonNeg3>>,
+    file: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -370,7 +371,13 @@ impl Builder<'_> {
             ..Scene::default()
         };
         if let Some(sky) = &f.sky {
-            scene.sky = self.sky(sky)?;
+            if sky.get_ref().kind.as_ref().is_some_and(|k| k.get_ref() == "image") {
+                let env = self.environment(sky)?;
+                scene.sky = Sky { horizon: env.colour(DVec3::X), zenith: env.colour(DVec3::Z) };
+                scene.environment = Some(std::sync::Arc::new(env));
+            } else {
+                scene.sky = self.sky(sky)?;
+            }
         }
         let mut object_models = Vec::new();
         for o in &f.object {
@@ -490,9 +497,32 @@ impl Builder<'_> {
         Ok((camera, lens))
     }
 
+    /// `[sky] kind = "image"`: a lat-long EXR or HDR file (see [`rta1::environment`]).
+    fn environment(&self, s: &Spanned<SkyT>) -> Result<rta1::environment::Environment, Error> {
+        let span = s.span();
+        let s = s.get_ref();
+        if s.horizon.is_some() || s.zenith.is_some() || s.colour.is_some() {
+            return Err(self.err(span, "an image sky takes file, not horizon, zenith or colour"));
+        }
+        let file = s.file.as_ref().ok_or_else(|| self.err(span.clone(), "an image sky needs the key \"file\" (an .exr or .hdr lat-long map)"))?;
+        let Some(dir) = self.dir else {
+            return Err(self.err(file.span(), "image files cannot be read here (no directory for the scene)"));
+        };
+        let path = dir.join(file.get_ref());
+        let img = image::open(&path).map_err(|e| self.err(file.span(), &format!("cannot read the sky image \"{}\": {e}", file.get_ref())))?;
+        let rgb = img.to_rgb32f();
+        let (w, h) = (rgb.width() as usize, rgb.height() as usize);
+        let pixels = rgb.pixels().map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect();
+        rta1::environment::Environment::new(w, h, pixels)
+            .ok_or_else(|| self.err(file.span(), &format!("the sky image \"{}\" is empty or has negative or non-finite values", file.get_ref())))
+    }
+
     fn sky(&self, s: &Spanned<SkyT>) -> Result<Sky, Error> {
         let span = s.span();
         let s = s.get_ref();
+        if let Some(f) = &s.file {
+            return Err(self.err(f.span(), "only an image sky (kind = \"image\") takes a file"));
+        }
         let kind = s.kind.as_ref().map_or("gradient", |k| k.get_ref().as_str());
         match kind {
             "gradient" => {
@@ -511,7 +541,7 @@ impl Builder<'_> {
             }
             other => {
                 let k = s.kind.as_ref().map_or(span, Spanned::span);
-                Err(self.err(k, &format!("expected a sky kind (gradient, constant), found \"{other}\"")))
+                Err(self.err(k, &format!("expected a sky kind (gradient, constant, image), found \"{other}\"")))
             }
         }
     }
@@ -736,6 +766,9 @@ pub const DIRECTIONAL_DISTANCE: f64 = 1e6;
 /// Writes `scene` as TOML; [`parse`] reads it back to the same scene. Meshes cannot be
 /// written (they live in their own files): an error names the first mesh object.
 pub fn write(scene: &Scene) -> Result<String, String> {
+    if scene.environment.is_some() {
+        return Err("the scene's sky is an environment image, which a scene file refers to but cannot hold".to_owned());
+    }
     let v = |d: DVec3| format!("[{:?}, {:?}, {:?}]", d.x, d.y, d.z);
     let mut out = String::new();
     let c = &scene.camera;
