@@ -32,7 +32,10 @@ fn triangles(s: &Scene) -> usize {
 
 /// Renders `file` with the command line and returns the decoded 8-bit image.
 fn render_cli(file: &Path, extra: &[&str]) -> (u32, u32, Vec<u8>) {
-    let out = tmp(&format!("{}.png", file.file_name().unwrap().to_string_lossy()));
+    // A file of its own per call: tests run in parallel.
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let out = tmp(&format!("{}-{k}.png", file.file_name().unwrap().to_string_lossy()));
     let mut args = vec!["rta", "render", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "80", "--height", "60"];
     args.extend_from_slice(extra);
     assert_eq!(rta::main_with_args(args), ExitCode::SUCCESS, "rta render {}", file.display());

@@ -35,6 +35,10 @@ use rta1::material::{Material, Params, Surface};
 use rta1::scene::Lamp;
 use std::path::Path;
 
+/// Most node instances a scene may expand to (a node shared by several parents is
+/// counted once per path; this bounds a file whose sharing would multiply them).
+pub const MAX_NODE_VISITS: usize = 1_000_000;
+
 /// Reads the glTF or GLB file at `path`; external buffers are read relative to it.
 pub fn load(path: &Path) -> Result<Imported, Error> {
     let name = path.display().to_string();
@@ -53,7 +57,12 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
     let Some(scene) = scene else { return Ok(out) };
     let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
+    let mut visited = 0usize;
     while let Some((node, parent, depth)) = stack.pop() {
+        visited += 1;
+        if visited > MAX_NODE_VISITS {
+            return Err(Error::Input(format!("{name}: nodes[{}]: expected at most {MAX_NODE_VISITS} node instances (do nodes share children many times over?)", node.index())));
+        }
         if depth > 256 {
             return Err(Error::Input(format!("{name}: nodes[{}]: expected a node hierarchy at most 256 deep (is it cyclic?)", node.index())));
         }
