@@ -289,3 +289,27 @@ fn an_image_sky_is_looked_up_by_direction() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_objects_model_key_shades_that_object_with_that_model() {
+    let dir = std::env::temp_dir().join(format!("rta-objmodel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scene = |model_line: &str| {
+        format!("[camera]\neye = [0, -5, 1]\ndirection = [0, 1, 0]\nfocal = 1.0\n[material.m]\ncolour = [0.8, 0.5, 0.3]\nsurface = \"highlight\"\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nmaterial = \"m\"\n{model_line}\n[[light]]\nposition = [3, -4, 5]\nintensity = [40, 40, 40]\n")
+    };
+    let render = |text: &str, extra: &[&str], name: &str| {
+        let (s, out) = (dir.join(format!("{name}.toml")), dir.join(format!("{name}.exr")));
+        std::fs::write(&s, text).unwrap();
+        let mut args = vec!["rta", "render", s.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "40", "--height", "30"];
+        args.extend_from_slice(extra);
+        assert_eq!(rta::main_with_args(args), std::process::ExitCode::SUCCESS);
+        image::open(&out).unwrap().to_rgb32f().into_raw()
+    };
+    // The sphere is the only shaded surface (no floor): its own model = the global one.
+    let own = render(&scene("model = \"bouknight\""), &[], "own");
+    let global = render(&scene(""), &["--model", "bouknight"], "global");
+    let thesis = render(&scene(""), &[], "thesis");
+    assert_eq!(own, global);
+    assert_ne!(own, thesis);
+    let _ = std::fs::remove_dir_all(&dir);
+}

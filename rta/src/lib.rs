@@ -90,6 +90,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let parse_time = t0.elapsed();
     // Flags override the scene file's [render] settings, which override the defaults.
     let file = &loaded.settings;
+    let file_models = &loaded.object_models;
     let mut scene = loaded.scene;
     if let Some(s) = args.shading {
         scene.shading = match s {
@@ -129,11 +130,17 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let mut sink = display::build(args, format, encoding, stdout)?;
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
-    if by_type.iter().any(Option::is_some) {
+    // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
+    if by_type.iter().any(Option::is_some) || file_models.iter().any(Option::is_some) {
         tracer.object_models = scene
             .objects
             .iter()
-            .map(|o| by_type[usize::from(o.material.surface.type_number())].and_then(|name| rta1::illum::create(name).ok()))
+            .enumerate()
+            .map(|(n, o)| {
+                let name = by_type[usize::from(o.material.surface.type_number())]
+                    .or_else(|| file_models.get(n).and_then(|m| m.as_deref()));
+                name.and_then(|name| rta1::illum::create(name).ok())
+            })
             .collect();
     }
     let report = render::render_with(&tracer, &settings, &mut sink)?;
