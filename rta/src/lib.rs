@@ -32,7 +32,7 @@ pub mod scene;
 pub use error::Error;
 
 use clap::Parser;
-use cli::{Cli, Command, EncodingArg, RenderArgs};
+use cli::{Cli, Command, EncodingArg, RenderArgs, ShadingArg};
 use rta1::material::Surface;
 use rta1::scene::Scene;
 use rta2::image::Encoding;
@@ -80,6 +80,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
+        Command::Convert { scene, output } => convert_command(scene, output),
         Command::Models => {
             print!("{}", models_text());
             Ok(())
@@ -88,17 +89,21 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
 }
 
 fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
-    let (width, height) = args.size();
-    let pixels = u64::from(width) * u64::from(height);
-    if pixels > args.limits.max_pixels {
-        return Err(Error::Input(format!(
-            "an image of {width} × {height} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
-            args.limits.max_pixels
-        )));
-    }
     let t0 = Instant::now();
-    let scene = scene::load_with(args.scene.as_deref(), &args.limits.scene())?;
+    let loaded = scene::load_full(args.scene.as_deref(), &args.limits.scene())?;
     let parse_time = t0.elapsed();
+    // Flags override the scene file's [render] settings, which override the defaults.
+    let file = &loaded.settings;
+    let file_models = &loaded.object_models;
+    let mut scene = loaded.scene;
+    if let Some(s) = args.shading {
+        scene.shading = match s {
+            ShadingArg::Flat => rta1::mesh::Shading::Flat,
+            ShadingArg::Gouraud => rta1::mesh::Shading::Gouraud,
+            ShadingArg::Phong => rta1::mesh::Shading::Phong,
+        };
+    }
+    let model_name = args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
     let format = Format::from_path(&args.output).ok_or_else(|| {
         Error::Input(format!(
             "{}: unknown image format; known extensions: {}",
@@ -106,7 +111,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
         ))
     })?;
-    let model = rta1::illum::create(&args.model).map_err(|e| Error::Input(e.to_string()))?;
+    let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere = rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
     let encoding = match args.encoding {
@@ -114,11 +119,20 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         EncodingArg::Direct => Encoding::Direct,
     };
     let (width, height) = args.size();
+    let width = if args.width.is_none() { file.width.unwrap_or(width) } else { width };
+    let height = if args.height.is_none() { file.height.unwrap_or(height) } else { height };
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > args.limits.max_pixels {
+        return Err(Error::Input(format!(
+            "an image of {width} × {height} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
+            args.limits.max_pixels
+        )));
+    }
     let settings = render::Settings {
         width,
         height,
-        spp: args.spp,
-        max_depth: args.max_depth,
+        spp: args.spp.or(file.spp).unwrap_or(1),
+        max_depth: args.max_depth.or(file.max_depth).unwrap_or(5),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
@@ -131,8 +145,8 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         every: std::time::Duration::from_secs_f64(args.checkpoint_every),
         // Everything that decides the pixels: scene, models, size, samples, depth, seed.
         key: checkpoint::key(&format!(
-            "{scene:?}|{}|{:?}|{:?}|{}x{}|{}|{}|{}",
-            args.model, args.surface_model, settings.atmosphere, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
+            "{scene:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
+            model_name, args.surface_model, file_models, settings.atmosphere, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
         )),
     });
     let settings = render::Settings { checkpoint, ..settings };
@@ -140,11 +154,17 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let mut sink = display::build(args, format, encoding, stdout)?;
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
-    if by_type.iter().any(Option::is_some) {
+    // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
+    if by_type.iter().any(Option::is_some) || file_models.iter().any(Option::is_some) {
         tracer.object_models = scene
             .objects
             .iter()
-            .map(|o| by_type[usize::from(o.material.surface.type_number())].and_then(|name| rta1::illum::create(name).ok()))
+            .enumerate()
+            .map(|(n, o)| {
+                let name = by_type[usize::from(o.material.surface.type_number())]
+                    .or_else(|| file_models.get(n).and_then(|m| m.as_deref()));
+                name.and_then(|name| rta1::illum::create(name).ok())
+            })
             .collect();
     }
     let report = render::render_with(&tracer, &settings, &mut sink)?;
@@ -153,6 +173,21 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         eprint!("{}", sink.stats_text());
     }
     Ok(())
+}
+
+/// `rta convert`: reads a scene and writes it in the format of `output`'s extension.
+fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
+    let s = scene::load(Some(input))?;
+    let text = match output.extension().and_then(|e| e.to_str()) {
+        Some("toml") => {
+            let body = scene::toml_file::write(&s).map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?;
+            let file = input.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
+            format!("# {file}, converted by `rta convert`. Format: scenes/README.md.\n{body}")
+        }
+        Some("rta") => scene::rta_file::write(&s),
+        _ => return Err(Error::Input(format!("{}: unknown output format; known: .toml, .rta", output.display()))),
+    };
+    std::fs::write(output, text).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
 }
 
 /// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).
@@ -220,6 +255,16 @@ pub fn summary(name: &str, s: &Scene) -> String {
         by(|t| matches!(t, Surface::Mixed { .. })),
         by(|t| matches!(t, Surface::Transparent { .. }))
     );
+    let tris: usize = s.meshes.iter().map(|m| m.triangles().len()).sum();
+    if !s.meshes.is_empty() || count("plane") + count("finite cylinder") > 0 {
+        let _ = writeln!(
+            out,
+            "          {} meshes ({tris} triangles), {} planes, {} finite cylinders",
+            count("mesh"),
+            count("plane"),
+            count("finite cylinder")
+        );
+    }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());
     for l in &s.lamps {
         let _ = writeln!(out, "          at {}  intensity {}  radius {}", v(l.position), v(l.colour), l.radius);

@@ -98,13 +98,14 @@ pub struct Tracer<'a> {
 impl<'a> Tracer<'a> {
     /// A tracer for `scene` with `model`.
     pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
+        scene.prepare();
         Tracer { scene, plan: scene.plan(), model, max_depth, object_models: Vec::new(), atmosphere: Atmosphere::None }
     }
 
     /// The model that shades what `id` names: the object's own model if it has one.
     pub fn model_for(&self, id: HitId) -> &dyn IlluminationModel {
         match id {
-            HitId::Object(n) => match self.object_models.get(n as usize) {
+            HitId::Object(n) | HitId::Triangle { object: n, .. } => match self.object_models.get(n as usize) {
                 Some(Some(m)) => m.as_ref(),
                 _ => self.model,
             },
@@ -236,7 +237,10 @@ impl<'t> Context<'t> {
 
     /// The sky colour along a unit direction.
     pub fn sky(&self, dir: DVec3) -> Rgb {
-        self.tracer.scene.sky.colour(dir)
+        match &self.tracer.scene.environment {
+            Some(env) => env.colour(dir),
+            None => self.tracer.scene.sky.colour(dir),
+        }
     }
 
     /// Calls `f` for every lamp that lights `hit`: lamps on the lit side of the surface
@@ -281,7 +285,12 @@ impl<'t> Context<'t> {
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
                 let hit = scene.surface_hit(ray, t, id);
-                let light = self.tracer.model_for(id).shade(&hit, self);
+                // Gouraud shading of a mesh: the model at the three vertices, blended.
+                let model = self.tracer.model_for(id);
+                let light = match scene.gouraud_corners(ray, &hit) {
+                    Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
+                    None => model.shade(&hit, self),
+                };
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }

@@ -1,17 +1,25 @@
 //! The scene database: loading scene files into an [`rta1::scene::Scene`].
 //!
 //! - [`rta_file`] — the thesis's `.rta` text format (thesis §4.2).
+//! - [`toml_file`] — the TOML scene format (`scenes/README.md`).
+//! - [`obj`] and [`gltf`] — mesh files; rendered on their own they are placed by
+//!   [`import::frame`] (automatic camera, lamps, floor and sky).
 //!
 //! A loader never panics on its input: every problem becomes an
 //! [`Error::Input`](crate::Error::Input) that names the file, the line, the column and
 //! what was expected there. [`load_bytes`] is the whole path from bytes to a scene, for
 //! callers that have no file (the fuzzers in `fuzz/`).
 
+pub mod gltf;
+pub mod import;
+pub mod obj;
 pub mod rta_file;
+pub mod toml_file;
 
 use crate::Error;
 use rta1::scene::Scene;
 use std::path::Path;
+pub use toml_file::{Loaded, RenderSettings};
 
 /// The scene rendered when no file is given: `scenes/default.rta`, built into the binary.
 pub const DEFAULT_SCENE: &str = include_str!("../../../scenes/default.rta");
@@ -49,21 +57,52 @@ pub fn load(path: Option<&Path>) -> Result<Scene, Error> {
 
 /// [`load`] with explicit limits.
 pub fn load_with(path: Option<&Path>, limits: &Limits) -> Result<Scene, Error> {
+    load_full(path, limits).map(|l| l.scene)
+}
+
+/// Loads a scene file of any known format (`.rta`, `.toml`, or a mesh file `.obj`,
+/// `.gltf`, `.glb` framed automatically), with what the file says beyond the scene.
+pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> {
     let Some(path) = path else {
-        return rta_file::parse(DEFAULT_SCENE_NAME, DEFAULT_SCENE);
+        return rta_file::parse(DEFAULT_SCENE_NAME, DEFAULT_SCENE).map(scene_only);
     };
     let name = path.display().to_string();
-    let meta = std::fs::metadata(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
-    if meta.len() > limits.max_bytes {
-        return Err(too_big(&name, meta.len(), limits));
+    check_size(&name, path, limits)?;
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    if let Some("obj" | "gltf" | "glb") = ext.as_deref() {
+        let imported = load_mesh_file(path)?;
+        if imported.parts.iter().all(|p| p.triangles.is_empty()) {
+            return Err(Error::Input(format!("{name}: expected a mesh with triangles, found none")));
+        }
+        return Ok(scene_only(import::frame(imported, true)));
+    }
+    if let Some(other) = ext.as_deref().filter(|e| !matches!(*e, "rta" | "toml")) {
+        return Err(unknown_format(&name, other));
     }
     let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
-    load_bytes(&name, &bytes, limits)
+    load_bytes_full(&name, &bytes, limits, Some(path.parent().unwrap_or(Path::new("."))))
+}
+
+/// Reads a mesh file (`.obj`, `.gltf`, `.glb`) without placing it.
+pub fn load_mesh_file(path: &Path) -> Result<import::Imported, Error> {
+    let name = path.display().to_string();
+    check_size(&name, path, &Limits::default())?;
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("obj") => obj::load(path),
+        Some("gltf" | "glb") => gltf::load(path),
+        _ => Err(Error::Input(format!("{name}: unknown mesh format; known formats: .obj, .gltf, .glb"))),
+    }
 }
 
 /// Parses the scene file contents `bytes`; `name` (a path) chooses the format by its
 /// extension and is used in messages. Never panics, whatever the bytes.
 pub fn load_bytes(name: &str, bytes: &[u8], limits: &Limits) -> Result<Scene, Error> {
+    load_bytes_full(name, bytes, limits, None).map(|l| l.scene)
+}
+
+/// [`load_bytes`] with what the file says beyond the scene; `dir` is where a TOML
+/// scene's relative mesh and image paths start (none: they are errors).
+pub fn load_bytes_full(name: &str, bytes: &[u8], limits: &Limits, dir: Option<&Path>) -> Result<Loaded, Error> {
     if bytes.len() as u64 > limits.max_bytes {
         return Err(too_big(name, bytes.len() as u64, limits));
     }
@@ -76,12 +115,28 @@ pub fn load_bytes(name: &str, bytes: &[u8], limits: &Limits) -> Result<Scene, Er
         let bad = bytes.get(e.valid_up_to()).copied().unwrap_or(0);
         Error::Input(format!("{name}:{line}:{col}: expected UTF-8 text, found the byte 0x{bad:02X}"))
     })?;
-    match Path::new(name).extension().and_then(|e| e.to_str()) {
-        Some("rta") | None => rta_file::parse_limited(name, text, limits.max_objects),
-        Some(other) => Err(Error::Input(format!(
-            "{name}: unknown scene format \".{other}\"; known formats: .rta"
-        ))),
+    match Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("rta") | None => rta_file::parse_limited(name, text, limits.max_objects).map(scene_only),
+        Some("toml") => toml_file::parse(name, text, dir),
+        Some(other) => Err(unknown_format(name, other)),
     }
+}
+
+fn unknown_format(name: &str, ext: &str) -> Error {
+    Error::Input(format!("{name}: unknown scene format \".{ext}\"; known formats: .rta, .toml, .obj, .gltf, .glb"))
+}
+
+fn scene_only(scene: Scene) -> Loaded {
+    let n = scene.objects.len();
+    Loaded { scene, object_models: vec![None; n], ..Loaded::default() }
+}
+
+fn check_size(name: &str, path: &Path, limits: &Limits) -> Result<(), Error> {
+    let meta = std::fs::metadata(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
+    if meta.len() > limits.max_bytes {
+        return Err(too_big(name, meta.len(), limits));
+    }
+    Ok(())
 }
 
 fn too_big(name: &str, len: u64, limits: &Limits) -> Error {
