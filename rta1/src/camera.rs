@@ -38,6 +38,12 @@ pub struct Camera {
     pub v: DVec3,
     /// Focal distance `df`, > 0.
     pub focal: f64,
+    /// Lens radius for depth of field (distributed ray tracing, §3.6.6); 0: a pinhole.
+    pub aperture: f64,
+    /// Distance along `dir` of the plane in sharp focus; used when `aperture` > 0.
+    pub focus_distance: f64,
+    /// Shutter interval `[open, close]` for motion blur; equal: an instant (no blur).
+    pub shutter: (f64, f64),
 }
 
 impl Default for Camera {
@@ -58,7 +64,7 @@ impl Camera {
         }
         let u = u.normalize();
         let v = u.cross(dir).normalize();
-        Camera { eye, dir, look, u, v, focal }
+        Camera { eye, dir, look, u, v, focal, aperture: 0.0, focus_distance: 1.0, shutter: (0.0, 0.0) }
     }
 
     /// True when the eye looks along the zenith and the +Y fallback up vector is used.
@@ -80,6 +86,20 @@ impl Camera {
         // `P − EYE` without forming `P`: adding the eye and subtracting it again would
         // lose the direction's small components to the eye's magnitude (hard case K2).
         Ray::new(self.eye, self.focal * self.dir + y * self.v + x * self.u)
+    }
+
+    /// The ray through `(px, py)` from the point `lens` of the unit disc on a thin lens
+    /// of radius [`Camera::aperture`] (Cook 1984; Potmesil & Chakravarty 1981): it
+    /// passes through the point where the pinhole ray meets the focus plane, at
+    /// distance [`Camera::focus_distance`] along `dir`, so that plane stays sharp.
+    pub fn ray_through_lens(&self, px: f64, py: f64, nx: u32, ny: u32, lens: (f64, f64)) -> Ray {
+        let pin = self.ray(px, py, nx, ny);
+        if !(self.aperture > 0.0) {
+            return pin;
+        }
+        let focus = pin.at(self.focus_distance / pin.dir.dot(self.dir));
+        let origin = self.eye + self.aperture * (lens.0 * self.u + lens.1 * self.v);
+        Ray::new(origin, focus - origin)
     }
 }
 

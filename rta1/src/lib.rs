@@ -29,6 +29,7 @@
 //! Non-finite inputs (a NaN in a ray) give "no hit", never a NaN pixel.
 
 pub mod camera;
+pub mod distributed;
 pub mod floor;
 pub mod illum;
 pub mod material;

@@ -64,4 +64,9 @@ pub struct Material {
     pub colour: Rgb,
     /// The surface type.
     pub surface: Surface,
+    /// Trowbridge–Reitz (GGX) roughness α of the physical interpretation (the
+    /// `pathtrace` model, [`crate::illum::pathtrace`]): 0 keeps the type's own
+    /// default (smooth mirror and glass, α = 0.2 for the type 2 coat); > 0 makes a
+    /// type 1 a rough conductor, a type 4 a rough (translucent) dielectric.
+    pub roughness: f64,
 }

@@ -36,6 +36,21 @@ pub struct Object {
     pub shape: Primitive,
     /// Its colour and surface type.
     pub material: Material,
+    /// Velocity for motion blur: at time `t` of the shutter interval the object is
+    /// moved by `velocity · t` (zero: it stands still).
+    pub velocity: DVec3,
+}
+
+impl Object {
+    /// `ray` in the frame of the object as it stands at `time`: the object moved by
+    /// `velocity · time` is the object at rest seen from an origin moved back by it.
+    pub fn ray_at(&self, ray: &Ray, time: f64) -> Ray {
+        if self.velocity == DVec3::ZERO || time == 0.0 {
+            *ray
+        } else {
+            Ray { origin: ray.origin - self.velocity * time, dir: ray.dir }
+        }
+    }
 }
 
 /// The thesis's three quadrics.
@@ -214,13 +229,18 @@ impl Scene {
     /// primitive list, keeping the smallest positive `t`. Ties keep the lower index, so
     /// the winner is deterministic. Lamp spheres count only when `see_lamps` is true.
     pub fn closest(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        self.closest_at(ray, t_max, see_lamps, 0.0)
+    }
+
+    /// [`Scene::closest`] with every object where its velocity puts it at `time`.
+    pub fn closest_at(&self, ray: &Ray, t_max: f64, see_lamps: bool, time: f64) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
         let mut best: Option<(f64, HitId)> = None;
         let mut t_best = t_max;
         for (n, o) in self.objects.iter().enumerate() {
-            if let Some(t) = o.shape.shape().intersect(ray, t_best) {
+            if let Some(t) = o.shape.shape().intersect(&o.ray_at(ray, time), t_best) {
                 t_best = t;
                 best = Some((t, HitId::Object(n as u32)));
             }
@@ -245,11 +265,19 @@ impl Scene {
 
     /// Everything an illumination model needs about the hit `(t, id)` of `ray`.
     pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
+        self.surface_hit_at(ray, t, id, 0.0)
+    }
+
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest_at`] at `time`.
+    pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
         let p = ray.at(t);
         let (sp, colour, surface) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
-                (o.shape.shape().surface_at(p), o.material.colour, o.material.surface)
+                let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
+                let mut sp = o.shape.shape().surface_at(p - shift);
+                sp.point += shift;
+                (sp, o.material.colour, o.material.surface)
             }
             HitId::Floor => match &self.floor {
                 Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
@@ -270,6 +298,11 @@ impl Scene {
     /// thesis's light through transparent objects). With `refraction` false the scene
     /// has no glass, and the first blocker ends the search.
     pub fn transmittance(&self, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
+        self.transmittance_at(ray, t_max, refraction, 0.0)
+    }
+
+    /// [`Scene::transmittance`] with every object where it stands at `time`.
+    pub fn transmittance_at(&self, ray: &Ray, t_max: f64, refraction: bool, time: f64) -> Rgb {
         if !ray.is_valid() {
             return Rgb::ZERO;
         }
@@ -278,7 +311,7 @@ impl Scene {
         }
         let mut through = Rgb::ONE;
         for o in &self.objects {
-            if o.shape.shape().intersect(ray, t_max).is_some() {
+            if o.shape.shape().intersect(&o.ray_at(ray, time), t_max).is_some() {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {

@@ -19,6 +19,7 @@
 //! weights given to [`Context::trace_weighted`], for Hall's adaptive depth control.
 
 use crate::illum::atmosphere::Atmosphere;
+use crate::distributed::{concentric_disc, sphere_cone, uniform_cone, PathSampler, Sampling};
 use crate::illum::IlluminationModel;
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
@@ -93,12 +94,14 @@ pub struct Tracer<'a> {
     /// Atmospheric attenuation applied to the light leaving every surface hit, whatever
     /// model shaded it (thesis §3.5.2). [`Atmosphere::None`] by default.
     pub atmosphere: Atmosphere,
+    /// How the dimensions of distributed ray tracing are sampled.
+    pub sampling: Sampling,
 }
 
 impl<'a> Tracer<'a> {
     /// A tracer for `scene` with `model`.
     pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
-        Tracer { scene, plan: scene.plan(), model, max_depth, object_models: Vec::new(), atmosphere: Atmosphere::None }
+        Tracer { scene, plan: scene.plan(), model, max_depth, object_models: Vec::new(), atmosphere: Atmosphere::None, sampling: Sampling::default() }
     }
 
     /// The model that shades what `id` names: the object's own model if it has one.
@@ -114,17 +117,37 @@ impl<'a> Tracer<'a> {
 
     /// The colour of pixel `(i, j)` of an `nx × ny` image: the mean of `spp` samples
     /// placed by [`PixelSampler`], drawn from the pixel's own generator.
+    ///
+    /// Distributed ray tracing: each sample also draws, from the pixel's
+    /// [`PathSampler`], a point on the lens (when the camera has an aperture) and an
+    /// instant in the shutter interval (when it is not empty); models draw further
+    /// dimensions through [`Context::sample_2d`].
     #[allow(clippy::too_many_arguments)]
     pub fn pixel(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts) -> Rgb {
-        let mut rng = Rng::for_pixel(seed, u64::from(j) * u64::from(nx) + u64::from(i));
+        let index = u64::from(j) * u64::from(nx) + u64::from(i);
+        let mut rng = Rng::for_pixel(seed, index);
         let sampler = PixelSampler::new(spp, &mut rng);
+        let mut path = PathSampler::new(self.sampling, seed, index);
+        let camera = &self.scene.camera;
         let mut sum = Rgb::ZERO;
         for k in 0..spp.max(1) {
-            let (dx, dy) = sampler.offset(k, &mut rng);
-            let ray = self.scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
+            path.start(k);
+            let (dx, dy) = match self.sampling {
+                Sampling::Independent => path.next_2d(),
+                Sampling::Sobol => sampler.offset(k, &mut rng),
+            };
+            let (px, py) = (f64::from(i) + dx, f64::from(j) + dy);
+            let ray = if camera.aperture > 0.0 {
+                let lens = concentric_disc(path.next_2d());
+                camera.ray_through_lens(px, py, nx, ny, lens)
+            } else {
+                camera.ray(px, py, nx, ny)
+            };
+            let (open, close) = camera.shutter;
+            let time = if close > open { open + (close - open) * path.next_1d() } else { open };
             counts.camera += 1;
             let mut dropped = 0.0;
-            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts }.radiance(&ray);
+            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts, sampler: &mut path, time }.radiance(&ray);
             if c.is_finite() {
                 sum += c;
             } else {
@@ -159,6 +182,19 @@ pub struct Context<'t> {
     /// Sum of the path weights of the branches this sample dropped (adaptive depth).
     dropped: &'t mut f64,
     counts: &'t mut RayCounts,
+    sampler: &'t mut PathSampler,
+    time: f64,
+}
+
+/// What a ray cast by [`Context::cast`] met first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cast {
+    /// Nothing: the ray leaves the scene and sees the sky.
+    Sky,
+    /// The sphere of lamp number `n` (of [`Scene::lamps`]) at distance `t`.
+    Lamp(usize, f64),
+    /// A surface.
+    Surface(SurfaceHit),
 }
 
 impl<'t> Context<'t> {
@@ -230,8 +266,87 @@ impl<'t> Context<'t> {
             RayKind::Refraction => self.counts.refraction += 1,
         }
         let weight = self.weight * weight;
-        Context { tracer: self.tracer, depth: self.depth + 1, weight, dropped: &mut *self.dropped, counts: &mut *self.counts }
-            .radiance(&ray)
+        Context {
+            tracer: self.tracer,
+            depth: self.depth + 1,
+            weight,
+            dropped: &mut *self.dropped,
+            counts: &mut *self.counts,
+            sampler: &mut *self.sampler,
+            time: self.time,
+        }
+        .radiance(&ray)
+    }
+
+    /// The next sample value in [0, 1) of this path (a new dimension each call).
+    pub fn sample_1d(&mut self) -> f64 {
+        self.sampler.next_1d()
+    }
+
+    /// The next sample point in [0, 1)² of this path (a new pair of dimensions each call).
+    pub fn sample_2d(&mut self) -> (f64, f64) {
+        self.sampler.next_2d()
+    }
+
+    /// The instant of the shutter interval this path sees (motion blur).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Finds what `ray` meets first, lamp spheres included, and counts it as a ray of
+    /// `kind`. For models that follow a whole path themselves (a path tracer) rather
+    /// than recursing through [`Context::trace`]; the depth limit does not apply.
+    pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast {
+        match kind {
+            RayKind::Reflection => self.counts.reflection += 1,
+            RayKind::Refraction => self.counts.refraction += 1,
+        }
+        let scene = self.tracer.scene;
+        match scene.closest_at(ray, f64::INFINITY, true, self.time) {
+            None => Cast::Sky,
+            Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
+            Some((t, id)) => Cast::Surface(scene.surface_hit_at(ray, t, id, self.time)),
+        }
+    }
+
+    /// True when nothing opaque or transparent lies on the segment from `hit` along
+    /// the unit direction `dir` for a distance `dist` (a shadow ray, counted). Lamp
+    /// spheres do not block.
+    pub fn unoccluded(&mut self, hit: &SurfaceHit, dir: DVec3, dist: f64) -> bool {
+        self.counts.shadow += 1;
+        let ray = hit.spawn(dir);
+        let t_max = dist - (ray.origin - hit.point).length();
+        self.tracer.scene.transmittance_at(&ray, t_max, false, self.time) != Rgb::ZERO
+    }
+
+    /// [`Context::for_each_lamp`] with lamps of radius > 0 treated as spherical area
+    /// lights (distributed ray tracing, thesis fig. 3.5): the shadow ray goes to a point
+    /// drawn uniformly from the lamp's visible cone, so the mean over a pixel's
+    /// samples is the fraction of the lamp in view — a penumbra. `dir` points to the
+    /// drawn point; `dist2` stays the squared distance to the centre, so a model's
+    /// `1/|LP|²` falloff is unchanged. Point lamps behave as in `for_each_lamp`.
+    pub fn for_each_lamp_area(&mut self, hit: &SurfaceHit, mut f: impl FnMut(LampLight)) {
+        let n = hit.facing_normal();
+        let scene = self.tracer.scene;
+        for (index, lamp) in scene.lamps.iter().enumerate() {
+            let Some((axis, dist, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius) else {
+                continue;
+            };
+            let dir = if lamp.radius > 0.0 { uniform_cone(axis, cos_max, self.sampler.next_2d()) } else { axis };
+            if !(n.dot(dir) > 0.0) {
+                continue;
+            }
+            self.counts.shadow += 1;
+            let ray = hit.spawn(dir);
+            // Up to the near side of the lamp's sphere along `dir`.
+            let b = dir.dot(lamp.position - ray.origin);
+            let c = (lamp.position - ray.origin).length_squared() - lamp.radius * lamp.radius;
+            let t_max = (b - (b * b - c).max(0.0).sqrt()).max(0.0);
+            let shadow = scene.transmittance_at(&ray, t_max, self.tracer.plan.refraction, self.time);
+            if shadow != Rgb::ZERO {
+                f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
+            }
+        }
     }
 
     /// The sky colour along a unit direction.
@@ -266,7 +381,7 @@ impl<'t> Context<'t> {
             self.counts.shadow += 1;
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
-            let shadow = scene.transmittance(&ray, t_max, self.tracer.plan.refraction);
+            let shadow = scene.transmittance_at(&ray, t_max, self.tracer.plan.refraction, self.time);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
@@ -276,11 +391,11 @@ impl<'t> Context<'t> {
     /// The light arriving along `ray` at this context's depth.
     fn radiance(&mut self, ray: &Ray) -> Rgb {
         let scene = self.tracer.scene;
-        match scene.closest(ray, f64::INFINITY, self.tracer.plan.visible_lamps) {
+        match scene.closest_at(ray, f64::INFINITY, self.tracer.plan.visible_lamps, self.time) {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
-                let hit = scene.surface_hit(ray, t, id);
+                let hit = scene.surface_hit_at(ray, t, id, self.time);
                 let light = self.tracer.model_for(id).shade(&hit, self);
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }

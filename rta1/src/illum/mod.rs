@@ -63,6 +63,7 @@ pub mod cook_torrance;
 pub mod guide;
 pub mod hall;
 pub mod microfacet;
+pub mod pathtrace;
 pub mod phong;
 pub mod terms;
 pub mod thesis;
@@ -100,6 +101,7 @@ pub const NAMES: &[&str] = &[
     "cook-torrance",
     "whitted",
     "hall",
+    "pathtrace",
 ];
 
 /// One line about each model: its description and thesis section.
@@ -116,6 +118,7 @@ pub fn describe(name: &str) -> Option<(&'static str, &'static str)> {
         "cook-torrance" => Some(("energy formulation: Rbd = D G F / (π (N·L)(N·V)), Beckmann D, colour-shift F", "§3.7")),
         "whitted" => Some(("local Phong-style term + ks·reflected + kt·refracted, depth limit", "§3.6.3")),
         "hall" => Some(("Hall–Greenberg: Fresnel-weighted reflection/transmission, transmission highlights, absorption, adaptive depth", "§3.6.4–3.6.5")),
+        "pathtrace" => Some(("physically based reference: unbiased path tracing, NEE + MIS, Russian roulette", "§3.7")),
         _ => None,
     }
 }
@@ -143,6 +146,7 @@ pub fn create(name: &str) -> Result<Box<dyn IlluminationModel>, UnknownModel> {
         "cook-torrance" => Ok(Box::new(cook_torrance::CookTorrance::default())),
         "whitted" => Ok(Box::new(whitted::Whitted::default())),
         "hall" => Ok(Box::new(hall::Hall::default())),
+        "pathtrace" => Ok(Box::new(pathtrace::PathTrace::default())),
         _ => Err(UnknownModel(name.to_owned())),
     }
 }

@@ -1,0 +1,263 @@
+//! Distributed ray tracing (Cook, Porter & Carpenter 1984; thesis §3.6.6–3.6.7): every
+//! quantity a single ray would fix — the point in the pixel, the point on the lens, the
+//! instant in the shutter interval, the point on a lamp, the direction in a reflection
+//! or transmission lobe — becomes a dimension to sample, and a pixel is the mean over
+//! its samples.
+//!
+//! ```text
+//! pixel(i, j) = 1/N Σk L(x_k, lens_k, t_k, light_k, lobe_k …)
+//! ```
+//!
+//! The samples of one path come from a [`PathSampler`], which hands out 1-D and 2-D
+//! numbers in order ("dimensions"). Two kinds:
+//!
+//! - [`Sampling::Sobol`] (the default): Owen-scrambled Sobol points, shuffled and
+//!   scrambled per pair of dimensions with hashes of the pixel's seed (Burley,
+//!   "Practical Hash-based Owen Scrambling", JCGT 2020). Each 2-D pair of sample `k`
+//!   of `N` is point `k` of a (0, 2)-sequence, so the first `N` points of every pair
+//!   are stratified at every power-of-two scale; the pairs are decorrelated from each
+//!   other by the per-pair index shuffle.
+//! - [`Sampling::Independent`]: independent uniform numbers from the pixel's PCG
+//!   generator, pixel position included. Its mean squared error falls exactly as 1/N,
+//!   which the convergence test relies on.
+//!
+//! Both are seeded from the render seed and the pixel's index only, so an image is the
+//! same bits for any thread count. The warps below turn uniform numbers in [0, 1)² into
+//! the distributions the tracer and the models need.
+
+use crate::sampling::Rng;
+use glam::DVec3;
+use std::f64::consts::PI;
+
+/// How the samples of a path are drawn.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Sampling {
+    /// Owen-scrambled Sobol points (low discrepancy); pixel positions keep the
+    /// tracer's stratified jitter.
+    #[default]
+    Sobol,
+    /// Independent uniform numbers for every dimension, pixel position included.
+    Independent,
+}
+
+/// The source of sample values for the paths of one pixel.
+#[derive(Clone, Debug)]
+pub struct PathSampler {
+    kind: Sampling,
+    seed: u64,
+    index: u32,
+    dim: u32,
+    rng: Rng,
+}
+
+impl PathSampler {
+    /// The sampler for pixel `pixel` of a render with `seed`.
+    pub fn new(kind: Sampling, seed: u64, pixel: u64) -> PathSampler {
+        // A different stream from the pixel-position generator of the same pixel.
+        let rng = Rng::for_pixel(seed ^ 0xD1B5_4A32_D192_ED03, pixel);
+        PathSampler { kind, seed: mix64(seed, pixel), index: 0, dim: 0, rng }
+    }
+
+    /// The kind of samples drawn.
+    pub fn kind(&self) -> Sampling {
+        self.kind
+    }
+
+    /// Starts sample number `k` of the pixel: dimensions count from 0 again.
+    pub fn start(&mut self, k: u32) {
+        self.index = k;
+        self.dim = 0;
+    }
+
+    /// The next uniform number in [0, 1).
+    pub fn next_1d(&mut self) -> f64 {
+        self.next_2d().0
+    }
+
+    /// The next uniform point in [0, 1)².
+    pub fn next_2d(&mut self) -> (f64, f64) {
+        let d = self.dim;
+        self.dim += 1;
+        match self.kind {
+            Sampling::Independent => (self.rng.next_f64(), self.rng.next_f64()),
+            Sampling::Sobol => {
+                let h = mix64(self.seed, u64::from(d)) as u32;
+                let idx = owen_scramble(self.index, hash32(h ^ 0x9E37_79B9));
+                let x = owen_scramble(sobol0(idx), hash32(h ^ 0x85EB_CA6B));
+                let y = owen_scramble(sobol1(idx), hash32(h ^ 0xC2B2_AE35));
+                (to_unit(x), to_unit(y))
+            }
+        }
+    }
+}
+
+/// A uniform point on the unit disc (Shirley–Chiu concentric map, which keeps strata
+/// compact).
+pub fn concentric_disc(u: (f64, f64)) -> (f64, f64) {
+    let (a, b) = (2.0 * u.0 - 1.0, 2.0 * u.1 - 1.0);
+    if a == 0.0 && b == 0.0 {
+        return (0.0, 0.0);
+    }
+    let (r, phi) = if a.abs() > b.abs() { (a, PI / 4.0 * (b / a)) } else { (b, PI / 2.0 - PI / 4.0 * (a / b)) };
+    (r * phi.cos(), r * phi.sin())
+}
+
+/// A cosine-distributed direction about the unit normal `n`; its density is
+/// `cos θ / π` per unit solid angle.
+pub fn cosine_hemisphere(n: DVec3, u: (f64, f64)) -> DVec3 {
+    let (x, y) = concentric_disc(u);
+    let z = (1.0 - x * x - y * y).max(0.0).sqrt();
+    let (t, b) = basis(n);
+    (x * t + y * b + z * n).normalize()
+}
+
+/// A uniform direction inside the cone about the unit axis `axis` whose half-angle has
+/// cosine `cos_max`; its density is `1 / (2π (1 − cos_max))` per unit solid angle.
+pub fn uniform_cone(axis: DVec3, cos_max: f64, u: (f64, f64)) -> DVec3 {
+    let cos_t = 1.0 - u.0 * (1.0 - cos_max);
+    let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+    let phi = 2.0 * PI * u.1;
+    let (t, b) = basis(axis);
+    (sin_t * phi.cos() * t + sin_t * phi.sin() * b + cos_t * axis).normalize()
+}
+
+/// Two unit vectors that complete the unit vector `n` to a right-handed orthonormal
+/// basis (Duff et al., "Building an Orthonormal Basis, Revisited", JCGT 2017).
+pub fn basis(n: DVec3) -> (DVec3, DVec3) {
+    let sign = 1f64.copysign(n.z);
+    let a = -1.0 / (sign + n.z);
+    let b = n.x * n.y * a;
+    (DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), DVec3::new(b, sign + n.y * n.y * a, -n.y))
+}
+
+/// The cone of directions from `p` that hit the sphere `(centre, radius)`: the unit axis
+/// towards the centre, the distance to it and the cosine of the half-angle, or `None`
+/// when `p` is inside the sphere.
+pub fn sphere_cone(p: DVec3, centre: DVec3, radius: f64) -> Option<(DVec3, f64, f64)> {
+    let to = centre - p;
+    let d2 = to.length_squared();
+    if !(d2 > radius * radius) {
+        return None;
+    }
+    let d = d2.sqrt();
+    let sin2 = radius * radius / d2;
+    // 1 − √(1 − s) loses precision for a small, distant sphere; use s / (1 + √(1 − s)).
+    let cos_max = 1.0 - sin2 / (1.0 + (1.0 - sin2).sqrt());
+    Some((to / d, d, cos_max))
+}
+
+/// The density per unit solid angle of [`uniform_cone`] with `cos_max`.
+pub fn cone_pdf(cos_max: f64) -> f64 {
+    1.0 / (2.0 * PI * (1.0 - cos_max))
+}
+
+/// The first Sobol dimension: the van der Corput radical inverse in base 2.
+fn sobol0(i: u32) -> u32 {
+    i.reverse_bits()
+}
+
+/// The second Sobol dimension (primitive polynomial x + 1): direction numbers
+/// `v₀ = 2³¹`, `v_{k+1} = v_k ⊕ (v_k >> 1)`.
+fn sobol1(mut i: u32) -> u32 {
+    let mut v = 1u32 << 31;
+    let mut x = 0;
+    while i != 0 {
+        if i & 1 != 0 {
+            x ^= v;
+        }
+        i >>= 1;
+        v ^= v >> 1;
+    }
+    x
+}
+
+/// Nested uniform (Owen) scrambling of a 32-bit fixed-point number with the
+/// Laine–Karras permutation, as in Burley 2020.
+fn owen_scramble(x: u32, seed: u32) -> u32 {
+    let mut v = x.reverse_bits();
+    v = v.wrapping_add(seed);
+    v ^= v.wrapping_mul(0x6c50_b47c);
+    v ^= v.wrapping_mul(0xb82f_1e52);
+    v ^= v.wrapping_mul(0xc7af_e638);
+    v ^= v.wrapping_mul(0x8d22_f6e6);
+    v.reverse_bits()
+}
+
+fn to_unit(x: u32) -> f64 {
+    f64::from(x) * (1.0 / 4_294_967_296.0)
+}
+
+fn hash32(mut x: u32) -> u32 {
+    x ^= x >> 16;
+    x = x.wrapping_mul(0x21f0_aaad);
+    x ^= x >> 15;
+    x = x.wrapping_mul(0x735a_2d97);
+    x ^ (x >> 15)
+}
+
+fn mix64(a: u64, b: u64) -> u64 {
+    let mut z = a ^ b.wrapping_mul(0x9E37_79B9_7F4A_7C15).rotate_left(17);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_sobol_pair_is_stratified_at_power_of_two_counts() {
+        for n in [4u32, 16, 64] {
+            let mut s = PathSampler::new(Sampling::Sobol, 3, 17);
+            let side = f64::from(n).sqrt() as u32;
+            for dim in 0..4 {
+                let mut cells = Vec::new();
+                for k in 0..n {
+                    s.start(k);
+                    for _ in 0..dim {
+                        s.next_2d();
+                    }
+                    let (x, y) = s.next_2d();
+                    assert!((0.0..1.0).contains(&x) && (0.0..1.0).contains(&y));
+                    cells.push(((x * f64::from(side)) as u32, (y * f64::from(side)) as u32));
+                }
+                cells.sort_unstable();
+                cells.dedup();
+                assert_eq!(cells.len(), n as usize, "n {n} dim {dim}: one point per square cell");
+            }
+        }
+    }
+
+    #[test]
+    fn a_pixel_sampler_depends_only_on_seed_pixel_and_index() {
+        let draw = |seed, pixel, k| {
+            let mut s = PathSampler::new(Sampling::Sobol, seed, pixel);
+            s.start(k);
+            s.next_2d()
+        };
+        assert_eq!(draw(1, 2, 3), draw(1, 2, 3));
+        assert_ne!(draw(1, 2, 3), draw(1, 3, 3));
+        assert_ne!(draw(1, 2, 3), draw(2, 2, 3));
+    }
+
+    #[test]
+    fn cone_samples_stay_inside_the_cone() {
+        let axis = DVec3::new(1.0, 2.0, -0.5).normalize();
+        let mut s = PathSampler::new(Sampling::Independent, 0, 0);
+        for _ in 0..1000 {
+            let d = uniform_cone(axis, 0.9, s.next_2d());
+            assert!(d.dot(axis) >= 0.9 - 1e-12 && (d.length() - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_basis_is_orthonormal_even_for_minus_z() {
+        for n in [DVec3::Z, -DVec3::Z, DVec3::new(0.3, -0.4, 0.866).normalize()] {
+            let (t, b) = basis(n);
+            for (a, c, want) in [(t, t, 1.0), (b, b, 1.0), (t, b, 0.0), (t, n, 0.0), (b, n, 0.0)] {
+                assert!((a.dot(c) - want).abs() < 1e-12);
+            }
+        }
+    }
+}
