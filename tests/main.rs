@@ -48,3 +48,6 @@ mod display;
 
 // The illumination-model catalogue: every model renders, Hall's adaptive depth, example 07.
 mod models;
+
+// The physically based reference and distributed ray tracing against closed forms.
+mod pathtrace;

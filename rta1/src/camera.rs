@@ -94,7 +94,7 @@ impl Camera {
     /// distance [`Camera::focus_distance`] along `dir`, so that plane stays sharp.
     pub fn ray_through_lens(&self, px: f64, py: f64, nx: u32, ny: u32, lens: (f64, f64)) -> Ray {
         let pin = self.ray(px, py, nx, ny);
-        if !(self.aperture > 0.0) {
+        if self.aperture.is_nan() || self.aperture <= 0.0 {
             return pin;
         }
         let focus = pin.at(self.focus_distance / pin.dir.dot(self.dir));

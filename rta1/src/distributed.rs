@@ -136,7 +136,7 @@ pub fn basis(n: DVec3) -> (DVec3, DVec3) {
 pub fn sphere_cone(p: DVec3, centre: DVec3, radius: f64) -> Option<(DVec3, f64, f64)> {
     let to = centre - p;
     let d2 = to.length_squared();
-    if !(d2 > radius * radius) {
+    if d2.is_nan() || d2 <= radius * radius {
         return None;
     }
     let d = d2.sqrt();

@@ -80,7 +80,7 @@ impl PixelSampler {
 
 /// Kensler's hashed permutation of `i` in `[0, n)` (Correlated Multi-Jittered
 /// Sampling, 2013): a bijection for every pattern seed `p`.
-fn permute(mut i: u32, n: u32, p: u32) -> u32 {
+pub(crate) fn permute(mut i: u32, n: u32, p: u32) -> u32 {
     let mut w = n - 1;
     w |= w >> 1;
     w |= w >> 2;

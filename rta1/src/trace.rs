@@ -130,8 +130,13 @@ impl<'a> Tracer<'a> {
         let mut path = PathSampler::new(self.sampling, seed, index);
         let camera = &self.scene.camera;
         let mut sum = Rgb::ZERO;
+        // The stratified pixel positions are indexed by k; the Sobol points by a
+        // per-pixel random permutation of k, so that the two are not correlated (the
+        // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
+        // index, which would pick the grid column).
+        let shuffle = Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
         for k in 0..spp.max(1) {
-            path.start(k);
+            path.start(crate::sampling::permute(k, spp.max(1), shuffle));
             let (dx, dy) = match self.sampling {
                 Sampling::Independent => path.next_2d(),
                 Sampling::Sobol => sampler.offset(k, &mut rng),
@@ -333,7 +338,7 @@ impl<'t> Context<'t> {
                 continue;
             };
             let dir = if lamp.radius > 0.0 { uniform_cone(axis, cos_max, self.sampler.next_2d()) } else { axis };
-            if !(n.dot(dir) > 0.0) {
+            if n.dot(dir).is_nan() || n.dot(dir) <= 0.0 {
                 continue;
             }
             self.counts.shadow += 1;

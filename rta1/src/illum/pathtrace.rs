@@ -303,17 +303,23 @@ impl Bsdf {
                 }
                 let m = local_to_world(n, sample_ggx(alpha, u));
                 let r = fresnel(wo.dot(m), ior);
-                if u_lobe < r {
+                // A direction on the wrong side for its event has no density here: the
+                // path ends (eval would read it as the other event).
+                let wi = if u_lobe < r {
                     reflect_out(wo, m)
                 } else {
                     let entering = wo.dot(m) > 0.0;
                     let (mm, eta) = if entering { (m, 1.0 / ior) } else { (-m, ior) };
                     refract(-wo, mm, eta)?
+                };
+                if (wi.dot(n) * co > 0.0) != (u_lobe < r) {
+                    return None;
                 }
+                wi
             }
         };
         let (f, pdf) = self.eval(wo, wi);
-        if !(pdf > 0.0) || f == Rgb::ZERO {
+        if pdf.is_nan() || pdf <= 0.0 || f == Rgb::ZERO {
             return None;
         }
         Some(BsdfSample { wi, weight: f * wi.dot(n).abs() / pdf, pdf, delta: false })
