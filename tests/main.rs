@@ -51,3 +51,6 @@ mod models;
 
 // The physically based reference and distributed ray tracing against closed forms.
 mod pathtrace;
+
+// `rta compare`: speed against error, the files it writes and its input errors.
+mod compare;

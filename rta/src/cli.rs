@@ -29,6 +29,8 @@ pub enum Command {
     },
     /// List the illumination models.
     Models,
+    /// Measure every model's error against a reference, and its time (speed vs error).
+    Compare(crate::compare::CompareArgs),
 }
 
 /// Flags of `rta render`.

@@ -23,6 +23,7 @@
 
 pub mod checkpoint;
 pub mod cli;
+pub mod compare;
 pub mod display;
 pub mod error;
 pub mod fuzzing;
@@ -80,6 +81,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
+        Command::Compare(args) => compare::run(args),
         Command::Models => {
             print!("{}", models_text());
             Ok(())

@@ -1,0 +1,332 @@
+//! `rta compare`: speed against error, for every illumination model (thesis §3.1: the
+//! whole survey is a trade between the realism a model gives and what it costs).
+//!
+//! ```text
+//! reference   = pathtrace at many samples (or --reference-image)
+//! for model in --models, spp in --spp, run in 0..--runs (seed + run):
+//!     render, time it, count rays, measure RMSE and relMSE against the reference
+//! write results.csv, results.md (table), contact.png, relmse_vs_time.png, rmse_vs_time.png
+//! ```
+//!
+//! Metrics: [`metrics`] (relMSE is pbrt-v4's `(v − ref)² / (ref + 0.01)²`). FLIP is
+//! computed outside, by `rta/benches/flip.py` over the images this command writes.
+
+pub mod metrics;
+pub mod plot;
+pub mod sheet;
+
+use crate::render::{self, Settings};
+use crate::Error;
+use rta2::image::{Encoding, ImageSink};
+use rta2::store::{self, Format};
+use rta2::Linear;
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Flags of `rta compare`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct CompareArgs {
+    /// The scene file (.rta). Without one, the embedded default scene.
+    pub scene: Option<PathBuf>,
+
+    /// Models to compare, comma-separated (see `rta models`).
+    #[arg(long, value_delimiter = ',', default_value = "thesis,pathtrace")]
+    pub models: Vec<String>,
+
+    /// Sample counts, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "1,4,16,64", value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp: Vec<u32>,
+
+    /// Runs per model and sample count, with seeds seed, seed+1, …: error bars.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub runs: u32,
+
+    /// The reference as MODEL:SPP, rendered here (with a seed no run uses).
+    #[arg(long, default_value = "pathtrace:1024", conflicts_with = "reference_image")]
+    pub reference: String,
+
+    /// A reference image instead (.exr linear, or .png sRGB), of the same size.
+    #[arg(long)]
+    pub reference_image: Option<PathBuf>,
+
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 160, value_parser = clap::value_parser!(u32).range(1..=8192))]
+    pub width: u32,
+
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 120, value_parser = clap::value_parser!(u32).range(1..=8192))]
+    pub height: u32,
+
+    /// Maximum recursion depth of mirror and refracted rays.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=256))]
+    pub max_depth: u32,
+
+    /// Worker threads (default: one per core).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub threads: Option<u32>,
+
+    /// Seed of the first run.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+/// One render's measurements.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Model name.
+    pub model: String,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Run number.
+    pub run: u32,
+    /// Seed used.
+    pub seed: u64,
+    /// Render time in seconds.
+    pub seconds: f64,
+    /// Rays traced.
+    pub rays: u64,
+    /// Root mean squared error.
+    pub rmse: f64,
+    /// Relative mean squared error.
+    pub rel_mse: f64,
+}
+
+/// Runs `rta compare`.
+pub fn run(a: &CompareArgs) -> Result<(), Error> {
+    let scene = crate::scene::load(a.scene.as_deref())?;
+    let mut models = Vec::new();
+    for name in &a.models {
+        models.push((name.clone(), rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?));
+    }
+    std::fs::create_dir_all(&a.out).map_err(|e| Error::Runtime(format!("{}: cannot create directory: {e}", a.out.display())))?;
+    let settings = |spp: u32, seed: u64| Settings {
+        width: a.width,
+        height: a.height,
+        spp,
+        max_depth: a.max_depth,
+        threads: a.threads.map(|t| t as usize),
+        seed,
+        progress: false,
+    };
+    let tty = std::io::stderr().is_terminal();
+
+    let reference: Vec<Linear> = match &a.reference_image {
+        Some(path) => load_reference(path, a.width, a.height)?,
+        None => {
+            let (name, spp) = parse_reference(&a.reference)?;
+            let model = rta1::illum::create(&name).map_err(|e| Error::Input(format!("--reference: {e}")))?;
+            if tty {
+                eprintln!("rendering the reference: {name} at {spp} spp, {}×{}", a.width, a.height);
+            }
+            let mut sink = ImageSink::new();
+            let mut s = settings(spp, a.seed ^ 0x5EED_0F_2EF0_0000);
+            s.progress = tty;
+            let rep = render::render(&scene, model.as_ref(), &s, &mut sink)?;
+            if tty {
+                eprintln!("reference done in {:.2} s", rep.render.as_secs_f64());
+            }
+            save_linear(&sink, &a.out.join("reference.exr"), Format::Exr)?;
+            sink.pixels
+        }
+    };
+
+    let jobs = models.len() as u64 * a.spp.len() as u64 * u64::from(a.runs);
+    let bar = if tty {
+        let b = indicatif::ProgressBar::new(jobs);
+        let style = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        b.set_style(style);
+        Some(b)
+    } else {
+        None
+    };
+    let say = |line: &str| match &bar {
+        Some(b) => b.println(line),
+        None => println!("{line}"),
+    };
+    say(&format!("{:<14} {:>6} {:>4} {:>10} {:>12} {:>11} {:>11}", "model", "spp", "run", "time (s)", "rays", "RMSE", "relMSE"));
+    let mut rows = Vec::new();
+    let mut finals: Vec<(String, ImageSink)> = Vec::new();
+    let max_spp = a.spp.iter().copied().max().unwrap_or(1);
+    for (name, model) in &models {
+        for &spp in &a.spp {
+            for run in 0..a.runs {
+                if let Some(b) = &bar {
+                    b.set_message(format!("{name} {spp} spp run {run}"));
+                }
+                let seed = a.seed.wrapping_add(u64::from(run));
+                let mut sink = ImageSink::new();
+                let rep = render::render(&scene, model.as_ref(), &settings(spp, seed), &mut sink)?;
+                let row = Row {
+                    model: name.clone(),
+                    spp,
+                    run,
+                    seed,
+                    seconds: rep.render.as_secs_f64(),
+                    rays: rep.counts.total(),
+                    rmse: metrics::rmse(&sink.pixels, &reference),
+                    rel_mse: metrics::rel_mse(&sink.pixels, &reference),
+                };
+                say(&format!(
+                    "{:<14} {:>6} {:>4} {:>10.4} {:>12} {:>11.4e} {:>11.4e}",
+                    row.model, row.spp, row.run, row.seconds, row.rays, row.rmse, row.rel_mse
+                ));
+                rows.push(row);
+                if spp == max_spp && run == 0 {
+                    save_linear(&sink, &a.out.join(format!("{name}_{spp}spp.exr")), Format::Exr)?;
+                    save_linear(&sink, &a.out.join(format!("{name}_{spp}spp.png")), Format::Png)?;
+                    finals.push((name.clone(), sink));
+                }
+                if let Some(b) = &bar {
+                    b.inc(1);
+                }
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+
+    write_file(&a.out.join("results.csv"), csv(&rows).as_bytes())?;
+    let table = markdown(&rows, &a.models, a, max_spp);
+    write_file(&a.out.join("results.md"), table.as_bytes())?;
+    print!("{table}");
+
+    let mut columns = vec![sheet::Column { image: &reference, error: None }];
+    for (_, img) in &finals {
+        columns.push(sheet::Column { image: &img.pixels, error: Some(metrics::rel_error_map(&img.pixels, &reference)) });
+    }
+    let (buf, w, h) = sheet::contact_sheet(&columns, a.width, a.height);
+    save_rgb8(&buf, w, h, &a.out.join("contact.png"))?;
+
+    for (metric, file) in [(Metric::RelMse, "relmse_vs_time.png"), (Metric::Rmse, "rmse_vs_time.png")] {
+        let series = series(&rows, &a.models, &a.spp, metric);
+        let buf = plot::error_vs_time(&series, 800, 560).map_err(|e| Error::Runtime(format!("cannot draw the plot: {e}")))?;
+        save_rgb8(&buf, 800, 560, &a.out.join(file))?;
+    }
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
+}
+
+#[derive(Clone, Copy)]
+enum Metric {
+    RelMse,
+    Rmse,
+}
+
+fn series(rows: &[Row], models: &[String], spps: &[u32], metric: Metric) -> Vec<plot::Series> {
+    models
+        .iter()
+        .map(|m| plot::Series {
+            name: m.clone(),
+            points: spps
+                .iter()
+                .map(|&spp| {
+                    let sel: Vec<&Row> = rows.iter().filter(|r| &r.model == m && r.spp == spp).collect();
+                    let v: Vec<f64> = sel.iter().map(|r| match metric {
+                        Metric::RelMse => r.rel_mse,
+                        Metric::Rmse => r.rmse,
+                    }).collect();
+                    let t = mean(&sel.iter().map(|r| r.seconds).collect::<Vec<_>>());
+                    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = v.iter().copied().fold(0.0, f64::max);
+                    (t, mean(&v), lo, hi)
+                })
+                .collect(),
+        })
+        .collect()
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        0.0
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+fn std_dev(v: &[f64]) -> f64 {
+    if v.len() < 2 {
+        return 0.0;
+    }
+    let m = mean(v);
+    (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+}
+
+/// `results.csv`: one line per render.
+pub fn csv(rows: &[Row]) -> String {
+    let mut out = String::from("model,spp,run,seed,seconds,rays,rmse,relmse\n");
+    for r in rows {
+        let _ = writeln!(out, "{},{},{},{},{:.6},{},{:.6e},{:.6e}", r.model, r.spp, r.run, r.seed, r.seconds, r.rays, r.rmse, r.rel_mse);
+    }
+    out
+}
+
+fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> String {
+    let mut out = String::new();
+    let scene = a.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string());
+    let reference = a.reference_image.as_ref().map_or(a.reference.clone(), |p| p.display().to_string());
+    let _ = writeln!(out, "## rta compare: {scene}, {}×{}, reference {reference}, {} run(s) each\n", a.width, a.height, a.runs);
+    let _ = writeln!(out, "relMSE = mean over pixels and channels of (v − ref)² / (ref + 0.01)²; ± is the standard deviation over runs.\n");
+    let _ = writeln!(out, "| model | spp | time (s) | rays | Mrays/s | RMSE | relMSE |");
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
+    for m in models {
+        let mut spps: Vec<u32> = rows.iter().filter(|r| &r.model == m).map(|r| r.spp).collect();
+        spps.dedup();
+        for spp in spps {
+            let sel: Vec<&Row> = rows.iter().filter(|r| &r.model == m && r.spp == spp).collect();
+            let t: Vec<f64> = sel.iter().map(|r| r.seconds).collect();
+            let rmse: Vec<f64> = sel.iter().map(|r| r.rmse).collect();
+            let rel: Vec<f64> = sel.iter().map(|r| r.rel_mse).collect();
+            let rays = sel.iter().map(|r| r.rays).sum::<u64>() / sel.len().max(1) as u64;
+            let rate = if mean(&t) > 0.0 { rays as f64 / mean(&t) / 1e6 } else { 0.0 };
+            let pm = |v: &[f64]| if v.len() > 1 { format!("{:.3e} ± {:.1e}", mean(v), std_dev(v)) } else { format!("{:.3e}", mean(v)) };
+            let _ = writeln!(out, "| {m} | {spp} | {:.4} | {rays} | {rate:.2} | {} | {} |", mean(&t), pm(&rmse), pm(&rel));
+        }
+    }
+    let _ = writeln!(out, "\nFiles: `results.csv`; `contact.png` (columns: reference, {}; top: images at {max_spp} spp, bottom: relative error, black 0 → red → yellow → white ≥ 1); `relmse_vs_time.png`, `rmse_vs_time.png` (log-log; lines: {}).", models.join(", "), models.iter().enumerate().map(|(k, m)| format!("{m} {}", plot::PALETTE[k % plot::PALETTE.len()].1)).collect::<Vec<_>>().join(", "));
+    out
+}
+
+fn parse_reference(s: &str) -> Result<(String, u32), Error> {
+    let bad = || Error::Input(format!("--reference: expected MODEL:SPP (like pathtrace:4096), found \"{s}\""));
+    let (m, n) = s.split_once(':').ok_or_else(bad)?;
+    let spp: u32 = n.parse().map_err(|_| bad())?;
+    if m.is_empty() || spp == 0 {
+        return Err(bad());
+    }
+    Ok((m.to_owned(), spp))
+}
+
+fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
+    let name = path.display();
+    let img = image::open(path).map_err(|e| Error::Input(format!("{name}: cannot read the reference image: {e}")))?;
+    if img.width() != w || img.height() != h {
+        return Err(Error::Input(format!("{name}: expected a {w}×{h} reference image, found {}×{}", img.width(), img.height())));
+    }
+    let exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    Ok(if exr {
+        img.to_rgb32f().pixels().map(|p| p.0).collect()
+    } else {
+        img.to_rgb8().pixels().map(|p| p.0.map(|c| Encoding::Srgb.decode(c))).collect()
+    })
+}
+
+fn save_linear(img: &ImageSink, path: &Path, format: Format) -> Result<(), Error> {
+    store::save(img, path, format, Encoding::Srgb).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+}
+
+fn save_rgb8(buf: &[u8], w: u32, h: u32, path: &Path) -> Result<(), Error> {
+    let pixels = buf.chunks(3).map(|p| [0, 1, 2].map(|c| f32::from(p[c]) / 255.0)).collect();
+    let img = ImageSink { width: w, height: h, pixels };
+    store::save(&img, path, Format::Png, Encoding::Direct).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
+    store::write_atomic(path, |w| w.write_all(bytes)).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+}
