@@ -31,6 +31,8 @@ pub enum Command {
     Models,
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),
+    /// Write the scene for another renderer (Mitsuba 3), to cross-check against it.
+    Export(crate::export::ExportArgs),
 }
 
 /// Flags of `rta render`.

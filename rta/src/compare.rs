@@ -124,7 +124,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
                 eprintln!("rendering the reference: {name} at {spp} spp, {}×{}", a.width, a.height);
             }
             let mut sink = ImageSink::new();
-            let mut s = settings(spp, a.seed ^ 0x5EED_0F_2EF0_0000);
+            let mut s = settings(spp, a.seed ^ 0x5EED_0F2E_F000_0000);
             s.progress = tty;
             let rep = render::render(&scene, model.as_ref(), &s, &mut sink)?;
             if tty {

@@ -26,6 +26,7 @@ pub mod cli;
 pub mod compare;
 pub mod display;
 pub mod error;
+pub mod export;
 pub mod fuzzing;
 pub mod render;
 pub mod scene;
@@ -82,6 +83,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             Ok(())
         }
         Command::Compare(args) => compare::run(args),
+        Command::Export(args) => export::run(args),
         Command::Models => {
             print!("{}", models_text());
             Ok(())
