@@ -26,7 +26,7 @@ fn compare_writes_the_csv_table_contact_sheet_and_plots() {
     assert!(rel("16") < rel("4") && rel("4") < rel("1"), "relMSE {} {} {}", rel("1"), rel("4"), rel("16"));
     let md = std::fs::read_to_string(dir.join("results.md")).unwrap();
     assert!(md.contains("| pathtrace | 16 |") && md.contains("| thesis | 1 |"));
-    for f in ["contact.png", "relmse_vs_time.png", "rmse_vs_time.png", "reference.exr", "pathtrace_16spp.png"] {
+    for f in ["contact.png", "relmse_vs_time.png", "rmse_vs_time.png", "reference.exr", "reference.png", "pathtrace_16spp.png", "images/thesis_4_1.exr"] {
         assert!(dir.join(f).metadata().map(|m| m.len() > 100).unwrap_or(false), "{f} written");
     }
     let _ = std::fs::remove_dir_all(&dir);

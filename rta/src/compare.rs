@@ -9,7 +9,8 @@
 //! ```
 //!
 //! Metrics: [`metrics`] (relMSE is pbrt-v4's `(v − ref)² / (ref + 0.01)²`). FLIP is
-//! computed outside, by `rta/benches/flip.py` over the images this command writes.
+//! computed outside, by `rta/benches/flip.py` (PyPI `flip-evaluator`) over the images
+//! this command keeps in `DIR/images/MODEL_SPP_RUN.exr`.
 
 pub mod metrics;
 pub mod plot;
@@ -103,7 +104,8 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
     for name in &a.models {
         models.push((name.clone(), rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?));
     }
-    std::fs::create_dir_all(&a.out).map_err(|e| Error::Runtime(format!("{}: cannot create directory: {e}", a.out.display())))?;
+    let images = a.out.join("images");
+    std::fs::create_dir_all(&images).map_err(|e| Error::Runtime(format!("{}: cannot create directory: {e}", images.display())))?;
     let settings = |spp: u32, seed: u64| Settings {
         width: a.width,
         height: a.height,
@@ -131,6 +133,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
                 eprintln!("reference done in {:.2} s", rep.render.as_secs_f64());
             }
             save_linear(&sink, &a.out.join("reference.exr"), Format::Exr)?;
+            save_linear(&sink, &a.out.join("reference.png"), Format::Png)?;
             sink.pixels
         }
     };
@@ -177,6 +180,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
                     row.model, row.spp, row.run, row.seconds, row.rays, row.rmse, row.rel_mse
                 ));
                 rows.push(row);
+                save_linear(&sink, &images.join(format!("{name}_{spp}_{run}.exr")), Format::Exr)?;
                 if spp == max_spp && run == 0 {
                     save_linear(&sink, &a.out.join(format!("{name}_{spp}spp.exr")), Format::Exr)?;
                     save_linear(&sink, &a.out.join(format!("{name}_{spp}spp.png")), Format::Png)?;

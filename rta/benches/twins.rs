@@ -1,0 +1,113 @@
+//! The scenes of the Mitsuba 3 cross-check (`vs_mitsuba.py`), built in code so that
+//! they can carry what the `.rta` format cannot (roughness), and rta's side of it:
+//!
+//! ```text
+//! cargo bench -p rta --bench twins -- export DIR W H         twin XML + side files per scene
+//! cargo bench -p rta --bench twins -- render DIR NAME SPP SEED W H   one pathtrace render →
+//!                                                       DIR/NAME/rta_SPP_SEED.exr; prints seconds
+//! ```
+//!
+//! Scenes: `glass` (a glass sphere, index 1.5), `rough` (two rough conductors, GGX
+//! α = 0.15 and 0.35), `ellipsoid` (ellipsoids, which the twin gives Mitsuba as
+//! triangle meshes, and a cylinder). Every scene has a checker floor, one spherical
+//! lamp out of view and a uniform sky; the camera looks down so that the horizon (where
+//! Mitsuba's finite floor would end) is out of view.
+
+use glam::DVec3;
+use rta::export::mitsuba;
+use rta::render::{render, Settings};
+use rta1::camera::Camera;
+use rta1::floor::Floor;
+use rta1::material::{Material, Surface};
+use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta2::image::{Encoding, ImageSink};
+use std::path::Path;
+
+fn object(shape: Primitive, colour: DVec3, surface: Surface, roughness: f64) -> Object {
+    Object { shape, material: Material { colour, surface, roughness, ..Material::default() }, ..Object::default() }
+}
+
+fn sphere(c: [f64; 3], r: f64) -> Primitive {
+    Primitive::Sphere(Sphere { centre: DVec3::from_array(c), radius: r })
+}
+
+fn base(objects: Vec<Object>) -> Scene {
+    Scene {
+        camera: Camera::thesis(DVec3::new(0.0, -5.0, 3.5), DVec3::new(0.0, 1.0, -0.6), 1.2),
+        objects,
+        lamps: vec![Lamp { position: DVec3::new(4.0, -3.0, 8.0), colour: DVec3::new(60.0, 58.0, 54.0), radius: 0.8 }],
+        floor: Some(Floor { colour1: DVec3::splat(0.8), colour2: DVec3::new(0.3, 0.3, 0.35) }),
+        sky: Sky { horizon: DVec3::new(0.5, 0.6, 0.8), zenith: DVec3::new(0.5, 0.6, 0.8) },
+        ..Scene::default()
+    }
+}
+
+/// The cross-check scenes by name.
+fn scenes() -> Vec<(&'static str, Scene)> {
+    vec![
+        (
+            "glass",
+            base(vec![
+                object(sphere([0.0, 0.0, 1.0], 1.0), DVec3::ONE, Surface::Transparent { ior: 1.5 }, 0.0),
+                object(sphere([1.6, 2.0, 0.7], 0.7), DVec3::new(0.8, 0.25, 0.2), Surface::Diffuse, 0.0),
+            ]),
+        ),
+        (
+            "rough",
+            base(vec![
+                object(sphere([-1.1, 0.0, 1.0], 1.0), DVec3::new(0.95, 0.75, 0.45), Surface::Mirror, 0.15),
+                object(sphere([1.3, 0.6, 0.8], 0.8), DVec3::new(0.8, 0.8, 0.85), Surface::Mirror, 0.35),
+                object(sphere([0.2, 2.5, 0.6], 0.6), DVec3::new(0.2, 0.4, 0.8), Surface::Diffuse, 0.0),
+            ]),
+        ),
+        (
+            "ellipsoid",
+            base(vec![
+                object(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(-0.9, 0.3, 0.8), radii: DVec3::new(1.2, 0.7, 0.8) }), DVec3::new(0.3, 0.75, 0.35), Surface::Diffuse, 0.0),
+                object(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(1.4, 0.0, 0.6), radii: DVec3::new(0.5, 0.9, 0.6) }), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.25),
+                object(Primitive::Cylinder(Cylinder { centre: DVec3::new(0.3, 2.8, 0.0), radius: 0.4 }), DVec3::new(0.85, 0.6, 0.3), Surface::Diffuse, 0.0),
+            ]),
+        ),
+    ]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).filter(|a| a != "--bench").collect();
+    let num = |k: usize| args.get(k).and_then(|s| s.parse::<u64>().ok());
+    match args.first().map(String::as_str) {
+        Some("export") => {
+            let (Some(dir), Some(w), Some(h)) = (args.get(1), num(2), num(3)) else { return usage() };
+            for (name, scene) in scenes() {
+                let d = Path::new(dir).join(name);
+                let twin = mitsuba::write(&scene, &mitsuba::Options { width: w as u32, height: h as u32, spp: 64, stem: "twin".into() });
+                let ok = std::fs::create_dir_all(&d).is_ok()
+                    && std::fs::write(d.join("twin.xml"), &twin.xml).is_ok()
+                    && twin.files.iter().all(|(f, b)| std::fs::write(d.join(f), b).is_ok());
+                println!("{name}: {}", if ok { "exported" } else { "cannot write" });
+            }
+        }
+        Some("render") => {
+            let (Some(dir), Some(name), Some(spp), Some(seed), Some(w), Some(h)) = (args.get(1), args.get(2), num(3), num(4), num(5), num(6)) else { return usage() };
+            let Some((_, scene)) = scenes().into_iter().find(|(n, _)| n == name) else { return usage() };
+            let model = rta1::illum::pathtrace::PathTrace::default();
+            let settings = Settings { width: w as u32, height: h as u32, spp: spp as u32, max_depth: 5, threads: None, seed, progress: false };
+            let mut sink = ImageSink::new();
+            match render(&scene, &model, &settings, &mut sink) {
+                Ok(rep) => {
+                    let out = Path::new(dir).join(name).join(format!("rta_{spp}_{seed}.exr"));
+                    if rta2::store::save(&sink, &out, rta2::store::Format::Exr, Encoding::Direct).is_err() {
+                        eprintln!("cannot write {}", out.display());
+                    }
+                    println!("{}", rep.render.as_secs_f64());
+                }
+                Err(e) => eprintln!("{e}"),
+            }
+        }
+        _ => println!("twins: nothing to do without arguments (see vs_mitsuba.py); scenes: {}", scenes().iter().map(|s| s.0).collect::<Vec<_>>().join(", ")),
+    }
+}
+
+fn usage() {
+    eprintln!("usage: twins export DIR W H | twins render DIR NAME SPP SEED W H");
+}
