@@ -114,7 +114,7 @@ fn every_registered_model_renders_the_default_scene_differently() {
 fn an_ideal_diffuse_surface_spawns_no_reflection_or_refraction_ray_under_any_model() {
     let ball = |x: f64, surface: Surface| Object {
         shape: Primitive::Sphere(Sphere { centre: DVec3::new(x, 0.0, 1.0), radius: 1.0 }),
-        material: Material { colour: Rgb::new(0.8, 0.5, 0.3), surface },
+        material: Material { colour: Rgb::new(0.8, 0.5, 0.3), surface, ..Material::default() },
         ..Default::default()
     };
     let mut scene = default_scene();

@@ -481,3 +481,59 @@ fn pathtrace_images_do_not_depend_on_the_thread_count() {
     let b: Vec<Rgb> = (0..12).flat_map(|j| (0..20).map(move |i| (i, j))).map(|(i, j)| tracer.pixel(i, j, 20, 12, 8, 3, &mut counts)).collect();
     assert!(a.iter().zip(&b).all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
 }
+
+/// A model that any author could write: Lambert's term with the lamps sampled as
+/// spherical area lights ([`rta1::trace::Context::for_each_lamp_area`]).
+struct AreaLambert;
+
+impl IlluminationModel for AreaLambert {
+    fn shade(&self, hit: &rta1::scene::SurfaceHit, ctx: &mut rta1::trace::Context<'_>) -> Rgb {
+        let n = hit.facing_normal();
+        let mut i = Rgb::ZERO;
+        ctx.for_each_lamp_area(hit, |l| i += rta1::illum::terms::lambert(&l, n, hit.colour));
+        i
+    }
+}
+
+/// Penumbra for any model: the same half-plane and lamp as above, shaded by
+/// [`AreaLambert`]. Mirrored pixels again sum to the unoccluded value, which for
+/// directions drawn uniformly in the lamp's cone (half-angle cosine c) is the mean of
+/// `N·ω` over the cone, `(N·a)(1 + c)/2`, times `I C / d²`.
+#[test]
+fn area_lamps_give_any_model_a_penumbra() {
+    let (rho, intensity, lamp, radius) = (0.5, 16.0, DVec3::new(0.0, 0.0, 4.0), 0.5);
+    let scene = Scene {
+        camera: Camera::thesis(DVec3::new(0.0, -3.0, 1.0), DVec3::new(0.0, 3.0, -1.0), 1.0),
+        objects: vec![half_plane(2, 2.0)],
+        lamps: vec![Lamp { position: lamp, colour: Rgb::splat(intensity), radius }],
+        floor: Some(Floor { colour1: Rgb::splat(rho), colour2: Rgb::splat(rho) }),
+        ..Scene::default()
+    };
+    let size = (32, 16);
+    let img = render(&scene, &AreaLambert, size, 1024, 4, Sampling::Sobol);
+    let unoccluded = |px: f64, py: f64| {
+        let ray = scene.camera.ray(px, py, size.0, size.1);
+        let p = ray.at(-ray.origin.z / ray.dir.z);
+        let to = lamp - p;
+        let d2 = to.length_squared();
+        let s2 = radius * radius / d2;
+        let cos_max = (1.0 - s2).sqrt();
+        rho * intensity * (to.z / d2.sqrt()) * (1.0 + cos_max) / 2.0 / d2
+    };
+    let (mut worst, mut penumbra) = (0.0f64, 0);
+    for j in (0..size.1).filter(|&j| scene.camera.ray(0.0, f64::from(j), size.0, size.1).dir.z < -0.05) {
+        for i in 0..size.0 / 2 {
+            let m = size.0 - 1 - i;
+            let got = img[(j * size.0 + i) as usize].x + img[(j * size.0 + m) as usize].x;
+            let want = 0.5 * (pixel_mean(i, j, 8, unoccluded) + pixel_mean(m, j, 8, unoccluded));
+            worst = worst.max((got - want).abs() / want);
+            let frac = img[(j * size.0 + i) as usize].x / pixel_mean(i, j, 8, unoccluded);
+            if (0.05..0.95).contains(&frac) {
+                penumbra += 1;
+            }
+        }
+    }
+    eprintln!("area lamps for any model: worst relative error of mirrored sums {worst:.2e}; {penumbra} penumbra pixels");
+    // One shadow ray per sample, 1024 samples: about 0.5 % standard deviation; 2 % is 4σ.
+    assert!(worst <= 0.02 && penumbra >= 16, "worst {worst}, penumbra pixels {penumbra}");
+}

@@ -91,7 +91,7 @@ fn main() {
             let (Some(dir), Some(name), Some(spp), Some(seed), Some(w), Some(h)) = (args.get(1), args.get(2), num(3), num(4), num(5), num(6)) else { return usage() };
             let Some((_, scene)) = scenes().into_iter().find(|(n, _)| n == name) else { return usage() };
             let model = rta1::illum::pathtrace::PathTrace::default();
-            let settings = Settings { width: w as u32, height: h as u32, spp: spp as u32, max_depth: 5, threads: None, seed, progress: false };
+            let settings = Settings { width: w as u32, height: h as u32, spp: spp as u32, max_depth: 5, threads: None, seed, progress: false, ..Settings::default() };
             let mut sink = ImageSink::new();
             match render(&scene, &model, &settings, &mut sink) {
                 Ok(rep) => {

@@ -114,6 +114,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
         threads: a.threads.map(|t| t as usize),
         seed,
         progress: false,
+        ..Settings::default()
     };
     let tty = std::io::stderr().is_terminal();
 

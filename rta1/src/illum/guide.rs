@@ -145,7 +145,7 @@
 //!
 //! let ball = |x: f64, y: f64, r: f64, colour: Rgb, surface: Surface| Object {
 //!     shape: Primitive::Sphere(Sphere { centre: DVec3::new(x, y, 1.0), radius: r }),
-//!     material: Material { colour, surface },
+//!     material: Material { colour, surface, ..Default::default() },
 //!     ..Default::default()
 //! };
 //! let scene = Scene {
