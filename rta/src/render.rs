@@ -252,6 +252,9 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
     if c.depth_limited > 0 || c.non_finite > 0 {
         let _ = writeln!(out, "limits    depth-limited rays {}  non-finite samples {}", c.depth_limited, c.non_finite);
     }
+    if c.scattered > 0 {
+        let _ = writeln!(out, "sampled   scattered (diffuse and glossy bounces) {}", c.scattered);
+    }
     if c.adaptive_saved > 0 {
         let _ = writeln!(out, "adaptive  rays saved by adaptive depth {}", c.adaptive_saved);
     }

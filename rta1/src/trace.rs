@@ -47,12 +47,15 @@ pub struct RayCounts {
     /// Secondary rays a model chose not to trace because their path weight fell below
     /// the output's colour resolution (Hall's adaptive depth, thesis §3.6.5).
     pub adaptive_saved: u64,
+    /// Rays scattered by sampling a non-specular lobe (a path tracer's diffuse and
+    /// glossy bounces: [`RayKind::Scatter`]).
+    pub scattered: u64,
 }
 
 impl RayCounts {
     /// All rays traced.
     pub fn total(&self) -> u64 {
-        self.camera + self.shadow + self.reflection + self.refraction
+        self.camera + self.shadow + self.reflection + self.refraction + self.scattered
     }
 }
 
@@ -65,6 +68,7 @@ impl AddAssign for RayCounts {
         self.depth_limited += o.depth_limited;
         self.non_finite += o.non_finite;
         self.adaptive_saved += o.adaptive_saved;
+        self.scattered += o.scattered;
     }
 }
 
@@ -75,6 +79,8 @@ pub enum RayKind {
     Reflection,
     /// A transmitted ray.
     Refraction,
+    /// A ray scattered by sampling a diffuse or glossy lobe (distributed ray tracing).
+    Scatter,
 }
 
 /// What a render traces: the scene, its plan, the model and the depth limit.
@@ -269,6 +275,7 @@ impl<'t> Context<'t> {
         match kind {
             RayKind::Reflection => self.counts.reflection += 1,
             RayKind::Refraction => self.counts.refraction += 1,
+            RayKind::Scatter => self.counts.scattered += 1,
         }
         let weight = self.weight * weight;
         Context {
@@ -305,6 +312,7 @@ impl<'t> Context<'t> {
         match kind {
             RayKind::Reflection => self.counts.reflection += 1,
             RayKind::Refraction => self.counts.refraction += 1,
+            RayKind::Scatter => self.counts.scattered += 1,
         }
         let scene = self.tracer.scene;
         match scene.closest_at(ray, f64::INFINITY, true, self.time) {

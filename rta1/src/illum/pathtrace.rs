@@ -92,8 +92,13 @@ impl IlluminationModel for PathTrace {
                 beta /= q;
             }
             let through = s.wi.dot(hit.normal) * wo.dot(hit.normal) < 0.0;
+            let kind = match (s.delta, through) {
+                (false, _) => RayKind::Scatter,
+                (true, true) => RayKind::Refraction,
+                (true, false) => RayKind::Reflection,
+            };
             let ray = hit.spawn(s.wi);
-            match ctx.cast(&ray, if through { RayKind::Refraction } else { RayKind::Reflection }) {
+            match ctx.cast(&ray, kind) {
                 Cast::Sky => {
                     l += beta * ctx.sky(s.wi);
                     break;
@@ -113,6 +118,13 @@ impl IlluminationModel for PathTrace {
             }
         }
         l
+    }
+
+    fn parameters(&self) -> String {
+        format!(
+            "max_bounces = {}, rr_start = {}, coat_ior = {}, coat_roughness = {} (NEE + MIS, Russian roulette)",
+            self.max_bounces, self.rr_start, self.coat_ior, self.coat_roughness
+        )
     }
 }
 
