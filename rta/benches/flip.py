@@ -2,7 +2,7 @@
 """FLIP (NVIDIA's perceptual image difference, Andersson et al. 2020) for an
 `rta compare` output directory.
 
-    pip install flip-evaluator numpy
+    pip install flip-evaluator numpy mitsuba
     python3 rta/benches/flip.py DIR
 
 Reads DIR/results.csv and DIR/images/MODEL_SPP_RUN.exr, computes LDR-FLIP of each image
@@ -19,6 +19,13 @@ import numpy as np
 import flip_evaluator as flip
 
 
+def read_exr(path):
+    # flip_evaluator.load crashes on some EXR layouts; Mitsuba's reader does not.
+    import mitsuba as mi
+    mi.set_variant("scalar_rgb")
+    return np.array(mi.Bitmap(path), dtype=np.float64)[..., :3]
+
+
 def srgb(linear):
     x = np.clip(linear, 0.0, 1.0)
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055).astype(np.float32)
@@ -26,10 +33,10 @@ def srgb(linear):
 
 def main():
     d = sys.argv[1] if len(sys.argv) > 1 else "compare-out"
-    ref = srgb(flip.load(os.path.join(d, "reference.exr"))[..., :3])
+    ref = np.ascontiguousarray(srgb(read_exr(os.path.join(d, "reference.exr"))))
     rows = list(csv.DictReader(open(os.path.join(d, "results.csv"))))
     for r in rows:
-        img = srgb(flip.load(os.path.join(d, "images", f"{r['model']}_{r['spp']}_{r['run']}.exr"))[..., :3])
+        img = np.ascontiguousarray(srgb(read_exr(os.path.join(d, "images", f"{r['model']}_{r['spp']}_{r['run']}.exr"))))
         _, mean, _ = flip.evaluate(ref, img, "LDR", applyMagma=False)
         r["flip"] = f"{mean:.5f}"
     with open(os.path.join(d, "results_flip.csv"), "w", newline="") as f:
