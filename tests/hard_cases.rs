@@ -72,11 +72,11 @@ fn ulps(residual: f64, magnitude: f64) -> f64 {
 }
 
 fn opaque(shape: Primitive) -> Object {
-    Object { shape, material: Material { colour: DVec3::splat(0.8), surface: Surface::Diffuse } }
+    Object { shape, material: Material { colour: DVec3::splat(0.8), surface: Surface::Diffuse, ..Material::default() }, ..Object::default() }
 }
 
 fn glass(shape: Primitive, ior: f64) -> Object {
-    Object { shape, material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior } } }
+    Object { shape, material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior }, ..Material::default() }, ..Object::default() }
 }
 
 // ---------------------------------------------------------------- spheres
@@ -441,7 +441,8 @@ pub fn scaled_scene(scale: f64, shift: DVec3) -> Scene {
         opaque(Primitive::Cylinder(Cylinder { centre: p(-2.5, 2.0, 0.0), radius: 0.4 * scale })),
         Object {
             shape: Primitive::Sphere(Sphere { centre: p(-1.2, -1.5, 0.5), radius: 0.5 * scale }),
-            material: Material { colour: DVec3::splat(0.9), surface: Surface::Mirror },
+            material: Material { colour: DVec3::splat(0.9), surface: Surface::Mirror, ..Material::default() },
+            ..Object::default()
         },
     ];
     Scene {
@@ -686,7 +687,8 @@ fn r3_hall_of_mirrors(rows: &mut Vec<Row>) {
         camera: Camera::thesis(DVec3::new(0.1, 0.0, 0.2), DVec3::new(0.3, 1.0, 0.1), 1.0),
         objects: vec![Object {
             shape: Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: 5.0 }),
-            material: Material { colour: DVec3::splat(0.99), surface: Surface::Mirror },
+            material: Material { colour: DVec3::splat(0.99), surface: Surface::Mirror, ..Material::default() },
+            ..Object::default()
         }],
         ..Scene::default()
     };

@@ -51,7 +51,8 @@ mod tests {
     fn glass(r: f64, ior: f64) -> Object {
         Object {
             shape: Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r }),
-            material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior } },
+            material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior }, ..Material::default() },
+            ..Object::default()
         }
     }
 
