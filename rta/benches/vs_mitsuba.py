@@ -73,6 +73,7 @@ def main():
     ap.add_argument("--series", default="4,16,64,256")
     ap.add_argument("--scenes", default="glass,rough,ellipsoid")
     ap.add_argument("--out", default="target/vs_mitsuba")
+    ap.add_argument("--bias", type=float, default=1.0, help="scale Mitsuba's images (checks that the Z-test detects a bias)")
     a = ap.parse_args()
     w, h = (int(x) for x in a.size.split("x"))
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -96,7 +97,7 @@ def main():
         def mts(spp, seed):
             t = time.perf_counter()
             img = np.array(mi.render(scene, spp=spp, seed=seed), dtype=np.float64)[..., :3]
-            return img, time.perf_counter() - t
+            return img * a.bias, time.perf_counter() - t
 
         ra = np.stack([rta(name, a.spp, 1000 + k)[0] for k in range(a.runs)])
         ma = np.stack([mts(a.spp, 1000 + k)[0] for k in range(a.runs)])
