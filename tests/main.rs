@@ -56,3 +56,9 @@ mod hard_cases_mesh;
 mod meshes;
 // The TOML scene format: .rta twins, exact error messages, settings and flags.
 mod scene_formats;
+
+// The physically based reference and distributed ray tracing against closed forms.
+mod pathtrace;
+
+// `rta compare`: speed against error, the files it writes and its input errors.
+mod compare;

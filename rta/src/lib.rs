@@ -23,8 +23,10 @@
 
 pub mod checkpoint;
 pub mod cli;
+pub mod compare;
 pub mod display;
 pub mod error;
+pub mod export;
 pub mod fuzzing;
 pub mod render;
 pub mod scene;
@@ -81,6 +83,8 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             Ok(())
         }
         Command::Convert { scene, output } => convert_command(scene, output),
+        Command::Compare(args) => compare::run(args),
+        Command::Export(args) => export::run(args),
         Command::Models => {
             print!("{}", models_text());
             Ok(())

@@ -33,6 +33,7 @@ pub mod bvh;
 pub mod camera;
 pub mod capped;
 pub mod environment;
+pub mod distributed;
 pub mod floor;
 pub mod illum;
 pub mod material;

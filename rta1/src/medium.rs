@@ -52,6 +52,7 @@ mod tests {
         Object {
             shape: Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r }),
             material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior }, ..Material::default() },
+            ..Object::default()
         }
     }
 

@@ -49,6 +49,21 @@ pub struct Object {
     pub shape: Primitive,
     /// Its colour and surface type.
     pub material: Material,
+    /// Velocity for motion blur: at time `t` of the shutter interval the object is
+    /// moved by `velocity · t` (zero: it stands still).
+    pub velocity: DVec3,
+}
+
+impl Object {
+    /// `ray` in the frame of the object as it stands at `time`: the object moved by
+    /// `velocity · time` is the object at rest seen from an origin moved back by it.
+    pub fn ray_at(&self, ray: &Ray, time: f64) -> Ray {
+        if self.velocity == DVec3::ZERO || time == 0.0 {
+            *ray
+        } else {
+            Ray { origin: ray.origin - self.velocity * time, dir: ray.dir }
+        }
+    }
 }
 
 /// The thesis's three quadrics, and triangle meshes.
@@ -246,8 +261,17 @@ impl Scene {
     /// primitive list, keeping the smallest positive `t`. Ties keep the lower index, so
     /// the winner is deterministic. Lamp spheres count only when `see_lamps` is true.
     pub fn closest(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        self.closest_at(ray, t_max, see_lamps, 0.0)
+    }
+
+    /// [`Scene::closest`] with every object where its velocity puts it at `time`.
+    pub fn closest_at(&self, ray: &Ray, t_max: f64, see_lamps: bool, time: f64) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
+        }
+        if time != 0.0 && self.has_motion() {
+            // The BVH holds the objects at rest; moving ones are tested one by one.
+            return self.closest_brute_force_at(ray, t_max, see_lamps, time);
         }
         let tlas = self.accel.get(&self.objects, &self.meshes);
         let r = Prepared::new(ray);
@@ -286,15 +310,26 @@ impl Scene {
     /// The thesis's loop over every primitive, without the BVH: what
     /// [`Scene::closest`] must return, kept as the reference for tests.
     pub fn closest_brute_force(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        self.closest_brute_force_at(ray, t_max, see_lamps, 0.0)
+    }
+
+    /// True when some object moves during the shutter interval (motion blur).
+    pub fn has_motion(&self) -> bool {
+        self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
+    }
+
+    /// [`Scene::closest_brute_force`] with every object where it stands at `time`.
+    pub fn closest_brute_force_at(&self, ray: &Ray, t_max: f64, see_lamps: bool, time: f64) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
         let mut best: Option<(f64, HitId)> = None;
         let mut t_best = t_max;
         for (n, o) in self.objects.iter().enumerate() {
+            let moved = o.ray_at(ray, time);
             match o.shape {
                 Primitive::Mesh(m) => {
-                    if let Some((t, tri)) = self.meshes.get(m as usize).and_then(|m| m.closest_brute_force(ray, t_best)) {
+                    if let Some((t, tri)) = self.meshes.get(m as usize).and_then(|m| m.closest_brute_force(&moved, t_best)) {
                         if t < t_best {
                             t_best = t;
                             best = Some((t, HitId::Triangle { object: n as u32, triangle: tri }));
@@ -302,7 +337,7 @@ impl Scene {
                     }
                 }
                 _ => {
-                    if let Some(t) = o.shape.shape().intersect(ray, t_best) {
+                    if let Some(t) = o.shape.shape().intersect(&moved, t_best) {
                         t_best = t;
                         best = Some((t, HitId::Object(n as u32)));
                     }
@@ -363,11 +398,19 @@ impl Scene {
 
     /// Everything an illumination model needs about the hit `(t, id)` of `ray`.
     pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
+        self.surface_hit_at(ray, t, id, 0.0)
+    }
+
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest_at`] at `time`.
+    pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
         let p = ray.at(t);
         let (sp, colour, surface) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
-                (o.shape.shape().surface_at(p), o.material.colour, o.material.surface)
+                let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
+                let mut sp = o.shape.shape().surface_at(p - shift);
+                sp.point += shift;
+                (sp, o.material.colour, o.material.surface)
             }
             HitId::Floor => match &self.floor {
                 Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
@@ -392,11 +435,31 @@ impl Scene {
     /// thesis's light through transparent objects). With `refraction` false the scene
     /// has no glass, and the first blocker ends the search.
     pub fn transmittance(&self, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
+        self.transmittance_at(ray, t_max, refraction, 0.0)
+    }
+
+    /// [`Scene::transmittance`] with every object where it stands at `time`.
+    pub fn transmittance_at(&self, ray: &Ray, t_max: f64, refraction: bool, time: f64) -> Rgb {
         if !ray.is_valid() {
             return Rgb::ZERO;
         }
         if self.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
             return Rgb::ZERO;
+        }
+        if time != 0.0 && self.has_motion() {
+            // The BVH holds the objects at rest; with motion, test every object.
+            let mut through = Rgb::ONE;
+            for o in &self.objects {
+                let moved = o.ray_at(ray, time);
+                if accel::object_blocks(o, &self.meshes, &Prepared::new(&moved), t_max) {
+                    if refraction && o.material.surface.is_transparent() {
+                        through *= o.material.colour;
+                    } else {
+                        return Rgb::ZERO;
+                    }
+                }
+            }
+            return through;
         }
         let tlas = self.accel.get(&self.objects, &self.meshes);
         let r = Prepared::new(ray);

@@ -359,7 +359,12 @@ impl Builder<'_> {
     }
 
     fn build(&self, f: File) -> Result<Loaded, Error> {
-        let (camera, lens) = self.camera(&f.camera)?;
+        let (mut camera, lens) = self.camera(&f.camera)?;
+        if let Some(l) = &lens {
+            // The file gives the lens diameter; the camera keeps its radius.
+            camera.aperture = l.aperture / 2.0;
+            camera.focus_distance = l.focus_distance;
+        }
         let mut materials = BTreeMap::new();
         for (name, m) in &f.material {
             materials.insert(name.clone(), self.material(m)?);
@@ -485,7 +490,7 @@ impl Builder<'_> {
                             return Err(self.err(up.span(), "expected an up vector not parallel to the view direction"));
                         }
                         let u = u.normalize();
-                        Camera { eye, dir: d, look: dir, u, v: u.cross(d).normalize(), focal }
+                        Camera { eye, dir: d, look: dir, u, v: u.cross(d).normalize(), focal, ..Camera::default() }
                     }
                 }
             }
