@@ -25,6 +25,8 @@ pub enum Command {
     },
     /// List the illumination models.
     Models,
+    /// Write the scene for another renderer (a twin for side-by-side benchmarks).
+    Export(ExportArgs),
 }
 
 /// Flags of `rta render`.
@@ -86,4 +88,42 @@ pub enum EncodingArg {
     Srgb,
     /// round(255 · v), the thesis's direct values.
     Direct,
+}
+
+/// Flags of `rta export`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ExportArgs {
+    /// The renderer to write for.
+    #[arg(long = "to", value_enum)]
+    pub to: ExportFormat,
+
+    /// The scene file (.rta). Without one, the embedded default scene is exported.
+    pub scene: Option<PathBuf>,
+
+    /// Output scene file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+
+    /// Image width the twin's render command line uses.
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub width: u32,
+
+    /// Image height the twin's render command line uses.
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub height: u32,
+
+    /// Samples per pixel the twin's command line asks for (n² becomes n × n).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp: u32,
+
+    /// Maximum recursion depth written into the twin.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=256))]
+    pub max_depth: u32,
+}
+
+/// `--to` values: the renderers `rta export` writes for.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// POV-Ray 3.7 scene language (.pov).
+    Povray,
 }

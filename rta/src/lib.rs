@@ -16,16 +16,18 @@
 //! - [`cli`] — the command line.
 //! - [`scene`] — the scene database and its loaders.
 //! - [`render`] — the main loop.
+//! - [`export`] — twins of a scene for other renderers.
 
 pub mod cli;
 pub mod error;
+pub mod export;
 pub mod render;
 pub mod scene;
 
 pub use error::Error;
 
 use clap::Parser;
-use cli::{Cli, Command, EncodingArg, RenderArgs};
+use cli::{Cli, Command, EncodingArg, ExportArgs, RenderArgs};
 use rta1::material::Surface;
 use rta1::scene::Scene;
 use rta2::image::Encoding;
@@ -68,6 +70,7 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
+        Command::Export(args) => export_command(args),
         Command::Models => {
             for name in rta1::illum::NAMES {
                 let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
@@ -109,6 +112,14 @@ fn render_command(args: &RenderArgs) -> Result<(), Error> {
         eprint!("{}", render::stats_text(&report, parse_time));
     }
     Ok(())
+}
+
+fn export_command(args: &ExportArgs) -> Result<(), Error> {
+    let scene = scene::load(args.scene.as_deref())?;
+    let work = export::Work { width: args.width, height: args.height, spp: args.spp, max_depth: args.max_depth };
+    let text = export::export(&scene, args.to, &work);
+    rta2::store::write_atomic(&args.output, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", args.output.display())))
 }
 
 /// The one-screen summary `rta check` prints.

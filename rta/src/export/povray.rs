@@ -1,0 +1,194 @@
+//! The POV-Ray 3.7 twin of a scene: same camera, primitives, floor, lamps, sky,
+//! recursion depth and sampling, so that both renderers do the same work.
+//!
+//! **Axes.** rta's world is right-handed with z up; POV-Ray's is left-handed with y up.
+//! Swapping y and z, `(x, y, z) ↦ ⟨x, z, y⟩`, is a reflection: it turns one handedness
+//! into the other, keeps every distance and angle, and sends rta's up (z) to POV-Ray's
+//! up (y). The image is therefore the same, not mirrored.
+//!
+//! **Camera.** The thesis camera's image plane is one unit tall at distance `df` along
+//! the view direction (vertical fov `2·atan(1/(2·df))`), with right vector `u` and up
+//! vector `v` (rta1::camera). POV-Ray's perspective camera takes exactly these vectors:
+//! `direction` = `df·DIRVISION`, `up` = `v` (length 1: the plane is one unit tall),
+//! `right` = `u · image_width/image_height` (square pixels; a wider image sees more).
+//!
+//! **Primitives.** Spheres are spheres; an axis-aligned ellipsoid is a unit sphere
+//! scaled by its radii; the infinite z cylinder is a POV-Ray `quadric`
+//! `(x−cx)² + (z−cz)² − r² = 0` (infinite, like rta's, so the intersection work matches).
+//! The floor is the plane y = 0 with a unit `checker` whose first colour is on squares
+//! with `⌊x⌋ + ⌊y⌋` even, as in rta1::floor.
+//!
+//! **Work.** `max_trace_level` = `--max-depth` (POV-Ray's level 1 already traces one
+//! mirror bounce, as rta's depth 1 does; POV-Ray's minimum is 1), `adc_bailout 0` (rta
+//! never stops a ray because its weight is small), and fixed n × n supersampling
+//! `+AM1 +A0.0 +R<n>` for `spp = n²` (POV-Ray's method 1 also traces one ray per pixel
+//! corner first, ~1 + n² camera rays per pixel). Shadow rays pass through transparent
+//! objects, filtered by their colour, in both.
+//!
+//! **Light.** The illumination models differ, and no attempt is made to match pixels:
+//! lamps are point lights with `fade_power 2` (POV-Ray's `2/(1 + d²)` ≈ rta's `1/d²`,
+//! hence the halved colour), the ambient light is `ambient_light`, mirrors reflect with
+//! their colour, glass filters 1 − 0.1 of the light (the thesis model's
+//! `glass_ks = 0.1`), and highlight surfaces get a Phong highlight. The sky is the
+//! thesis's gradient `mix(horizon, zenith, clamp(d·ZENITH, 0, 1))`.
+
+use super::Work;
+use glam::DVec3;
+use rta1::material::Surface;
+use rta1::scene::{Primitive, Scene};
+use rta1::Rgb;
+use std::fmt::Write as _;
+
+/// The POV-Ray scene text for `scene` rendered as `work` says.
+pub fn write(scene: &Scene, work: &Work) -> String {
+    let mut out = String::new();
+    let n = grid(work.spp);
+    let aa = if work.spp > 1 { format!(" +AM1 +A0.0 +R{n} -J") } else { " -A".to_owned() };
+    let _ = writeln!(out, "// POV-Ray 3.7 twin of an rta scene, written by `rta export --to povray`.");
+    let _ = writeln!(out, "// Render: povray +Itwin.pov +Otwin.png +W{} +H{}{aa} -D", work.width, work.height);
+    if work.spp > 1 && n * n != work.spp {
+        let _ = writeln!(out, "// (rta's {} samples per pixel are not a square; POV-Ray uses the nearest n × n = {})", work.spp, n * n);
+    }
+    let _ = writeln!(out, "// Axes: rta (x, y, z), z up, right-handed = POV-Ray <x, z, y>, y up, left-handed.");
+    let _ = writeln!(out, "#version 3.7;");
+    let _ = writeln!(
+        out,
+        "global_settings {{ assumed_gamma 1.0 max_trace_level {} adc_bailout 0 ambient_light {} }}",
+        work.max_depth.max(1),
+        rgb(scene.ambient)
+    );
+    let c = &scene.camera;
+    let _ = writeln!(
+        out,
+        "camera {{ perspective location {} direction {} up {} right {}*image_width/image_height }}",
+        vec(c.eye),
+        vec(c.dir * c.focal),
+        vec(c.v),
+        vec(c.u)
+    );
+    let sky = &scene.sky;
+    let _ = writeln!(
+        out,
+        "sky_sphere {{ pigment {{ function {{ max(0, min(1, y)) }} color_map {{ [0 {}] [1 {}] }} }} }}",
+        rgb(sky.horizon),
+        rgb(sky.zenith)
+    );
+    for l in &scene.lamps {
+        let _ = write!(out, "light_source {{ {} {} fade_distance 1 fade_power 2", vec(l.position), rgb(l.colour / 2.0));
+        if l.radius > 0.0 {
+            let _ = write!(
+                out,
+                " looks_like {{ sphere {{ 0, {} pigment {{ {} }} finish {{ ambient 1 diffuse 0 }} no_shadow }} }}",
+                num(l.radius),
+                rgb(l.glow())
+            );
+        }
+        let _ = writeln!(out, " }}");
+    }
+    if let Some(f) = &scene.floor {
+        let _ = writeln!(
+            out,
+            "plane {{ y, 0 pigment {{ checker {}, {} }} finish {{ ambient 1 diffuse 1 }} }}",
+            rgb(f.colour1),
+            rgb(f.colour2)
+        );
+    }
+    for o in &scene.objects {
+        let m = &o.material;
+        let look = material(m.colour, &m.surface);
+        let _ = match o.shape {
+            Primitive::Sphere(s) => writeln!(out, "sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius)),
+            Primitive::Ellipsoid(e) => writeln!(
+                out,
+                "sphere {{ 0, 1 scale {} translate {} {look} }}",
+                vec(e.radii),
+                vec(e.centre)
+            ),
+            Primitive::Cylinder(cy) => {
+                // (x − cx)² + (z − cz)² − r² in POV-Ray's axes, where rta's (x, y) is <x, z>.
+                let (cx, cz, r) = (cy.centre.x, cy.centre.y, cy.radius);
+                writeln!(
+                    out,
+                    "quadric {{ <1, 0, 1>, <0, 0, 0>, <{}, 0, {}>, {} {look} }}",
+                    num(-2.0 * cx),
+                    num(-2.0 * cz),
+                    num(cx * cx + cz * cz - r * r)
+                )
+            }
+        };
+    }
+    out
+}
+
+/// The side n of the n × n grid POV-Ray uses for `spp` samples.
+pub fn grid(spp: u32) -> u32 {
+    (f64::from(spp.max(1)).sqrt().round() as u32).max(1)
+}
+
+/// Pigment, finish and interior of a surface type (the thesis model's weights).
+fn material(c: Rgb, surface: &Surface) -> String {
+    match *surface {
+        Surface::Diffuse => format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 }}", rgb(c)),
+        Surface::Mirror => format!("pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} }}", rgb(c), rgb(c)),
+        Surface::Highlight => {
+            format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 phong 1 phong_size 60 }}", rgb(c))
+        }
+        Surface::Mixed { ks, kd } => format!(
+            "pigment {{ {} }} finish {{ ambient {} diffuse {} reflection {{ {} }} }}",
+            rgb(c),
+            num(kd),
+            num(kd),
+            rgb(c * ks)
+        ),
+        Surface::Transparent { ior } => format!(
+            "pigment {{ rgbf <{}, {}, {}, 0.9> }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} phong 1 phong_size 60 }} interior {{ ior {} }}",
+            num(c.x),
+            num(c.y),
+            num(c.z),
+            rgb(c * 0.1),
+            num(ior)
+        ),
+    }
+}
+
+/// An rta point or direction in POV-Ray's axes.
+fn vec(p: DVec3) -> String {
+    format!("<{}, {}, {}>", num(p.x), num(p.z), num(p.y))
+}
+
+fn rgb(c: Rgb) -> String {
+    format!("rgb <{}, {}, {}>", num(c.x), num(c.y), num(c.z))
+}
+
+/// A number POV-Ray parses back to the same f64 (Rust's shortest round-trip form; POV-Ray
+/// reads exponents but not `inf`/`NaN`, which a loaded scene never holds).
+fn num(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains('e') {
+        s
+    } else {
+        s.trim_end_matches(".0").to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rta_axes_map_to_povray_axes_by_swapping_y_and_z() {
+        assert_eq!(vec(DVec3::new(1.0, 2.0, 3.0)), "<1, 3, 2>");
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for x in [0.1, -2.5e-16, 1e300, 3.0, 1.0 / 3.0] {
+            assert_eq!(num(x).parse::<f64>().ok(), Some(x));
+        }
+    }
+
+    #[test]
+    fn the_sampling_grid_is_the_square_root_of_spp() {
+        assert_eq!((grid(1), grid(4), grid(9), grid(5)), (1, 2, 3, 2));
+    }
+}
