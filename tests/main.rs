@@ -20,3 +20,6 @@ mod render_cli;
 
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
+
+// `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
+mod povray_twins;
