@@ -42,15 +42,47 @@ pub trait Shape {
 
     /// The nearest hit with `0 < t < t_max`.
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
-        let (t0, t1) = self.roots(ray)?;
-        if t0 > 0.0 && t0 < t_max {
-            Some(t0)
-        } else if t1 > 0.0 && t1 < t_max {
-            Some(t1)
-        } else {
-            None
-        }
+        nearest(self.roots(ray)?, t_max)
     }
+}
+
+/// The nearest of two roots (nearest first) with `0 < t < t_max`.
+fn nearest((t0, t1): (f64, f64), t_max: f64) -> Option<f64> {
+    if t0 > 0.0 && t0 < t_max {
+        Some(t0)
+    } else if t1 > 0.0 && t1 < t_max {
+        Some(t1)
+    } else {
+        None
+    }
+}
+
+/// True when the ray `f + t·d` (`f`: origin minus centre) certainly has no hit with
+/// `t > 0` in the ball of radius `r`: it starts outside and moves away from the centre,
+/// or its line passes outside the ball.
+///
+/// This is the cheap test most rays stop at (most rays miss most primitives): three dot
+/// products and no square root or division. It is *conservative*: it says "miss" only
+/// with a margin far above its own rounding and that of [`unit_roots`] — a relative
+/// 1e-9 on `r²` (beyond `fl ≈ r` rounding) and 1e-10·|f|² on the squared distance of
+/// the line (against the absolute error of a few ULPs of `|f|²` in both computations) —
+/// so whenever it answers true, [`unit_roots`] would have found no positive root
+/// either, and images are unchanged to the bit. Anything else (NaN included) falls
+/// through to the exact computation.
+///
+/// Why the first clause is exact: outside (`|f| > r`, so `c > 0`) and `b = f·d > 0`
+/// make both `q/a` and `c/q` negative. The second: `|f|²|d|² − (f·d)² = |d|²·l²`,
+/// Lagrange's identity, with `l` the line's distance from the centre.
+#[inline]
+fn misses_ball(f: DVec3, d: DVec3, r: f64) -> bool {
+    let b = f.dot(d);
+    let ff = f.dot(f);
+    let r2 = r * r * (1.0 + 1e-9);
+    if ff > r2 && b > 0.0 {
+        return true;
+    }
+    let a = d.dot(d);
+    ff * a - b * b > a * r2 + 1e-10 * ff * a
 }
 
 /// Roots of `|f + t·d|² = r²`, nearest first.
@@ -97,6 +129,13 @@ impl Shape for Sphere {
         unit_roots(ray.origin - self.centre, ray.dir, self.radius)
     }
 
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        if misses_ball(ray.origin - self.centre, ray.dir, self.radius) {
+            return None;
+        }
+        nearest(self.roots(ray)?, t_max)
+    }
+
     fn surface_at(&self, p: DVec3) -> SurfacePoint {
         let q = p - self.centre;
         let normal = q.normalize_or(DVec3::Z);
@@ -120,6 +159,17 @@ pub struct Ellipsoid {
 impl Shape for Ellipsoid {
     fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         unit_roots((ray.origin - self.centre) / self.radii, ray.dir / self.radii, 1.0)
+    }
+
+    /// First the ball around the largest semi-axis (no division by the radii). Its
+    /// margin covers [`unit_roots`]' error in the scaled space as long as the axes
+    /// differ by less than 10⁴ : 1; flatter ellipsoids always take the exact path.
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        let big = self.radii.max_element();
+        if big <= 1e4 * self.radii.min_element() && misses_ball(ray.origin - self.centre, ray.dir, big) {
+            return None;
+        }
+        nearest(self.roots(ray)?, t_max)
     }
 
     fn surface_at(&self, p: DVec3) -> SurfacePoint {
@@ -147,6 +197,16 @@ impl Shape for Cylinder {
     fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         let xy = DVec3::new(1.0, 1.0, 0.0);
         unit_roots((ray.origin - self.centre) * xy, ray.dir * xy, self.radius)
+    }
+
+    /// The same test as a sphere's, on the projection onto the xy plane.
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        let xy = DVec3::new(1.0, 1.0, 0.0);
+        let (f, d) = ((ray.origin - self.centre) * xy, ray.dir * xy);
+        if misses_ball(f, d, self.radius) {
+            return None;
+        }
+        nearest(unit_roots(f, d, self.radius)?, t_max)
     }
 
     fn surface_at(&self, p: DVec3) -> SurfacePoint {
@@ -204,5 +264,55 @@ mod tests {
         assert_eq!(s.roots(&r), None);
         let r = Ray { origin: DVec3::new(-5.0, 0.0, 0.0), dir: DVec3::ZERO };
         assert_eq!(s.roots(&r), None);
+    }
+
+    /// The quick rejection in `intersect` never changes an answer: on rays that miss
+    /// widely, graze within 1e-12 of the surface on either side, start on or near the
+    /// surface, and come from far away, `intersect` equals the exact `roots` path.
+    #[test]
+    fn the_quick_rejection_agrees_with_the_exact_roots() {
+        let mut rng = crate::sampling::Rng::for_pixel(3, 4);
+        let mut u = || rng.next_f64() * 2.0 - 1.0;
+        let shapes: Vec<Box<dyn Shape>> = vec![
+            Box::new(Sphere { centre: DVec3::new(0.3, -0.2, 1.1), radius: 0.7 }),
+            Box::new(Sphere { centre: DVec3::new(1e4, 0.0, 0.0), radius: 1e-2 }),
+            Box::new(Ellipsoid { centre: DVec3::new(-1.0, 2.0, 0.5), radii: DVec3::new(1.5, 0.4, 0.8) }),
+            Box::new(Cylinder { centre: DVec3::new(0.5, 0.5, 0.0), radius: 0.6 }),
+        ];
+        let centres = [DVec3::new(0.3, -0.2, 1.1), DVec3::new(1e4, 0.0, 0.0), DVec3::new(-1.0, 2.0, 0.5), DVec3::new(0.5, 0.5, 0.0)];
+        let radii = [0.7, 1e-2, 1.5, 0.6];
+        let (mut hits, mut misses) = (0, 0);
+        for (k, s) in shapes.iter().enumerate() {
+            for n in 0..20_000 {
+                let scale = [1.0, 10.0, 1e3][n % 3];
+                let origin = DVec3::new(u(), u(), u()) * scale;
+                let dir = match n % 4 {
+                    // Aimed to pass the centre at a distance of r·(1 ± tiny): grazing.
+                    0 | 1 => {
+                        let to = centres[k] - origin;
+                        let side = to.cross(DVec3::new(u(), u(), u())).normalize_or(DVec3::X);
+                        let miss = radii[k] * (1.0 + [1e-12, -1e-12, 1e-7, -1e-7][n % 4 + (n / 4) % 2 * 2]);
+                        to + side * miss
+                    }
+                    _ => DVec3::new(u(), u(), u()),
+                };
+                let ray = Ray::new(origin, dir);
+                for t_max in [f64::INFINITY, 1.0] {
+                    let exact = s.roots(&ray).and_then(|r| nearest(r, t_max));
+                    assert_eq!(s.intersect(&ray, t_max), exact, "shape {k}, ray {ray:?}");
+                    if exact.is_some() { hits += 1 } else { misses += 1 }
+                }
+                // From a point on the surface, outwards and inwards.
+                if let Some((t0, _)) = s.roots(&ray) {
+                    let p = ray.at(t0);
+                    let sp = s.surface_at(p);
+                    for d in [dir, -dir] {
+                        let r = Ray::spawn(sp.point, sp.normal, sp.err, d.normalize());
+                        assert_eq!(s.intersect(&r, f64::INFINITY), s.roots(&r).and_then(|x| nearest(x, f64::INFINITY)));
+                    }
+                }
+            }
+        }
+        assert!(hits > 1000 && misses > 1000, "both cases exercised: {hits} hits, {misses} misses");
     }
 }
