@@ -129,6 +129,7 @@ impl Shape for Sphere {
         unit_roots(ray.origin - self.centre, ray.dir, self.radius)
     }
 
+    #[inline]
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         if misses_ball(ray.origin - self.centre, ray.dir, self.radius) {
             return None;
@@ -164,6 +165,7 @@ impl Shape for Ellipsoid {
     /// First the ball around the largest semi-axis (no division by the radii). Its
     /// margin covers [`unit_roots`]' error in the scaled space as long as the axes
     /// differ by less than 10⁴ : 1; flatter ellipsoids always take the exact path.
+    #[inline]
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         let big = self.radii.max_element();
         if big <= 1e4 * self.radii.min_element() && misses_ball(ray.origin - self.centre, ray.dir, big) {
@@ -200,6 +202,7 @@ impl Shape for Cylinder {
     }
 
     /// The same test as a sphere's, on the projection onto the xy plane.
+    #[inline]
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         let xy = DVec3::new(1.0, 1.0, 0.0);
         let (f, d) = ((ray.origin - self.centre) * xy, ray.dir * xy);

@@ -67,11 +67,42 @@ impl Primitive {
     }
 
     /// The shape behind the variant.
+    ///
+    /// This is the primitive itself, whose [`Shape`] methods are one `match` over the
+    /// variants: the vtable is then always the same one, so the compiler calls
+    /// `Primitive::intersect` directly and inlines each variant's test into it, instead
+    /// of an indirect call per primitive per ray.
+    #[inline]
     pub fn shape(&self) -> &dyn Shape {
+        self
+    }
+}
+
+impl Shape for Primitive {
+    #[inline]
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         match self {
-            Primitive::Sphere(s) => s,
-            Primitive::Ellipsoid(e) => e,
-            Primitive::Cylinder(c) => c,
+            Primitive::Sphere(s) => s.roots(ray),
+            Primitive::Ellipsoid(e) => e.roots(ray),
+            Primitive::Cylinder(c) => c.roots(ray),
+        }
+    }
+
+    #[inline]
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        match self {
+            Primitive::Sphere(s) => s.surface_at(p),
+            Primitive::Ellipsoid(e) => e.surface_at(p),
+            Primitive::Cylinder(c) => c.surface_at(p),
+        }
+    }
+
+    #[inline]
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        match self {
+            Primitive::Sphere(s) => s.intersect(ray, t_max),
+            Primitive::Ellipsoid(e) => e.intersect(ray, t_max),
+            Primitive::Cylinder(c) => c.intersect(ray, t_max),
         }
     }
 }
