@@ -52,16 +52,24 @@ impl Default for Settings {
 pub struct Report {
     /// Rays by kind.
     pub counts: RayCounts,
+    /// Time spent preparing the render: the scene's plan, the tracer, the worker
+    /// threads and the list of tiles.
+    pub build: Duration,
     /// Time spent tracing.
     pub render: Duration,
     /// Time the sink took to finish (store the file, say).
     pub finish: Duration,
     /// Threads used.
     pub threads: usize,
+    /// Pixels rendered.
+    pub pixels: u64,
+    /// What the scene needed (the machinery it did not need was skipped).
+    pub plan: rta1::scene::Plan,
 }
 
 /// Renders `scene` with `model` into `sink`.
 pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: &mut dyn PixelSink) -> Result<Report, Error> {
+    let t0 = Instant::now();
     let tracer = Tracer::new(scene, model, s.max_depth);
     let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
     if let Some(n) = s.threads {
@@ -75,6 +83,7 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
     let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
     sink.begin_frame(&FrameInfo { width: s.width, height: s.height }).map_err(sink_err)?;
     let bar = progress_bar(s.progress, tiles.len() as u64);
+    let build = t0.elapsed();
 
     let start = Instant::now();
     let (tx, rx) = mpsc::channel::<Tile>();
@@ -111,7 +120,8 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
     }
     let t1 = Instant::now();
     sink.finish_frame().map_err(sink_err)?;
-    Ok(Report { counts, render: render_time, finish: t1.elapsed(), threads })
+    let pixels = u64::from(s.width) * u64::from(s.height);
+    Ok(Report { counts, build, render: render_time, finish: t1.elapsed(), threads, pixels, plan: tracer.plan })
 }
 
 /// A finished tile.
@@ -149,7 +159,11 @@ fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
-/// The `--stats` report.
+/// The `--stats` report: rays by kind (in all and per pixel), what the scene needed,
+/// the time of each phase (parse the scene, build the tracer and threads, render,
+/// write the image) and the tracing speed. Together they show what each feature costs:
+/// a scene's shadow, mirror and glass rays are counted apart, and the machinery its
+/// plan says it does not need is never run.
 pub fn stats_text(r: &Report, parse: Duration) -> String {
     let c = &r.counts;
     let secs = r.render.as_secs_f64();
@@ -163,18 +177,44 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
         c.refraction,
         c.total()
     );
+    let per = |n: u64| if r.pixels > 0 { n as f64 / r.pixels as f64 } else { 0.0 };
+    let _ = writeln!(
+        out,
+        "per pixel camera {:.2}  shadow {:.2}  reflection {:.2}  refraction {:.2}  total {:.2}",
+        per(c.camera),
+        per(c.shadow),
+        per(c.reflection),
+        per(c.refraction),
+        per(c.total())
+    );
     if c.depth_limited > 0 || c.non_finite > 0 {
         let _ = writeln!(out, "limits    depth-limited rays {}  non-finite samples {}", c.depth_limited, c.non_finite);
     }
+    let p = &r.plan;
+    let yn = |b: bool| if b { "yes" } else { "skipped" };
     let _ = writeln!(
         out,
-        "time      parse {:.3} s  render {:.3} s  write {:.3} s  ({} threads)",
+        "plan      reflection {}  refraction {}  highlights {}  visible lamps {}",
+        yn(p.reflection),
+        yn(p.refraction),
+        yn(p.highlights),
+        yn(p.visible_lamps)
+    );
+    let _ = writeln!(
+        out,
+        "time      parse {:.3} s  build {:.3} s  render {:.3} s  write {:.3} s  ({} threads)",
         parse.as_secs_f64(),
+        r.build.as_secs_f64(),
         secs,
         r.finish.as_secs_f64(),
         r.threads
     );
     let rate = if secs > 0.0 { c.total() as f64 / secs / 1e6 } else { 0.0 };
-    let _ = writeln!(out, "speed     {rate:.2} Mrays/s");
+    let _ = writeln!(
+        out,
+        "speed     {rate:.2} Mrays/s  ({:.2} Mrays/s per thread, {:.0} ns per ray per thread)",
+        rate / r.threads.max(1) as f64,
+        if rate > 0.0 { 1e3 * r.threads.max(1) as f64 / rate } else { 0.0 }
+    );
     out
 }
