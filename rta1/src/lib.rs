@@ -31,6 +31,7 @@
 pub mod camera;
 pub mod floor;
 pub mod illum;
+pub mod light_buffer;
 pub mod material;
 pub mod optics;
 pub mod quadric;

@@ -13,6 +13,7 @@
 //! the sky. The context counts the rays it follows, by kind, for `--stats`.
 
 use crate::illum::IlluminationModel;
+use crate::light_buffer::LightBuffers;
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
@@ -76,12 +77,15 @@ pub struct Tracer<'a> {
     /// Maximum recursion depth: a camera ray has depth 0, and secondary rays deeper
     /// than this are not traced.
     pub max_depth: u32,
+    /// Which primitives can shadow each lamp in each direction (same shadows as
+    /// [`Scene::transmittance`], fewer tests).
+    pub light_buffers: LightBuffers,
 }
 
 impl<'a> Tracer<'a> {
     /// A tracer for `scene` with `model`.
     pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
-        Tracer { scene, plan: scene.plan(), model, max_depth }
+        Tracer { scene, plan: scene.plan(), model, max_depth, light_buffers: LightBuffers::new(scene) }
     }
 
     /// The colour of pixel `(i, j)` of an `nx × ny` image: the mean of `spp` samples
@@ -184,7 +188,7 @@ impl<'t> Context<'t> {
             self.counts.shadow += 1;
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
-            let shadow = scene.transmittance(&ray, t_max, self.tracer.plan.refraction);
+            let shadow = self.tracer.light_buffers.transmittance(scene, index, &ray, t_max, self.tracer.plan.refraction);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
