@@ -19,15 +19,20 @@
 //! colour. Primitives without a bounding ball (infinite cylinders), and balls that hold
 //! the lamp, are in every cell.
 
+use crate::quadric::{Shape, Sphere};
 use crate::ray::Ray;
-use crate::scene::{Primitive, Scene};
+use crate::scene::{HitId, Primitive, Scene};
 use crate::Rgb;
 use glam::DVec3;
 
 /// Light buffers for every lamp of a scene.
+///
+/// And one for the eye: every camera ray starts there, so the primitives a camera ray
+/// can meet are known by its direction too ([`LightBuffers::closest`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LightBuffers {
     lamps: Vec<LightBuffer>,
+    eye: Option<LightBuffer>,
 }
 
 /// Largest number of primitives for which buffers are built; beyond it the cells would
@@ -35,16 +40,69 @@ pub struct LightBuffers {
 /// [`Scene::transmittance`].
 pub const MAX_PRIMITIVES: usize = 4096;
 
+/// Fewest primitives for which buffers are built: looking up a cell costs about as
+/// much as testing three or four primitives, so a scene with fewer tests them all.
+pub const MIN_PRIMITIVES: usize = 5;
+
 impl LightBuffers {
-    /// The buffers of `scene`'s lamps (none when the scene has no primitives or more
-    /// than [`MAX_PRIMITIVES`]).
+    /// The buffers of `scene`'s lamps and eye (none when the scene has fewer than
+    /// [`MIN_PRIMITIVES`] or more than [`MAX_PRIMITIVES`]).
     pub fn new(scene: &Scene) -> LightBuffers {
         let n = scene.objects.len();
-        if n == 0 || n > MAX_PRIMITIVES {
+        if !(MIN_PRIMITIVES..=MAX_PRIMITIVES).contains(&n) {
             return LightBuffers::default();
         }
         let res = if n <= 64 { 32 } else { 16 };
-        LightBuffers { lamps: scene.lamps.iter().map(|l| LightBuffer::new(scene, l.position, res)).collect() }
+        // The cells' cones are the same around every apex: computed once.
+        let mut cells = Vec::with_capacity(6 * res * res);
+        for face in 0..6 {
+            for j in 0..res {
+                for i in 0..res {
+                    cells.push(Cell::new(face, i, j, res));
+                }
+            }
+        }
+        LightBuffers {
+            lamps: scene.lamps.iter().map(|l| LightBuffer::new(scene, l.position, res, &cells)).collect(),
+            eye: Some(LightBuffer::new(scene, scene.camera.eye, res, &cells)),
+        }
+    }
+
+    /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
+    /// answer. When the ray starts at the eye, only the primitives its direction can
+    /// meet are tested (in scene order, with the same tie rule: the lower index keeps a
+    /// tie); any other ray goes to [`Scene::closest`].
+    pub fn closest(&self, scene: &Scene, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        let Some(eye) = self.eye.as_ref().filter(|e| e.apex == ray.origin) else {
+            return scene.closest(ray, t_max, see_lamps);
+        };
+        if !ray.is_valid() {
+            return None;
+        }
+        let mut best: Option<(f64, HitId)> = None;
+        let mut t_best = t_max;
+        for &n in eye.candidates(ray.dir) {
+            if let Some(t) = scene.objects[n as usize].shape.shape().intersect(ray, t_best) {
+                t_best = t;
+                best = Some((t, HitId::Object(n)));
+            }
+        }
+        if let Some(t) = scene.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
+            t_best = t;
+            best = Some((t, HitId::Floor));
+        }
+        if see_lamps {
+            for (n, l) in scene.lamps.iter().enumerate() {
+                if l.radius > 0.0 {
+                    let s = Sphere { centre: l.position, radius: l.radius };
+                    if let Some(t) = s.intersect(ray, t_best) {
+                        t_best = t;
+                        best = Some((t, HitId::Lamp(n as u32)));
+                    }
+                }
+            }
+        }
+        best
     }
 
     /// How much of lamp `lamp`'s light passes along the shadow ray `ray` (which runs
@@ -77,6 +135,8 @@ impl LightBuffers {
 /// One lamp's cells.
 #[derive(Clone, Debug, Default, PartialEq)]
 struct LightBuffer {
+    /// The lamp (or the eye) the directions start from.
+    apex: DVec3,
     res: usize,
     /// Cell `c` lists `items[start[c]..start[c + 1]]`.
     start: Vec<u32>,
@@ -87,49 +147,17 @@ struct LightBuffer {
 const MARGIN: f64 = 1e-7;
 
 impl LightBuffer {
-    fn new(scene: &Scene, lamp: DVec3, res: usize) -> LightBuffer {
-        // Each primitive's cone from the lamp: unit axis and half-angle, or None when
-        // it must be in every cell.
-        let cones: Vec<Option<(DVec3, f64, f64, f64)>> = scene
-            .objects
-            .iter()
-            .map(|o| {
-                let (centre, radius) = bounding_ball(&o.shape)?;
-                let to = centre - lamp;
-                let d = to.length();
-                if !(d > radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
-                    return None;
-                }
-                let alpha = (radius / d).asin();
-                let (sin_a, cos_a) = alpha.sin_cos();
-                Some((to / d, alpha, sin_a, cos_a))
-            })
-            .collect();
-        let mut start = Vec::with_capacity(6 * res * res + 1);
+    fn new(scene: &Scene, apex: DVec3, res: usize, cells: &[Cell]) -> LightBuffer {
+        // What each primitive covers of the directions from the apex.
+        let covers: Vec<Cover> = scene.objects.iter().map(|o| Cover::of(&o.shape, apex)).collect();
+        let mut start = Vec::with_capacity(cells.len() + 1);
         let mut items = Vec::new();
-        for face in 0..6 {
-            for j in 0..res {
-                for i in 0..res {
-                    start.push(items.len() as u32);
-                    let (axis, half) = cell_cone(face, i, j, res);
-                    let (sin_b, cos_b) = (half + MARGIN).sin_cos();
-                    for (k, cone) in cones.iter().enumerate() {
-                        // angle(u, axis) ≤ α + β  ⇔  u·axis ≥ cos(α + β), for α + β < π.
-                        let keep = match cone {
-                            None => true,
-                            Some((u, alpha, sin_a, cos_a)) => {
-                                alpha + half + MARGIN >= std::f64::consts::PI || u.dot(axis) >= cos_a * cos_b - sin_a * sin_b
-                            }
-                        };
-                        if keep {
-                            items.push(k as u32);
-                        }
-                    }
-                }
-            }
+        for cell in cells {
+            start.push(items.len() as u32);
+            items.extend((0..covers.len() as u32).filter(|&k| covers[k as usize].may_meet(cell)));
         }
         start.push(items.len() as u32);
-        LightBuffer { res, start, items }
+        LightBuffer { apex, res, start, items }
     }
 
     /// The primitives that may block light leaving the lamp along `dir`.
@@ -140,12 +168,90 @@ impl LightBuffer {
     }
 }
 
-/// A ball holding the primitive, or `None` for an unbounded one.
-fn bounding_ball(p: &Primitive) -> Option<(DVec3, f64)> {
-    match p {
-        Primitive::Sphere(s) => Some((s.centre, s.radius)),
-        Primitive::Ellipsoid(e) => Some((e.centre, e.radii.max_element())),
-        _ => None,
+/// The directions from the apex in which a primitive may be met.
+#[derive(Clone, Copy, Debug)]
+enum Cover {
+    /// Any direction (the apex is inside the primitive's bound, or it has none).
+    All,
+    /// The cone of a bounding ball: unit axis, half-angle α, sin α, cos α.
+    Ball(DVec3, f64, f64, f64),
+    /// An infinite z cylinder: directions whose azimuth lies within `half` of `azimuth`
+    /// (the azimuth of the axis seen from the apex), i.e. whose vertical plane meets it.
+    Wedge { azimuth: f64, half: f64 },
+}
+
+impl Cover {
+    fn of(p: &Primitive, apex: DVec3) -> Cover {
+        let ball = |centre: DVec3, radius: f64| {
+            let to = centre - apex;
+            let d = to.length();
+            if !(d > radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
+                return Cover::All;
+            }
+            let alpha = (radius / d).asin();
+            let (sin_a, cos_a) = alpha.sin_cos();
+            Cover::Ball(to / d, alpha, sin_a, cos_a)
+        };
+        match p {
+            Primitive::Sphere(s) => ball(s.centre, s.radius),
+            Primitive::Ellipsoid(e) => ball(e.centre, e.radii.max_element()),
+            Primitive::Cylinder(c) => {
+                let to = (c.centre - apex).truncate();
+                let d = to.length();
+                if !(d > c.radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
+                    return Cover::All;
+                }
+                Cover::Wedge { azimuth: to.y.atan2(to.x), half: (c.radius / d).asin() }
+            }
+            #[allow(unreachable_patterns)]
+            _ => Cover::All,
+        }
+    }
+
+    /// False only when no direction of `cell` meets the primitive (with a margin).
+    fn may_meet(&self, cell: &Cell) -> bool {
+        match *self {
+            Cover::All => true,
+            Cover::Ball(u, alpha, sin_a, cos_a) => {
+                // angle(u, axis) ≤ α + β  ⇔  u·axis ≥ cos(α + β), for α + β < π.
+                alpha + cell.half >= std::f64::consts::PI || u.dot(cell.axis) >= cos_a * cell.cos - sin_a * cell.sin
+            }
+            Cover::Wedge { azimuth, half } => match cell.azimuths {
+                None => true,
+                Some((centre, spread)) => {
+                    // Both azimuths are in [−π, π]: the angle between them is at most π.
+                    let gap = (centre - azimuth).abs();
+                    let gap = if gap > std::f64::consts::PI { std::f64::consts::TAU - gap } else { gap };
+                    gap <= half + spread + MARGIN
+                }
+            },
+        }
+    }
+}
+
+/// A cell's cone of directions, with its margin.
+struct Cell {
+    axis: DVec3,
+    /// Half-angle β of the cell's cone plus the margin, and its sine and cosine.
+    half: f64,
+    sin: f64,
+    cos: f64,
+    /// The azimuths of the cell's directions, as centre and half-width; `None` when the
+    /// cone holds a vertical direction (every azimuth).
+    azimuths: Option<(f64, f64)>,
+}
+
+impl Cell {
+    fn new(face: usize, i: usize, j: usize, res: usize) -> Cell {
+        let (axis, beta) = cell_cone(face, i, j, res);
+        let half = beta + MARGIN;
+        let (sin, cos) = half.sin_cos();
+        // The polar angle θ of the axis; a cone of half-angle h around it that does not
+        // hold a pole spans the azimuths φ ± asin(sin h / sin θ).
+        let theta = axis.z.clamp(-1.0, 1.0).acos();
+        let azimuths = (half < theta && half < std::f64::consts::PI - theta)
+            .then(|| (axis.y.atan2(axis.x), (half.sin() / theta.sin()).min(1.0).asin()));
+        Cell { axis, half, sin, cos, azimuths }
     }
 }
 
@@ -202,6 +308,16 @@ mod tests {
     use crate::sampling::Rng;
     use crate::scene::{Lamp, Object};
 
+    impl Object {
+        fn shape_centre(&self) -> DVec3 {
+            match self.shape {
+                Primitive::Sphere(s) => s.centre,
+                Primitive::Ellipsoid(e) => e.centre,
+                Primitive::Cylinder(c) => c.centre,
+            }
+        }
+    }
+
     #[test]
     fn every_direction_falls_in_a_cell_whose_cone_holds_it() {
         let mut rng = Rng::for_pixel(5, 6);
@@ -255,5 +371,20 @@ mod tests {
             }
         }
         assert!(lit > 1000 && dark > 1000 && tinted > 1000, "all cases exercised: {lit} {dark} {tinted}");
+
+        // Camera rays from an eye among the objects, and one inside a sphere: the eye's
+        // buffer finds the same nearest hit as the full loop.
+        for eye in [DVec3::new(0.5, -9.0, 2.0), DVec3::new(0.0, 0.0, 1.0), scene.objects[2].shape_centre()] {
+            let scene = Scene { camera: crate::camera::Camera::thesis(eye, DVec3::Y, 1.0), ..scene.clone() };
+            let buffers = LightBuffers::new(&scene);
+            let mut hits = 0;
+            for _ in 0..30_000 {
+                let ray = Ray::new(eye, DVec3::new(u() - 0.5, u() - 0.5, u() - 0.5));
+                let want = scene.closest(&ray, f64::INFINITY, false);
+                assert_eq!(buffers.closest(&scene, &ray, f64::INFINITY, false), want, "{ray:?}");
+                hits += usize::from(matches!(want, Some((_, HitId::Object(_)))));
+            }
+            assert!(hits > 1000, "camera rays hit objects: {hits}");
+        }
     }
 }

@@ -198,7 +198,7 @@ impl<'t> Context<'t> {
     /// The light arriving along `ray` at this context's depth.
     fn radiance(&mut self, ray: &Ray) -> Rgb {
         let scene = self.tracer.scene;
-        match scene.closest(ray, f64::INFINITY, self.tracer.plan.visible_lamps) {
+        match self.tracer.light_buffers.closest(scene, ray, f64::INFINITY, self.tracer.plan.visible_lamps) {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
