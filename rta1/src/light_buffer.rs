@@ -107,7 +107,10 @@ impl LightBuffers {
 
     /// How much of lamp `lamp`'s light passes along the shadow ray `ray` (which runs
     /// towards the lamp) up to `t_max`: exactly [`Scene::transmittance`]'s answer.
-    pub fn transmittance(&self, scene: &Scene, lamp: usize, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
+    /// `from_lamp` is any vector from the lamp towards the ray's origin (`−ray.dir`, or
+    /// the unnormalized vector the ray was made from: the cell is found without waiting
+    /// for the normalization).
+    pub fn transmittance(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
         let Some(buffer) = self.lamps.get(lamp) else {
             return scene.transmittance(ray, t_max, refraction);
         };
@@ -118,7 +121,7 @@ impl LightBuffers {
             return Rgb::ZERO;
         }
         let mut through = Rgb::ONE;
-        for &k in buffer.candidates(-ray.dir) {
+        for &k in buffer.candidates(from_lamp) {
             let o = &scene.objects[k as usize];
             if o.shape.shape().intersect(ray, t_max).is_some() {
                 if refraction && o.material.surface.is_transparent() {
@@ -258,13 +261,18 @@ impl Cell {
 /// Face and in-face coordinates of a direction: the face of its largest component
 /// (`2·axis + negative`), and the other two components divided by it, in [−1, 1].
 fn face_coords(d: DVec3) -> (usize, f64, f64) {
+    // One reciprocal instead of two divisions: a cell index needs no more accuracy
+    // than the 1e-7 rad margin of the cells.
     let a = d.abs();
     if a.x >= a.y && a.x >= a.z {
-        (usize::from(d.x < 0.0), d.y / a.x, d.z / a.x)
+        let k = 1.0 / a.x;
+        (usize::from(d.x < 0.0), d.y * k, d.z * k)
     } else if a.y >= a.z {
-        (2 + usize::from(d.y < 0.0), d.x / a.y, d.z / a.y)
+        let k = 1.0 / a.y;
+        (2 + usize::from(d.y < 0.0), d.x * k, d.z * k)
     } else {
-        (4 + usize::from(d.z < 0.0), d.x / a.z, d.y / a.z)
+        let k = 1.0 / a.z;
+        (4 + usize::from(d.z < 0.0), d.x * k, d.y * k)
     }
 }
 
@@ -361,7 +369,7 @@ mod tests {
                 let t_max = (lamp.position - p).length();
                 for refraction in [true, false] {
                     let want = scene.transmittance(&ray, t_max, refraction);
-                    assert_eq!(buffers.transmittance(&scene, n, &ray, t_max, refraction), want, "{ray:?}");
+                    assert_eq!(buffers.transmittance(&scene, n, p - lamp.position, &ray, t_max, refraction), want, "{ray:?}");
                     match want {
                         w if w == Rgb::ONE => lit += 1,
                         w if w == Rgb::ZERO => dark += 1,

@@ -188,7 +188,7 @@ impl<'t> Context<'t> {
             self.counts.shadow += 1;
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
-            let shadow = self.tracer.light_buffers.transmittance(scene, index, &ray, t_max, self.tracer.plan.refraction);
+            let shadow = self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, self.tracer.plan.refraction);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }

@@ -68,6 +68,9 @@ pub fn encode(image: &ImageSink, format: Format, encoding: Encoding) -> io::Resu
             let mut enc = png::Encoder::new(&mut out, image.width, image.height);
             enc.set_color(png::ColorType::Rgb);
             enc.set_depth(png::BitDepth::Eight);
+            // fdeflate's PNG-tuned level: several times faster than the default for a
+            // slightly larger file; the pixels are the same.
+            enc.set_compression(png::Compression::Fast);
             if encoding == Encoding::Srgb {
                 enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
             }
