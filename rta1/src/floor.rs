@@ -36,6 +36,17 @@ impl Floor {
 
     /// The checker colour at `p`.
     pub fn colour_at(&self, p: DVec3) -> Rgb {
+        // Below 2⁵² both floors and their sum are exact integers, so the parity of
+        // their sum in i64 is the same as in f64, without libm's floor and fmod calls.
+        const EXACT: f64 = 4_503_599_627_370_496.0;
+        if p.x.abs() < EXACT && p.y.abs() < EXACT {
+            let floor = |v: f64| {
+                let t = v as i64;
+                t - i64::from((t as f64) > v)
+            };
+            let odd = (floor(p.x) + floor(p.y)) & 1 == 1;
+            return if odd { self.colour2 } else { self.colour1 };
+        }
         let parity = (p.x.floor() + p.y.floor()).rem_euclid(2.0);
         if parity < 1.0 {
             self.colour1
@@ -63,5 +74,17 @@ mod tests {
         assert_eq!(f.colour_at(DVec3::new(1.5, 0.5, 0.0)), Rgb::ZERO);
         assert_eq!(f.colour_at(DVec3::new(-0.5, 0.5, 0.0)), Rgb::ZERO);
         assert_eq!(f.colour_at(DVec3::new(-0.5, -0.5, 0.0)), Rgb::ONE);
+    }
+
+    #[test]
+    fn the_integer_parity_agrees_with_the_floating_point_one() {
+        let f = Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO };
+        let reference = |x: f64, y: f64| if (x.floor() + y.floor()).rem_euclid(2.0) < 1.0 { Rgb::ONE } else { Rgb::ZERO };
+        let edges = [0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 1e-300, -1e-300, 2.0 - 1e-15, -(2.0 - 1e-15), 123456.75, -9.0e15, 4.5e15 - 1.0, -4.5e15 + 0.5];
+        for &x in &edges {
+            for &y in &edges {
+                assert_eq!(f.colour_at(DVec3::new(x, y, 0.0)), reference(x, y), "({x}, {y})");
+            }
+        }
     }
 }

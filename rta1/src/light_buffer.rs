@@ -111,6 +111,22 @@ impl LightBuffers {
     /// the unnormalized vector the ray was made from: the cell is found without waiting
     /// for the normalization).
     pub fn transmittance(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
+        let mut none = u32::MAX;
+        self.shadow(scene, lamp, from_lamp, ray, t_max, refraction, &mut none)
+    }
+
+    /// [`transmittance`](Self::transmittance), trying first the primitive `last` that
+    /// blocked this lamp before (`u32::MAX`: none), and remembering the opaque blocker it
+    /// finds. An opaque primitive on the segment makes the answer black whatever else
+    /// lies there, so the answer is the same.
+    #[allow(clippy::too_many_arguments)]
+    pub fn shadow(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool, last: &mut u32) -> Rgb {
+        if let Some(o) = scene.objects.get(*last as usize) {
+            let opaque = !(refraction && o.material.surface.is_transparent());
+            if opaque && ray.is_valid() && o.shape.shape().intersect(ray, t_max).is_some() {
+                return Rgb::ZERO;
+            }
+        }
         let Some(buffer) = self.lamps.get(lamp) else {
             return scene.transmittance(ray, t_max, refraction);
         };
@@ -127,6 +143,7 @@ impl LightBuffers {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {
+                    *last = k;
                     return Rgb::ZERO;
                 }
             }
@@ -362,6 +379,7 @@ mod tests {
         let scene = Scene { objects, lamps, floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO }), ..Scene::default() };
         let buffers = LightBuffers::new(&scene);
         let (mut lit, mut dark, mut tinted) = (0, 0, 0);
+        let mut cache = [u32::MAX; 2];
         for _ in 0..30_000 {
             let p = DVec3::new(u() * 14.0 - 7.0, u() * 14.0 - 7.0, u() * 4.0);
             for (n, lamp) in scene.lamps.iter().enumerate() {
@@ -370,6 +388,8 @@ mod tests {
                 for refraction in [true, false] {
                     let want = scene.transmittance(&ray, t_max, refraction);
                     assert_eq!(buffers.transmittance(&scene, n, p - lamp.position, &ray, t_max, refraction), want, "{ray:?}");
+                    // With the last blocker remembered across rays (the shadow cache).
+                    assert_eq!(buffers.shadow(&scene, n, p - lamp.position, &ray, t_max, refraction, &mut cache[n]), want, "{ray:?}");
                     match want {
                         w if w == Rgb::ONE => lit += 1,
                         w if w == Rgb::ZERO => dark += 1,

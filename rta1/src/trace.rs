@@ -95,11 +95,12 @@ impl<'a> Tracer<'a> {
         let mut rng = Rng::for_pixel(seed, u64::from(j) * u64::from(nx) + u64::from(i));
         let sampler = PixelSampler::new(spp, &mut rng);
         let mut sum = Rgb::ZERO;
+        let mut blockers = Blockers::default();
         for k in 0..spp.max(1) {
             let (dx, dy) = sampler.offset(k, &mut rng);
             let ray = self.scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
             counts.camera += 1;
-            let c = Context { tracer: self, depth: 0, counts }.radiance(&ray);
+            let c = Context { tracer: self, depth: 0, counts, blockers: &mut blockers }.radiance(&ray);
             if c.is_finite() {
                 sum += c;
             } else {
@@ -131,6 +132,24 @@ pub struct Context<'t> {
     tracer: &'t Tracer<'t>,
     depth: u32,
     counts: &'t mut RayCounts,
+    blockers: &'t mut Blockers,
+}
+
+/// The last primitive that blocked each lamp, within one pixel: its samples and their
+/// mirror rays land on nearly the same points, so it is tried first (POV-Ray's shadow
+/// cache). Only the first [`Blockers::LAMPS`] lamps are remembered.
+#[derive(Clone, Copy, Debug)]
+pub struct Blockers([u32; Blockers::LAMPS]);
+
+impl Blockers {
+    /// Lamps remembered.
+    pub const LAMPS: usize = 8;
+}
+
+impl Default for Blockers {
+    fn default() -> Blockers {
+        Blockers([u32::MAX; Blockers::LAMPS])
+    }
 }
 
 impl<'t> Context<'t> {
@@ -165,7 +184,8 @@ impl<'t> Context<'t> {
             RayKind::Reflection => self.counts.reflection += 1,
             RayKind::Refraction => self.counts.refraction += 1,
         }
-        Context { tracer: self.tracer, depth: self.depth + 1, counts: &mut *self.counts }.radiance(&ray)
+        Context { tracer: self.tracer, depth: self.depth + 1, counts: &mut *self.counts, blockers: &mut *self.blockers }
+            .radiance(&ray)
     }
 
     /// The sky colour along a unit direction.
@@ -188,7 +208,11 @@ impl<'t> Context<'t> {
             self.counts.shadow += 1;
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
-            let shadow = self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, self.tracer.plan.refraction);
+            let refraction = self.tracer.plan.refraction;
+            let shadow = match self.blockers.0.get_mut(index) {
+                Some(last) => self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, last),
+                None => self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, refraction),
+            };
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }

@@ -89,7 +89,8 @@ impl IlluminationModel for Thesis {
         }
         if w.kd > 0.0 || w.kh > 0.0 {
             let r = crate::optics::reflect(hit.incident, n);
-            let cos_limit = self.highlight_degrees.to_radians().cos();
+            // Only surfaces with highlights need the cosine (a libm call per hit).
+            let cos_limit = if w.kh > 0.0 { self.highlight_degrees.to_radians().cos() } else { 1.0 };
             ctx.for_each_lamp(hit, |light| {
                 if w.kh > 0.0 && in_highlight(light.dir, r, cos_limit) {
                     i += w.kh * light.shadow * light.intensity;
