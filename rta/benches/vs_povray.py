@@ -22,6 +22,7 @@ spread column says how noisy a figure is. The report is Markdown on stdout.
 import argparse
 import os
 import re
+import resource
 import shutil
 import statistics
 import subprocess
@@ -53,8 +54,8 @@ def run(cmd, env=None):
 
 
 def child_cpu():
-    r = os.times()
-    return r.children_user + r.children_system
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def timed(cmd, env=None):
@@ -182,7 +183,10 @@ def main():
 
 def report(results, skipped, args):
     p = print
+    load = os.getloadavg()
     p(f"## rta vs POV-Ray 3.7 — {args.reps} repetitions, alternating; median [min–max]\n")
+    p(f"{os.cpu_count()} CPUs; load average at the end {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} (1 / 5 / 15 min). "
+      "CPU time is user + system of the process; wall time includes start-up, parsing and writing the PNG.\n")
     p("| scene | size, spp, depth | threads | rta wall s | rta CPU s | POV-Ray wall s | POV-Ray CPU s | speed-up (POV/rta wall) | speed-up (CPU) |")
     p("|---|---|---|---|---|---|---|---|---|")
     for r in results:
@@ -191,18 +195,19 @@ def report(results, skipped, args):
         p(f"| {r['scene']} | {r['w']}×{r['h']}, {r['spp']}, {r['depth']} | {r['threads']} | {spread(r['rta_wall'])} | "
           f"{spread(r['rta_cpu'])} | {spread(r['pov_wall'])} | {spread(r['pov_cpu'])} | **{sw:.2f}×** | {sc:.2f}× |")
 
-    p("\n### Rays per second (all rays, shadow rays included; median wall time of the render phase for rta, of the whole run for POV-Ray)\n")
-    p("| scene | threads | rta rays | rta Mrays/s (render) | rta Mrays/s (whole run) | POV-Ray rays | POV-Ray Mrays/s (whole run) |")
-    p("|---|---|---|---|---|---|---|")
+    p("\n### Tracing alone: rays per second (all rays, shadow rays included) over rta's render phase and POV-Ray's own trace time (medians)\n")
+    p("| scene | threads | rta rays | rta render s | rta Mrays/s (render) | POV-Ray rays | POV-Ray trace s (its report) | POV-Ray Mrays/s (trace) | speed-up, tracing only |")
+    p("|---|---|---|---|---|---|---|---|---|")
     for r in results:
         s, v = r["rta"][0], r["pov"][0]
         rta_rays = s.get("total", 0)
         pov_rays = v["rays"] + v["shadow"]
         render = med([x.get("render", 0) for x in r["rta"]])
-        p(f"| {r['scene']} | {r['threads']} | {rta_rays:,} | {rta_rays / render / 1e6:.2f} | "
-          f"{rta_rays / med(r['rta_wall']) / 1e6:.2f} | {pov_rays:,} | {pov_rays / med(r['pov_wall']) / 1e6:.2f} |")
+        trace = med([x["trace"] for x in r["pov"]])
+        p(f"| {r['scene']} | {r['threads']} | {rta_rays:,} | {render:.3f} | {rta_rays / render / 1e6:.2f} | {pov_rays:,} | "
+          f"{trace:.3f} | {pov_rays / trace / 1e6 if trace else 0:.2f} | {trace / render if render else 0:.2f}× |")
 
-    p("\n### Thread scaling (median wall, 1 thread / 2 threads)\n")
+    p("\n### Thread scaling (median wall, 1 thread / 2 threads; on a loaded machine a second thread may not get a core)\n")
     p("| scene | rta | POV-Ray |")
     p("|---|---|---|")
     by = {(r["scene"], r["threads"]): r for r in results}
