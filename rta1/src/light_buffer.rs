@@ -181,6 +181,7 @@ impl LightBuffer {
     }
 
     /// The primitives that may block light leaving the lamp along `dir`.
+    #[inline]
     fn candidates(&self, dir: DVec3) -> &[u32] {
         let c = cell_of(dir, self.res);
         let (a, b) = (self.start[c] as usize, self.start[c + 1] as usize);
@@ -277,6 +278,7 @@ impl Cell {
 
 /// Face and in-face coordinates of a direction: the face of its largest component
 /// (`2·axis + negative`), and the other two components divided by it, in [−1, 1].
+#[inline]
 fn face_coords(d: DVec3) -> (usize, f64, f64) {
     // One reciprocal instead of two divisions: a cell index needs no more accuracy
     // than the 1e-7 rad margin of the cells.
@@ -305,6 +307,7 @@ fn face_dir(face: usize, s: f64, t: f64) -> DVec3 {
 
 /// The cell a direction falls in. A NaN direction goes to cell 0; the ray is invalid
 /// and never tested.
+#[inline]
 fn cell_of(d: DVec3, res: usize) -> usize {
     let (face, s, t) = face_coords(d);
     let cell = |x: f64| (((x + 1.0) * 0.5 * res as f64) as usize).min(res - 1);
