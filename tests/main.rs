@@ -21,5 +21,8 @@ mod render_cli;
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 
+// RTA2, the display layer: screens and palettes in indexed PNGs, dithering, the window
+// under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
+mod display;
 // `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
 mod povray_twins;
