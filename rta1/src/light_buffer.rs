@@ -280,18 +280,16 @@ impl Cell {
 /// (`2·axis + negative`), and the other two components divided by it, in [−1, 1].
 #[inline]
 fn face_coords(d: DVec3) -> (usize, f64, f64) {
-    // One reciprocal instead of two divisions: a cell index needs no more accuracy
-    // than the 1e-7 rad margin of the cells.
+    // One reciprocal instead of two divisions (a cell index needs no more accuracy than
+    // the 1e-7 rad margin of the cells), started before the face is known.
     let a = d.abs();
+    let q = d * (1.0 / a.max_element());
     if a.x >= a.y && a.x >= a.z {
-        let k = 1.0 / a.x;
-        (usize::from(d.x < 0.0), d.y * k, d.z * k)
+        (usize::from(d.x < 0.0), q.y, q.z)
     } else if a.y >= a.z {
-        let k = 1.0 / a.y;
-        (2 + usize::from(d.y < 0.0), d.x * k, d.z * k)
+        (2 + usize::from(d.y < 0.0), q.x, q.z)
     } else {
-        let k = 1.0 / a.z;
-        (4 + usize::from(d.z < 0.0), d.x * k, d.y * k)
+        (4 + usize::from(d.z < 0.0), q.x, q.y)
     }
 }
 
