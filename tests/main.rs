@@ -24,5 +24,9 @@ mod architecture;
 // RTA2, the display layer: screens and palettes in indexed PNGs, dithering, the window
 // under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
 mod display;
+
+// The illumination-model catalogue: every model renders, Hall's adaptive depth, example 07.
+mod models;
+
 // `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
 mod povray_twins;
