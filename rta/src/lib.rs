@@ -116,6 +116,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         atmosphere,
     };
     let mut sink = display::build(args, format, encoding, stdout)?;
+    let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
     if by_type.iter().any(Option::is_some) {
@@ -125,7 +126,10 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             .map(|o| by_type[usize::from(o.material.surface.type_number())].and_then(|name| rta1::illum::create(name).ok()))
             .collect();
     }
-    let report = render::render_with(&tracer, &settings, &mut sink)?;
+    let built = t_build.elapsed();
+    let mut report = render::render_with(&tracer, &settings, &mut sink)?;
+    // The build phase includes the tracer's own preparation (plan, light buffers).
+    report.build += built;
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
         eprint!("{}", sink.stats_text());
