@@ -21,6 +21,27 @@ mod render_cli;
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 
+// The hard-case catalogue (shared/spec/hard-cases.md) as one printed table of figures.
+mod hard_cases;
+
+// Malformed files under tests/data/bad give path:line:col and exit 2; resource limits.
+mod bad_input;
+
+// SIGINT/SIGTERM mid-render, --resume, and bytes equal to an uninterrupted render.
+mod interrupt_resume;
+
+// Same scene + seed gives the same bytes for every registered model and thread count.
+mod determinism;
+
+// Translated/scaled scenes, contact shadows, a hall of mirrors at depth 256.
+mod robustness;
+
+// proptest: hit points on the surface within the bound; spawned rays never re-hit.
+mod intersection_props;
+
+// The fuzz corpus, the bad files and fuzz crashes through the fuzzers' entry points.
+mod fuzz_regressions;
+
 // RTA2, the display layer: screens and palettes in indexed PNGs, dithering, the window
 // under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
 mod display;

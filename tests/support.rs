@@ -59,3 +59,16 @@ pub fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
     let (w, h) = img.dimensions();
     (w, h, img.pixels().map(|p| p.0).collect())
 }
+
+/// A [`Command`] for `rta ARGS…` from the workspace root, for tests that spawn and
+/// signal it or set its environment themselves (`RUST_BACKTRACE` is removed; set it
+/// again to check that stderr does not depend on it).
+pub fn rta_command<I, S>(args: I) -> Command
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_rta-under-test"));
+    cmd.args(args).current_dir(root()).env_remove("RUST_BACKTRACE");
+    cmd
+}

@@ -23,6 +23,9 @@ pub enum Command {
     Check {
         /// The scene file (.rta).
         scene: PathBuf,
+        /// Resource limits.
+        #[command(flatten)]
+        limits: LimitArgs,
     },
     /// List the illumination models.
     Models,
@@ -93,6 +96,24 @@ pub struct RenderArgs {
     /// palette screen, the palette and its quantisation error).
     #[arg(long)]
     pub stats: bool,
+
+    /// Save finished tiles to FILE every `--checkpoint-every` seconds and when
+    /// interrupted (Ctrl-C, SIGTERM: exit code 130); removed once the image is stored.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+
+    /// Continue from the tiles in the `--checkpoint` file (the image is bit-identical
+    /// to an uninterrupted render).
+    #[arg(long, requires = "checkpoint")]
+    pub resume: bool,
+
+    /// Seconds between checkpoint saves.
+    #[arg(long, default_value_t = 30.0, value_parser = parse_seconds)]
+    pub checkpoint_every: f64,
+
+    /// Resource limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
 
     /// Where to show the image while it renders: `window` (stays open until closed),
     /// `terminal` (ANSI colour half blocks on stdout), `none` (the file only).
@@ -205,4 +226,38 @@ pub struct ExportArgs {
 pub enum ExportFormat {
     /// POV-Ray 3.7 scene language (.pov).
     Povray,
+}
+
+/// Limits checked before any work, each with the flag that raises it.
+#[derive(clap::Args, Debug, Clone)]
+pub struct LimitArgs {
+    /// Largest scene file read, in bytes.
+    #[arg(long, default_value_t = crate::scene::MAX_SCENE_BYTES)]
+    pub max_scene_bytes: u64,
+
+    /// Most primitives and lamps a scene may declare.
+    #[arg(long, default_value_t = crate::scene::MAX_OBJECTS)]
+    pub max_objects: u64,
+
+    /// Largest image, in pixels (width × height).
+    #[arg(long, default_value_t = MAX_PIXELS)]
+    pub max_pixels: u64,
+}
+
+/// Default of `--max-pixels`: 8192 × 8192.
+pub const MAX_PIXELS: u64 = 8192 * 8192;
+
+impl LimitArgs {
+    /// The scene-loading limits.
+    pub fn scene(&self) -> crate::scene::Limits {
+        crate::scene::Limits { max_bytes: self.max_scene_bytes, max_objects: self.max_objects }
+    }
+}
+
+fn parse_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        // The upper bound keeps `Duration::from_secs_f64` from overflowing.
+        Ok(x) if (0.0..=1e9).contains(&x) => Ok(x),
+        _ => Err(format!("expected a number of seconds from 0 to 1e9, found \"{s}\"")),
+    }
 }

@@ -16,14 +16,18 @@
 //! - [`cli`] — the command line.
 //! - [`scene`] — the scene database and its loaders.
 //! - [`render`] — the main loop.
+//! - [`checkpoint`] — finished tiles saved on interrupt, and `--resume`.
+//! - [`fuzzing`] — byte-level entry points that never panic, for `fuzz/`.
 //! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
 
+pub mod checkpoint;
 pub mod cli;
 pub mod display;
 pub mod error;
 pub mod export;
+pub mod fuzzing;
 pub mod render;
 pub mod scene;
 
@@ -73,8 +77,8 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
 pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
         Command::Render(args) => render_command(args, stdout),
-        Command::Check { scene } => {
-            let s = scene::load(Some(scene))?;
+        Command::Check { scene, limits } => {
+            let s = scene::load_with(Some(scene), &limits.scene())?;
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
@@ -87,8 +91,16 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
 }
 
 fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
+    let (width, height) = args.size();
+    let pixels = u64::from(width) * u64::from(height);
+    if pixels > args.limits.max_pixels {
+        return Err(Error::Input(format!(
+            "an image of {width} × {height} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
+            args.limits.max_pixels
+        )));
+    }
     let t0 = Instant::now();
-    let scene = scene::load(args.scene.as_deref())?;
+    let scene = scene::load_with(args.scene.as_deref(), &args.limits.scene())?;
     let parse_time = t0.elapsed();
     let format = Format::from_path(&args.output).ok_or_else(|| {
         Error::Input(format!(
@@ -114,7 +126,20 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),
         atmosphere,
+        checkpoint: None,
     };
+    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
+        path: path.clone(),
+        resume: args.resume,
+        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
+        // Everything that decides the pixels: scene, models, size, samples, depth, seed.
+        key: checkpoint::key(&format!(
+            "{scene:?}|{}|{:?}|{:?}|{}x{}|{}|{}|{}",
+            args.model, args.surface_model, settings.atmosphere, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
+        )),
+    });
+    let settings = render::Settings { checkpoint, ..settings };
+    checkpoint::catch_interrupts();
     let mut sink = display::build(args, format, encoding, stdout)?;
     let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);

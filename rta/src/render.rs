@@ -7,6 +7,7 @@
 //! whatever the number of threads. Workers send finished tiles to the calling thread,
 //! which alone talks to the [`PixelSink`]; a display therefore needs no locking.
 
+use crate::checkpoint::{self, SavedTile};
 use crate::Error;
 use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
@@ -42,6 +43,8 @@ pub struct Settings {
     pub progress: bool,
     /// Atmospheric attenuation, applied whatever the model (thesis §3.5.2).
     pub atmosphere: Atmosphere,
+    /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
+    pub checkpoint: Option<checkpoint::Spec>,
 }
 
 impl Default for Settings {
@@ -55,6 +58,7 @@ impl Default for Settings {
             seed: 0,
             progress: false,
             atmosphere: Atmosphere::None,
+            checkpoint: None,
         }
     }
 }
@@ -100,13 +104,33 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
     }
     let pool = builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
     let threads = pool.current_num_threads();
-    let tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
+    let mut tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
         .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
         .collect();
+    let total_tiles = tiles.len();
     let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
     sink.begin_frame(&FrameInfo { width: s.width, height: s.height }).map_err(sink_err)?;
     let bar = progress_bar(s.progress, tiles.len() as u64);
     let build = t0.elapsed();
+
+    // Nothing lost: tiles saved by an earlier, interrupted run go straight to the sink.
+    let mut saved: Vec<SavedTile> = Vec::new();
+    if let Some(spec) = s.checkpoint.as_ref().filter(|c| c.resume) {
+        saved = checkpoint::load(spec, s.width, s.height)?;
+        for t in &saved {
+            let block = Block { x: t.x, y: t.y, width: t.width, height: t.height, pixels: &t.pixels };
+            sink.put_block(&block).map_err(sink_err)?;
+        }
+        let done: std::collections::HashSet<(u32, u32)> = saved.iter().map(|t| (t.x, t.y)).collect();
+        tiles.retain(|t| !done.contains(t));
+        if let Some(b) = &bar {
+            b.inc(saved.len() as u64);
+        }
+    }
+    let loaded = saved.len();
+    let mut received = 0usize;
+    let mut last_save = Instant::now();
+    let mut save_failure = None;
 
     let start = Instant::now();
     let (tx, rx) = mpsc::channel::<Tile>();
@@ -119,11 +143,15 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
             pool.install(|| {
                 use rayon::prelude::*;
                 tiles.par_iter().for_each_with(tx, |tx, &(x, y)| {
+                    if checkpoint::interrupted() {
+                        return;
+                    }
                     let _ = tx.send(render_tile(tracer, s, x, y));
                 });
             });
         });
         for tile in rx {
+            received += 1;
             counts += tile.counts;
             if failure.is_none() {
                 let block = Block { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: &tile.pixels };
@@ -131,6 +159,13 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
             }
             if let Some(b) = &bar {
                 b.inc(1);
+            }
+            if let Some(spec) = &s.checkpoint {
+                saved.push(SavedTile { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: tile.pixels });
+                if last_save.elapsed() >= spec.every && save_failure.is_none() {
+                    save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
+                    last_save = Instant::now();
+                }
             }
         }
     });
@@ -141,8 +176,28 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
     if let Some(e) = failure {
         return Err(sink_err(e));
     }
+    if let Some(e) = save_failure {
+        return Err(e);
+    }
+    let finished = loaded + received;
+    if checkpoint::interrupted() && finished < total_tiles {
+        return Err(match &s.checkpoint {
+            Some(spec) => {
+                checkpoint::save(spec, s.width, s.height, &saved)?;
+                Error::Interrupted(format!(
+                    "interrupted; {finished} of {total_tiles} tiles saved in {} (continue with --resume)",
+                    spec.path.display()
+                ))
+            }
+            None => Error::Interrupted("interrupted (--checkpoint FILE keeps finished tiles)".to_owned()),
+        });
+    }
     let t1 = Instant::now();
     sink.finish_frame().map_err(sink_err)?;
+    if let Some(spec) = &s.checkpoint {
+        // The image is stored: the checkpoint has done its work.
+        let _ = std::fs::remove_file(&spec.path);
+    }
     let pixels = u64::from(s.width) * u64::from(s.height);
     Ok(Report { counts, build, render: render_time, finish: t1.elapsed(), threads, pixels, plan: tracer.plan })
 }
@@ -165,10 +220,22 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
     for j in y..y + height {
         for i in x..x + width {
             let c = tracer.pixel(i, j, s.width, s.height, s.spp, s.seed, &mut counts);
-            pixels.push([c.x as f32, c.y as f32, c.z as f32]);
+            pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
         }
     }
     Tile { x, y, width, height, pixels, counts }
+}
+
+/// A linear `f64` value as the `f32` a pixel holds. Values beyond `f32`'s range (a lamp
+/// of intensity 1e99 is legal in a scene) saturate at `±f32::MAX` instead of becoming
+/// infinite, and a NaN (which the tracer already replaces per sample) becomes 0, so no
+/// pixel is ever NaN or infinite (found by the `load_render` fuzzer).
+fn to_f32(v: f64) -> f32 {
+    if v.is_nan() {
+        0.0
+    } else {
+        v.clamp(-f64::from(f32::MAX), f64::from(f32::MAX)) as f32
+    }
 }
 
 fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {

@@ -33,6 +33,7 @@ pub mod floor;
 pub mod illum;
 pub mod light_buffer;
 pub mod material;
+pub mod medium;
 pub mod optics;
 pub mod quadric;
 pub mod ray;

@@ -97,6 +97,22 @@ impl Shape for Primitive {
         }
     }
 
+    fn contains(&self, p: DVec3) -> bool {
+        match self {
+            Primitive::Sphere(s) => s.contains(p),
+            Primitive::Ellipsoid(e) => e.contains(p),
+            Primitive::Cylinder(c) => c.contains(p),
+        }
+    }
+
+    fn volume(&self) -> f64 {
+        match self {
+            Primitive::Sphere(s) => s.volume(),
+            Primitive::Ellipsoid(e) => e.volume(),
+            Primitive::Cylinder(c) => c.volume(),
+        }
+    }
+
     #[inline]
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         match self {
@@ -318,5 +334,35 @@ impl Scene {
             }
         }
         through
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quadric::{Cylinder, Ellipsoid};
+
+    /// `Primitive::shape()` is the primitive itself: every `Shape` method must answer
+    /// as the variant's own shape does (a method left to the trait's default would
+    /// silently change, say, which glass a point is inside).
+    #[test]
+    fn a_primitive_answers_every_shape_method_as_its_variant() {
+        let c = DVec3::new(0.5, -0.25, 1.0);
+        let shapes: [(Primitive, &dyn Shape); 3] = [
+            (Primitive::Sphere(Sphere { centre: c, radius: 0.75 }), &Sphere { centre: c, radius: 0.75 }),
+            (Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }), &Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }),
+            (Primitive::Cylinder(Cylinder { centre: c, radius: 0.5 }), &Cylinder { centre: c, radius: 0.5 }),
+        ];
+        let ray = Ray::new(DVec3::new(-3.0, -0.2, 1.1), DVec3::new(1.0, 0.05, 0.02));
+        for (p, inner) in shapes {
+            let s = p.shape();
+            assert_eq!(s.roots(&ray), inner.roots(&ray));
+            assert_eq!(s.intersect(&ray, f64::INFINITY), inner.intersect(&ray, f64::INFINITY));
+            assert_eq!(s.surface_at(c + DVec3::X), inner.surface_at(c + DVec3::X));
+            assert_eq!(s.volume().to_bits(), inner.volume().to_bits());
+            for q in [c, c + DVec3::new(0.4, 0.0, 0.0), c + DVec3::new(0.0, 0.0, 5.0), c + DVec3::new(3.0, 0.0, 0.0)] {
+                assert_eq!(s.contains(q), inner.contains(q), "{p:?} at {q:?}");
+            }
+        }
     }
 }

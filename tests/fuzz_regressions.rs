@@ -1,0 +1,54 @@
+//! Every input the fuzzers keep (the committed corpus under `fuzz/corpus/`), every
+//! malformed file under `tests/data/bad/` and every crash turned into a file under
+//! `tests/data/fuzz/` goes through the fuzzers' entry points here, so a regression
+//! shows up in `cargo test` without cargo-fuzz.
+
+use std::path::Path;
+
+fn files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+    v.sort();
+    v
+}
+
+/// `load_render` crash: a lamp of intensity 8.9e99 (a finite f64) lit pixels beyond
+/// f32's range, which became infinite in the image. Pixels now saturate at f32::MAX.
+#[test]
+fn regression_a_lamp_brighter_than_f32_gives_finite_pixels() {
+    let path = crate::support::root().join("tests/data/fuzz/load_render-lamp-intensity-1e99.rta");
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let images = rta::fuzzing::load_and_render("fuzz.rta", &bytes).unwrap_or_default();
+    assert!(!images.is_empty(), "the scene parses and renders");
+    let brightest = images.iter().flat_map(|i| i.pixels.iter().flatten()).fold(0.0f32, |a, &b| a.max(b));
+    assert!(images.iter().all(|i| i.pixels.iter().flatten().all(|v| v.is_finite())));
+    assert_eq!(brightest, f32::MAX, "the lamp's light saturates rather than overflowing");
+}
+
+#[test]
+fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
+    let root = crate::support::root();
+    let mut dirs = vec![root.join("tests/data/bad"), root.join("tests/data/fuzz")];
+    dirs.extend(files(&root.join("fuzz/corpus")));
+    let (mut n, mut parsed, mut rendered) = (0, 0, 0);
+    for dir in dirs {
+        for f in files(&dir) {
+            let bytes = std::fs::read(&f).unwrap_or_default();
+            n += 1;
+            match rta::fuzzing::parse_scene("fuzz.rta", &bytes) {
+                Ok(_) => parsed += 1,
+                Err(e) => {
+                    assert!(e.to_string().starts_with("fuzz.rta:"), "{}: {e}", f.display());
+                    assert_eq!(e.exit_code(), 2);
+                }
+            }
+            if let Ok(images) = rta::fuzzing::load_and_render("fuzz.rta", &bytes) {
+                rendered += 1;
+                for img in images {
+                    assert!(img.pixels.iter().flatten().all(|v| v.is_finite()), "{}: a non-finite pixel", f.display());
+                }
+            }
+        }
+    }
+    println!("{n} inputs: {parsed} parse, {rendered} render, none panic");
+    assert!(n > 20, "the corpus and the bad files are there ({n} inputs)");
+}
