@@ -62,3 +62,6 @@ mod pathtrace;
 
 // `rta compare`: speed against error, the files it writes and its input errors.
 mod compare;
+
+// `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
+mod povray_twins;

@@ -41,7 +41,7 @@ fn every_rta_scene_has_a_toml_twin_that_loads_equal_and_renders_identically() {
     }
     checked.sort();
     println!("twins identical: {checked:?}");
-    assert_eq!(checked, ["default.rta", "mirrors.rta", "pcrt.rta", "sparc.rta"]);
+    assert_eq!(checked, ["default.rta", "mirrors.rta", "pcrt.rta", "sparc.rta", "spheres1000.rta"]);
 }
 
 #[test]

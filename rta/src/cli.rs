@@ -39,8 +39,9 @@ pub enum Command {
     },
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),
-    /// Write the scene for another renderer (Mitsuba 3), to cross-check against it.
-    Export(crate::export::ExportArgs),
+    /// Write the scene for another renderer: POV-Ray (a twin for side-by-side
+    /// benchmarks) or Mitsuba 3 (to cross-check against a physically based renderer).
+    Export(ExportArgs),
 }
 
 /// Flags of `rta render`.
@@ -217,6 +218,46 @@ pub enum EncodingArg {
     Srgb,
     /// round(255 · v), the thesis's direct values.
     Direct,
+}
+
+/// Flags of `rta export`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ExportArgs {
+    /// The renderer to write for.
+    #[arg(long = "to", value_enum)]
+    pub to: ExportFormat,
+
+    /// The scene file (.rta). Without one, the embedded default scene is exported.
+    pub scene: Option<PathBuf>,
+
+    /// Output scene file.
+    #[arg(short, long)]
+    pub output: PathBuf,
+
+    /// Image width the twin's render command line uses.
+    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub width: u32,
+
+    /// Image height the twin's render command line uses.
+    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    pub height: u32,
+
+    /// Samples per pixel the twin's command line asks for (n² becomes n × n).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    pub spp: u32,
+
+    /// Maximum recursion depth written into the twin.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=256))]
+    pub max_depth: u32,
+}
+
+/// `--to` values: the renderers `rta export` writes for.
+#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportFormat {
+    /// POV-Ray 3.7 scene language (.pov).
+    Povray,
+    /// Mitsuba 3 XML (.xml), meshes and environment map beside it.
+    Mitsuba,
 }
 
 /// Limits checked before any work, each with the flag that raises it.

@@ -20,6 +20,7 @@
 //! - [`fuzzing`] — byte-level entry points that never panic, for `fuzz/`.
 //! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
+//! - [`export`] — twins of a scene for other renderers.
 
 pub mod checkpoint;
 pub mod cli;
@@ -156,6 +157,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let settings = render::Settings { checkpoint, ..settings };
     checkpoint::catch_interrupts();
     let mut sink = display::build(args, format, encoding, stdout)?;
+    let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
     // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
@@ -171,7 +173,10 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             })
             .collect();
     }
-    let report = render::render_with(&tracer, &settings, &mut sink)?;
+    let built = t_build.elapsed();
+    let mut report = render::render_with(&tracer, &settings, &mut sink)?;
+    // The build phase includes the tracer's own preparation (plan, light buffers).
+    report.build += built;
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
         eprint!("{}", sink.stats_text());
@@ -191,7 +196,8 @@ fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<
         Some("rta") => scene::rta_file::write(&s),
         _ => return Err(Error::Input(format!("{}: unknown output format; known: .toml, .rta", output.display()))),
     };
-    std::fs::write(output, text).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
+    rta2::store::write_atomic(output, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
 }
 
 /// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).

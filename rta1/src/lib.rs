@@ -36,6 +36,7 @@ pub mod environment;
 pub mod distributed;
 pub mod floor;
 pub mod illum;
+pub mod light_buffer;
 pub mod material;
 pub mod medium;
 pub mod mesh;

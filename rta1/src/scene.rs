@@ -104,14 +104,73 @@ impl Primitive {
     }
 
     /// The shape behind the variant.
+    ///
+    /// This is the primitive itself, whose [`Shape`] methods are one `match` over the
+    /// variants: the vtable is then always the same one, so the compiler calls
+    /// `Primitive::intersect` directly and inlines each variant's test into it, instead
+    /// of an indirect call per primitive per ray.
+    #[inline]
     pub fn shape(&self) -> &dyn Shape {
+        self
+    }
+}
+
+impl Shape for Primitive {
+    #[inline]
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         match self {
-            Primitive::Sphere(s) => s,
-            Primitive::Ellipsoid(e) => e,
-            Primitive::Cylinder(c) => c,
-            Primitive::Mesh(_) => &MeshShape,
-            Primitive::Plane(p) => p,
-            Primitive::CappedCylinder(c) => c,
+            Primitive::Sphere(s) => s.roots(ray),
+            Primitive::Ellipsoid(e) => e.roots(ray),
+            Primitive::Cylinder(c) => c.roots(ray),
+            Primitive::Mesh(_) => MeshShape.roots(ray),
+            Primitive::Plane(q) => q.roots(ray),
+            Primitive::CappedCylinder(c) => c.roots(ray),
+        }
+    }
+
+    #[inline]
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        match self {
+            Primitive::Sphere(s) => s.surface_at(p),
+            Primitive::Ellipsoid(e) => e.surface_at(p),
+            Primitive::Cylinder(c) => c.surface_at(p),
+            Primitive::Mesh(_) => MeshShape.surface_at(p),
+            Primitive::Plane(q) => q.surface_at(p),
+            Primitive::CappedCylinder(c) => c.surface_at(p),
+        }
+    }
+
+    fn contains(&self, p: DVec3) -> bool {
+        match self {
+            Primitive::Sphere(s) => s.contains(p),
+            Primitive::Ellipsoid(e) => e.contains(p),
+            Primitive::Cylinder(c) => c.contains(p),
+            Primitive::Mesh(_) => MeshShape.contains(p),
+            Primitive::Plane(q) => q.contains(p),
+            Primitive::CappedCylinder(c) => c.contains(p),
+        }
+    }
+
+    fn volume(&self) -> f64 {
+        match self {
+            Primitive::Sphere(s) => s.volume(),
+            Primitive::Ellipsoid(e) => e.volume(),
+            Primitive::Cylinder(c) => c.volume(),
+            Primitive::Mesh(_) => MeshShape.volume(),
+            Primitive::Plane(q) => q.volume(),
+            Primitive::CappedCylinder(c) => c.volume(),
+        }
+    }
+
+    #[inline]
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        match self {
+            Primitive::Sphere(s) => s.intersect(ray, t_max),
+            Primitive::Ellipsoid(e) => e.intersect(ray, t_max),
+            Primitive::Cylinder(c) => c.intersect(ray, t_max),
+            Primitive::Mesh(_) => MeshShape.intersect(ray, t_max),
+            Primitive::Plane(q) => q.intersect(ray, t_max),
+            Primitive::CappedCylinder(c) => c.intersect(ray, t_max),
         }
     }
 }
@@ -513,5 +572,35 @@ impl Scene {
         // the plane is still at least the error bound.
         let n = if n.dot(ng) < 0.0 { -n } else { n };
         SurfacePoint { point, normal: n, err: err / n.dot(ng).max(0.05) }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::quadric::{Cylinder, Ellipsoid};
+
+    /// `Primitive::shape()` is the primitive itself: every `Shape` method must answer
+    /// as the variant's own shape does (a method left to the trait's default would
+    /// silently change, say, which glass a point is inside).
+    #[test]
+    fn a_primitive_answers_every_shape_method_as_its_variant() {
+        let c = DVec3::new(0.5, -0.25, 1.0);
+        let shapes: [(Primitive, &dyn Shape); 3] = [
+            (Primitive::Sphere(Sphere { centre: c, radius: 0.75 }), &Sphere { centre: c, radius: 0.75 }),
+            (Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }), &Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }),
+            (Primitive::Cylinder(Cylinder { centre: c, radius: 0.5 }), &Cylinder { centre: c, radius: 0.5 }),
+        ];
+        let ray = Ray::new(DVec3::new(-3.0, -0.2, 1.1), DVec3::new(1.0, 0.05, 0.02));
+        for (p, inner) in shapes {
+            let s = p.shape();
+            assert_eq!(s.roots(&ray), inner.roots(&ray));
+            assert_eq!(s.intersect(&ray, f64::INFINITY), inner.intersect(&ray, f64::INFINITY));
+            assert_eq!(s.surface_at(c + DVec3::X), inner.surface_at(c + DVec3::X));
+            assert_eq!(s.volume().to_bits(), inner.volume().to_bits());
+            for q in [c, c + DVec3::new(0.4, 0.0, 0.0), c + DVec3::new(0.0, 0.0, 5.0), c + DVec3::new(3.0, 0.0, 0.0)] {
+                assert_eq!(s.contains(q), inner.contains(q), "{p:?} at {q:?}");
+            }
+        }
     }
 }

@@ -21,6 +21,7 @@
 use crate::illum::atmosphere::Atmosphere;
 use crate::distributed::{concentric_disc, sphere_cone, uniform_cone, PathSampler, Sampling};
 use crate::illum::IlluminationModel;
+use crate::light_buffer::LightBuffers;
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
@@ -94,6 +95,9 @@ pub struct Tracer<'a> {
     /// Maximum recursion depth: a camera ray has depth 0, and secondary rays deeper
     /// than this are not traced.
     pub max_depth: u32,
+    /// Which primitives can shadow each lamp in each direction (same shadows as
+    /// [`Scene::transmittance`], fewer tests).
+    pub light_buffers: LightBuffers,
     /// Per-object models, indexed like [`Scene::objects`]: where an entry is `Some`,
     /// that object is shaded by it instead of [`Tracer::model`]. Empty by default.
     pub object_models: Vec<Option<Box<dyn IlluminationModel>>>,
@@ -108,7 +112,16 @@ impl<'a> Tracer<'a> {
     /// A tracer for `scene` with `model`.
     pub fn new(scene: &'a Scene, model: &'a dyn IlluminationModel, max_depth: u32) -> Tracer<'a> {
         scene.prepare();
-        Tracer { scene, plan: scene.plan(), model, max_depth, object_models: Vec::new(), atmosphere: Atmosphere::None, sampling: Sampling::default() }
+        Tracer {
+            scene,
+            plan: scene.plan(),
+            model,
+            max_depth,
+            light_buffers: LightBuffers::new(scene),
+            object_models: Vec::new(),
+            atmosphere: Atmosphere::None,
+            sampling: Sampling::default(),
+        }
     }
 
     /// The model that shades what `id` names: the object's own model if it has one.
@@ -142,6 +155,7 @@ impl<'a> Tracer<'a> {
         // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
         // index, which would pick the grid column).
         let shuffle = Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
+        let mut blockers = Blockers::default();
         for k in 0..spp.max(1) {
             path.start(crate::sampling::permute(k, spp.max(1), shuffle));
             let (dx, dy) = match self.sampling {
@@ -159,7 +173,8 @@ impl<'a> Tracer<'a> {
             let time = if close > open { open + (close - open) * path.next_1d() } else { open };
             counts.camera += 1;
             let mut dropped = 0.0;
-            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts, sampler: &mut path, time }.radiance(&ray);
+            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts, sampler: &mut path, time, blockers: &mut blockers }
+                .radiance(&ray);
             if c.is_finite() {
                 sum += c;
             } else {
@@ -196,6 +211,7 @@ pub struct Context<'t> {
     counts: &'t mut RayCounts,
     sampler: &'t mut PathSampler,
     time: f64,
+    blockers: &'t mut Blockers,
 }
 
 /// What a ray cast by [`Context::cast`] met first.
@@ -207,6 +223,23 @@ pub enum Cast {
     Lamp(usize, f64),
     /// A surface.
     Surface(SurfaceHit),
+}
+
+/// The last primitive that blocked each lamp, within one pixel: its samples and their
+/// mirror rays land on nearly the same points, so it is tried first (POV-Ray's shadow
+/// cache). Only the first [`Blockers::LAMPS`] lamps are remembered.
+#[derive(Clone, Copy, Debug)]
+pub struct Blockers([u32; Blockers::LAMPS]);
+
+impl Blockers {
+    /// Lamps remembered.
+    pub const LAMPS: usize = 8;
+}
+
+impl Default for Blockers {
+    fn default() -> Blockers {
+        Blockers([u32::MAX; Blockers::LAMPS])
+    }
 }
 
 impl<'t> Context<'t> {
@@ -285,6 +318,7 @@ impl<'t> Context<'t> {
             weight,
             dropped: &mut *self.dropped,
             counts: &mut *self.counts,
+            blockers: &mut *self.blockers,
             sampler: &mut *self.sampler,
             time: self.time,
         }
@@ -398,7 +432,17 @@ impl<'t> Context<'t> {
             self.counts.shadow += 1;
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
-            let shadow = scene.transmittance_at(&ray, t_max, self.tracer.plan.refraction, self.time);
+            let refraction = self.tracer.plan.refraction;
+            // The light buffers hold the objects at rest: an instant of a moving scene
+            // asks the scene itself.
+            let shadow = if self.time != 0.0 {
+                scene.transmittance_at(&ray, t_max, refraction, self.time)
+            } else {
+                match self.blockers.0.get_mut(index) {
+                    Some(last) => self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, last),
+                    None => self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, refraction),
+                }
+            };
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
@@ -408,7 +452,12 @@ impl<'t> Context<'t> {
     /// The light arriving along `ray` at this context's depth.
     fn radiance(&mut self, ray: &Ray) -> Rgb {
         let scene = self.tracer.scene;
-        match scene.closest_at(ray, f64::INFINITY, self.tracer.plan.visible_lamps, self.time) {
+        let found = if self.time != 0.0 {
+            scene.closest_at(ray, f64::INFINITY, self.tracer.plan.visible_lamps, self.time)
+        } else {
+            self.tracer.light_buffers.closest(scene, ray, f64::INFINITY, self.tracer.plan.visible_lamps)
+        };
+        match found {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {

@@ -1,47 +1,53 @@
-//! `rta export`: a scene written for another renderer, to cross-check rta against it.
+//! `rta export`: the same scene written for another renderer, so that rta can be
+//! measured side by side with it on the same work (issue 8) and cross-checked against a
+//! physically based renderer (issue 7).
 //!
-//! - [`mitsuba`] — Mitsuba 3 XML (`rta export --to mitsuba SCENE -o twin.xml`).
+//! - [`povray`] — a POV-Ray 3.7 scene (`rta export --to povray SCENE -o twin.pov`).
+//! - [`mitsuba`] — Mitsuba 3 XML (`rta export --to mitsuba SCENE -o twin.xml`), with its
+//!   side files (meshes, environment map) beside it.
+//!
+//! The registry is [`run`]: one `match` over [`crate::cli::ExportFormat`].
 
 pub mod mitsuba;
+pub mod povray;
 
+use crate::cli::{ExportArgs, ExportFormat};
 use crate::Error;
-use std::path::{Path, PathBuf};
+use rta1::scene::Scene;
+use std::path::Path;
 
-/// Flags of `rta export`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct ExportArgs {
-    /// The scene file (.rta). Without one, the embedded default scene.
-    pub scene: Option<PathBuf>,
-
-    /// Target renderer: mitsuba.
-    #[arg(long)]
-    pub to: String,
-
-    /// Output file; side files (environment map, meshes) are written beside it.
-    #[arg(short, long)]
-    pub output: PathBuf,
-
-    /// Image width of the exported camera's film.
-    #[arg(long, default_value_t = 640, value_parser = clap::value_parser!(u32).range(1..=32768))]
+/// What an exported scene must reproduce beyond the scene itself: the render settings
+/// that fix the amount of work.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Work {
+    /// Image width the twin is meant to be rendered at.
     pub width: u32,
-
-    /// Image height of the exported camera's film.
-    #[arg(long, default_value_t = 480, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    /// Image height.
     pub height: u32,
-
-    /// Samples per pixel of the exported sampler.
-    #[arg(long, default_value_t = 64, value_parser = clap::value_parser!(u32).range(1..=1 << 20))]
+    /// Samples per pixel (a square n² becomes an n × n grid).
     pub spp: u32,
+    /// Maximum recursion depth of mirror and refracted rays.
+    pub max_depth: u32,
 }
 
-/// The export targets, for the error message.
-pub const TARGETS: &[&str] = &["mitsuba"];
+/// The POV-Ray text of `scene`.
+pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
+    match format {
+        ExportFormat::Povray => povray::write(scene, work),
+        ExportFormat::Mitsuba => {
+            let twin = mitsuba::write(scene, &mitsuba::Options { width: work.width, height: work.height, spp: work.spp, stem: "twin".into() });
+            twin.xml
+        }
+    }
+}
 
-/// Runs `rta export`.
+/// Runs `rta export`: writes the twin (atomically) and, for Mitsuba, its side files.
 pub fn run(a: &ExportArgs) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
-    match a.to.as_str() {
-        "mitsuba" => {
+    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth: a.max_depth };
+    match a.to {
+        ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
+        ExportFormat::Mitsuba => {
             let stem = a.output.file_stem().and_then(|s| s.to_str()).unwrap_or("twin").to_owned();
             let twin = mitsuba::write(&scene, &mitsuba::Options { width: a.width, height: a.height, spp: a.spp, stem });
             write(&a.output, twin.xml.as_bytes())?;
@@ -54,7 +60,6 @@ pub fn run(a: &ExportArgs) -> Result<(), Error> {
             }
             Ok(())
         }
-        other => Err(Error::Input(format!("--to: unknown export target \"{other}\"; known targets: {}", TARGETS.join(", ")))),
     }
 }
 
