@@ -65,3 +65,6 @@ mod compare;
 
 // `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
 mod povray_twins;
+
+// The walkthrough (rta/src/book): its programs run, exercise solutions, en/es parity.
+mod book;

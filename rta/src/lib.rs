@@ -21,7 +21,10 @@
 //! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
+//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish.
 
+#[cfg(any(doc, doctest))]
+pub mod book;
 pub mod checkpoint;
 pub mod cli;
 pub mod compare;

@@ -1,0 +1,59 @@
+//! Walkthrough, program 2: the first sphere — a scene database built in code, one ray
+//! per pixel, the thesis's diffuse illumination (thesis §4.3.4–4.3.6, §4.3.9).
+//!
+//! `cargo run --release --example 02_first_sphere -- [OUT.png] [WIDTH HEIGHT]`
+
+use glam::DVec3;
+use rta::render::{render, Report, Settings};
+use rta1::camera::Camera;
+use rta1::illum::thesis::Thesis;
+use rta1::material::{Material, Surface};
+use rta1::quadric::Sphere;
+use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta2::image::{Encoding, ImageSink};
+use rta2::store::{save, Format};
+use std::path::Path;
+
+/// The scene database: one red diffuse sphere, one lamp, the sky, no floor.
+pub fn scene() -> Scene {
+    Scene {
+        camera: Camera::thesis(DVec3::new(0.0, -6.0, 1.0), DVec3::Y, 1.5),
+        objects: vec![Object {
+            shape: Primitive::Sphere(Sphere { centre: DVec3::new(0.0, 0.0, 1.0), radius: 1.0 }),
+            material: Material { colour: DVec3::new(0.9, 0.2, 0.15), surface: Surface::Diffuse, ..Material::default() },
+            ..Object::default()
+        }],
+        lamps: vec![Lamp { position: DVec3::new(4.0, -5.0, 6.0), colour: DVec3::splat(80.0), radius: 0.0, ..Lamp::default() }],
+        ambient: DVec3::splat(0.2),
+        sky: Sky { horizon: DVec3::new(0.85, 0.88, 0.95), zenith: DVec3::new(0.25, 0.45, 0.85) },
+        ..Scene::default()
+    }
+}
+
+/// Renders [`scene`] at `width × height` into memory, and to `out` when given.
+pub fn run(out: Option<&Path>, width: u32, height: u32) -> Result<(ImageSink, Report), rta::Error> {
+    let settings = Settings { width, height, threads: Some(2), ..Settings::default() };
+    let mut image = ImageSink::new();
+    let report = render(&scene(), &Thesis::default(), &settings, &mut image)?;
+    if let Some(path) = out {
+        save(&image, path, Format::Png, Encoding::Srgb).map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
+    }
+    Ok((image, report))
+}
+
+fn main() -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let out = args.iter().find(|a| a.parse::<u32>().is_err()).map_or("02_first_sphere.png", |s| s.as_str());
+    let n: Vec<u32> = args.iter().filter_map(|a| a.parse().ok()).collect();
+    let (w, h) = if let [w, h, ..] = n[..] { (w.max(1), h.max(1)) } else { (480, 360) };
+    match run(Some(Path::new(out)), w, h) {
+        Ok((_, report)) => {
+            println!("wrote {out} ({w}×{h}): {} camera rays, {} shadow rays", report.counts.camera, report.counts.shadow);
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("02_first_sphere: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,259 @@
+//! Walkthrough: the thesis's figures, reproduced from the code.
+//!
+//! `cargo run --release --example figures -- OUTDIR [--quick]`
+//!
+//! Writes one PNG per figure into OUTDIR (the walkthrough shows the copies committed in
+//! `rta/src/book/figures/`, made with `OUTDIR = rta/src/book/figures`). `--quick` uses
+//! fewer samples and smaller images; `cargo test` runs it that way.
+//!
+//! | file | thesis figure |
+//! |---|---|
+//! | `fig1_2_aliasing.png` | fig. 1.2: stair steps at 320×200, and what jittered samples do |
+//! | `fig2_3_2_4_optics.png` | figs. 2.3 and 2.4: reflection and refraction geometry, and total internal reflection |
+//! | `fig_pcrt_banding.png` | appendix A: the IBM PC RT's 16 levels per channel, and its banding |
+
+use glam::DVec3;
+use rta::render::{render, Settings};
+use rta1::optics::{critical_angle, reflect, refract};
+use rta1::scene::Scene;
+use rta2::image::{Encoding, ImageSink};
+use rta2::store::{save, Format};
+use rta2::Linear;
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+/// A figure the program wrote, with the measurements its caption quotes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// Where the PNG went.
+    pub path: PathBuf,
+    /// Width and height in pixels.
+    pub size: (u32, u32),
+    /// Measurements, as `(name, value)`, printed by the program and checked by the test.
+    pub notes: Vec<(&'static str, f64)>,
+}
+
+/// Makes every figure in `outdir`.
+pub fn run(outdir: &Path, quick: bool) -> Result<Vec<Figure>, rta::Error> {
+    std::fs::create_dir_all(outdir).map_err(|e| rta::Error::Runtime(format!("{}: {e}", outdir.display())))?;
+    let scene = rta::scene::load(None)?;
+    Ok(vec![aliasing(&scene, outdir, quick)?, optics(outdir)?, pcrt_banding(outdir, quick)?])
+}
+
+/// Fig. 1.2 — aliasing. The default scene at the VGA's 320×200, one ray through each
+/// pixel centre (the thesis) beside 16 jittered samples per pixel; a crop is enlarged ×3
+/// so the stair steps show. Notes: the RMS difference of each crop from a reference
+/// made with 16 times as many samples as the jittered one.
+fn aliasing(scene: &Scene, outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
+    let (w, h) = (320, 200);
+    let spp = if quick { 4 } else { 16 };
+    let one = render_image(scene, w, h, 1)?;
+    let many = render_image(scene, w, h, spp)?;
+    let reference = render_image(scene, w, h, 16 * spp)?;
+    let (cx, cy, cw, ch) = (40, 60, 110, 80);
+    let zoom = 3;
+    let mut fig = Canvas::new(2 * cw * zoom + 6, ch * zoom, [1.0; 3]);
+    for (k, img) in [&one, &many].into_iter().enumerate() {
+        let x0 = k as u32 * (cw * zoom + 6);
+        for y in 0..ch * zoom {
+            for x in 0..cw * zoom {
+                fig.set(x0 + x, y, img.get(cx + x / zoom, cy + y / zoom));
+            }
+        }
+    }
+    // Differences of what a screen shows: values clamped to [0, 1].
+    let rms = |img: &ImageSink| {
+        let mut sum = 0.0;
+        for y in cy..cy + ch {
+            for x in cx..cx + cw {
+                let (a, b) = (img.get(x, y), reference.get(x, y));
+                sum += (0..3).map(|k| f64::from(a[k].clamp(0.0, 1.0) - b[k].clamp(0.0, 1.0)).powi(2)).sum::<f64>();
+            }
+        }
+        (sum / f64::from(3 * cw * ch)).sqrt()
+    };
+    let notes = vec![
+        ("RMS error, 1 ray per pixel", rms(&one)),
+        ("RMS error, jittered samples", rms(&many)),
+        ("samples per pixel", f64::from(spp)),
+        ("samples per pixel of the reference", f64::from(16 * spp)),
+    ];
+    fig.save(outdir, "fig1_2_aliasing.png", Encoding::Srgb, notes)
+}
+
+/// Figs. 2.3 and 2.4 — the geometry of reflection and refraction, drawn from
+/// `rta1::optics`: three panels, each with the surface (black), the normal (grey) and
+/// incident rays (black) at several angles. Left: reflected rays `R = I − 2(N·I)N`
+/// (blue). Middle: air to glass (η = 1/1.5), transmitted rays bend towards the normal
+/// (green). Right: glass to air (η = 1.5): below the critical angle the ray leaves
+/// (green), beyond it `refract` returns `None` and the thesis takes the mirror
+/// direction (red). Notes: the critical angle, degrees; rays totally reflected.
+fn optics(outdir: &Path) -> Result<Figure, rta::Error> {
+    let panel = 240;
+    let mut fig = Canvas::new(3 * panel + 8, panel, [1.0; 3]);
+    let black = [0.0; 3];
+    let grey = [0.45; 3];
+    let blue = [0.05, 0.2, 0.9];
+    let green = [0.0, 0.55, 0.1];
+    let red = [0.9, 0.05, 0.05];
+    let n = DVec3::Y;
+    let angles = [20.0f64, 45.0, 70.0];
+    let mut tir_rays = 0.0;
+    for p in 0..3 {
+        let x0 = f64::from(p * (panel + 4));
+        let origin = (x0 + f64::from(panel) / 2.0, f64::from(panel) / 2.0);
+        // World (x, y) → pixel: 95 pixels per unit, y up.
+        let at = |v: DVec3| (origin.0 + 95.0 * v.x, origin.1 - 95.0 * v.y);
+        // Below the surface: a mirror (grey) on the left, glass (pale blue) otherwise.
+        let below = if p == 0 { [0.82, 0.82, 0.82] } else { [0.8, 0.9, 1.0] };
+        for y in (origin.1 as u32 + 1)..panel {
+            for x in 0..panel {
+                fig.set(x0 as u32 + x, y, below);
+            }
+        }
+        fig.line(at(DVec3::new(-1.2, 0.0, 0.0)), at(DVec3::new(1.2, 0.0, 0.0)), black, 1.5);
+        fig.line(at(-n * 1.1), at(n * 1.1), grey, 1.0);
+        let list: Vec<f64> = if p == 2 { vec![20.0, 35.0, critical_angle(1.5, 1.0).to_degrees() - 0.5, 50.0, 65.0] } else { angles.to_vec() };
+        for deg in list {
+            let th = deg.to_radians();
+            // Incident unit direction towards the origin: from above (p = 0, 1) or from
+            // below, inside the glass (p = 2).
+            let (i, facing) = if p == 2 { (DVec3::new(th.sin(), th.cos(), 0.0), -n) } else { (DVec3::new(th.sin(), -th.cos(), 0.0), n) };
+            fig.arrow(at(-i), at(DVec3::ZERO), black);
+            match p {
+                0 => fig.arrow(at(DVec3::ZERO), at(reflect(i, facing)), blue),
+                1 => {
+                    if let Some(t) = refract(i, facing, 1.0 / 1.5) {
+                        fig.arrow(at(DVec3::ZERO), at(t), green);
+                    }
+                }
+                _ => match refract(i, facing, 1.5) {
+                    Some(t) => fig.arrow(at(DVec3::ZERO), at(t), green),
+                    None => {
+                        tir_rays += 1.0;
+                        fig.arrow(at(DVec3::ZERO), at(reflect(i, facing)), red);
+                    }
+                },
+            }
+        }
+    }
+    let notes = vec![("critical angle of glass (1.5) to air, degrees", critical_angle(1.5, 1.0).to_degrees()), ("rays totally reflected in the right panel", tir_rays)];
+    fig.save(outdir, "fig2_3_2_4_optics.png", Encoding::Srgb, notes)
+}
+
+/// Appendix A — the IBM PC RT model 25 showed 16 levels per channel: the thesis's PC RT
+/// scene (`scenes/pcrt.rta`) with each channel's direct value kept at 256 levels (left)
+/// and rounded to 16 levels (right). Smooth shading breaks into bands. Notes: distinct
+/// levels of the red channel in each half.
+fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
+    let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/pcrt.rta"));
+    let scene = rta::scene::load(Some(path))?;
+    let (w, h) = if quick { (96, 96) } else { (256, 256) };
+    let img = render_image(&scene, w, h, if quick { 1 } else { 4 })?;
+    let mut fig = Canvas::new(2 * w + 6, h, [1.0; 3]);
+    let levels = |v: f32, n: f32| (v.clamp(0.0, 1.0) * (n - 1.0)).round() / (n - 1.0);
+    let mut red = [HashSet::new(), HashSet::new()];
+    for y in 0..h {
+        for x in 0..w {
+            let p = img.get(x, y);
+            let full = p.map(|v| levels(v, 256.0));
+            let pcrt = p.map(|v| levels(v, 16.0));
+            red[0].insert(full[0].to_bits());
+            red[1].insert(pcrt[0].to_bits());
+            fig.set(x, y, full);
+            fig.set(w + 6 + x, y, pcrt);
+        }
+    }
+    let notes = vec![("red levels, 8-bit", red[0].len() as f64), ("red levels, PC RT", red[1].len() as f64)];
+    fig.save(outdir, "fig_pcrt_banding.png", Encoding::Direct, notes)
+}
+
+/// Renders `scene` into memory with the thesis model.
+fn render_image(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<ImageSink, rta::Error> {
+    let model = rta1::illum::thesis::Thesis::default();
+    let settings = Settings { width, height, spp, threads: Some(2), ..Settings::default() };
+    let mut image = ImageSink::new();
+    render(scene, &model, &settings, &mut image)?;
+    Ok(image)
+}
+
+/// A figure being drawn: linear RGB pixels.
+struct Canvas {
+    image: ImageSink,
+}
+
+impl Canvas {
+    fn new(width: u32, height: u32, fill: Linear) -> Canvas {
+        Canvas { image: ImageSink { width, height, pixels: vec![fill; (width * height) as usize] } }
+    }
+
+    fn set(&mut self, x: u32, y: u32, c: Linear) {
+        if x < self.image.width && y < self.image.height {
+            self.image.pixels[(y * self.image.width + x) as usize] = c;
+        }
+    }
+
+    /// An antialiased segment of half-width `hw` pixels: each pixel is blended by its
+    /// distance to the segment.
+    fn line(&mut self, a: (f64, f64), b: (f64, f64), c: Linear, hw: f64) {
+        let (minx, maxx) = (a.0.min(b.0) - hw - 1.0, a.0.max(b.0) + hw + 1.0);
+        let (miny, maxy) = (a.1.min(b.1) - hw - 1.0, a.1.max(b.1) + hw + 1.0);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len2 = (dx * dx + dy * dy).max(1e-12);
+        for y in miny.max(0.0) as u32..=maxy.max(0.0) as u32 {
+            for x in minx.max(0.0) as u32..=maxx.max(0.0) as u32 {
+                let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+                let s = (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0);
+                let d = ((px - a.0 - s * dx).powi(2) + (py - a.1 - s * dy).powi(2)).sqrt();
+                let cover = (hw + 0.5 - d).clamp(0.0, 1.0) as f32;
+                if cover > 0.0 && x < self.image.width && y < self.image.height {
+                    let i = (y * self.image.width + x) as usize;
+                    let old = self.image.pixels[i];
+                    self.image.pixels[i] = [0, 1, 2].map(|k| old[k] + (c[k] - old[k]) * cover);
+                }
+            }
+        }
+    }
+
+    /// A segment with an arrow head at `b`.
+    fn arrow(&mut self, a: (f64, f64), b: (f64, f64), c: Linear) {
+        self.line(a, b, c, 1.2);
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let l = (dx * dx + dy * dy).sqrt().max(1e-9);
+        let (ux, uy) = (dx / l, dy / l);
+        for s in [1.0, -1.0] {
+            let tip = (b.0 - 11.0 * ux + s * 5.0 * uy, b.1 - 11.0 * uy - s * 5.0 * ux);
+            self.line(b, tip, c, 1.2);
+        }
+    }
+
+    fn save(self, outdir: &Path, name: &str, encoding: Encoding, notes: Vec<(&'static str, f64)>) -> Result<Figure, rta::Error> {
+        let path = outdir.join(name);
+        save(&self.image, &path, Format::Png, encoding).map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
+        Ok(Figure { path, size: (self.image.width, self.image.height), notes })
+    }
+}
+
+fn main() -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let quick = args.iter().any(|a| a == "--quick");
+    let Some(outdir) = args.iter().find(|a| !a.starts_with("--")) else {
+        eprintln!("usage: figures OUTDIR [--quick]");
+        return std::process::ExitCode::from(2);
+    };
+    match run(Path::new(outdir), quick) {
+        Ok(figures) => {
+            for f in figures {
+                println!("{} ({}×{})", f.path.display(), f.size.0, f.size.1);
+                for (name, value) in f.notes {
+                    println!("    {name}: {value}");
+                }
+            }
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("figures: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}
