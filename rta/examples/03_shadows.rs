@@ -16,7 +16,8 @@ use rta2::store::{save, Format};
 use std::path::Path;
 
 /// The scene database: a diffuse sphere and a sphere with highlights (type 2) standing
-/// on the checkerboard floor, lit by one lamp low in the sky so the shadows are long.
+/// on the checkerboard floor, lit from the right by one lamp low in the sky, so the shadows are long and fall
+/// to the left, in view.
 pub fn scene() -> Scene {
     Scene {
         camera: Camera::thesis(DVec3::new(0.0, -9.0, 3.0), DVec3::new(0.0, 1.0, -0.25), 1.3),
@@ -32,10 +33,11 @@ pub fn scene() -> Scene {
                 ..Object::default()
             },
         ],
-        lamps: vec![Lamp { position: DVec3::new(-6.0, -3.0, 4.0), colour: DVec3::splat(70.0), radius: 0.0, ..Lamp::default() }],
-        ambient: DVec3::splat(0.3),
+        lamps: vec![Lamp { position: DVec3::new(6.0, -2.0, 5.0), colour: DVec3::splat(90.0), radius: 0.0, ..Lamp::default() }],
+        ambient: DVec3::splat(0.15),
         sky: Sky { horizon: DVec3::new(0.85, 0.88, 0.95), zenith: DVec3::new(0.25, 0.45, 0.85) },
-        floor: Some(Floor { colour1: DVec3::new(0.9, 0.9, 0.88), colour2: DVec3::new(0.15, 0.15, 0.2) }),
+        // A pale checkerboard, so the shadows are not lost among dark squares.
+        floor: Some(Floor { colour1: DVec3::new(0.9, 0.9, 0.88), colour2: DVec3::new(0.6, 0.65, 0.75) }),
         ..Scene::default()
     }
 }
