@@ -100,7 +100,6 @@ fn program_03_casts_the_shadow_of_a_sphere_where_the_lamp_ray_through_its_centre
     let settings = rta::render::Settings { width: 96, height: 72, threads: Some(1), ..Default::default() };
     rta::render::render(&without, &rta1::illum::thesis::Thesis::default(), &settings, &mut sink).unwrap();
     let (dark, lit) = (luma(img.get(x, y)), luma(sink.get(x, y)));
-    eprintln!("pixel ({x}, {y}): {dark} in shadow vs {lit} lit");
     assert!(dark < 0.6 * lit, "pixel ({x}, {y}): {dark} in shadow vs {lit} lit");
 }
 

@@ -13,6 +13,9 @@
 //! 4. [`trace`] — the tracer, which owns recursion, shadows, the sky and the depth limit.
 //! 5. [`illum`] — illumination models; [`illum::thesis`] is the thesis's own (§4.4).
 //!
+//! The walkthrough (`rta::book` in `cargo doc --open -p rta`, English and Spanish) tours this
+//! crate in its chapter 2, with runnable programs in `rta/examples/`.
+//!
 //! ## Precision
 //!
 //! Geometry and shading use `f64` ([`glam::DVec3`]). The thesis's scenes mix a floor that

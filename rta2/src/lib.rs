@@ -22,6 +22,9 @@
 //! - [`window`] and [`terminal`] — two displays: a window (minifb) and ANSI colour in a
 //!   terminal.
 //! - [`porting`] — the chapter *Porting rta2 to a new display*.
+//!
+//! The walkthrough (`rta::book` in `cargo doc --open -p rta`, English and Spanish) tours this
+//! crate in its chapter 3, and its exercise ports it to a new display.
 
 pub mod dither;
 pub mod display;
