@@ -26,16 +26,6 @@ mod ex05;
 #[path = "../rta/examples/figures.rs"]
 mod figures;
 
-/// The examples this file runs, by file name; a test below checks the list is complete.
-const RUN_HERE: &[&str] = &[
-    "01_ray_through_a_pixel.rs",
-    "02_first_sphere.rs",
-    "03_shadows.rs",
-    "04_mirror.rs",
-    "05_glass.rs",
-    "figures.rs",
-];
-
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
@@ -173,16 +163,24 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
     assert!(note("fig_pcrt_banding.png", "red levels, 8-bit") > 16.0);
 }
 
+/// Every program in `rta/examples/` is compiled into the test binary by a
+/// `#[path = "../rta/examples/NAME.rs"]` module of some file in `tests/` (this one for the
+/// walkthrough's own programs), whose tests call it: an example nobody runs would rot.
 #[test]
-fn every_example_is_run_by_this_file() {
+fn every_example_is_included_and_run_by_a_test() {
     let mut found: Vec<String> = fs::read_dir(repo().join("rta/examples"))
         .unwrap()
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter(|n| n.ends_with(".rs"))
         .collect();
     found.sort();
-    let missing: Vec<&String> = found.iter().filter(|n| !RUN_HERE.contains(&n.as_str())).collect();
-    assert!(missing.is_empty(), "examples not run by tests/book.rs: {missing:?}");
+    assert!(found.len() >= 6, "{found:?}");
+    let tests: String = fs::read_dir(repo().join("tests"))
+        .unwrap()
+        .filter_map(|e| fs::read_to_string(e.ok()?.path()).ok())
+        .collect();
+    let missing: Vec<&String> = found.iter().filter(|n| !tests.contains(&format!("#[path = \"../rta/examples/{n}\"]"))).collect();
+    assert!(missing.is_empty(), "examples no test includes: {missing:?}");
 }
 
 #[test]
