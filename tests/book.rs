@@ -158,6 +158,11 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
     // TIR: asin(1/1.5) = 41.81°; the rays at 50° and 65° are totally reflected.
     assert!((note("fig2_3_2_4_optics.png", "critical angle of glass (1.5) to air, degrees") - 41.810_314_895_778_6).abs() < 1e-9);
     assert_eq!(note("fig2_3_2_4_optics.png", "rays totally reflected in the right panel"), 2.0);
+    // Fig. 2.8, m = 0.5 at α = 45°: Beckmann e^(−tan²α/m²)/cos³α = e^(−4)/cos³45°;
+    // Trowbridge–Reitz m⁴ cos α/(cos²α (m² − 1) + 1)² = 0.16 cos 45°: the longer tail.
+    let c45 = std::f64::consts::FRAC_1_SQRT_2;
+    assert!((note("fig2_8_microfacets.png", "Beckmann D(45°) cos 45° / D(0)") - (-4.0f64).exp() / c45.powi(3)).abs() < 1e-12);
+    assert!((note("fig2_8_microfacets.png", "Trowbridge-Reitz D(45°) cos 45° / D(0)") - 0.16 * c45).abs() < 1e-12);
     // PC RT: at most 16 levels per channel survive.
     assert!(note("fig_pcrt_banding.png", "red levels, PC RT") <= 16.0);
     assert!(note("fig_pcrt_banding.png", "red levels, 8-bit") > 16.0);

@@ -11,6 +11,7 @@
 //! | `fig1_2_aliasing.png` | fig. 1.2: stair steps at 320×200, and what jittered samples do |
 //! | `fig2_3_2_4_optics.png` | figs. 2.3 and 2.4: reflection and refraction geometry, and total internal reflection |
 //! | `fig_pcrt_banding.png` | appendix A: the IBM PC RT's 16 levels per channel, and its banding |
+//! | `fig2_8_microfacets.png` | fig. 2.8: microfacet distributions D side by side |
 
 use glam::DVec3;
 use rta::render::{render, Settings};
@@ -37,7 +38,7 @@ pub struct Figure {
 pub fn run(outdir: &Path, quick: bool) -> Result<Vec<Figure>, rta::Error> {
     std::fs::create_dir_all(outdir).map_err(|e| rta::Error::Runtime(format!("{}: {e}", outdir.display())))?;
     let scene = rta::scene::load(None)?;
-    Ok(vec![aliasing(&scene, outdir, quick)?, optics(outdir)?, pcrt_banding(outdir, quick)?])
+    Ok(vec![aliasing(&scene, outdir, quick)?, optics(outdir)?, pcrt_banding(outdir, quick)?, microfacets(outdir, quick)?])
 }
 
 /// Fig. 1.2 — aliasing. The default scene at the VGA's 320×200, one ray through each
@@ -168,12 +169,87 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     fig.save(outdir, "fig_pcrt_banding.png", Encoding::Direct, notes)
 }
 
+/// Fig. 2.8 — microfacet distributions side by side, from `rta1::illum::microfacet`:
+/// left, `D(α) cos α` against α from −90° to 90° for one mean slope m = 0.5, each curve
+/// scaled to its peak — Beckmann (blue), Torrance–Sparrow's Gaussian (green),
+/// Trowbridge–Reitz (red) and Phong's cosⁿ with the matching n = 2/m² − 2 (orange);
+/// right, a rough metal sphere (type 3) shaded by `torrance-sparrow` with Beckmann,
+/// Gaussian, Trowbridge–Reitz and the two-scale sum. Notes: each D at 45° relative to
+/// its peak.
+fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
+    use rta1::illum::microfacet::Distribution;
+    let m = 0.5;
+    let curves = [
+        (Distribution::Beckmann { m }, [0.05, 0.2, 0.9]),
+        (Distribution::gaussian(m), [0.0, 0.55, 0.1]),
+        (Distribution::TrowbridgeReitz { m }, [0.9, 0.05, 0.05]),
+        (Distribution::Phong { n: 2.0 / (m * m) - 2.0 }, [0.95, 0.55, 0.0]),
+    ];
+    let (pw, ph) = (300u32, 200u32);
+    let ball = if quick { 64 } else { 150 };
+    let mut fig = Canvas::new(pw + 6 + 4 * (ball + 4), ph.max(ball), [1.0; 3]);
+    // Axes: α on x (−90° … 90°), relative D on y (0 … 1).
+    let at = |deg: f64, y: f64| (10.0 + (deg + 90.0) / 180.0 * f64::from(pw - 20), f64::from(ph) - 10.0 - y * f64::from(ph - 30));
+    fig.line(at(-90.0, 0.0), at(90.0, 0.0), [0.0; 3], 1.0);
+    fig.line(at(0.0, 0.0), at(0.0, 1.05), [0.45; 3], 0.8);
+    let mut notes = Vec::new();
+    for (d, colour) in &curves {
+        let rel = |deg: f64| {
+            let c = deg.to_radians().cos();
+            d.eval(c) * c / d.eval(1.0)
+        };
+        let mut prev = at(-90.0, rel(-90.0));
+        for k in 1..=360 {
+            let deg = -90.0 + f64::from(k) * 0.5;
+            let p = at(deg, rel(deg));
+            fig.line(prev, p, *colour, 1.1);
+            prev = p;
+        }
+        notes.push(rel(45.0));
+    }
+    // The spheres: one highlight sphere (type 2) under one lamp, one model per D.
+    let scene = Scene {
+        camera: rta1::camera::Camera::thesis(glam::DVec3::new(0.0, -4.0, 0.0), glam::DVec3::Y, 1.2),
+        objects: vec![rta1::scene::Object {
+            shape: rta1::scene::Primitive::Sphere(rta1::quadric::Sphere { centre: glam::DVec3::ZERO, radius: 1.0 }),
+            material: rta1::material::Material { colour: glam::DVec3::new(0.9, 0.6, 0.25), surface: rta1::material::Surface::Mixed { ks: 0.7, kd: 0.3 }, ..Default::default() },
+            ..Default::default()
+        }],
+        lamps: vec![rta1::scene::Lamp { position: glam::DVec3::new(-3.0, -4.0, 3.0), colour: glam::DVec3::splat(60.0), ..Default::default() }],
+        ambient: glam::DVec3::splat(0.1),
+        sky: rta1::scene::Sky { horizon: glam::DVec3::splat(0.08), zenith: glam::DVec3::splat(0.08) },
+        ..Scene::default()
+    };
+    for (k, name) in ["torrance-sparrow", "torrance-sparrow-gaussian", "torrance-sparrow-trowbridge-reitz", "torrance-sparrow-multiscale"].iter().enumerate() {
+        let model = rta1::illum::create(name).map_err(|e| rta::Error::Input(e.to_string()))?;
+        let img = render_with(&scene, model.as_ref(), ball, ball, if quick { 1 } else { 4 })?;
+        let x0 = pw + 6 + k as u32 * (ball + 4);
+        for y in 0..ball {
+            for x in 0..ball {
+                fig.set(x0 + x, y, img.get(x, y));
+            }
+        }
+    }
+    let notes = vec![
+        ("Beckmann D(45°) cos 45° / D(0)", notes[0]),
+        ("Gaussian D(45°) cos 45° / D(0)", notes[1]),
+        ("Trowbridge-Reitz D(45°) cos 45° / D(0)", notes[2]),
+        ("Phong D(45°) cos 45° / D(0)", notes[3]),
+    ];
+    fig.save(outdir, "fig2_8_microfacets.png", Encoding::Srgb, notes)
+}
+
+
 /// Renders `scene` into memory with the thesis model.
 fn render_image(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<ImageSink, rta::Error> {
-    let model = rta1::illum::thesis::Thesis::default();
+    render_with(scene, &rta1::illum::thesis::Thesis::default(), width, height, spp)
+}
+
+/// Renders `scene` into memory with `model`.
+fn render_with(scene: &Scene, model: &dyn rta1::illum::IlluminationModel, width: u32, height: u32, spp: u32) -> Result<ImageSink, rta::Error> {
     let settings = Settings { width, height, spp, threads: Some(2), ..Settings::default() };
     let mut image = ImageSink::new();
-    render(scene, &model, &settings, &mut image)?;
+    render(scene, model, &settings, &mut image)?;
     Ok(image)
 }
 
