@@ -23,6 +23,9 @@ mod ex04;
 #[path = "../rta/examples/05_glass.rs"]
 mod ex05;
 #[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[path = "../rta/examples/06_palette_vga.rs"]
+mod ex06;
+#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/figures.rs"]
 mod figures;
 
@@ -139,6 +142,34 @@ fn program_05_refracts_through_glass_and_lets_light_through_its_shadow() {
 }
 
 #[test]
+fn program_06_makes_vga_palettes_of_64_levels_and_stores_each_with_its_image() {
+    let dir = scratch("06");
+    let (frame, shown) = ex06::run(Some(&dir), 80, 50).unwrap();
+    assert_eq!(shown.len(), 6);
+    let vga = rta2::screen::Screen::by_name("vga").unwrap();
+    let dac: Vec<u8> = (0..64).map(|l| vga.level_code(l)).collect();
+    for s in &shown {
+        let entries = &s.image.palette.colours;
+        assert!(!entries.is_empty() && entries.len() <= 256, "{:?}: {} entries", s.kind, entries.len());
+        // Every entry is a value a 6-bit DAC can hold.
+        assert!(entries.iter().flatten().all(|c| dac.contains(c)), "{:?}", s.kind);
+        assert_eq!(s.image.indices.len(), (frame.width * frame.height) as usize);
+        let file = dir.join(format!("06_vga_{}_{}.png", s.kind.name(), s.dither.name()));
+        let reader = png::Decoder::new(std::io::BufReader::new(fs::File::open(&file).unwrap())).read_info().unwrap();
+        assert_eq!(reader.info().color_type, png::ColorType::Indexed, "{}", file.display());
+    }
+    let rmse = |k: rta2::palette::PaletteKind, d: rta2::dither::Dither| shown.iter().find(|s| s.kind == k && s.dither == d).unwrap().quality.rmse;
+    use rta2::dither::Dither::None as Plain;
+    use rta2::palette::PaletteKind::{Adaptive, Cube};
+    // The image's own colours fit it far better than the fixed cube.
+    assert!(rmse(Adaptive, Plain) < 0.5 * rmse(Cube, Plain), "{} vs {}", rmse(Adaptive, Plain), rmse(Cube, Plain));
+    // Dithering costs error pixel by pixel and wins it back in the blurred average.
+    let q = |k: rta2::palette::PaletteKind, d: rta2::dither::Dither| shown.iter().find(|s| s.kind == k && s.dither == d).unwrap().quality;
+    let (plain, fs) = (q(Cube, Plain), q(Cube, rta2::dither::Dither::FloydSteinberg));
+    assert!(fs.rmse > plain.rmse && fs.blurred_rmse < plain.blurred_rmse, "none {plain:?}, floyd-steinberg {fs:?}");
+}
+
+#[test]
 fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
     let dir = scratch("figures");
     let figs = figures::run(&dir, true).unwrap();
@@ -163,9 +194,12 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
     let c45 = std::f64::consts::FRAC_1_SQRT_2;
     assert!((note("fig2_8_microfacets.png", "Beckmann D(45°) cos 45° / D(0)") - (-4.0f64).exp() / c45.powi(3)).abs() < 1e-12);
     assert!((note("fig2_8_microfacets.png", "Trowbridge-Reitz D(45°) cos 45° / D(0)") - 0.16 * c45).abs() < 1e-12);
-    // PC RT: at most 16 levels per channel survive.
-    assert!(note("fig_pcrt_banding.png", "red levels, PC RT") <= 16.0);
-    assert!(note("fig_pcrt_banding.png", "red levels, 8-bit") > 16.0);
+    // PC RT: at most 128 entries, at most 16 levels per channel survive; dithering trades
+    // pixel error for a better blurred average.
+    let pc = |name: &str| note("fig_pcrt_banding.png", name);
+    assert!(pc("palette entries") <= 128.0);
+    assert!(pc("red levels, PC RT") <= 16.0 && pc("red levels, true colour") > 16.0);
+    assert!(pc("blurred RMSE, PC RT with Floyd-Steinberg") < pc("blurred RMSE, PC RT without dithering"));
 }
 
 /// Every program in `rta/examples/` is compiled into the test binary by a

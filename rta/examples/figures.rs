@@ -142,30 +142,46 @@ fn optics(outdir: &Path) -> Result<Figure, rta::Error> {
     fig.save(outdir, "fig2_3_2_4_optics.png", Encoding::Srgb, notes)
 }
 
-/// Appendix A — the IBM PC RT model 25 showed 16 levels per channel: the thesis's PC RT
-/// scene (`scenes/pcrt.rta`) with each channel's direct value kept at 256 levels (left)
-/// and rounded to 16 levels (right). Smooth shading breaks into bands. Notes: distinct
-/// levels of the red channel in each half.
+/// Appendix A — the IBM PC RT model 25 showed 128 colours of 16 levels per channel, and
+/// its images banded. The thesis's PC RT scene (`scenes/pcrt.rta`) as `rta2` shows it on
+/// each screen: left in true colour (8 bits per channel), middle on the `pcrt` screen
+/// with the image's own 128-colour palette (median cut, each entry snapped to 16
+/// levels) and no dithering — bands — and right the same palette with Floyd–Steinberg
+/// dithering. Notes: palette entries, distinct levels of the red channel, and the error
+/// in 8-bit units, pixel by pixel and after a 5 × 5 blur.
 fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
+    use rta2::dither::{quality, quantise, Dither};
+    use rta2::palette::{build, PaletteKind, Rgb8};
     let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/pcrt.rta"));
     let scene = rta::scene::load(Some(path))?;
     let (w, h) = if quick { (96, 96) } else { (256, 256) };
     let img = render_image(&scene, w, h, if quick { 1 } else { 4 })?;
-    let mut fig = Canvas::new(2 * w + 6, h, [1.0; 3]);
-    let levels = |v: f32, n: f32| (v.clamp(0.0, 1.0) * (n - 1.0)).round() / (n - 1.0);
-    let mut red = [HashSet::new(), HashSet::new()];
-    for y in 0..h {
-        for x in 0..w {
-            let p = img.get(x, y);
-            let full = p.map(|v| levels(v, 256.0));
-            let pcrt = p.map(|v| levels(v, 16.0));
-            red[0].insert(full[0].to_bits());
-            red[1].insert(pcrt[0].to_bits());
-            fig.set(x, y, full);
-            fig.set(w + 6 + x, y, pcrt);
+    let pcrt = rta2::screen::Screen::by_name("pcrt").ok_or_else(|| rta::Error::Input("no pcrt screen".into()))?;
+    let truth: Vec<Rgb8> = img.pixels.iter().map(|p| p.map(|v| Encoding::Srgb.encode(v))).collect();
+    let palette = build(PaletteKind::Adaptive, &pcrt, &truth);
+    let banded = quantise(&truth, w, h, &palette, Dither::None).to_rgb8();
+    let dithered = quantise(&truth, w, h, &palette, Dither::FloydSteinberg).to_rgb8();
+    // The canvas holds the 8-bit codes as code/255 and is stored with the direct
+    // encoding, so every code reaches the file unchanged.
+    let mut fig = Canvas::new(3 * w + 12, h, [1.0; 3]);
+    for (k, codes) in [&truth, &banded, &dithered].into_iter().enumerate() {
+        for y in 0..h {
+            for x in 0..w {
+                fig.set(k as u32 * (w + 6) + x, y, codes[(y * w + x) as usize].map(|c| f32::from(c) / 255.0));
+            }
         }
     }
-    let notes = vec![("red levels, 8-bit", red[0].len() as f64), ("red levels, PC RT", red[1].len() as f64)];
+    let reds = |codes: &[Rgb8]| codes.iter().map(|c| c[0]).collect::<HashSet<_>>().len() as f64;
+    let (q_banded, q_dithered) = (quality(&truth, &banded, w, h), quality(&truth, &dithered, w, h));
+    let notes = vec![
+        ("palette entries", palette.colours.len() as f64),
+        ("red levels, true colour", reds(&truth)),
+        ("red levels, PC RT", reds(&banded)),
+        ("RMSE, PC RT without dithering", q_banded.rmse),
+        ("RMSE, PC RT with Floyd-Steinberg", q_dithered.rmse),
+        ("blurred RMSE, PC RT without dithering", q_banded.blurred_rmse),
+        ("blurred RMSE, PC RT with Floyd-Steinberg", q_dithered.blurred_rmse),
+    ];
     fig.save(outdir, "fig_pcrt_banding.png", Encoding::Direct, notes)
 }
 
