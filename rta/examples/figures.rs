@@ -154,7 +154,7 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     use rta2::palette::{build, PaletteKind, Rgb8};
     let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/pcrt.rta"));
     let scene = rta::scene::load(Some(path))?;
-    let (w, h) = if quick { (96, 96) } else { (256, 256) };
+    let (w, h) = if quick { (96, 96) } else { (200, 200) };
     let img = render_image(&scene, w, h, if quick { 1 } else { 4 })?;
     let pcrt = rta2::screen::Screen::by_name("pcrt").ok_or_else(|| rta::Error::Input("no pcrt screen".into()))?;
     let truth: Vec<Rgb8> = img.pixels.iter().map(|p| p.map(|v| Encoding::Srgb.encode(v))).collect();
