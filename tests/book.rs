@@ -194,6 +194,18 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
     let c45 = std::f64::consts::FRAC_1_SQRT_2;
     assert!((note("fig2_8_microfacets.png", "Beckmann D(45°) cos 45° / D(0)") - (-4.0f64).exp() / c45.powi(3)).abs() < 1e-12);
     assert!((note("fig2_8_microfacets.png", "Trowbridge-Reitz D(45°) cos 45° / D(0)") - 0.16 * c45).abs() < 1e-12);
+    // Fig. 3.5: inside the point lamp's shadow almost no light, outside almost all; the
+    // lamp with a radius lights the inner point partly and shades the outer one partly.
+    let pen = |name: &str| note("fig3_5_penumbra.png", name);
+    let (point_in, point_out) = (pen("point lamp: light at 0.85 of the shadow radius"), pen("point lamp: light at 1.15 of the shadow radius"));
+    let (area_in, area_out) = (pen("lamp of radius 1: light at 0.85 of the shadow radius"), pen("lamp of radius 1: light at 1.15 of the shadow radius"));
+    assert!(point_in < 0.1 && point_out > 0.8, "point lamp: {point_in} inside, {point_out} outside");
+    assert!(area_in > point_in + 0.1 && area_out < point_out - 0.1, "lamp of radius 1: {area_in} inside, {area_out} outside");
+    // Fig. 3.6: the lens changes nothing in the plane of focus, and blurs in front and behind.
+    let dof = |name: &str| note("fig3_6_depth_of_field.png", name);
+    let focus = dof("RMS lens − pinhole around the sphere in focus");
+    assert!(focus < 0.2 * dof("RMS lens − pinhole around the nearest sphere"));
+    assert!(focus < 0.2 * dof("RMS lens − pinhole around the farthest sphere"));
     // PC RT: at most 128 entries, at most 16 levels per channel survive; dithering trades
     // pixel error for a better blurred average.
     let pc = |name: &str| note("fig_pcrt_banding.png", name);

@@ -12,6 +12,8 @@
 //! | `fig2_3_2_4_optics.png` | figs. 2.3 and 2.4: reflection and refraction geometry, and total internal reflection |
 //! | `fig_pcrt_banding.png` | appendix A: the IBM PC RT's 16 levels per channel, and its banding |
 //! | `fig2_8_microfacets.png` | fig. 2.8: microfacet distributions D side by side |
+//! | `fig3_5_penumbra.png` | fig. 3.5: a penumbra from a lamp with a radius (area light) |
+//! | `fig3_6_depth_of_field.png` | fig. 3.6: depth of field through a thin lens |
 
 use glam::DVec3;
 use rta::render::{render, Settings};
@@ -38,7 +40,14 @@ pub struct Figure {
 pub fn run(outdir: &Path, quick: bool) -> Result<Vec<Figure>, rta::Error> {
     std::fs::create_dir_all(outdir).map_err(|e| rta::Error::Runtime(format!("{}: {e}", outdir.display())))?;
     let scene = rta::scene::load(None)?;
-    Ok(vec![aliasing(&scene, outdir, quick)?, optics(outdir)?, pcrt_banding(outdir, quick)?, microfacets(outdir, quick)?])
+    Ok(vec![
+        aliasing(&scene, outdir, quick)?,
+        optics(outdir)?,
+        pcrt_banding(outdir, quick)?,
+        microfacets(outdir, quick)?,
+        penumbra(outdir, quick)?,
+        depth_of_field(outdir, quick)?,
+    ])
 }
 
 /// Fig. 1.2 — aliasing. The default scene at the VGA's 320×200, one ray through each
@@ -255,6 +264,166 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     fig.save(outdir, "fig2_8_microfacets.png", Encoding::Srgb, notes)
 }
 
+
+/// Fig. 3.5 — penumbra. A sphere over the floor under a lamp straight above it, shaded
+/// by `pathtrace`, whose lamps of radius > 0 are spherical area lights (distributed ray
+/// tracing over the light's area, §3.6.6): left a point lamp (radius 0), sharp shadow;
+/// right the same lamp with radius 1, a penumbra. Notes: the light reaching floor points
+/// at 0.85 and 1.15 times the point lamp's shadow radius, relative to the same points
+/// with the sphere removed (mean of 8 points around the shadow).
+fn penumbra(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
+    use glam::DVec3;
+    use rta1::scene::{Lamp, Object, Primitive, Sky};
+    let (w, h) = if quick { (128, 96) } else { (240, 180) };
+    let spp = if quick { 16 } else { 256 };
+    let (lamp_h, centre_h, r) = (5.0, 1.2, 0.8);
+    let ball = Object {
+        shape: Primitive::Sphere(rta1::quadric::Sphere { centre: DVec3::new(0.0, 0.0, centre_h), radius: r }),
+        material: rta1::material::Material { colour: DVec3::new(0.8, 0.3, 0.2), ..Default::default() },
+        ..Default::default()
+    };
+    let scene_with = |radius: f64, objects: Vec<Object>| Scene {
+        camera: rta1::camera::Camera::thesis(DVec3::new(0.0, -6.0, 4.5), DVec3::new(0.0, 1.0, -0.75), 1.0),
+        objects,
+        lamps: vec![Lamp { position: DVec3::new(0.0, 0.0, lamp_h), colour: DVec3::splat(40.0), radius, ..Default::default() }],
+        floor: Some(rta1::floor::Floor { colour1: DVec3::splat(0.75), colour2: DVec3::splat(0.6) }),
+        sky: Sky { horizon: DVec3::ZERO, zenith: DVec3::ZERO },
+        ..Scene::default()
+    };
+    let model = rta1::illum::create("pathtrace").map_err(|e| rta::Error::Input(e.to_string()))?;
+    // The point lamp's shadow is the disc the tangent cone from the lamp cuts on the floor.
+    let shadow_r = lamp_h * r / ((lamp_h - centre_h).powi(2) - r * r).sqrt();
+    let mut fig = Canvas::new(2 * w + 6, h, [1.0; 3]);
+    let mut notes = Vec::new();
+    for (k, radius) in [0.0, 1.0].into_iter().enumerate() {
+        let with = scene_with(radius, vec![ball]);
+        let img = render_with(&with, model.as_ref(), w, h, spp)?;
+        let bare = render_with(&scene_with(radius, Vec::new()), model.as_ref(), w, h, spp)?;
+        for y in 0..h {
+            for x in 0..w {
+                fig.set(k as u32 * (w + 6) + x, y, img.get(x, y));
+            }
+        }
+        for f in [0.85, 1.15] {
+            let mut ratio = 0.0;
+            for a in 0..8 {
+                let phi = f64::from(a) * std::f64::consts::FRAC_PI_4;
+                let p = DVec3::new(phi.cos(), phi.sin(), 0.0) * (f * shadow_r);
+                let (px, py) = project(&with.camera, p, w, h);
+                ratio += luma_around(&img, px, py) / luma_around(&bare, px, py).max(1e-6);
+            }
+            notes.push(ratio / 8.0);
+        }
+    }
+    let notes = vec![
+        ("point lamp: light at 0.85 of the shadow radius", notes[0]),
+        ("point lamp: light at 1.15 of the shadow radius", notes[1]),
+        ("lamp of radius 1: light at 0.85 of the shadow radius", notes[2]),
+        ("lamp of radius 1: light at 1.15 of the shadow radius", notes[3]),
+    ];
+    fig.save(outdir, "fig3_5_penumbra.png", Encoding::Srgb, notes)
+}
+
+/// Fig. 3.6 — depth of field. Five spheres at increasing distances, the camera focused
+/// on the middle one; left a pinhole (the thesis's camera), right a thin lens of radius
+/// 0.35 (distributed ray tracing over the lens, §3.6.6). Notes: the RMS difference
+/// of luma between lens and pinhole around the nearest, the focused and the farthest
+/// sphere, measured on the spheres alone against a plain sky.
+fn depth_of_field(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
+    use glam::DVec3;
+    use rta1::scene::{Lamp, Object, Primitive, Sky};
+    let (w, h) = if quick { (96, 64) } else { (300, 200) };
+    let spp = if quick { 16 } else { 64 };
+    // At distances 4.5, 9, 13.5, 18 and 22.5 from the eye, spread across the view so that
+    // none hides another.
+    let centres: Vec<DVec3> = [(-2.25, -4.5), (-1.98, 0.0), (0.0, 4.5), (2.88, 9.0), (6.75, 13.5)].iter().map(|&(x, y)| DVec3::new(x, y, 0.7)).collect();
+    let colours = [[0.9, 0.2, 0.15], [0.95, 0.6, 0.1], [0.2, 0.7, 0.3], [0.2, 0.4, 0.9], [0.6, 0.3, 0.8]];
+    let mut scene = Scene {
+        camera: rta1::camera::Camera::thesis(DVec3::new(0.0, -9.0, 1.6), DVec3::new(0.0, 1.0, -0.1), 1.0),
+        objects: centres
+            .iter()
+            .zip(colours)
+            .map(|(c, col)| Object {
+                shape: Primitive::Sphere(rta1::quadric::Sphere { centre: *c, radius: 0.7 }),
+                material: rta1::material::Material { colour: DVec3::from(col), ..Default::default() },
+                ..Default::default()
+            })
+            .collect(),
+        lamps: vec![Lamp { position: DVec3::new(4.0, -6.0, 8.0), colour: DVec3::splat(60.0), ..Default::default() }],
+        // A soft checkerboard: its blur shows, without swamping the spheres' edges.
+        floor: Some(rta1::floor::Floor { colour1: DVec3::new(0.85, 0.85, 0.82), colour2: DVec3::new(0.6, 0.62, 0.7) }),
+        ambient: DVec3::splat(0.3),
+        sky: Sky { horizon: DVec3::new(0.85, 0.88, 0.95), zenith: DVec3::new(0.25, 0.45, 0.85) },
+        ..Scene::default()
+    };
+    let model = rta1::illum::thesis::Thesis::default();
+    let pinhole = render_with(&scene, &model, w, h, spp)?;
+    scene.camera.aperture = 0.35;
+    scene.camera.focus_distance = (centres[2] - scene.camera.eye).dot(scene.camera.dir);
+    let lens = render_with(&scene, &model, w, h, spp)?;
+    let mut fig = Canvas::new(2 * w + 6, h, [1.0; 3]);
+    for y in 0..h {
+        for x in 0..w {
+            fig.set(x, y, pinhole.get(x, y));
+            fig.set(w + 6 + x, y, lens.get(x, y));
+        }
+    }
+    // How far the lens image is from the pinhole one in a box around each sphere: small
+    // where the lens focuses, large in front and behind. Measured on the spheres alone
+    // against a plain sky, so that the blurred floor and horizon do not count.
+    let mut matte = scene.clone();
+    matte.floor = None;
+    matte.sky = Sky { horizon: DVec3::splat(0.5), zenith: DVec3::splat(0.5) };
+    let matte_lens = render_with(&matte, &model, w, h, spp)?;
+    matte.camera.aperture = 0.0;
+    let matte_pinhole = render_with(&matte, &model, w, h, spp)?;
+    let difference = |c: DVec3| {
+        let (cx, cy) = project(&scene.camera, c, w, h);
+        let (right, _) = project(&scene.camera, c + scene.camera.u * 0.7, w, h);
+        let half = right.saturating_sub(cx) + 2;
+        let (mut sum, mut n) = (0.0, 0.0f64);
+        for y in cy.saturating_sub(half)..(cy + half).min(h) {
+            for x in cx.saturating_sub(half)..(cx + half).min(w) {
+                // The disc of the sphere's image and a 2-pixel ring around it.
+                if (x.abs_diff(cx).pow(2) + y.abs_diff(cy).pow(2)) <= half * half {
+                    sum += (luma(matte_lens.get(x, y)) - luma(matte_pinhole.get(x, y))).powi(2);
+                    n += 1.0;
+                }
+            }
+        }
+        (sum / n.max(1.0)).sqrt()
+    };
+    let notes = vec![
+        ("RMS lens − pinhole around the nearest sphere", difference(centres[0])),
+        ("RMS lens − pinhole around the sphere in focus", difference(centres[2])),
+        ("RMS lens − pinhole around the farthest sphere", difference(centres[4])),
+    ];
+    fig.save(outdir, "fig3_6_depth_of_field.png", Encoding::Srgb, notes)
+}
+
+/// The pixel a world point projects to (the thesis's camera, inverted).
+fn project(c: &rta1::camera::Camera, p: glam::DVec3, nx: u32, ny: u32) -> (u32, u32) {
+    let q = p - c.eye;
+    let s = c.focal / q.dot(c.dir);
+    let x = q.dot(c.u) * s * f64::from(ny) + f64::from(nx) / 2.0;
+    let y = f64::from(ny) / 2.0 - q.dot(c.v) * s * f64::from(ny);
+    (x.clamp(0.0, f64::from(nx - 1)) as u32, y.clamp(0.0, f64::from(ny - 1)) as u32)
+}
+
+fn luma(p: Linear) -> f64 {
+    f64::from(0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2])
+}
+
+/// Mean luma of the 3 × 3 pixels around `(x, y)`.
+fn luma_around(img: &ImageSink, x: u32, y: u32) -> f64 {
+    let mut s = 0.0;
+    for dy in 0..3 {
+        for dx in 0..3 {
+            s += luma(img.get((x + dx).saturating_sub(1).min(img.width - 1), (y + dy).saturating_sub(1).min(img.height - 1)));
+        }
+    }
+    s / 9.0
+}
 
 /// Renders `scene` into memory with the thesis model.
 fn render_image(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<ImageSink, rta::Error> {

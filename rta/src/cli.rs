@@ -49,7 +49,7 @@ pub enum Command {
 pub struct RenderArgs {
     /// The scene file (.rta or .toml), or a mesh file (.obj, .gltf, .glb) shown with an
     /// automatic camera, lamps, floor and sky. Without one, the embedded default scene
-    /// is rendered. Flags override a TOML scene's [render] settings.
+    /// is rendered. Flags override a TOML scene's `[render]` settings.
     pub scene: Option<PathBuf>,
 
     /// Output image; the format follows the extension: .png (8-bit), .exr (linear
