@@ -19,7 +19,6 @@
 //! colour. Primitives without a bounding ball (infinite cylinders), and balls that hold
 //! the lamp, are in every cell.
 
-use crate::quadric::{Shape, Sphere};
 use crate::ray::Ray;
 use crate::scene::{HitId, Primitive, Scene};
 use crate::Rgb;
@@ -96,22 +95,7 @@ impl LightBuffers {
                 best = Some((t, HitId::Object(n)));
             }
         }
-        if let Some(t) = scene.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
-            t_best = t;
-            best = Some((t, HitId::Floor));
-        }
-        if see_lamps {
-            for (n, l) in scene.lamps.iter().enumerate() {
-                if l.radius > 0.0 {
-                    let s = Sphere { centre: l.position, radius: l.radius };
-                    if let Some(t) = s.intersect(ray, t_best) {
-                        t_best = t;
-                        best = Some((t, HitId::Lamp(n as u32)));
-                    }
-                }
-            }
-        }
-        best
+        scene.floor_and_lamps(ray, best, t_best, see_lamps)
     }
 
     /// How much of lamp `lamp`'s light passes along the shadow ray `ray` (which runs

@@ -346,24 +346,9 @@ impl Scene {
                 }
             }
         }
-        let mut best: Option<(f64, HitId)> = best.filter(|b| b.0 < t_max).map(|(t, k)| (t, self.hit_id(k)));
-        let mut t_best = best.map_or(t_max, |b| b.0);
-        if let Some(t) = self.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
-            t_best = t;
-            best = Some((t, HitId::Floor));
-        }
-        if see_lamps {
-            for (n, l) in self.lamps.iter().enumerate() {
-                if l.radius > 0.0 {
-                    let s = Sphere { centre: l.position, radius: l.radius };
-                    if let Some(t) = s.intersect(ray, t_best) {
-                        t_best = t;
-                        best = Some((t, HitId::Lamp(n as u32)));
-                    }
-                }
-            }
-        }
-        best
+        let best: Option<(f64, HitId)> = best.filter(|b| b.0 < t_max).map(|(t, k)| (t, self.hit_id(k)));
+        let t_best = best.map_or(t_max, |b| b.0);
+        self.floor_and_lamps(ray, best, t_best, see_lamps)
     }
 
     /// The thesis's loop over every primitive, without the BVH: what
@@ -403,6 +388,13 @@ impl Scene {
                 }
             }
         }
+        self.floor_and_lamps(ray, best, t_best, see_lamps)
+    }
+
+    /// The rest of every closest-hit search: the floor and the lamp spheres (when
+    /// `see_lamps`), tested after the objects against the nearest hit so far (`best` at
+    /// distance `t_best`, or `t_max` when none).
+    pub fn floor_and_lamps(&self, ray: &Ray, mut best: Option<(f64, HitId)>, mut t_best: f64, see_lamps: bool) -> Option<(f64, HitId)> {
         if let Some(t) = self.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
             t_best = t;
             best = Some((t, HitId::Floor));
