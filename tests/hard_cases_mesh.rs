@@ -382,8 +382,10 @@ fn b1_the_bvh_agrees_with_the_brute_force_loop_on_random_and_axis_aligned_rays()
     let (scene, vertices, _) = mixed_scene();
     let mut rng = Rng::for_pixel(7, 0);
     let axes = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
-    let mut rays = Vec::with_capacity(900_000);
-    for k in 0..900_000u32 {
+    // hard-cases.md asks for ≥ 1e7 rays; `cargo test` runs 900 000 and `.ci/run` the
+    // full count (`RTA_B1_RAYS=10000000`). Rays are made as they are tested.
+    let count: u32 = std::env::var("RTA_B1_RAYS").ok().and_then(|v| v.parse().ok()).unwrap_or(900_000);
+    let rays = (0..count).map(move |k| {
         let ray = match k % 3 {
             // Random rays through the scene's box.
             0 => {
@@ -406,9 +408,9 @@ fn b1_the_bvh_agrees_with_the_brute_force_loop_on_random_and_axis_aligned_rays()
             }
         };
         let t_max = if k % 7 == 0 { 1.0 + 5.0 * rng.next_f64() } else { f64::INFINITY };
-        rays.push((ray, t_max));
-    }
-    let (n, closest, shadow) = disagreements(&scene, rays.into_iter());
+        (ray, t_max)
+    });
+    let (n, closest, shadow) = disagreements(&scene, rays);
     println!("B1 BVH vs brute force: {closest} closest-hit and {shadow} shadow disagreements over {n} random and axis-aligned rays (threshold 0)");
     assert_eq!((closest, shadow), (0, 0));
 }
