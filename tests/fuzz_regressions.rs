@@ -5,6 +5,21 @@
 
 use std::path::Path;
 
+/// The name a file is fed under, which picks its loader: its own extension when it has
+/// a scene or mesh one, else its corpus directory's format (`corpus/obj_file/…` → OBJ);
+/// `.rta` otherwise.
+fn fuzz_name(f: &Path) -> &'static str {
+    let ext = f.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let dir = f.parent().and_then(|d| d.file_name()).and_then(|d| d.to_str()).unwrap_or("");
+    match (ext.as_deref(), dir) {
+        (Some("toml"), _) | (_, "toml_file" | "toml_render") => "fuzz.toml",
+        (Some("obj"), _) | (_, "obj_file") => "fuzz.obj",
+        (Some("gltf"), _) | (_, "gltf_file") => "fuzz.gltf",
+        (Some("glb"), _) => "fuzz.glb",
+        _ => "fuzz.rta",
+    }
+}
+
 fn files(dir: &Path) -> Vec<std::path::PathBuf> {
     let mut v: Vec<_> = std::fs::read_dir(dir).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
     v.sort();
@@ -33,15 +48,16 @@ fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
     for dir in dirs {
         for f in files(&dir) {
             let bytes = std::fs::read(&f).unwrap_or_default();
+            let name = fuzz_name(&f);
             n += 1;
-            match rta::fuzzing::parse_scene("fuzz.rta", &bytes) {
+            match rta::fuzzing::parse_scene(name, &bytes) {
                 Ok(_) => parsed += 1,
                 Err(e) => {
-                    assert!(e.to_string().starts_with("fuzz.rta:"), "{}: {e}", f.display());
+                    assert!(e.to_string().starts_with(&format!("{name}:")), "{}: {e}", f.display());
                     assert_eq!(e.exit_code(), 2);
                 }
             }
-            if let Ok(images) = rta::fuzzing::load_and_render("fuzz.rta", &bytes) {
+            if let Ok(images) = rta::fuzzing::load_and_render(name, &bytes) {
                 rendered += 1;
                 for img in images {
                     assert!(img.pixels.iter().flatten().all(|v| v.is_finite()), "{}: a non-finite pixel", f.display());

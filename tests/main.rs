@@ -41,6 +41,8 @@ mod intersection_props;
 
 // The fuzz corpus, the bad files and fuzz crashes through the fuzzers' entry points.
 mod fuzz_regressions;
+// --max-objects in the TOML, OBJ and glTF loaders (triangles and node instances count).
+mod object_limits;
 
 // RTA2, the display layer: screens and palettes in indexed PNGs, dithering, the window
 // under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.

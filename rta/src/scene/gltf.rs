@@ -41,16 +41,29 @@ pub const MAX_NODE_VISITS: usize = 1_000_000;
 
 /// Reads the glTF or GLB file at `path`; external buffers are read relative to it.
 pub fn load(path: &Path) -> Result<Imported, Error> {
+    load_limited(path, super::MAX_OBJECTS)
+}
+
+/// [`load`], refusing more than `max_objects` triangles and lamps (`--max-objects`).
+pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read glTF: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse(&name, &bytes, Some(&dir))
+    parse_limited(&name, &bytes, Some(&dir), max_objects)
 }
 
 /// Parses glTF or GLB bytes. `dir` is where external buffer files are looked up
 /// (`None`: only embedded buffers). Never panics, whatever the bytes (the fuzzing entry
 /// point, with `dir = None`).
 pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, Error> {
+    parse_limited(name, bytes, dir, super::MAX_OBJECTS)
+}
+
+/// [`parse`], refusing scenes of more than `max_objects` triangles and lamps
+/// (`--max-objects`), counted over every node instance. Each primitive's count is
+/// checked from its accessor before the primitive is read, so a small file whose nodes
+/// share a mesh many times over fails before it fills the memory.
+pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: u64) -> Result<Imported, Error> {
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| Error::Input(describe(name, e)))?;
     let buffers = load_buffers(name, &gltf, dir)?;
     let mut out = Imported::default();
@@ -58,6 +71,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
     let Some(scene) = scene else { return Ok(out) };
     let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
     let mut visited = 0usize;
+    let mut objects = 0u64;
+    let over = |at: &str, n: u64| {
+        Error::Input(format!("{name}: {at}: the scene would have {n} triangles and lamps or more, over the limit of {max_objects} objects (raise it with --max-objects)"))
+    };
     while let Some((node, parent, depth)) = stack.pop() {
         visited += 1;
         if visited > MAX_NODE_VISITS {
@@ -74,6 +91,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
         if let Some(mesh) = node.mesh() {
             for (k, prim) in mesh.primitives().enumerate() {
                 let at = format!("meshes[{}].primitives[{k}]", mesh.index());
+                objects = objects.saturating_add(triangle_bound(&prim));
+                if objects > max_objects {
+                    return Err(over(&at, objects));
+                }
                 if let Some(part) = primitive(name, &at, &prim, &buffers)? {
                     let mut one = Imported { parts: vec![part], ..Imported::default() };
                     one.transform(&world);
@@ -101,6 +122,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
                 _ => Lamp { position: pos, colour, ..Lamp::default() },
             };
             if lamp.colour.is_finite() && lamp.colour.min_element() >= 0.0 {
+                objects += 1;
+                if objects > max_objects {
+                    return Err(over(&format!("nodes[{}].extensions.KHR_lights_punctual", node.index()), objects));
+                }
                 out.lamps.push(lamp);
             }
         }
@@ -109,6 +134,19 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
         }
     }
     Ok(out)
+}
+
+/// How many triangles `prim` gives at most, from its accessors' counts (nothing read).
+fn triangle_bound(prim: &gltf::Primitive<'_>) -> u64 {
+    let n = match prim.indices() {
+        Some(a) => a.count(),
+        None => prim.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
+    } as u64;
+    match prim.mode() {
+        Mode::Triangles => n / 3,
+        Mode::TriangleStrip | Mode::TriangleFan => n.saturating_sub(2),
+        _ => 0,
+    }
 }
 
 /// A rough size of the model (largest accessor extent of POSITION min/max), for placing

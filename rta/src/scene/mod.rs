@@ -70,11 +70,7 @@ pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> 
     check_size(&name, path, limits)?;
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if let Some("obj" | "gltf" | "glb") = ext.as_deref() {
-        let imported = load_mesh_file(path)?;
-        if imported.parts.iter().all(|p| p.triangles.is_empty()) {
-            return Err(Error::Input(format!("{name}: expected a mesh with triangles, found none")));
-        }
-        return Ok(scene_only(import::frame(imported, true)));
+        return framed(&name, load_mesh_file_with(path, limits.max_objects)?);
     }
     if let Some(other) = ext.as_deref().filter(|e| !matches!(*e, "rta" | "toml")) {
         return Err(unknown_format(&name, other));
@@ -85,11 +81,17 @@ pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> 
 
 /// Reads a mesh file (`.obj`, `.gltf`, `.glb`) without placing it.
 pub fn load_mesh_file(path: &Path) -> Result<import::Imported, Error> {
+    load_mesh_file_with(path, MAX_OBJECTS)
+}
+
+/// [`load_mesh_file`], refusing meshes of more than `max_objects` triangles
+/// (`--max-objects`).
+pub fn load_mesh_file_with(path: &Path, max_objects: u64) -> Result<import::Imported, Error> {
     let name = path.display().to_string();
     check_size(&name, path, &Limits::default())?;
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("obj") => obj::load(path),
-        Some("gltf" | "glb") => gltf::load(path),
+        Some("obj") => obj::load_limited(path, max_objects),
+        Some("gltf" | "glb") => gltf::load_limited(path, max_objects),
         _ => Err(Error::Input(format!("{name}: unknown mesh format; known formats: .obj, .gltf, .glb"))),
     }
 }
@@ -106,6 +108,12 @@ pub fn load_bytes_full(name: &str, bytes: &[u8], limits: &Limits, dir: Option<&P
     if bytes.len() as u64 > limits.max_bytes {
         return Err(too_big(name, bytes.len() as u64, limits));
     }
+    // Mesh files, framed on their own (a `.glb` is binary: no UTF-8 check).
+    match Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("obj") => return framed(name, obj::parse_limited(name, bytes, obj::no_materials, limits.max_objects)?),
+        Some("gltf" | "glb") => return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?),
+        _ => {}
+    }
     let text = std::str::from_utf8(bytes).map_err(|e| {
         // Point at the first bad byte: line and column of the text before it.
         let good = &bytes[..e.valid_up_to()];
@@ -117,13 +125,22 @@ pub fn load_bytes_full(name: &str, bytes: &[u8], limits: &Limits, dir: Option<&P
     })?;
     match Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("rta") | None => rta_file::parse_limited(name, text, limits.max_objects).map(scene_only),
-        Some("toml") => toml_file::parse(name, text, dir),
+        Some("toml") => toml_file::parse_limited(name, text, dir, limits.max_objects),
         Some(other) => Err(unknown_format(name, other)),
     }
 }
 
 fn unknown_format(name: &str, ext: &str) -> Error {
     Error::Input(format!("{name}: unknown scene format \".{ext}\"; known formats: .rta, .toml, .obj, .gltf, .glb"))
+}
+
+/// A mesh file shown on its own: placed by [`import::frame`]; a file without triangles
+/// is an error.
+fn framed(name: &str, imported: import::Imported) -> Result<Loaded, Error> {
+    if imported.parts.iter().all(|p| p.triangles.is_empty()) {
+        return Err(Error::Input(format!("{name}: expected a mesh with triangles, found none")));
+    }
+    Ok(scene_only(import::frame(imported, true)))
 }
 
 fn scene_only(scene: Scene) -> Loaded {

@@ -27,25 +27,42 @@ use std::path::Path;
 
 /// Reads the OBJ file at `path`, with its MTL files from the same directory.
 pub fn load(path: &Path) -> Result<Imported, Error> {
+    load_limited(path, super::MAX_OBJECTS)
+}
+
+/// [`load`], refusing more than `max_objects` triangles (`--max-objects`).
+pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read mesh: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse(&name, &bytes, |mtl| {
+    parse_limited(&name, &bytes, |mtl| {
         let p = dir.join(mtl);
         let f = std::fs::File::open(&p).map_err(|_| tobj::LoadError::OpenFileFailed)?;
         tobj::load_mtl_buf(&mut BufReader::new(f))
-    })
+    }, max_objects)
 }
 
 /// Parses OBJ text; `mtl` loads a material library by its name in the file. Never
 /// panics, whatever the bytes (the fuzzing entry point, with an `mtl` that fails).
 pub fn parse(name: &str, bytes: &[u8], mtl: impl Fn(&Path) -> tobj::MTLLoadResult) -> Result<Imported, Error> {
+    parse_limited(name, bytes, mtl, super::MAX_OBJECTS)
+}
+
+/// [`parse`], refusing more than `max_objects` triangles (`--max-objects`); the count is
+/// checked before the triangles are converted.
+pub fn parse_limited(name: &str, bytes: &[u8], mtl: impl Fn(&Path) -> tobj::MTLLoadResult, max_objects: u64) -> Result<Imported, Error> {
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..tobj::LoadOptions::default() };
     let (models, materials) = match tobj::load_obj_buf(&mut &bytes[..], &options, mtl) {
         Ok(r) => r,
         Err(e) => return Err(Error::Input(locate(name, bytes, e))),
     };
     let materials = materials.map_err(|e| Error::Input(format!("{name}: cannot load its material library: {e}")))?;
+    let triangles: u64 = models.iter().map(|m| m.mesh.indices.len() as u64 / 3).sum();
+    if triangles > max_objects {
+        return Err(Error::Input(format!(
+            "{name}: the mesh has {triangles} triangles, over the limit of {max_objects} objects (raise it with --max-objects)"
+        )));
+    }
     let mut parts = Vec::new();
     for m in models {
         let mesh = &m.mesh;

@@ -82,6 +82,13 @@ pub fn parse_bytes(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Loade
 
 /// Parses the text of a TOML scene; `name` is the path used in messages.
 pub fn parse(name: &str, text: &str, dir: Option<&Path>) -> Result<Loaded, Error> {
+    parse_limited(name, text, dir, super::MAX_OBJECTS)
+}
+
+/// [`parse`], refusing scenes that declare more than `max_objects` objects plus lights,
+/// or a mesh of more triangles (`--max-objects`); the count is checked before any
+/// object is built.
+pub fn parse_limited(name: &str, text: &str, dir: Option<&Path>, max_objects: u64) -> Result<Loaded, Error> {
     let file: File = toml::from_str(text).map_err(|e| {
         let msg = rephrase(e.message());
         match e.span() {
@@ -89,7 +96,16 @@ pub fn parse(name: &str, text: &str, dir: Option<&Path>) -> Result<Loaded, Error
             None => Error::Input(format!("{name}: {msg}")),
         }
     })?;
-    Builder { name, text, dir }.build(file)
+    let declared = (file.object.len() + file.light.len()) as u64;
+    if declared > max_objects {
+        let first_over = usize::try_from(max_objects).unwrap_or(usize::MAX);
+        let span = match file.object.get(first_over) {
+            Some(o) => o.span(),
+            None => file.light.get(first_over.saturating_sub(file.object.len())).map_or(0..0, Spanned::span),
+        };
+        return Err(at(name, text, span, &format!("{declared} objects and lights, over the limit of {max_objects} (raise it with --max-objects)")));
+    }
+    Builder { name, text, dir, max_objects }.build(file)
 }
 
 /// The location `path:line:col` of byte `offset` in `text` (1-based; columns in characters).
@@ -351,6 +367,7 @@ struct Builder<'a> {
     name: &'a str,
     text: &'a str,
     dir: Option<&'a Path>,
+    max_objects: u64,
 }
 
 impl Builder<'_> {
@@ -686,7 +703,7 @@ impl Builder<'_> {
             return Err(self.err(file.span(), "mesh files cannot be read here (no directory for the scene)"));
         };
         let path: PathBuf = dir.join(file.get_ref());
-        let mut imported = super::load_mesh_file(&path).map_err(|e| self.err(file.span(), &format!("in mesh \"{}\": {e}", file.get_ref())))?;
+        let mut imported = super::load_mesh_file_with(&path, self.max_objects).map_err(|e| self.err(file.span(), &format!("in mesh \"{}\": {e}", file.get_ref())))?;
         let y_up = match &o.up {
             None => true,
             Some(u) => match u.get_ref().as_str() {
