@@ -39,6 +39,20 @@ fn regression_a_lamp_brighter_than_f32_gives_finite_pixels() {
     assert_eq!(brightest, f32::MAX, "the lamp's light saturates rather than overflowing");
 }
 
+/// `gltf_file` crash: a primitive whose POSITION names a missing accessor (the file has
+/// none) panicked inside gltf-json's validation, which indexes it unchecked. The loader
+/// now checks that index first.
+#[test]
+fn regression_a_gltf_position_without_its_accessor_is_an_error() {
+    let path = crate::support::root().join("tests/data/fuzz/gltf_file-position-accessor-missing.gltf");
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes).err().map(|e| (e.to_string(), e.exit_code()));
+    assert_eq!(
+        err,
+        Some(("fuzz.gltf: meshes[0].primitives[0].attributes.POSITION: expected an accessor index below 0, found 0".to_owned(), 2))
+    );
+}
+
 #[test]
 fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
     let root = crate::support::root();

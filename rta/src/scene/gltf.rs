@@ -64,6 +64,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
 /// checked from its accessor before the primitive is read, so a small file whose nodes
 /// share a mesh many times over fails before it fills the memory.
 pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: u64) -> Result<Imported, Error> {
+    // gltf-json's validation indexes the POSITION accessor unchecked (it panics on a
+    // bad index, found by fuzzing), so that index is checked first, unvalidated.
+    let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| Error::Input(describe(name, e)))?;
+    check_position_indices(name, raw.document.as_json())?;
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| Error::Input(describe(name, e)))?;
     let buffers = load_buffers(name, &gltf, dir)?;
     let mut out = Imported::default();
@@ -134,6 +138,26 @@ pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: 
         }
     }
     Ok(out)
+}
+
+/// Every primitive's POSITION accessor exists (before gltf-json's validation, which
+/// would index it unchecked).
+fn check_position_indices(name: &str, root: &gltf::json::Root) -> Result<(), Error> {
+    let positions = gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (k, prim) in mesh.primitives.iter().enumerate() {
+            if let Some(i) = prim.attributes.get(&positions) {
+                if i.value() >= root.accessors.len() {
+                    return Err(Error::Input(format!(
+                        "{name}: meshes[{m}].primitives[{k}].attributes.POSITION: expected an accessor index below {}, found {}",
+                        root.accessors.len(),
+                        i.value()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// How many triangles `prim` gives at most, from its accessors' counts (nothing read).
