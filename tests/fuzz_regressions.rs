@@ -53,6 +53,19 @@ fn regression_a_gltf_position_without_its_accessor_is_an_error() {
     );
 }
 
+/// `gltf_file` crash: indices of signed shorts (component type 5122) reached an
+/// `unreachable!()` in gltf's index reader. The loader now checks the type first.
+#[test]
+fn regression_gltf_indices_of_a_signed_type_are_an_error() {
+    let path = crate::support::root().join("tests/data/fuzz/gltf_file-signed-short-indices.gltf");
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes).err().map(|e| (e.to_string(), e.exit_code()));
+    assert_eq!(
+        err,
+        Some(("fuzz.gltf: meshes[0].primitives[0]: indices: expected unsigned bytes, shorts or ints, found I16".to_owned(), 2))
+    );
+}
+
 #[test]
 fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
     let root = crate::support::root();

@@ -248,6 +248,14 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
     }
     let normals: Option<Vec<DVec3>> =
         reader.read_normals().map(|it| it.map(|n| DVec3::new(n[0].into(), n[1].into(), n[2].into())).collect());
+    // gltf's reader reaches `unreachable!()` on indices of another component type
+    // (found by fuzzing), so the type is checked first.
+    if let Some(a) = prim.indices() {
+        use gltf::accessor::DataType;
+        if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32) {
+            return Err(err(&format!("indices: expected unsigned bytes, shorts or ints, found {:?}", a.data_type())));
+        }
+    }
     let indices: Vec<u32> = match reader.read_indices() {
         Some(i) => i.into_u32().collect(),
         None => (0..positions.len() as u32).collect(),
