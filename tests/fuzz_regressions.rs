@@ -66,6 +66,20 @@ fn regression_gltf_indices_of_a_signed_type_are_an_error() {
     );
 }
 
+/// `gltf_file` crash: a bufferView's byteStride of 11, below the 12 bytes of a VEC3 of
+/// floats, failed an assertion in gltf's accessor reader. Strides (and the component
+/// types the readers assume) are now checked first.
+#[test]
+fn regression_a_gltf_stride_below_the_element_size_is_an_error() {
+    let path = crate::support::root().join("tests/data/fuzz/gltf_file-stride-below-element-size.gltf");
+    let bytes = std::fs::read(path).unwrap_or_default();
+    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes).err().map(|e| (e.to_string(), e.exit_code()));
+    assert_eq!(
+        err,
+        Some(("fuzz.gltf: meshes[0].primitives[0]: accessors[1]: expected a byteStride of at least 12 bytes (its element), found 11".to_owned(), 2))
+    );
+}
+
 #[test]
 fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
     let root = crate::support::root();

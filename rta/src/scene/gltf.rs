@@ -239,6 +239,24 @@ fn load_buffers(name: &str, gltf: &gltf::Gltf, dir: Option<&Path>) -> Result<Vec
 fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Result<Option<Part>, Error> {
     let err = |what: &str| Error::Input(format!("{name}: {at}: {what}"));
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    // gltf's readers take POSITION and NORMAL as three f32s and assert on a smaller
+    // element, e.g. from a byteStride below the element's size (found by fuzzing), so
+    // types and strides are checked first.
+    let accessors = [prim.get(&gltf::Semantic::Positions), prim.get(&gltf::Semantic::Normals), prim.indices()];
+    for a in accessors.iter().flatten() {
+        if let Some(stride) = a.view().and_then(|v| v.stride()) {
+            if stride < a.size() {
+                return Err(err(&format!("accessors[{}]: expected a byteStride of at least {} bytes (its element), found {stride}", a.index(), a.size())));
+            }
+        }
+    }
+    for (semantic, what) in [(gltf::Semantic::Positions, "POSITION"), (gltf::Semantic::Normals, "NORMAL")] {
+        if let Some(a) = prim.get(&semantic) {
+            if a.data_type() != gltf::accessor::DataType::F32 || a.dimensions() != gltf::accessor::Dimensions::Vec3 {
+                return Err(err(&format!("attributes.{what}: expected VEC3 of floats, found {:?} of {:?}", a.dimensions(), a.data_type())));
+            }
+        }
+    }
     let positions: Vec<DVec3> = match reader.read_positions() {
         Some(it) => it.map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect(),
         None => return Err(err("expected a POSITION attribute")),
@@ -252,7 +270,7 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
     // (found by fuzzing), so the type is checked first.
     if let Some(a) = prim.indices() {
         use gltf::accessor::DataType;
-        if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32) {
+        if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32) || a.dimensions() != gltf::accessor::Dimensions::Scalar {
             return Err(err(&format!("indices: expected unsigned bytes, shorts or ints, found {:?}", a.data_type())));
         }
     }
