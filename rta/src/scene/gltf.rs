@@ -41,16 +41,33 @@ pub const MAX_NODE_VISITS: usize = 1_000_000;
 
 /// Reads the glTF or GLB file at `path`; external buffers are read relative to it.
 pub fn load(path: &Path) -> Result<Imported, Error> {
+    load_limited(path, super::MAX_OBJECTS)
+}
+
+/// [`load`], refusing more than `max_objects` triangles and lamps (`--max-objects`).
+pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
     let name = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read glTF: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse(&name, &bytes, Some(&dir))
+    parse_limited(&name, &bytes, Some(&dir), max_objects)
 }
 
 /// Parses glTF or GLB bytes. `dir` is where external buffer files are looked up
 /// (`None`: only embedded buffers). Never panics, whatever the bytes (the fuzzing entry
 /// point, with `dir = None`).
 pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, Error> {
+    parse_limited(name, bytes, dir, super::MAX_OBJECTS)
+}
+
+/// [`parse`], refusing scenes of more than `max_objects` triangles and lamps
+/// (`--max-objects`), counted over every node instance. Each primitive's count is
+/// checked from its accessor before the primitive is read, so a small file whose nodes
+/// share a mesh many times over fails before it fills the memory.
+pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: u64) -> Result<Imported, Error> {
+    // gltf-json's validation indexes the POSITION accessor unchecked (it panics on a
+    // bad index, found by fuzzing), so that index is checked first, unvalidated.
+    let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| Error::Input(describe(name, e)))?;
+    check_position_indices(name, raw.document.as_json())?;
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| Error::Input(describe(name, e)))?;
     let buffers = load_buffers(name, &gltf, dir)?;
     let mut out = Imported::default();
@@ -58,6 +75,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
     let Some(scene) = scene else { return Ok(out) };
     let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
     let mut visited = 0usize;
+    let mut objects = 0u64;
+    let over = |at: &str, n: u64| {
+        Error::Input(format!("{name}: {at}: the scene would have {n} triangles and lamps or more, over the limit of {max_objects} objects (raise it with --max-objects)"))
+    };
     while let Some((node, parent, depth)) = stack.pop() {
         visited += 1;
         if visited > MAX_NODE_VISITS {
@@ -74,6 +95,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
         if let Some(mesh) = node.mesh() {
             for (k, prim) in mesh.primitives().enumerate() {
                 let at = format!("meshes[{}].primitives[{k}]", mesh.index());
+                objects = objects.saturating_add(triangle_bound(&prim));
+                if objects > max_objects {
+                    return Err(over(&at, objects));
+                }
                 if let Some(part) = primitive(name, &at, &prim, &buffers)? {
                     let mut one = Imported { parts: vec![part], ..Imported::default() };
                     one.transform(&world);
@@ -101,6 +126,10 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
                 _ => Lamp { position: pos, colour, ..Lamp::default() },
             };
             if lamp.colour.is_finite() && lamp.colour.min_element() >= 0.0 {
+                objects += 1;
+                if objects > max_objects {
+                    return Err(over(&format!("nodes[{}].extensions.KHR_lights_punctual", node.index()), objects));
+                }
                 out.lamps.push(lamp);
             }
         }
@@ -109,6 +138,39 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
         }
     }
     Ok(out)
+}
+
+/// Every primitive's POSITION accessor exists (before gltf-json's validation, which
+/// would index it unchecked).
+fn check_position_indices(name: &str, root: &gltf::json::Root) -> Result<(), Error> {
+    let positions = gltf::json::validation::Checked::Valid(gltf::json::mesh::Semantic::Positions);
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (k, prim) in mesh.primitives.iter().enumerate() {
+            if let Some(i) = prim.attributes.get(&positions) {
+                if i.value() >= root.accessors.len() {
+                    return Err(Error::Input(format!(
+                        "{name}: meshes[{m}].primitives[{k}].attributes.POSITION: expected an accessor index below {}, found {}",
+                        root.accessors.len(),
+                        i.value()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// How many triangles `prim` gives at most, from its accessors' counts (nothing read).
+fn triangle_bound(prim: &gltf::Primitive<'_>) -> u64 {
+    let n = match prim.indices() {
+        Some(a) => a.count(),
+        None => prim.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
+    } as u64;
+    match prim.mode() {
+        Mode::Triangles => n / 3,
+        Mode::TriangleStrip | Mode::TriangleFan => n.saturating_sub(2),
+        _ => 0,
+    }
 }
 
 /// A rough size of the model (largest accessor extent of POSITION min/max), for placing
@@ -177,6 +239,24 @@ fn load_buffers(name: &str, gltf: &gltf::Gltf, dir: Option<&Path>) -> Result<Vec
 fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Result<Option<Part>, Error> {
     let err = |what: &str| Error::Input(format!("{name}: {at}: {what}"));
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    // gltf's readers take POSITION and NORMAL as three f32s and assert on a smaller
+    // element, e.g. from a byteStride below the element's size (found by fuzzing), so
+    // types and strides are checked first.
+    let accessors = [prim.get(&gltf::Semantic::Positions), prim.get(&gltf::Semantic::Normals), prim.indices()];
+    for a in accessors.iter().flatten() {
+        if let Some(stride) = a.view().and_then(|v| v.stride()) {
+            if stride < a.size() {
+                return Err(err(&format!("accessors[{}]: expected a byteStride of at least {} bytes (its element), found {stride}", a.index(), a.size())));
+            }
+        }
+    }
+    for (semantic, what) in [(gltf::Semantic::Positions, "POSITION"), (gltf::Semantic::Normals, "NORMAL")] {
+        if let Some(a) = prim.get(&semantic) {
+            if a.data_type() != gltf::accessor::DataType::F32 || a.dimensions() != gltf::accessor::Dimensions::Vec3 {
+                return Err(err(&format!("attributes.{what}: expected VEC3 of floats, found {:?} of {:?}", a.dimensions(), a.data_type())));
+            }
+        }
+    }
     let positions: Vec<DVec3> = match reader.read_positions() {
         Some(it) => it.map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect(),
         None => return Err(err("expected a POSITION attribute")),
@@ -186,6 +266,14 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
     }
     let normals: Option<Vec<DVec3>> =
         reader.read_normals().map(|it| it.map(|n| DVec3::new(n[0].into(), n[1].into(), n[2].into())).collect());
+    // gltf's reader reaches `unreachable!()` on indices of another component type
+    // (found by fuzzing), so the type is checked first.
+    if let Some(a) = prim.indices() {
+        use gltf::accessor::DataType;
+        if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32) || a.dimensions() != gltf::accessor::Dimensions::Scalar {
+            return Err(err(&format!("indices: expected unsigned bytes, shorts or ints, found {:?}", a.data_type())));
+        }
+    }
     let indices: Vec<u32> = match reader.read_indices() {
         Some(i) => i.into_u32().collect(),
         None => (0..positions.len() as u32).collect(),
