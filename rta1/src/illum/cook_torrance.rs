@@ -32,7 +32,7 @@
 //! | 4 transparent | 0 | 1 | `m_polished` | from η: ((η−1)/(η+1))², exact F | mirror · F, refraction · (1 − F) C |
 
 use super::microfacet::{beckmann_cook_torrance, f0_from_eta, g_torrance_sparrow, Fresnel};
-use super::terms::{lamp_light, relative_eta, smooth_branches, view};
+use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
 use super::IlluminationModel;
 use crate::material::Surface;
 use crate::scene::SurfaceHit;
@@ -124,12 +124,7 @@ impl IlluminationModel for CookTorrance {
             i += in_dw * n.dot(light.dir) * lobe.brdf(n, light.dir, v);
         });
         if smooth {
-            let fr = lobe.f.eval(n.dot(v));
-            let (wt, ior) = match hit.surface {
-                Surface::Transparent { ior } => ((Rgb::ONE - fr) * hit.colour, Some(ior)),
-                _ => (Rgb::ZERO, None),
-            };
-            i += smooth_branches(hit, fr, wt, ior, 0.0, ctx);
+            i += fresnel_branches(hit, lobe.f.eval(n.dot(v)), ctx);
         }
         i
     }

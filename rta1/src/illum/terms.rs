@@ -81,6 +81,16 @@ pub fn relative_eta(hit: &SurfaceHit, ior: f64) -> f64 {
     }
 }
 
+/// A polished surface's mirror and glass terms weighted by its Fresnel reflectance `fr`:
+/// glass transmits `(1 − fr)·C`, any other surface transmits nothing.
+pub fn fresnel_branches(hit: &SurfaceHit, fr: Rgb, ctx: &mut Context<'_>) -> Rgb {
+    let (wt, ior) = match hit.surface {
+        Surface::Transparent { ior } => ((Rgb::ONE - fr) * hit.colour, Some(ior)),
+        _ => (Rgb::ZERO, None),
+    };
+    smooth_branches(hit, fr, wt, ior, 0.0, ctx)
+}
+
 /// The light a smooth surface sends back from its mirror and refraction directions,
 /// `wr · Ir + wt · It`, tracing only the branches whose weight is not zero (§3.6.4).
 ///

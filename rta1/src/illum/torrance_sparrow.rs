@@ -33,7 +33,7 @@
 //! | 4 transparent | 0 | 1 | `polished` | dielectric, η = the surface's | mirror · F, refraction · (1 − F) C |
 
 use super::microfacet::{g_torrance_sparrow, Distribution, Fresnel};
-use super::terms::{lamp_light, relative_eta, smooth_branches, view};
+use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
 use super::IlluminationModel;
 use crate::material::Surface;
 use crate::scene::SurfaceHit;
@@ -148,12 +148,7 @@ impl IlluminationModel for TorranceSparrow {
             i += lobe.brdf(n, light.dir, v) * (n.dot(light.dir) * PI) * lamp_light(&light);
         });
         if smooth {
-            let fr = lobe.f.eval(n.dot(v));
-            let (wt, ior) = match hit.surface {
-                Surface::Transparent { ior } => ((Rgb::ONE - fr) * hit.colour, Some(ior)),
-                _ => (Rgb::ZERO, None),
-            };
-            i += smooth_branches(hit, fr, wt, ior, 0.0, ctx);
+            i += fresnel_branches(hit, lobe.f.eval(n.dot(v)), ctx);
         }
         i
     }
