@@ -7,10 +7,10 @@
 //! `embree_peer.py` (beside this file) traces the same rays with Embree.
 //!
 //! Environment: `RTA_BENCH_QUICK=1` runs fewer repetitions and smaller sizes;
-//! `RTA_BENCH_ONLY=scaling` runs only the sphere-scaling tables.
+//! `RTA_BENCH_ONLY=scaling` runs only the sphere-scaling tables, `RTA_BENCH_ONLY=meshes`
+//! only the mesh tables.
 
 use glam::DVec3;
-use rta1::bvh::SlabRay;
 use rta1::camera::Camera;
 use rta1::floor::Floor;
 use rta1::material::{Material, Surface};
@@ -20,7 +20,6 @@ use rta1::ray::Ray;
 use rta1::sampling::Rng;
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
 use rta1::trace::{RayCounts, Tracer};
-use rta1::triangle::RayShear;
 use std::hint::black_box;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -40,7 +39,9 @@ fn main() {
     if std::env::var("RTA_BENCH_ONLY").as_deref() != Ok("scaling") {
         meshes_benchmarks(quick, reps, &out);
     }
-    scaling(quick, reps);
+    if std::env::var("RTA_BENCH_ONLY").as_deref() != Ok("meshes") {
+        scaling(quick, reps);
+    }
 }
 
 fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
@@ -88,9 +89,7 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
             let times = measure(reps, || {
                 hits = 0;
                 for r in rays.iter() {
-                    let slab = SlabRay::new(r);
-                    let shear = RayShear::new(r);
-                    if black_box(mesh.closest(r, &slab, &shear, f64::INFINITY)).is_some() {
+                    if black_box(mesh.closest(r, f64::INFINITY)).is_some() {
                         hits += 1;
                     }
                 }
@@ -344,7 +343,7 @@ fn write_rays(p: &PathBuf, rays: &[Ray], mesh: &Mesh) {
         for x in r.origin.to_array().into_iter().chain(r.dir.to_array()) {
             b.extend(x.to_le_bytes());
         }
-        let h = mesh.closest(r, &SlabRay::new(r), &RayShear::new(r), f64::INFINITY);
+        let h = mesh.closest(r, f64::INFINITY);
         b.extend(h.map_or(-1.0, |h| h.0).to_le_bytes());
         b.extend(h.map_or(u32::MAX, |h| h.1).to_le_bytes());
     }

@@ -18,7 +18,6 @@ use crate::quadric::{Shape, SurfacePoint};
 use crate::ray::Ray;
 use crate::scene::{Object, Primitive};
 use crate::mesh::Mesh;
-use crate::triangle::RayShear;
 use glam::DVec3;
 use std::fmt;
 use std::sync::{Arc, OnceLock};
@@ -107,12 +106,11 @@ pub fn bounds(p: &Primitive, meshes: &[Arc<Mesh>]) -> Option<Aabb> {
 pub(crate) struct Prepared<'r> {
     pub(crate) ray: &'r Ray,
     pub(crate) slab: SlabRay,
-    pub(crate) shear: RayShear,
 }
 
 impl<'r> Prepared<'r> {
     pub(crate) fn new(ray: &'r Ray) -> Prepared<'r> {
-        Prepared { ray, slab: SlabRay::new(ray), shear: RayShear::new(ray) }
+        Prepared { ray, slab: SlabRay::new(ray) }
     }
 }
 
@@ -125,7 +123,7 @@ pub(crate) fn key(object: u32, triangle: u32) -> u64 {
 pub(crate) fn object_hit(n: u32, shape: &Primitive, meshes: &[Arc<Mesh>], r: &Prepared<'_>, lim: f64) -> Option<(f64, u64)> {
     match *shape {
         Primitive::Mesh(m) => {
-            meshes.get(m as usize)?.closest(r.ray, &r.slab, &r.shear, lim).map(|(t, tri)| (t, key(n, tri)))
+            meshes.get(m as usize)?.closest(r.ray, lim).map(|(t, tri)| (t, key(n, tri)))
         }
         _ => shape.shape().intersect(r.ray, next_up(lim)).map(|t| (t, key(n, 0))),
     }
@@ -134,7 +132,7 @@ pub(crate) fn object_hit(n: u32, shape: &Primitive, meshes: &[Arc<Mesh>], r: &Pr
 /// True when the object is hit with `0 < t < t_max`.
 pub(crate) fn object_blocks(o: &Object, meshes: &[Arc<Mesh>], r: &Prepared<'_>, t_max: f64) -> bool {
     match o.shape {
-        Primitive::Mesh(m) => meshes.get(m as usize).is_some_and(|m| m.occludes(&r.slab, &r.shear, t_max)),
+        Primitive::Mesh(m) => meshes.get(m as usize).is_some_and(|m| m.occludes(r.ray, t_max)),
         _ => o.shape.shape().intersect(r.ray, t_max).is_some(),
     }
 }

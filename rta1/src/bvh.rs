@@ -28,7 +28,6 @@
 //! first blocker.
 
 use crate::ray::Ray;
-use crate::triangle::gamma;
 use glam::DVec3;
 
 /// Number of bins per axis in the SAH build.
@@ -215,9 +214,12 @@ impl SlabRay {
 const ROBUST: f64 = 1.0 + 2.0 * ((3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::EPSILON * 0.5));
 
 /// Distances within this relative margin of the best hit are still searched, so that a
-/// primitive tying with it (and of lower key) is never pruned by rounding.
+/// primitive tying with it (and of lower key) is never pruned by rounding. The margin is
+/// that of the meshes' own trees ([`crate::mesh_bvh::prune_limit`]): a mesh reports the
+/// `f32` distance of its triangle test, which may lie below the exact one by more than
+/// `f64` rounding, and a mesh whose box is entered just beyond it may hold a tie.
 fn prune_limit(t: f64) -> f64 {
-    t * (1.0 + 4.0 * gamma(3))
+    t * (1.0 + 1.0 / 4096.0)
 }
 
 impl Bvh {

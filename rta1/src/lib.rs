@@ -43,6 +43,7 @@ pub mod light_buffer;
 pub mod material;
 pub mod medium;
 pub mod mesh;
+pub mod mesh_bvh;
 pub mod optics;
 pub mod plane;
 pub mod quadric;

@@ -1,6 +1,9 @@
 //! Triangle meshes: shared vertices, indexed triangles, optional vertex normals, and the
 //! BVH over the triangles.
 //!
+//! The acceleration structure (a 4-wide BVH over blocks of four `f32` triangles, and the
+//! watertight test over a block) is [`crate::mesh_bvh`].
+//!
 //! A mesh is stored once in [`Scene::meshes`](crate::scene::Scene::meshes) and placed in
 //! the scene by an object whose primitive is [`Primitive::Mesh`](crate::scene::Primitive::Mesh).
 //! Vertices are in world space (loaders apply node and object transforms), so the
@@ -12,10 +15,11 @@
 //! colours interpolated) and Phong (the normals interpolated, the model evaluated at
 //! every point).
 
-use crate::bvh::{Aabb, Bvh, SlabRay};
+use crate::bvh::Aabb;
+use crate::mesh_bvh::{self, Wide, WideRay};
 use crate::ray::Ray;
 use crate::triangle::{self, RayShear, TriangleHit};
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 
 /// How a mesh's surface is shaded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -46,44 +50,57 @@ impl Shading {
     }
 }
 
-/// A triangle mesh with its BVH.
+/// A triangle mesh with its acceleration structure.
+///
+/// Positions are kept in `f32` relative to the mesh's centre (itself an `f32`-rounded
+/// point), the precision of the `f32` files meshes come from, and exactly the numbers the
+/// triangle blocks of [`crate::mesh_bvh`] test: [`Mesh::positions`] returns them in `f64`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
-    positions: Vec<DVec3>,
+    centre: DVec3,
+    local: Vec<[f32; 3]>,
     triangles: Vec<[u32; 3]>,
-    normals: Vec<DVec3>,
+    normals: Vec<[f32; 3]>,
     bounds: Aabb,
-    bvh: Bvh,
+    wide: Wide,
 }
 
 impl Mesh {
     /// A mesh of `triangles` (indices into `positions`, counter-clockwise seen from the
-    /// outside). Triangles with an index out of range or a non-finite vertex are
-    /// dropped. `normals` are unit vertex normals, one per position; when they are
-    /// missing (or their count is wrong) they are computed as area-weighted averages
-    /// of the face normals. The BVH is built here, in parallel.
+    /// outside). Positions are rounded to `f32` relative to the centre of the mesh's box.
+    /// Triangles with an index out of range or a non-finite vertex are dropped.
+    /// `normals` are unit vertex normals, one per position; when they are missing (or
+    /// their count is wrong) they are computed as area-weighted averages of the face
+    /// normals. The BVH is built here, in parallel.
     pub fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>, normals: Option<Vec<DVec3>>) -> Mesh {
         let n = positions.len();
+        let usable = |t: &[u32; 3]| t.iter().all(|&i| (i as usize) < n && positions[i as usize].is_finite());
+        let raw = triangles.iter().filter(|t| usable(t)).flatten().fold(Aabb::EMPTY, |b, &i| b.grow(positions[i as usize]));
+        let centre = if raw.min.is_finite() { raw.centre().as_vec3().as_dvec3() } else { DVec3::ZERO };
+        let local: Vec<[f32; 3]> = positions.iter().map(|&p| (p - centre).as_vec3().to_array()).collect();
         let triangles: Vec<[u32; 3]> = triangles
             .into_iter()
-            .filter(|t| t.iter().all(|&i| (i as usize) < n && positions[i as usize].is_finite()))
+            .filter(|t| usable(t) && t.iter().all(|&i| local[i as usize].iter().all(|x| x.is_finite())))
             .collect();
+        let canonical: Vec<DVec3> = local.iter().map(|&l| centre + Vec3::from_array(l).as_dvec3()).collect();
         let normals = match normals {
             Some(v) if v.len() == n => v.into_iter().map(|v| v.normalize_or_zero()).collect(),
-            _ => smooth_normals(&positions, &triangles),
+            _ => smooth_normals(&canonical, &triangles),
         };
-        let boxes: Vec<Aabb> = triangles
-            .iter()
-            .map(|t| Aabb::of_points(&[positions[t[0] as usize], positions[t[1] as usize], positions[t[2] as usize]]).padded())
-            .collect();
-        let bvh = Bvh::build(&boxes);
-        let bounds = triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(positions[i as usize]));
-        Mesh { positions, triangles, normals, bounds, bvh }
+        let normals = normals.into_iter().map(|v| v.as_vec3().to_array()).collect();
+        let wide = Wide::build(&local, &triangles);
+        let bounds = triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(canonical[i as usize]));
+        Mesh { centre, local, triangles, normals, bounds, wide }
     }
 
-    /// Vertex positions.
-    pub fn positions(&self) -> &[DVec3] {
-        &self.positions
+    /// Vertex positions (a copy in `f64`; [`Mesh::position`] reads one).
+    pub fn positions(&self) -> Vec<DVec3> {
+        (0..self.local.len() as u32).map(|i| self.position(i)).collect()
+    }
+
+    /// Vertex `i`'s position.
+    pub fn position(&self, i: u32) -> DVec3 {
+        self.centre + Vec3::from_array(self.local[i as usize]).as_dvec3()
     }
 
     /// Triangles as vertex indices.
@@ -91,74 +108,58 @@ impl Mesh {
         &self.triangles
     }
 
-    /// Unit vertex normals, one per position (zero for a vertex of no triangle).
-    pub fn normals(&self) -> &[DVec3] {
-        &self.normals
+    /// Unit vertex normals, one per position (zero for a vertex of no triangle), as a
+    /// copy in `f64`; [`Mesh::normal`] reads one.
+    pub fn normals(&self) -> Vec<DVec3> {
+        (0..self.normals.len() as u32).map(|i| self.normal(i)).collect()
+    }
+
+    /// Vertex `i`'s unit normal (stored in `f32`).
+    pub fn normal(&self, i: u32) -> DVec3 {
+        Vec3::from_array(self.normals[i as usize]).as_dvec3()
     }
 
     /// The three corners of triangle `i`.
     pub fn corners(&self, i: u32) -> [DVec3; 3] {
-        let t = self.triangles[i as usize];
-        [self.positions[t[0] as usize], self.positions[t[1] as usize], self.positions[t[2] as usize]]
+        self.triangles[i as usize].map(|v| self.position(v))
     }
 
-    /// The exact box of the mesh's triangles (the BVH's own boxes are rounded outward).
+    /// The exact box of the mesh's triangles.
     pub fn bounds(&self) -> Aabb {
         self.bounds
     }
 
-    /// Bytes held by the mesh and its BVH.
+    /// Bytes held by the mesh: positions, indices, normals, BVH nodes and triangle blocks.
     pub fn bytes(&self) -> usize {
-        self.positions.capacity() * 24 + self.triangles.capacity() * 12 + self.normals.capacity() * 24 + self.bvh.bytes()
+        (self.local.capacity() + self.normals.capacity()) * 12 + self.triangles.capacity() * 12 + self.wide.bytes()
     }
 
-    /// The BVH over the triangles.
-    pub fn bvh(&self) -> &Bvh {
-        &self.bvh
+    /// The mesh's 4-wide BVH.
+    pub fn bvh(&self) -> &Wide {
+        &self.wide
     }
 
     /// The nearest triangle hit with `0 < t ≤ t_max`: `(t, triangle)`; ties go to the
     /// lower triangle index.
-    pub fn closest(&self, ray: &Ray, slab: &SlabRay, shear: &RayShear, t_max: f64) -> Option<(f64, u32)> {
-        let _ = ray;
-        self.bvh
-            .closest(slab, t_max, |i, lim| {
-                let [a, b, c] = self.corners(i);
-                triangle::intersect(shear, a, b, c, lim).map(|h| (h.t, u64::from(i)))
-            })
-            .map(|(t, k)| (t, k as u32))
+    pub fn closest(&self, ray: &Ray, t_max: f64) -> Option<(f64, u32)> {
+        let r = WideRay::new(ray, self.centre)?;
+        self.wide.closest(&r, t_max).map(|(t, i)| (f64::from(t), i))
     }
 
     /// True when some triangle is hit with `0 < t < t_max`.
-    pub fn occludes(&self, slab: &SlabRay, shear: &RayShear, t_max: f64) -> bool {
-        self.bvh.any(slab, t_max, |i| {
-            let [a, b, c] = self.corners(i);
-            triangle::intersect(shear, a, b, c, t_max).is_some_and(|h| h.t < t_max)
-        })
+    pub fn occludes(&self, ray: &Ray, t_max: f64) -> bool {
+        WideRay::new(ray, self.centre).is_some_and(|r| self.wide.occludes(&r, t_max))
     }
 
-    /// The nearest hit by testing every triangle (the reference the BVH is checked
-    /// against).
+    /// The nearest hit by testing every triangle in index order with the same test (the
+    /// reference the BVH is checked against).
     pub fn closest_brute_force(&self, ray: &Ray, t_max: f64) -> Option<(f64, u32)> {
-        if !ray.is_valid() {
-            return None;
-        }
-        let shear = RayShear::new(ray);
-        let mut best: Option<(f64, u32)> = None;
-        let mut lim = t_max;
-        for i in 0..self.triangles.len() as u32 {
-            let [a, b, c] = self.corners(i);
-            if let Some(h) = triangle::intersect(&shear, a, b, c, lim) {
-                if best.is_none_or(|(bt, _)| h.t < bt) {
-                    best = Some((h.t, i));
-                    lim = h.t;
-                }
-            }
-        }
-        best
+        let r = WideRay::new(ray, self.centre)?;
+        mesh_bvh::brute_force(&r, t_max, &self.local, &self.triangles).map(|(t, i)| (f64::from(t), i))
     }
 
-    /// The watertight test of `ray` against triangle `i` alone.
+    /// The watertight `f64` test of `ray` against triangle `i` alone (for the barycentric
+    /// weights of a hit the BVH found).
     pub fn hit_triangle(&self, ray: &Ray, i: u32) -> Option<TriangleHit> {
         let [a, b, c] = self.corners(i);
         triangle::intersect(&RayShear::new(ray), a, b, c, f64::INFINITY)

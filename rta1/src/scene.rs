@@ -439,8 +439,8 @@ impl Scene {
         let b = mesh.hit_triangle(ray, triangle).map_or([1.0 / 3.0; 3], |h| h.b);
         let t = mesh.triangles()[triangle as usize];
         let corner = |k: usize| {
-            let p = mesh.positions()[t[k] as usize];
-            let n = mesh.normals()[t[k] as usize];
+            let p = mesh.position(t[k]);
+            let n = mesh.normal(t[k]);
             let normal = if n == DVec3::ZERO { hit.normal } else { n };
             (SurfaceHit { point: p, normal, err: crate::ray::point_error(p, 0.0), ..*hit }, b[k])
         };
@@ -557,8 +557,7 @@ impl Scene {
             return SurfacePoint { point, normal: ng, err };
         }
         let t = mesh.triangles()[triangle as usize];
-        let ns = mesh.normals();
-        let n = (w[0] * ns[t[0] as usize] + w[1] * ns[t[1] as usize] + w[2] * ns[t[2] as usize]).normalize_or(ng);
+        let n = (w[0] * mesh.normal(t[0]) + w[1] * mesh.normal(t[1]) + w[2] * mesh.normal(t[2])).normalize_or(ng);
         // Vertex normals wound against the face are turned to its side; the offset of
         // a spawned ray along a tilted normal is stretched so that its distance from
         // the plane is still at least the error bound.

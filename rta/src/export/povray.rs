@@ -125,7 +125,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
                 Some(mesh) => {
                     let _ = writeln!(out, "mesh2 {{ vertex_vectors {{ {}", mesh.positions().len());
                     for p in mesh.positions() {
-                        let _ = writeln!(out, "  {}", vec(*p));
+                        let _ = writeln!(out, "  {}", vec(p));
                     }
                     let _ = writeln!(out, "}} face_indices {{ {}", mesh.triangles().len());
                     for t in mesh.triangles() {

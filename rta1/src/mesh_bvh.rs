@@ -1,0 +1,768 @@
+//! The acceleration structure of one mesh: a 4-wide BVH whose leaves are blocks of four
+//! triangles stored in leaf order, and the 4-lane watertight ray/triangle test over a
+//! block.
+//!
+//! The generic binary tree of [`crate::bvh`] serves the scene's few hundred objects; a
+//! mesh of a million triangles needs a layout made for it (the design of Embree's BVH4
+//! with `Triangle4` leaves: Wald, Woop et al., "Embree: a kernel framework for efficient
+//! CPU ray tracing", 2014):
+//!
+//! - **Nodes** hold four children's boxes as structure-of-arrays `f32` (`[f32; 4]` per
+//!   axis and bound), so one step reads 112 contiguous bytes and tests four boxes at once,
+//!   in lane-wise code LLVM turns into SSE2 on baseline x86-64 (no `unsafe`, no target
+//!   flags).
+//! - **Leaves** are [`Block`]s: four triangles' corners copied in `f32`, lane by lane, with
+//!   their original indices. A leaf test reads one contiguous block, with no index
+//!   buffer in between.
+//! - **Geometry frame**: corners are stored relative to the mesh's centre `c`
+//!   ([`Wide::centre`]), so `f32` keeps the precision of the mesh's size wherever the mesh
+//!   stands (a mesh moved 10⁵ from the origin loses nothing). The mesh's own positions are
+//!   these same numbers (`c + local`), so the `f32` triangles are exactly the mesh.
+//!
+//! **Build.** Binned SAH (16 bins, Wald 2007) with the cost counted in blocks
+//! (`⌈n/4⌉`, as Embree does), and every split rounded to a multiple of four triangles
+//! (the chosen plane moves by at most two triangles): every leaf but the last is then a
+//! full block, which keeps memory at about 40 bytes a triangle for the blocks. A node is
+//! split in two, then its larger children again, until it has four; subtrees of at least
+//! [`PARALLEL_MIN`] triangles are built in parallel (rayon). Ties between equal
+//! centroids are broken by triangle index, so the tree is the same for any number of
+//! threads.
+//!
+//! **Slab test** (Ize, "Robust BVH Ray Traversal", JCGT 2013), in `f32` but conservative
+//! for the `f64` ray: the origin is bracketed by the `f32` values below and above it, the
+//! near plane uses the bracket end that makes the distance smaller and the far plane the
+//! other, and exit distances are scaled by [`ROBUST`]. A zero direction component gives an
+//! infinite inverse; an origin on the slab plane gives `0·∞ = NaN`, which the lane-wise
+//! `max`/`min` ignore, so that slab counts as unbounded (hard case B1).
+//!
+//! **Triangle test** (Woop, Benthin, Wald 2013, as pbrt-v4's `Triangle::Intersect` writes
+//! it; see [`crate::triangle`] for the derivation). Each corner minus the ray origin is
+//! taken in `f64` (exact for the `f32` corner) and rounded once to `f32`; the shear and
+//! the edge functions are `f32`. Transformed corners depend only on the corner and the ray,
+//! so two triangles sharing an edge evaluate that edge's function from the same two
+//! rounded products in opposite orders: the test is watertight. An edge function that is
+//! exactly zero is recomputed in `f64`, where the product of two `f32` is exact, so its
+//! sign is exact (the paper's fallback to double); only that edge, so that an edge's value
+//! never depends on the triangle's other edges. A hit is accepted only when `t`
+//! exceeds pbrt-v4's bound on its own rounding error (`t > δt`, each γ one step larger for
+//! the extra rounding of the `f64` origin and shear), so a ray spawned from a triangle never
+//! re-hits it (hard case T2).
+//!
+//! **Traversal**: nearest child first; a child entered beyond the best hit so far (plus a
+//! margin, [`prune_limit`], that keeps equal-distance ties) is skipped; among equal `t` the
+//! lowest original index wins. Shadow rays stop at the first blocker.
+
+use crate::ray::Ray;
+use glam::DVec3;
+use rayon::prelude::*;
+
+/// Triangles per block and children per node.
+pub const LANES: usize = 4;
+
+/// Subtrees with at least this many triangles are built in parallel.
+pub const PARALLEL_MIN: usize = 4096;
+
+/// Bins per axis in the SAH build.
+const BINS: usize = 16;
+
+/// A child slot with nothing in it.
+const EMPTY: u32 = u32::MAX;
+
+/// The bit that marks a child as a leaf (the rest is its block index).
+const LEAF: u32 = 1 << 31;
+
+/// A miss, in the lane arrays of distances.
+const MISS: f32 = f32::INFINITY;
+
+/// Ize's factor on exit distances: `1 + 2γ` with room for the rounding of the inverse
+/// direction from `f64` to `f32` and of the product itself (`1 + 16·2⁻²⁴`).
+pub const ROBUST: f32 = 1.0 + 8.0 * f32::EPSILON;
+
+/// pbrt's `γn = n·ε/(1 − n·ε)` for `f32` (ε = 2⁻²⁴), rounded up.
+const fn gamma(n: u32) -> f32 {
+    let e = n as f64 * (f32::EPSILON as f64 * 0.5);
+    (e / (1.0 - e) * (1.0 + 1e-6)) as f32
+}
+
+/// A node: four children's boxes (structure of arrays) and the children: an inner node's
+/// index, [`LEAF`]` | block`, or [`EMPTY`] (whose box is empty and never entered).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
+struct Node {
+    lo: [[f32; LANES]; 3],
+    hi: [[f32; LANES]; 3],
+    child: [u32; LANES],
+}
+
+impl Node {
+    const EMPTY: Node = Node { lo: [[f32::INFINITY; LANES]; 3], hi: [[f32::NEG_INFINITY; LANES]; 3], child: [EMPTY; LANES] };
+
+    fn set(&mut self, lane: usize, b: &Bounds, child: u32) {
+        for a in 0..3 {
+            self.lo[a][lane] = b.lo[a];
+            self.hi[a][lane] = b.hi[a];
+        }
+        self.child[lane] = child;
+    }
+}
+
+/// Four triangles, corner by corner, axis by axis, lane by lane, in the mesh's local `f32`
+/// frame, with their original indices (`u32::MAX` and zero corners for an empty lane: a
+/// zero-area triangle is never hit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
+pub struct Block {
+    v: [[[f32; LANES]; 3]; 3],
+    id: [u32; LANES],
+}
+
+impl Block {
+    /// The block of triangles `ids` (at most four) of a mesh with local corner positions
+    /// `local` and index buffer `triangles`.
+    pub fn new(ids: impl IntoIterator<Item = u32>, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Block {
+        let mut b = Block { v: [[[0.0; LANES]; 3]; 3], id: [u32::MAX; LANES] };
+        for (l, i) in ids.into_iter().take(LANES).enumerate() {
+            b.id[l] = i;
+            for (k, &vi) in triangles[i as usize].iter().enumerate() {
+                for a in 0..3 {
+                    b.v[k][a][l] = local[vi as usize][a];
+                }
+            }
+        }
+        b
+    }
+}
+
+/// A ray prepared for one mesh: slab-test values and the Woop shear, in the mesh's frame.
+#[derive(Clone, Copy, Debug)]
+pub struct WideRay {
+    /// Per axis, the end of the origin's `f32` bracket used against the near plane.
+    near_o: [f32; 3],
+    /// Per axis, the end used against the far plane.
+    far_o: [f32; 3],
+    /// Inverse direction.
+    inv: [f32; 3],
+    /// Per axis, whether the near plane is the upper bound (negative direction).
+    neg: [bool; 3],
+    /// Origin in the mesh frame, `f64`, permuted to `kx, ky, kz`.
+    o: [f64; 3],
+    /// Axis permutation: `kz` is the direction's largest component.
+    k: [usize; 3],
+    /// Shear `Sx = −dx/dz`, `Sy = −dy/dz`, `Sz = 1/dz`.
+    s: [f32; 3],
+}
+
+impl WideRay {
+    /// `ray` in the frame centred at `centre`; `None` for a ray that is not valid or
+    /// whose origin is beyond `f32` range in that frame (such a ray is a miss).
+    pub fn new(ray: &Ray, centre: DVec3) -> Option<WideRay> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let o = ray.origin - centre;
+        if o.abs().max_element() >= f64::from(f32::MAX) / 2.0 {
+            return None;
+        }
+        // The rounding error of `origin − centre` (Knuth's TwoSum): the exact value lies
+        // between `o` and its neighbour on the side of the error.
+        let err = DVec3::from_array(std::array::from_fn(|a| {
+            let (x, y, s) = (ray.origin[a], -centre[a], o[a]);
+            let yy = s - x;
+            (x - (s - yy)) + (y - yy)
+        }));
+        let d = ray.dir;
+        let mut near_o = [0.0; 3];
+        let mut far_o = [0.0; 3];
+        let mut inv = [0.0; 3];
+        let mut neg = [false; 3];
+        for a in 0..3 {
+            let lo = f32_down(if err[a] < 0.0 { o[a].next_down() } else { o[a] });
+            let hi = f32_up(if err[a] > 0.0 { o[a].next_up() } else { o[a] });
+            inv[a] = (1.0 / d[a]) as f32;
+            neg[a] = inv[a].is_sign_negative();
+            (near_o[a], far_o[a]) = if neg[a] { (lo, hi) } else { (hi, lo) };
+        }
+        let ad = d.abs();
+        let kz = if ad.x > ad.y && ad.x > ad.z {
+            0
+        } else if ad.y > ad.z {
+            1
+        } else {
+            2
+        };
+        let kx = (kz + 1) % 3;
+        let ky = (kx + 1) % 3;
+        Some(WideRay {
+            near_o,
+            far_o,
+            inv,
+            neg,
+            o: [o[kx], o[ky], o[kz]],
+            k: [kx, ky, kz],
+            s: [(-d[kx] / d[kz]) as f32, (-d[ky] / d[kz]) as f32, (1.0 / d[kz]) as f32],
+        })
+    }
+
+    /// Entry distances into the four boxes of `n` if entered within `[0, limit]`, else
+    /// [`MISS`]. Written lane by lane so that it compiles to four-wide SSE.
+    #[inline(always)]
+    fn enter(&self, n: &Node, limit: f32) -> [f32; LANES] {
+        let mut t0 = [0.0f32; LANES];
+        let mut t1 = [limit; LANES];
+        for a in 0..3 {
+            let (near, far) = if self.neg[a] { (&n.hi[a], &n.lo[a]) } else { (&n.lo[a], &n.hi[a]) };
+            let (no, fo, inv) = (self.near_o[a], self.far_o[a], self.inv[a]);
+            for l in 0..LANES {
+                let tn = (near[l] - no) * inv;
+                let tf = (far[l] - fo) * inv * ROBUST;
+                // `x > y` is false for a NaN `x`: a NaN slab leaves the interval as it is.
+                t0[l] = if tn > t0[l] { tn } else { t0[l] };
+                t1[l] = if tf < t1[l] { tf } else { t1[l] };
+            }
+        }
+        std::array::from_fn(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
+    }
+
+    /// The watertight test against the four triangles of `b`: per lane the hit distance
+    /// with `δt < t ≤ t_max`, or [`MISS`].
+    #[inline(always)]
+    pub fn hit(&self, b: &Block, t_max: f32) -> [f32; LANES] {
+        let [kx, ky, kz] = self.k;
+        let [sx, sy, sz] = self.s;
+        let [ox, oy, oz] = self.o;
+        // Translate in f64 (exact corner, one rounding to f32), then shear in f32.
+        let tr = |c: &[[f32; LANES]; 3]| -> ([f32; LANES], [f32; LANES], [f32; LANES]) {
+            let z: [f32; LANES] = std::array::from_fn(|l| (f64::from(c[kz][l]) - oz) as f32);
+            let x = std::array::from_fn(|l| (f64::from(c[kx][l]) - ox) as f32 + sx * z[l]);
+            let y = std::array::from_fn(|l| (f64::from(c[ky][l]) - oy) as f32 + sy * z[l]);
+            (x, y, z)
+        };
+        let (ax, ay, az) = tr(&b.v[0]);
+        let (bx, by, bz) = tr(&b.v[1]);
+        let (cx, cy, cz) = tr(&b.v[2]);
+        let mut e0: [f32; LANES] = std::array::from_fn(|l| bx[l] * cy[l] - by[l] * cx[l]);
+        let mut e1: [f32; LANES] = std::array::from_fn(|l| cx[l] * ay[l] - cy[l] * ax[l]);
+        let mut e2: [f32; LANES] = std::array::from_fn(|l| ax[l] * by[l] - ay[l] * bx[l]);
+        if (0..LANES).any(|l| e0[l] == 0.0 || e1[l] == 0.0 || e2[l] == 0.0) {
+            // Only the zero ones: an edge's value must depend on that edge alone, so that
+            // its two triangles see exact negations of each other.
+            for l in 0..LANES {
+                if e0[l] == 0.0 {
+                    e0[l] = exact_edge(bx[l], cy[l], by[l], cx[l]);
+                }
+                if e1[l] == 0.0 {
+                    e1[l] = exact_edge(cx[l], ay[l], cy[l], ax[l]);
+                }
+                if e2[l] == 0.0 {
+                    e2[l] = exact_edge(ax[l], by[l], ay[l], bx[l]);
+                }
+            }
+        }
+        std::array::from_fn(|l| {
+            let (e0, e1, e2) = (e0[l], e1[l], e2[l]);
+            let mixed = (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0);
+            let det = e0 + e1 + e2;
+            let (az, bz, cz) = (sz * az[l], sz * bz[l], sz * cz[l]);
+            let inv = 1.0 / det;
+            let t = (e0 * az + e1 * bz + e2 * cz) * inv;
+            // pbrt-v4's bound on the rounding error of t.
+            let max_zt = max(max(az.abs(), bz.abs()), cz.abs());
+            let max_xt = max(max(ax[l].abs(), bx[l].abs()), cx[l].abs());
+            let max_yt = max(max(ay[l].abs(), by[l].abs()), cy[l].abs());
+            let delta_z = gamma(4) * max_zt;
+            let delta_x = gamma(6) * (max_xt + max_zt);
+            let delta_y = gamma(6) * (max_yt + max_zt);
+            let delta_e = 2.0 * (gamma(3) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+            let max_e = max(max(e0.abs(), e1.abs()), e2.abs());
+            let delta_t = 3.0 * (gamma(4) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
+            if !mixed && det != 0.0 && t > delta_t && t <= t_max {
+                t
+            } else {
+                MISS
+            }
+        })
+    }
+}
+
+/// The lane-wise maximum (a select, which SSE2 does four at a time).
+#[inline(always)]
+fn max(a: f32, b: f32) -> f32 {
+    if a > b {
+        a
+    } else {
+        b
+    }
+}
+
+/// `a·b − c·d` of `f32` values with the exact sign: the products are exact in `f64` and
+/// their difference is rounded once.
+#[inline]
+fn exact_edge(a: f32, b: f32, c: f32, d: f32) -> f32 {
+    (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
+}
+
+/// The largest `f32` not above `x`.
+pub fn f32_down(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) > x {
+        f.next_down()
+    } else {
+        f
+    }
+}
+
+/// The smallest `f32` not below `x`.
+pub fn f32_up(x: f64) -> f32 {
+    let f = x as f32;
+    if f64::from(f) < x {
+        f.next_up()
+    } else {
+        f
+    }
+}
+
+/// Boxes entered up to this distance are still searched when the best hit is at `t`: the
+/// entry distance is overestimated by up to γ and a triangle's `t` carries its own
+/// rounding error, so a box entered a little beyond `t` may still hold a hit at `t` (a tie
+/// of lower index) or before it.
+#[inline(always)]
+pub fn prune_limit(t: f32) -> f32 {
+    (t * (1.0 + 1.0 / 4096.0)).min(f32::MAX)
+}
+
+/// The 4-wide BVH of a mesh and its triangle blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wide {
+    nodes: Vec<Node>,
+    blocks: Vec<Block>,
+    root: u32,
+}
+
+impl Default for Wide {
+    /// The tree of no triangles.
+    fn default() -> Wide {
+        Wide { nodes: Vec::new(), blocks: Vec::new(), root: EMPTY }
+    }
+}
+
+/// One triangle during the build: its box and centroid in the local frame.
+#[derive(Clone, Copy)]
+struct Ref {
+    lo: [f32; 3],
+    hi: [f32; 3],
+    c: [f32; 3],
+    index: u32,
+}
+
+/// A box in the local `f32` frame.
+#[derive(Clone, Copy)]
+struct Bounds {
+    lo: [f32; 3],
+    hi: [f32; 3],
+}
+
+impl Bounds {
+    const EMPTY: Bounds = Bounds { lo: [f32::INFINITY; 3], hi: [f32::NEG_INFINITY; 3] };
+
+    fn add(&mut self, lo: &[f32; 3], hi: &[f32; 3]) {
+        for a in 0..3 {
+            self.lo[a] = self.lo[a].min(lo[a]);
+            self.hi[a] = self.hi[a].max(hi[a]);
+        }
+    }
+
+    fn of(refs: &[Ref]) -> Bounds {
+        let mut b = Bounds::EMPTY;
+        for r in refs {
+            b.add(&r.lo, &r.hi);
+        }
+        b
+    }
+
+    /// Half the surface area (in f64: the SAH sums many of them); 0 when empty.
+    fn half_area(&self) -> f64 {
+        let d: [f64; 3] = std::array::from_fn(|a| f64::from(self.hi[a]) - f64::from(self.lo[a]));
+        if d.iter().any(|&x| x < 0.0) {
+            0.0
+        } else {
+            d[0] * d[1] + d[1] * d[2] + d[2] * d[0]
+        }
+    }
+}
+
+impl Wide {
+    /// Builds the tree over `triangles` (indices into `local`, whose corners are finite).
+    pub fn build(local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Wide {
+        let mut refs: Vec<Ref> = triangles
+            .par_iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let mut b = Bounds::EMPTY;
+                for &v in t {
+                    b.add(&local[v as usize], &local[v as usize]);
+                }
+                Ref { lo: b.lo, hi: b.hi, c: std::array::from_fn(|a| 0.5 * b.lo[a] + 0.5 * b.hi[a]), index: i as u32 }
+            })
+            .collect();
+        if refs.is_empty() {
+            return Wide::default();
+        }
+        let (nodes, root) = build_parallel(&mut refs, 0);
+        let blocks = refs.par_chunks(LANES).map(|c| Block::new(c.iter().map(|r| r.index), local, triangles)).collect();
+        Wide { nodes, blocks, root }
+    }
+
+    /// Bytes held by the nodes and blocks.
+    pub fn bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<Node>() + self.blocks.capacity() * std::mem::size_of::<Block>()
+    }
+
+    /// Number of nodes and of blocks.
+    pub fn counts(&self) -> (usize, usize) {
+        (self.nodes.len(), self.blocks.len())
+    }
+
+    /// The nearest hit with `0 < t ≤ t_max`: `(t, original index)`; ties go to the lower
+    /// index.
+    pub fn closest(&self, ray: &WideRay, t_max: f64) -> Option<(f32, u32)> {
+        let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
+        let mut box_limit = prune_limit(best_t);
+        let mut stack = Stack::new();
+        let mut at = self.root;
+        loop {
+            if at & LEAF != 0 && at != EMPTY {
+                let b = &self.blocks[(at & !LEAF) as usize];
+                keep_nearest(&ray.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
+                box_limit = prune_limit(best_t);
+            } else if at != EMPTY {
+                let n = &self.nodes[at as usize];
+                let d = ray.enter(n, box_limit);
+                let mut hits = [(0.0f32, 0u32); LANES];
+                let mut count = 0;
+                for l in 0..LANES {
+                    if d[l] != MISS {
+                        hits[count] = (d[l], n.child[l]);
+                        count += 1;
+                    }
+                }
+                if count > 0 {
+                    let hits = &mut hits[..count];
+                    // Insertion sort of at most four: nearest first.
+                    for i in 1..hits.len() {
+                        let mut j = i;
+                        while j > 0 && hits[j].0 < hits[j - 1].0 {
+                            hits.swap(j, j - 1);
+                            j -= 1;
+                        }
+                    }
+                    for &h in hits[1..].iter().rev() {
+                        stack.push(h);
+                    }
+                    at = hits[0].1;
+                    continue;
+                }
+            }
+            // Pop the next subtree still worth visiting.
+            loop {
+                match stack.pop() {
+                    None => return (best_id != u32::MAX).then_some((best_t, best_id)),
+                    Some((d, c)) if d <= box_limit => {
+                        at = c;
+                        break;
+                    }
+                    Some(_) => {}
+                }
+            }
+        }
+    }
+
+    /// True when some triangle is hit with `0 < t < t_max`.
+    pub fn occludes(&self, ray: &WideRay, t_max: f64) -> bool {
+        // The largest f32 strictly below t_max: `t < t_max ⇔ t ≤ limit` for f32 t.
+        let below = inclusive_limit(t_max);
+        let limit = if f64::from(below) == t_max { below.next_down() } else { below };
+        let box_limit = prune_limit(limit);
+        let mut stack = Stack::new();
+        let mut at = self.root;
+        loop {
+            if at & LEAF != 0 && at != EMPTY {
+                let t = ray.hit(&self.blocks[(at & !LEAF) as usize], limit);
+                if t.iter().any(|&t| t != MISS) {
+                    return true;
+                }
+            } else if at != EMPTY {
+                let n = &self.nodes[at as usize];
+                let d = ray.enter(n, box_limit);
+                let mut next = EMPTY;
+                for l in 0..LANES {
+                    if d[l] != MISS {
+                        if next != EMPTY {
+                            stack.push((0.0, next));
+                        }
+                        next = n.child[l];
+                    }
+                }
+                if next != EMPTY {
+                    at = next;
+                    continue;
+                }
+            }
+            match stack.pop() {
+                None => return false,
+                Some((_, c)) => at = c,
+            }
+        }
+    }
+}
+
+/// The nearest hit with `0 < t ≤ t_max` among triangles `triangles` (indices into
+/// `local`), testing every one in index order with the same block test as the tree.
+pub fn brute_force(ray: &WideRay, t_max: f64, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Option<(f32, u32)> {
+    let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
+    for start in (0..triangles.len() as u32).step_by(LANES) {
+        let b = Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
+        keep_nearest(&ray.hit(&b, best_t), &b.id, &mut best_t, &mut best_id);
+    }
+    (best_id != u32::MAX).then_some((best_t, best_id))
+}
+
+/// The `f32` limit `l` with `t ≤ l ⇔ t ≤ t_max` for every `f32` `t` (at most `f32::MAX`).
+fn inclusive_limit(t_max: f64) -> f32 {
+    f32_down(t_max.min(f64::from(f32::MAX)))
+}
+
+/// Takes lane hits `t` of triangles `id` into the best hit so far: nearer wins, and at
+/// equal distance the lower index.
+#[inline(always)]
+fn keep_nearest(t: &[f32; LANES], id: &[u32; LANES], best_t: &mut f32, best_id: &mut u32) {
+    for l in 0..LANES {
+        if t[l] < *best_t || (t[l] == *best_t && id[l] < *best_id) {
+            *best_t = t[l];
+            *best_id = id[l];
+        }
+    }
+}
+
+/// The traversal stack: a fixed array, spilling to the heap only for trees deeper than
+/// any SAH tree of a sane mesh.
+struct Stack {
+    fixed: [(f32, u32); 96],
+    len: usize,
+    spill: Vec<(f32, u32)>,
+}
+
+impl Stack {
+    #[inline(always)]
+    fn new() -> Stack {
+        Stack { fixed: [(0.0, 0); 96], len: 0, spill: Vec::new() }
+    }
+
+    #[inline(always)]
+    fn push(&mut self, e: (f32, u32)) {
+        if self.len < self.fixed.len() {
+            self.fixed[self.len] = e;
+            self.len += 1;
+        } else {
+            self.spill.push(e);
+        }
+    }
+
+    #[inline(always)]
+    fn pop(&mut self) -> Option<(f32, u32)> {
+        if let Some(e) = self.spill.pop() {
+            return Some(e);
+        }
+        if self.len == 0 {
+            return None;
+        }
+        self.len -= 1;
+        Some(self.fixed[self.len])
+    }
+}
+
+/// Builds the subtree over `refs` (which start at triangle `first` of the leaf order, a
+/// multiple of four): its nodes, with inner-child indices relative to the returned
+/// vector, and its root. Large subtrees build their children in parallel and are joined
+/// by shifting the children's node indices.
+fn build_parallel(refs: &mut [Ref], first: usize) -> (Vec<Node>, u32) {
+    if refs.len() < PARALLEL_MIN {
+        let mut nodes = Vec::with_capacity(refs.len() / 8 + 1);
+        let root = build_serial(refs, first, &mut nodes);
+        return (nodes, root);
+    }
+    let parts = split4(refs);
+    let mut slices = Vec::with_capacity(LANES);
+    let mut rest = &mut *refs;
+    let mut taken = 0;
+    for p in &parts {
+        let (s, r) = rest.split_at_mut(p.1 - taken);
+        slices.push((first + p.0, s, p.2));
+        taken = p.1;
+        rest = r;
+    }
+    let subs: Vec<(Vec<Node>, u32, Bounds)> =
+        slices.into_par_iter().map(|(f, s, b)| {
+            let (n, r) = build_parallel(s, f);
+            (n, r, b)
+        }).collect();
+    let mut nodes = Vec::with_capacity(1 + subs.iter().map(|s| s.0.len()).sum::<usize>());
+    nodes.push(Node::EMPTY);
+    for (lane, (sub, root, bounds)) in subs.into_iter().enumerate() {
+        let shift = nodes.len() as u32;
+        let inner = |c: u32| c != EMPTY && c & LEAF == 0;
+        nodes.extend(sub.into_iter().map(|mut n| {
+            for c in &mut n.child {
+                if inner(*c) {
+                    *c += shift;
+                }
+            }
+            n
+        }));
+        nodes[0].set(lane, &bounds, if inner(root) { root + shift } else { root });
+    }
+    (nodes, 0)
+}
+
+/// Appends the subtree over `refs` (starting at leaf-order triangle `first`) to `nodes`
+/// with absolute indices, and returns its root.
+fn build_serial(refs: &mut [Ref], first: usize, nodes: &mut Vec<Node>) -> u32 {
+    if refs.len() <= LANES {
+        return LEAF | (first / LANES) as u32;
+    }
+    let parts = split4(refs);
+    let at = nodes.len();
+    nodes.push(Node::EMPTY);
+    for (lane, &(start, end, bounds)) in parts.iter().enumerate() {
+        let child = build_serial(&mut refs[start..end], first + start, nodes);
+        nodes[at].set(lane, &bounds, child);
+    }
+    at as u32
+}
+
+/// Splits `refs` (more than four) into two to four parts, each a multiple of four
+/// triangles long except the last: `(start, end, bounds)`, in order. The part with
+/// the largest area is split next, as long as one has more than four triangles.
+fn split4(refs: &mut [Ref]) -> Vec<(usize, usize, Bounds)> {
+    let mut parts = vec![(0, refs.len(), Bounds::of(refs))];
+    while parts.len() < LANES {
+        let Some(k) = (0..parts.len())
+            .filter(|&k| parts[k].1 - parts[k].0 > LANES)
+            .max_by(|&a, &b| parts[a].2.half_area().total_cmp(&parts[b].2.half_area()).then(b.cmp(&a)))
+        else {
+            break;
+        };
+        let (s, e, _) = parts[k];
+        let mid = s + split2(&mut refs[s..e]);
+        parts[k] = (s, mid, Bounds::of(&refs[s..mid]));
+        parts.insert(k + 1, (mid, e, Bounds::of(&refs[mid..e])));
+    }
+    parts
+}
+
+/// The binned-SAH split of `refs` (more than four), rounded to a multiple of four:
+/// reorders them so that the first `k` are left of the plane and returns `k`.
+fn split2(refs: &mut [Ref]) -> usize {
+    let n = refs.len();
+    let mut cb = Bounds::EMPTY;
+    for r in refs.iter() {
+        cb.add(&r.c, &r.c);
+    }
+    let extent: [f32; 3] = std::array::from_fn(|a| cb.hi[a] - cb.lo[a]);
+    let axis = if extent[0] >= extent[1] && extent[0] >= extent[2] {
+        0
+    } else if extent[1] >= extent[2] {
+        1
+    } else {
+        2
+    };
+    let mut left = n / 2;
+    if extent[axis] > 0.0 {
+        let scale = BINS as f32 / extent[axis];
+        let mut counts = [0usize; BINS];
+        let mut boxes = [Bounds::EMPTY; BINS];
+        for r in refs.iter() {
+            let b = (((r.c[axis] - cb.lo[axis]) * scale) as usize).min(BINS - 1);
+            counts[b] += 1;
+            boxes[b].add(&r.lo, &r.hi);
+        }
+        let blocks = |c: usize| c.div_ceil(LANES) as f64;
+        let mut right_cost = [0.0; BINS];
+        let mut right_count = [0usize; BINS];
+        let (mut acc, mut cnt) = (Bounds::EMPTY, 0);
+        for i in (1..BINS).rev() {
+            acc.add(&boxes[i].lo, &boxes[i].hi);
+            cnt += counts[i];
+            right_cost[i] = acc.half_area() * blocks(cnt);
+            right_count[i] = cnt;
+        }
+        let (mut acc, mut cnt) = (Bounds::EMPTY, 0);
+        let mut best = f64::INFINITY;
+        for i in 0..BINS - 1 {
+            acc.add(&boxes[i].lo, &boxes[i].hi);
+            cnt += counts[i];
+            if cnt == 0 || right_count[i + 1] == 0 {
+                continue;
+            }
+            let cost = acc.half_area() * blocks(cnt) + right_cost[i + 1];
+            if cost < best {
+                best = cost;
+                left = cnt;
+            }
+        }
+    }
+    // Round to whole blocks, keeping at least one triangle on the right.
+    let k = ((left + LANES / 2) / LANES * LANES).clamp(LANES, (n - 1) / LANES * LANES);
+    refs.select_nth_unstable_by(k, |a, b| a.c[axis].total_cmp(&b.c[axis]).then(a.index.cmp(&b.index)));
+    k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(n: u32) -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+        let mut v = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                v.push([i as f32, j as f32, ((i * 7 + j * 3) % 5) as f32 * 0.1]);
+            }
+        }
+        let id = |i: u32, j: u32| j * (n + 1) + i;
+        let mut f = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        (v, f)
+    }
+
+    #[test]
+    fn every_triangle_is_in_exactly_one_block_and_blocks_are_full() {
+        let (v, f) = grid(90);
+        let w = Wide::build(&v, &f);
+        let mut ids: Vec<u32> = w.blocks.iter().flat_map(|b| b.id).filter(|&i| i != u32::MAX).collect();
+        ids.sort_unstable();
+        assert_eq!(ids, (0..f.len() as u32).collect::<Vec<_>>());
+        assert_eq!(w.blocks.len(), f.len().div_ceil(LANES));
+    }
+
+    #[test]
+    fn the_tree_is_the_same_on_one_thread_and_on_many() {
+        let (v, f) = grid(120);
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().map(|p| p.install(|| Wide::build(&v, &f)));
+        let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().map(|p| p.install(|| Wide::build(&v, &f)));
+        assert!(one.is_ok() && one.ok() == many.ok());
+    }
+
+    #[test]
+    fn a_ray_in_the_plane_of_a_flat_box_still_enters_it() {
+        let mut n = Node::EMPTY;
+        n.set(0, &Bounds { lo: [0.0, 0.0, 0.0], hi: [1.0, 1.0, 0.0] }, LEAF);
+        let enter = |o: DVec3| WideRay::new(&Ray::new(o, DVec3::X), DVec3::ZERO).map(|r| r.enter(&n, f32::MAX)[0]);
+        assert_eq!(enter(DVec3::new(-1.0, 0.5, 0.0)), Some(1.0));
+        assert_eq!(enter(DVec3::new(-1.0, 0.0, 0.0)), Some(1.0));
+        assert_eq!(enter(DVec3::new(-1.0, 0.5, 1e-30)), Some(MISS));
+    }
+}
