@@ -36,16 +36,18 @@
 //! `max`/`min` ignore, so that slab counts as unbounded (hard case B1).
 //!
 //! **Triangle test** (Woop, Benthin, Wald 2013, as pbrt-v4's `Triangle::Intersect` writes
-//! it; see [`crate::triangle`] for the derivation). Each corner minus the ray origin is
-//! taken in `f64` (exact for the `f32` corner) and rounded once to `f32`; the shear and
-//! the edge functions are `f32`. Transformed corners depend only on the corner and the ray,
+//! it; see [`crate::triangle`] for the derivation), all in `f32`. The ray origin is kept as
+//! an `f32` value plus the residual its rounding left out, and each corner minus the origin
+//! is the corner minus the first, minus the second: within two roundings of the exact
+//! translation, so the test sees the `f64` origin (a spawned ray is not moved to the
+//! nearest `f32` point, which could lie on the other side of its triangle). Transformed corners depend only on the corner and the ray,
 //! so two triangles sharing an edge evaluate that edge's function from the same two
 //! rounded products in opposite orders: the test is watertight. An edge function that is
 //! exactly zero is recomputed in `f64`, where the product of two `f32` is exact, so its
 //! sign is exact (the paper's fallback to double); only that edge, so that an edge's value
 //! never depends on the triangle's other edges. A hit is accepted only when `t`
-//! exceeds pbrt-v4's bound on its own rounding error (`t > δt`, each γ one step larger for
-//! the extra rounding of the `f64` origin and shear), so a ray spawned from a triangle never
+//! exceeds pbrt-v4's bound on its own rounding error (`t > δt`, each γ two steps larger for
+//! the second rounding of the translation and the `f64`-to-`f32` shear constants), so a ray spawned from a triangle never
 //! re-hits it (hard case T2).
 //!
 //! **Traversal**: nearest child first; a child entered beyond the best hit so far (plus a
@@ -86,21 +88,21 @@ const fn gamma(n: u32) -> f32 {
 
 /// A node: four children's boxes (structure of arrays) and the children: an inner node's
 /// index, [`LEAF`]` | block`, or [`EMPTY`] (whose box is empty and never entered).
+/// `bound[0]` holds the lower corners, `bound[1]` the upper ones (112 bytes).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]
 struct Node {
-    lo: [[f32; LANES]; 3],
-    hi: [[f32; LANES]; 3],
+    bound: [[[f32; LANES]; 3]; 2],
     child: [u32; LANES],
 }
 
 impl Node {
-    const EMPTY: Node = Node { lo: [[f32::INFINITY; LANES]; 3], hi: [[f32::NEG_INFINITY; LANES]; 3], child: [EMPTY; LANES] };
+    const EMPTY: Node = Node { bound: [[[f32::INFINITY; LANES]; 3], [[f32::NEG_INFINITY; LANES]; 3]], child: [EMPTY; LANES] };
 
     fn set(&mut self, lane: usize, b: &Bounds, child: u32) {
         for a in 0..3 {
-            self.lo[a][lane] = b.lo[a];
-            self.hi[a][lane] = b.hi[a];
+            self.bound[0][a][lane] = b.lo[a];
+            self.bound[1][a][lane] = b.hi[a];
         }
         self.child[lane] = child;
     }
@@ -142,10 +144,15 @@ pub struct WideRay {
     far_o: [f32; 3],
     /// Inverse direction.
     inv: [f32; 3],
-    /// Per axis, whether the near plane is the upper bound (negative direction).
-    neg: [bool; 3],
-    /// Origin in the mesh frame, `f64`, permuted to `kx, ky, kz`.
-    o: [f64; 3],
+    /// Inverse direction times [`ROBUST`] (for exit distances; the two roundings this
+    /// adds are within the factor's margin).
+    inv_far: [f32; 3],
+    /// Per axis, which bound is the near plane: 1 (the upper) for a negative direction.
+    near: [usize; 3],
+    /// Origin in the mesh frame rounded to `f32`, permuted to `kx, ky, kz` …
+    o: [f32; 3],
+    /// … and what that rounding left out (`origin = o + r`, to `f64` precision).
+    r: [f32; 3],
     /// Axis permutation: `kz` is the direction's largest component.
     k: [usize; 3],
     /// Shear `Sx = −dx/dz`, `Sy = −dy/dz`, `Sz = 1/dz`.
@@ -174,13 +181,13 @@ impl WideRay {
         let mut near_o = [0.0; 3];
         let mut far_o = [0.0; 3];
         let mut inv = [0.0; 3];
-        let mut neg = [false; 3];
+        let mut near = [0; 3];
         for a in 0..3 {
             let lo = f32_down(if err[a] < 0.0 { o[a].next_down() } else { o[a] });
             let hi = f32_up(if err[a] > 0.0 { o[a].next_up() } else { o[a] });
             inv[a] = (1.0 / d[a]) as f32;
-            neg[a] = inv[a].is_sign_negative();
-            (near_o[a], far_o[a]) = if neg[a] { (lo, hi) } else { (hi, lo) };
+            near[a] = usize::from(inv[a].is_sign_negative());
+            (near_o[a], far_o[a]) = if near[a] == 1 { (lo, hi) } else { (hi, lo) };
         }
         let ad = d.abs();
         let kz = if ad.x > ad.y && ad.x > ad.z {
@@ -196,8 +203,10 @@ impl WideRay {
             near_o,
             far_o,
             inv,
-            neg,
-            o: [o[kx], o[ky], o[kz]],
+            near,
+            inv_far: inv.map(|i| i * ROBUST),
+            o: [o[kx] as f32, o[ky] as f32, o[kz] as f32],
+            r: [kx, ky, kz].map(|k| ((o[k] - f64::from(o[k] as f32)) + err[k]) as f32),
             k: [kx, ky, kz],
             s: [(-d[kx] / d[kz]) as f32, (-d[ky] / d[kz]) as f32, (1.0 / d[kz]) as f32],
         })
@@ -210,40 +219,31 @@ impl WideRay {
         let mut t0 = [0.0f32; LANES];
         let mut t1 = [limit; LANES];
         for a in 0..3 {
-            let (near, far) = if self.neg[a] { (&n.hi[a], &n.lo[a]) } else { (&n.lo[a], &n.hi[a]) };
-            let (no, fo, inv) = (self.near_o[a], self.far_o[a], self.inv[a]);
-            for l in 0..LANES {
-                let tn = (near[l] - no) * inv;
-                let tf = (far[l] - fo) * inv * ROBUST;
-                // `x > y` is false for a NaN `x`: a NaN slab leaves the interval as it is.
-                t0[l] = if tn > t0[l] { tn } else { t0[l] };
-                t1[l] = if tf < t1[l] { tf } else { t1[l] };
-            }
+            let k = self.near[a] & 1;
+            let (near, far) = (&n.bound[k][a], &n.bound[k ^ 1][a]);
+            let (no, fo, inv, inv_far) = (self.near_o[a], self.far_o[a], self.inv[a], self.inv_far[a]);
+            let tn = lanes(|l| (near[l] - no) * inv);
+            let tf = lanes(|l| (far[l] - fo) * inv_far);
+            // `x > y` is false for a NaN `x`: a NaN slab leaves the interval as it is.
+            t0 = lanes(|l| max(tn[l], t0[l]));
+            t1 = lanes(|l| min(tf[l], t1[l]));
         }
-        std::array::from_fn(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
+        lanes(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
     }
 
     /// The watertight test against the four triangles of `b`: per lane the hit distance
     /// with `δt < t ≤ t_max`, or [`MISS`].
     #[inline(always)]
     pub fn hit(&self, b: &Block, t_max: f32) -> [f32; LANES] {
-        let [kx, ky, kz] = self.k;
-        let [sx, sy, sz] = self.s;
-        let [ox, oy, oz] = self.o;
-        // Translate in f64 (exact corner, one rounding to f32), then shear in f32.
-        let tr = |c: &[[f32; LANES]; 3]| -> ([f32; LANES], [f32; LANES], [f32; LANES]) {
-            let z: [f32; LANES] = std::array::from_fn(|l| (f64::from(c[kz][l]) - oz) as f32);
-            let x = std::array::from_fn(|l| (f64::from(c[kx][l]) - ox) as f32 + sx * z[l]);
-            let y = std::array::from_fn(|l| (f64::from(c[ky][l]) - oy) as f32 + sy * z[l]);
-            (x, y, z)
-        };
-        let (ax, ay, az) = tr(&b.v[0]);
-        let (bx, by, bz) = tr(&b.v[1]);
-        let (cx, cy, cz) = tr(&b.v[2]);
-        let mut e0: [f32; LANES] = std::array::from_fn(|l| bx[l] * cy[l] - by[l] * cx[l]);
-        let mut e1: [f32; LANES] = std::array::from_fn(|l| cx[l] * ay[l] - cy[l] * ax[l]);
-        let mut e2: [f32; LANES] = std::array::from_fn(|l| ax[l] * by[l] - ay[l] * bx[l]);
-        if (0..LANES).any(|l| e0[l] == 0.0 || e1[l] == 0.0 || e2[l] == 0.0) {
+        let sz = self.s[2];
+        let (ax, ay, az) = self.transform(&b.v[0]);
+        let (bx, by, bz) = self.transform(&b.v[1]);
+        let (cx, cy, cz) = self.transform(&b.v[2]);
+        let mut e0 = lanes(|l| bx[l] * cy[l] - by[l] * cx[l]);
+        let mut e1 = lanes(|l| cx[l] * ay[l] - cy[l] * ax[l]);
+        let mut e2 = lanes(|l| ax[l] * by[l] - ay[l] * bx[l]);
+        let zero = lanes_bool(|l| (e0[l] == 0.0) | (e1[l] == 0.0) | (e2[l] == 0.0));
+        if zero[0] | zero[1] | zero[2] | zero[3] {
             // Only the zero ones: an edge's value must depend on that edge alone, so that
             // its two triangles see exact negations of each other.
             for l in 0..LANES {
@@ -258,29 +258,79 @@ impl WideRay {
                 }
             }
         }
-        std::array::from_fn(|l| {
-            let (e0, e1, e2) = (e0[l], e1[l], e2[l]);
-            let mixed = (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0);
-            let det = e0 + e1 + e2;
-            let (az, bz, cz) = (sz * az[l], sz * bz[l], sz * cz[l]);
-            let inv = 1.0 / det;
-            let t = (e0 * az + e1 * bz + e2 * cz) * inv;
-            // pbrt-v4's bound on the rounding error of t.
-            let max_zt = max(max(az.abs(), bz.abs()), cz.abs());
-            let max_xt = max(max(ax[l].abs(), bx[l].abs()), cx[l].abs());
-            let max_yt = max(max(ay[l].abs(), by[l].abs()), cy[l].abs());
-            let delta_z = gamma(4) * max_zt;
-            let delta_x = gamma(6) * (max_xt + max_zt);
-            let delta_y = gamma(6) * (max_yt + max_zt);
-            let delta_e = 2.0 * (gamma(3) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-            let max_e = max(max(e0.abs(), e1.abs()), e2.abs());
-            let delta_t = 3.0 * (gamma(4) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
-            if !mixed && det != 0.0 && t > delta_t && t <= t_max {
-                t
+        let (az, bz, cz) = (lanes(|l| sz * az[l]), lanes(|l| sz * bz[l]), lanes(|l| sz * cz[l]));
+        let det = lanes(|l| e0[l] + e1[l] + e2[l]);
+        let inv = lanes(|l| 1.0 / det[l]);
+        let t = lanes(|l| (e0[l] * az[l] + e1[l] * bz[l] + e2[l] * cz[l]) * inv[l]);
+        // Inside: no edge function of either sign against the others.
+        let e_min = lanes(|l| min(min(e0[l], e1[l]), e2[l]));
+        let e_max = lanes(|l| max(max(e0[l], e1[l]), e2[l]));
+        // pbrt-v4's bound on the rounding error of t.
+        let max_zt = lanes(|l| max(max(az[l].abs(), bz[l].abs()), cz[l].abs()));
+        let max_xt = lanes(|l| max(max(ax[l].abs(), bx[l].abs()), cx[l].abs()));
+        let max_yt = lanes(|l| max(max(ay[l].abs(), by[l].abs()), cy[l].abs()));
+        let max_e = lanes(|l| max(max(e0[l].abs(), e1[l].abs()), e2[l].abs()));
+        let delta_t = lanes(|l| {
+            let delta_z = gamma(5) * max_zt[l];
+            let delta_x = gamma(7) * (max_xt[l] + max_zt[l]);
+            let delta_y = gamma(7) * (max_yt[l] + max_zt[l]);
+            let delta_e = 2.0 * (gamma(3) * max_xt[l] * max_yt[l] + delta_y * max_xt[l] + delta_x * max_yt[l]);
+            3.0 * (gamma(4) * max_e[l] * max_zt[l] + delta_e * max_zt[l] + delta_z * max_e[l]) * inv[l].abs()
+        });
+        lanes(|l| {
+            let inside = (e_min[l] >= 0.0) | (e_max[l] <= 0.0);
+            if inside & (det[l] != 0.0) & (t[l] > delta_t[l]) & (t[l] <= t_max) {
+                t[l]
             } else {
                 MISS
             }
         })
+    }
+
+    /// A block corner translated to the ray origin, permuted and sheared. The origin is
+    /// `o + r` (`o` in `f32`, `r` what its rounding left out): subtracting `o`, then `r`,
+    /// gives the translated corner within two roundings of the exact one, so a spawned ray
+    /// starts where the `f64` origin says, not where `f32` would put it.
+    #[inline(always)]
+    fn transform(&self, c: &[[f32; LANES]; 3]) -> ([f32; LANES], [f32; LANES], [f32; LANES]) {
+        let [kx, ky, kz] = self.k;
+        let [sx, sy, _] = self.s;
+        let [ox, oy, oz] = self.o;
+        let [rx, ry, rz] = self.r;
+        let (cx, cy, cz) = (&c[kx], &c[ky], &c[kz]);
+        let z = lanes(|l| (cz[l] - oz) - rz);
+        let x = lanes(|l| (cx[l] - ox) - rx);
+        let y = lanes(|l| (cy[l] - oy) - ry);
+        (lanes(|l| x[l] + sx * z[l]), lanes(|l| y[l] + sy * z[l]), z)
+    }
+}
+
+/// Four lanes `f(0) … f(3)`, written out so that LLVM's straight-line vectoriser sees
+/// four identical operations.
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f32) -> [f32; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// [`lanes`] for conditions.
+#[inline(always)]
+fn lanes_bool(f: impl Fn(usize) -> bool) -> [bool; LANES] {
+    [f(0), f(1), f(2), f(3)]
+}
+
+/// Bit `l` set when lane `l` of `d` (entry or hit distances) is not a miss.
+#[inline(always)]
+fn entered(d: &[f32; LANES]) -> u32 {
+    u32::from(d[0] != MISS) | u32::from(d[1] != MISS) << 1 | u32::from(d[2] != MISS) << 2 | u32::from(d[3] != MISS) << 3
+}
+
+/// The lane-wise minimum (a select, which SSE2 does four at a time).
+#[inline(always)]
+fn min(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
     }
 }
 
@@ -425,37 +475,55 @@ impl Wide {
     /// The nearest hit with `0 < t ≤ t_max`: `(t, original index)`; ties go to the lower
     /// index.
     pub fn closest(&self, ray: &WideRay, t_max: f64) -> Option<(f32, u32)> {
+        if self.root == EMPTY {
+            return None;
+        }
         let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
         let mut at = self.root;
         loop {
-            if at & LEAF != 0 && at != EMPTY {
+            if at & LEAF != 0 {
                 let b = &self.blocks[(at & !LEAF) as usize];
                 keep_nearest(&ray.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
                 box_limit = prune_limit(best_t);
-            } else if at != EMPTY {
+            } else {
                 let n = &self.nodes[at as usize];
                 let d = ray.enter(n, box_limit);
-                let mut hits = [(0.0f32, 0u32); LANES];
-                let mut count = 0;
-                for l in 0..LANES {
-                    if d[l] != MISS {
-                        hits[count] = (d[l], n.child[l]);
-                        count += 1;
+                let mut mask = entered(&d);
+                if mask != 0 {
+                    // Nearest child first; the common cases (one or two entered) by hand.
+                    let l0 = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    if mask == 0 {
+                        at = n.child[l0];
+                        continue;
                     }
-                }
-                if count > 0 {
-                    let hits = &mut hits[..count];
-                    // Insertion sort of at most four: nearest first.
-                    for i in 1..hits.len() {
-                        let mut j = i;
+                    let l1 = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let (mut a, mut b) = ((d[l0], n.child[l0]), (d[l1], n.child[l1]));
+                    if b.0 < a.0 {
+                        std::mem::swap(&mut a, &mut b);
+                    }
+                    if mask == 0 {
+                        stack.push(b);
+                        at = a.1;
+                        continue;
+                    }
+                    let mut hits = [a, b, (0.0, 0), (0.0, 0)];
+                    let mut count = 2;
+                    while mask != 0 {
+                        let l = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let mut j = count;
+                        hits[j] = (d[l], n.child[l]);
                         while j > 0 && hits[j].0 < hits[j - 1].0 {
                             hits.swap(j, j - 1);
                             j -= 1;
                         }
+                        count += 1;
                     }
-                    for &h in hits[1..].iter().rev() {
+                    for &h in hits[1..count].iter().rev() {
                         stack.push(h);
                     }
                     at = hits[0].1;
@@ -482,28 +550,26 @@ impl Wide {
         let below = inclusive_limit(t_max);
         let limit = if f64::from(below) == t_max { below.next_down() } else { below };
         let box_limit = prune_limit(limit);
+        if self.root == EMPTY {
+            return false;
+        }
         let mut stack = Stack::new();
         let mut at = self.root;
         loop {
-            if at & LEAF != 0 && at != EMPTY {
-                let t = ray.hit(&self.blocks[(at & !LEAF) as usize], limit);
-                if t.iter().any(|&t| t != MISS) {
+            if at & LEAF != 0 {
+                if entered(&ray.hit(&self.blocks[(at & !LEAF) as usize], limit)) != 0 {
                     return true;
                 }
-            } else if at != EMPTY {
+            } else {
                 let n = &self.nodes[at as usize];
-                let d = ray.enter(n, box_limit);
-                let mut next = EMPTY;
-                for l in 0..LANES {
-                    if d[l] != MISS {
-                        if next != EMPTY {
-                            stack.push((0.0, next));
-                        }
-                        next = n.child[l];
+                let mut mask = entered(&ray.enter(n, box_limit));
+                if mask != 0 {
+                    at = n.child[mask.trailing_zeros() as usize];
+                    mask &= mask - 1;
+                    while mask != 0 {
+                        stack.push((0.0, n.child[mask.trailing_zeros() as usize]));
+                        mask &= mask - 1;
                     }
-                }
-                if next != EMPTY {
-                    at = next;
                     continue;
                 }
             }
@@ -546,7 +612,7 @@ fn keep_nearest(t: &[f32; LANES], id: &[u32; LANES], best_t: &mut f32, best_id: 
 /// The traversal stack: a fixed array, spilling to the heap only for trees deeper than
 /// any SAH tree of a sane mesh.
 struct Stack {
-    fixed: [(f32, u32); 96],
+    fixed: [(f32, u32); 48],
     len: usize,
     spill: Vec<(f32, u32)>,
 }
@@ -554,7 +620,7 @@ struct Stack {
 impl Stack {
     #[inline(always)]
     fn new() -> Stack {
-        Stack { fixed: [(0.0, 0); 96], len: 0, spill: Vec::new() }
+        Stack { fixed: [(0.0, 0); 48], len: 0, spill: Vec::new() }
     }
 
     #[inline(always)]
