@@ -29,7 +29,7 @@
 //! threads.
 //!
 //! **Slab test** (Ize, "Robust BVH Ray Traversal", JCGT 2013), in `f32` but conservative
-//! for the `f64` ray: the origin is bracketed by the `f32` values below and above it, the
+//! for the `f64` ray: the origin is bracketed by the `f32` neighbours of its rounding, the
 //! near plane uses the bracket end that makes the distance smaller and the far plane the
 //! other, and exit distances are scaled by [`ROBUST`]. A zero direction component gives an
 //! infinite inverse; an origin on the slab plane gives `0·∞ = NaN`, which the lane-wise
@@ -162,30 +162,27 @@ pub struct WideRay {
 impl WideRay {
     /// `ray` in the frame centred at `centre`; `None` for a ray that is not valid or
     /// whose origin is beyond `f32` range in that frame (such a ray is a miss).
+    #[inline(always)]
     pub fn new(ray: &Ray, centre: DVec3) -> Option<WideRay> {
         if !ray.is_valid() {
             return None;
         }
+        // `origin − centre` is rounded in f64 (2⁻⁵³ relative, far inside every f32 margin).
         let o = ray.origin - centre;
         if o.abs().max_element() >= f64::from(f32::MAX) / 2.0 {
             return None;
         }
-        // The rounding error of `origin − centre` (Knuth's TwoSum): the exact value lies
-        // between `o` and its neighbour on the side of the error.
-        let err = DVec3::from_array(std::array::from_fn(|a| {
-            let (x, y, s) = (ray.origin[a], -centre[a], o[a]);
-            let yy = s - x;
-            (x - (s - yy)) + (y - yy)
-        }));
         let d = ray.dir;
+        let inv64 = DVec3::ONE / d;
+        let o32 = o.as_vec3().to_array();
         let mut near_o = [0.0; 3];
         let mut far_o = [0.0; 3];
         let mut inv = [0.0; 3];
         let mut near = [0; 3];
         for a in 0..3 {
-            let lo = f32_down(if err[a] < 0.0 { o[a].next_down() } else { o[a] });
-            let hi = f32_up(if err[a] > 0.0 { o[a].next_up() } else { o[a] });
-            inv[a] = (1.0 / d[a]) as f32;
+            // The f32 neighbours of the rounded origin bracket the exact one.
+            let (lo, hi) = (-next_up(-o32[a]), next_up(o32[a]));
+            inv[a] = inv64[a] as f32;
             near[a] = usize::from(inv[a].is_sign_negative());
             (near_o[a], far_o[a]) = if near[a] == 1 { (lo, hi) } else { (hi, lo) };
         }
@@ -205,10 +202,10 @@ impl WideRay {
             inv,
             near,
             inv_far: inv.map(|i| i * ROBUST),
-            o: [o[kx] as f32, o[ky] as f32, o[kz] as f32],
-            r: [kx, ky, kz].map(|k| ((o[k] - f64::from(o[k] as f32)) + err[k]) as f32),
+            o: [o32[kx], o32[ky], o32[kz]],
+            r: [(o[kx] - f64::from(o32[kx])) as f32, (o[ky] - f64::from(o32[ky])) as f32, (o[kz] - f64::from(o32[kz])) as f32],
             k: [kx, ky, kz],
-            s: [(-d[kx] / d[kz]) as f32, (-d[ky] / d[kz]) as f32, (1.0 / d[kz]) as f32],
+            s: [(-d[kx] * inv64[kz]) as f32, (-d[ky] * inv64[kz]) as f32, inv64[kz] as f32],
         })
     }
 
@@ -293,11 +290,15 @@ impl WideRay {
     /// starts where the `f64` origin says, not where `f32` would put it.
     #[inline(always)]
     fn transform(&self, c: &[[f32; LANES]; 3]) -> ([f32; LANES], [f32; LANES], [f32; LANES]) {
-        let [kx, ky, kz] = self.k;
         let [sx, sy, _] = self.s;
         let [ox, oy, oz] = self.o;
         let [rx, ry, rz] = self.r;
-        let (cx, cy, cz) = (&c[kx], &c[ky], &c[kz]);
+        // The permutation written out (the same branch for every block of a ray).
+        let (cx, cy, cz) = match self.k[2] {
+            0 => (&c[1], &c[2], &c[0]),
+            1 => (&c[2], &c[0], &c[1]),
+            _ => (&c[0], &c[1], &c[2]),
+        };
         let z = lanes(|l| (cz[l] - oz) - rz);
         let x = lanes(|l| (cx[l] - ox) - rx);
         let y = lanes(|l| (cy[l] - oy) - ry);
@@ -351,21 +352,20 @@ fn exact_edge(a: f32, b: f32, c: f32, d: f32) -> f32 {
     (f64::from(a) * f64::from(b) - f64::from(c) * f64::from(d)) as f32
 }
 
+/// The next `f32` above a finite `x` (for `±0`, the smallest positive one), without the
+/// branches of `f32::next_up`, which a ray's setup would pay six times.
+#[inline(always)]
+fn next_up(x: f32) -> f32 {
+    let x = x + 0.0; // −0 becomes +0
+    let b = x.to_bits();
+    f32::from_bits(if x >= 0.0 { b + 1 } else { b - 1 })
+}
+
 /// The largest `f32` not above `x`.
-pub fn f32_down(x: f64) -> f32 {
+fn f32_down(x: f64) -> f32 {
     let f = x as f32;
     if f64::from(f) > x {
         f.next_down()
-    } else {
-        f
-    }
-}
-
-/// The smallest `f32` not below `x`.
-pub fn f32_up(x: f64) -> f32 {
-    let f = x as f32;
-    if f64::from(f) < x {
-        f.next_up()
     } else {
         f
     }
@@ -609,22 +609,23 @@ fn keep_nearest(t: &[f32; LANES], id: &[u32; LANES], best_t: &mut f32, best_id: 
     }
 }
 
-/// The traversal stack: a fixed array, spilling to the heap only for trees deeper than
-/// any SAH tree of a sane mesh.
+/// The traversal stack of `(entry distance, child)` packed in `u64`s: a small fixed array
+/// (cheap to clear: one ray's traversal rarely holds more), spilling to the heap beyond it.
 struct Stack {
-    fixed: [(f32, u32); 48],
+    fixed: [u64; 16],
     len: usize,
-    spill: Vec<(f32, u32)>,
+    spill: Vec<u64>,
 }
 
 impl Stack {
     #[inline(always)]
     fn new() -> Stack {
-        Stack { fixed: [(0.0, 0); 48], len: 0, spill: Vec::new() }
+        Stack { fixed: [0; 16], len: 0, spill: Vec::new() }
     }
 
     #[inline(always)]
-    fn push(&mut self, e: (f32, u32)) {
+    fn push(&mut self, (d, c): (f32, u32)) {
+        let e = (u64::from(d.to_bits()) << 32) | u64::from(c);
         if self.len < self.fixed.len() {
             self.fixed[self.len] = e;
             self.len += 1;
@@ -635,14 +636,15 @@ impl Stack {
 
     #[inline(always)]
     fn pop(&mut self) -> Option<(f32, u32)> {
-        if let Some(e) = self.spill.pop() {
-            return Some(e);
-        }
-        if self.len == 0 {
-            return None;
-        }
-        self.len -= 1;
-        Some(self.fixed[self.len])
+        let e = match self.spill.pop() {
+            Some(e) => e,
+            None if self.len == 0 => return None,
+            None => {
+                self.len -= 1;
+                self.fixed[self.len]
+            }
+        };
+        Some((f32::from_bits((e >> 32) as u32), e as u32))
     }
 }
 
@@ -827,8 +829,10 @@ mod tests {
         let mut n = Node::EMPTY;
         n.set(0, &Bounds { lo: [0.0, 0.0, 0.0], hi: [1.0, 1.0, 0.0] }, LEAF);
         let enter = |o: DVec3| WideRay::new(&Ray::new(o, DVec3::X), DVec3::ZERO).map(|r| r.enter(&n, f32::MAX)[0]);
-        assert_eq!(enter(DVec3::new(-1.0, 0.5, 0.0)), Some(1.0));
-        assert_eq!(enter(DVec3::new(-1.0, 0.0, 0.0)), Some(1.0));
+        // The origin is bracketed by its f32 neighbours: the entry is at most one ULP early.
+        let near_one = |t: Option<f32>| t.is_some_and(|t| (1.0 - 2.0 * f32::EPSILON..=1.0).contains(&t));
+        assert!(near_one(enter(DVec3::new(-1.0, 0.5, 0.0))));
+        assert!(near_one(enter(DVec3::new(-1.0, 0.0, 0.0))));
         assert_eq!(enter(DVec3::new(-1.0, 0.5, 1e-30)), Some(MISS));
     }
 }
