@@ -19,7 +19,7 @@
 //!   stands (a mesh moved 10⁵ from the origin loses nothing). The mesh's own positions are
 //!   these same numbers (`c + local`), so the `f32` triangles are exactly the mesh.
 //!
-//! **Build.** Binned SAH (16 bins, Wald 2007) with the cost counted in blocks
+//! **Build.** Binned SAH (16 bins on each of the three axes, Wald 2007) with the cost counted in blocks
 //! (`⌈n/4⌉`, as Embree does), and every split rounded to a multiple of four triangles
 //! (the chosen plane moves by at most two triangles): every leaf but the last is then a
 //! full block, which keeps memory at about 40 bytes a triangle for the blocks. A node is
@@ -736,15 +736,9 @@ fn split2(refs: &mut [Ref]) -> usize {
         cb.add(&r.c, &r.c);
     }
     let extent: [f32; 3] = std::array::from_fn(|a| cb.hi[a] - cb.lo[a]);
-    let axis = if extent[0] >= extent[1] && extent[0] >= extent[2] {
-        0
-    } else if extent[1] >= extent[2] {
-        1
-    } else {
-        2
-    };
-    let mut left = n / 2;
-    if extent[axis] > 0.0 {
+    // (cost, axis, triangles left of the plane); without any spread, halve along x.
+    let mut best = (f64::INFINITY, 0, n / 2);
+    for axis in (0..3).filter(|&a| extent[a] > 0.0) {
         let scale = BINS as f32 / extent[axis];
         let mut counts = [0usize; BINS];
         let mut boxes = [Bounds::EMPTY; BINS];
@@ -764,7 +758,6 @@ fn split2(refs: &mut [Ref]) -> usize {
             right_count[i] = cnt;
         }
         let (mut acc, mut cnt) = (Bounds::EMPTY, 0);
-        let mut best = f64::INFINITY;
         for i in 0..BINS - 1 {
             acc.add(&boxes[i].lo, &boxes[i].hi);
             cnt += counts[i];
@@ -772,12 +765,12 @@ fn split2(refs: &mut [Ref]) -> usize {
                 continue;
             }
             let cost = acc.half_area() * blocks(cnt) + right_cost[i + 1];
-            if cost < best {
-                best = cost;
-                left = cnt;
+            if cost < best.0 {
+                best = (cost, axis, cnt);
             }
         }
     }
+    let (_, axis, left) = best;
     // Round to whole blocks, keeping at least one triangle on the right.
     let k = ((left + LANES / 2) / LANES * LANES).clamp(LANES, (n - 1) / LANES * LANES);
     refs.select_nth_unstable_by(k, |a, b| a.c[axis].total_cmp(&b.c[axis]).then(a.index.cmp(&b.index)));
