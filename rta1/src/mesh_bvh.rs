@@ -255,13 +255,18 @@ impl WideRay {
                 }
             }
         }
+        // Inside: no edge function of either sign against the others. Most blocks a ray
+        // reaches have no triangle it passes through; they stop here.
+        let e_min = lanes(|l| min(min(e0[l], e1[l]), e2[l]));
+        let e_max = lanes(|l| max(max(e0[l], e1[l]), e2[l]));
+        let inside = lanes_bool(|l| (e_min[l] >= 0.0) | (e_max[l] <= 0.0));
+        if !(inside[0] | inside[1] | inside[2] | inside[3]) {
+            return [MISS; LANES];
+        }
         let (az, bz, cz) = (lanes(|l| sz * az[l]), lanes(|l| sz * bz[l]), lanes(|l| sz * cz[l]));
         let det = lanes(|l| e0[l] + e1[l] + e2[l]);
         let inv = lanes(|l| 1.0 / det[l]);
         let t = lanes(|l| (e0[l] * az[l] + e1[l] * bz[l] + e2[l] * cz[l]) * inv[l]);
-        // Inside: no edge function of either sign against the others.
-        let e_min = lanes(|l| min(min(e0[l], e1[l]), e2[l]));
-        let e_max = lanes(|l| max(max(e0[l], e1[l]), e2[l]));
         // pbrt-v4's bound on the rounding error of t.
         let max_zt = lanes(|l| max(max(az[l].abs(), bz[l].abs()), cz[l].abs()));
         let max_xt = lanes(|l| max(max(ax[l].abs(), bx[l].abs()), cx[l].abs()));
@@ -275,8 +280,7 @@ impl WideRay {
             3.0 * (gamma(4) * max_e[l] * max_zt[l] + delta_e * max_zt[l] + delta_z * max_e[l]) * inv[l].abs()
         });
         lanes(|l| {
-            let inside = (e_min[l] >= 0.0) | (e_max[l] <= 0.0);
-            if inside & (det[l] != 0.0) & (t[l] > delta_t[l]) & (t[l] <= t_max) {
+            if inside[l] & (det[l] != 0.0) & (t[l] > delta_t[l]) & (t[l] <= t_max) {
                 t[l]
             } else {
                 MISS
