@@ -168,34 +168,29 @@ impl WideRay {
             return None;
         }
         // `origin − centre` is rounded in f64 (2⁻⁵³ relative, far inside every f32 margin).
-        let o = ray.origin - centre;
-        if o.abs().max_element() >= f64::from(f32::MAX) / 2.0 {
+        let o = (ray.origin - centre).to_array();
+        if o[0].abs().max(o[1].abs()).max(o[2].abs()) >= f64::from(f32::MAX) / 2.0 {
             return None;
         }
-        let d = ray.dir;
-        let inv64 = DVec3::ONE / d;
-        let o32 = o.as_vec3().to_array();
-        let mut near_o = [0.0; 3];
-        let mut far_o = [0.0; 3];
-        let mut inv = [0.0; 3];
-        let mut near = [0; 3];
-        for a in 0..3 {
-            // The f32 neighbours of the rounded origin bracket the exact one.
-            let (lo, hi) = (-next_up(-o32[a]), next_up(o32[a]));
-            inv[a] = inv64[a] as f32;
-            near[a] = usize::from(inv[a].is_sign_negative());
-            (near_o[a], far_o[a]) = if near[a] == 1 { (lo, hi) } else { (hi, lo) };
-        }
-        let ad = d.abs();
-        let kz = if ad.x > ad.y && ad.x > ad.z {
+        let d = ray.dir.to_array();
+        let inv64 = [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]];
+        let o32 = [o[0] as f32, o[1] as f32, o[2] as f32];
+        let inv = [inv64[0] as f32, inv64[1] as f32, inv64[2] as f32];
+        let near = [0, 1, 2].map(|a| usize::from(inv[a].is_sign_negative()));
+        // The f32 neighbours of the rounded origin bracket the exact one.
+        let (lo, hi) = (o32.map(|x| -next_up(-x)), o32.map(next_up));
+        let near_o = [0, 1, 2].map(|a| if near[a] == 1 { lo[a] } else { hi[a] });
+        let far_o = [0, 1, 2].map(|a| if near[a] == 1 { hi[a] } else { lo[a] });
+        let ad = [d[0].abs(), d[1].abs(), d[2].abs()];
+        let kz = if ad[0] > ad[1] && ad[0] > ad[2] {
             0
-        } else if ad.y > ad.z {
+        } else if ad[1] > ad[2] {
             1
         } else {
             2
         };
-        let kx = (kz + 1) % 3;
-        let ky = (kx + 1) % 3;
+        let k = [[1, 2, 0], [2, 0, 1], [0, 1, 2]][kz];
+        let [kx, ky, kz] = k;
         Some(WideRay {
             near_o,
             far_o,
@@ -204,7 +199,7 @@ impl WideRay {
             inv_far: inv.map(|i| i * ROBUST),
             o: [o32[kx], o32[ky], o32[kz]],
             r: [(o[kx] - f64::from(o32[kx])) as f32, (o[ky] - f64::from(o32[ky])) as f32, (o[kz] - f64::from(o32[kz])) as f32],
-            k: [kx, ky, kz],
+            k,
             s: [(-d[kx] * inv64[kz]) as f32, (-d[ky] * inv64[kz]) as f32, inv64[kz] as f32],
         })
     }
