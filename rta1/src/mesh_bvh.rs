@@ -126,8 +126,8 @@ impl Block {
         for (l, i) in ids.into_iter().take(LANES).enumerate() {
             b.id[l] = i;
             for (k, &vi) in triangles[i as usize].iter().enumerate() {
-                for a in 0..3 {
-                    b.v[k][a][l] = local[vi as usize][a];
+                for (a, &x) in local[vi as usize].iter().enumerate() {
+                    b.v[k][a][l] = x;
                 }
             }
         }
