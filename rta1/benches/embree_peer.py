@@ -6,8 +6,13 @@ Usage:  cargo bench -p rta1 --bench bvh   (writes $TMPDIR/rta-bench/*.bin)
         pip install embreex numpy && python3 rta1/benches/embree_peer.py
 
 Notes on fairness, stated in the output:
-- Embree stores vertices and rays in f32; rta in f64. Hits are compared (hit/miss and
-  triangle) and the disagreements counted: they are rays within f32 rounding of an edge.
+- Both trace f32 triangles: Embree's vertices are the f64 ones rounded to f32, rta's are
+  rounded to f32 about the mesh's centre (so they differ by f32 rounding). Hits are
+  compared (hit/miss and triangle) and the disagreements counted: they are rays within
+  f32 rounding of an edge.
+- Embree picks its ISA at run time (SSE2 to AVX-512; on an AVX2/AVX-512 CPU it builds
+  8-wide BVHs and tests 8 triangles at once); rta is portable code for baseline x86-64
+  (SSE2, 4 lanes). The CPU's flags are printed.
 - `EmbreeScene.run` loops over the rays in C, calling rtcIntersect1 once per ray on one
   thread; the whole batch is one Python call. Its binding overhead is measured as the
   time of a call with one ray (a fixed cost per call) and the time to convert the
@@ -54,6 +59,12 @@ def main():
     if not os.path.isdir(DIR):
         sys.exit(f"{DIR} not found: run `cargo bench -p rta1 --bench bvh` first")
     print(f"Embree (embreex) peer, {REPS} repetitions; median [min - max]")
+    print("Embree: EmbreeScene.run = a C loop calling rtcIntersect1 once per ray, one thread; ISA chosen by Embree at run time")
+    try:
+        flags = next(l for l in open("/proc/cpuinfo") if l.startswith("flags")).split()
+        print("CPU SIMD flags:", " ".join(f for f in ["sse2", "sse4_2", "avx", "avx2", "avx512f"] if f in flags))
+    except (OSError, StopIteration):
+        pass
     for k, name in [(1, "bunny subdivided"), (2, "procedural height field")]:
         mp = os.path.join(DIR, f"mesh-{k}.bin")
         if not os.path.exists(mp):

@@ -3,9 +3,9 @@
 //!
 //! The thesis's scene database is a list walked once per ray (§4.3: "for every
 //! primitive, intersect, keep the nearest"). That is linear in the number of
-//! primitives; a million triangles need a tree of boxes. The same [`Bvh`] serves two
-//! levels: one over the triangles of each mesh ([`crate::mesh::Mesh`]), and one over the
-//! scene's bounded objects (spheres, ellipsoids, meshes) in [`crate::scene`]. Infinite
+//! primitives; many objects need a tree of boxes. This [`Bvh`] is the tree over the
+//! scene's bounded objects (spheres, ellipsoids, meshes) in [`crate::scene`]; the
+//! triangles of each mesh have a 4-wide tree made for them, [`crate::mesh_bvh`]. Infinite
 //! primitives (the thesis cylinder, the floor) have no box and stay outside it.
 //!
 //! **Build** (Wald, "On fast construction of SAH-based BVHs", 2007): at each node the
