@@ -140,7 +140,9 @@ impl Mesh {
     }
 
     /// The nearest triangle hit with `0 < t ≤ t_max`: `(t, triangle)`; ties go to the
-    /// lower triangle index.
+    /// lower triangle index. `t` is the `f32` distance of the block test (relative error
+    /// about 10⁻⁷; [`Mesh::hit_triangle`] gives the `f64` weights). A ray starting beyond
+    /// `f32` range from the mesh's centre (about 10³⁷ away) misses.
     pub fn closest(&self, ray: &Ray, t_max: f64) -> Option<(f64, u32)> {
         let r = WideRay::new(ray, self.centre)?;
         self.wide.closest(&r, t_max).map(|(t, i)| (f64::from(t), i))

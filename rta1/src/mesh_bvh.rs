@@ -160,25 +160,27 @@ pub struct WideRay {
 }
 
 impl WideRay {
-    /// `ray` in the frame centred at `centre`; `None` for a ray that is not valid or
-    /// whose origin is beyond `f32` range in that frame (such a ray is a miss).
+    /// `ray` in the frame centred at `centre`; `None` for a ray that is not
+    /// [valid](Ray::is_valid) or whose origin is beyond `f32` range in that frame (the sum
+    /// of its coordinates' magnitudes at least `f32::MAX / 4`): such a ray is a miss.
     #[inline(always)]
     pub fn new(ray: &Ray, centre: DVec3) -> Option<WideRay> {
-        if !ray.is_valid() {
-            return None;
-        }
         // `origin − centre` is rounded in f64 (2⁻⁵³ relative, far inside every f32 margin).
         let o = (ray.origin - centre).to_array();
-        if o[0].abs().max(o[1].abs()).max(o[2].abs()) >= f64::from(f32::MAX) / 2.0 {
+        let d = ray.dir.to_array();
+        // One test for every ray that cannot be traced (sums propagate NaN and ∞): a
+        // non-finite coordinate, a zero direction, an origin beyond f32 range.
+        let (so, sd) = (o[0].abs() + o[1].abs() + o[2].abs(), d[0].abs() + d[1].abs() + d[2].abs());
+        if !(so < f64::from(f32::MAX) / 4.0 && sd > 0.0 && sd < f64::INFINITY) {
             return None;
         }
-        let d = ray.dir.to_array();
         let inv64 = [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]];
         let o32 = [o[0] as f32, o[1] as f32, o[2] as f32];
         let inv = [inv64[0] as f32, inv64[1] as f32, inv64[2] as f32];
         let near = [0, 1, 2].map(|a| usize::from(inv[a].is_sign_negative()));
         // The f32 neighbours of the rounded origin bracket the exact one.
-        let (lo, hi) = (o32.map(|x| -next_up(-x)), o32.map(next_up));
+        let o4 = [o32[0], o32[1], o32[2], 0.0];
+        let (lo, hi) = (lanes(|l| -next_up(-o4[l])), lanes(|l| next_up(o4[l])));
         let near_o = [0, 1, 2].map(|a| if near[a] == 1 { lo[a] } else { hi[a] });
         let far_o = [0, 1, 2].map(|a| if near[a] == 1 { hi[a] } else { lo[a] });
         let ad = [d[0].abs(), d[1].abs(), d[2].abs()];
