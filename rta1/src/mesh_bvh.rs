@@ -236,6 +236,18 @@ impl WideRay {
         let mut e0 = lanes(|l| bx[l] * cy[l] - by[l] * cx[l]);
         let mut e1 = lanes(|l| cx[l] * ay[l] - cy[l] * ax[l]);
         let mut e2 = lanes(|l| ax[l] * by[l] - ay[l] * bx[l]);
+        // Inside: no edge function of either sign against the others. Most blocks a ray
+        // reaches have no triangle it passes through; they stop here. (A zero counts as
+        // both signs, so fixing zeros below can only move a lane out, never in.)
+        let inside_of = |e0: &[f32; LANES], e1: &[f32; LANES], e2: &[f32; LANES]| {
+            let e_min = lanes(|l| min(min(e0[l], e1[l]), e2[l]));
+            let e_max = lanes(|l| max(max(e0[l], e1[l]), e2[l]));
+            lanes_bool(|l| (e_min[l] >= 0.0) | (e_max[l] <= 0.0))
+        };
+        let mut inside = inside_of(&e0, &e1, &e2);
+        if !(inside[0] | inside[1] | inside[2] | inside[3]) {
+            return [MISS; LANES];
+        }
         let zero = lanes_bool(|l| (e0[l] == 0.0) | (e1[l] == 0.0) | (e2[l] == 0.0));
         if zero[0] | zero[1] | zero[2] | zero[3] {
             // Only the zero ones: an edge's value must depend on that edge alone, so that
@@ -251,14 +263,7 @@ impl WideRay {
                     e2[l] = exact_edge(ax[l], by[l], ay[l], bx[l]);
                 }
             }
-        }
-        // Inside: no edge function of either sign against the others. Most blocks a ray
-        // reaches have no triangle it passes through; they stop here.
-        let e_min = lanes(|l| min(min(e0[l], e1[l]), e2[l]));
-        let e_max = lanes(|l| max(max(e0[l], e1[l]), e2[l]));
-        let inside = lanes_bool(|l| (e_min[l] >= 0.0) | (e_max[l] <= 0.0));
-        if !(inside[0] | inside[1] | inside[2] | inside[3]) {
-            return [MISS; LANES];
+            inside = inside_of(&e0, &e1, &e2);
         }
         let (az, bz, cz) = (lanes(|l| sz * az[l]), lanes(|l| sz * bz[l]), lanes(|l| sz * cz[l]));
         let det = lanes(|l| e0[l] + e1[l] + e2[l]);
