@@ -15,7 +15,7 @@
 //!   their original indices. A leaf test reads one contiguous block, with no index
 //!   buffer in between.
 //! - **Geometry frame**: corners are stored relative to the mesh's centre `c`
-//!   ([`Wide::centre`]), so `f32` keeps the precision of the mesh's size wherever the mesh
+//!   ([`Mesh`](crate::mesh::Mesh) keeps it), so `f32` keeps the precision of the mesh's size wherever the mesh
 //!   stands (a mesh moved 10⁵ from the origin loses nothing). The mesh's own positions are
 //!   these same numbers (`c + local`), so the `f32` triangles are exactly the mesh.
 //!
@@ -226,7 +226,7 @@ impl WideRay {
     }
 
     /// The watertight test against the four triangles of `b`: per lane the hit distance
-    /// with `δt < t ≤ t_max`, or [`MISS`].
+    /// with `δt < t ≤ t_max`, or `+∞` for a miss.
     #[inline(always)]
     pub fn hit(&self, b: &Block, t_max: f32) -> [f32; LANES] {
         let sz = self.s[2];
