@@ -9,7 +9,9 @@
 //!
 //! Scenes: `glass` (a glass sphere, index 1.5), `rough` (two rough conductors, GGX
 //! α = 0.15 and 0.35), `ellipsoid` (ellipsoids, which the twin gives Mitsuba as
-//! triangle meshes, and a cylinder). Every scene has a checker floor, one spherical
+//! triangle meshes, and a cylinder), `mesh` (the Stanford bunny of `tests/data/bunny.obj`,
+//! 3674 triangles, smooth-shaded diffuse clay, read by rta's OBJ loader and written to
+//! Mitsuba as a PLY, beside a rough-conductor sphere). Every scene has a checker floor, one spherical
 //! lamp out of view and a uniform sky; the camera looks down so that the horizon (where
 //! Mitsuba's finite floor would end) is out of view.
 
@@ -32,6 +34,23 @@ fn sphere(c: [f64; 3], r: f64) -> Primitive {
     Primitive::Sphere(Sphere { centre: DVec3::from_array(c), radius: r })
 }
 
+/// The bunny, turned z-up, scaled to 2.2 units across and set on the floor at `at`;
+/// diffuse clay. `None` when the file cannot be read.
+fn bunny(scene: &mut Scene, at: DVec3) -> Option<()> {
+    use rta::scene::{import, obj};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/bunny.obj");
+    let mut imported = obj::load(&path).ok()?;
+    imported.transform(&import::y_up_to_z_up());
+    let (lo, hi) = imported.bounds()?;
+    let s = 2.2 / (hi - lo).max_element();
+    let centre = 0.5 * (lo + hi);
+    imported.transform(&(glam::DMat4::from_translation(at) * glam::DMat4::from_scale(DVec3::splat(s)) * glam::DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z))));
+    for p in &mut imported.parts {
+        p.material = Material { colour: DVec3::new(0.8, 0.55, 0.4), surface: Surface::Diffuse, params: Params::default() };
+    }
+    (imported.add_to(scene) > 0).then_some(())
+}
+
 fn base(objects: Vec<Object>) -> Scene {
     Scene {
         camera: Camera::thesis(DVec3::new(0.0, -5.0, 3.5), DVec3::new(0.0, 1.0, -0.6), 1.2),
@@ -45,6 +64,10 @@ fn base(objects: Vec<Object>) -> Scene {
 
 /// The cross-check scenes by name.
 fn scenes() -> Vec<(&'static str, Scene)> {
+    let mut mesh = base(vec![object(sphere([1.7, 1.4, 0.6], 0.6), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.2)]);
+    if bunny(&mut mesh, DVec3::new(-0.4, 0.3, 0.0)).is_none() {
+        eprintln!("twins: cannot read tests/data/bunny.obj; the mesh scene has no bunny");
+    }
     vec![
         (
             "glass",
@@ -69,6 +92,7 @@ fn scenes() -> Vec<(&'static str, Scene)> {
                 object(Primitive::Cylinder(Cylinder { centre: DVec3::new(0.3, 2.8, 0.0), radius: 0.4 }), DVec3::new(0.85, 0.6, 0.3), Surface::Diffuse, 0.0),
             ]),
         ),
+        ("mesh", mesh),
     ]
 }
 

@@ -45,7 +45,8 @@ pub enum Sampling {
 pub struct PathSampler {
     kind: Sampling,
     seed: u64,
-    index: u32,
+    /// The sample number, bit-reversed (the form in which it is scrambled).
+    reversed_index: u32,
     dim: u32,
     rng: Rng,
 }
@@ -55,7 +56,7 @@ impl PathSampler {
     pub fn new(kind: Sampling, seed: u64, pixel: u64) -> PathSampler {
         // A different stream from the pixel-position generator of the same pixel.
         let rng = Rng::for_pixel(seed ^ 0xD1B5_4A32_D192_ED03, pixel);
-        PathSampler { kind, seed: mix64(seed, pixel), index: 0, dim: 0, rng }
+        PathSampler { kind, seed: mix64(seed, pixel), reversed_index: 0, dim: 0, rng }
     }
 
     /// The kind of samples drawn.
@@ -65,7 +66,7 @@ impl PathSampler {
 
     /// Starts sample number `k` of the pixel: dimensions count from 0 again.
     pub fn start(&mut self, k: u32) {
-        self.index = k;
+        self.reversed_index = k.reverse_bits();
         self.dim = 0;
     }
 
@@ -81,11 +82,16 @@ impl PathSampler {
         match self.kind {
             Sampling::Independent => (self.rng.next_f64(), self.rng.next_f64()),
             Sampling::Sobol => {
+                // Burley's shuffled, scrambled pair, x = owen(sobol0(idx)) and
+                // y = owen(sobol1(idx)) with idx = owen(index), computed in the
+                // bit-reversed form in which the scramble works: there sobol0 is the
+                // identity and sobol1 the Pascal transform, and the reversals between
+                // the steps cancel (the same bits as the textbook form, tested).
                 let h = mix64(self.seed, u64::from(d)) as u32;
-                let idx = owen_scramble(self.index, hash32(h ^ 0x9E37_79B9));
-                let x = owen_scramble(sobol0(idx), hash32(h ^ 0x85EB_CA6B));
-                let y = owen_scramble(sobol1(idx), hash32(h ^ 0xC2B2_AE35));
-                (to_unit(x), to_unit(y))
+                let idx = laine_karras(self.reversed_index, hash32(h ^ 0x9E37_79B9)).reverse_bits();
+                let x = laine_karras(idx, hash32(h ^ 0x85EB_CA6B));
+                let y = laine_karras(pascal(idx), hash32(h ^ 0xC2B2_AE35));
+                (to_unit(x.reverse_bits()), to_unit(y.reverse_bits()))
             }
         }
     }
@@ -151,36 +157,29 @@ pub fn cone_pdf(cos_max: f64) -> f64 {
     1.0 / (2.0 * PI * (1.0 - cos_max))
 }
 
-/// The first Sobol dimension: the van der Corput radical inverse in base 2.
-fn sobol0(i: u32) -> u32 {
-    i.reverse_bits()
+/// The second Sobol dimension (primitive polynomial x + 1) in bit-reversed form: its
+/// direction numbers are the rows of Pascal's triangle mod 2, so bit `j` of the result
+/// is the parity of the bits `k ⊇ j` of `i` (Lucas: C(k, j) is odd iff `j & k == j`), a
+/// superset transform done in five shift-and-mask steps instead of a loop over bits.
+fn pascal(i: u32) -> u32 {
+    let mut a = i;
+    a ^= (a >> 1) & 0x5555_5555;
+    a ^= (a >> 2) & 0x3333_3333;
+    a ^= (a >> 4) & 0x0F0F_0F0F;
+    a ^= (a >> 8) & 0x00FF_00FF;
+    a ^= (a >> 16) & 0x0000_FFFF;
+    a
 }
 
-/// The second Sobol dimension (primitive polynomial x + 1): direction numbers
-/// `v₀ = 2³¹`, `v_{k+1} = v_k ⊕ (v_k >> 1)`.
-fn sobol1(mut i: u32) -> u32 {
-    let mut v = 1u32 << 31;
-    let mut x = 0;
-    while i != 0 {
-        if i & 1 != 0 {
-            x ^= v;
-        }
-        i >>= 1;
-        v ^= v >> 1;
-    }
-    x
-}
-
-/// Nested uniform (Owen) scrambling of a 32-bit fixed-point number with the
-/// Laine–Karras permutation, as in Burley 2020.
-fn owen_scramble(x: u32, seed: u32) -> u32 {
-    let mut v = x.reverse_bits();
+/// The Laine–Karras permutation of a bit-reversed 32-bit fixed-point number: nested
+/// uniform (Owen) scrambling of the number it is the reversal of (Burley 2020).
+fn laine_karras(mut v: u32, seed: u32) -> u32 {
     v = v.wrapping_add(seed);
     v ^= v.wrapping_mul(0x6c50_b47c);
     v ^= v.wrapping_mul(0xb82f_1e52);
     v ^= v.wrapping_mul(0xc7af_e638);
     v ^= v.wrapping_mul(0x8d22_f6e6);
-    v.reverse_bits()
+    v
 }
 
 fn to_unit(x: u32) -> f64 {
@@ -225,6 +224,47 @@ mod tests {
                 cells.sort_unstable();
                 cells.dedup();
                 assert_eq!(cells.len(), n as usize, "n {n} dim {dim}: one point per square cell");
+            }
+        }
+    }
+
+    /// The second Sobol dimension by its definition: direction numbers `v₀ = 2³¹`,
+    /// `v_{k+1} = v_k ⊕ (v_k >> 1)`, one per set bit of the index.
+    fn sobol1_by_definition(mut i: u32) -> u32 {
+        let mut v = 1u32 << 31;
+        let mut x = 0;
+        while i != 0 {
+            if i & 1 != 0 {
+                x ^= v;
+            }
+            i >>= 1;
+            v ^= v >> 1;
+        }
+        x
+    }
+
+    /// Burley's Owen scramble as written in the paper (reverse, permute, reverse).
+    fn owen_scramble(x: u32, seed: u32) -> u32 {
+        laine_karras(x.reverse_bits(), seed).reverse_bits()
+    }
+
+    #[test]
+    fn the_sampler_gives_the_bits_of_the_textbook_shuffled_scrambled_sobol_pair() {
+        let mut rng = Rng::for_pixel(5, 9);
+        let mut words: Vec<u32> = (0..4000).map(|_| (rng.next_f64() * 4_294_967_296.0) as u32).collect();
+        words.extend([0, 1, 2, 3, 255, 256, u32::MAX, 1 << 31]);
+        for &i in &words {
+            assert_eq!(pascal(i).reverse_bits(), sobol1_by_definition(i), "index {i:#x}");
+        }
+        for (pixel, k) in [(0u64, 0u32), (17, 1), (40_000, 255), (3, 1 << 20), (8, u32::MAX)] {
+            let mut s = PathSampler::new(Sampling::Sobol, 11, pixel);
+            s.start(k);
+            for d in 0..6u64 {
+                let h = mix64(mix64(11, pixel), d) as u32;
+                let idx = owen_scramble(k, hash32(h ^ 0x9E37_79B9));
+                let x = owen_scramble(idx.reverse_bits(), hash32(h ^ 0x85EB_CA6B));
+                let y = owen_scramble(sobol1_by_definition(idx), hash32(h ^ 0xC2B2_AE35));
+                assert_eq!(s.next_2d(), (to_unit(x), to_unit(y)), "pixel {pixel} sample {k} pair {d}");
             }
         }
     }

@@ -6,7 +6,8 @@
 //! |---|---|
 //! | camera (eye, direction, focal distance) | `perspective` (`thinlens` with an aperture), `lookat` with up = the camera's `v`, vertical `fov = 2 atan(1/(2 df))`, box pixel filter |
 //! | sphere | `sphere` |
-//! | ellipsoid | a triangle mesh (`obj` side file, 96 × 192 vertices with the exact normals): Mitsuba's sphere allows no non-uniform scale |
+//! | ellipsoid | a triangle mesh (`ply` side file, 96 × 192 vertices with the exact normals): Mitsuba's sphere allows no non-uniform scale |
+//! | triangle mesh | `ply` side file (binary, `f32`) with the world-space positions and triangles, and the vertex normals unless the scene's shading is flat (then `face_normals`); Gouraud shading has no Mitsuba form and is written as Phong's interpolated normals, with a warning |
 //! | cylinder (infinite along z) | `cylinder` from z = −1 to z = 10⁵ (open, like rta's) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
@@ -25,6 +26,7 @@
 
 use glam::DVec3;
 use rta1::material::Surface;
+use rta1::mesh::Shading;
 use rta1::scene::{Primitive, Scene};
 use rta2::image::{Encoding, ImageSink};
 use std::f64::consts::PI;
@@ -62,7 +64,8 @@ const ENV_WIDTH: u32 = 512;
 /// Writes the Mitsuba 3 twin of `scene`.
 pub fn write(scene: &Scene, o: &Options) -> Twin {
     let mut t = Twin::default();
-    let x = &mut t.xml;
+    let mut xml = String::new();
+    let x = &mut xml;
     let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"utf-8\"?>");
     let _ = writeln!(x, "<!-- Written by rta export --to mitsuba: the physical interpretation of the pathtrace model. -->");
     let _ = writeln!(x, "<scene version=\"3.0.0\">");
@@ -75,15 +78,21 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                 let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(s.centre), s.radius);
             }
             Primitive::Ellipsoid(e) => {
-                let name = format!("{}_ellipsoid{n}.obj", o.stem);
-                t.files.push((name.clone(), ellipsoid_obj(e.centre, e.radii).into_bytes()));
-                let _ = writeln!(x, "  <shape type=\"obj\"><string name=\"filename\" value=\"{name}\"/>{bsdf}</shape>");
+                let (p, tris, normals) = ellipsoid_mesh(e.centre, e.radii);
+                ply_shape(&mut t, x, &format!("{}_ellipsoid{n}.ply", o.stem), &p, &tris, Some(&normals), &bsdf);
+            }
+            Primitive::Mesh(m) => {
+                let Some(mesh) = scene.meshes.get(m as usize) else {
+                    t.warnings.push(format!("object {n}: mesh {m} does not exist; left out"));
+                    continue;
+                };
+                let normals = (scene.shading != Shading::Flat).then(|| mesh.normals());
+                ply_shape(&mut t, x, &format!("{}_mesh{n}.ply", o.stem), mesh.positions(), mesh.triangles(), normals, &bsdf);
             }
             Primitive::Cylinder(c) => {
                 let (p0, p1) = (DVec3::new(c.centre.x, c.centre.y, -1.0), DVec3::new(c.centre.x, c.centre.y, 1e5));
                 let _ = writeln!(x, "  <shape type=\"cylinder\"><point name=\"p0\" value=\"{}\"/><point name=\"p1\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(p0), v3(p1), c.radius);
             }
-            #[allow(unreachable_patterns)]
             _ => t.warnings.push(format!("object {n}: this primitive has no Mitsuba form yet; left out")),
         }
         if obj.velocity != DVec3::ZERO {
@@ -120,6 +129,10 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
         t.warnings.push("the ambient light is not exported (no physical counterpart; pathtrace ignores it too)".to_owned());
     }
     let _ = writeln!(x, "</scene>");
+    if scene.shading == Shading::Gouraud && scene.objects.iter().any(|o| matches!(o.shape, Primitive::Mesh(_))) {
+        t.warnings.push("Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)".to_owned());
+    }
+    t.xml = xml;
     t
 }
 
@@ -175,33 +188,74 @@ fn v3(v: DVec3) -> String {
     format!("{}, {}, {}", v.x, v.y, v.z)
 }
 
-/// A UV-sphere tessellation of the ellipsoid with its exact normals, as OBJ text.
-fn ellipsoid_obj(centre: DVec3, r: DVec3) -> String {
-    let (nt, np) = (96u32, 192u32);
-    let mut s = String::from("# ellipsoid written by rta export\n");
-    for i in 0..=nt {
-        let th = PI * f64::from(i) / f64::from(nt);
-        for j in 0..np {
-            let ph = 2.0 * PI * f64::from(j) / f64::from(np);
-            let u = DVec3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos());
-            let p = centre + u * r;
-            let n = (u / r).normalize_or(DVec3::Z);
-            let _ = writeln!(s, "v {} {} {}\nvn {} {} {}", p.x, p.y, p.z, n.x, n.y, n.z);
+/// Adds a `ply` shape of the triangles to the twin: the side file `name` and its
+/// element in the XML (flat-shaded when there are no normals, as rta's `flat`).
+fn ply_shape(t: &mut Twin, x: &mut String, name: &str, positions: &[DVec3], triangles: &[[u32; 3]], normals: Option<&[DVec3]>, bsdf: &str) {
+    t.files.push((name.to_owned(), ply(positions, triangles, normals)));
+    let flat = if normals.is_none() { "<boolean name=\"face_normals\" value=\"true\"/>" } else { "" };
+    let _ = writeln!(x, "  <shape type=\"ply\"><string name=\"filename\" value=\"{name}\"/>{flat}{bsdf}</shape>");
+}
+
+/// A binary little-endian PLY file of a triangle mesh: `f32` positions (and normals,
+/// when given), `u8`-counted `i32` index lists, as Mitsuba's PLY reader takes them.
+pub fn ply(positions: &[DVec3], triangles: &[[u32; 3]], normals: Option<&[DVec3]>) -> Vec<u8> {
+    let mut header = format!("ply\nformat binary_little_endian 1.0\ncomment written by rta export\nelement vertex {}\nproperty float x\nproperty float y\nproperty float z\n", positions.len());
+    if normals.is_some() {
+        header.push_str("property float nx\nproperty float ny\nproperty float nz\n");
+    }
+    let _ = write!(header, "element face {}\nproperty list uchar int vertex_indices\nend_header\n", triangles.len());
+    let per_vertex = if normals.is_some() { 24 } else { 12 };
+    let mut b = Vec::with_capacity(header.len() + positions.len() * per_vertex + triangles.len() * 13);
+    b.extend_from_slice(header.as_bytes());
+    let put = |b: &mut Vec<u8>, v: DVec3| {
+        for c in v.to_array() {
+            b.extend_from_slice(&(c as f32).to_le_bytes());
+        }
+    };
+    for (i, &p) in positions.iter().enumerate() {
+        put(&mut b, p);
+        if let Some(ns) = normals {
+            put(&mut b, ns.get(i).copied().unwrap_or(DVec3::ZERO));
         }
     }
-    let id = |i: u32, j: u32| i * np + (j % np) + 1;
+    for tri in triangles {
+        b.push(3);
+        for &i in tri {
+            b.extend_from_slice(&(i as i32).to_le_bytes());
+        }
+    }
+    b
+}
+
+/// A UV-sphere tessellation of the ellipsoid (96 × 192 vertices, counter-clockwise
+/// outside): positions, triangles and the exact normals.
+fn ellipsoid_mesh(centre: DVec3, r: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>, Vec<DVec3>) {
+    let (nt, np) = (96u32, 192u32);
+    let (mut positions, mut normals, mut triangles) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..=nt {
+        // The south pole exactly (sin π is not 0 in floating point): the fan around it
+        // closes without a sliver of a hole.
+        let (st, ct) = if i == nt { (0.0, -1.0) } else { (PI * f64::from(i) / f64::from(nt)).sin_cos() };
+        for j in 0..np {
+            let ph = 2.0 * PI * f64::from(j) / f64::from(np);
+            let u = DVec3::new(st * ph.cos(), st * ph.sin(), ct);
+            positions.push(centre + u * r);
+            normals.push((u / r).normalize_or(DVec3::Z));
+        }
+    }
+    let id = |i: u32, j: u32| i * np + (j % np);
     for i in 0..nt {
         for j in 0..np {
             let (a, b, c, d) = (id(i, j), id(i, j + 1), id(i + 1, j + 1), id(i + 1, j));
             if i > 0 {
-                let _ = writeln!(s, "f {a}//{a} {d}//{d} {b}//{b}");
+                triangles.push([a, d, b]);
             }
             if i + 1 < nt {
-                let _ = writeln!(s, "f {b}//{b} {d}//{d} {c}//{c}");
+                triangles.push([b, d, c]);
             }
         }
     }
-    s
+    (positions, triangles, normals)
 }
 
 /// The thesis sky as a lat-long EXR (rows from the zenith down; y-up as Mitsuba reads it).
@@ -227,10 +281,103 @@ mod tests {
     fn the_default_scene_exports_every_kind_of_thing() {
         let scene = crate::scene::load(None).unwrap_or_default();
         let t = write(&scene, &Options { width: 64, height: 48, spp: 16, stem: "twin".into() });
-        for want in ["type=\"perspective\"", "type=\"sphere\"", "type=\"cylinder\"", "type=\"obj\"", "type=\"dielectric\"", "type=\"conductor\"", "type=\"blendbsdf\"", "type=\"roughplastic\"", "type=\"point\"", "type=\"envmap\"", "checkerboard"] {
+        for want in ["type=\"perspective\"", "type=\"sphere\"", "type=\"cylinder\"", "type=\"ply\"", "type=\"dielectric\"", "type=\"conductor\"", "type=\"blendbsdf\"", "type=\"roughplastic\"", "type=\"point\"", "type=\"envmap\"", "checkerboard"] {
             assert!(t.xml.contains(want), "missing {want}");
         }
         assert_eq!(t.files.len(), 2, "an ellipsoid mesh and the sky map");
         assert!(t.files.iter().all(|(_, b)| !b.is_empty()));
+    }
+
+    /// Reads back a PLY written by [`ply`]: the header lines and the vertex and face
+    /// records as numbers.
+    fn read_ply(b: &[u8]) -> (Vec<String>, Vec<f32>, Vec<[i32; 3]>) {
+        let end = b.windows(11).position(|w| w == b"end_header\n").map(|i| i + 11).unwrap_or(b.len());
+        let header: Vec<String> = String::from_utf8_lossy(&b[..end]).lines().map(str::to_owned).collect();
+        let count = |what: &str| header.iter().find_map(|l| l.strip_prefix(what)).and_then(|n| n.trim().parse::<usize>().ok()).unwrap_or(0);
+        let (nv, nf) = (count("element vertex "), count("element face "));
+        let floats = header.iter().filter(|l| l.starts_with("property float")).count();
+        let f32_at = |i: usize| f32::from_le_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+        let verts: Vec<f32> = (0..nv * floats).map(|k| f32_at(end + 4 * k)).collect();
+        let faces_at = end + 4 * nv * floats;
+        let faces = (0..nf)
+            .map(|k| {
+                let o = faces_at + 13 * k;
+                assert_eq!(b[o], 3, "face {k} has three corners");
+                [0, 1, 2].map(|c| i32::from_le_bytes([b[o + 1 + 4 * c], b[o + 2 + 4 * c], b[o + 3 + 4 * c], b[o + 4 + 4 * c]]))
+            })
+            .collect();
+        assert_eq!(b.len(), faces_at + 13 * nf, "no bytes after the faces");
+        (header, verts, faces)
+    }
+
+    fn tetrahedron_scene(shading: Shading) -> Scene {
+        let p = vec![DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.5), DVec3::new(0.0, 1.0, 0.5), DVec3::new(0.0, 0.0, 1.5)];
+        let tris = vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
+        let mesh = rta1::mesh::Mesh::new(p, tris, None);
+        let obj = rta1::scene::Object {
+            shape: Primitive::Mesh(0),
+            material: rta1::material::Material { colour: DVec3::new(0.7, 0.5, 0.3), surface: Surface::Mirror, params: rta1::material::Params { roughness: Some(0.3), ..Default::default() } },
+            ..Default::default()
+        };
+        Scene { objects: vec![obj], meshes: vec![std::sync::Arc::new(mesh)], shading, ..Scene::default() }
+    }
+
+    #[test]
+    fn a_mesh_is_written_as_a_ply_side_file_with_its_world_positions_indices_and_normals() {
+        let scene = tetrahedron_scene(Shading::Phong);
+        let t = write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        assert!(t.warnings.is_empty(), "{:?}", t.warnings);
+        let shape = "<shape type=\"ply\"><string name=\"filename\" value=\"tw_mesh0.ply\"/><bsdf type=\"roughconductor\">";
+        assert!(t.xml.contains(shape), "{}", t.xml);
+        assert!(t.xml.contains("<float name=\"alpha\" value=\"0.3\"/><rgb name=\"specular_reflectance\" value=\"0.7, 0.5, 0.3\"/>"));
+        let (name, bytes) = &t.files[0];
+        assert_eq!(name, "tw_mesh0.ply");
+        let (header, v, f) = read_ply(bytes);
+        assert_eq!(header[1], "format binary_little_endian 1.0");
+        assert!(header.contains(&"element vertex 4".to_owned()) && header.contains(&"element face 4".to_owned()));
+        assert!(header.contains(&"property float nx".to_owned()));
+        let mesh = &scene.meshes[0];
+        assert_eq!(f, mesh.triangles().iter().map(|t| t.map(|i| i as i32)).collect::<Vec<_>>());
+        for (k, (p, n)) in mesh.positions().iter().zip(mesh.normals()).enumerate() {
+            let want = [p.x, p.y, p.z, n.x, n.y, n.z].map(|c| c as f32);
+            assert_eq!(v[6 * k..6 * k + 6], want, "vertex {k}");
+        }
+        // The corner at the origin has its smooth normal along −(1, 1, 1) minus the
+        // apex: not a face normal, so the normals really are the mesh's.
+        assert!((mesh.normals()[0].x - mesh.normals()[0].y).abs() < 1e-12 && mesh.normals()[0].z < 0.0);
+    }
+
+    #[test]
+    fn a_flat_shaded_mesh_has_no_normals_and_asks_mitsuba_for_face_normals() {
+        let t = write(&tetrahedron_scene(Shading::Flat), &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        assert!(t.xml.contains("value=\"tw_mesh0.ply\"/><boolean name=\"face_normals\" value=\"true\"/>"), "{}", t.xml);
+        let (header, v, f) = read_ply(&t.files[0].1);
+        assert!(!header.iter().any(|l| l.contains("nx")));
+        assert_eq!((v.len(), f.len()), (12, 4));
+        let g = write(&tetrahedron_scene(Shading::Gouraud), &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        assert_eq!(g.warnings, ["Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)"]);
+    }
+
+    #[test]
+    fn the_ellipsoid_tessellation_is_closed_and_wound_outward() {
+        let (c, r) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(1.2, 0.7, 0.8));
+        let (p, tris, n) = ellipsoid_mesh(c, r);
+        // Closed: every edge (between corner positions: the pole's copies coincide) is
+        // used once in each direction. Outward: the signed volume (divergence theorem) is
+        // positive and close to 4/3 π abc.
+        let key = |i: u32| p[i as usize].to_array().map(f64::to_bits);
+        let mut edges = std::collections::HashMap::new();
+        let mut volume = 0.0;
+        for t in &tris {
+            for k in 0..3 {
+                *edges.entry((key(t[k]), key(t[(k + 1) % 3]))).or_insert(0) += 1;
+            }
+            let [a, b, d] = t.map(|i| p[i as usize] - c);
+            volume += a.dot(b.cross(d)) / 6.0;
+        }
+        assert!(edges.iter().all(|(&(a, b), &k)| k == 1 && edges.get(&(b, a)) == Some(&1)), "not a closed 2-manifold");
+        let exact = 4.0 / 3.0 * PI * r.x * r.y * r.z;
+        assert!((volume - exact).abs() < 1e-3 * exact, "{volume} vs {exact}");
+        assert!(p.iter().zip(&n).all(|(q, m)| (m.length() - 1.0).abs() < 1e-12 && m.dot(*q - c) > 0.0));
     }
 }
