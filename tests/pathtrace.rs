@@ -401,6 +401,41 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
     assert!(dir.angle_between(snell) <= 0.01);
 }
 
+/// Russian roulette looks at a path's weight without the radiance scaling of glass
+/// (the path tracer divides it out with [`rta1::illum::pathtrace::BsdfSample::radiance_scale`]):
+/// every sampled reflection reports 1, every transmission `(ηi/ηt)²` — 1/1.5² into
+/// glass of index 1.5, 1.5² out of it — for smooth and rough glass, and smooth glass's
+/// transmission weight is exactly the tint times it.
+#[test]
+fn glass_samples_report_the_radiance_scaling_of_their_crossing() {
+    let pt = PathTrace::default();
+    let tint = Rgb::new(0.9, 0.8, 0.7);
+    let wo = DVec3::new(0.3, 0.1, 0.9).normalize();
+    let mut rng = rta1::distributed::PathSampler::new(Sampling::Independent, 4, 4);
+    for alpha in [0.0, 0.3] {
+        for face in [1.0, -1.0] {
+            let bsdf = pt.bsdf_for(Surface::Transparent { ior: 1.5 }, tint, alpha, DVec3::Z, DVec3::Z * face);
+            let crossing = if face > 0.0 { 1.0 / 2.25 } else { 2.25 };
+            let (mut reflected, mut transmitted) = (0, 0);
+            for _ in 0..20_000 {
+                let (u, v) = (rng.next_1d(), rng.next_2d());
+                let Some(s) = bsdf.sample(wo, u, v) else { continue };
+                if s.wi.z * wo.z > 0.0 {
+                    reflected += 1;
+                    assert_eq!(s.radiance_scale, 1.0, "α {alpha}, side {face}: a reflection");
+                } else {
+                    transmitted += 1;
+                    assert!((s.radiance_scale - crossing).abs() <= 1e-12 * crossing, "α {alpha}, side {face}: {}", s.radiance_scale);
+                    if alpha == 0.0 {
+                        assert_eq!(s.weight, tint * s.radiance_scale);
+                    }
+                }
+            }
+            assert!(reflected > 0 && transmitted > 0, "α {alpha}, side {face}: {reflected} reflected, {transmitted} transmitted");
+        }
+    }
+}
+
 /// Fraction of the unit disc with `x < s`.
 fn disc_below(s: f64) -> f64 {
     let s = s.clamp(-1.0, 1.0);

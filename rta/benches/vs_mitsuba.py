@@ -3,30 +3,46 @@
 
     pip install mitsuba numpy
     python3 rta/benches/vs_mitsuba.py [--variant scalar_rgb|llvm_ad_rgb] [--size 96x72]
-                                      [--runs 16] [--spp 64] [--series 4,16,64,256] [--out DIR]
+                                      [--runs 16] [--spp 64] [--series 16,64,256]
+                                      [--scenes glass,rough,mesh,ellipsoid] [--exe TWINS] [--out DIR]
 
 For `llvm_ad_rgb` install a recent libLLVM (Debian: `apt-get install libllvm19`) and set
-DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so.
+DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so. Results: results-mitsuba.md.
 
 Per scene:
 
+0. Loading — the twin's PLY side files (meshes, ellipsoids) must come back from
+   Mitsuba's loader with the face and vertex counts of their headers, and with vertex
+   normals exactly when the file has them.
 1. Agreement — a per-pixel two-sample Z-test, the method of Mitsuba's own render
-   tests: each renderer renders RUNS independent images of SPP samples; per pixel and
-   channel z = (mean_rta - mean_mi) / sqrt(var_rta/RUNS + var_mi/RUNS) (sample
-   variances of the per-run images), p = erfc(|z|/sqrt 2). With the Sidak-corrected
-   level alpha' = 1 - (1 - 0.01)^(1/M) (M = pixels x 3) a pixel passes when all three
-   channels have p >= alpha'. The scene passes when >= 99.75 % of the pixels pass.
-2. Speed at equal error — the reference is the mean of all 2 x RUNS images; each
-   renderer renders the SERIES sample counts (timed: rta's render loop, Mitsuba's
-   mi.render after a warm-up render), relMSE = mean (v - ref)^2 / (ref + 0.01)^2, and
-   the time to reach relMSE 1e-3 is interpolated on log-log axes (extrapolated with
-   slope -1 past the last point).
+   tests: each renderer renders RUNS independent images of SPP samples (alternating
+   rta and Mitsuba); per pixel and channel z = (mean_rta - mean_mi) /
+   sqrt(var_rta/RUNS + var_mi/RUNS) (sample variances of the per-run images),
+   p = erfc(|z|/sqrt 2). With the Sidak-corrected level alpha' = 1 - (1 - 0.01)^(1/M)
+   (M = pixels x 3) a pixel passes when all three channels have p >= alpha'. The scene
+   passes when >= 99.75 % of the pixels pass.
+2. Speed at equal error, from the same runs — an unbiased renderer's image of N samples
+   has expected relMSE V/N against the true image, V/SPP = mean over pixels and
+   channels of var_run / (ref + 0.01)^2 (the per-run sample variance, ref the mean of
+   all 2 x RUNS images). The time to relMSE 1e-3 is then t_SPP x (V/SPP) / 1e-3, t_SPP
+   the median time of the RUNS renders (timed: rta's render loop, without start-up,
+   scene build and EXR writing; Mitsuba's mi.render plus the copy to numpy, after a
+   warm-up render that compiles the LLVM kernels). This is the primary figure: it uses
+   every run and no reference noise enters it. CPU seconds per run are printed too
+   (rta: the whole process, start-up and EXR writing included; Mitsuba: its process
+   during mi.render), which a loaded machine disturbs less than wall time.
+3. A check on it, the measured convergence — SERIES sample counts rendered once each
+   (seed 7, alternating), relMSE = mean (v - ref)^2 / (ref + 0.01)^2 against ref, which
+   itself has the noise of 2 x RUNS x SPP samples (its floor is printed), and the time
+   to 1e-3 interpolated on log-log axes (extrapolated with slope -1 past the last point).
 """
 
 import argparse
+import glob
 import math
 import os
 import re
+import resource
 import subprocess
 import sys
 import time
@@ -64,14 +80,36 @@ def time_to(series, target=1e-3):
     return t * e / target, "extrapolated"
 
 
+def ply_header(path):
+    """(faces, vertices, has normals) from a PLY header."""
+    with open(path, "rb") as f:
+        head = f.read(1024).split(b"end_header")[0].decode()
+    count = lambda what: int(re.search(rf"element {what} (\d+)", head).group(1))
+    return count("face"), count("vertex"), "property float nx" in head
+
+
+def check_loading(mi, scene, d):
+    """Compares Mitsuba's loaded PLY meshes with the side files' headers."""
+    want = sorted(ply_header(p) for p in glob.glob(os.path.join(d, "*.ply")))
+    got = sorted((s.face_count(), s.vertex_count(), bool(s.has_vertex_normals())) for s in scene.shapes() if s.is_mesh() and str(s).startswith("PLYMesh"))
+    if got != want:
+        sys.exit(f"{d}: Mitsuba loaded the meshes {got}, the side files hold {want}")
+    return want
+
+
+def median_spread(xs):
+    return float(np.median(xs)), float(np.min(xs)), float(np.max(xs))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--variant", default="scalar_rgb")
     ap.add_argument("--size", default="96x72")
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--spp", type=int, default=64)
-    ap.add_argument("--series", default="4,16,64,256")
-    ap.add_argument("--scenes", default="glass,rough,ellipsoid")
+    ap.add_argument("--series", default="16,64,256", help="sample counts of the convergence check ('' for none)")
+    ap.add_argument("--scenes", default="glass,rough,mesh,ellipsoid")
+    ap.add_argument("--exe", default=None, help="the twins bench binary (default: build it with cargo)")
     ap.add_argument("--out", default="target/vs_mitsuba")
     ap.add_argument("--bias", type=float, default=1.0, help="scale Mitsuba's images (checks that the Z-test detects a bias)")
     a = ap.parse_args()
@@ -79,62 +117,95 @@ def main():
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     out = os.path.join(root, a.out) if not os.path.isabs(a.out) else a.out
     os.makedirs(out, exist_ok=True)
-    exe = twins_binary(root)
+    exe = a.exe or twins_binary(root)
     subprocess.run([exe, "export", out, str(w), str(h)], check=True, capture_output=True)
 
     import mitsuba as mi
     mi.set_variant(a.variant)
+    from math import erfc, sqrt
+
+    cpu = {"rta": [], "mitsuba": []}  # CPU seconds per Z-test run of the current scene
 
     def rta(name, spp, seed):
+        c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         r = subprocess.run([exe, "render", out, name, str(spp), str(seed), str(w), str(h)], check=True, capture_output=True, text=True)
+        c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        if spp == a.spp:
+            cpu["rta"].append(c1.ru_utime + c1.ru_stime - c0.ru_utime - c0.ru_stime)
         return read_exr(os.path.join(out, name, f"rta_{spp}_{seed}.exr")), float(r.stdout.strip())
 
     rows = []
     for name in a.scenes.split(","):
-        scene = mi.load_file(os.path.join(out, name, "twin.xml"))
+        load0 = os.getloadavg()[0]
+        d = os.path.join(out, name)
+        scene = mi.load_file(os.path.join(d, "twin.xml"))
+        meshes = check_loading(mi, scene, d)
         mi.render(scene, spp=4, seed=999_999)  # warm-up (JIT compilation for the LLVM variant)
+        mi.render(scene, spp=a.spp, seed=999_998)
 
         def mts(spp, seed):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             img = np.array(mi.render(scene, spp=spp, seed=seed), dtype=np.float64)[..., :3]
+            if spp == a.spp:
+                cpu["mitsuba"].append(time.process_time() - c)
             return img * a.bias, time.perf_counter() - t
 
-        ra = np.stack([rta(name, a.spp, 1000 + k)[0] for k in range(a.runs)])
-        ma = np.stack([mts(a.spp, 1000 + k)[0] for k in range(a.runs)])
+        cpu["rta"].clear()
+        cpu["mitsuba"].clear()
+
+        rr, mr_ = [], []
+        for k in range(a.runs):  # alternating, so that both see the same machine load
+            rr.append(rta(name, a.spp, 1000 + k))
+            mr_.append(mts(a.spp, 1000 + k))
+        ra, ma = np.stack([x for x, _ in rr]), np.stack([x for x, _ in mr_])
+        rt, mt = [t for _, t in rr], [t for _, t in mr_]
         mr, mm = ra.mean(0), ma.mean(0)
         se = np.sqrt(ra.var(0, ddof=1) / a.runs + ma.var(0, ddof=1) / a.runs)
         diff = np.abs(mr - mm)
         z = np.where(se > 0, diff / np.where(se > 0, se, 1), np.where(diff > 1e-6, np.inf, 0.0))
-        from math import erfc, sqrt
         p = np.vectorize(lambda x: erfc(x / sqrt(2)))(z)
-        m_tests = p.size
-        alpha = 1 - (1 - 0.01) ** (1 / m_tests)
+        alpha = 1 - (1 - 0.01) ** (1 / p.size)
         passed = np.all(p >= alpha, axis=-1)
         rate = float(passed.mean())
         ref = 0.5 * (mr + mm)
-        np.save(os.path.join(out, name, "fail_mask.npy"), ~passed)
-        np.save(os.path.join(out, name, "reference.npy"), ref)
-        series = [int(s) for s in a.series.split(",")]
-        rs = [rta(name, s, 7) for s in series]
-        ms = [mts(s, 7) for s in series]
-        r_err = [(t, rel_mse(img, ref)) for img, t in rs]
-        m_err = [(t, rel_mse(img, ref)) for img, t in ms]
-        tr, how_r = time_to(r_err)
-        tm, how_m = time_to(m_err)
-        mean_rel = rel_mse(mr, mm)
-        rows.append((name, rate, tr, how_r, tm, how_m, r_err, m_err, mean_rel))
-        print(f"{name}: Z-test pass rate {100 * rate:.2f} % ({'pass' if rate >= 0.9975 else 'FAIL'}); "
-              f"time to relMSE 1e-3: rta {tr:.3f} s ({how_r}), mitsuba {a.variant} {tm:.3f} s ({how_m}); "
-              f"relMSE(mean rta vs mean mitsuba) {mean_rel:.2e}", flush=True)
-        print("   series rta      " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, r_err)))
-        print("   series mitsuba  " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, m_err)))
+        np.save(os.path.join(d, "fail_mask.npy"), ~passed)
+        np.save(os.path.join(d, "reference.npy"), ref)
+        wgt = 1.0 / (ref + 0.01) ** 2
+        v_r = float(np.mean(ra.var(0, ddof=1) * wgt))  # expected relMSE of one SPP image
+        v_m = float(np.mean(ma.var(0, ddof=1) * wgt))
+        t_r, t_m = median_spread(rt), median_spread(mt)
+        tr, tm = t_r[0] * v_r / 1e-3, t_m[0] * v_m / 1e-3
+        print(f"{name}: Z-test pass rate {100 * rate:.2f} % ({'pass' if rate >= 0.9975 else 'FAIL'}); relMSE(mean rta vs mean mitsuba) {rel_mse(mr, mm):.2e}; "
+              f"meshes {meshes or 'none'}", flush=True)
+        print(f"   {a.spp} spp: rta {t_r[0]:.3f} s [{t_r[1]:.3f}-{t_r[2]:.3f}], relMSE {v_r:.2e}; mitsuba {a.variant} {t_m[0]:.3f} s [{t_m[1]:.3f}-{t_m[2]:.3f}], relMSE {v_m:.2e}")
+        c_r, c_m = float(np.median(cpu["rta"])), float(np.median(cpu["mitsuba"]))
+        print(f"   time to relMSE 1e-3: rta {tr:.3f} s, mitsuba {tm:.3f} s, ratio {tr / tm:.2f} (per-sample cost {t_r[0] / t_m[0]:.2f} x variance {v_r / v_m:.2f}); "
+              f"CPU s per {a.spp}-spp run: rta {c_r:.3f} (whole process), mitsuba {c_m:.3f}")
+        series = [int(s) for s in a.series.split(",") if s]
+        sr = ""
+        if series:
+            rs, ms = [], []
+            for s in series:
+                rs.append(rta(name, s, 7))
+                ms.append(mts(s, 7))
+            r_err = [(t, rel_mse(img, ref)) for img, t in rs]
+            m_err = [(t, rel_mse(img, ref)) for img, t in ms]
+            floor = 0.5 * (v_r + v_m) / (2 * a.runs)
+            (sr_r, how_r), (sr_m, how_m) = time_to(r_err), time_to(m_err)
+            sr = f"{sr_r:.2f} / {sr_m:.2f}"
+            print(f"   series (reference floor relMSE {floor:.1e}): time to 1e-3 rta {sr_r:.3f} s ({how_r}), mitsuba {sr_m:.3f} s ({how_m})")
+            print("     rta      " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, r_err)))
+            print("     mitsuba  " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, m_err)))
+        load1 = os.getloadavg()[0]
+        rows.append((name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, load0, load1, c_r, c_m))
 
-    print(f"\n| scene | Z-test pass (≥ 99.75 %) | rta: s to relMSE 1e-3 | Mitsuba {a.variant}: s to relMSE 1e-3 | rta / Mitsuba |")
-    print("|---|---:|---:|---:|---:|")
-    for name, rate, tr, _, tm, _, _, _, _ in rows:
-        print(f"| {name} | {100 * rate:.2f} % | {tr:.3f} | {tm:.3f} | {tr / tm:.2f} |")
-    print(f"\n{w}x{h} pixels, {a.runs} runs x {a.spp} spp per renderer for the Z-test; series {a.series} spp; "
-          f"rta threads = cores, Mitsuba threads = cores.")
+    print(f"\nMitsuba {a.variant}, {w}x{h} pixels, {a.runs} runs x {a.spp} spp per renderer; {os.cpu_count()} CPUs, rta threads = Mitsuba threads = all.\n")
+    print(f"| scene | Z-test pass (≥ 99.75 %) | rta s/{a.spp} spp median [min–max] | Mitsuba s/{a.spp} spp | rta relMSE@{a.spp} | Mitsuba relMSE@{a.spp} "
+          f"| rta s to 1e-3 | Mitsuba s to 1e-3 | rta / Mitsuba | CPU s/run rta / Mitsuba | series check rta / Mitsuba s | load 1 min (start, end) |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, l0, l1, c_r, c_m in rows:
+        print(f"| {name} | {100 * rate:.2f} % | {t_r[0]:.3f} [{t_r[1]:.3f}–{t_r[2]:.3f}] | {t_m[0]:.3f} [{t_m[1]:.3f}–{t_m[2]:.3f}] | {v_r:.2e} | {v_m:.2e} "
+              f"| {tr:.2f} | {tm:.2f} | **{tr / tm:.2f}** | {c_r:.3f} / {c_m:.3f} | {sr} | {l0:.1f}, {l1:.1f} |")
 
 
 if __name__ == "__main__":

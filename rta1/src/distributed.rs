@@ -49,14 +49,21 @@ pub struct PathSampler {
     reversed_index: u32,
     dim: u32,
     rng: Rng,
+    /// The scrambling seeds of the first pairs of dimensions (the same for every
+    /// sample of the pixel), filled as the paths first reach them.
+    seeds: [[u32; 3]; CACHED_PAIRS],
+    cached: u32,
 }
+
+/// Pairs of dimensions whose scrambling seeds a pixel's sampler keeps.
+const CACHED_PAIRS: usize = 24;
 
 impl PathSampler {
     /// The sampler for pixel `pixel` of a render with `seed`.
     pub fn new(kind: Sampling, seed: u64, pixel: u64) -> PathSampler {
         // A different stream from the pixel-position generator of the same pixel.
         let rng = Rng::for_pixel(seed ^ 0xD1B5_4A32_D192_ED03, pixel);
-        PathSampler { kind, seed: mix64(seed, pixel), reversed_index: 0, dim: 0, rng }
+        PathSampler { kind, seed: mix64(seed, pixel), reversed_index: 0, dim: 0, rng, seeds: [[0; 3]; CACHED_PAIRS], cached: 0 }
     }
 
     /// The kind of samples drawn.
@@ -70,31 +77,64 @@ impl PathSampler {
         self.dim = 0;
     }
 
-    /// The next uniform number in [0, 1).
+    /// The next uniform number in [0, 1) (a pair of dimensions, of which it is the
+    /// first coordinate).
     pub fn next_1d(&mut self) -> f64 {
-        self.next_2d().0
+        match self.kind {
+            Sampling::Independent => self.next_2d().0,
+            Sampling::Sobol => {
+                let (idx, [_, sx, _]) = self.shuffled_index();
+                to_unit(laine_karras(idx, sx).reverse_bits())
+            }
+        }
     }
 
     /// The next uniform point in [0, 1)².
     pub fn next_2d(&mut self) -> (f64, f64) {
-        let d = self.dim;
-        self.dim += 1;
         match self.kind {
-            Sampling::Independent => (self.rng.next_f64(), self.rng.next_f64()),
+            Sampling::Independent => {
+                self.dim += 1;
+                (self.rng.next_f64(), self.rng.next_f64())
+            }
             Sampling::Sobol => {
                 // Burley's shuffled, scrambled pair, x = owen(sobol0(idx)) and
                 // y = owen(sobol1(idx)) with idx = owen(index), computed in the
                 // bit-reversed form in which the scramble works: there sobol0 is the
                 // identity and sobol1 the Pascal transform, and the reversals between
                 // the steps cancel (the same bits as the textbook form, tested).
-                let h = mix64(self.seed, u64::from(d)) as u32;
-                let idx = laine_karras(self.reversed_index, hash32(h ^ 0x9E37_79B9)).reverse_bits();
-                let x = laine_karras(idx, hash32(h ^ 0x85EB_CA6B));
-                let y = laine_karras(pascal(idx), hash32(h ^ 0xC2B2_AE35));
+                let (idx, [_, sx, sy]) = self.shuffled_index();
+                let x = laine_karras(idx, sx);
+                let y = laine_karras(pascal(idx), sy);
                 (to_unit(x.reverse_bits()), to_unit(y.reverse_bits()))
             }
         }
     }
+
+    /// Takes the next pair of dimensions: the sample's index shuffled for it (in
+    /// bit-reversed form) and the pair's three scrambling seeds.
+    fn shuffled_index(&mut self) -> (u32, [u32; 3]) {
+        let d = self.dim;
+        self.dim += 1;
+        let seeds = match self.seeds.get(d as usize) {
+            Some(s) if d < self.cached => *s,
+            _ => {
+                let s = pair_seeds(self.seed, d);
+                // Dimensions are reached in order, so the cache fills from the front.
+                if d == self.cached && (d as usize) < CACHED_PAIRS {
+                    self.seeds[d as usize] = s;
+                    self.cached += 1;
+                }
+                s
+            }
+        };
+        (laine_karras(self.reversed_index, seeds[0]).reverse_bits(), seeds)
+    }
+}
+
+/// The scrambling seeds of pair `d` of a pixel whose seed is `seed`: index shuffle, x, y.
+fn pair_seeds(seed: u64, d: u32) -> [u32; 3] {
+    let h = mix64(seed, u64::from(d)) as u32;
+    [hash32(h ^ 0x9E37_79B9), hash32(h ^ 0x85EB_CA6B), hash32(h ^ 0xC2B2_AE35)]
 }
 
 /// A uniform point on the unit disc (Shirley–Chiu concentric map, which keeps strata
@@ -258,13 +298,24 @@ mod tests {
         }
         for (pixel, k) in [(0u64, 0u32), (17, 1), (40_000, 255), (3, 1 << 20), (8, u32::MAX)] {
             let mut s = PathSampler::new(Sampling::Sobol, 11, pixel);
+            // A sample drawn before, with fewer pairs: the later one reads the seeds
+            // it cached and computes the rest.
+            s.start(k ^ 5);
+            for _ in 0..7 {
+                s.next_2d();
+            }
             s.start(k);
-            for d in 0..6u64 {
+            // Past the cached pairs too, and 1-D draws (the first coordinate of a pair).
+            for d in 0..(CACHED_PAIRS as u64 + 6) {
                 let h = mix64(mix64(11, pixel), d) as u32;
                 let idx = owen_scramble(k, hash32(h ^ 0x9E37_79B9));
                 let x = owen_scramble(idx.reverse_bits(), hash32(h ^ 0x85EB_CA6B));
                 let y = owen_scramble(sobol1_by_definition(idx), hash32(h ^ 0xC2B2_AE35));
-                assert_eq!(s.next_2d(), (to_unit(x), to_unit(y)), "pixel {pixel} sample {k} pair {d}");
+                if d % 3 == 1 {
+                    assert_eq!(s.next_1d(), to_unit(x), "pixel {pixel} sample {k} pair {d}");
+                } else {
+                    assert_eq!(s.next_2d(), (to_unit(x), to_unit(y)), "pixel {pixel} sample {k} pair {d}");
+                }
             }
         }
     }
