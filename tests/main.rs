@@ -68,5 +68,8 @@ mod compare;
 // `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
 mod povray_twins;
 
+// `rta export --to mitsuba`: a mesh file's twin carries its triangles in a PLY side file.
+mod mitsuba_twins;
+
 // The walkthrough (rta/src/book): its programs run, exercise solutions, en/es parity.
 mod book;

@@ -5,6 +5,7 @@
 //! cargo bench -p rta --bench twins -- export DIR W H         twin XML + side files per scene
 //! cargo bench -p rta --bench twins -- render DIR NAME SPP SEED W H   one pathtrace render →
 //!                                                       DIR/NAME/rta_SPP_SEED.exr; prints seconds
+//!                                                       (and the rays by kind on stderr)
 //! ```
 //!
 //! Scenes: `glass` (a glass sphere, index 1.5), `rough` (two rough conductors, GGX
@@ -124,6 +125,8 @@ fn main() {
                         eprintln!("cannot write {}", out.display());
                     }
                     println!("{}", rep.render.as_secs_f64());
+                    let c = rep.counts;
+                    eprintln!("rays: camera {} shadow {} reflection {} refraction {} scattered {} ({} threads)", c.camera, c.shadow, c.reflection, c.refraction, c.scattered, rep.threads);
                 }
                 Err(e) => eprintln!("{e}"),
             }

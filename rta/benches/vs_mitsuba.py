@@ -5,6 +5,7 @@
     python3 rta/benches/vs_mitsuba.py [--variant scalar_rgb|llvm_ad_rgb] [--size 96x72]
                                       [--runs 16] [--spp 64] [--series 16,64,256]
                                       [--scenes glass,rough,mesh,ellipsoid] [--exe TWINS] [--out DIR]
+                                      [--mitsuba-sampler independent|ldsampler|multijitter|...] [--seed 1000]
 
 For `llvm_ad_rgb` install a recent libLLVM (Debian: `apt-get install libllvm19`) and set
 DRJIT_LIBLLVM_PATH=/usr/lib/x86_64-linux-gnu/libLLVM-19.so. Results: results-mitsuba.md.
@@ -30,7 +31,8 @@ Per scene:
    warm-up render that compiles the LLVM kernels). This is the primary figure: it uses
    every run and no reference noise enters it. CPU seconds per run are printed too
    (rta: the whole process, start-up and EXR writing included; Mitsuba: its process
-   during mi.render), which a loaded machine disturbs less than wall time.
+   during mi.render), which a loaded machine disturbs less than wall time, and the
+   5-95 % bootstrap interval of the time ratio (runs resampled; times held fixed).
 3. A check on it, the measured convergence — SERIES sample counts rendered once each
    (seed 7, alternating), relMSE = mean (v - ref)^2 / (ref + 0.01)^2 against ref, which
    itself has the noise of 2 x RUNS x SPP samples (its floor is printed), and the time
@@ -109,6 +111,8 @@ def main():
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--series", default="16,64,256", help="sample counts of the convergence check ('' for none)")
     ap.add_argument("--scenes", default="glass,rough,mesh,ellipsoid")
+    ap.add_argument("--mitsuba-sampler", default="independent", help="Mitsuba's sampler instead of the twin's independent one (say ldsampler, multijitter)")
+    ap.add_argument("--seed", type=int, default=1000, help="seed of the first Z-test run (runs use SEED, SEED + 1, ...)")
     ap.add_argument("--exe", default=None, help="the twins bench binary (default: build it with cargo)")
     ap.add_argument("--out", default="target/vs_mitsuba")
     ap.add_argument("--bias", type=float, default=1.0, help="scale Mitsuba's images (checks that the Z-test detects a bias)")
@@ -119,6 +123,13 @@ def main():
     os.makedirs(out, exist_ok=True)
     exe = a.exe or twins_binary(root)
     subprocess.run([exe, "export", out, str(w), str(h)], check=True, capture_output=True)
+    if a.mitsuba_sampler != "independent":
+        for name in a.scenes.split(","):
+            x = os.path.join(out, name, "twin.xml")
+            with open(x) as f:
+                text = f.read()
+            with open(x, "w") as f:
+                f.write(text.replace('<sampler type="independent">', f'<sampler type="{a.mitsuba_sampler}">'))
 
     import mitsuba as mi
     mi.set_variant(a.variant)
@@ -155,8 +166,8 @@ def main():
 
         rr, mr_ = [], []
         for k in range(a.runs):  # alternating, so that both see the same machine load
-            rr.append(rta(name, a.spp, 1000 + k))
-            mr_.append(mts(a.spp, 1000 + k))
+            rr.append(rta(name, a.spp, a.seed + k))
+            mr_.append(mts(a.spp, a.seed + k))
         ra, ma = np.stack([x for x, _ in rr]), np.stack([x for x, _ in mr_])
         rt, mt = [t for _, t in rr], [t for _, t in mr_]
         mr, mm = ra.mean(0), ma.mean(0)
@@ -175,11 +186,19 @@ def main():
         v_m = float(np.mean(ma.var(0, ddof=1) * wgt))
         t_r, t_m = median_spread(rt), median_spread(mt)
         tr, tm = t_r[0] * v_r / 1e-3, t_m[0] * v_m / 1e-3
+        # The uncertainty of the variance ratio (fireflies make it heavy-tailed): the
+        # runs resampled with replacement, 5 and 95 % points of the time ratio.
+        rng = np.random.default_rng(1)
+        boot = []
+        for _ in range(200):
+            i, j = rng.integers(0, a.runs, a.runs), rng.integers(0, a.runs, a.runs)
+            boot.append(float(np.mean(ra[i].var(0, ddof=1) * wgt)) / max(float(np.mean(ma[j].var(0, ddof=1) * wgt)), 1e-30))
+        ratio_lo, ratio_hi = (float(q) * t_r[0] / t_m[0] for q in np.percentile(boot, [5, 95]))
         print(f"{name}: Z-test pass rate {100 * rate:.2f} % ({'pass' if rate >= 0.9975 else 'FAIL'}); relMSE(mean rta vs mean mitsuba) {rel_mse(mr, mm):.2e}; "
               f"meshes {meshes or 'none'}", flush=True)
         print(f"   {a.spp} spp: rta {t_r[0]:.3f} s [{t_r[1]:.3f}-{t_r[2]:.3f}], relMSE {v_r:.2e}; mitsuba {a.variant} {t_m[0]:.3f} s [{t_m[1]:.3f}-{t_m[2]:.3f}], relMSE {v_m:.2e}")
         c_r, c_m = float(np.median(cpu["rta"])), float(np.median(cpu["mitsuba"]))
-        print(f"   time to relMSE 1e-3: rta {tr:.3f} s, mitsuba {tm:.3f} s, ratio {tr / tm:.2f} (per-sample cost {t_r[0] / t_m[0]:.2f} x variance {v_r / v_m:.2f}); "
+        print(f"   time to relMSE 1e-3: rta {tr:.3f} s, mitsuba {tm:.3f} s, ratio {tr / tm:.2f} [bootstrap 5-95 %: {ratio_lo:.2f}-{ratio_hi:.2f}] (per-sample cost {t_r[0] / t_m[0]:.2f} x variance {v_r / v_m:.2f}); "
               f"CPU s per {a.spp}-spp run: rta {c_r:.3f} (whole process), mitsuba {c_m:.3f}")
         series = [int(s) for s in a.series.split(",") if s]
         sr = ""
@@ -197,15 +216,15 @@ def main():
             print("     rta      " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, r_err)))
             print("     mitsuba  " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, m_err)))
         load1 = os.getloadavg()[0]
-        rows.append((name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, load0, load1, c_r, c_m))
+        rows.append((name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, load0, load1, c_r, c_m, ratio_lo, ratio_hi))
 
-    print(f"\nMitsuba {a.variant}, {w}x{h} pixels, {a.runs} runs x {a.spp} spp per renderer; {os.cpu_count()} CPUs, rta threads = Mitsuba threads = all.\n")
+    print(f"\nMitsuba {a.variant} ({a.mitsuba_sampler} sampler; rta: Owen-scrambled Sobol), {w}x{h} pixels, {a.runs} runs x {a.spp} spp per renderer; {os.cpu_count()} CPUs, rta threads = Mitsuba threads = all.\n")
     print(f"| scene | Z-test pass (≥ 99.75 %) | rta s/{a.spp} spp median [min–max] | Mitsuba s/{a.spp} spp | rta relMSE@{a.spp} | Mitsuba relMSE@{a.spp} "
-          f"| rta s to 1e-3 | Mitsuba s to 1e-3 | rta / Mitsuba | CPU s/run rta / Mitsuba | series check rta / Mitsuba s | load 1 min (start, end) |")
+          f"| rta s to 1e-3 | Mitsuba s to 1e-3 | rta / Mitsuba [bootstrap 5–95 %] | CPU s/run rta / Mitsuba | series check rta / Mitsuba s | load 1 min (start, end) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, l0, l1, c_r, c_m in rows:
+    for name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, l0, l1, c_r, c_m, lo, hi in rows:
         print(f"| {name} | {100 * rate:.2f} % | {t_r[0]:.3f} [{t_r[1]:.3f}–{t_r[2]:.3f}] | {t_m[0]:.3f} [{t_m[1]:.3f}–{t_m[2]:.3f}] | {v_r:.2e} | {v_m:.2e} "
-              f"| {tr:.2f} | {tm:.2f} | **{tr / tm:.2f}** | {c_r:.3f} / {c_m:.3f} | {sr} | {l0:.1f}, {l1:.1f} |")
+              f"| {tr:.2f} | {tm:.2f} | **{tr / tm:.2f}** [{lo:.2f}–{hi:.2f}] | {c_r:.3f} / {c_m:.3f} | {sr} | {l0:.1f}, {l1:.1f} |")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,32 @@
+//! `rta export --to mitsuba`: the twin XML and its side files as a user gets them from
+//! the command line — a mesh file's triangles go to a PLY file beside the XML, named
+//! in it. (That Mitsuba 3 loads the twins, with the counts of these headers, is checked
+//! by `rta/benches/vs_mitsuba.py`, which needs Mitsuba; CI does not install it.)
+
+use super::support::{root, rta, scratch, stderr};
+
+/// The header lines of a PLY file (up to `end_header`).
+fn ply_header(bytes: &[u8]) -> Vec<String> {
+    let end = bytes.windows(10).position(|w| w == b"end_header").unwrap_or(bytes.len());
+    String::from_utf8_lossy(&bytes[..end]).lines().map(str::to_owned).collect()
+}
+
+#[test]
+fn the_bunny_twin_has_its_triangles_in_a_ply_beside_the_xml() {
+    let dir = scratch("mitsuba-bunny");
+    let xml = dir.join("bunny.xml");
+    let obj = root().join("tests/data/bunny.obj");
+    let o = rta(&["export", "--to", "mitsuba", &obj.display().to_string(), "-o", &xml.display().to_string(), "--width", "64", "--height", "48"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&xml).unwrap_or_default();
+    assert!(text.contains("<shape type=\"ply\"><string name=\"filename\" value=\"bunny_mesh0.ply\"/>"), "{text}");
+    let ply = std::fs::read(dir.join("bunny_mesh0.ply")).unwrap_or_default();
+    let header = ply_header(&ply);
+    // tests/data/bunny.obj: 1839 vertices, 3674 triangles, no normals in the file
+    // (rta's smooth normals are written, as it shades the mesh with them).
+    for want in ["ply", "format binary_little_endian 1.0", "element vertex 1839", "property float nx", "element face 3674", "property list uchar int vertex_indices"] {
+        assert!(header.iter().any(|l| l == want), "missing {want:?} in {header:?}");
+    }
+    let body = ply.len() - (header.iter().map(|l| l.len() + 1).sum::<usize>() + "end_header\n".len());
+    assert_eq!(body, 1839 * 24 + 3674 * 13, "six f32 per vertex, a count byte and three i32 per face");
+}
