@@ -10,8 +10,9 @@
 //!              ωi ~ p_bsdf;  β ← β · f |cos θi| / p_bsdf                 (continue)
 //!              ray hits a lamp:  L += β · w_bsdf · Le;   escapes: L += β · sky(ωi)
 //!              w = p² / (p_lamp² + p_bsdf²)                              (power heuristic)
-//!              after RR_START bounces: survive with q = min(max β / η², 0.95), β ← β / q
-//!              (η² the product of the glass crossings' radiance scalings, as Mitsuba's)
+//!              after RR_START bounces: survive with q = min(max β / s, 0.95), β ← β / q
+//!              (s the product of the glass crossings' radiance scalings (ηi/ηt)²: 1/η²
+//!              inside glass of index η, so q looks at β · η² there, as Mitsuba's)
 //! ```
 //!
 //! ## How `.rta` surfaces become physical materials
