@@ -12,7 +12,9 @@
 //! α = 0.15 and 0.35), `ellipsoid` (ellipsoids, which the twin gives Mitsuba as
 //! triangle meshes, and a cylinder), `mesh` (the Stanford bunny of `tests/data/bunny.obj`,
 //! 3674 triangles, smooth-shaded diffuse clay, read by rta's OBJ loader and written to
-//! Mitsuba as a PLY, beside a rough-conductor sphere). Every scene has a checker floor, one spherical
+//! Mitsuba as a PLY, beside a rough-conductor sphere), `capped` (finite cylinders with caps,
+//! diffuse and rough conductor, before a diffuse back wall: an infinite plane, which the
+//! twin gives Mitsuba as a large rectangle). Every scene has a checker floor, one spherical
 //! lamp out of view and a uniform sky; the camera looks down so that the horizon (where
 //! Mitsuba's finite floor would end) is out of view.
 
@@ -22,6 +24,8 @@ use rta::render::{render, Settings};
 use rta1::camera::Camera;
 use rta1::floor::Floor;
 use rta1::material::{Material, Params, Surface};
+use rta1::capped::CappedCylinder;
+use rta1::plane::Plane;
 use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
 use rta2::image::{Encoding, ImageSink};
@@ -94,6 +98,14 @@ fn scenes() -> Vec<(&'static str, Scene)> {
             ]),
         ),
         ("mesh", mesh),
+        (
+            "capped",
+            base(vec![
+                object(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(-0.8, 0.5, 0.0), radius: 0.7, z0: 0.0, z1: 1.4, caps: true }), DVec3::new(0.3, 0.6, 0.8), Surface::Diffuse, 0.0),
+                object(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(1.2, 0.0, 0.0), radius: 0.5, z0: 0.3, z1: 1.1, caps: true }), DVec3::new(0.9, 0.85, 0.8), Surface::Mirror, 0.3),
+                object(Primitive::Plane(Plane { point: DVec3::new(0.0, 4.0, 0.0), normal: DVec3::new(0.0, -1.0, 0.0) }), DVec3::new(0.7, 0.6, 0.5), Surface::Diffuse, 0.0),
+            ]),
+        ),
     ]
 }
 

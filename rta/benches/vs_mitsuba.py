@@ -4,7 +4,7 @@
     pip install mitsuba numpy
     python3 rta/benches/vs_mitsuba.py [--variant scalar_rgb|llvm_ad_rgb] [--size 96x72]
                                       [--runs 16] [--spp 64] [--series 16,64,256]
-                                      [--scenes glass,rough,mesh,ellipsoid] [--exe TWINS] [--out DIR]
+                                      [--scenes glass,rough,mesh,ellipsoid,capped] [--exe TWINS] [--out DIR]
                                       [--mitsuba-sampler independent|ldsampler|multijitter|...] [--seed 1000]
 
 For `llvm_ad_rgb` install a recent libLLVM (Debian: `apt-get install libllvm19`) and set
@@ -110,7 +110,7 @@ def main():
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--series", default="16,64,256", help="sample counts of the convergence check ('' for none)")
-    ap.add_argument("--scenes", default="glass,rough,mesh,ellipsoid")
+    ap.add_argument("--scenes", default="glass,rough,mesh,ellipsoid,capped")
     ap.add_argument("--mitsuba-sampler", default="independent", help="Mitsuba's sampler instead of the twin's independent one (say ldsampler, multijitter)")
     ap.add_argument("--seed", type=int, default=1000, help="seed of the first Z-test run (runs use SEED, SEED + 1, ...)")
     ap.add_argument("--exe", default=None, help="the twins bench binary (default: build it with cargo)")

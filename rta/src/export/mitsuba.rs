@@ -9,6 +9,8 @@
 //! | ellipsoid | a triangle mesh (`ply` side file, 96 × 192 vertices with the exact normals): Mitsuba's sphere allows no non-uniform scale |
 //! | triangle mesh | `ply` side file (binary, `f32`) with the world-space positions and triangles, and the vertex normals unless the scene's shading is flat (then `face_normals`); Gouraud shading has no Mitsuba form and is written as Phong's interpolated normals, with a warning |
 //! | cylinder (infinite along z) | `cylinder` from z = −1 to z = 10⁵ (open, like rta's) |
+//! | capped cylinder | `cylinder` from z0 to z1, and two `disk`s (outward) when it has caps |
+//! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
 //! | type 1 | `conductor` (`material = none`, `specular_reflectance = C`); `roughconductor` (GGX, `alpha`) when rough |
@@ -89,11 +91,25 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                 let normals = (scene.shading != Shading::Flat).then(|| mesh.normals());
                 ply_shape(&mut t, x, &format!("{}_mesh{n}.ply", o.stem), mesh.positions(), mesh.triangles(), normals, &bsdf);
             }
-            Primitive::Cylinder(c) => {
-                let (p0, p1) = (DVec3::new(c.centre.x, c.centre.y, -1.0), DVec3::new(c.centre.x, c.centre.y, 1e5));
-                let _ = writeln!(x, "  <shape type=\"cylinder\"><point name=\"p0\" value=\"{}\"/><point name=\"p1\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(p0), v3(p1), c.radius);
+            Primitive::Cylinder(c) => cylinder(x, c.centre, c.radius, -1.0, 1e5, &bsdf),
+            Primitive::CappedCylinder(c) => {
+                cylinder(x, c.centre, c.radius, c.z0, c.z1, &bsdf);
+                if c.caps {
+                    let (centre, r) = (DVec3::new(c.centre.x, c.centre.y, 0.0), c.radius);
+                    // Mitsuba's disk is the unit disc of z = 0 facing +z; the bottom one
+                    // is turned over (its frame stays right-handed).
+                    shape_at(x, "disk", [r * DVec3::X, r * DVec3::Y, DVec3::Z], centre + c.z1 * DVec3::Z, &bsdf);
+                    shape_at(x, "disk", [r * DVec3::X, -r * DVec3::Y, -DVec3::Z], centre + c.z0 * DVec3::Z, &bsdf);
+                }
             }
-            _ => t.warnings.push(format!("object {n}: this primitive has no Mitsuba form yet; left out")),
+            Primitive::Plane(p) => {
+                // rta shades a plane from both sides (the facing normal); glass keeps its
+                // one outward side, the boundary of a half-space.
+                let two_sided = if matches!(obj.material.surface, Surface::Transparent { .. }) { bsdf.clone() } else { format!("<bsdf type=\"twosided\">{bsdf}</bsdf>") };
+                let n = p.normal.normalize_or(DVec3::Z);
+                let (u, v) = rta1::distributed::basis(n);
+                shape_at(x, "rectangle", [FLOOR_HALF * u, FLOOR_HALF * v, n], p.point, &two_sided);
+            }
         }
         if obj.velocity != DVec3::ZERO {
             t.warnings.push(format!("object {n}: its velocity is not exported (Mitsuba 3 has no motion blur)"));
@@ -134,6 +150,21 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     }
     t.xml = xml;
     t
+}
+
+/// A `cylinder` shape along z from `z0` to `z1` (open, like rta's).
+fn cylinder(x: &mut String, centre: DVec3, radius: f64, z0: f64, z1: f64, bsdf: &str) {
+    let (p0, p1) = (DVec3::new(centre.x, centre.y, z0), DVec3::new(centre.x, centre.y, z1));
+    let _ = writeln!(x, "  <shape type=\"cylinder\"><point name=\"p0\" value=\"{}\"/><point name=\"p1\" value=\"{}\"/><float name=\"radius\" value=\"{radius}\"/>{bsdf}</shape>", v3(p0), v3(p1));
+}
+
+/// A shape of Mitsuba's unit frame placed by the matrix whose columns are `axes` (the
+/// images of x, y, z) and `origin`.
+fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVec3, bsdf: &str) {
+    let [a, b, c] = axes;
+    let rows = [[a.x, b.x, c.x, origin.x], [a.y, b.y, c.y, origin.y], [a.z, b.z, c.z, origin.z], [0.0, 0.0, 0.0, 1.0]];
+    let m: Vec<String> = rows.iter().flatten().map(f64::to_string).collect();
+    let _ = writeln!(x, "  <shape type=\"{kind}\"><transform name=\"to_world\"><matrix value=\"{}\"/></transform>{bsdf}</shape>", m.join(" "));
 }
 
 fn sensor(x: &mut String, scene: &Scene, o: &Options) {
@@ -356,6 +387,61 @@ mod tests {
         assert_eq!((v.len(), f.len()), (12, 4));
         let g = write(&tetrahedron_scene(Shading::Gouraud), &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
         assert_eq!(g.warnings, ["Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)"]);
+    }
+
+    /// The `to_world` matrices of the shapes of `kind` in `xml`, as rows.
+    fn matrices(xml: &str, kind: &str) -> Vec<[[f64; 4]; 4]> {
+        xml.lines()
+            .filter(|l| l.contains(&format!("<shape type=\"{kind}\">")))
+            .filter_map(|l| l.split("<matrix value=\"").nth(1)?.split('"').next().map(str::to_owned))
+            .map(|m| {
+                let v: Vec<f64> = m.split(' ').filter_map(|x| x.parse().ok()).collect();
+                std::array::from_fn(|i| std::array::from_fn(|j| v.get(4 * i + j).copied().unwrap_or(f64::NAN)))
+            })
+            .collect()
+    }
+
+    fn apply(m: &[[f64; 4]; 4], p: DVec3, w: f64) -> DVec3 {
+        let r = |i: usize| m[i][0] * p.x + m[i][1] * p.y + m[i][2] * p.z + m[i][3] * w;
+        DVec3::new(r(0), r(1), r(2))
+    }
+
+    #[test]
+    fn planes_and_capped_cylinders_are_placed_by_their_frames() {
+        use rta1::capped::CappedCylinder;
+        use rta1::plane::Plane;
+        let n = DVec3::new(0.0, -0.6, 0.8);
+        let thing = |shape, surface| rta1::scene::Object { shape, material: rta1::material::Material { surface, ..Default::default() }, ..Default::default() };
+        let scene = Scene {
+            objects: vec![
+                thing(Primitive::Plane(Plane { point: DVec3::new(1.0, 2.0, 3.0), normal: n }), Surface::Diffuse),
+                thing(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(0.5, -1.0, 7.0), radius: 0.25, z0: 0.5, z1: 2.0, caps: true }), Surface::Mirror),
+            ],
+            ..Scene::default()
+        };
+        let t = write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        assert!(t.warnings.is_empty(), "{:?}", t.warnings);
+        let [plane] = matrices(&t.xml, "rectangle")[..] else { panic!("one rectangle: {}", t.xml) };
+        // The rectangle's centre is the plane's point, its normal the plane's, and it
+        // spans FLOOR_HALF along two directions in the plane.
+        assert!((apply(&plane, DVec3::ZERO, 1.0) - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-12);
+        assert!((apply(&plane, DVec3::Z, 0.0) - n).length() < 1e-12);
+        for a in [DVec3::X, DVec3::Y] {
+            let e = apply(&plane, a, 0.0);
+            assert!(e.dot(n).abs() < 1e-9 && (e.length() - FLOOR_HALF).abs() < 1e-9, "{e:?}");
+        }
+        let cross = apply(&plane, DVec3::X, 0.0).cross(apply(&plane, DVec3::Y, 0.0));
+        assert!(cross.dot(n) > 0.0, "right-handed: the rectangle faces the normal");
+        assert!(t.xml.contains("<bsdf type=\"twosided\"><bsdf type=\"diffuse\">"));
+        assert!(t.xml.contains("<shape type=\"cylinder\"><point name=\"p0\" value=\"0.5, -1, 0.5\"/><point name=\"p1\" value=\"0.5, -1, 2\"/><float name=\"radius\" value=\"0.25\"/>"), "{}", t.xml);
+        let disks = matrices(&t.xml, "disk");
+        assert_eq!(disks.len(), 2);
+        for (m, z, up) in [(&disks[0], 2.0, 1.0), (&disks[1], 0.5, -1.0)] {
+            assert_eq!(apply(m, DVec3::ZERO, 1.0), DVec3::new(0.5, -1.0, z));
+            assert_eq!(apply(m, DVec3::Z, 0.0), DVec3::new(0.0, 0.0, up), "the cap at z = {z} faces out");
+            assert_eq!(apply(m, DVec3::X, 0.0).length(), 0.25);
+            assert!(apply(m, DVec3::X, 0.0).cross(apply(m, DVec3::Y, 0.0)).z * up > 0.0);
+        }
     }
 
     #[test]
