@@ -5,11 +5,16 @@
 //! cargo bench -p rta --bench twins -- export DIR W H         twin XML + side files per scene
 //! cargo bench -p rta --bench twins -- render DIR NAME SPP SEED W H   one pathtrace render →
 //!                                                       DIR/NAME/rta_SPP_SEED.exr; prints seconds
+//!                                                       (and the rays by kind on stderr)
 //! ```
 //!
 //! Scenes: `glass` (a glass sphere, index 1.5), `rough` (two rough conductors, GGX
 //! α = 0.15 and 0.35), `ellipsoid` (ellipsoids, which the twin gives Mitsuba as
-//! triangle meshes, and a cylinder). Every scene has a checker floor, one spherical
+//! triangle meshes, and a cylinder), `mesh` (the Stanford bunny of `tests/data/bunny.obj`,
+//! 3674 triangles, smooth-shaded diffuse clay, read by rta's OBJ loader and written to
+//! Mitsuba as a PLY, beside a rough-conductor sphere), `capped` (finite cylinders with caps,
+//! diffuse and rough conductor, before a diffuse back wall: an infinite plane, which the
+//! twin gives Mitsuba as a large rectangle). Every scene has a checker floor, one spherical
 //! lamp out of view and a uniform sky; the camera looks down so that the horizon (where
 //! Mitsuba's finite floor would end) is out of view.
 
@@ -19,6 +24,8 @@ use rta::render::{render, Settings};
 use rta1::camera::Camera;
 use rta1::floor::Floor;
 use rta1::material::{Material, Params, Surface};
+use rta1::capped::CappedCylinder;
+use rta1::plane::Plane;
 use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
 use rta2::image::{Encoding, ImageSink};
@@ -30,6 +37,23 @@ fn object(shape: Primitive, colour: DVec3, surface: Surface, roughness: f64) -> 
 
 fn sphere(c: [f64; 3], r: f64) -> Primitive {
     Primitive::Sphere(Sphere { centre: DVec3::from_array(c), radius: r })
+}
+
+/// The bunny, turned z-up, scaled to 2.2 units across and set on the floor at `at`;
+/// diffuse clay. `None` when the file cannot be read.
+fn bunny(scene: &mut Scene, at: DVec3) -> Option<()> {
+    use rta::scene::{import, obj};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/bunny.obj");
+    let mut imported = obj::load(&path).ok()?;
+    imported.transform(&import::y_up_to_z_up());
+    let (lo, hi) = imported.bounds()?;
+    let s = 2.2 / (hi - lo).max_element();
+    let centre = 0.5 * (lo + hi);
+    imported.transform(&(glam::DMat4::from_translation(at) * glam::DMat4::from_scale(DVec3::splat(s)) * glam::DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z))));
+    for p in &mut imported.parts {
+        p.material = Material { colour: DVec3::new(0.8, 0.55, 0.4), surface: Surface::Diffuse, params: Params::default() };
+    }
+    (imported.add_to(scene) > 0).then_some(())
 }
 
 fn base(objects: Vec<Object>) -> Scene {
@@ -45,6 +69,10 @@ fn base(objects: Vec<Object>) -> Scene {
 
 /// The cross-check scenes by name.
 fn scenes() -> Vec<(&'static str, Scene)> {
+    let mut mesh = base(vec![object(sphere([1.7, 1.4, 0.6], 0.6), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.2)]);
+    if bunny(&mut mesh, DVec3::new(-0.4, 0.3, 0.0)).is_none() {
+        eprintln!("twins: cannot read tests/data/bunny.obj; the mesh scene has no bunny");
+    }
     vec![
         (
             "glass",
@@ -67,6 +95,15 @@ fn scenes() -> Vec<(&'static str, Scene)> {
                 object(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(-0.9, 0.3, 0.8), radii: DVec3::new(1.2, 0.7, 0.8) }), DVec3::new(0.3, 0.75, 0.35), Surface::Diffuse, 0.0),
                 object(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(1.4, 0.0, 0.6), radii: DVec3::new(0.5, 0.9, 0.6) }), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.25),
                 object(Primitive::Cylinder(Cylinder { centre: DVec3::new(0.3, 2.8, 0.0), radius: 0.4 }), DVec3::new(0.85, 0.6, 0.3), Surface::Diffuse, 0.0),
+            ]),
+        ),
+        ("mesh", mesh),
+        (
+            "capped",
+            base(vec![
+                object(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(-0.8, 0.5, 0.0), radius: 0.7, z0: 0.0, z1: 1.4, caps: true }), DVec3::new(0.3, 0.6, 0.8), Surface::Diffuse, 0.0),
+                object(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(1.2, 0.0, 0.0), radius: 0.5, z0: 0.3, z1: 1.1, caps: true }), DVec3::new(0.9, 0.85, 0.8), Surface::Mirror, 0.3),
+                object(Primitive::Plane(Plane { point: DVec3::new(0.0, 4.0, 0.0), normal: DVec3::new(0.0, -1.0, 0.0) }), DVec3::new(0.7, 0.6, 0.5), Surface::Diffuse, 0.0),
             ]),
         ),
     ]
@@ -100,6 +137,8 @@ fn main() {
                         eprintln!("cannot write {}", out.display());
                     }
                     println!("{}", rep.render.as_secs_f64());
+                    let c = rep.counts;
+                    eprintln!("rays: camera {} shadow {} reflection {} refraction {} scattered {} ({} threads)", c.camera, c.shadow, c.reflection, c.refraction, c.scattered, rep.threads);
                 }
                 Err(e) => eprintln!("{e}"),
             }
