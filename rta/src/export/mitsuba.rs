@@ -89,7 +89,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                     continue;
                 };
                 let normals = (scene.shading != Shading::Flat).then(|| mesh.normals());
-                ply_shape(&mut t, x, &format!("{}_mesh{n}.ply", o.stem), mesh.positions(), mesh.triangles(), normals, &bsdf);
+                ply_shape(&mut t, x, &format!("{}_mesh{n}.ply", o.stem), &mesh.positions(), mesh.triangles(), normals.as_deref(), &bsdf);
             }
             Primitive::Cylinder(c) => cylinder(x, c.centre, c.radius, -1.0, 1e5, &bsdf),
             Primitive::CappedCylinder(c) => {
