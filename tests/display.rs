@@ -255,31 +255,22 @@ fn x_server() -> XServer {
     if let Some(d) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
         return XServer { display: d, xvfb: None };
     }
-    // Other test runs may start servers on this machine too: start from a number of
-    // our own, take the first free one, and make sure it is ours that answers.
-    let base = 100 + std::process::id() % 800;
-    for n in (base..base + 200).filter(|n| !Path::new(&format!("/tmp/.X{n}-lock")).exists()) {
-        let display = format!(":{n}");
-        let child = Command::new("Xvfb")
-            .args([display.as_str(), "-screen", "0", "640x480x24", "-nolisten", "tcp"])
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap_or_else(|e| panic!("the window test needs an X server: DISPLAY is unset and Xvfb cannot start ({e}); install the package `xvfb` (apt-get install xvfb, as .ci/run does)"));
-        let mut server = XServer { display, xvfb: Some(child) };
-        let socket = format!("/tmp/.X11-unix/X{n}");
-        let t0 = Instant::now();
-        while t0.elapsed() < Duration::from_secs(20) {
-            if let Some(Ok(Some(_))) = server.xvfb.as_mut().map(|c| c.try_wait()) {
-                break; // it exited: the number was taken after all
-            }
-            if Path::new(&socket).exists() {
-                return server;
-            }
-            std::thread::sleep(Duration::from_millis(50));
-        }
+    // Other test runs may start servers on this machine at the same moment: Xvfb picks
+    // a free display itself and writes its number to `-displayfd` once it accepts
+    // connections, so the number read back is a server of ours that is ready.
+    let mut child = Command::new("Xvfb")
+        .args(["-displayfd", "1", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap_or_else(|e| panic!("the window test needs an X server: DISPLAY is unset and Xvfb cannot start ({e}); install the package `xvfb` (apt-get install xvfb, as .ci/run does)"));
+    let mut line = String::new();
+    if let Some(out) = child.stdout.take() {
+        let _ = std::io::BufRead::read_line(&mut std::io::BufReader::new(out), &mut line);
     }
-    panic!("could not start Xvfb on any display from :{base}");
+    let server = XServer { display: format!(":{}", line.trim()), xvfb: Some(child) };
+    assert!(line.trim().parse::<u32>().is_ok(), "Xvfb did not report a display number (it wrote {line:?})");
+    server
 }
 
 /// A window's pixels grabbed with `xwd` (package x11-apps), or `None` when it is not
