@@ -19,20 +19,51 @@
 //! colour. Primitives without a bounding ball (infinite cylinders), and balls that hold
 //! the lamp, are in every cell.
 
+use crate::quadric::{ball_r2, misses_ball_parts};
 use crate::ray::Ray;
 use crate::scene::{HitId, Primitive, Scene};
 use crate::Rgb;
 use glam::DVec3;
+use std::sync::OnceLock;
 
 /// Light buffers for every lamp of a scene.
 ///
 /// And one for the eye: every camera ray starts there, so the primitives a camera ray
-/// can meet are known by its direction too ([`LightBuffers::closest`]).
+/// can meet are known by its direction too ([`LightBuffers::closest`]), and, finer, by
+/// the block of pixels it leaves through ([`LightBuffers::camera_candidates`]).
+/// Secondary rays of a small scene go through [`Balls`], the thesis's loop over every
+/// primitive with the quick rejections done four primitives at a time.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LightBuffers {
     lamps: Vec<LightBuffer>,
     eye: Option<LightBuffer>,
+    /// The scene holds only the thesis's quadrics, standing still, at most
+    /// [`MAX_PRIMITIVES`] of them: what every structure here assumes.
+    thesis_like: bool,
+    /// Every object, for the flat loop of a small scene (at most [`FLAT_PRIMITIVES`]).
+    flat: Option<Balls>,
+    /// `0, 1, …, n − 1`: the candidates of a shadow ray in a scene too small for lamp
+    /// buffers (fewer than [`MIN_PRIMITIVES`]).
+    all: Vec<u32>,
+    /// The camera's candidates per block of pixels, for the image size first asked.
+    grid: OnceLock<EyeGrid>,
+    /// Per object of a small scene that reflects or transmits: the cells for the rays
+    /// that leave it ([`LightBuffers::closest_from`]).
+    objects: Vec<Option<ObjectBuffer>>,
 }
+
+/// The cells around an object's bounding ball for the rays spawned on its surface.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct ObjectBuffer {
+    /// Rays whose origin lies within this squared distance of the apex may use the cells.
+    limit2: f64,
+    cells: LightBuffer,
+}
+
+/// Cells per cube-face side of an [`ObjectBuffer`]: coarser than a lamp's, since a
+/// neighbour seen from a mirror ball spans a wide angle anyway, and there is one buffer
+/// per mirror.
+const OBJECT_RES: usize = 16;
 
 /// Largest number of primitives for which buffers are built; beyond it the cells would
 /// cost more to build than they save without a hierarchy, and shadow rays use
@@ -43,59 +74,114 @@ pub const MAX_PRIMITIVES: usize = 4096;
 /// much as testing three or four primitives, so a scene with fewer tests them all.
 pub const MIN_PRIMITIVES: usize = 5;
 
+/// Largest number of primitives for which rays that do not start at the eye loop over
+/// every primitive ([`Balls`]) rather than walk the scene's BVH: a quick rejection costs
+/// a few instructions per primitive, four at a time, and a BVH walk of a few dozen
+/// primitives costs more than that loop (measured on `pcrt`: ~1 700 instructions per
+/// mirror ray through the BVH of 22 primitives against ~400 for the loop).
+pub const FLAT_PRIMITIVES: usize = 64;
+
+/// Side, in pixels, of the square blocks of [`LightBuffers::camera_candidates`].
+pub const EYE_BLOCK: u32 = 8;
+
 impl LightBuffers {
     /// The buffers of `scene`'s lamps and eye (none when the scene has fewer than
     /// [`MIN_PRIMITIVES`] or more than [`MAX_PRIMITIVES`], or anything but the thesis's
-    /// quadrics standing still).
+    /// quadrics standing still), and its flat loop when it has at most
+    /// [`FLAT_PRIMITIVES`].
     pub fn new(scene: &Scene) -> LightBuffers {
         let n = scene.objects.len();
-        if !(MIN_PRIMITIVES..=MAX_PRIMITIVES).contains(&n) {
-            return LightBuffers::default();
-        }
         // The cells bound the thesis's quadrics at rest; scenes with meshes, planes,
         // finite cylinders or moving objects go through the scene's BVH instead.
-        let thesis_like = scene.objects.iter().all(|o| {
-            matches!(o.shape, Primitive::Sphere(_) | Primitive::Ellipsoid(_) | Primitive::Cylinder(_)) && o.velocity == DVec3::ZERO
-        });
+        let thesis_like = n <= MAX_PRIMITIVES
+            && scene.objects.iter().all(|o| {
+                matches!(o.shape, Primitive::Sphere(_) | Primitive::Ellipsoid(_) | Primitive::Cylinder(_))
+                    && o.velocity == DVec3::ZERO
+            });
         if !thesis_like {
             return LightBuffers::default();
         }
+        let flat = (n <= FLAT_PRIMITIVES).then(|| Balls::new(scene));
+        if n < MIN_PRIMITIVES {
+            return LightBuffers { thesis_like, flat, all: (0..n as u32).collect(), ..LightBuffers::default() };
+        }
         let res = if n <= 64 { 32 } else { 16 };
         // The cells' cones are the same around every apex: computed once.
-        let mut cells = Vec::with_capacity(6 * res * res);
-        for face in 0..6 {
-            for j in 0..res {
-                for i in 0..res {
-                    cells.push(Cell::new(face, i, j, res));
-                }
-            }
-        }
+        let cells = cube_cells(res);
+        let objects = if n <= FLAT_PRIMITIVES { object_buffers(scene) } else { Vec::new() };
         LightBuffers {
-            lamps: scene.lamps.iter().map(|l| LightBuffer::new(scene, l.position, res, &cells)).collect(),
-            eye: Some(LightBuffer::new(scene, scene.camera.eye, res, &cells)),
+            lamps: scene.lamps.iter().map(|l| LightBuffer::new(scene, l.position, 0.0, res, &cells)).collect(),
+            eye: Some(LightBuffer::new(scene, scene.camera.eye, 0.0, res, &cells)),
+            thesis_like,
+            flat,
+            all: Vec::new(),
+            grid: OnceLock::new(),
+            objects,
         }
     }
 
-    /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
-    /// answer. When the ray starts at the eye, only the primitives its direction can
-    /// meet are tested (in scene order, with the same tie rule: the lower index keeps a
-    /// tie); any other ray goes to [`Scene::closest`].
-    pub fn closest(&self, scene: &Scene, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
-        let Some(eye) = self.eye.as_ref().filter(|e| e.apex == ray.origin) else {
-            return scene.closest(ray, t_max, see_lamps);
-        };
+    /// The primitives a camera ray through any point of pixel `(i, j)` of an `nx × ny`
+    /// image can meet, in scene order: those whose bounding ball's cone, seen from the
+    /// eye, overlaps the cone of the pixel's block of [`EYE_BLOCK`]² pixels (with the
+    /// cells' margin). One lookup serves every sample of the pixel, and the lists are
+    /// far shorter than the eye's cube cells (a block of a 1024-pixel-high image spans
+    /// a fraction of a degree). `None` when the scene has no such lists (see
+    /// [`LightBuffers::new`]), for a camera with a lens, and for an image size other
+    /// than the first one asked (the blocks are built for that one, on first use).
+    pub fn camera_candidates(&self, scene: &Scene, i: u32, j: u32, nx: u32, ny: u32) -> Option<&[u32]> {
+        if !self.thesis_like || scene.camera.aperture > 0.0 || nx == 0 || ny == 0 {
+            return None;
+        }
+        let grid = self.grid.get_or_init(|| EyeGrid::new(scene, nx, ny));
+        if (grid.nx, grid.ny) != (nx, ny) || i >= nx || j >= ny {
+            return None;
+        }
+        let c = ((j / EYE_BLOCK) * grid.cols + i / EYE_BLOCK) as usize;
+        Some(&grid.items[grid.start[c] as usize..grid.start[c + 1] as usize])
+    }
+
+    /// The nearest thing along the camera ray `ray` closer than `t_max`, testing only
+    /// `candidates` (from [`LightBuffers::camera_candidates`] for the pixel the ray
+    /// leaves through): exactly [`Scene::closest`]'s answer.
+    pub fn closest_among(&self, scene: &Scene, candidates: &[u32], ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
         let mut best: Option<(f64, HitId)> = None;
         let mut t_best = t_max;
-        for &n in eye.candidates(ray.dir) {
+        for &n in candidates {
             if let Some(t) = scene.objects[n as usize].shape.shape().intersect(ray, t_best) {
                 t_best = t;
                 best = Some((t, HitId::Object(n)));
             }
         }
         scene.floor_and_lamps(ray, best, t_best, see_lamps)
+    }
+
+    /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
+    /// answer. When the ray starts at the eye, only the primitives its direction can
+    /// meet are tested (in scene order, with the same tie rule: the lower index keeps a
+    /// tie); any other ray goes through the flat loop of a small scene, else to
+    /// [`Scene::closest`].
+    pub fn closest(&self, scene: &Scene, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        match (self.eye.as_ref().filter(|e| e.apex == ray.origin), &self.flat) {
+            (Some(eye), _) => self.closest_among(scene, eye.candidates(ray.dir), ray, t_max, see_lamps),
+            (None, Some(flat)) => flat.closest(scene, ray, t_max, see_lamps),
+            (None, None) => scene.closest(ray, t_max, see_lamps),
+        }
+    }
+
+    /// [`closest`](Self::closest) for a ray spawned on the surface of object `from` (a
+    /// mirror or glass ray): when that object has cells and the ray starts within its
+    /// bounding ball, only the primitives the ray's direction can meet from anywhere in
+    /// the ball are tested. Exactly [`Scene::closest`]'s answer.
+    pub fn closest_from(&self, scene: &Scene, from: u32, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        match self.objects.get(from as usize) {
+            Some(Some(b)) if (ray.origin - b.cells.apex).length_squared() <= b.limit2 => {
+                self.closest_among(scene, b.cells.candidates(ray.dir), ray, t_max, see_lamps)
+            }
+            _ => self.closest(scene, ray, t_max, see_lamps),
+        }
     }
 
     /// How much of lamp `lamp`'s light passes along the shadow ray `ray` (which runs
@@ -120,8 +206,11 @@ impl LightBuffers {
                 return Rgb::ZERO;
             }
         }
-        let Some(buffer) = self.lamps.get(lamp) else {
-            return scene.transmittance(ray, t_max, refraction);
+        let candidates = match self.lamps.get(lamp) {
+            Some(buffer) => buffer.candidates(from_lamp),
+            // A scene too small for buffers tests every primitive, in the same loop.
+            None if !self.all.is_empty() => &self.all,
+            None => return scene.transmittance(ray, t_max, refraction),
         };
         if !ray.is_valid() {
             return Rgb::ZERO;
@@ -130,7 +219,7 @@ impl LightBuffers {
             return Rgb::ZERO;
         }
         let mut through = Rgb::ONE;
-        for &k in buffer.candidates(from_lamp) {
+        for &k in candidates {
             let o = &scene.objects[k as usize];
             if o.shape.shape().intersect(ray, t_max).is_some() {
                 if refraction && o.material.surface.is_transparent() {
@@ -142,6 +231,171 @@ impl LightBuffers {
             }
         }
         through
+    }
+}
+
+/// The buffers of the objects that spawn secondary rays (mirrors, mixed and glass
+/// surfaces with a bounding ball), apex at the ball's centre. A ray from such an
+/// object starts on its surface, within a radius `r` (plus rounding) of the centre;
+/// the cells widen every bound by `r·(1 + 10⁻⁶)`, and a ray is let use them only when
+/// it starts within `r·(1 + 10⁻⁶)·(1 − 10⁻⁹)` of the centre.
+fn object_buffers(scene: &Scene) -> Vec<Option<ObjectBuffer>> {
+    let mut cells = Vec::new();
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            let s = o.material.surface;
+            if !(s.reflects() || s.is_transparent()) {
+                return None;
+            }
+            let (apex, r) = match o.shape {
+                Primitive::Sphere(b) => (b.centre, b.radius),
+                Primitive::Ellipsoid(e) => (e.centre, e.radii.max_element()),
+                _ => return None,
+            };
+            if cells.is_empty() {
+                cells = cube_cells(OBJECT_RES);
+            }
+            let spread = r * (1.0 + 1e-6);
+            let limit2 = spread * spread * (1.0 - 1e-9);
+            Some(ObjectBuffer { limit2, cells: LightBuffer::new(scene, apex, spread, OBJECT_RES, &cells) })
+        })
+        .collect()
+}
+
+/// Every cell of a cube of `res × res` cells per face, in [`cell_of`]'s order.
+fn cube_cells(res: usize) -> Vec<Cell> {
+    let mut cells = Vec::with_capacity(6 * res * res);
+    for face in 0..6 {
+        for j in 0..res {
+            for i in 0..res {
+                let (axis, beta) = cell_cone(face, i, j, res);
+                cells.push(Cell::around(axis, beta));
+            }
+        }
+    }
+    cells
+}
+
+/// Every primitive's quick-rejection ball ([`crate::quadric`]'s `misses_ball`) in one
+/// compact array: the loop over every primitive of a small scene, for rays that neither
+/// start at the eye nor leave an object with cells. Only the primitives not rejected
+/// get their full test, in scene order; the loop touches 48 bytes per primitive instead
+/// of walking a tree.
+///
+/// **Same answer, to the bit.** The rejection is the very formula each primitive's
+/// `intersect` starts with, on the same numbers in the same order
+/// ([`crate::quadric::misses_ball_parts`]): a primitive rejected here would have
+/// returned `None` there. A cylinder's ball is its cross-section (its z components are
+/// multiplied by 0, as its own test does); an ellipsoid flatter than its test's limit
+/// gets an infinite ball, never rejected. (Testing four balls at a time in `[f64; 4]`
+/// lanes was tried: the compiler vectorizes it, but with the lists this short it saved
+/// nothing measurable, so the plain loop stays.)
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Balls {
+    balls: Vec<Ball>,
+}
+
+/// A ball: centre, weight of the z components (1, or 0 for a cylinder) and the
+/// widened squared radius.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Ball {
+    centre: [f64; 3],
+    zw: f64,
+    r2: f64,
+}
+
+impl Balls {
+    /// The balls of `scene`'s objects, which must all be spheres, ellipsoids or
+    /// cylinders (see [`LightBuffers::new`]); anything else gets a ball never rejected.
+    pub fn new(scene: &Scene) -> Balls {
+        let ball = |o: &crate::scene::Object| {
+            let (centre, zw, r2) = match o.shape {
+                Primitive::Sphere(s) => (s.centre, 1.0, ball_r2(s.radius)),
+                Primitive::Ellipsoid(e) => {
+                    let big = e.radii.max_element();
+                    // The ellipsoid's own test skips the ball beyond 10⁴ : 1.
+                    let r2 = if big <= 1e4 * e.radii.min_element() { ball_r2(big) } else { f64::INFINITY };
+                    (e.centre, 1.0, r2)
+                }
+                Primitive::Cylinder(c) => (c.centre, 0.0, ball_r2(c.radius)),
+                _ => (DVec3::ZERO, 1.0, f64::INFINITY),
+            };
+            Ball { centre: centre.to_array(), zw, r2 }
+        };
+        Balls { balls: scene.objects.iter().map(ball).collect() }
+    }
+
+    /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
+    /// answer (the loop of [`Scene::closest_brute_force`], which the BVH is tested to
+    /// equal).
+    pub fn closest(&self, scene: &Scene, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+        if !ray.is_valid() {
+            return None;
+        }
+        let (o, d) = (ray.origin, ray.dir);
+        let mut best: Option<(f64, HitId)> = None;
+        let mut t_best = t_max;
+        for (n, b) in self.balls.iter().enumerate() {
+            // The primitive's own `misses_ball`: f = o − c and d, z components weighted.
+            let f = [o.x - b.centre[0], o.y - b.centre[1], (o.z - b.centre[2]) * b.zw];
+            if !misses_ball_parts(f, [d.x, d.y, d.z * b.zw], b.r2) {
+                if let Some(t) = scene.objects[n].shape.shape().intersect(ray, t_best) {
+                    t_best = t;
+                    best = Some((t, HitId::Object(n as u32)));
+                }
+            }
+        }
+        scene.floor_and_lamps(ray, best, t_best, see_lamps)
+    }
+}
+
+/// The camera's candidates per block of [`EYE_BLOCK`]² pixels of one image size.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct EyeGrid {
+    nx: u32,
+    ny: u32,
+    /// Blocks per row.
+    cols: u32,
+    /// Block `c` lists `items[start[c]..start[c + 1]]`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl EyeGrid {
+    fn new(scene: &Scene, nx: u32, ny: u32) -> EyeGrid {
+        let camera = &scene.camera;
+        let covers: Vec<Cover> = scene.objects.iter().map(|o| Cover::of(&o.shape, camera.eye, 0.0)).collect();
+        let (cols, rows) = (nx.div_ceil(EYE_BLOCK), ny.div_ceil(EYE_BLOCK));
+        let mut start = Vec::with_capacity((cols * rows) as usize + 1);
+        let mut items = Vec::new();
+        for by in 0..rows {
+            for bx in 0..cols {
+                // The block's rays leave through the image-plane rectangle of its pixels;
+                // their directions lie in the cone around the centre's direction that
+                // holds the four corners' (the set of directions within an angle of an
+                // axis meets the image plane in a convex region).
+                let x0 = f64::from(bx * EYE_BLOCK);
+                let x1 = f64::from(((bx + 1) * EYE_BLOCK).min(nx));
+                let y0 = f64::from(by * EYE_BLOCK);
+                let y1 = f64::from(((by + 1) * EYE_BLOCK).min(ny));
+                let dir = |x: f64, y: f64| camera.ray(x, y, nx, ny).dir;
+                let axis = dir(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+                let beta = [(x0, y0), (x1, y0), (x0, y1), (x1, y1)]
+                    .iter()
+                    .map(|&(x, y)| {
+                        let c = dir(x, y);
+                        axis.cross(c).length().atan2(axis.dot(c))
+                    })
+                    .fold(0.0, f64::max);
+                let cell = Cell::around(axis, beta);
+                start.push(items.len() as u32);
+                items.extend((0..covers.len() as u32).filter(|&k| covers[k as usize].may_meet(&cell)));
+            }
+        }
+        start.push(items.len() as u32);
+        EyeGrid { nx, ny, cols, start, items }
     }
 }
 
@@ -160,9 +414,13 @@ struct LightBuffer {
 const MARGIN: f64 = 1e-7;
 
 impl LightBuffer {
-    fn new(scene: &Scene, apex: DVec3, res: usize, cells: &[Cell]) -> LightBuffer {
+    /// The cells around `apex` for rays that start within `spread` of it: each
+    /// primitive's bound is widened by `spread` (a ray from `p`, `|p − apex| ≤ spread`,
+    /// that meets a bound of radius `r` runs parallel to a ray from the apex that meets
+    /// the same bound widened to `r + spread`). 0 for a lamp or the eye.
+    fn new(scene: &Scene, apex: DVec3, spread: f64, res: usize, cells: &[Cell]) -> LightBuffer {
         // What each primitive covers of the directions from the apex.
-        let covers: Vec<Cover> = scene.objects.iter().map(|o| Cover::of(&o.shape, apex)).collect();
+        let covers: Vec<Cover> = scene.objects.iter().map(|o| Cover::of(&o.shape, apex, spread)).collect();
         let mut start = Vec::with_capacity(cells.len() + 1);
         let mut items = Vec::new();
         for cell in cells {
@@ -195,8 +453,10 @@ enum Cover {
 }
 
 impl Cover {
-    fn of(p: &Primitive, apex: DVec3) -> Cover {
+    /// What `p`'s bound, widened by `spread`, covers of the directions from `apex`.
+    fn of(p: &Primitive, apex: DVec3, spread: f64) -> Cover {
         let ball = |centre: DVec3, radius: f64| {
+            let radius = radius + spread;
             let to = centre - apex;
             let d = to.length();
             if !(d > radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
@@ -212,10 +472,11 @@ impl Cover {
             Primitive::Cylinder(c) => {
                 let to = (c.centre - apex).truncate();
                 let d = to.length();
-                if !(d > c.radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
+                let radius = c.radius + spread;
+                if !(d > radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
                     return Cover::All;
                 }
-                Cover::Wedge { azimuth: to.y.atan2(to.x), half: (c.radius / d).asin() }
+                Cover::Wedge { azimuth: to.y.atan2(to.x), half: (radius / d).asin() }
             }
             #[allow(unreachable_patterns)]
             _ => Cover::All,
@@ -256,8 +517,8 @@ struct Cell {
 }
 
 impl Cell {
-    fn new(face: usize, i: usize, j: usize, res: usize) -> Cell {
-        let (axis, beta) = cell_cone(face, i, j, res);
+    /// The cell of the directions within `beta` of the unit `axis`, widened by the margin.
+    fn around(axis: DVec3, beta: f64) -> Cell {
         let half = beta + MARGIN;
         let (sin, cos) = half.sin_cos();
         // The polar angle θ of the axis; a cone of half-angle h around it that does not
@@ -301,7 +562,10 @@ fn face_dir(face: usize, s: f64, t: f64) -> DVec3 {
 #[inline]
 fn cell_of(d: DVec3, res: usize) -> usize {
     let (face, s, t) = face_coords(d);
-    let cell = |x: f64| (((x + 1.0) * 0.5 * res as f64) as usize).min(res - 1);
+    // Through i32, not usize: the conversion to a signed 32-bit integer is one
+    // instruction plus a clamp, the one to usize a dozen. The value is in [0, res] (or
+    // a rounding below 0, or NaN, both of which become 0), so truncation is the floor.
+    let cell = |x: f64| (((x + 1.0) * 0.5 * res as f64) as i32).clamp(0, res as i32 - 1) as usize;
     (face * res + cell(t)) * res + cell(s)
 }
 
@@ -351,16 +615,17 @@ mod tests {
         }
     }
 
-    /// The buffer's answer equals `Scene::transmittance` on shadow rays from random
-    /// points, through a scene of glass and opaque spheres, ellipsoids and cylinders.
-    #[test]
-    fn the_light_buffer_gives_the_same_shadows_as_the_full_loop() {
-        let mut rng = Rng::for_pixel(9, 9);
+    /// `count` random spheres, ellipsoids and two cylinders: glass, mirrors and diffuse.
+    fn random_scene(count: usize, rng: &mut Rng) -> Scene {
         let mut u = || rng.next_f64();
         let mut objects = Vec::new();
-        for k in 0..40 {
+        for k in 0..count {
             let c = DVec3::new(u() * 10.0 - 5.0, u() * 10.0 - 5.0, u() * 3.0);
-            let surface = if k % 3 == 0 { Surface::Transparent { ior: 1.5 } } else { Surface::Diffuse };
+            let surface = match k % 3 {
+                0 => Surface::Transparent { ior: 1.5 },
+                1 if k % 2 == 0 => Surface::Mirror,
+                _ => Surface::Diffuse,
+            };
             let shape = match k % 5 {
                 0 => Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(0.3 + u(), 0.3 + u(), 0.3 + u()) }),
                 1 if k < 10 => Primitive::Cylinder(Cylinder { centre: c, radius: 0.2 + 0.3 * u() }),
@@ -372,8 +637,25 @@ mod tests {
             Lamp { position: DVec3::new(4.0, -3.0, 9.0), colour: Rgb::ONE, radius: 0.0 },
             Lamp { position: DVec3::new(-1.0, 0.5, 1.5), colour: Rgb::ONE, radius: 0.0 },
         ];
-        let scene = Scene { objects, lamps, floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO }), ..Scene::default() };
-        let buffers = LightBuffers::new(&scene);
+        Scene { objects, lamps, floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO }), ..Scene::default() }
+    }
+
+    /// The buffer's answer equals `Scene::transmittance` on shadow rays from random
+    /// points, through a scene of glass and opaque spheres, ellipsoids and cylinders.
+    #[test]
+    fn the_light_buffer_gives_the_same_shadows_as_the_full_loop() {
+        let mut rng = Rng::for_pixel(9, 9);
+        // Three objects: too few for buffers, shadow rays test them all in one loop.
+        for (scene, least) in [(random_scene(40, &mut rng), 1000), (random_scene(3, &mut rng), 100)] {
+            shadows_match(&scene, least, &mut rng);
+        }
+    }
+
+    /// Shadow rays from random points, and camera rays from three eyes: the buffers'
+    /// answers equal the full loop's, each kind of answer seen at least `least` times.
+    fn shadows_match(scene: &Scene, least: usize, rng: &mut Rng) {
+        let mut u = || rng.next_f64();
+        let buffers = LightBuffers::new(scene);
         let (mut lit, mut dark, mut tinted) = (0, 0, 0);
         let mut cache = [u32::MAX; 2];
         for _ in 0..30_000 {
@@ -383,9 +665,9 @@ mod tests {
                 let t_max = (lamp.position - p).length();
                 for refraction in [true, false] {
                     let want = scene.transmittance(&ray, t_max, refraction);
-                    assert_eq!(buffers.transmittance(&scene, n, p - lamp.position, &ray, t_max, refraction), want, "{ray:?}");
+                    assert_eq!(buffers.transmittance(scene, n, p - lamp.position, &ray, t_max, refraction), want, "{ray:?}");
                     // With the last blocker remembered across rays (the shadow cache).
-                    assert_eq!(buffers.shadow(&scene, n, p - lamp.position, &ray, t_max, refraction, &mut cache[n]), want, "{ray:?}");
+                    assert_eq!(buffers.shadow(scene, n, p - lamp.position, &ray, t_max, refraction, &mut cache[n]), want, "{ray:?}");
                     match want {
                         w if w == Rgb::ONE => lit += 1,
                         w if w == Rgb::ZERO => dark += 1,
@@ -394,7 +676,7 @@ mod tests {
                 }
             }
         }
-        assert!(lit > 1000 && dark > 1000 && tinted > 1000, "all cases exercised: {lit} {dark} {tinted}");
+        assert!(lit > least && dark > least && tinted > least, "all cases exercised: {lit} {dark} {tinted}");
 
         // Camera rays from an eye among the objects, and one inside a sphere: the eye's
         // buffer finds the same nearest hit as the full loop.
@@ -408,7 +690,75 @@ mod tests {
                 assert_eq!(buffers.closest(&scene, &ray, f64::INFINITY, false), want, "{ray:?}");
                 hits += usize::from(matches!(want, Some((_, HitId::Object(_)))));
             }
+            assert!(hits > least, "camera rays hit objects: {hits}");
+        }
+    }
+
+    /// The pixel blocks' lists: camera rays through random points of random pixels
+    /// (their corners included) of an image whose sides are not multiples of the block,
+    /// from an eye outside the objects and one inside a sphere.
+    #[test]
+    fn camera_rays_through_a_pixel_meet_only_its_blocks_candidates() {
+        let mut rng = Rng::for_pixel(11, 3);
+        let base = random_scene(40, &mut rng);
+        let (nx, ny) = (203, 141);
+        for eye in [DVec3::new(0.5, -9.0, 2.0), base.objects[2].shape_centre()] {
+            let scene = Scene { camera: crate::camera::Camera::thesis(eye, DVec3::new(0.1, 1.0, -0.2), 0.8), ..base.clone() };
+            let buffers = LightBuffers::new(&scene);
+            let (mut hits, mut listed) = (0, 0);
+            for n in 0..40_000 {
+                let (i, j) = ((rng.next_f64() * f64::from(nx)) as u32, (rng.next_f64() * f64::from(ny)) as u32);
+                let (dx, dy) = match n % 4 {
+                    0 => (0.0, 0.0),
+                    1 => (1.0, 1.0),
+                    _ => (rng.next_f64(), rng.next_f64()),
+                };
+                let ray = scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
+                let Some(candidates) = buffers.camera_candidates(&scene, i, j, nx, ny) else { panic!("no lists") };
+                let want = scene.closest(&ray, f64::INFINITY, false);
+                assert_eq!(buffers.closest_among(&scene, candidates, &ray, f64::INFINITY, false), want, "{ray:?}");
+                hits += usize::from(matches!(want, Some((_, HitId::Object(_)))));
+                listed += candidates.len();
+            }
             assert!(hits > 1000, "camera rays hit objects: {hits}");
+            // The lists are short: a block sees a small part of the scene.
+            assert!(listed < 40_000 * 8, "{listed} candidates listed for 40 000 rays");
+            // Another image size, or a lens: no lists.
+            assert_eq!(buffers.camera_candidates(&scene, 0, 0, nx + 1, ny), None);
+            let lens = Scene { camera: crate::camera::Camera { aperture: 0.1, ..scene.camera }, ..scene.clone() };
+            assert_eq!(LightBuffers::new(&lens).camera_candidates(&lens, 0, 0, nx, ny), None);
+        }
+    }
+
+    /// Mirror and glass rays leaving the surfaces of the objects with cells, and rays
+    /// from anywhere through the flat loop: the same nearest hit as the full loop.
+    #[test]
+    fn secondary_rays_meet_the_same_nearest_hit_as_the_full_loop() {
+        let mut rng = Rng::for_pixel(2, 7);
+        let scene = random_scene(40, &mut rng);
+        let buffers = LightBuffers::new(&scene);
+        let mut u = || rng.next_f64() - 0.5;
+        let (mut from_cells, mut hits) = (0, 0);
+        for (k, o) in scene.objects.iter().enumerate() {
+            let with_cells = matches!(buffers.objects[k], Some(_));
+            assert_eq!(with_cells, !matches!(o.shape, Primitive::Cylinder(_)) && o.material.surface != Surface::Diffuse, "object {k}");
+            for _ in 0..2_000 {
+                // A surface point, and a ray leaving it to either side.
+                let sp = o.shape.shape().surface_at(o.shape_centre() + DVec3::new(u(), u(), u()));
+                let ray = Ray::spawn(sp.point, sp.normal, sp.err, DVec3::new(u(), u(), u()).normalize());
+                let want = scene.closest(&ray, f64::INFINITY, false);
+                assert_eq!(buffers.closest_from(&scene, k as u32, &ray, f64::INFINITY, false), want, "object {k}, {ray:?}");
+                let b = buffers.objects[k].as_ref();
+                from_cells += usize::from(b.is_some_and(|b| (ray.origin - b.cells.apex).length_squared() <= b.limit2));
+                hits += usize::from(matches!(want, Some((_, HitId::Object(n))) if n as usize != k));
+            }
+        }
+        assert!(from_cells > 20_000 && hits > 5_000, "{from_cells} rays used cells, {hits} met another object");
+        assert!(buffers.flat.is_some(), "40 objects: the flat loop");
+        for _ in 0..30_000 {
+            let ray = Ray::new(DVec3::new(u(), u(), 0.3 + u()) * 12.0, DVec3::new(u(), u(), u()));
+            let want = scene.closest(&ray, f64::INFINITY, false);
+            assert_eq!(buffers.closest(&scene, &ray, f64::INFINITY, false), want, "{ray:?}");
         }
     }
 }

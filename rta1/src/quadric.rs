@@ -88,13 +88,28 @@ fn nearest((t0, t1): (f64, f64), t_max: f64) -> Option<f64> {
 /// Lagrange's identity, with `l` the line's distance from the centre.
 #[inline]
 fn misses_ball(f: DVec3, d: DVec3, r: f64) -> bool {
-    let b = f.dot(d);
-    let ff = f.dot(f);
-    let r2 = r * r * (1.0 + 1e-9);
+    misses_ball_parts([f.x, f.y, f.z], [d.x, d.y, d.z], ball_r2(r))
+}
+
+/// The widened squared radius [`misses_ball`] compares against.
+#[inline]
+pub(crate) fn ball_r2(r: f64) -> f64 {
+    r * r * (1.0 + 1e-9)
+}
+
+/// [`misses_ball`] on components, with `r2` from [`ball_r2`]: the one formula, run by
+/// each primitive's `intersect` and by [`crate::light_buffer::Balls`]'s loop over
+/// every primitive — the same operations in the same order, so the same answer to the
+/// bit.
+#[inline(always)]
+pub(crate) fn misses_ball_parts(f: [f64; 3], d: [f64; 3], r2: f64) -> bool {
+    // The dot products in glam's order: (x·x + y·y) + z·z.
+    let b = f[0] * d[0] + f[1] * d[1] + f[2] * d[2];
+    let ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
     if ff > r2 && b > 0.0 {
         return true;
     }
-    let a = d.dot(d);
+    let a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
     ff * a - b * b > a * r2 + 1e-10 * ff * a
 }
 

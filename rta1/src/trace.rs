@@ -156,6 +156,9 @@ impl<'a> Tracer<'a> {
         // index, which would pick the grid column).
         let shuffle = Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
         let mut blockers = Blockers::default();
+        // Every sample of a pinhole camera leaves the eye through this pixel: the
+        // primitives they can meet are looked up once.
+        let candidates = self.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
         for k in 0..spp.max(1) {
             path.start(crate::sampling::permute(k, spp.max(1), shuffle));
             let (dx, dy) = match self.sampling {
@@ -173,8 +176,20 @@ impl<'a> Tracer<'a> {
             let time = if close > open { open + (close - open) * path.next_1d() } else { open };
             counts.camera += 1;
             let mut dropped = 0.0;
-            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts, sampler: &mut path, time, blockers: &mut blockers }
-                .radiance(&ray);
+            let c = Context {
+                tracer: self,
+                depth: 0,
+                weight: 1.0,
+                dropped: &mut dropped,
+                counts,
+                sampler: &mut path,
+                time,
+                blockers: &mut blockers,
+                camera_candidates: candidates,
+                from_object: u32::MAX,
+                shading_object: u32::MAX,
+            }
+            .radiance(&ray);
             if c.is_finite() {
                 sum += c;
             } else {
@@ -212,6 +227,15 @@ pub struct Context<'t> {
     sampler: &'t mut PathSampler,
     time: f64,
     blockers: &'t mut Blockers,
+    /// For a camera ray from a pinhole camera: the primitives it can meet
+    /// ([`LightBuffers::camera_candidates`]); `None` for every other ray.
+    camera_candidates: Option<&'t [u32]>,
+    /// The object whose surface this context's ray was spawned on (`u32::MAX`: none,
+    /// or not an object), for [`LightBuffers::closest_from`].
+    from_object: u32,
+    /// The object this context is shading (`u32::MAX`: none): the `from_object` of the
+    /// rays it traces.
+    shading_object: u32,
 }
 
 /// What a ray cast by [`Context::cast`] met first.
@@ -321,6 +345,9 @@ impl<'t> Context<'t> {
             blockers: &mut *self.blockers,
             sampler: &mut *self.sampler,
             time: self.time,
+            camera_candidates: None,
+            from_object: self.shading_object,
+            shading_object: u32::MAX,
         }
         .radiance(&ray)
     }
@@ -452,15 +479,23 @@ impl<'t> Context<'t> {
     /// The light arriving along `ray` at this context's depth.
     fn radiance(&mut self, ray: &Ray) -> Rgb {
         let scene = self.tracer.scene;
+        let see_lamps = self.tracer.plan.visible_lamps;
+        let buffers = &self.tracer.light_buffers;
         let found = if self.time != 0.0 {
-            scene.closest_at(ray, f64::INFINITY, self.tracer.plan.visible_lamps, self.time)
+            scene.closest_at(ray, f64::INFINITY, see_lamps, self.time)
+        } else if let Some(candidates) = self.camera_candidates.take() {
+            buffers.closest_among(scene, candidates, ray, f64::INFINITY, see_lamps)
         } else {
-            self.tracer.light_buffers.closest(scene, ray, f64::INFINITY, self.tracer.plan.visible_lamps)
+            buffers.closest_from(scene, self.from_object, ray, f64::INFINITY, see_lamps)
         };
         match found {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
+                self.shading_object = match id {
+                    HitId::Object(n) => n,
+                    _ => u32::MAX,
+                };
                 let hit = scene.surface_hit_at(ray, t, id, self.time);
                 // Gouraud shading of a mesh: the model at the three vertices, blended.
                 let model = self.tracer.model_for(id);
