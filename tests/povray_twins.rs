@@ -34,14 +34,29 @@ fn povray(pov: &Path, png: &Path, w: u32, h: u32, aa: bool) {
     assert_eq!((pw, ph), (w, h), "{}", pov.display());
 }
 
+/// The scenes of `scenes/`: every `.rta` file, and every `.toml` file without an
+/// `.rta` twin (a scene only TOML can say, such as the mesh scene).
+fn scene_files() -> Vec<std::path::PathBuf> {
+    let mut scenes: Vec<_> = std::fs::read_dir(root().join("scenes"))
+        .map(|d| d.flatten().map(|e| e.path()).collect())
+        .unwrap_or_default();
+    scenes.retain(|p: &std::path::PathBuf| match p.extension().and_then(|x| x.to_str()) {
+        Some("rta") => true,
+        Some("toml") => !p.with_extension("rta").exists(),
+        _ => false,
+    });
+    scenes.sort();
+    scenes
+}
+
 #[test]
 fn every_scene_has_a_twin_that_povray_renders_without_errors() {
     let dir = scratch("povray-twins");
-    let mut scenes: Vec<_> = std::fs::read_dir(root().join("scenes"))
-        .map(|d| d.flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|x| x == "rta")).collect())
-        .unwrap_or_default();
-    scenes.sort();
-    assert!(scenes.len() >= 3, "scenes/ holds the default, sparc and pcrt scenes at least: {scenes:?}");
+    let scenes = scene_files();
+    let names: Vec<_> = scenes.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect();
+    for want in ["default.rta", "sparc.rta", "pcrt.rta", "spheres1000.rta", "mesh.toml"] {
+        assert!(names.iter().any(|n| n == want), "scenes/ holds {want}: {names:?}");
+    }
     for scene in &scenes {
         let stem = scene.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let pov = dir.join(format!("{stem}.pov"));
@@ -49,6 +64,34 @@ fn every_scene_has_a_twin_that_povray_renders_without_errors() {
         assert!(o.status.success(), "{}: {}", scene.display(), stderr(&o));
         povray(&pov, &dir.join(format!("{stem}.png")), 32, 24, true);
     }
+    // The mesh scene's twin holds the whole bunny, smooth: 1 839 vertices with their
+    // normals and 3 674 triangles.
+    let text = std::fs::read_to_string(dir.join("mesh.pov")).unwrap_or_default();
+    for want in ["mesh2 { vertex_vectors { 1839\n", "} normal_vectors { 1839\n", "} face_indices { 3674\n"] {
+        assert!(text.contains(want), "mesh.pov lacks {want:?}");
+    }
+}
+
+/// The silhouettes of what `scene` (a file in `dir`) shows in rta and in its POV-Ray
+/// twin at 80 × 60: (rta's lit pixels, POV-Ray's lit pixels). The scene must be black
+/// but for its objects, lit from the eye.
+fn silhouettes(dir: &Path, scene: &str) -> (Vec<bool>, Vec<bool>) {
+    let (w, h) = (80, 60);
+    let rta_png = dir.join("rta.png");
+    let o = rta(&["render", scene, "-o", &rta_png.display().to_string(), "--width", "80", "--height", "60"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let pov = dir.join("twin.pov");
+    let o = rta(&["export", "--to", "povray", scene, "-o", &pov.display().to_string()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let pov_png = dir.join("pov.png");
+    povray(&pov, &pov_png, w, h, false);
+    let mask = |p: &Path| -> Vec<bool> { read_png(p).2.iter().map(|c| c.iter().any(|&v| v > 8)).collect() };
+    (mask(&rta_png), mask(&pov_png))
+}
+
+/// How many pixels a silhouette covers, and in how many two silhouettes differ.
+fn coverage(a: &[bool], b: &[bool]) -> (usize, usize) {
+    (a.iter().filter(|&&x| x).count(), a.iter().zip(b).filter(|(x, y)| x != y).count())
 }
 
 #[test]
@@ -61,18 +104,8 @@ fn the_twin_sees_a_sphere_where_rta_sees_it() {
     let scene = "0 -6 2\n0 1 0.1\n0.9\n0\n0\n1  1.6 0 3.2  1 1 1  1.4  0\n1  0 -6 2  50 50 50  0\n0 0 0  0 0 0  0 0 0  0 0 0  0 0 0\n";
     let path = write(&dir, "sphere.rta", scene);
     let (w, h) = (80, 60);
-    let rta_png = dir.join("rta.png");
-    let o = rta(&["render", &path, "-o", &rta_png.display().to_string(), "--width", "80", "--height", "60"]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let pov = dir.join("sphere.pov");
-    let o = rta(&["export", "--to", "povray", &path, "-o", &pov.display().to_string()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let pov_png = dir.join("pov.png");
-    povray(&pov, &pov_png, w, h, false);
-    let mask = |p: &Path| -> Vec<bool> { read_png(p).2.iter().map(|c| c.iter().any(|&v| v > 8)).collect() };
-    let (a, b) = (mask(&rta_png), mask(&pov_png));
-    let covered = a.iter().filter(|&&x| x).count();
-    let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+    let (a, b) = silhouettes(&dir, &path);
+    let (covered, differ) = coverage(&a, &b);
     // The sphere covers a few hundred pixels; only pixels on its outline may differ
     // (the two renderers' lighting differs near the terminator, not the silhouette).
     assert!(covered > 300, "rta shows the sphere: {covered} pixels");
@@ -87,4 +120,29 @@ fn the_twin_sees_a_sphere_where_rta_sees_it() {
         }
         assert!(n > 0 && sx / n > w as usize / 2 && sy / n < h as usize / 2, "sphere centroid ({}, {})", sx / n.max(1), sy / n.max(1));
     }
+}
+
+#[test]
+fn the_twin_sees_the_mesh_where_rta_sees_it() {
+    // The bunny alone, white and diffuse, lit from the eye, on black: the mesh2 twin
+    // must put every triangle where rta does (a wrong axis swap, winding or vertex
+    // order would move, mirror or tear the silhouette).
+    let dir = scratch("povray-mesh");
+    let bunny = root().join("tests/data/bunny.obj");
+    let scene = format!(
+        "[camera]\nposition = [0.5, -9, 2.5]\nlook_at = [0, 0, 1.4]\nfov = 30\n\n[material.white]\ncolour = [1, 1, 1]\n\n\
+         [[object]]\nmesh = {:?}\nscale = 0.3\nrotate = [0, 0, 20]\nmaterial = \"white\"\n\n\
+         [[light]]\nposition = [0.5, -9, 2.5]\nintensity = [80, 80, 80]\n",
+        bunny.display().to_string()
+    );
+    let path = write(&dir, "bunny.toml", &scene);
+    let (a, b) = silhouettes(&dir, &path);
+    let (covered, differ) = coverage(&a, &b);
+    // The bunny covers some 850 of the 4 800 pixels; only pixels along its outline
+    // (and the ears' thin edges) may differ (1 did when this was written).
+    assert!(covered > 600, "rta shows the bunny: {covered} pixels");
+    assert!(differ * 20 < covered, "{differ} of {covered} bunny pixels differ between rta and its POV-Ray twin");
+    // Mirrored left to right, the silhouettes would differ in far more pixels (~400).
+    let mirrored: Vec<bool> = (0..a.len()).map(|k| b[k - k % 80 + 79 - k % 80]).collect();
+    assert!(coverage(&a, &mirrored).1 > 4 * differ.max(1), "the bunny is not left-right symmetric enough to tell");
 }

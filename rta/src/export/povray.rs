@@ -16,7 +16,9 @@
 //! scaled by its radii; the infinite z cylinder is a POV-Ray `quadric`
 //! `(x−cx)² + (z−cz)² − r² = 0` (infinite, like rta's, so the intersection work matches).
 //! The floor is the plane y = 0 with a unit `checker` whose first colour is on squares
-//! with `⌊x⌋ + ⌊y⌋` even, as in rta1::floor.
+//! with `⌊x⌋ + ⌊y⌋` even, as in rta1::floor. A triangle mesh is a `mesh2` with its
+//! vertices and triangles, and its vertex normals unless the scene's shading is flat
+//! (POV-Ray then interpolates them across each triangle, as rta's Phong shading does).
 //!
 //! **Work.** `max_trace_level` = `--max-depth` (POV-Ray's level 1 already traces one
 //! mirror bounce, as rta's depth 1 does; POV-Ray's minimum is 1), `adc_bailout 0` (rta
@@ -35,6 +37,7 @@
 use super::Work;
 use glam::DVec3;
 use rta1::material::Surface;
+use rta1::mesh::Shading;
 use rta1::scene::{Primitive, Scene};
 use rta1::Rgb;
 use std::fmt::Write as _;
@@ -126,6 +129,18 @@ pub fn write(scene: &Scene, work: &Work) -> String {
                     let _ = writeln!(out, "mesh2 {{ vertex_vectors {{ {}", mesh.positions().len());
                     for p in mesh.positions() {
                         let _ = writeln!(out, "  {}", vec(*p));
+                    }
+                    // Smooth shading (rta's Phong and Gouraud) needs the vertex normals;
+                    // a mesh with a vertex that has none is written flat.
+                    let normals = mesh.normals();
+                    let smooth = scene.shading != Shading::Flat
+                        && normals.len() == mesh.positions().len()
+                        && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
+                    if smooth {
+                        let _ = writeln!(out, "}} normal_vectors {{ {}", normals.len());
+                        for n in normals {
+                            let _ = writeln!(out, "  {}", vec(*n));
+                        }
                     }
                     let _ = writeln!(out, "}} face_indices {{ {}", mesh.triangles().len());
                     for t in mesh.triangles() {
