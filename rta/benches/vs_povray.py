@@ -39,7 +39,7 @@ SCENES = {
     "pcrt": ("scenes/pcrt.rta", 1024, 1024, 4, 5, "thesis: IBM PC RT, 1 h 15 min (at 1 sample per pixel)"),
     "default": ("scenes/default.rta", 640, 480, 4, 5, ""),
     "spheres1000": ("scenes/spheres1000.rta", 640, 480, 1, 5, "1 000 spheres"),
-    "mesh": ("scenes/mesh.rta", 640, 480, 1, 5, "a mesh scene"),
+    "mesh": ("scenes/mesh.toml", 640, 480, 4, 5, "the Stanford bunny (3 674 triangles), a mirror and a glass ball"),
 }
 THESIS_SECONDS = {"sparc": 6 * 60, "pcrt": 75 * 60}
 
@@ -153,7 +153,11 @@ def main():
                "--spp", str(spp), "--max-depth", str(depth)], env)
         n = round(spp ** 0.5)
         aa = ["+AM1", "+A0.0", f"+R{n}", "-J"] if spp > 1 else ["-A"]
-        prims = sum(1 for line in pov.read_text().splitlines() if line.startswith(("sphere", "quadric", "mesh")))
+        text = pov.read_text()
+        prims = sum(1 for line in text.splitlines() if line.startswith(("sphere", "quadric", "mesh")))
+        tris = sum(int(n) for n in re.findall(r"face_indices \{ (\d+)", text))
+        if tris:
+            prims = f"{prims} ({tris:,} triangles)"
         for threads in args.threads:
             r = {"scene": name, "threads": threads, "w": w, "h": h, "spp": spp, "depth": depth, "note": note,
                  "prims": prims, "rta_wall": [], "rta_cpu": [], "pov_wall": [], "pov_cpu": [], "rta": [], "pov": []}
