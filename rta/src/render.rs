@@ -12,7 +12,7 @@ use crate::Error;
 use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
-use rta1::trace::{RayCounts, Tracer};
+use rta1::trace::{RayCounts, ShadowCache, Tracer};
 use rta2::{Block, FrameInfo, Linear, PixelSink};
 use std::fmt::Write as _;
 use std::sync::mpsc;
@@ -217,9 +217,11 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
     let height = TILE.min(s.height - y);
     let mut counts = RayCounts::default();
     let mut pixels = Vec::with_capacity((width * height) as usize);
+    // One shadow cache for the tile: neighbouring pixels meet the same blockers.
+    let mut cache = ShadowCache::default();
     for j in y..y + height {
         for i in x..x + width {
-            let c = tracer.pixel(i, j, s.width, s.height, s.spp, s.seed, &mut counts);
+            let c = tracer.pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
             pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
         }
     }

@@ -23,7 +23,13 @@ impl Floor {
     /// Distance along the ray to the plane, if it lies in `(0, t_max)`. A ray parallel
     /// to the plane misses (hard case P1).
     pub fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
-        let t = -ray.origin.z / ray.dir.z;
+        let (z, dz) = (ray.origin.z, ray.dir.z);
+        // A ray that does not move towards the plane has t = −z/dz ≤ 0 (or NaN): no hit,
+        // known without the division (most shadow rays leave the floor upwards).
+        if (z >= 0.0 && dz >= 0.0) || (z <= 0.0 && dz <= 0.0) {
+            return None;
+        }
+        let t = -z / dz;
         (t > 0.0 && t < t_max).then_some(t)
     }
 

@@ -190,29 +190,31 @@ impl LightBuffers {
     /// the unnormalized vector the ray was made from: the cell is found without waiting
     /// for the normalization).
     pub fn transmittance(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
-        let mut none = u32::MAX;
-        self.shadow(scene, lamp, from_lamp, ray, t_max, refraction, &mut none)
+        self.shadow(scene, lamp, from_lamp, ray, t_max, refraction, &mut ShadowMemo::default())
     }
 
-    /// [`transmittance`](Self::transmittance), trying first the primitive `last` that
-    /// blocked this lamp before (`u32::MAX`: none), and remembering the opaque blocker it
-    /// finds. An opaque primitive on the segment makes the answer black whatever else
-    /// lies there, so the answer is the same.
+    /// [`transmittance`](Self::transmittance) with what the previous shadow rays towards
+    /// this lamp left in `memo`: the primitive that blocked the lamp last is tried first,
+    /// and the last cell is used again when this ray's direction lies in its cone. Both
+    /// give the same answer: an opaque primitive on the segment makes it black whatever
+    /// else lies there, and a cell's list holds every primitive any direction of its
+    /// cone can meet.
     #[allow(clippy::too_many_arguments)]
-    pub fn shadow(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool, last: &mut u32) -> Rgb {
-        if let Some(o) = scene.objects.get(*last as usize) {
+    pub fn shadow(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool, memo: &mut ShadowMemo) -> Rgb {
+        let valid = ray.is_valid();
+        if let Some(o) = scene.objects.get(memo.blocker as usize) {
             let opaque = !(refraction && o.material.surface.is_transparent());
-            if opaque && ray.is_valid() && o.shape.shape().intersect(ray, t_max).is_some() {
+            if opaque && valid && o.shape.shape().intersect(ray, t_max).is_some() {
                 return Rgb::ZERO;
             }
         }
         let candidates = match self.lamps.get(lamp) {
-            Some(buffer) => buffer.candidates(from_lamp),
+            Some(buffer) => buffer.candidates_near(from_lamp, memo),
             // A scene too small for buffers tests every primitive, in the same loop.
             None if !self.all.is_empty() => &self.all,
             None => return scene.transmittance(ray, t_max, refraction),
         };
-        if !ray.is_valid() {
+        if !valid {
             return Rgb::ZERO;
         }
         if scene.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
@@ -225,7 +227,7 @@ impl LightBuffers {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {
-                    *last = k;
+                    memo.blocker = k;
                     return Rgb::ZERO;
                 }
             }
@@ -399,6 +401,30 @@ impl EyeGrid {
     }
 }
 
+/// What the shadow rays towards one lamp remember from one ray to the next (the
+/// shadow rays of a pixel's samples leave nearly the same point): the last opaque
+/// blocker (POV-Ray's shadow cache) and the last cell, with its cone, so that a ray in
+/// the same cone finds its list without the division and rounding of [`cell_of`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShadowMemo {
+    /// The primitive that blocked the lamp last (`u32::MAX`: none).
+    blocker: u32,
+    /// The last cell's list, `items[first..end]` (`end == 0`: no cell yet).
+    first: u32,
+    end: u32,
+    /// The last cell's axis and the squared cosine of its half-angle (its cone without
+    /// the margin: a direction found inside it, even with a few roundings, is well
+    /// inside the cone its list was made for).
+    axis: DVec3,
+    cos2: f64,
+}
+
+impl Default for ShadowMemo {
+    fn default() -> ShadowMemo {
+        ShadowMemo { blocker: u32::MAX, first: 0, end: 0, axis: DVec3::ZERO, cos2: f64::INFINITY }
+    }
+}
+
 /// One lamp's cells.
 #[derive(Clone, Debug, Default, PartialEq)]
 struct LightBuffer {
@@ -408,6 +434,8 @@ struct LightBuffer {
     /// Cell `c` lists `items[start[c]..start[c + 1]]`.
     start: Vec<u32>,
     items: Vec<u32>,
+    /// Cell `c`'s unit axis and the squared cosine of its half-angle β (no margin).
+    cones: Vec<(DVec3, f64)>,
 }
 
 /// Margin of the cone tests, in radians.
@@ -428,7 +456,22 @@ impl LightBuffer {
             items.extend((0..covers.len() as u32).filter(|&k| covers[k as usize].may_meet(cell)));
         }
         start.push(items.len() as u32);
-        LightBuffer { apex, res, start, items }
+        let cones = cells.iter().map(|c| (c.axis, c.beta_cos * c.beta_cos)).collect();
+        LightBuffer { apex, res, start, items, cones }
+    }
+
+    /// [`candidates`](Self::candidates), through `memo`: when `dir` lies in the cone
+    /// of the cell found last, that cell's list (`d·a ≥ cos β·|d|`, squared: no square
+    /// root, no division); otherwise the cell of `dir`, remembered.
+    #[inline]
+    fn candidates_near(&self, dir: DVec3, memo: &mut ShadowMemo) -> &[u32] {
+        let along = dir.dot(memo.axis);
+        if !(along > 0.0 && along * along >= memo.cos2 * dir.length_squared()) {
+            let c = cell_of(dir, self.res);
+            let (axis, cos2) = self.cones[c];
+            (memo.first, memo.end, memo.axis, memo.cos2) = (self.start[c], self.start[c + 1], axis, cos2);
+        }
+        &self.items[memo.first as usize..memo.end as usize]
     }
 
     /// The primitives that may block light leaving the lamp along `dir`.
@@ -507,6 +550,8 @@ impl Cover {
 /// A cell's cone of directions, with its margin.
 struct Cell {
     axis: DVec3,
+    /// The cosine of the half-angle β without the margin.
+    beta_cos: f64,
     /// Half-angle β of the cell's cone plus the margin, and its sine and cosine.
     half: f64,
     sin: f64,
@@ -519,6 +564,7 @@ struct Cell {
 impl Cell {
     /// The cell of the directions within `beta` of the unit `axis`, widened by the margin.
     fn around(axis: DVec3, beta: f64) -> Cell {
+        let beta_cos = beta.cos();
         let half = beta + MARGIN;
         let (sin, cos) = half.sin_cos();
         // The polar angle θ of the axis; a cone of half-angle h around it that does not
@@ -526,7 +572,7 @@ impl Cell {
         let theta = axis.z.clamp(-1.0, 1.0).acos();
         let azimuths = (half < theta && half < std::f64::consts::PI - theta)
             .then(|| (axis.y.atan2(axis.x), (half.sin() / theta.sin()).min(1.0).asin()));
-        Cell { axis, half, sin, cos, azimuths }
+        Cell { axis, beta_cos, half, sin, cos, azimuths }
     }
 }
 
@@ -657,7 +703,7 @@ mod tests {
         let mut u = || rng.next_f64();
         let buffers = LightBuffers::new(scene);
         let (mut lit, mut dark, mut tinted) = (0, 0, 0);
-        let mut cache = [u32::MAX; 2];
+        let mut cache = [ShadowMemo::default(); 2];
         for _ in 0..30_000 {
             let p = DVec3::new(u() * 14.0 - 7.0, u() * 14.0 - 7.0, u() * 4.0);
             for (n, lamp) in scene.lamps.iter().enumerate() {

@@ -21,7 +21,7 @@
 use crate::illum::atmosphere::Atmosphere;
 use crate::distributed::{concentric_disc, sphere_cone, uniform_cone, PathSampler, Sampling};
 use crate::illum::IlluminationModel;
-use crate::light_buffer::LightBuffers;
+use crate::light_buffer::{LightBuffers, ShadowMemo};
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
@@ -144,6 +144,14 @@ impl<'a> Tracer<'a> {
     /// dimensions through [`Context::sample_2d`].
     #[allow(clippy::too_many_arguments)]
     pub fn pixel(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts) -> Rgb {
+        self.pixel_with(i, j, nx, ny, spp, seed, counts, &mut ShadowCache::default())
+    }
+
+    /// [`pixel`](Self::pixel) with a [`ShadowCache`] kept by the caller from one pixel
+    /// to the next (neighbouring pixels' shadow rays meet the same blockers and cells).
+    /// The colour is the same whatever the cache holds.
+    #[allow(clippy::too_many_arguments)]
+    pub fn pixel_with(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts, shadow_cache: &mut ShadowCache) -> Rgb {
         let index = u64::from(j) * u64::from(nx) + u64::from(i);
         let mut rng = Rng::for_pixel(seed, index);
         let sampler = PixelSampler::new(spp, &mut rng);
@@ -155,7 +163,6 @@ impl<'a> Tracer<'a> {
         // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
         // index, which would pick the grid column).
         let shuffle = Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
-        let mut blockers = Blockers::default();
         // Every sample of a pinhole camera leaves the eye through this pixel: the
         // primitives they can meet are looked up once.
         let candidates = self.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
@@ -184,7 +191,7 @@ impl<'a> Tracer<'a> {
                 counts,
                 sampler: &mut path,
                 time,
-                blockers: &mut blockers,
+                shadow_cache: &mut *shadow_cache,
                 camera_candidates: candidates,
                 from_object: u32::MAX,
                 shading_object: u32::MAX,
@@ -226,7 +233,7 @@ pub struct Context<'t> {
     counts: &'t mut RayCounts,
     sampler: &'t mut PathSampler,
     time: f64,
-    blockers: &'t mut Blockers,
+    shadow_cache: &'t mut ShadowCache,
     /// For a camera ray from a pinhole camera: the primitives it can meet
     /// ([`LightBuffers::camera_candidates`]); `None` for every other ray.
     camera_candidates: Option<&'t [u32]>,
@@ -249,21 +256,19 @@ pub enum Cast {
     Surface(SurfaceHit),
 }
 
-/// The last primitive that blocked each lamp, within one pixel: its samples and their
-/// mirror rays land on nearly the same points, so it is tried first (POV-Ray's shadow
-/// cache). Only the first [`Blockers::LAMPS`] lamps are remembered.
-#[derive(Clone, Copy, Debug)]
-pub struct Blockers([u32; Blockers::LAMPS]);
+/// What the shadow rays towards each lamp remember from one ray to the next
+/// ([`ShadowMemo`]: the last blocker, tried first — POV-Ray's shadow cache — and the
+/// last light-buffer cell): a pixel's samples land on nearly the same points, and so
+/// do their mirror rays, and a neighbouring pixel's nearly so. Camera-ray hits and
+/// deeper hits keep separate memos, so that the two do not evict each other. Only the
+/// first [`ShadowCache::LAMPS`] lamps are remembered. What it holds never changes a
+/// colour, only how fast it is found.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShadowCache([[ShadowMemo; 2]; ShadowCache::LAMPS]);
 
-impl Blockers {
+impl ShadowCache {
     /// Lamps remembered.
     pub const LAMPS: usize = 8;
-}
-
-impl Default for Blockers {
-    fn default() -> Blockers {
-        Blockers([u32::MAX; Blockers::LAMPS])
-    }
 }
 
 impl<'t> Context<'t> {
@@ -342,7 +347,7 @@ impl<'t> Context<'t> {
             weight,
             dropped: &mut *self.dropped,
             counts: &mut *self.counts,
-            blockers: &mut *self.blockers,
+            shadow_cache: &mut *self.shadow_cache,
             sampler: &mut *self.sampler,
             time: self.time,
             camera_candidates: None,
@@ -446,6 +451,9 @@ impl<'t> Context<'t> {
         self.lamps_on_side(hit, -1.0, f);
     }
 
+    // Inlined into each model's `shade`, with the model's closure: the call and the
+    // `LampLight` passed through memory cost more than the shadow test around them.
+    #[inline(always)]
     fn lamps_on_side(&mut self, hit: &SurfaceHit, side: f64, mut f: impl FnMut(LampLight)) {
         let n = side * hit.facing_normal();
         let scene = self.tracer.scene;
@@ -465,8 +473,11 @@ impl<'t> Context<'t> {
             let shadow = if self.time != 0.0 {
                 scene.transmittance_at(&ray, t_max, refraction, self.time)
             } else {
-                match self.blockers.0.get_mut(index) {
-                    Some(last) => self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, last),
+                match self.shadow_cache.0.get_mut(index) {
+                    Some(memos) => {
+                        let memo = &mut memos[usize::from(self.depth > 0)];
+                        self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, memo)
+                    }
                     None => self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, refraction),
                 }
             };
