@@ -704,8 +704,15 @@ mod tests {
         let buffers = LightBuffers::new(scene);
         let (mut lit, mut dark, mut tinted) = (0, 0, 0);
         let mut cache = [ShadowMemo::default(); 2];
-        for _ in 0..30_000 {
-            let p = DVec3::new(u() * 14.0 - 7.0, u() * 14.0 - 7.0, u() * 4.0);
+        let mut last = DVec3::ZERO;
+        for k in 0..30_000 {
+            // Every third point near the one before, as a pixel's samples are: the memo's
+            // last cell is then used again, near the cell's edge too.
+            let p = match k % 3 {
+                0 => DVec3::new(u() * 14.0 - 7.0, u() * 14.0 - 7.0, u() * 4.0),
+                _ => last + DVec3::new(u() - 0.5, u() - 0.5, u() - 0.5) * 0.05,
+            };
+            last = p;
             for (n, lamp) in scene.lamps.iter().enumerate() {
                 let ray = Ray::new(p, lamp.position - p);
                 let t_max = (lamp.position - p).length();
