@@ -158,6 +158,36 @@ impl LightBuffers {
         scene.floor_and_lamps(ray, best, t_best, see_lamps)
     }
 
+    /// [`closest_among`](Self::closest_among) for each of several camera rays through
+    /// one pixel (`found[l]` for `rays[l]`, no `t_max`): each candidate is tested against
+    /// every ray in turn, so that the processor works on the rays' independent tests
+    /// at once. Each ray meets the candidates in the same order as alone: the same
+    /// answers.
+    pub fn closest_among_each(&self, scene: &Scene, candidates: &[u32], rays: &[Ray], see_lamps: bool, found: &mut [Option<(f64, HitId)>]) {
+        let found = &mut found[..rays.len()];
+        let mut t_best = [f64::INFINITY; 4];
+        let t_best = &mut t_best[..rays.len().min(4)];
+        if rays.len() > 4 || rays.iter().any(|r| !r.is_valid()) {
+            for (ray, f) in rays.iter().zip(found) {
+                *f = self.closest_among(scene, candidates, ray, f64::INFINITY, see_lamps);
+            }
+            return;
+        }
+        found.fill(None);
+        for &n in candidates {
+            let shape = scene.objects[n as usize].shape;
+            for ((ray, t_best), f) in rays.iter().zip(t_best.iter_mut()).zip(found.iter_mut()) {
+                if let Some(t) = shape.shape().intersect(ray, *t_best) {
+                    *t_best = t;
+                    *f = Some((t, HitId::Object(n)));
+                }
+            }
+        }
+        for ((ray, &t_best), f) in rays.iter().zip(t_best.iter()).zip(found.iter_mut()) {
+            *f = scene.floor_and_lamps(ray, *f, t_best, see_lamps);
+        }
+    }
+
     /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
     /// answer. When the ray starts at the eye, only the primitives its direction can
     /// meet are tested (in scene order, with the same tie rule: the lower index keeps a

@@ -166,6 +166,54 @@ impl<'a> Tracer<'a> {
         // Every sample of a pinhole camera leaves the eye through this pixel: the
         // primitives they can meet are looked up once.
         let candidates = self.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
+        let (open, close) = camera.shutter;
+        if let (Some(candidates), Sampling::Sobol, false, false) =
+            (candidates, self.sampling, camera.aperture > 0.0, close > open || open != 0.0)
+        {
+            // A pinhole camera at the instant 0, with stratified pixel positions: the
+            // camera rays need nothing from the path sampler, so a packet of them is
+            // made and traced together — each primitive of the pixel's list meets four
+            // rays in a row (four independent computations the processor overlaps) —
+            // and the samples are then shaded one by one, as below.
+            const PACKET: u32 = 4;
+            let n = spp.max(1);
+            for first in (0..n).step_by(PACKET as usize) {
+                let m = PACKET.min(n - first);
+                let mut rays = [Ray { origin: camera.eye, dir: DVec3::ZERO }; PACKET as usize];
+                for (l, ray) in rays.iter_mut().enumerate().take(m as usize) {
+                    let (dx, dy) = sampler.offset(first + l as u32, &mut rng);
+                    *ray = camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
+                }
+                let mut found = [None; PACKET as usize];
+                let see_lamps = self.plan.visible_lamps;
+                self.light_buffers.closest_among_each(self.scene, candidates, &rays[..m as usize], see_lamps, &mut found);
+                for l in 0..m as usize {
+                    path.start(crate::sampling::permute(first + l as u32, n, shuffle));
+                    counts.camera += 1;
+                    let mut dropped = 0.0;
+                    let c = Context {
+                        tracer: self,
+                        depth: 0,
+                        weight: 1.0,
+                        dropped: &mut dropped,
+                        counts,
+                        sampler: &mut path,
+                        time: 0.0,
+                        shadow_cache: &mut *shadow_cache,
+                        camera_candidates: None,
+                        from_object: u32::MAX,
+                        shading_object: u32::MAX,
+                    }
+                    .light_from(&rays[l], found[l]);
+                    if c.is_finite() {
+                        sum += c;
+                    } else {
+                        counts.non_finite += 1;
+                    }
+                }
+            }
+            return sum / f64::from(n);
+        }
         for k in 0..spp.max(1) {
             path.start(crate::sampling::permute(k, spp.max(1), shuffle));
             let (dx, dy) = match self.sampling {
@@ -179,7 +227,6 @@ impl<'a> Tracer<'a> {
             } else {
                 camera.ray(px, py, nx, ny)
             };
-            let (open, close) = camera.shutter;
             let time = if close > open { open + (close - open) * path.next_1d() } else { open };
             counts.camera += 1;
             let mut dropped = 0.0;
@@ -499,6 +546,12 @@ impl<'t> Context<'t> {
         } else {
             buffers.closest_from(scene, self.from_object, ray, f64::INFINITY, see_lamps)
         };
+        self.light_from(ray, found)
+    }
+
+    /// The light arriving along `ray`, whose nearest hit is `found`.
+    fn light_from(&mut self, ray: &Ray, found: Option<(f64, HitId)>) -> Rgb {
+        let scene = self.tracer.scene;
         match found {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
