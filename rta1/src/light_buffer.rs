@@ -823,7 +823,7 @@ mod tests {
         let mut u = || rng.next_f64() - 0.5;
         let (mut from_cells, mut hits) = (0, 0);
         for (k, o) in scene.objects.iter().enumerate() {
-            let with_cells = matches!(buffers.objects[k], Some(_));
+            let with_cells = buffers.objects[k].is_some();
             assert_eq!(with_cells, !matches!(o.shape, Primitive::Cylinder(_)) && o.material.surface != Surface::Diffuse, "object {k}");
             for _ in 0..2_000 {
                 // A surface point, and a ray leaving it to either side.

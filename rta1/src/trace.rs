@@ -189,27 +189,10 @@ impl<'a> Tracer<'a> {
                 self.light_buffers.closest_among_each(self.scene, candidates, &rays[..m as usize], see_lamps, &mut found);
                 for l in 0..m as usize {
                     path.start(crate::sampling::permute(first + l as u32, n, shuffle));
-                    counts.camera += 1;
                     let mut dropped = 0.0;
-                    let c = Context {
-                        tracer: self,
-                        depth: 0,
-                        weight: 1.0,
-                        dropped: &mut dropped,
-                        counts,
-                        sampler: &mut path,
-                        time: 0.0,
-                        shadow_cache: &mut *shadow_cache,
-                        camera_candidates: None,
-                        from_object: u32::MAX,
-                        shading_object: u32::MAX,
-                    }
-                    .light_from(&rays[l], found[l]);
-                    if c.is_finite() {
-                        sum += c;
-                    } else {
-                        counts.non_finite += 1;
-                    }
+                    let mut ctx = Context::camera(self, &mut dropped, counts, &mut path, 0.0, shadow_cache, None);
+                    let c = ctx.light_from(&rays[l], found[l]);
+                    sum += finite_or_counted(c, counts);
                 }
             }
             return sum / f64::from(n);
@@ -228,29 +211,50 @@ impl<'a> Tracer<'a> {
                 camera.ray(px, py, nx, ny)
             };
             let time = if close > open { open + (close - open) * path.next_1d() } else { open };
-            counts.camera += 1;
             let mut dropped = 0.0;
-            let c = Context {
-                tracer: self,
-                depth: 0,
-                weight: 1.0,
-                dropped: &mut dropped,
-                counts,
-                sampler: &mut path,
-                time,
-                shadow_cache: &mut *shadow_cache,
-                camera_candidates: candidates,
-                from_object: u32::MAX,
-                shading_object: u32::MAX,
-            }
-            .radiance(&ray);
-            if c.is_finite() {
-                sum += c;
-            } else {
-                counts.non_finite += 1;
-            }
+            let c = Context::camera(self, &mut dropped, counts, &mut path, time, shadow_cache, candidates).radiance(&ray);
+            sum += finite_or_counted(c, counts);
         }
         sum / f64::from(spp.max(1))
+    }
+}
+
+/// A sample's colour, or black (counted in [`RayCounts::non_finite`]) when it is not
+/// finite.
+fn finite_or_counted(c: Rgb, counts: &mut RayCounts) -> Rgb {
+    if c.is_finite() {
+        c
+    } else {
+        counts.non_finite += 1;
+        Rgb::ZERO
+    }
+}
+
+impl<'t> Context<'t> {
+    /// The context of a camera ray (depth 0, weight 1), counted.
+    fn camera(
+        tracer: &'t Tracer<'t>,
+        dropped: &'t mut f64,
+        counts: &'t mut RayCounts,
+        sampler: &'t mut PathSampler,
+        time: f64,
+        shadow_cache: &'t mut ShadowCache,
+        camera_candidates: Option<&'t [u32]>,
+    ) -> Context<'t> {
+        counts.camera += 1;
+        Context {
+            tracer,
+            depth: 0,
+            weight: 1.0,
+            dropped,
+            counts,
+            sampler,
+            time,
+            shadow_cache,
+            camera_candidates,
+            from_object: u32::MAX,
+            shading_object: u32::MAX,
+        }
     }
 }
 
