@@ -18,6 +18,19 @@
 //! search, transparent colours multiply in scene order), so the result is the same
 //! colour. Primitives without a bounding ball (infinite cylinders), and balls that hold
 //! the lamp, are in every cell.
+//!
+//! The same idea serves the other rays of such a scene:
+//!
+//! - **Camera rays** all start at the eye: per block of 8 × 8 pixels, the primitives
+//!   whose cone meets the block's cone of directions ([`LightBuffers::camera_candidates`]),
+//!   looked up once per pixel by its integer coordinates.
+//! - **Mirror and glass rays** start on the surface of the object they leave: around
+//!   each such object's ball, cells whose lists hold what a ray from anywhere in the
+//!   ball can meet ([`LightBuffers::closest_from`]).
+//! - **Shadow rays of neighbouring points** fall in the same cell: the last cell's cone is
+//!   tested first (no division), with the last blocker ([`ShadowMemo`]).
+//! - **Anything else** in a scene of at most [`FLAT_PRIMITIVES`] objects loops over every
+//!   primitive's quick-rejection ball ([`Balls`]) instead of walking the BVH.
 
 use crate::quadric::{ball_r2, misses_ball_parts};
 use crate::ray::Ray;
@@ -318,7 +331,7 @@ fn cube_cells(res: usize) -> Vec<Cell> {
 ///
 /// **Same answer, to the bit.** The rejection is the very formula each primitive's
 /// `intersect` starts with, on the same numbers in the same order
-/// ([`crate::quadric::misses_ball_parts`]): a primitive rejected here would have
+/// (`quadric::misses_ball_parts`): a primitive rejected here would have
 /// returned `None` there. A cylinder's ball is its cross-section (its z components are
 /// multiplied by 0, as its own test does); an ellipsoid flatter than its test's limit
 /// gets an infinite ball, never rejected. (Testing four balls at a time in `[f64; 4]`
@@ -434,7 +447,7 @@ impl EyeGrid {
 /// What the shadow rays towards one lamp remember from one ray to the next (the
 /// shadow rays of a pixel's samples leave nearly the same point): the last opaque
 /// blocker (POV-Ray's shadow cache) and the last cell, with its cone, so that a ray in
-/// the same cone finds its list without the division and rounding of [`cell_of`].
+/// the same cone finds its list without the division and rounding of `cell_of`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowMemo {
     /// The primitive that blocked the lamp last (`u32::MAX`: none).
