@@ -150,7 +150,7 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
                 });
             });
         });
-        for tile in rx {
+        for tile in arrivals(&rx) {
             received += 1;
             counts += tile.counts;
             if failure.is_none() {
@@ -226,6 +226,24 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
         }
     }
     Tile { x, y, width, height, pixels, counts }
+}
+
+/// How long the calling thread sleeps when no tile is waiting.
+const POLL: Duration = Duration::from_millis(1);
+
+/// The tiles as they arrive, without ever blocking in `recv`: a worker that sends to a
+/// receiver asleep in `recv` must wake it with a system call (a futex wake), once per
+/// tile — ~6 % of a one-thread render of `pcrt` in the profile, and a context switch
+/// away from a worker each time. Looking every [`POLL`] costs the calling thread
+/// nothing noticeable and leaves a worker's send as cheap as a push.
+fn arrivals(rx: &mpsc::Receiver<Tile>) -> impl Iterator<Item = Tile> + '_ {
+    std::iter::from_fn(move || loop {
+        match rx.try_recv() {
+            Ok(tile) => return Some(tile),
+            Err(mpsc::TryRecvError::Empty) => std::thread::sleep(POLL),
+            Err(mpsc::TryRecvError::Disconnected) => return None,
+        }
+    })
 }
 
 /// A linear `f64` value as the `f32` a pixel holds. Values beyond `f32`'s range (a lamp
