@@ -35,6 +35,7 @@ use crate::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+use std::cell::Cell;
 
 /// Parameters of the thesis model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -78,6 +79,21 @@ impl Thesis {
     }
 }
 
+/// The cosine of an angle in degrees, remembered for the last angle asked on this
+/// thread: every hit asks for the same one, so libm's `cos` runs once per thread
+/// instead of once per highlight-surface hit.
+fn cos_degrees(degrees: f64) -> f64 {
+    thread_local!(static LAST: Cell<Option<(u64, f64)>> = const { Cell::new(None) });
+    LAST.with(|last| match last.get() {
+        Some((bits, cos)) if bits == degrees.to_bits() => cos,
+        _ => {
+            let cos = degrees.to_radians().cos();
+            last.set(Some((degrees.to_bits(), cos)));
+            cos
+        }
+    })
+}
+
 impl IlluminationModel for Thesis {
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
         let w = self.weights(&hit.surface);
@@ -90,7 +106,7 @@ impl IlluminationModel for Thesis {
         if w.kd > 0.0 || w.kh > 0.0 {
             let r = crate::optics::reflect(hit.incident, n);
             // Only surfaces with highlights need the cosine (a libm call per hit).
-            let cos_limit = if w.kh > 0.0 { self.highlight_degrees.to_radians().cos() } else { 1.0 };
+            let cos_limit = if w.kh > 0.0 { cos_degrees(self.highlight_degrees) } else { 1.0 };
             ctx.for_each_lamp(hit, |light| {
                 if w.kh > 0.0 && in_highlight(light.dir, r, cos_limit) {
                     i += w.kh * light.shadow * light.intensity;
