@@ -60,9 +60,12 @@ pub struct LightBuffers {
     all: Vec<u32>,
     /// The camera's candidates per block of pixels, for the image size first asked.
     grid: OnceLock<EyeGrid>,
-    /// Per object of a small scene that reflects or transmits: the cells for the rays
-    /// that leave it ([`LightBuffers::closest_from`]).
-    objects: Vec<Option<ObjectBuffer>>,
+    /// Per object of a small scene: the cells for the rays that leave it, if it
+    /// reflects or transmits ([`LightBuffers::closest_from`]); each built when a ray
+    /// first leaves that object, so a render pays only for the mirrors it sees.
+    objects: Vec<OnceLock<Option<ObjectBuffer>>>,
+    /// The cube cells of every object's buffer, made with the first of them.
+    object_cells: OnceLock<Vec<Cell>>,
 }
 
 /// The cells around an object's bounding ball for the rays spawned on its surface.
@@ -121,7 +124,7 @@ impl LightBuffers {
         let res = if n <= 64 { 32 } else { 16 };
         // The cells' cones are the same around every apex: computed once.
         let cells = cube_cells(res);
-        let objects = if n <= FLAT_PRIMITIVES { object_buffers(scene) } else { Vec::new() };
+        let objects = if n <= FLAT_PRIMITIVES { (0..n).map(|_| OnceLock::new()).collect() } else { Vec::new() };
         LightBuffers {
             lamps: scene.lamps.iter().map(|l| LightBuffer::new(scene, l.position, 0.0, res, &cells)).collect(),
             eye: Some(LightBuffer::new(scene, scene.camera.eye, 0.0, res, &cells)),
@@ -130,6 +133,7 @@ impl LightBuffers {
             all: Vec::new(),
             grid: OnceLock::new(),
             objects,
+            object_cells: OnceLock::new(),
         }
     }
 
@@ -219,8 +223,8 @@ impl LightBuffers {
     /// bounding ball, only the primitives the ray's direction can meet from anywhere in
     /// the ball are tested. Exactly [`Scene::closest`]'s answer.
     pub fn closest_from(&self, scene: &Scene, from: u32, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
-        match self.objects.get(from as usize) {
-            Some(Some(b)) if (ray.origin - b.cells.apex).length_squared() <= b.limit2 => {
+        match self.object_buffer(scene, from as usize) {
+            Some(b) if (ray.origin - b.cells.apex).length_squared() <= b.limit2 => {
                 self.closest_among(scene, b.cells.candidates(ray.dir), ray, t_max, see_lamps)
             }
             _ => self.closest(scene, ray, t_max, see_lamps),
@@ -279,17 +283,17 @@ impl LightBuffers {
     }
 }
 
-/// The buffers of the objects that spawn secondary rays (mirrors, mixed and glass
-/// surfaces with a bounding ball), apex at the ball's centre. A ray from such an
-/// object starts on its surface, within a radius `r` (plus rounding) of the centre;
-/// the cells widen every bound by `r·(1 + 10⁻⁶)`, and a ray is let use them only when
-/// it starts within `r·(1 + 10⁻⁶)·(1 − 10⁻⁹)` of the centre.
-fn object_buffers(scene: &Scene) -> Vec<Option<ObjectBuffer>> {
-    let mut cells = Vec::new();
-    scene
-        .objects
-        .iter()
-        .map(|o| {
+impl LightBuffers {
+    /// The buffer of object `k` (built on first use), if it spawns secondary rays
+    /// (mirrors, mixed and glass surfaces with a bounding ball): apex at the ball's
+    /// centre. A ray from such an object starts on its surface, within a radius `r`
+    /// (plus rounding) of the centre; the cells widen every bound by `r·(1 + 10⁻⁶)`,
+    /// and a ray is let use them only when it starts within `r·(1 + 10⁻⁶)·(1 − 10⁻⁹)`
+    /// of the centre.
+    fn object_buffer(&self, scene: &Scene, k: usize) -> Option<&ObjectBuffer> {
+        let slot = self.objects.get(k)?;
+        slot.get_or_init(|| {
+            let o = scene.objects.get(k)?;
             let s = o.material.surface;
             if !(s.reflects() || s.is_transparent()) {
                 return None;
@@ -299,14 +303,13 @@ fn object_buffers(scene: &Scene) -> Vec<Option<ObjectBuffer>> {
                 Primitive::Ellipsoid(e) => (e.centre, e.radii.max_element()),
                 _ => return None,
             };
-            if cells.is_empty() {
-                cells = cube_cells(OBJECT_RES);
-            }
+            let cells = self.object_cells.get_or_init(|| cube_cells(OBJECT_RES));
             let spread = r * (1.0 + 1e-6);
             let limit2 = spread * spread * (1.0 - 1e-9);
-            Some(ObjectBuffer { limit2, cells: LightBuffer::new(scene, apex, spread, OBJECT_RES, &cells) })
+            Some(ObjectBuffer { limit2, cells: LightBuffer::new(scene, apex, spread, OBJECT_RES, cells) })
         })
-        .collect()
+        .as_ref()
+    }
 }
 
 /// Every cell of a cube of `res × res` cells per face, in [`cell_of`]'s order.
@@ -591,6 +594,7 @@ impl Cover {
 }
 
 /// A cell's cone of directions, with its margin.
+#[derive(Clone, Debug, PartialEq)]
 struct Cell {
     axis: DVec3,
     /// The cosine of the half-angle β without the margin.
@@ -836,7 +840,7 @@ mod tests {
         let mut u = || rng.next_f64() - 0.5;
         let (mut from_cells, mut hits) = (0, 0);
         for (k, o) in scene.objects.iter().enumerate() {
-            let with_cells = buffers.objects[k].is_some();
+            let with_cells = buffers.object_buffer(&scene, k).is_some();
             assert_eq!(with_cells, !matches!(o.shape, Primitive::Cylinder(_)) && o.material.surface != Surface::Diffuse, "object {k}");
             for _ in 0..2_000 {
                 // A surface point, and a ray leaving it to either side.
@@ -844,7 +848,7 @@ mod tests {
                 let ray = Ray::spawn(sp.point, sp.normal, sp.err, DVec3::new(u(), u(), u()).normalize());
                 let want = scene.closest(&ray, f64::INFINITY, false);
                 assert_eq!(buffers.closest_from(&scene, k as u32, &ray, f64::INFINITY, false), want, "object {k}, {ray:?}");
-                let b = buffers.objects[k].as_ref();
+                let b = buffers.object_buffer(&scene, k);
                 from_cells += usize::from(b.is_some_and(|b| (ray.origin - b.cells.apex).length_squared() <= b.limit2));
                 hits += usize::from(matches!(want, Some((_, HitId::Object(n))) if n as usize != k));
             }
