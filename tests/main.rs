@@ -65,7 +65,8 @@ mod pathtrace;
 // `rta compare`: speed against error, the files it writes and its input errors.
 mod compare;
 
-// `rta export --to povray`: every scene's POV-Ray twin renders, through the same camera.
+// `rta export --to povray`: every scene's POV-Ray twin renders (the mesh scene's mesh2 with
+// normals) through the same camera, a sphere and the bunny where rta sees them.
 mod povray_twins;
 
 // The walkthrough (rta/src/book): its programs run, exercise solutions, en/es parity.
