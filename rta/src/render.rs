@@ -12,7 +12,7 @@ use crate::Error;
 use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
-use rta1::trace::{RayCounts, Tracer};
+use rta1::trace::{RayCounts, ShadowCache, Tracer};
 use rta2::{Block, FrameInfo, Linear, PixelSink};
 use std::fmt::Write as _;
 use std::sync::mpsc;
@@ -150,7 +150,7 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
                 });
             });
         });
-        for tile in rx {
+        for tile in arrivals(&rx) {
             received += 1;
             counts += tile.counts;
             if failure.is_none() {
@@ -217,13 +217,33 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
     let height = TILE.min(s.height - y);
     let mut counts = RayCounts::default();
     let mut pixels = Vec::with_capacity((width * height) as usize);
+    // One shadow cache for the tile: neighbouring pixels meet the same blockers.
+    let mut cache = ShadowCache::default();
     for j in y..y + height {
         for i in x..x + width {
-            let c = tracer.pixel(i, j, s.width, s.height, s.spp, s.seed, &mut counts);
+            let c = tracer.pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
             pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
         }
     }
     Tile { x, y, width, height, pixels, counts }
+}
+
+/// How long the calling thread sleeps when no tile is waiting.
+const POLL: Duration = Duration::from_millis(1);
+
+/// The tiles as they arrive, without ever blocking in `recv`: a worker that sends to a
+/// receiver asleep in `recv` must wake it with a system call (a futex wake), once per
+/// tile — ~6 % of a one-thread render of `pcrt` in the profile, and a context switch
+/// away from a worker each time. Looking every [`POLL`] costs the calling thread
+/// nothing noticeable and leaves a worker's send as cheap as a push.
+fn arrivals(rx: &mpsc::Receiver<Tile>) -> impl Iterator<Item = Tile> + '_ {
+    std::iter::from_fn(move || loop {
+        match rx.try_recv() {
+            Ok(tile) => return Some(tile),
+            Err(mpsc::TryRecvError::Empty) => std::thread::sleep(POLL),
+            Err(mpsc::TryRecvError::Disconnected) => return None,
+        }
+    })
 }
 
 /// A linear `f64` value as the `f32` a pixel holds. Values beyond `f32`'s range (a lamp

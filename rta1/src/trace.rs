@@ -21,7 +21,7 @@
 use crate::illum::atmosphere::Atmosphere;
 use crate::distributed::{concentric_disc, sphere_cone, uniform_cone, PathSampler, Sampling};
 use crate::illum::IlluminationModel;
-use crate::light_buffer::LightBuffers;
+use crate::light_buffer::{LightBuffers, ShadowMemo};
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
@@ -144,6 +144,14 @@ impl<'a> Tracer<'a> {
     /// dimensions through [`Context::sample_2d`].
     #[allow(clippy::too_many_arguments)]
     pub fn pixel(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts) -> Rgb {
+        self.pixel_with(i, j, nx, ny, spp, seed, counts, &mut ShadowCache::default())
+    }
+
+    /// [`pixel`](Self::pixel) with a [`ShadowCache`] kept by the caller from one pixel
+    /// to the next (neighbouring pixels' shadow rays meet the same blockers and cells).
+    /// The colour is the same whatever the cache holds.
+    #[allow(clippy::too_many_arguments)]
+    pub fn pixel_with(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts, shadow_cache: &mut ShadowCache) -> Rgb {
         let index = u64::from(j) * u64::from(nx) + u64::from(i);
         let mut rng = Rng::for_pixel(seed, index);
         let sampler = PixelSampler::new(spp, &mut rng);
@@ -155,7 +163,40 @@ impl<'a> Tracer<'a> {
         // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
         // index, which would pick the grid column).
         let shuffle = Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
-        let mut blockers = Blockers::default();
+        // Every sample of a pinhole camera leaves the eye through this pixel: the
+        // primitives they can meet are looked up once.
+        let candidates = self.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
+        let (open, close) = camera.shutter;
+        if let (Some(candidates), Sampling::Sobol, false, false) =
+            (candidates, self.sampling, camera.aperture > 0.0, close > open || open != 0.0)
+        {
+            // A pinhole camera at the instant 0, with stratified pixel positions: the
+            // camera rays need nothing from the path sampler, so a packet of them is
+            // made and traced together — each primitive of the pixel's list meets four
+            // rays in a row (four independent computations the processor overlaps) —
+            // and the samples are then shaded one by one, as below.
+            const PACKET: u32 = 4;
+            let n = spp.max(1);
+            for first in (0..n).step_by(PACKET as usize) {
+                let m = PACKET.min(n - first);
+                let mut rays = [Ray { origin: camera.eye, dir: DVec3::ZERO }; PACKET as usize];
+                for (l, ray) in rays.iter_mut().enumerate().take(m as usize) {
+                    let (dx, dy) = sampler.offset(first + l as u32, &mut rng);
+                    *ray = camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
+                }
+                let mut found = [None; PACKET as usize];
+                let see_lamps = self.plan.visible_lamps;
+                self.light_buffers.closest_among_each(self.scene, candidates, &rays[..m as usize], see_lamps, &mut found);
+                for l in 0..m as usize {
+                    path.start(crate::sampling::permute(first + l as u32, n, shuffle));
+                    let mut dropped = 0.0;
+                    let mut ctx = Context::camera(self, &mut dropped, counts, &mut path, 0.0, shadow_cache, None);
+                    let c = ctx.light_from(&rays[l], found[l]);
+                    sum += finite_or_counted(c, counts);
+                }
+            }
+            return sum / f64::from(n);
+        }
         for k in 0..spp.max(1) {
             path.start(crate::sampling::permute(k, spp.max(1), shuffle));
             let (dx, dy) = match self.sampling {
@@ -169,19 +210,51 @@ impl<'a> Tracer<'a> {
             } else {
                 camera.ray(px, py, nx, ny)
             };
-            let (open, close) = camera.shutter;
             let time = if close > open { open + (close - open) * path.next_1d() } else { open };
-            counts.camera += 1;
             let mut dropped = 0.0;
-            let c = Context { tracer: self, depth: 0, weight: 1.0, dropped: &mut dropped, counts, sampler: &mut path, time, blockers: &mut blockers }
-                .radiance(&ray);
-            if c.is_finite() {
-                sum += c;
-            } else {
-                counts.non_finite += 1;
-            }
+            let c = Context::camera(self, &mut dropped, counts, &mut path, time, shadow_cache, candidates).radiance(&ray);
+            sum += finite_or_counted(c, counts);
         }
         sum / f64::from(spp.max(1))
+    }
+}
+
+/// A sample's colour, or black (counted in [`RayCounts::non_finite`]) when it is not
+/// finite.
+fn finite_or_counted(c: Rgb, counts: &mut RayCounts) -> Rgb {
+    if c.is_finite() {
+        c
+    } else {
+        counts.non_finite += 1;
+        Rgb::ZERO
+    }
+}
+
+impl<'t> Context<'t> {
+    /// The context of a camera ray (depth 0, weight 1), counted.
+    fn camera(
+        tracer: &'t Tracer<'t>,
+        dropped: &'t mut f64,
+        counts: &'t mut RayCounts,
+        sampler: &'t mut PathSampler,
+        time: f64,
+        shadow_cache: &'t mut ShadowCache,
+        camera_candidates: Option<&'t [u32]>,
+    ) -> Context<'t> {
+        counts.camera += 1;
+        Context {
+            tracer,
+            depth: 0,
+            weight: 1.0,
+            dropped,
+            counts,
+            sampler,
+            time,
+            shadow_cache,
+            camera_candidates,
+            from_object: u32::MAX,
+            shading_object: u32::MAX,
+        }
     }
 }
 
@@ -211,7 +284,16 @@ pub struct Context<'t> {
     counts: &'t mut RayCounts,
     sampler: &'t mut PathSampler,
     time: f64,
-    blockers: &'t mut Blockers,
+    shadow_cache: &'t mut ShadowCache,
+    /// For a camera ray from a pinhole camera: the primitives it can meet
+    /// ([`LightBuffers::camera_candidates`]); `None` for every other ray.
+    camera_candidates: Option<&'t [u32]>,
+    /// The object whose surface this context's ray was spawned on (`u32::MAX`: none,
+    /// or not an object), for [`LightBuffers::closest_from`].
+    from_object: u32,
+    /// The object this context is shading (`u32::MAX`: none): the `from_object` of the
+    /// rays it traces.
+    shading_object: u32,
 }
 
 /// What a ray cast by [`Context::cast`] met first.
@@ -225,21 +307,19 @@ pub enum Cast {
     Surface(SurfaceHit),
 }
 
-/// The last primitive that blocked each lamp, within one pixel: its samples and their
-/// mirror rays land on nearly the same points, so it is tried first (POV-Ray's shadow
-/// cache). Only the first [`Blockers::LAMPS`] lamps are remembered.
-#[derive(Clone, Copy, Debug)]
-pub struct Blockers([u32; Blockers::LAMPS]);
+/// What the shadow rays towards each lamp remember from one ray to the next
+/// ([`ShadowMemo`]: the last blocker, tried first — POV-Ray's shadow cache — and the
+/// last light-buffer cell): a pixel's samples land on nearly the same points, and so
+/// do their mirror rays, and a neighbouring pixel's nearly so. Camera-ray hits and
+/// deeper hits keep separate memos, so that the two do not evict each other. Only the
+/// first [`ShadowCache::LAMPS`] lamps are remembered. What it holds never changes a
+/// colour, only how fast it is found.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShadowCache([[ShadowMemo; 2]; ShadowCache::LAMPS]);
 
-impl Blockers {
+impl ShadowCache {
     /// Lamps remembered.
     pub const LAMPS: usize = 8;
-}
-
-impl Default for Blockers {
-    fn default() -> Blockers {
-        Blockers([u32::MAX; Blockers::LAMPS])
-    }
 }
 
 impl<'t> Context<'t> {
@@ -318,9 +398,12 @@ impl<'t> Context<'t> {
             weight,
             dropped: &mut *self.dropped,
             counts: &mut *self.counts,
-            blockers: &mut *self.blockers,
+            shadow_cache: &mut *self.shadow_cache,
             sampler: &mut *self.sampler,
             time: self.time,
+            camera_candidates: None,
+            from_object: self.shading_object,
+            shading_object: u32::MAX,
         }
         .radiance(&ray)
     }
@@ -419,6 +502,9 @@ impl<'t> Context<'t> {
         self.lamps_on_side(hit, -1.0, f);
     }
 
+    // Inlined into each model's `shade`, with the model's closure: the call and the
+    // `LampLight` passed through memory cost more than the shadow test around them.
+    #[inline(always)]
     fn lamps_on_side(&mut self, hit: &SurfaceHit, side: f64, mut f: impl FnMut(LampLight)) {
         let n = side * hit.facing_normal();
         let scene = self.tracer.scene;
@@ -438,8 +524,11 @@ impl<'t> Context<'t> {
             let shadow = if self.time != 0.0 {
                 scene.transmittance_at(&ray, t_max, refraction, self.time)
             } else {
-                match self.blockers.0.get_mut(index) {
-                    Some(last) => self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, last),
+                match self.shadow_cache.0.get_mut(index) {
+                    Some(memos) => {
+                        let memo = &mut memos[usize::from(self.depth > 0)];
+                        self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, memo)
+                    }
                     None => self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, refraction),
                 }
             };
@@ -452,15 +541,29 @@ impl<'t> Context<'t> {
     /// The light arriving along `ray` at this context's depth.
     fn radiance(&mut self, ray: &Ray) -> Rgb {
         let scene = self.tracer.scene;
+        let see_lamps = self.tracer.plan.visible_lamps;
+        let buffers = &self.tracer.light_buffers;
         let found = if self.time != 0.0 {
-            scene.closest_at(ray, f64::INFINITY, self.tracer.plan.visible_lamps, self.time)
+            scene.closest_at(ray, f64::INFINITY, see_lamps, self.time)
+        } else if let Some(candidates) = self.camera_candidates.take() {
+            buffers.closest_among(scene, candidates, ray, f64::INFINITY, see_lamps)
         } else {
-            self.tracer.light_buffers.closest(scene, ray, f64::INFINITY, self.tracer.plan.visible_lamps)
+            buffers.closest_from(scene, self.from_object, ray, f64::INFINITY, see_lamps)
         };
+        self.light_from(ray, found)
+    }
+
+    /// The light arriving along `ray`, whose nearest hit is `found`.
+    fn light_from(&mut self, ray: &Ray, found: Option<(f64, HitId)>) -> Rgb {
+        let scene = self.tracer.scene;
         match found {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
+                self.shading_object = match id {
+                    HitId::Object(n) => n,
+                    _ => u32::MAX,
+                };
                 let hit = scene.surface_hit_at(ray, t, id, self.time);
                 // Gouraud shading of a mesh: the model at the three vertices, blended.
                 let model = self.tracer.model_for(id);
