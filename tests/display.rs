@@ -258,8 +258,10 @@ fn x_server() -> XServer {
     // Other test runs may start servers on this machine at the same moment: Xvfb picks
     // a free display itself and writes its number to `-displayfd` once it accepts
     // connections, so the number read back is a server of ours that is ready.
+    // `-noreset`: the grabs (xwd) come and go before rta's window exists, and a server
+    // that resets when its last client leaves refuses a client arriving meanwhile.
     let mut child = Command::new("Xvfb")
-        .args(["-displayfd", "1", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
+        .args(["-displayfd", "1", "-noreset", "-screen", "0", "640x480x24", "-nolisten", "tcp"])
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()

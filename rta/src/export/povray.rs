@@ -126,20 +126,21 @@ pub fn write(scene: &Scene, work: &Work) -> String {
             }
             Primitive::Mesh(m) => match scene.meshes.get(m as usize) {
                 Some(mesh) => {
-                    let _ = writeln!(out, "mesh2 {{ vertex_vectors {{ {}", mesh.positions().len());
-                    for p in mesh.positions() {
+                    let positions = mesh.positions();
+                    let _ = writeln!(out, "mesh2 {{ vertex_vectors {{ {}", positions.len());
+                    for &p in &positions {
                         let _ = writeln!(out, "  {}", vec(p));
                     }
                     // Smooth shading (rta's Phong and Gouraud) needs the vertex normals;
                     // a mesh with a vertex that has none is written flat.
                     let normals = mesh.normals();
                     let smooth = scene.shading != Shading::Flat
-                        && normals.len() == mesh.positions().len()
+                        && normals.len() == positions.len()
                         && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
                     if smooth {
                         let _ = writeln!(out, "}} normal_vectors {{ {}", normals.len());
                         for n in normals {
-                            let _ = writeln!(out, "  {}", vec(*n));
+                            let _ = writeln!(out, "  {}", vec(n));
                         }
                     }
                     let _ = writeln!(out, "}} face_indices {{ {}", mesh.triangles().len());
