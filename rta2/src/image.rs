@@ -16,7 +16,20 @@ pub enum Encoding {
 
 impl Encoding {
     /// The 8-bit code for a linear value. NaN encodes as 0.
+    ///
+    /// sRGB goes through [`SrgbTable`], which gives the same code as
+    /// [`encode_exact`](Self::encode_exact) without a `powf` per channel (the curve is
+    /// evaluated 255 times per process instead of three times per pixel).
     pub fn encode(self, v: f32) -> u8 {
+        match self {
+            Encoding::Srgb => SrgbTable::get().encode(v),
+            Encoding::Direct => self.encode_exact(v),
+        }
+    }
+
+    /// The 8-bit code for a linear value from the formula: `round(255 · e)` with `e`
+    /// the transfer curve of the clamped value (NaN encodes as 0).
+    pub fn encode_exact(self, v: f32) -> u8 {
         let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
         let e = match self {
             Encoding::Direct => v,
@@ -45,6 +58,67 @@ impl Encoding {
                 }
             }
         }
+    }
+}
+
+/// The sRGB encoding as a table: `threshold[c]` is the smallest linear value whose
+/// code is at least `c`, found by bisection over the `f32` values with
+/// [`Encoding::encode_exact`]; a value's code is then the number of thresholds it
+/// reaches. A coarse index (`BINS` equal steps of [0, 1]) gives the code at the start of
+/// the value's step, and at most a few thresholds lie inside one step (the curve is
+/// steepest at 0, slope 12.92 · 255 codes per unit, under 1 code per step).
+pub struct SrgbTable {
+    threshold: [f32; 257],
+    start: Vec<u8>,
+}
+
+impl SrgbTable {
+    const BINS: usize = 4096;
+
+    /// The table, built once per process.
+    pub fn get() -> &'static SrgbTable {
+        static TABLE: std::sync::OnceLock<SrgbTable> = std::sync::OnceLock::new();
+        TABLE.get_or_init(SrgbTable::build)
+    }
+
+    fn build() -> SrgbTable {
+        let code = |bits: u32| Encoding::Srgb.encode_exact(f32::from_bits(bits));
+        let mut threshold = [f32::INFINITY; 257];
+        threshold[0] = f32::NEG_INFINITY;
+        for (c, t) in threshold.iter_mut().enumerate().take(256).skip(1) {
+            // Non-negative f32 values are ordered like their bit patterns.
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if usize::from(code(mid)) >= c {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            *t = f32::from_bits(lo);
+        }
+        let mut table = SrgbTable { threshold, start: Vec::new() };
+        table.start = (0..SrgbTable::BINS).map(|b| table.count(b as f32 / SrgbTable::BINS as f32, 0)).collect();
+        table
+    }
+
+    /// The number of thresholds `v` reaches, counting up from code `from`.
+    fn count(&self, v: f32, from: u8) -> u8 {
+        let mut c = usize::from(from);
+        while c < 255 && v >= self.threshold[c + 1] {
+            c += 1;
+        }
+        c as u8
+    }
+
+    /// The sRGB code of `v` (NaN and values below 0 encode as 0, above 1 as 255).
+    pub fn encode(&self, v: f32) -> u8 {
+        if !(v > 0.0) {
+            return 0;
+        }
+        let bin = ((v * SrgbTable::BINS as f32) as usize).min(SrgbTable::BINS - 1);
+        self.count(v, self.start[bin])
     }
 }
 
@@ -107,6 +181,30 @@ mod tests {
         assert_eq!(Encoding::Direct.encode(0.5), 128);
         assert_eq!(Encoding::Direct.encode(7.0), 255);
         assert_eq!(Encoding::Direct.encode(f32::NAN), 0);
+    }
+
+    #[test]
+    fn the_srgb_table_gives_the_formulas_code_everywhere() {
+        // Every value near each threshold (±4096 ulps), and a dense even sweep of
+        // [-0.1, 1.1]: the table and the formula agree to the code.
+        let t = SrgbTable::get();
+        let mut checked = 0u32;
+        for c in 1..256 {
+            let bits = t.threshold[c].to_bits();
+            for b in bits.saturating_sub(4096)..=bits + 4096 {
+                let v = f32::from_bits(b);
+                assert_eq!(t.encode(v), Encoding::Srgb.encode_exact(v), "v = {v:e} near code {c}");
+                checked += 1;
+            }
+        }
+        for k in 0..=2_000_000 {
+            let v = -0.1 + 1.2 * k as f32 / 2_000_000.0;
+            assert_eq!(t.encode(v), Encoding::Srgb.encode_exact(v), "v = {v:e}");
+        }
+        for v in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, f32::MIN_POSITIVE, 1e-45] {
+            assert_eq!(t.encode(v), Encoding::Srgb.encode_exact(v), "v = {v:e}");
+        }
+        assert!(checked > 2_000_000);
     }
 
     #[test]
