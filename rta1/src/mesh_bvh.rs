@@ -135,7 +135,10 @@ impl Block {
     }
 }
 
-/// A ray prepared for one mesh: slab-test values and the Woop shear, in the mesh's frame.
+/// A ray prepared for one mesh's boxes: the slab-test values in the mesh's frame, and
+/// the `f64` origin and direction from which [`WideRay::woop`] prepares the triangle test
+/// when a traversal first reaches a leaf (most primary rays miss a mesh after a few
+/// nodes and never need it).
 #[derive(Clone, Copy, Debug)]
 pub struct WideRay {
     /// Per axis, the end of the origin's `f32` bracket used against the near plane.
@@ -149,6 +152,15 @@ pub struct WideRay {
     inv_far: [f32; 3],
     /// Per axis, which bound is the near plane: 1 (the upper) for a negative direction.
     near: [usize; 3],
+    /// Origin in the mesh frame and direction, in `f64`.
+    o: [f64; 3],
+    d: [f64; 3],
+}
+
+/// A ray prepared for the triangle test: the Woop shear and the origin split in two
+/// `f32` parts, in the mesh's frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Woop {
     /// Origin in the mesh frame rounded to `f32`, permuted to `kx, ky, kz` …
     o: [f32; 3],
     /// … and what that rounding left out (`origin = o + r`, to `f64` precision).
@@ -174,15 +186,20 @@ impl WideRay {
         if !(so < f64::from(f32::MAX) / 4.0 && sd > 0.0 && sd < f64::INFINITY) {
             return None;
         }
-        let inv64 = [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]];
-        let o32 = [o[0] as f32, o[1] as f32, o[2] as f32];
-        let inv = [inv64[0] as f32, inv64[1] as f32, inv64[2] as f32];
+        let inv = [(1.0 / d[0]) as f32, (1.0 / d[1]) as f32, (1.0 / d[2]) as f32];
         let near = [0, 1, 2].map(|a| usize::from(inv[a].is_sign_negative()));
         // The f32 neighbours of the rounded origin bracket the exact one.
-        let o4 = [o32[0], o32[1], o32[2], 0.0];
+        let o4 = [o[0] as f32, o[1] as f32, o[2] as f32, 0.0];
         let (lo, hi) = (lanes(|l| -next_up(-o4[l])), lanes(|l| next_up(o4[l])));
         let near_o = [0, 1, 2].map(|a| if near[a] == 1 { lo[a] } else { hi[a] });
         let far_o = [0, 1, 2].map(|a| if near[a] == 1 { hi[a] } else { lo[a] });
+        Some(WideRay { near_o, far_o, inv, near, inv_far: inv.map(|i| i * ROBUST), o, d })
+    }
+
+    /// The triangle-test half of the ray's preparation.
+    #[inline]
+    pub fn woop(&self) -> Woop {
+        let (o, d) = (self.o, self.d);
         let ad = [d[0].abs(), d[1].abs(), d[2].abs()];
         let kz = if ad[0] > ad[1] && ad[0] > ad[2] {
             0
@@ -193,17 +210,14 @@ impl WideRay {
         };
         let k = [[1, 2, 0], [2, 0, 1], [0, 1, 2]][kz];
         let [kx, ky, kz] = k;
-        Some(WideRay {
-            near_o,
-            far_o,
-            inv,
-            near,
-            inv_far: inv.map(|i| i * ROBUST),
-            o: [o32[kx], o32[ky], o32[kz]],
-            r: [(o[kx] - f64::from(o32[kx])) as f32, (o[ky] - f64::from(o32[ky])) as f32, (o[kz] - f64::from(o32[kz])) as f32],
+        let o32 = [o[kx] as f32, o[ky] as f32, o[kz] as f32];
+        let inv_z = 1.0 / d[kz];
+        Woop {
+            o: o32,
+            r: [(o[kx] - f64::from(o32[0])) as f32, (o[ky] - f64::from(o32[1])) as f32, (o[kz] - f64::from(o32[2])) as f32],
             k,
-            s: [(-d[kx] * inv64[kz]) as f32, (-d[ky] * inv64[kz]) as f32, inv64[kz] as f32],
-        })
+            s: [(-d[kx] * inv_z) as f32, (-d[ky] * inv_z) as f32, inv_z as f32],
+        }
     }
 
     /// Entry distances into the four boxes of `n` if entered within `[0, limit]`, else
@@ -225,6 +239,9 @@ impl WideRay {
         lanes(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
     }
 
+}
+
+impl Woop {
     /// The watertight test against the four triangles of `b`: per lane the hit distance
     /// with `δt < t ≤ t_max`, or `+∞` for a miss.
     #[inline(always)]
@@ -487,11 +504,14 @@ impl Wide {
         let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
+        // The triangle test's preparation, made when the first leaf is reached.
+        let mut woop: Option<Woop> = None;
         let mut at = self.root;
         loop {
             if at & LEAF != 0 {
                 let b = &self.blocks[(at & !LEAF) as usize];
-                keep_nearest(&ray.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
+                let w = woop.get_or_insert_with(|| ray.woop());
+                keep_nearest(&w.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
                 box_limit = prune_limit(best_t);
             } else {
                 let n = &self.nodes[at as usize];
@@ -560,10 +580,12 @@ impl Wide {
             return false;
         }
         let mut stack = Stack::new();
+        let mut woop: Option<Woop> = None;
         let mut at = self.root;
         loop {
             if at & LEAF != 0 {
-                if entered(&ray.hit(&self.blocks[(at & !LEAF) as usize], limit)) != 0 {
+                let w = woop.get_or_insert_with(|| ray.woop());
+                if entered(&w.hit(&self.blocks[(at & !LEAF) as usize], limit)) != 0 {
                     return true;
                 }
             } else {
@@ -591,9 +613,10 @@ impl Wide {
 /// `local`), testing every one in index order with the same block test as the tree.
 pub fn brute_force(ray: &WideRay, t_max: f64, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Option<(f32, u32)> {
     let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
+    let w = ray.woop();
     for start in (0..triangles.len() as u32).step_by(LANES) {
         let b = Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
-        keep_nearest(&ray.hit(&b, best_t), &b.id, &mut best_t, &mut best_id);
+        keep_nearest(&w.hit(&b, best_t), &b.id, &mut best_t, &mut best_id);
     }
     (best_id != u32::MAX).then_some((best_t, best_id))
 }
