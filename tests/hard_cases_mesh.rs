@@ -415,6 +415,68 @@ fn b1_the_bvh_agrees_with_the_brute_force_loop_on_random_and_axis_aligned_rays()
     assert_eq!((closest, shadow), (0, 0));
 }
 
+/// Rays of one 4 × 4 packet for the packet test: `kind` 0 a camera tile, 1 a fan from one
+/// vertex (directions of mixed signs, some axis-aligned), 2 incoherent random rays, 3
+/// parallel axis-aligned rays with origins on vertex coordinates (slab planes).
+fn packet(kind: u32, rng: &mut Rng, vertices: &[DVec3]) -> [Ray; 16] {
+    let pick = |rng: &mut Rng| vertices[(rng.next_u32() as usize) % vertices.len()];
+    let axes = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
+    match kind {
+        0 => {
+            let eye = 7.0 * random_dir(rng);
+            let (target, spread) = (pick(rng), 0.002 + 0.05 * rng.next_f64());
+            let (u, v) = (random_dir(rng).cross(target - eye).normalize(), random_dir(rng));
+            std::array::from_fn(|k| {
+                let (i, j) = ((k % 4) as f64 - 1.5, (k / 4) as f64 - 1.5);
+                Ray::new(eye, (target - eye).normalize() + spread * (i * u + j * v.cross(u)))
+            })
+        }
+        1 => {
+            let o = pick(rng) + 3.0 * random_dir(rng);
+            std::array::from_fn(|k| Ray::new(o, if k % 5 == 0 { axes[(rng.next_u32() % 6) as usize] } else { pick(rng) - o }))
+        }
+        2 => std::array::from_fn(|_| Ray::new(4.0 * random_dir(rng), random_dir(rng))),
+        _ => {
+            let d = axes[(rng.next_u32() % 6) as usize];
+            std::array::from_fn(|_| {
+                let v = pick(rng);
+                Ray { origin: v - 5.0 * d, dir: d }
+            })
+        }
+    }
+}
+
+#[test]
+fn b1_packets_of_rays_find_the_same_hits_as_single_rays() {
+    let (gv, gf) = grid(40, -3.0, -3.0, 0.5);
+    let (iv, i_f) = icosphere(4);
+    let mut rng = Rng::for_pixel(11, 0);
+    let (mut n, mut differ, mut hits, mut all_miss) = (0u64, 0u64, 0u64, 0u64);
+    for (v, f) in [(gv, gf), (iv, i_f)] {
+        let mesh = Mesh::new(v.clone(), f, None);
+        for k in 0..20_000u32 {
+            let rays = packet(k % 4, &mut rng, &v);
+            let t_max = if k % 7 == 0 { 2.0 + 6.0 * rng.next_f64() } else { f64::INFINITY };
+            let got = mesh.closest_packet(&rays, t_max);
+            all_miss += u64::from(got.iter().all(Option::is_none));
+            for (r, g) in rays.iter().zip(got) {
+                n += 1;
+                let want = mesh.closest(r, t_max);
+                hits += u64::from(want.is_some());
+                if g.map(|(t, i)| (t.to_bits(), i)) != want.map(|(t, i)| (t.to_bits(), i)) {
+                    if differ < 5 {
+                        println!("differ: {r:?} t_max {t_max}: packet {g:?} single {want:?}");
+                    }
+                    differ += 1;
+                }
+            }
+        }
+    }
+    println!("B1 packets: {differ} of {n} rays differ from single-ray traversal ({hits} hits, {all_miss} packets missing entirely; threshold 0)");
+    assert_eq!(differ, 0);
+    assert!(hits > n / 10 && all_miss > 100);
+}
+
 #[test]
 fn b2_rays_through_shared_edges_and_vertices_find_the_same_hit_with_and_without_the_bvh() {
     let (scene, vertices, edges) = mixed_scene();

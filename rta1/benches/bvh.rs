@@ -105,12 +105,45 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
                 format!("{:.2} [{:.2} – {:.2}]", n / med / 1e6, n / hi / 1e6, n / lo / 1e6),
                 100.0 * hits as f64 / n
             );
+            if kind == "primary" {
+                let side = if quick { 256 } else { 512 };
+                packet_rate::<8, 64>(mesh, rays, side, reps, name);
+                packet_rate::<16, 256>(mesh, rays, side, reps, name);
+            }
             let file = out.join(format!("rays-{k}-{kind}.bin"));
             write_rays(&file, rays, mesh);
         }
         write_mesh(&out.join(format!("mesh-{k}.bin")), mesh);
     }
     println!("(rays and meshes written to {} for embree_peer.py)", out.display());
+}
+
+/// The primary rays (`side × side`, row by row) traced as packets of `S × S` pixels
+/// (`N = S²`) with `Mesh::closest_packet`; prints the rate and checks every hit against
+/// `Mesh::closest`.
+fn packet_rate<const S: usize, const N: usize>(mesh: &Mesh, rays: &[Ray], side: usize, reps: usize, name: &str) {
+    let tiles: Vec<[Ray; N]> = (0..side / S)
+        .flat_map(|tj| (0..side / S).map(move |ti| (ti, tj)))
+        .map(|(ti, tj)| std::array::from_fn(|k| rays[(tj * S + k / S) * side + ti * S + k % S]))
+        .collect();
+    let mut hits = 0usize;
+    let times = measure(reps, || {
+        hits = 0;
+        for t in &tiles {
+            hits += black_box(mesh.closest_packet(t, f64::INFINITY)).iter().filter(|h| h.is_some()).count();
+        }
+    });
+    let differ = tiles.iter().flat_map(|t| t.iter().zip(mesh.closest_packet(t, f64::INFINITY))).filter(|(r, h)| mesh.closest(r, f64::INFINITY) != *h).count();
+    let (med, lo, hi) = stats(&times);
+    let n = (tiles.len() * N) as f64;
+    println!(
+        "{:<26} {:<8} {:>8} {:>26} {:>8.1}   (packets of {S}x{S}: Mesh::closest_packet; {differ} differ from Mesh::closest)",
+        name,
+        "primary",
+        tiles.len() * N,
+        format!("{:.2} [{:.2} – {:.2}]", n / med / 1e6, n / hi / 1e6, n / lo / 1e6),
+        100.0 * hits as f64 / n
+    );
 }
 
 fn scaling(quick: bool, reps: usize) {

@@ -148,6 +148,16 @@ impl Mesh {
         self.wide.closest(&r, t_max).map(|(t, i)| (f64::from(t), i))
     }
 
+    /// [`Mesh::closest`] for a packet of `N` coherent rays (a camera's rays through a
+    /// tile of neighbouring pixels), with the same results: the packet is culled against
+    /// the mesh's tree as a whole before each ray's own traversal (see
+    /// [`Wide::closest_packet`]).
+    pub fn closest_packet<const N: usize>(&self, rays: &[Ray; N], t_max: f64) -> [Option<(f64, u32)>; N] {
+        let mut out = [None; N];
+        self.wide.closest_packet(rays, self.centre, t_max, &mut out);
+        out.map(|h| h.map(|(t, i)| (f64::from(t), i)))
+    }
+
     /// True when some triangle is hit with `0 < t < t_max`.
     pub fn occludes(&self, ray: &Ray, t_max: f64) -> bool {
         WideRay::new(ray, self.centre).is_some_and(|r| self.wide.occludes(&r, t_max))

@@ -501,12 +501,72 @@ impl Wide {
         if self.root == EMPTY {
             return None;
         }
+        self.closest_from(ray, t_max, self.root, None)
+    }
+
+    /// [`Wide::closest`] for each ray of a coherent packet (rays of neighbouring pixels
+    /// from one camera), written to `out` (as long as `rays`), with the same results.
+    /// The packet first descends the tree as a whole ([`Frustum`]): a subtree no ray of
+    /// the packet can enter is skipped for all of them at the cost of one box test, and
+    /// the subtrees left (at most four) are where each ray's own traversal starts.
+    pub fn closest_packet(&self, rays: &[Ray], centre: DVec3, t_max: f64, out: &mut [Option<(f32, u32)>]) {
+        let start = match Frustum::new(rays, centre) {
+            _ if self.root == EMPTY => Start::Miss,
+            Some(f) if self.root & LEAF == 0 => self.cut(&f, t_max),
+            _ => Start::Root,
+        };
+        for (r, o) in rays.iter().zip(out.iter_mut()) {
+            // Each ray is prepared only when its packet is not culled as a whole.
+            *o = match (&start, WideRay::new(r, centre)) {
+                (Start::Miss, _) | (_, None) => None,
+                (Start::Root, Some(r)) => self.closest_from(&r, t_max, self.root, None),
+                (Start::Node(n), Some(r)) => self.closest_from(&r, t_max, EMPTY, Some(n)),
+            };
+        }
+    }
+
+    /// Where a packet's rays start: the subtrees (at most four, as the lanes of one
+    /// node) that the packet's frustum enters, found by descending from the root as long
+    /// as the subtrees entered still fit in four lanes.
+    fn cut(&self, f: &Frustum, t_max: f64) -> Start {
+        // (box, child, expanded as far as it goes).
+        let mut cands: Vec<(Bounds, u32, bool)> = Vec::with_capacity(2 * LANES);
+        f.surviving(&self.nodes[self.root as usize], t_max, &mut cands);
+        for _ in 0..8 {
+            let Some(k) = cands.iter().position(|c| !c.2 && c.1 & LEAF == 0) else { break };
+            let len = cands.len();
+            f.surviving(&self.nodes[cands[k].1 as usize], t_max, &mut cands);
+            if len - 1 + (cands.len() - len) <= LANES {
+                cands.swap_remove(k);
+            } else {
+                cands.truncate(len);
+                cands[k].2 = true;
+            }
+        }
+        if cands.is_empty() {
+            return Start::Miss;
+        }
+        let mut n = Node::EMPTY;
+        for (lane, c) in cands.iter().enumerate() {
+            n.set(lane, &c.0, c.1);
+        }
+        Start::Node(n)
+    }
+
+    /// The nearest hit from the subtree `at`, or from the children of `first` when given.
+    #[inline(always)]
+    fn closest_from(&self, ray: &WideRay, t_max: f64, mut at: u32, first: Option<&Node>) -> Option<(f32, u32)> {
         let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
         // The triangle test's preparation, made when the first leaf is reached.
         let mut woop: Option<Woop> = None;
-        let mut at = self.root;
+        if let Some(n) = first {
+            at = descend(n, &ray.enter(n, box_limit), &mut stack);
+            if at == EMPTY {
+                return None;
+            }
+        }
         loop {
             if at & LEAF != 0 {
                 let b = &self.blocks[(at & !LEAF) as usize];
@@ -515,44 +575,8 @@ impl Wide {
                 box_limit = prune_limit(best_t);
             } else {
                 let n = &self.nodes[at as usize];
-                let d = ray.enter(n, box_limit);
-                let mut mask = entered(&d);
-                if mask != 0 {
-                    // Nearest child first; the common cases (one or two entered) by hand.
-                    let l0 = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    if mask == 0 {
-                        at = n.child[l0];
-                        continue;
-                    }
-                    let l1 = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let (mut a, mut b) = ((d[l0], n.child[l0]), (d[l1], n.child[l1]));
-                    if b.0 < a.0 {
-                        std::mem::swap(&mut a, &mut b);
-                    }
-                    if mask == 0 {
-                        stack.push(b);
-                        at = a.1;
-                        continue;
-                    }
-                    let mut hits = [a, b, (0.0, 0), (0.0, 0)];
-                    let mut count = 2;
-                    while mask != 0 {
-                        let l = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        let mut j = count;
-                        hits[j] = (d[l], n.child[l]);
-                        while j > 0 && hits[j].0 < hits[j - 1].0 {
-                            hits.swap(j, j - 1);
-                            j -= 1;
-                        }
-                        count += 1;
-                    }
-                    for &h in hits[1..count].iter().rev() {
-                        stack.push(h);
-                    }
-                    at = hits[0].1;
+                at = descend(n, &ray.enter(n, box_limit), &mut stack);
+                if at != EMPTY {
                     continue;
                 }
             }
@@ -604,6 +628,146 @@ impl Wide {
             match stack.pop() {
                 None => return false,
                 Some((_, c)) => at = c,
+            }
+        }
+    }
+}
+
+/// The children of `n` entered at distances `d` ([`MISS`] for not entered): pushes all
+/// but the nearest, farthest first, and returns the nearest ([`EMPTY`] for none).
+#[inline(always)]
+fn descend(n: &Node, d: &[f32; LANES], stack: &mut Stack) -> u32 {
+    let mut mask = entered(d);
+    if mask == 0 {
+        return EMPTY;
+    }
+    // Nearest child first; the common cases (one or two entered) by hand.
+    let l0 = mask.trailing_zeros() as usize;
+    mask &= mask - 1;
+    if mask == 0 {
+        return n.child[l0];
+    }
+    let l1 = mask.trailing_zeros() as usize;
+    mask &= mask - 1;
+    let (mut a, mut b) = ((d[l0], n.child[l0]), (d[l1], n.child[l1]));
+    if b.0 < a.0 {
+        std::mem::swap(&mut a, &mut b);
+    }
+    if mask == 0 {
+        stack.push(b);
+        return a.1;
+    }
+    let mut hits = [a, b, (0.0, 0), (0.0, 0)];
+    let mut count = 2;
+    while mask != 0 {
+        let l = mask.trailing_zeros() as usize;
+        mask &= mask - 1;
+        let mut j = count;
+        hits[j] = (d[l], n.child[l]);
+        while j > 0 && hits[j].0 < hits[j - 1].0 {
+            hits.swap(j, j - 1);
+            j -= 1;
+        }
+        count += 1;
+    }
+    for &h in hits[1..count].iter().rev() {
+        stack.push(h);
+    }
+    hits[0].1
+}
+
+/// Where the rays of a packet start their traversal.
+enum Start {
+    /// No ray of the packet can hit the mesh.
+    Miss,
+    /// At the root, as single rays do.
+    Root,
+    /// At the children of this node (made of the subtrees the packet enters).
+    Node(Node),
+}
+
+/// A packet of rays as intervals, for a box test that holds for all of them at once
+/// (interval arithmetic on the slab test: Wald, Boulos, Shirley, "Ray tracing deformable
+/// scenes using dynamic bounding volume hierarchies", 2007). Each axis is mirrored so
+/// that the packet's directions are positive; an axis on which the directions' signs
+/// differ, or one is zero, is left out (the test is then looser, never wrong).
+struct Frustum {
+    /// +1 or −1 per axis: the mirroring.
+    sign: [f64; 3],
+    /// Whether the axis takes part.
+    bounded: [bool; 3],
+    /// The mirrored origins' lowest and highest coordinates.
+    o_lo: [f64; 3],
+    o_hi: [f64; 3],
+    /// The mirrored inverse directions' lowest and highest (positive).
+    inv_lo: [f64; 3],
+    inv_hi: [f64; 3],
+}
+
+/// The frustum test's relative margin: far above the rounding of the `f64` test, and
+/// above the `f32` single-ray test's own widening ([`ROBUST`] and the origin's bracket),
+/// so that every box a ray of the packet would enter alone, the packet enters.
+const FRUSTUM_MARGIN: f64 = 1e-5;
+
+impl Frustum {
+    /// The packet of `rays` in the frame centred at `centre` (`None` for no rays). A ray
+    /// with a NaN coordinate or a zero direction leaves its axis unbounded or its origin
+    /// out of the interval; such a ray is not [valid](Ray::is_valid) and misses anyway.
+    fn new(rays: &[Ray], centre: DVec3) -> Option<Frustum> {
+        let sign = rays.first()?.dir.to_array().map(|x| if x < 0.0 { -1.0 } else { 1.0 });
+        let mut f = Frustum {
+            sign,
+            bounded: [true; 3],
+            o_lo: [f64::INFINITY; 3],
+            o_hi: [f64::NEG_INFINITY; 3],
+            inv_lo: [f64::INFINITY; 3],
+            inv_hi: [f64::NEG_INFINITY; 3],
+        };
+        for r in rays {
+            let (o, d) = ((r.origin - centre).to_array(), r.dir.to_array());
+            for a in 0..3 {
+                let (o, d) = (sign[a] * o[a], sign[a] * d[a]);
+                f.bounded[a] &= d > 0.0;
+                f.o_lo[a] = f.o_lo[a].min(o);
+                f.o_hi[a] = f.o_hi[a].max(o);
+                f.inv_lo[a] = f.inv_lo[a].min(1.0 / d);
+                f.inv_hi[a] = f.inv_hi[a].max(1.0 / d);
+            }
+        }
+        for a in 0..3 {
+            f.inv_lo[a] *= 1.0 - FRUSTUM_MARGIN;
+            f.inv_hi[a] *= 1.0 + FRUSTUM_MARGIN;
+        }
+        Some(f)
+    }
+
+    /// Appends the children of `n` that some ray of the packet may enter within
+    /// `[0, t_max]`, with their boxes.
+    fn surviving(&self, n: &Node, t_max: f64, out: &mut Vec<(Bounds, u32, bool)>) {
+        for l in 0..LANES {
+            if n.child[l] == EMPTY {
+                continue;
+            }
+            let (mut t0, mut t1) = (0.0f64, t_max);
+            for a in 0..3 {
+                if !self.bounded[a] {
+                    continue;
+                }
+                let (lo, hi) = (f64::from(n.bound[0][a][l]), f64::from(n.bound[1][a][l]));
+                let (near, far) = if self.sign[a] > 0.0 { (lo, hi) } else { (-hi, -lo) };
+                // The earliest entry and the latest exit over all rays of the packet.
+                let m = FRUSTUM_MARGIN * (near.abs() + far.abs() + self.o_lo[a].abs() + self.o_hi[a].abs());
+                let enter = near - self.o_hi[a] - m;
+                let exit = far - self.o_lo[a] + m;
+                t0 = t0.max(enter * if enter >= 0.0 { self.inv_lo[a] } else { self.inv_hi[a] });
+                t1 = t1.min(exit * if exit >= 0.0 { self.inv_hi[a] } else { self.inv_lo[a] });
+            }
+            if t0 <= t1 {
+                let b = Bounds {
+                    lo: [0, 1, 2].map(|a| n.bound[0][a][l]),
+                    hi: [0, 1, 2].map(|a| n.bound[1][a][l]),
+                };
+                out.push((b, n.child[l], false));
             }
         }
     }
