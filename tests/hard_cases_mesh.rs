@@ -1,7 +1,7 @@
 //! Hard cases T1–T6 and B1–B2 of `shared/spec/hard-cases.md`: watertight triangles,
 //! re-intersection, pbrt's bad case, degenerate triangles, coplanar faces, a mesh far
-//! from the origin, and the BVH against the brute-force loop. Each test prints its
-//! figure and asserts the threshold.
+//! from the origin, and the BVH against the brute-force loop (and packet traversal against
+//! single rays). Each test prints its figure and asserts the threshold.
 
 #![allow(clippy::unwrap_used, clippy::needless_update)]
 

@@ -52,7 +52,8 @@ mod display;
 mod models;
 
 // Hard cases T1–T6 and B1–B2: watertight triangles, re-intersection, degenerate and
-// coplanar triangles, a far mesh, and the BVH against the brute-force loop.
+// coplanar triangles, a far mesh, the BVH against the brute-force loop, and packets of rays
+// against single rays.
 mod hard_cases_mesh;
 // OBJ/MTL and glTF loading, automatic framing, flat/Gouraud/Phong shading.
 mod meshes;

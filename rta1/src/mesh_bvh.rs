@@ -52,7 +52,20 @@
 //!
 //! **Traversal**: nearest child first; a child entered beyond the best hit so far (plus a
 //! margin, [`prune_limit`], that keeps equal-distance ties) is skipped; among equal `t` the
-//! lowest original index wins. Shadow rays stop at the first blocker.
+//! lowest original index wins. Shadow rays stop at the first blocker. A ray's preparation
+//! is split in two: the slab constants ([`WideRay`]) before the root, the triangle test's
+//! shear and origin split ([`Woop`]) when the first leaf is reached (most camera rays
+//! miss a mesh after a few boxes and never need it).
+//!
+//! **Packets** ([`Wide::closest_packet`]): coherent rays (a camera's rays through a tile
+//! of pixels) are first taken down the tree together, as intervals of origins and
+//! inverse directions (interval arithmetic on the slab test, in `f64`, with a margin
+//! [`FRUSTUM_MARGIN`] wider than the single-ray test's own widening, so the packet
+//! enters every box one of its rays would). A subtree the packet cannot enter is skipped
+//! for all its rays at once; a packet that enters nothing is a miss for every ray,
+//! without preparing any of them; otherwise the (at most four) subtrees it enters form
+//! the node each ray's own traversal starts from. The results are those of
+//! [`Wide::closest`], ray by ray (test B1, packets).
 
 use crate::ray::Ray;
 use glam::DVec3;
@@ -505,10 +518,11 @@ impl Wide {
     }
 
     /// [`Wide::closest`] for each ray of a coherent packet (rays of neighbouring pixels
-    /// from one camera), written to `out` (as long as `rays`), with the same results.
-    /// The packet first descends the tree as a whole ([`Frustum`]): a subtree no ray of
-    /// the packet can enter is skipped for all of them at the cost of one box test, and
-    /// the subtrees left (at most four) are where each ray's own traversal starts.
+    /// from one camera, in the world frame; `centre` is the mesh's), written to `out` (as
+    /// long as `rays`), with the same results. The packet first descends the tree as a
+    /// whole (interval arithmetic, see the module doc): a subtree no ray of the packet can
+    /// enter is skipped for all of them at the cost of one box test, and the subtrees left
+    /// (at most four) are where each ray's own traversal starts.
     pub fn closest_packet(&self, rays: &[Ray], centre: DVec3, t_max: f64, out: &mut [Option<(f32, u32)>]) {
         let start = match Frustum::new(rays, centre) {
             _ if self.root == EMPTY => Start::Miss,
@@ -707,7 +721,7 @@ struct Frustum {
 /// The frustum test's relative margin: far above the rounding of the `f64` test, and
 /// above the `f32` single-ray test's own widening ([`ROBUST`] and the origin's bracket),
 /// so that every box a ray of the packet would enter alone, the packet enters.
-const FRUSTUM_MARGIN: f64 = 1e-5;
+pub const FRUSTUM_MARGIN: f64 = 1e-5;
 
 impl Frustum {
     /// The packet of `rays` in the frame centred at `centre` (`None` for no rays). A ray
