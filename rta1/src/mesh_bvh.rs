@@ -52,7 +52,20 @@
 //!
 //! **Traversal**: nearest child first; a child entered beyond the best hit so far (plus a
 //! margin, [`prune_limit`], that keeps equal-distance ties) is skipped; among equal `t` the
-//! lowest original index wins. Shadow rays stop at the first blocker.
+//! lowest original index wins. Shadow rays stop at the first blocker. A ray's preparation
+//! is split in two: the slab constants ([`WideRay`]) before the root, the triangle test's
+//! shear and origin split ([`Woop`]) when the first leaf is reached (most camera rays
+//! miss a mesh after a few boxes and never need it).
+//!
+//! **Packets** ([`Wide::closest_packet`]): coherent rays (a camera's rays through a tile
+//! of pixels) are first taken down the tree together, as intervals of origins and
+//! inverse directions (interval arithmetic on the slab test, in `f64`, with a margin
+//! [`FRUSTUM_MARGIN`] wider than the single-ray test's own widening, so the packet
+//! enters every box one of its rays would). A subtree the packet cannot enter is skipped
+//! for all its rays at once; a packet that enters nothing is a miss for every ray,
+//! without preparing any of them; otherwise the (at most four) subtrees it enters form
+//! the node each ray's own traversal starts from. The results are those of
+//! [`Wide::closest`], ray by ray (test B1, packets).
 
 use crate::ray::Ray;
 use glam::DVec3;
@@ -135,7 +148,10 @@ impl Block {
     }
 }
 
-/// A ray prepared for one mesh: slab-test values and the Woop shear, in the mesh's frame.
+/// A ray prepared for one mesh's boxes: the slab-test values in the mesh's frame, and
+/// the `f64` origin and direction from which [`WideRay::woop`] prepares the triangle test
+/// when a traversal first reaches a leaf (most primary rays miss a mesh after a few
+/// nodes and never need it).
 #[derive(Clone, Copy, Debug)]
 pub struct WideRay {
     /// Per axis, the end of the origin's `f32` bracket used against the near plane.
@@ -149,6 +165,15 @@ pub struct WideRay {
     inv_far: [f32; 3],
     /// Per axis, which bound is the near plane: 1 (the upper) for a negative direction.
     near: [usize; 3],
+    /// Origin in the mesh frame and direction, in `f64`.
+    o: [f64; 3],
+    d: [f64; 3],
+}
+
+/// A ray prepared for the triangle test: the Woop shear and the origin split in two
+/// `f32` parts, in the mesh's frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Woop {
     /// Origin in the mesh frame rounded to `f32`, permuted to `kx, ky, kz` …
     o: [f32; 3],
     /// … and what that rounding left out (`origin = o + r`, to `f64` precision).
@@ -174,15 +199,20 @@ impl WideRay {
         if !(so < f64::from(f32::MAX) / 4.0 && sd > 0.0 && sd < f64::INFINITY) {
             return None;
         }
-        let inv64 = [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]];
-        let o32 = [o[0] as f32, o[1] as f32, o[2] as f32];
-        let inv = [inv64[0] as f32, inv64[1] as f32, inv64[2] as f32];
+        let inv = [(1.0 / d[0]) as f32, (1.0 / d[1]) as f32, (1.0 / d[2]) as f32];
         let near = [0, 1, 2].map(|a| usize::from(inv[a].is_sign_negative()));
         // The f32 neighbours of the rounded origin bracket the exact one.
-        let o4 = [o32[0], o32[1], o32[2], 0.0];
+        let o4 = [o[0] as f32, o[1] as f32, o[2] as f32, 0.0];
         let (lo, hi) = (lanes(|l| -next_up(-o4[l])), lanes(|l| next_up(o4[l])));
         let near_o = [0, 1, 2].map(|a| if near[a] == 1 { lo[a] } else { hi[a] });
         let far_o = [0, 1, 2].map(|a| if near[a] == 1 { hi[a] } else { lo[a] });
+        Some(WideRay { near_o, far_o, inv, near, inv_far: inv.map(|i| i * ROBUST), o, d })
+    }
+
+    /// The triangle-test half of the ray's preparation.
+    #[inline]
+    pub fn woop(&self) -> Woop {
+        let (o, d) = (self.o, self.d);
         let ad = [d[0].abs(), d[1].abs(), d[2].abs()];
         let kz = if ad[0] > ad[1] && ad[0] > ad[2] {
             0
@@ -193,17 +223,14 @@ impl WideRay {
         };
         let k = [[1, 2, 0], [2, 0, 1], [0, 1, 2]][kz];
         let [kx, ky, kz] = k;
-        Some(WideRay {
-            near_o,
-            far_o,
-            inv,
-            near,
-            inv_far: inv.map(|i| i * ROBUST),
-            o: [o32[kx], o32[ky], o32[kz]],
-            r: [(o[kx] - f64::from(o32[kx])) as f32, (o[ky] - f64::from(o32[ky])) as f32, (o[kz] - f64::from(o32[kz])) as f32],
+        let o32 = [o[kx] as f32, o[ky] as f32, o[kz] as f32];
+        let inv_z = 1.0 / d[kz];
+        Woop {
+            o: o32,
+            r: [(o[kx] - f64::from(o32[0])) as f32, (o[ky] - f64::from(o32[1])) as f32, (o[kz] - f64::from(o32[2])) as f32],
             k,
-            s: [(-d[kx] * inv64[kz]) as f32, (-d[ky] * inv64[kz]) as f32, inv64[kz] as f32],
-        })
+            s: [(-d[kx] * inv_z) as f32, (-d[ky] * inv_z) as f32, inv_z as f32],
+        }
     }
 
     /// Entry distances into the four boxes of `n` if entered within `[0, limit]`, else
@@ -225,6 +252,9 @@ impl WideRay {
         lanes(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
     }
 
+}
+
+impl Woop {
     /// The watertight test against the four triangles of `b`: per lane the hit distance
     /// with `δt < t ≤ t_max`, or `+∞` for a miss.
     #[inline(always)]
@@ -484,55 +514,83 @@ impl Wide {
         if self.root == EMPTY {
             return None;
         }
+        self.closest_from(ray, t_max, self.root, None)
+    }
+
+    /// [`Wide::closest`] for each ray of a coherent packet (rays of neighbouring pixels
+    /// from one camera, in the world frame; `centre` is the mesh's), written to `out` (as
+    /// long as `rays`), with the same results. The packet first descends the tree as a
+    /// whole (interval arithmetic, see the module doc): a subtree no ray of the packet can
+    /// enter is skipped for all of them at the cost of one box test, and the subtrees left
+    /// (at most four) are where each ray's own traversal starts.
+    pub fn closest_packet(&self, rays: &[Ray], centre: DVec3, t_max: f64, out: &mut [Option<(f32, u32)>]) {
+        let start = match Frustum::new(rays, centre) {
+            _ if self.root == EMPTY => Start::Miss,
+            Some(f) if self.root & LEAF == 0 => self.cut(&f, t_max),
+            _ => Start::Root,
+        };
+        for (r, o) in rays.iter().zip(out.iter_mut()) {
+            // Each ray is prepared only when its packet is not culled as a whole.
+            *o = match (&start, WideRay::new(r, centre)) {
+                (Start::Miss, _) | (_, None) => None,
+                (Start::Root, Some(r)) => self.closest_from(&r, t_max, self.root, None),
+                (Start::Node(n), Some(r)) => self.closest_from(&r, t_max, EMPTY, Some(n)),
+            };
+        }
+    }
+
+    /// Where a packet's rays start: the subtrees (at most four, as the lanes of one
+    /// node) that the packet's frustum enters, found by descending from the root as long
+    /// as the subtrees entered still fit in four lanes.
+    fn cut(&self, f: &Frustum, t_max: f64) -> Start {
+        // (box, child, expanded as far as it goes).
+        let mut cands: Vec<(Bounds, u32, bool)> = Vec::with_capacity(2 * LANES);
+        f.surviving(&self.nodes[self.root as usize], t_max, &mut cands);
+        for _ in 0..8 {
+            let Some(k) = cands.iter().position(|c| !c.2 && c.1 & LEAF == 0) else { break };
+            let len = cands.len();
+            f.surviving(&self.nodes[cands[k].1 as usize], t_max, &mut cands);
+            if len - 1 + (cands.len() - len) <= LANES {
+                cands.swap_remove(k);
+            } else {
+                cands.truncate(len);
+                cands[k].2 = true;
+            }
+        }
+        if cands.is_empty() {
+            return Start::Miss;
+        }
+        let mut n = Node::EMPTY;
+        for (lane, c) in cands.iter().enumerate() {
+            n.set(lane, &c.0, c.1);
+        }
+        Start::Node(n)
+    }
+
+    /// The nearest hit from the subtree `at`, or from the children of `first` when given.
+    #[inline(always)]
+    fn closest_from(&self, ray: &WideRay, t_max: f64, mut at: u32, first: Option<&Node>) -> Option<(f32, u32)> {
         let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
-        let mut at = self.root;
+        // The triangle test's preparation, made when the first leaf is reached.
+        let mut woop: Option<Woop> = None;
+        if let Some(n) = first {
+            at = descend(n, &ray.enter(n, box_limit), &mut stack);
+            if at == EMPTY {
+                return None;
+            }
+        }
         loop {
             if at & LEAF != 0 {
                 let b = &self.blocks[(at & !LEAF) as usize];
-                keep_nearest(&ray.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
+                let w = woop.get_or_insert_with(|| ray.woop());
+                keep_nearest(&w.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
                 box_limit = prune_limit(best_t);
             } else {
                 let n = &self.nodes[at as usize];
-                let d = ray.enter(n, box_limit);
-                let mut mask = entered(&d);
-                if mask != 0 {
-                    // Nearest child first; the common cases (one or two entered) by hand.
-                    let l0 = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    if mask == 0 {
-                        at = n.child[l0];
-                        continue;
-                    }
-                    let l1 = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let (mut a, mut b) = ((d[l0], n.child[l0]), (d[l1], n.child[l1]));
-                    if b.0 < a.0 {
-                        std::mem::swap(&mut a, &mut b);
-                    }
-                    if mask == 0 {
-                        stack.push(b);
-                        at = a.1;
-                        continue;
-                    }
-                    let mut hits = [a, b, (0.0, 0), (0.0, 0)];
-                    let mut count = 2;
-                    while mask != 0 {
-                        let l = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        let mut j = count;
-                        hits[j] = (d[l], n.child[l]);
-                        while j > 0 && hits[j].0 < hits[j - 1].0 {
-                            hits.swap(j, j - 1);
-                            j -= 1;
-                        }
-                        count += 1;
-                    }
-                    for &h in hits[1..count].iter().rev() {
-                        stack.push(h);
-                    }
-                    at = hits[0].1;
+                at = descend(n, &ray.enter(n, box_limit), &mut stack);
+                if at != EMPTY {
                     continue;
                 }
             }
@@ -560,10 +618,12 @@ impl Wide {
             return false;
         }
         let mut stack = Stack::new();
+        let mut woop: Option<Woop> = None;
         let mut at = self.root;
         loop {
             if at & LEAF != 0 {
-                if entered(&ray.hit(&self.blocks[(at & !LEAF) as usize], limit)) != 0 {
+                let w = woop.get_or_insert_with(|| ray.woop());
+                if entered(&w.hit(&self.blocks[(at & !LEAF) as usize], limit)) != 0 {
                     return true;
                 }
             } else {
@@ -587,13 +647,154 @@ impl Wide {
     }
 }
 
+/// The children of `n` entered at distances `d` ([`MISS`] for not entered): pushes all
+/// but the nearest, farthest first, and returns the nearest ([`EMPTY`] for none).
+#[inline(always)]
+fn descend(n: &Node, d: &[f32; LANES], stack: &mut Stack) -> u32 {
+    let mut mask = entered(d);
+    if mask == 0 {
+        return EMPTY;
+    }
+    // Nearest child first; the common cases (one or two entered) by hand.
+    let l0 = mask.trailing_zeros() as usize;
+    mask &= mask - 1;
+    if mask == 0 {
+        return n.child[l0];
+    }
+    let l1 = mask.trailing_zeros() as usize;
+    mask &= mask - 1;
+    let (mut a, mut b) = ((d[l0], n.child[l0]), (d[l1], n.child[l1]));
+    if b.0 < a.0 {
+        std::mem::swap(&mut a, &mut b);
+    }
+    if mask == 0 {
+        stack.push(b);
+        return a.1;
+    }
+    let mut hits = [a, b, (0.0, 0), (0.0, 0)];
+    let mut count = 2;
+    while mask != 0 {
+        let l = mask.trailing_zeros() as usize;
+        mask &= mask - 1;
+        let mut j = count;
+        hits[j] = (d[l], n.child[l]);
+        while j > 0 && hits[j].0 < hits[j - 1].0 {
+            hits.swap(j, j - 1);
+            j -= 1;
+        }
+        count += 1;
+    }
+    for &h in hits[1..count].iter().rev() {
+        stack.push(h);
+    }
+    hits[0].1
+}
+
+/// Where the rays of a packet start their traversal.
+enum Start {
+    /// No ray of the packet can hit the mesh.
+    Miss,
+    /// At the root, as single rays do.
+    Root,
+    /// At the children of this node (made of the subtrees the packet enters).
+    Node(Node),
+}
+
+/// A packet of rays as intervals, for a box test that holds for all of them at once
+/// (interval arithmetic on the slab test: Wald, Boulos, Shirley, "Ray tracing deformable
+/// scenes using dynamic bounding volume hierarchies", 2007). Each axis is mirrored so
+/// that the packet's directions are positive; an axis on which the directions' signs
+/// differ, or one is zero, is left out (the test is then looser, never wrong).
+struct Frustum {
+    /// +1 or −1 per axis: the mirroring.
+    sign: [f64; 3],
+    /// Whether the axis takes part.
+    bounded: [bool; 3],
+    /// The mirrored origins' lowest and highest coordinates.
+    o_lo: [f64; 3],
+    o_hi: [f64; 3],
+    /// The mirrored inverse directions' lowest and highest (positive).
+    inv_lo: [f64; 3],
+    inv_hi: [f64; 3],
+}
+
+/// The frustum test's relative margin: far above the rounding of the `f64` test, and
+/// above the `f32` single-ray test's own widening ([`ROBUST`] and the origin's bracket),
+/// so that every box a ray of the packet would enter alone, the packet enters.
+pub const FRUSTUM_MARGIN: f64 = 1e-5;
+
+impl Frustum {
+    /// The packet of `rays` in the frame centred at `centre` (`None` for no rays). A ray
+    /// with a NaN coordinate or a zero direction leaves its axis unbounded or its origin
+    /// out of the interval; such a ray is not [valid](Ray::is_valid) and misses anyway.
+    fn new(rays: &[Ray], centre: DVec3) -> Option<Frustum> {
+        let sign = rays.first()?.dir.to_array().map(|x| if x < 0.0 { -1.0 } else { 1.0 });
+        let mut f = Frustum {
+            sign,
+            bounded: [true; 3],
+            o_lo: [f64::INFINITY; 3],
+            o_hi: [f64::NEG_INFINITY; 3],
+            inv_lo: [f64::INFINITY; 3],
+            inv_hi: [f64::NEG_INFINITY; 3],
+        };
+        for r in rays {
+            let (o, d) = ((r.origin - centre).to_array(), r.dir.to_array());
+            for a in 0..3 {
+                let (o, d) = (sign[a] * o[a], sign[a] * d[a]);
+                f.bounded[a] &= d > 0.0;
+                f.o_lo[a] = f.o_lo[a].min(o);
+                f.o_hi[a] = f.o_hi[a].max(o);
+                f.inv_lo[a] = f.inv_lo[a].min(1.0 / d);
+                f.inv_hi[a] = f.inv_hi[a].max(1.0 / d);
+            }
+        }
+        for a in 0..3 {
+            f.inv_lo[a] *= 1.0 - FRUSTUM_MARGIN;
+            f.inv_hi[a] *= 1.0 + FRUSTUM_MARGIN;
+        }
+        Some(f)
+    }
+
+    /// Appends the children of `n` that some ray of the packet may enter within
+    /// `[0, t_max]`, with their boxes.
+    fn surviving(&self, n: &Node, t_max: f64, out: &mut Vec<(Bounds, u32, bool)>) {
+        for l in 0..LANES {
+            if n.child[l] == EMPTY {
+                continue;
+            }
+            let (mut t0, mut t1) = (0.0f64, t_max);
+            for a in 0..3 {
+                if !self.bounded[a] {
+                    continue;
+                }
+                let (lo, hi) = (f64::from(n.bound[0][a][l]), f64::from(n.bound[1][a][l]));
+                let (near, far) = if self.sign[a] > 0.0 { (lo, hi) } else { (-hi, -lo) };
+                // The earliest entry and the latest exit over all rays of the packet.
+                let m = FRUSTUM_MARGIN * (near.abs() + far.abs() + self.o_lo[a].abs() + self.o_hi[a].abs());
+                let enter = near - self.o_hi[a] - m;
+                let exit = far - self.o_lo[a] + m;
+                t0 = t0.max(enter * if enter >= 0.0 { self.inv_lo[a] } else { self.inv_hi[a] });
+                t1 = t1.min(exit * if exit >= 0.0 { self.inv_hi[a] } else { self.inv_lo[a] });
+            }
+            if t0 <= t1 {
+                let b = Bounds {
+                    lo: [0, 1, 2].map(|a| n.bound[0][a][l]),
+                    hi: [0, 1, 2].map(|a| n.bound[1][a][l]),
+                };
+                out.push((b, n.child[l], false));
+            }
+        }
+    }
+}
+
 /// The nearest hit with `0 < t ≤ t_max` among triangles `triangles` (indices into
 /// `local`), testing every one in index order with the same block test as the tree.
 pub fn brute_force(ray: &WideRay, t_max: f64, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Option<(f32, u32)> {
     let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
+    let w = ray.woop();
     for start in (0..triangles.len() as u32).step_by(LANES) {
         let b = Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
-        keep_nearest(&ray.hit(&b, best_t), &b.id, &mut best_t, &mut best_id);
+        keep_nearest(&w.hit(&b, best_t), &b.id, &mut best_t, &mut best_id);
     }
     (best_id != u32::MAX).then_some((best_t, best_id))
 }
