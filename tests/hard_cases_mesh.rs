@@ -65,15 +65,7 @@ pub fn grid(n: u32, x0: f64, y0: f64, z: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
             v.push(DVec3::new(x0 + f64::from(i), y0 + f64::from(j), z));
         }
     }
-    let id = |i: u32, j: u32| j * (n + 1) + i;
-    let mut f = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    (v, f)
+    (v, rta1::mesh::grid_triangles(n))
 }
 
 fn mesh_object(scene: &mut Scene, mesh: Mesh, colour: DVec3, surface: Surface) {

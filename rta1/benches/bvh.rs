@@ -272,15 +272,7 @@ fn height_field(n: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
             v.push(DVec3::new(x, y, z + 1.0));
         }
     }
-    let id = |i: u32, j: u32| j * (n + 1) + i;
-    let mut f = Vec::new();
-    for j in 0..n {
-        for i in 0..n {
-            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    (v, f)
+    (v, rta1::mesh::grid_triangles(n))
 }
 
 /// A camera's rays through an `n × n` image, framing the mesh.

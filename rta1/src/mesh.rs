@@ -178,6 +178,22 @@ impl Mesh {
     }
 }
 
+/// The triangles of a grid of `(n + 1) × (n + 1)` vertices numbered row by row
+/// (vertex `(i, j)` is `j · (n + 1) + i`): two per cell, split along the diagonal from
+/// `(i, j)` to `(i + 1, j + 1)`, wound counter-clockwise seen from +z when `i` runs
+/// along x and `j` along y. Height fields and the tests' triangle floors are built on it.
+pub fn grid_triangles(n: u32) -> Vec<[u32; 3]> {
+    let id = |i: u32, j: u32| j * (n + 1) + i;
+    let mut f = Vec::with_capacity(2 * n as usize * n as usize);
+    for j in 0..n {
+        for i in 0..n {
+            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    f
+}
+
 /// Area-weighted vertex normals: the sum of the (unnormalized) face normals of the
 /// triangles around each vertex, normalized.
 fn smooth_normals(positions: &[DVec3], triangles: &[[u32; 3]]) -> Vec<DVec3> {

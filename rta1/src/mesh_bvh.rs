@@ -995,15 +995,7 @@ mod tests {
                 v.push([i as f32, j as f32, ((i * 7 + j * 3) % 5) as f32 * 0.1]);
             }
         }
-        let id = |i: u32, j: u32| j * (n + 1) + i;
-        let mut f = Vec::new();
-        for j in 0..n {
-            for i in 0..n {
-                f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-                f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-            }
-        }
-        (v, f)
+        (v, crate::mesh::grid_triangles(n))
     }
 
     #[test]
