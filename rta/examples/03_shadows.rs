@@ -4,15 +4,15 @@
 //! `cargo run --release --example 03_shadows -- [OUT.png] [WIDTH HEIGHT]`
 
 use glam::DVec3;
-use rta::render::{render, Report, Settings};
+use rta::render::{Report, Settings};
+use rta::walkthrough::{example_main, render_to_png};
 use rta1::camera::Camera;
 use rta1::floor::Floor;
 use rta1::illum::thesis::Thesis;
 use rta1::material::{Material, Surface};
 use rta1::quadric::Sphere;
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
-use rta2::image::{Encoding, ImageSink};
-use rta2::store::{save, Format};
+use rta2::image::ImageSink;
 use std::path::Path;
 
 /// The scene database: a diffuse sphere and a sphere with highlights (type 2) standing
@@ -45,27 +45,9 @@ pub fn scene() -> Scene {
 /// Renders [`scene`] at `width × height` into memory, and to `out` when given.
 pub fn run(out: Option<&Path>, width: u32, height: u32) -> Result<(ImageSink, Report), rta::Error> {
     let settings = Settings { width, height, threads: Some(2), max_depth: 5, ..Settings::default() };
-    let mut image = ImageSink::new();
-    let report = render(&scene(), &Thesis::default(), &settings, &mut image)?;
-    if let Some(path) = out {
-        save(&image, path, Format::Png, Encoding::Srgb).map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
-    }
-    Ok((image, report))
+    render_to_png(&scene(), &Thesis::default(), &settings, out)
 }
 
 fn main() -> std::process::ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let out = args.iter().find(|a| a.parse::<u32>().is_err()).map_or("03_shadows.png", |s| s.as_str());
-    let n: Vec<u32> = args.iter().filter_map(|a| a.parse().ok()).collect();
-    let (w, h) = if let [w, h, ..] = n[..] { (w.max(1), h.max(1)) } else { (480, 360) };
-    match run(Some(Path::new(out)), w, h) {
-        Ok((_, report)) => {
-            println!("wrote {out} ({w}×{h}): {} camera rays, {} shadow rays", report.counts.camera, report.counts.shadow);
-            std::process::ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("03_shadows: {e}");
-            std::process::ExitCode::from(e.exit_code())
-        }
-    }
+    example_main("03_shadows", run, |r| format!("{} camera rays, {} shadow rays", r.counts.camera, r.counts.shadow))
 }

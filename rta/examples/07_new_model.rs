@@ -57,9 +57,7 @@ impl IlluminationModel for Cel {
 pub fn render_cel(width: u32, height: u32) -> Result<(ImageSink, Report), rta::Error> {
     let scene = rta::scene::load(None)?;
     let settings = Settings { width, height, ..Settings::default() };
-    let mut image = ImageSink::new();
-    let report = render(&scene, &Cel::default(), &settings, &mut image)?;
-    Ok((image, report))
+    rta::walkthrough::render_to_png(&scene, &Cel::default(), &settings, None)
 }
 
 /// Renders the default scene with the cel model to the file named by the first

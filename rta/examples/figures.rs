@@ -16,7 +16,7 @@
 //! | `fig3_6_depth_of_field.png` | fig. 3.6: depth of field through a thin lens |
 
 use glam::DVec3;
-use rta::render::{render, Settings};
+use rta::render::Settings;
 use rta1::optics::{critical_angle, reflect, refract};
 use rta1::scene::Scene;
 use rta2::image::{Encoding, ImageSink};
@@ -433,9 +433,7 @@ fn render_image(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<Imag
 /// Renders `scene` into memory with `model`.
 fn render_with(scene: &Scene, model: &dyn rta1::illum::IlluminationModel, width: u32, height: u32, spp: u32) -> Result<ImageSink, rta::Error> {
     let settings = Settings { width, height, spp, threads: Some(2), ..Settings::default() };
-    let mut image = ImageSink::new();
-    render(scene, model, &settings, &mut image)?;
-    Ok(image)
+    rta::walkthrough::render_to_png(scene, model, &settings, None).map(|(image, _)| image)
 }
 
 /// A figure being drawn: linear RGB pixels.

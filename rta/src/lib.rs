@@ -34,6 +34,7 @@ pub mod export;
 pub mod fuzzing;
 pub mod render;
 pub mod scene;
+pub mod walkthrough;
 
 pub use error::Error;
 
