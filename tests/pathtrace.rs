@@ -89,6 +89,12 @@ fn pixel_mean(i: u32, j: u32, m: u32, f: impl Fn(f64, f64) -> f64) -> f64 {
     s / f64::from(m * m)
 }
 
+/// The largest error of the red channel along row 1 of an image of `size` against the
+/// pixel means (256 × 256 midpoint rule) of the closed form `f`.
+fn worst_in_row_1(img: &[Rgb], size: (u32, u32), f: impl Fn(f64, f64) -> f64) -> f64 {
+    (0..size.0).map(|i| (img[(size.0 + i) as usize].x - pixel_mean(i, 1, 256, &f)).abs()).fold(0.0, f64::max)
+}
+
 fn furnace_scene(surface: Surface, colour: Rgb) -> Scene {
     Scene {
         camera: Camera::thesis(DVec3::new(0.0, -3.0, 0.0), DVec3::Y, 1.0),
@@ -467,11 +473,7 @@ fn depth_of_field_matches_the_thin_lens_closed_form() {
             // ℓx k + m > 0
             if k > 0.0 { 1.0 - disc_below(-m / k) } else { disc_below(-m / k) }
         };
-        let mut worst = 0.0f64;
-        for i in 0..size.0 {
-            let want = pixel_mean(i, 1, 256, open);
-            worst = worst.max((img[(size.0 + i) as usize].x - want).abs());
-        }
+        let worst = worst_in_row_1(&img, size, open);
         eprintln!("depth of field, edge at {d}, focus {focus}: worst pixel error {worst:.2e}");
         // Pixel position and lens point are each stratified but paired at random: about
         // 0.5/√16384 ≈ 4e-3 standard deviation in an edge pixel; 0.01 is 2.5σ.
@@ -494,11 +496,7 @@ fn motion_blur_matches_the_closed_form_of_a_moving_edge() {
     let scene = Scene { camera, objects: vec![edge], sky: uniform_sky(1.0), ..Scene::default() };
     let img = render(&scene, model.as_ref(), size, 16384, 8, Sampling::Sobol);
     let open = |px: f64, _py: f64| ((px - f64::from(size.0) / 2.0) / f64::from(size.1) * d / v).clamp(0.0, 1.0);
-    let mut worst = 0.0f64;
-    for i in 0..size.0 {
-        let want = pixel_mean(i, 1, 256, open);
-        worst = worst.max((img[(size.0 + i) as usize].x - want).abs());
-    }
+    let worst = worst_in_row_1(&img, size, open);
     eprintln!("motion blur: worst pixel error {worst:.2e}");
     // As for depth of field: about 4e-3 standard deviation in an edge pixel; 0.01 is 2.5σ.
     assert!(worst <= 0.01, "worst pixel error {worst}");
