@@ -77,10 +77,10 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
         );
         built.push((name.to_string(), mesh));
     }
-    println!("(build time includes computing vertex normals and copying the input; bytes = positions and normals (f32), indices, 4-wide BVH nodes and triangle blocks)");
+    println!("(build time includes computing vertex normals and copying the input; bytes = positions and normals (f32), indices, 8-wide BVH nodes and triangle blocks)");
 
     println!("\n## Traversal, one thread: closest hit");
-    println!("(rta: Mesh::closest once per ray, single-ray 4-wide BVH traversal in SSE2 f32 lanes, ray setup included)");
+    println!("(rta: Mesh::closest once per ray, single-ray 8-wide BVH traversal in SSE2 f32 lanes, ray setup included)");
     println!("{:<26} {:<8} {:>8} {:>26} {:>8}", "mesh", "rays", "count", "Mrays/s", "hit %");
     for (k, (name, mesh)) in built.iter().enumerate().skip(1) {
         let primary = primary_rays(mesh, if quick { 256 } else { 512 });

@@ -5,7 +5,7 @@
 //! primitive, intersect, keep the nearest"). That is linear in the number of
 //! primitives; many objects need a tree of boxes. This [`Bvh`] is the tree over the
 //! scene's bounded objects (spheres, ellipsoids, meshes) in [`crate::scene`]; the
-//! triangles of each mesh have a 4-wide tree made for them, [`crate::mesh_bvh`]. Infinite
+//! triangles of each mesh have an 8-wide tree made for them, [`crate::mesh_bvh`]. Infinite
 //! primitives (the thesis cylinder, the floor) have no box and stay outside it.
 //!
 //! **Build** (Wald, "On fast construction of SAH-based BVHs", 2007): at each node the

@@ -28,7 +28,7 @@
 //!
 //! One exception, by measurement: triangle meshes ([`mesh`], [`mesh_bvh`]) keep their
 //! vertices in `f32` about the mesh's centre — the precision of the OBJ and glTF files
-//! they come from — and trace them in four-wide `f32`, with the same watertightness and
+//! they come from — and trace them in four-lane `f32`, with the same watertightness and
 //! self-intersection guarantees (`f32` error bounds) and the ray origin kept to `f64`
 //! precision. Half the memory and four lanes per SSE register make a million-triangle
 //! mesh several times faster to trace.

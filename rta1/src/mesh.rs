@@ -1,7 +1,7 @@
 //! Triangle meshes: shared vertices, indexed triangles, optional vertex normals, and the
 //! BVH over the triangles.
 //!
-//! The acceleration structure (a 4-wide BVH over blocks of four `f32` triangles, and the
+//! The acceleration structure (an 8-wide BVH over blocks of four `f32` triangles, and the
 //! watertight test over a block) is [`crate::mesh_bvh`].
 //!
 //! A mesh is stored once in [`Scene::meshes`](crate::scene::Scene::meshes) and placed in
@@ -134,7 +134,7 @@ impl Mesh {
         (self.local.capacity() + self.normals.capacity()) * 12 + self.triangles.capacity() * 12 + self.wide.bytes()
     }
 
-    /// The mesh's 4-wide BVH.
+    /// The mesh's 8-wide BVH.
     pub fn bvh(&self) -> &Wide {
         &self.wide
     }

@@ -1,19 +1,21 @@
-//! The acceleration structure of one mesh: a 4-wide BVH whose leaves are blocks of four
-//! triangles stored in leaf order, and the 4-lane watertight ray/triangle test over a
-//! block.
+//! The acceleration structure of one mesh: an 8-wide BVH whose leaves are one or two
+//! blocks of four triangles stored in leaf order, and the 4-lane watertight ray/triangle
+//! test over a block.
 //!
 //! The generic binary tree of [`crate::bvh`] serves the scene's few hundred objects; a
-//! mesh of a million triangles needs a layout made for it (the design of Embree's BVH4
+//! mesh of a million triangles needs a layout made for it (the design of Embree's BVH8
 //! with `Triangle4` leaves: Wald, Woop et al., "Embree: a kernel framework for efficient
 //! CPU ray tracing", 2014):
 //!
-//! - **Nodes** hold four children's boxes as structure-of-arrays `f32` (`[f32; 4]` per
-//!   axis and bound), so one step reads 112 contiguous bytes and tests four boxes at once,
-//!   in lane-wise code LLVM turns into SSE2 on baseline x86-64 (no `unsafe`, no target
-//!   flags).
-//! - **Leaves** are [`Block`]s: four triangles' corners copied in `f32`, lane by lane, with
-//!   their original indices. A leaf test reads one contiguous block, with no index
-//!   buffer in between.
+//! - **Nodes** hold eight children's boxes as structure-of-arrays `f32` (two halves of
+//!   `[f32; 4]` per axis and bound), so one step reads 224 contiguous bytes and tests
+//!   eight boxes, four at a time, in lane-wise code LLVM turns into SSE2 on baseline
+//!   x86-64 (no `unsafe`, no target flags). Eight children rather than four halve the
+//!   depth, and so the chain of dependent node loads a ray waits on.
+//! - **Leaves** are one or two [`Block`]s: four triangles' corners copied in `f32`, lane by
+//!   lane, with their original indices. A leaf test reads contiguous blocks, with no
+//!   index buffer in between. A part of five to eight triangles is a leaf of two blocks
+//!   rather than a node of two leaves.
 //! - **Geometry frame**: corners are stored relative to the mesh's centre `c`
 //!   ([`Mesh`](crate::mesh::Mesh) keeps it), so `f32` keeps the precision of the mesh's size wherever the mesh
 //!   stands (a mesh moved 10⁵ from the origin loses nothing). The mesh's own positions are
@@ -23,7 +25,7 @@
 //! (`⌈n/4⌉`, as Embree does), and every split rounded to a multiple of four triangles
 //! (the chosen plane moves by at most two triangles): every leaf but the last is then a
 //! full block, which keeps memory at about 40 bytes a triangle for the blocks. A node is
-//! split in two, then its larger children again, until it has four; subtrees of at least
+//! split in two, then its larger children again, until it has eight; subtrees of at least
 //! [`PARALLEL_MIN`] triangles are built in parallel (rayon). Ties between equal
 //! centroids are broken by triangle index, so the tree is the same for any number of
 //! threads.
@@ -53,9 +55,11 @@
 //! **Traversal**: nearest child first; a child entered beyond the best hit so far (plus a
 //! margin, [`prune_limit`], that keeps equal-distance ties) is skipped; among equal `t` the
 //! lowest original index wins. Shadow rays stop at the first blocker. A ray's preparation
-//! is split in two: the slab constants ([`WideRay`]) before the root, the triangle test's
-//! shear and origin split ([`Woop`]) when the first leaf is reached (most camera rays
-//! miss a mesh after a few boxes and never need it).
+//! is split in three, each part made only when needed: the `f64` ray ([`WideRay`]) and
+//! one `f64` test against the mesh's box (most camera rays miss it, and stop there); the
+//! `f32` slab constants before the root; the triangle test's shear and origin split
+//! ([`Woop`]) when the first leaf is reached (most rays that enter the box still miss
+//! the mesh after a few nodes).
 //!
 //! **Packets** ([`Wide::closest_packet`]): coherent rays (a camera's rays through a tile
 //! of pixels) are first taken down the tree together, as intervals of origins and
@@ -63,7 +67,7 @@
 //! [`FRUSTUM_MARGIN`] wider than the single-ray test's own widening, so the packet
 //! enters every box one of its rays would). A subtree the packet cannot enter is skipped
 //! for all its rays at once; a packet that enters nothing is a miss for every ray,
-//! without preparing any of them; otherwise the (at most four) subtrees it enters form
+//! without preparing any of them; otherwise the (at most eight) subtrees it enters form
 //! the node each ray's own traversal starts from. The results are those of
 //! [`Wide::closest`], ray by ray (test B1, packets).
 
@@ -71,8 +75,14 @@ use crate::ray::Ray;
 use glam::DVec3;
 use rayon::prelude::*;
 
-/// Triangles per block and children per node.
+/// Triangles per block.
 pub const LANES: usize = 4;
+
+/// Children per node: eight, as Embree's BVH8, so that a ray reaches a leaf through
+/// half the nodes of a 4-wide tree. Most of a hit ray's time is spent waiting for the
+/// next node to arrive from memory, and a node's eight boxes are tested in two
+/// four-lane halves while it waits.
+pub const WIDTH: usize = 8;
 
 /// Subtrees with at least this many triangles are built in parallel.
 pub const PARALLEL_MIN: usize = 4096;
@@ -85,6 +95,13 @@ const EMPTY: u32 = u32::MAX;
 
 /// The bit that marks a child as a leaf (the rest is its block index).
 const LEAF: u32 = 1 << 31;
+
+/// The bit that marks a leaf of two consecutive blocks (up to eight triangles): a node's
+/// part too small to fill a node of its own is a leaf rather than a node of two.
+const PAIR: u32 = 1 << 30;
+
+/// The block index of a leaf.
+const BLOCK: u32 = PAIR - 1;
 
 /// A miss, in the lane arrays of distances.
 const MISS: f32 = f32::INFINITY;
@@ -99,25 +116,33 @@ const fn gamma(n: u32) -> f32 {
     (e / (1.0 - e) * (1.0 + 1e-6)) as f32
 }
 
-/// A node: four children's boxes (structure of arrays) and the children: an inner node's
-/// index, [`LEAF`]` | block`, or [`EMPTY`] (whose box is empty and never entered).
-/// `bound[0]` holds the lower corners, `bound[1]` the upper ones (112 bytes).
+/// A node: eight children's boxes (structure of arrays, in two halves of four lanes) and
+/// the children: an inner node's index, [`LEAF`]` | block` (with [`PAIR`] for two
+/// blocks), or [`EMPTY`] (whose box is empty and never entered). `half[h][0]` holds the
+/// lower corners of children `4h … 4h + 3`, `half[h][1]` the upper ones (224 bytes).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[repr(C, align(16))]
+#[repr(C, align(32))]
 struct Node {
-    bound: [[[f32; LANES]; 3]; 2],
-    child: [u32; LANES],
+    half: [[[[f32; LANES]; 3]; 2]; 2],
+    child: [u32; WIDTH],
 }
 
 impl Node {
-    const EMPTY: Node = Node { bound: [[[f32::INFINITY; LANES]; 3], [[f32::NEG_INFINITY; LANES]; 3]], child: [EMPTY; LANES] };
+    const EMPTY: Node = Node { half: [[[[f32::INFINITY; LANES]; 3], [[f32::NEG_INFINITY; LANES]; 3]]; 2], child: [EMPTY; WIDTH] };
 
     fn set(&mut self, lane: usize, b: &Bounds, child: u32) {
+        let (h, l) = (lane / LANES, lane % LANES);
         for a in 0..3 {
-            self.bound[0][a][lane] = b.lo[a];
-            self.bound[1][a][lane] = b.hi[a];
+            self.half[h][0][a][l] = b.lo[a];
+            self.half[h][1][a][l] = b.hi[a];
         }
         self.child[lane] = child;
+    }
+
+    /// The box of child `lane`.
+    fn bounds(&self, lane: usize) -> Bounds {
+        let (h, l) = (lane / LANES, lane % LANES);
+        Bounds { lo: [0, 1, 2].map(|a| self.half[h][0][a][l]), hi: [0, 1, 2].map(|a| self.half[h][1][a][l]) }
     }
 }
 
@@ -148,12 +173,21 @@ impl Block {
     }
 }
 
-/// A ray prepared for one mesh's boxes: the slab-test values in the mesh's frame, and
-/// the `f64` origin and direction from which [`WideRay::woop`] prepares the triangle test
-/// when a traversal first reaches a leaf (most primary rays miss a mesh after a few
-/// nodes and never need it).
+/// A ray in one mesh's frame, in `f64`: the box test of [`WideRay::may_enter`] uses it as
+/// it is; the slab constants of the node test and the triangle test's preparation
+/// ([`WideRay::woop`]) are made from it when a traversal gets that far.
 #[derive(Clone, Copy, Debug)]
 pub struct WideRay {
+    /// Origin in the mesh frame, direction and inverse direction, in `f64`.
+    o: [f64; 3],
+    d: [f64; 3],
+    inv64: [f64; 3],
+}
+
+/// The slab-test constants of a ray ([`WideRay::slabs`]), made once the ray is known to
+/// reach the mesh's box.
+#[derive(Clone, Copy, Debug)]
+struct Slabs {
     /// Per axis, the end of the origin's `f32` bracket used against the near plane.
     near_o: [f32; 3],
     /// Per axis, the end used against the far plane.
@@ -165,9 +199,6 @@ pub struct WideRay {
     inv_far: [f32; 3],
     /// Per axis, which bound is the near plane: 1 (the upper) for a negative direction.
     near: [usize; 3],
-    /// Origin in the mesh frame and direction, in `f64`.
-    o: [f64; 3],
-    d: [f64; 3],
 }
 
 /// A ray prepared for the triangle test: the Woop shear and the origin split in two
@@ -199,14 +230,20 @@ impl WideRay {
         if !(so < f64::from(f32::MAX) / 4.0 && sd > 0.0 && sd < f64::INFINITY) {
             return None;
         }
-        let inv = [(1.0 / d[0]) as f32, (1.0 / d[1]) as f32, (1.0 / d[2]) as f32];
+        Some(WideRay { o, d, inv64: [1.0 / d[0], 1.0 / d[1], 1.0 / d[2]] })
+    }
+
+    /// The box half of the ray's preparation.
+    #[inline(always)]
+    fn slabs(&self) -> Slabs {
+        let (o, inv) = (self.o, self.inv64.map(|i| i as f32));
         let near = [0, 1, 2].map(|a| usize::from(inv[a].is_sign_negative()));
         // The f32 neighbours of the rounded origin bracket the exact one.
         let o4 = [o[0] as f32, o[1] as f32, o[2] as f32, 0.0];
         let (lo, hi) = (lanes(|l| -next_up(-o4[l])), lanes(|l| next_up(o4[l])));
         let near_o = [0, 1, 2].map(|a| if near[a] == 1 { lo[a] } else { hi[a] });
         let far_o = [0, 1, 2].map(|a| if near[a] == 1 { hi[a] } else { lo[a] });
-        Some(WideRay { near_o, far_o, inv, near, inv_far: inv.map(|i| i * ROBUST), o, d })
+        Slabs { near_o, far_o, inv, near, inv_far: inv.map(|i| i * ROBUST) }
     }
 
     /// The triangle-test half of the ray's preparation.
@@ -233,15 +270,58 @@ impl WideRay {
         }
     }
 
-    /// Entry distances into the four boxes of `n` if entered within `[0, limit]`, else
-    /// [`MISS`]. Written lane by lane so that it compiles to four-wide SSE.
+    /// Whether the ray may enter `reach` (the tree's box, in `f64`): one slab test, wider
+    /// than the `f32` node test by [`REACH_MARGIN`] in space and in distance, so that it
+    /// never turns away a ray the root node would take. A camera ray that misses the
+    /// mesh's box (most of them) then costs one box, not a node of eight.
     #[inline(always)]
-    fn enter(&self, n: &Node, limit: f32) -> [f32; LANES] {
+    #[allow(clippy::needless_range_loop)] // the axis indexes four arrays
+    fn may_enter(&self, reach: &[[f64; 3]; 2]) -> bool {
+        let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+        for a in 0..3 {
+            // A direction too small for an `f32` inverse is left to the node test (which
+            // counts its NaN slabs as unbounded); the others give finite distances.
+            if !(self.d[a].abs() >= 1e-30) {
+                continue;
+            }
+            let m = (reach[0][a].abs() + reach[1][a].abs() + self.o[a].abs()) * REACH_MARGIN;
+            let (lo, hi) = ((reach[0][a] - m - self.o[a]) * self.inv64[a], (reach[1][a] + m - self.o[a]) * self.inv64[a]);
+            let (near, far) = if self.inv64[a] < 0.0 { (hi, lo) } else { (lo, hi) };
+            t0 = t0.max(near);
+            t1 = t1.min(far);
+        }
+        t0 <= t1 + t1.abs() * REACH_MARGIN
+    }
+
+
+}
+
+impl Slabs {
+    /// Entry distances into the eight boxes of `n` if entered within `[0, limit]`, else
+    /// [`MISS`], and the bit mask of the children entered.
+    #[inline(always)]
+    fn enter(&self, n: &Node, limit: f32) -> ([f32; WIDTH], u32) {
+        // Two four-lane tests, each one SSE register (eight-lane arrays LLVM splits at odd
+        // places).
+        let (a, b) = (self.enter4(&n.half[0], limit), self.enter4(&n.half[1], limit));
+        let d = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
+        // The eight "entered" flags as bytes, gathered into one byte by a multiplication
+        // (byte `l` lands on bit `56 + l`): LLVM makes this two compares, two packs and
+        // one `imul`, where bit by bit it shuffles.
+        let flags = u64::from_le_bytes(d.map(|x| u8::from(x != MISS)));
+        (d, (flags.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u32)
+    }
+
+    /// [`WideRay::enter`] for one half of a node. Written lane by lane so that it
+    /// compiles to four-wide SSE.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // the axis indexes five arrays
+    fn enter4(&self, half: &[[[f32; LANES]; 3]; 2], limit: f32) -> [f32; LANES] {
         let mut t0 = [0.0f32; LANES];
         let mut t1 = [limit; LANES];
         for a in 0..3 {
             let k = self.near[a] & 1;
-            let (near, far) = (&n.bound[k][a], &n.bound[k ^ 1][a]);
+            let (near, far) = (&half[k][a], &half[k ^ 1][a]);
             let (no, fo, inv, inv_far) = (self.near_o[a], self.far_o[a], self.inv[a], self.inv_far[a]);
             let tn = lanes(|l| (near[l] - no) * inv);
             let tf = lanes(|l| (far[l] - fo) * inv_far);
@@ -251,7 +331,6 @@ impl WideRay {
         }
         lanes(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
     }
-
 }
 
 impl Woop {
@@ -407,6 +486,11 @@ fn f32_down(x: f64) -> f32 {
     }
 }
 
+/// The relative widening of [`WideRay::may_enter`]'s box and exit distance: far above
+/// the `f32` node test's own rounding (a few `2⁻²⁴`) and widening ([`ROBUST`] and the
+/// origin's bracket), so the `f64` test is the looser one.
+pub const REACH_MARGIN: f64 = 1.0 / 65536.0;
+
 /// Boxes entered up to this distance are still searched when the best hit is at `t`: the
 /// entry distance is overestimated by up to γ and a triangle's `t` carries its own
 /// rounding error, so a box entered a little beyond `t` may still hold a hit at `t` (a tie
@@ -416,18 +500,20 @@ pub fn prune_limit(t: f32) -> f32 {
     (t * (1.0 + 1.0 / 4096.0)).min(f32::MAX)
 }
 
-/// The 4-wide BVH of a mesh and its triangle blocks.
+/// The 8-wide BVH of a mesh and its triangle blocks.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wide {
     nodes: Vec<Node>,
     blocks: Vec<Block>,
     root: u32,
+    /// The box of every triangle, in `f64` (lower, upper), for [`WideRay::may_enter`].
+    reach: [[f64; 3]; 2],
 }
 
 impl Default for Wide {
     /// The tree of no triangles.
     fn default() -> Wide {
-        Wide { nodes: Vec::new(), blocks: Vec::new(), root: EMPTY }
+        Wide { nodes: Vec::new(), blocks: Vec::new(), root: EMPTY, reach: [[0.0; 3]; 2] }
     }
 }
 
@@ -495,7 +581,9 @@ impl Wide {
         }
         let (nodes, root) = build_parallel(&mut refs, 0);
         let blocks = refs.par_chunks(LANES).map(|c| Block::new(c.iter().map(|r| r.index), local, triangles)).collect();
-        Wide { nodes, blocks, root }
+        let b = Bounds::of(&refs);
+        let reach = [b.lo.map(f64::from), b.hi.map(f64::from)];
+        Wide { nodes, blocks, root, reach }
     }
 
     /// Bytes held by the nodes and blocks.
@@ -511,10 +599,10 @@ impl Wide {
     /// The nearest hit with `0 < t ≤ t_max`: `(t, original index)`; ties go to the lower
     /// index.
     pub fn closest(&self, ray: &WideRay, t_max: f64) -> Option<(f32, u32)> {
-        if self.root == EMPTY {
+        if self.root == EMPTY || !ray.may_enter(&self.reach) {
             return None;
         }
-        self.closest_from(ray, t_max, self.root, None)
+        self.closest_from(ray, &ray.slabs(), t_max, self.root, None)
     }
 
     /// [`Wide::closest`] for each ray of a coherent packet (rays of neighbouring pixels
@@ -533,24 +621,24 @@ impl Wide {
             // Each ray is prepared only when its packet is not culled as a whole.
             *o = match (&start, WideRay::new(r, centre)) {
                 (Start::Miss, _) | (_, None) => None,
-                (Start::Root, Some(r)) => self.closest_from(&r, t_max, self.root, None),
-                (Start::Node(n), Some(r)) => self.closest_from(&r, t_max, EMPTY, Some(n)),
+                (Start::Root, Some(r)) => self.closest_from(&r, &r.slabs(), t_max, self.root, None),
+                (Start::Node(n), Some(r)) => self.closest_from(&r, &r.slabs(), t_max, EMPTY, Some(n)),
             };
         }
     }
 
-    /// Where a packet's rays start: the subtrees (at most four, as the lanes of one
+    /// Where a packet's rays start: the subtrees (at most eight, as the lanes of one
     /// node) that the packet's frustum enters, found by descending from the root as long
-    /// as the subtrees entered still fit in four lanes.
+    /// as the subtrees entered still fit in eight lanes.
     fn cut(&self, f: &Frustum, t_max: f64) -> Start {
         // (box, child, expanded as far as it goes).
-        let mut cands: Vec<(Bounds, u32, bool)> = Vec::with_capacity(2 * LANES);
+        let mut cands: Vec<(Bounds, u32, bool)> = Vec::with_capacity(2 * WIDTH);
         f.surviving(&self.nodes[self.root as usize], t_max, &mut cands);
         for _ in 0..8 {
             let Some(k) = cands.iter().position(|c| !c.2 && c.1 & LEAF == 0) else { break };
             let len = cands.len();
             f.surviving(&self.nodes[cands[k].1 as usize], t_max, &mut cands);
-            if len - 1 + (cands.len() - len) <= LANES {
+            if len - 1 + (cands.len() - len) <= WIDTH {
                 cands.swap_remove(k);
             } else {
                 cands.truncate(len);
@@ -569,27 +657,28 @@ impl Wide {
 
     /// The nearest hit from the subtree `at`, or from the children of `first` when given.
     #[inline(always)]
-    fn closest_from(&self, ray: &WideRay, t_max: f64, mut at: u32, first: Option<&Node>) -> Option<(f32, u32)> {
+    fn closest_from(&self, ray: &WideRay, slabs: &Slabs, t_max: f64, mut at: u32, first: Option<&Node>) -> Option<(f32, u32)> {
         let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
         // The triangle test's preparation, made when the first leaf is reached.
         let mut woop: Option<Woop> = None;
         if let Some(n) = first {
-            at = descend(n, &ray.enter(n, box_limit), &mut stack);
+            at = descend(n, slabs.enter(n, box_limit), &mut stack);
             if at == EMPTY {
                 return None;
             }
         }
         loop {
             if at & LEAF != 0 {
-                let b = &self.blocks[(at & !LEAF) as usize];
                 let w = woop.get_or_insert_with(|| ray.woop());
-                keep_nearest(&w.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
+                for b in self.leaf(at) {
+                    keep_nearest(&w.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
+                }
                 box_limit = prune_limit(best_t);
             } else {
                 let n = &self.nodes[at as usize];
-                at = descend(n, &ray.enter(n, box_limit), &mut stack);
+                at = descend(n, slabs.enter(n, box_limit), &mut stack);
                 if at != EMPTY {
                     continue;
                 }
@@ -608,27 +697,35 @@ impl Wide {
         }
     }
 
+    /// The blocks of leaf `at` (one or two).
+    #[inline(always)]
+    fn leaf(&self, at: u32) -> &[Block] {
+        let first = (at & BLOCK) as usize;
+        &self.blocks[first..first + 1 + (at & PAIR != 0) as usize]
+    }
+
     /// True when some triangle is hit with `0 < t < t_max`.
     pub fn occludes(&self, ray: &WideRay, t_max: f64) -> bool {
         // The largest f32 strictly below t_max: `t < t_max ⇔ t ≤ limit` for f32 t.
         let below = inclusive_limit(t_max);
         let limit = if f64::from(below) == t_max { below.next_down() } else { below };
         let box_limit = prune_limit(limit);
-        if self.root == EMPTY {
+        if self.root == EMPTY || !ray.may_enter(&self.reach) {
             return false;
         }
+        let slabs = ray.slabs();
         let mut stack = Stack::new();
         let mut woop: Option<Woop> = None;
         let mut at = self.root;
         loop {
             if at & LEAF != 0 {
                 let w = woop.get_or_insert_with(|| ray.woop());
-                if entered(&w.hit(&self.blocks[(at & !LEAF) as usize], limit)) != 0 {
+                if self.leaf(at).iter().any(|b| entered(&w.hit(b, limit)) != 0) {
                     return true;
                 }
             } else {
                 let n = &self.nodes[at as usize];
-                let mut mask = entered(&ray.enter(n, box_limit));
+                let mut mask = slabs.enter(n, box_limit).1;
                 if mask != 0 {
                     at = n.child[mask.trailing_zeros() as usize];
                     mask &= mask - 1;
@@ -650,8 +747,7 @@ impl Wide {
 /// The children of `n` entered at distances `d` ([`MISS`] for not entered): pushes all
 /// but the nearest, farthest first, and returns the nearest ([`EMPTY`] for none).
 #[inline(always)]
-fn descend(n: &Node, d: &[f32; LANES], stack: &mut Stack) -> u32 {
-    let mut mask = entered(d);
+fn descend(n: &Node, (d, mut mask): ([f32; WIDTH], u32), stack: &mut Stack) -> u32 {
     if mask == 0 {
         return EMPTY;
     }
@@ -671,7 +767,8 @@ fn descend(n: &Node, d: &[f32; LANES], stack: &mut Stack) -> u32 {
         stack.push(b);
         return a.1;
     }
-    let mut hits = [a, b, (0.0, 0), (0.0, 0)];
+    let mut hits = [(0.0, 0); WIDTH];
+    (hits[0], hits[1]) = (a, b);
     let mut count = 2;
     while mask != 0 {
         let l = mask.trailing_zeros() as usize;
@@ -690,7 +787,8 @@ fn descend(n: &Node, d: &[f32; LANES], stack: &mut Stack) -> u32 {
     hits[0].1
 }
 
-/// Where the rays of a packet start their traversal.
+/// Where the rays of a packet start their traversal (one per packet, on the stack).
+#[allow(clippy::large_enum_variant)]
 enum Start {
     /// No ray of the packet can hit the mesh.
     Miss,
@@ -758,16 +856,17 @@ impl Frustum {
     /// Appends the children of `n` that some ray of the packet may enter within
     /// `[0, t_max]`, with their boxes.
     fn surviving(&self, n: &Node, t_max: f64, out: &mut Vec<(Bounds, u32, bool)>) {
-        for l in 0..LANES {
+        for l in 0..WIDTH {
             if n.child[l] == EMPTY {
                 continue;
             }
+            let b = n.bounds(l);
             let (mut t0, mut t1) = (0.0f64, t_max);
             for a in 0..3 {
                 if !self.bounded[a] {
                     continue;
                 }
-                let (lo, hi) = (f64::from(n.bound[0][a][l]), f64::from(n.bound[1][a][l]));
+                let (lo, hi) = (f64::from(b.lo[a]), f64::from(b.hi[a]));
                 let (near, far) = if self.sign[a] > 0.0 { (lo, hi) } else { (-hi, -lo) };
                 // The earliest entry and the latest exit over all rays of the packet.
                 let m = FRUSTUM_MARGIN * (near.abs() + far.abs() + self.o_lo[a].abs() + self.o_hi[a].abs());
@@ -777,10 +876,6 @@ impl Frustum {
                 t1 = t1.min(exit * if exit >= 0.0 { self.inv_hi[a] } else { self.inv_lo[a] });
             }
             if t0 <= t1 {
-                let b = Bounds {
-                    lo: [0, 1, 2].map(|a| n.bound[0][a][l]),
-                    hi: [0, 1, 2].map(|a| n.bound[1][a][l]),
-                };
                 out.push((b, n.child[l], false));
             }
         }
@@ -865,8 +960,8 @@ fn build_parallel(refs: &mut [Ref], first: usize) -> (Vec<Node>, u32) {
         let root = build_serial(refs, first, &mut nodes);
         return (nodes, root);
     }
-    let parts = split4(refs);
-    let mut slices = Vec::with_capacity(LANES);
+    let parts = split_node(refs);
+    let mut slices = Vec::with_capacity(WIDTH);
     let mut rest = &mut *refs;
     let mut taken = 0;
     for p in &parts {
@@ -901,10 +996,11 @@ fn build_parallel(refs: &mut [Ref], first: usize) -> (Vec<Node>, u32) {
 /// Appends the subtree over `refs` (starting at leaf-order triangle `first`) to `nodes`
 /// with absolute indices, and returns its root.
 fn build_serial(refs: &mut [Ref], first: usize, nodes: &mut Vec<Node>) -> u32 {
-    if refs.len() <= LANES {
-        return LEAF | (first / LANES) as u32;
+    if refs.len() <= 2 * LANES {
+        let pair = if refs.len() > LANES { PAIR } else { 0 };
+        return LEAF | pair | (first / LANES) as u32;
     }
-    let parts = split4(refs);
+    let parts = split_node(refs);
     let at = nodes.len();
     nodes.push(Node::EMPTY);
     for (lane, &(start, end, bounds)) in parts.iter().enumerate() {
@@ -914,12 +1010,12 @@ fn build_serial(refs: &mut [Ref], first: usize, nodes: &mut Vec<Node>) -> u32 {
     at as u32
 }
 
-/// Splits `refs` (more than four) into two to four parts, each a multiple of four
+/// Splits `refs` (more than four) into two to eight parts, each a multiple of four
 /// triangles long except the last: `(start, end, bounds)`, in order. The part with
 /// the largest area is split next, as long as one has more than four triangles.
-fn split4(refs: &mut [Ref]) -> Vec<(usize, usize, Bounds)> {
+fn split_node(refs: &mut [Ref]) -> Vec<(usize, usize, Bounds)> {
     let mut parts = vec![(0, refs.len(), Bounds::of(refs))];
-    while parts.len() < LANES {
+    while parts.len() < WIDTH {
         let Some(k) = (0..parts.len())
             .filter(|&k| parts[k].1 - parts[k].0 > LANES)
             .max_by(|&a, &b| parts[a].2.half_area().total_cmp(&parts[b].2.half_area()).then(b.cmp(&a)))
@@ -1017,10 +1113,50 @@ mod tests {
     }
 
     #[test]
+    fn the_box_pretest_never_turns_away_a_ray_the_root_would_take() {
+        // Rays aimed at points on and near the mesh box's faces, edges and corners, from
+        // near and far (up to 10⁶ box sizes), some along the axes or with directions far
+        // below f32 range on one axis: every ray the root node's f32 test lets in must
+        // pass the f64 pretest.
+        let (v, f) = grid(40);
+        let w = Wide::build(&v, &f);
+        let root = &w.nodes[w.root as usize];
+        let [lo, hi] = w.reach;
+        let mut rng = crate::sampling::Rng::for_pixel(5, 0);
+        let (mut entered, mut turned_away) = (0, 0);
+        for k in 0..200_000 {
+            // A target on the box surface: each coordinate at a bound or inside, nudged by
+            // a few f32 ulps either way.
+            let target: [f64; 3] = std::array::from_fn(|a| {
+                let x = match (rng.next_f64() * 3.0) as u32 {
+                    0 => lo[a],
+                    1 => hi[a],
+                    _ => lo[a] + (hi[a] - lo[a]) * rng.next_f64(),
+                };
+                x + (rng.next_f64() - 0.5) * 8.0 * f64::from(f32::EPSILON) * (1.0 + x.abs())
+            });
+            let dist = 10f64.powf(rng.next_f64() * 8.0 - 2.0) * (hi[0] - lo[0]);
+            let mut d = DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5).normalize();
+            match k % 5 {
+                0 => d = DVec3::new(0.0, 0.0, d.z.signum()),
+                1 => d.x = 1e-35 * d.x.signum(),
+                _ => {}
+            }
+            let d = d.normalize();
+            let o = DVec3::from_array(target) - dist * d;
+            let Some(r) = WideRay::new(&Ray { origin: o, dir: d }, DVec3::ZERO) else { continue };
+            let root_takes = r.slabs().enter(root, f32::MAX).1 != 0;
+            entered += usize::from(root_takes);
+            turned_away += usize::from(root_takes && !r.may_enter(&w.reach));
+        }
+        assert!(entered > 50_000 && turned_away == 0, "{turned_away} of {entered} rays the root takes are turned away");
+    }
+
+    #[test]
     fn a_ray_in_the_plane_of_a_flat_box_still_enters_it() {
         let mut n = Node::EMPTY;
         n.set(0, &Bounds { lo: [0.0, 0.0, 0.0], hi: [1.0, 1.0, 0.0] }, LEAF);
-        let enter = |o: DVec3| WideRay::new(&Ray::new(o, DVec3::X), DVec3::ZERO).map(|r| r.enter(&n, f32::MAX)[0]);
+        let enter = |o: DVec3| WideRay::new(&Ray::new(o, DVec3::X), DVec3::ZERO).map(|r| r.slabs().enter(&n, f32::MAX).0[0]);
         // The origin is bracketed by its f32 neighbours: the entry is at most one ULP early.
         let near_one = |t: Option<f32>| t.is_some_and(|t| (1.0 - 2.0 * f32::EPSILON..=1.0).contains(&t));
         assert!(near_one(enter(DVec3::new(-1.0, 0.5, 0.0))));
