@@ -673,7 +673,11 @@ impl Wide {
             if at & LEAF != 0 {
                 let w = woop.get_or_insert_with(|| ray.woop());
                 for b in self.leaf(at) {
-                    keep_nearest(&w.hit(b, best_t), &b.id, &mut best_t, &mut best_id);
+                    // Most blocks a ray reaches it passes by: one mask says so.
+                    let t = w.hit(b, best_t);
+                    if entered(&t) != 0 {
+                        keep_nearest(&t, &b.id, &mut best_t, &mut best_id);
+                    }
                 }
                 box_limit = prune_limit(best_t);
             } else {
