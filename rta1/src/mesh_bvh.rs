@@ -1,6 +1,6 @@
-//! The acceleration structure of one mesh: an 8-wide BVH whose leaves are one or two
-//! blocks of four triangles stored in leaf order, and the 4-lane watertight ray/triangle
-//! test over a block.
+//! The acceleration structure of one mesh: an 8-wide BVH whose leaves are runs of up to
+//! six blocks of four triangles stored in leaf order, and the 4-lane watertight
+//! ray/triangle test over a block.
 //!
 //! The generic binary tree of [`crate::bvh`] serves the scene's few hundred objects; a
 //! mesh of a million triangles needs a layout made for it (the design of Embree's BVH8
@@ -12,10 +12,11 @@
 //!   eight boxes, four at a time, in lane-wise code LLVM turns into SSE2 on baseline
 //!   x86-64 (no `unsafe`, no target flags). Eight children rather than four halve the
 //!   depth, and so the chain of dependent node loads a ray waits on.
-//! - **Leaves** are one or two [`Block`]s: four triangles' corners copied in `f32`, lane by
-//!   lane, with their original indices. A leaf test reads contiguous blocks, with no
-//!   index buffer in between. A part of five to eight triangles is a leaf of two blocks
-//!   rather than a node of two leaves.
+//! - **Leaves** are runs of one to six [`Block`]s: four triangles' corners copied in `f32`,
+//!   lane by lane, with their original indices. A leaf test reads contiguous blocks, with
+//!   no index buffer in between. A node's part of up to 24 triangles is a leaf rather than
+//!   a node of a few small leaves: one dependent load less, and testing a block a ray
+//!   passes by (most stop after the edge functions) costs less than a node.
 //! - **Geometry frame**: corners are stored relative to the mesh's centre `c`
 //!   ([`Mesh`](crate::mesh::Mesh) keeps it), so `f32` keeps the precision of the mesh's size wherever the mesh
 //!   stands (a mesh moved 10⁵ from the origin loses nothing). The mesh's own positions are
@@ -93,15 +94,22 @@ const BINS: usize = 16;
 /// A child slot with nothing in it.
 const EMPTY: u32 = u32::MAX;
 
-/// The bit that marks a child as a leaf (the rest is its block index).
+/// The bit that marks a child as a leaf (bits 28–30 are its number of blocks less one,
+/// the rest its first block).
 const LEAF: u32 = 1 << 31;
 
-/// The bit that marks a leaf of two consecutive blocks (up to eight triangles): a node's
-/// part too small to fill a node of its own is a leaf rather than a node of two.
-const PAIR: u32 = 1 << 30;
+/// Where a leaf's block count (less one) starts.
+const COUNT_SHIFT: u32 = 28;
 
-/// The block index of a leaf.
-const BLOCK: u32 = PAIR - 1;
+/// The first block of a leaf (2²⁸ blocks: a billion triangles, far beyond what fits in
+/// memory at 69 bytes a triangle).
+const BLOCK: u32 = (1 << COUNT_SHIFT) - 1;
+
+/// Blocks in a leaf at most: a node's part of up to this many blocks of triangles is a
+/// leaf of consecutive blocks rather than a node of a few leaves. Measured against two
+/// and four (bench `bvh`): fewer nodes visited and faster on both meshes and both kinds of
+/// rays, and 69 bytes a triangle instead of 74.
+const LEAF_BLOCKS: usize = 6;
 
 /// A miss, in the lane arrays of distances.
 const MISS: f32 = f32::INFINITY;
@@ -117,7 +125,7 @@ const fn gamma(n: u32) -> f32 {
 }
 
 /// A node: eight children's boxes (structure of arrays, in two halves of four lanes) and
-/// the children: an inner node's index, [`LEAF`]` | block` (with [`PAIR`] for two
+/// the children: an inner node's index, [`LEAF`]` | block` (with a count for several
 /// blocks), or [`EMPTY`] (whose box is empty and never entered). `half[h][0]` holds the
 /// lower corners of children `4h … 4h + 3`, `half[h][1]` the upper ones (224 bytes).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -701,11 +709,11 @@ impl Wide {
         }
     }
 
-    /// The blocks of leaf `at` (one or two).
+    /// The blocks of leaf `at` (one to [`LEAF_BLOCKS`]).
     #[inline(always)]
     fn leaf(&self, at: u32) -> &[Block] {
         let first = (at & BLOCK) as usize;
-        &self.blocks[first..first + 1 + (at & PAIR != 0) as usize]
+        &self.blocks[first..first + 1 + (at >> COUNT_SHIFT & 7) as usize]
     }
 
     /// True when some triangle is hit with `0 < t < t_max`.
@@ -1000,9 +1008,9 @@ fn build_parallel(refs: &mut [Ref], first: usize) -> (Vec<Node>, u32) {
 /// Appends the subtree over `refs` (starting at leaf-order triangle `first`) to `nodes`
 /// with absolute indices, and returns its root.
 fn build_serial(refs: &mut [Ref], first: usize, nodes: &mut Vec<Node>) -> u32 {
-    if refs.len() <= 2 * LANES {
-        let pair = if refs.len() > LANES { PAIR } else { 0 };
-        return LEAF | pair | (first / LANES) as u32;
+    if refs.len() <= LEAF_BLOCKS * LANES {
+        let count = refs.len().div_ceil(LANES) as u32;
+        return LEAF | (count - 1) << COUNT_SHIFT | (first / LANES) as u32;
     }
     let parts = split_node(refs);
     let at = nodes.len();
@@ -1106,6 +1114,15 @@ mod tests {
         ids.sort_unstable();
         assert_eq!(ids, (0..f.len() as u32).collect::<Vec<_>>());
         assert_eq!(w.blocks.len(), f.len().div_ceil(LANES));
+        // The leaves' runs of blocks cover every block once, none longer than LEAF_BLOCKS.
+        let mut runs: Vec<(usize, usize)> = w.nodes.iter().flat_map(|n| n.child).filter(|&c| c != EMPTY && c & LEAF != 0).map(|c| {
+            let first = (c & BLOCK) as usize;
+            (first, w.leaf(c).len())
+        }).collect();
+        runs.sort_unstable();
+        assert!(runs.iter().all(|r| (1..=LEAF_BLOCKS).contains(&r.1)));
+        assert!(runs.windows(2).all(|p| p[0].0 + p[0].1 == p[1].0) && runs[0].0 == 0);
+        assert_eq!(runs.last().map(|r| r.0 + r.1), Some(w.blocks.len()));
     }
 
     #[test]
