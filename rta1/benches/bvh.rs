@@ -106,6 +106,7 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
                 100.0 * hits as f64 / n
             );
             if kind == "primary" {
+                class_costs(mesh, rays, reps);
                 let side = if quick { 256 } else { 512 };
                 packet_rate::<8, 64>(mesh, rays, side, reps, name);
                 packet_rate::<16, 256>(mesh, rays, side, reps, name);
@@ -116,6 +117,38 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
         write_mesh(&out.join(format!("mesh-{k}.bin")), mesh);
     }
     println!("(rays and meshes written to {} for embree_peer.py)", out.display());
+}
+
+/// The time per ray of `Mesh::closest` for each class of `rays`: rays that hit the mesh,
+/// rays that miss its bounding box, and rays that enter the box but miss the mesh
+/// (`embree_peer.py` times Embree on the same classes).
+fn class_costs(mesh: &Mesh, rays: &[Ray], reps: usize) {
+    let b = mesh.bounds();
+    let misses_box = |r: &Ray| {
+        let inv = DVec3::ONE / r.dir;
+        let (t0, t1) = ((b.min - r.origin) * inv, (b.max - r.origin) * inv);
+        t0.min(t1).max_element().max(0.0) > t0.max(t1).min_element()
+    };
+    let class = |r: &Ray| match mesh.closest(r, f64::INFINITY) {
+        Some(_) => 0,
+        None if misses_box(r) => 1,
+        None => 2,
+    };
+    let classes: Vec<usize> = rays.iter().map(class).collect();
+    let line: Vec<String> = ["hits", "box misses", "in-box misses"]
+        .iter()
+        .enumerate()
+        .map(|(c, label)| {
+            let sub: Vec<Ray> = rays.iter().zip(&classes).filter(|(_, &k)| k == c).map(|(r, _)| *r).collect();
+            let (med, _, _) = stats(&measure(reps, || {
+                for r in &sub {
+                    black_box(mesh.closest(r, f64::INFINITY));
+                }
+            }));
+            format!("{label} {} x {:.1} ns", sub.len(), med / sub.len().max(1) as f64 * 1e9)
+        })
+        .collect();
+    println!("{:<26} (single rays by class: {})", "", line.join(", "));
 }
 
 /// The primary rays (`side × side`, row by row) traced as packets of `S × S` pixels

@@ -18,6 +18,8 @@ Notes on fairness, stated in the output:
   time of a call with one ray (a fixed cost per call) and the time to convert the
   f64 arrays to f32 (done outside the timed loop, as rta's rays are prepared outside).
 - Embree's build runs on its own (TBB) threads; rta's build uses rayon on the same cores.
+- For primary rays both sides also print the time per ray by class (hits, rays that miss
+  the mesh's bounding box, rays that enter it and miss): where each spends its time.
 """
 
 import os
@@ -48,6 +50,30 @@ def read_rays(path):
     rec = np.dtype([("o", "<f8", 3), ("d", "<f8", 3), ("t", "<f8"), ("tri", "<u4")])
     r = np.frombuffer(b, dtype=rec, count=n, offset=4)
     return r["o"], r["d"], r["t"], r["tri"]
+
+
+def class_costs(scene, o, d, hit, v):
+    """Embree's time per ray on the classes bvh.rs prints: rays rta finds a hit for, rays
+    that miss the mesh's bounding box, and rays that enter it but miss the mesh. A ray
+    that misses the box shows the cost of the per-ray loop of EmbreeScene.run (it fills
+    an RTCRayHit and writes eight result arrays) more than Embree's traversal."""
+    lo, hi = v.min(0), v.max(0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / d
+        a, b = (lo - o) * inv, (hi - o) * inv
+        misses_box = np.maximum(np.minimum(a, b).max(1), 0) > np.maximum(a, b).min(1)
+    parts = []
+    for label, sel in [("hits", hit), ("box misses", ~hit & misses_box), ("in-box misses", ~hit & ~misses_box)]:
+        o32 = np.ascontiguousarray(o[sel], dtype=np.float32)
+        d32 = np.ascontiguousarray(d[sel], dtype=np.float32)
+        times = []
+        for _ in range(REPS):
+            t = time.perf_counter()
+            scene.run(o32, d32, output=1)
+            times.append(time.perf_counter() - t)
+        med = median_spread(times)[0]
+        parts.append(f"{label} {len(o32)} x {med / max(len(o32), 1) * 1e9:.1f} ns")
+    return "single rays by class: " + ", ".join(parts)
 
 
 def median_spread(ts):
@@ -115,6 +141,8 @@ def main():
                 f"           binding overhead: {per_call*1e6:.1f} us per call (one call per batch, "
                 f"{100*per_call/med:.3f} % of it), f64->f32 conversion {convert*1e3:.2f} ms (not timed)"
             )
+            if kind == "primary":
+                print("           " + class_costs(scene, o, d, hit_r, v))
 
 
 if __name__ == "__main__":
