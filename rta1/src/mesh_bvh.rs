@@ -80,9 +80,8 @@ use rayon::prelude::*;
 pub const LANES: usize = 4;
 
 /// Children per node: eight, as Embree's BVH8, so that a ray reaches a leaf through
-/// half the nodes of a 4-wide tree. Most of a hit ray's time is spent waiting for the
-/// next node to arrive from memory, and a node's eight boxes are tested in two
-/// four-lane halves while it waits.
+/// fewer nodes than in a 4-wide tree: fewer dependent loads to wait for and fewer turns
+/// of the loop. A node's eight boxes are tested in two four-lane halves.
 pub const WIDTH: usize = 8;
 
 /// Subtrees with at least this many triangles are built in parallel.
@@ -106,9 +105,10 @@ const COUNT_SHIFT: u32 = 28;
 const BLOCK: u32 = (1 << COUNT_SHIFT) - 1;
 
 /// Blocks in a leaf at most: a node's part of up to this many blocks of triangles is a
-/// leaf of consecutive blocks rather than a node of a few leaves. Measured against two
-/// and four (bench `bvh`): fewer nodes visited and faster on both meshes and both kinds of
-/// rays, and 69 bytes a triangle instead of 74.
+/// leaf of consecutive blocks rather than a node of a few leaves. Measured against two,
+/// four and eight (bench `bvh`, `rta1/benches/results.md`): fewer nodes visited, faster
+/// than four on the height field and on random rays and no slower on the bunny's primary
+/// rays, and 69 bytes a triangle instead of 74 with two.
 const LEAF_BLOCKS: usize = 6;
 
 /// A miss, in the lane arrays of distances.
@@ -181,7 +181,7 @@ impl Block {
     }
 }
 
-/// A ray in one mesh's frame, in `f64`: the box test of [`WideRay::may_enter`] uses it as
+/// A ray in one mesh's frame, in `f64`: the box test of `WideRay::may_enter` uses it as
 /// it is; the slab constants of the node test and the triangle test's preparation
 /// ([`WideRay::woop`]) are made from it when a traversal gets that far.
 #[derive(Clone, Copy, Debug)]
@@ -300,8 +300,6 @@ impl WideRay {
         }
         t0 <= t1 + t1.abs() * REACH_MARGIN
     }
-
-
 }
 
 impl Slabs {
@@ -320,8 +318,8 @@ impl Slabs {
         (d, (flags.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u32)
     }
 
-    /// [`WideRay::enter`] for one half of a node. Written lane by lane so that it
-    /// compiles to four-wide SSE.
+    /// [`Slabs::enter`] for one half of a node. Written lane by lane so that it compiles
+    /// to four-wide SSE.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // the axis indexes five arrays
     fn enter4(&self, half: &[[[f32; LANES]; 3]; 2], limit: f32) -> [f32; LANES] {
@@ -494,7 +492,7 @@ fn f32_down(x: f64) -> f32 {
     }
 }
 
-/// The relative widening of [`WideRay::may_enter`]'s box and exit distance: far above
+/// The relative widening of `WideRay::may_enter`'s box and exit distance: far above
 /// the `f32` node test's own rounding (a few `2⁻²⁴`) and widening ([`ROBUST`] and the
 /// origin's bracket), so the `f64` test is the looser one.
 pub const REACH_MARGIN: f64 = 1.0 / 65536.0;
@@ -514,7 +512,7 @@ pub struct Wide {
     nodes: Vec<Node>,
     blocks: Vec<Block>,
     root: u32,
-    /// The box of every triangle, in `f64` (lower, upper), for [`WideRay::may_enter`].
+    /// The box of every triangle, in `f64` (lower, upper), for `WideRay::may_enter`.
     reach: [[f64; 3]; 2],
 }
 
