@@ -292,7 +292,9 @@ impl WideRay {
             if !(self.d[a].abs() >= 1e-30) {
                 continue;
             }
-            let m = (reach[0][a].abs() + reach[1][a].abs() + self.o[a].abs()) * REACH_MARGIN;
+            // Relative to the coordinates, and never below the f32 grain near zero (the
+            // node test brackets an origin there by a denormal step).
+            let m = (reach[0][a].abs() + reach[1][a].abs() + self.o[a].abs()) * REACH_MARGIN + REACH_FLOOR;
             let (lo, hi) = ((reach[0][a] - m - self.o[a]) * self.inv64[a], (reach[1][a] + m - self.o[a]) * self.inv64[a]);
             let (near, far) = if self.inv64[a] < 0.0 { (hi, lo) } else { (lo, hi) };
             t0 = t0.max(near);
@@ -496,6 +498,10 @@ fn f32_down(x: f64) -> f32 {
 /// the `f32` node test's own rounding (a few `2⁻²⁴`) and widening ([`ROBUST`] and the
 /// origin's bracket), so the `f64` test is the looser one.
 pub const REACH_MARGIN: f64 = 1.0 / 65536.0;
+
+/// The least widening of `WideRay::may_enter`'s box: eight times the smallest normal
+/// `f32`, above every `f32` step near zero.
+pub const REACH_FLOOR: f64 = 8.0 * f32::MIN_POSITIVE as f64;
 
 /// Boxes entered up to this distance are still searched when the best hit is at `t`: the
 /// entry distance is overestimated by up to γ and a triangle's `t` carries its own
@@ -1135,15 +1141,16 @@ mod tests {
     fn the_box_pretest_never_turns_away_a_ray_the_root_would_take() {
         // Rays aimed at points on and near the mesh box's faces, edges and corners, from
         // near and far (up to 10⁶ box sizes), some along the axes or with directions far
-        // below f32 range on one axis: every ray the root node's f32 test lets in must
-        // pass the f64 pretest.
+        // below f32 range on one axis, some starting 10⁻³⁰⁰ off the lowest face: every ray
+        // the root node's f32 test lets in must pass the f64 pretest.
         let (v, f) = grid(40);
-        let w = Wide::build(&v, &f);
-        let root = &w.nodes[w.root as usize];
-        let [lo, hi] = w.reach;
-        let mut rng = crate::sampling::Rng::for_pixel(5, 0);
+        // The bumpy grid, and the same grid flat at z = 0 (a box of zero height there).
+        let flat: Vec<[f32; 3]> = v.iter().map(|p| [p[0], p[1], 0.0]).collect();
         let (mut entered, mut turned_away) = (0, 0);
-        for k in 0..200_000 {
+        for (k, w) in (0..200_000).zip([Wide::build(&v, &f), Wide::build(&flat, &f)].iter().cycle()) {
+            let root = &w.nodes[w.root as usize];
+            let [lo, hi] = w.reach;
+            let mut rng = crate::sampling::Rng::for_pixel(5, k);
             // A target on the box surface: each coordinate at a bound or inside, nudged by
             // a few f32 ulps either way.
             let target: [f64; 3] = std::array::from_fn(|a| {
@@ -1162,7 +1169,12 @@ mod tests {
                 _ => {}
             }
             let d = d.normalize();
-            let o = DVec3::from_array(target) - dist * d;
+            let mut o = DVec3::from_array(target) - dist * d;
+            if k % 7 == 3 {
+                // An origin closer to a face than f32 can tell (a denormal bracket).
+                o = DVec3::from_array(target);
+                o.z = lo[2] + if k % 2 == 0 { 1e-300 } else { -1e-300 };
+            }
             let Some(r) = WideRay::new(&Ray { origin: o, dir: d }, DVec3::ZERO) else { continue };
             let root_takes = r.slabs().enter(root, f32::MAX).1 != 0;
             entered += usize::from(root_takes);
