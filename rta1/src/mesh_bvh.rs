@@ -1173,7 +1173,7 @@ mod tests {
             if k % 7 == 3 {
                 // An origin closer to a face than f32 can tell (a denormal bracket).
                 o = DVec3::from_array(target);
-                o.z = lo[2] + if k % 2 == 0 { 1e-300 } else { -1e-300 };
+                o.z = lo[2] + if rng.next_f64() < 0.5 { 1e-300 } else { -1e-300 };
             }
             let Some(r) = WideRay::new(&Ray { origin: o, dir: d }, DVec3::ZERO) else { continue };
             let root_takes = r.slabs().enter(root, f32::MAX).1 != 0;
