@@ -54,9 +54,9 @@ def read_rays(path):
 
 def class_costs(scene, o, d, hit, v):
     """Embree's time per ray on the classes bvh.rs prints: rays rta finds a hit for, rays
-    that miss the mesh's bounding box, and rays that enter it but miss the mesh. A ray
-    that misses the box shows the cost of the per-ray loop of EmbreeScene.run (it fills
-    an RTCRayHit and writes eight result arrays) more than Embree's traversal."""
+    that miss the mesh's bounding box, and rays that enter it but miss the mesh. The
+    time of a ray that misses the box is a floor: it includes the per-ray work of
+    EmbreeScene.run's loop (it fills an RTCRayHit and writes eight result arrays)."""
     lo, hi = v.min(0), v.max(0)
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / d
