@@ -11,6 +11,7 @@
 //! only the mesh tables.
 
 use glam::DVec3;
+use rta1::bvh::SlabRay;
 use rta1::camera::Camera;
 use rta1::floor::Floor;
 use rta1::material::{Material, Surface};
@@ -124,14 +125,9 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
 /// (`embree_peer.py` times Embree on the same classes).
 fn class_costs(mesh: &Mesh, rays: &[Ray], reps: usize) {
     let b = mesh.bounds();
-    let misses_box = |r: &Ray| {
-        let inv = DVec3::ONE / r.dir;
-        let (t0, t1) = ((b.min - r.origin) * inv, (b.max - r.origin) * inv);
-        t0.min(t1).max_element().max(0.0) > t0.max(t1).min_element()
-    };
     let class = |r: &Ray| match mesh.closest(r, f64::INFINITY) {
         Some(_) => 0,
-        None if misses_box(r) => 1,
+        None if SlabRay::new(r).enter(&b, f64::INFINITY).is_none() => 1,
         None => 2,
     };
     let classes: Vec<usize> = rays.iter().map(class).collect();

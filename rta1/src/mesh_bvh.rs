@@ -152,6 +152,15 @@ impl Node {
         let (h, l) = (lane / LANES, lane % LANES);
         Bounds { lo: [0, 1, 2].map(|a| self.half[h][0][a][l]), hi: [0, 1, 2].map(|a| self.half[h][1][a][l]) }
     }
+
+    /// The box of all the children.
+    fn union(&self) -> Bounds {
+        (0..WIDTH).fold(Bounds::EMPTY, |mut u, l| {
+            let c = self.bounds(l);
+            u.add(&c.lo, &c.hi);
+            u
+        })
+    }
 }
 
 /// Four triangles, corner by corner, axis by axis, lane by lane, in the mesh's local `f32`
@@ -593,7 +602,9 @@ impl Wide {
         }
         let (nodes, root) = build_parallel(&mut refs, 0);
         let blocks = refs.par_chunks(LANES).map(|c| Block::new(c.iter().map(|r| r.index), local, triangles)).collect();
-        let b = Bounds::of(&refs);
+        // The root's children already bound every triangle (empty lanes add nothing); a
+        // root that is a leaf has a few triangles.
+        let b = if root & LEAF == 0 { nodes[root as usize].union() } else { Bounds::of(&refs) };
         let reach = [b.lo.map(f64::from), b.hi.map(f64::from)];
         Wide { nodes, blocks, root, reach }
     }
@@ -622,7 +633,7 @@ impl Wide {
     /// long as `rays`), with the same results. The packet first descends the tree as a
     /// whole (interval arithmetic, see the module doc): a subtree no ray of the packet can
     /// enter is skipped for all of them at the cost of one box test, and the subtrees left
-    /// (at most four) are where each ray's own traversal starts.
+    /// (at most eight) are where each ray's own traversal starts.
     pub fn closest_packet(&self, rays: &[Ray], centre: DVec3, t_max: f64, out: &mut [Option<(f32, u32)>]) {
         let start = match Frustum::new(rays, centre) {
             _ if self.root == EMPTY => Start::Miss,
@@ -1118,6 +1129,9 @@ mod tests {
         ids.sort_unstable();
         assert_eq!(ids, (0..f.len() as u32).collect::<Vec<_>>());
         assert_eq!(w.blocks.len(), f.len().div_ceil(LANES));
+        // The pretest's box is the box of every corner.
+        let corner = |pick: fn(f32, f32) -> f32, a: usize| f64::from(v.iter().map(|p| p[a]).reduce(pick).unwrap_or(0.0));
+        assert_eq!(w.reach, [[0, 1, 2].map(|a| corner(f32::min, a)), [0, 1, 2].map(|a| corner(f32::max, a))]);
         // The leaves' runs of blocks cover every block once, none longer than LEAF_BLOCKS.
         let mut runs: Vec<(usize, usize)> = w.nodes.iter().flat_map(|n| n.child).filter(|&c| c != EMPTY && c & LEAF != 0).map(|c| {
             let first = (c & BLOCK) as usize;
