@@ -9,9 +9,11 @@
 //!
 //! - **Nodes** hold eight children's boxes as structure-of-arrays `f32` (two halves of
 //!   `[f32; 4]` per axis and bound), so one step reads 224 contiguous bytes and tests
-//!   eight boxes, four at a time, in lane-wise code LLVM turns into SSE2 on baseline
-//!   x86-64 (no `unsafe`, no target flags). Eight children rather than four halve the
-//!   depth, and so the chain of dependent node loads a ray waits on.
+//!   eight boxes, four at a time, as glam `Vec4`s (one SSE2 register each on baseline
+//!   x86-64: no `unsafe` here, no target flags; each half's "entered" flags come out of
+//!   one `movmskps`, the triangle test's "any lane inside?" likewise). Eight children
+//!   rather than four halve the depth, and so the chain of dependent node loads a ray
+//!   waits on.
 //! - **Leaves** are runs of one to six [`Block`]s: four triangles' corners copied in `f32`,
 //!   lane by lane, with their original indices. A leaf test reads contiguous blocks, with
 //!   no index buffer in between. A node's part of up to 24 triangles is a leaf rather than
@@ -36,7 +38,8 @@
 //! near plane uses the bracket end that makes the distance smaller and the far plane the
 //! other, and exit distances are scaled by [`ROBUST`]. A zero direction component gives an
 //! infinite inverse; an origin on the slab plane gives `0·∞ = NaN`, which the lane-wise
-//! `max`/`min` ignore, so that slab counts as unbounded (hard case B1).
+//! `max`/`min` (this module's, SSE's rule on every target) ignore, so that slab counts as
+//! unbounded (hard case B1).
 //!
 //! **Triangle test** (Woop, Benthin, Wald 2013, as pbrt-v4's `Triangle::Intersect` writes
 //! it; see [`crate::triangle`] for the derivation), all in `f32`. The ray origin is kept as
@@ -73,7 +76,7 @@
 //! [`Wide::closest`], ray by ray (test B1, packets).
 
 use crate::ray::Ray;
-use glam::DVec3;
+use glam::{DVec3, Vec4};
 use rayon::prelude::*;
 
 /// Triangles per block.
@@ -131,12 +134,12 @@ const fn gamma(n: u32) -> f32 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(32))]
 struct Node {
-    half: [[[[f32; LANES]; 3]; 2]; 2],
+    half: [[[Vec4; 3]; 2]; 2],
     child: [u32; WIDTH],
 }
 
 impl Node {
-    const EMPTY: Node = Node { half: [[[[f32::INFINITY; LANES]; 3], [[f32::NEG_INFINITY; LANES]; 3]]; 2], child: [EMPTY; WIDTH] };
+    const EMPTY: Node = Node { half: [[[Vec4::INFINITY; 3], [Vec4::NEG_INFINITY; 3]]; 2], child: [EMPTY; WIDTH] };
 
     fn set(&mut self, lane: usize, b: &Bounds, child: u32) {
         let (h, l) = (lane / LANES, lane % LANES);
@@ -169,7 +172,7 @@ impl Node {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]
 pub struct Block {
-    v: [[[f32; LANES]; 3]; 3],
+    v: [[Vec4; 3]; 3],
     id: [u32; LANES],
 }
 
@@ -177,7 +180,7 @@ impl Block {
     /// The block of triangles `ids` (at most four) of a mesh with local corner positions
     /// `local` and index buffer `triangles`.
     pub fn new(ids: impl IntoIterator<Item = u32>, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Block {
-        let mut b = Block { v: [[[0.0; LANES]; 3]; 3], id: [u32::MAX; LANES] };
+        let mut b = Block { v: [[Vec4::ZERO; 3]; 3], id: [u32::MAX; LANES] };
         for (l, i) in ids.into_iter().take(LANES).enumerate() {
             b.id[l] = i;
             for (k, &vi) in triangles[i as usize].iter().enumerate() {
@@ -205,15 +208,16 @@ pub struct WideRay {
 /// reach the mesh's box.
 #[derive(Clone, Copy, Debug)]
 struct Slabs {
-    /// Per axis, the end of the origin's `f32` bracket used against the near plane.
-    near_o: [f32; 3],
+    /// Per axis, the end of the origin's `f32` bracket used against the near plane, in
+    /// every lane.
+    near_o: [Vec4; 3],
     /// Per axis, the end used against the far plane.
-    far_o: [f32; 3],
+    far_o: [Vec4; 3],
     /// Inverse direction.
-    inv: [f32; 3],
+    inv: [Vec4; 3],
     /// Inverse direction times [`ROBUST`] (for exit distances; the two roundings this
     /// adds are within the factor's margin).
-    inv_far: [f32; 3],
+    inv_far: [Vec4; 3],
     /// Per axis, which bound is the near plane: 1 (the upper) for a negative direction.
     near: [usize; 3],
 }
@@ -223,13 +227,13 @@ struct Slabs {
 #[derive(Clone, Copy, Debug)]
 pub struct Woop {
     /// Origin in the mesh frame rounded to `f32`, permuted to `kx, ky, kz` …
-    o: [f32; 3],
+    o: [Vec4; 3],
     /// … and what that rounding left out (`origin = o + r`, to `f64` precision).
-    r: [f32; 3],
+    r: [Vec4; 3],
     /// Axis permutation: `kz` is the direction's largest component.
     k: [usize; 3],
     /// Shear `Sx = −dx/dz`, `Sy = −dy/dz`, `Sz = 1/dz`.
-    s: [f32; 3],
+    s: [Vec4; 3],
 }
 
 impl WideRay {
@@ -260,7 +264,13 @@ impl WideRay {
         let (lo, hi) = (lanes(|l| -next_up(-o4[l])), lanes(|l| next_up(o4[l])));
         let near_o = [0, 1, 2].map(|a| if near[a] == 1 { lo[a] } else { hi[a] });
         let far_o = [0, 1, 2].map(|a| if near[a] == 1 { hi[a] } else { lo[a] });
-        Slabs { near_o, far_o, inv, near, inv_far: inv.map(|i| i * ROBUST) }
+        Slabs {
+            near_o: near_o.map(Vec4::splat),
+            far_o: far_o.map(Vec4::splat),
+            inv: inv.map(Vec4::splat),
+            inv_far: inv.map(|i| Vec4::splat(i * ROBUST)),
+            near,
+        }
     }
 
     /// The triangle-test half of the ray's preparation.
@@ -280,10 +290,10 @@ impl WideRay {
         let o32 = [o[kx] as f32, o[ky] as f32, o[kz] as f32];
         let inv_z = 1.0 / d[kz];
         Woop {
-            o: o32,
-            r: [(o[kx] - f64::from(o32[0])) as f32, (o[ky] - f64::from(o32[1])) as f32, (o[kz] - f64::from(o32[2])) as f32],
+            o: o32.map(Vec4::splat),
+            r: [0, 1, 2].map(|i| Vec4::splat((o[k[i]] - f64::from(o32[i])) as f32)),
             k,
-            s: [(-d[kx] * inv_z) as f32, (-d[ky] * inv_z) as f32, inv_z as f32],
+            s: [(-d[kx] * inv_z) as f32, (-d[ky] * inv_z) as f32, inv_z as f32].map(Vec4::splat),
         }
     }
 
@@ -318,102 +328,76 @@ impl Slabs {
     /// [`MISS`], and the bit mask of the children entered.
     #[inline(always)]
     fn enter(&self, n: &Node, limit: f32) -> ([f32; WIDTH], u32) {
-        // Two four-lane tests, each one SSE register (eight-lane arrays LLVM splits at odd
-        // places).
-        let (a, b) = (self.enter4(&n.half[0], limit), self.enter4(&n.half[1], limit));
-        let d = [a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]];
-        // The eight "entered" flags as bytes, gathered into one byte by a multiplication
-        // (byte `l` lands on bit `56 + l`): LLVM makes this two compares, two packs and
-        // one `imul`, where bit by bit it shuffles.
-        let flags = u64::from_le_bytes(d.map(|x| u8::from(x != MISS)));
-        (d, (flags.wrapping_mul(0x0102_0408_1020_4080) >> 56) as u32)
+        let (a, ma) = self.enter4(&n.half[0], limit);
+        let (b, mb) = self.enter4(&n.half[1], limit);
+        let (a, b) = (a.to_array(), b.to_array());
+        ([a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3]], ma | mb << 4)
     }
 
-    /// [`Slabs::enter`] for one half of a node. Written lane by lane so that it compiles
-    /// to four-wide SSE.
+    /// [`Slabs::enter`] for one half of a node, in one `Vec4` (one SSE register).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // the axis indexes five arrays
-    fn enter4(&self, half: &[[[f32; LANES]; 3]; 2], limit: f32) -> [f32; LANES] {
-        let mut t0 = [0.0f32; LANES];
-        let mut t1 = [limit; LANES];
+    fn enter4(&self, half: &[[Vec4; 3]; 2], limit: f32) -> (Vec4, u32) {
+        let (mut t0, mut t1) = (Vec4::ZERO, Vec4::splat(limit));
         for a in 0..3 {
             let k = self.near[a] & 1;
-            let (near, far) = (&half[k][a], &half[k ^ 1][a]);
-            let (no, fo, inv, inv_far) = (self.near_o[a], self.far_o[a], self.inv[a], self.inv_far[a]);
-            let tn = lanes(|l| (near[l] - no) * inv);
-            let tf = lanes(|l| (far[l] - fo) * inv_far);
-            // `x > y` is false for a NaN `x`: a NaN slab leaves the interval as it is.
-            t0 = lanes(|l| max(tn[l], t0[l]));
-            t1 = lanes(|l| min(tf[l], t1[l]));
+            let (near, far) = (half[k][a], half[k ^ 1][a]);
+            t0 = max((near - self.near_o[a]) * self.inv[a], t0);
+            t1 = min((far - self.far_o[a]) * self.inv_far[a], t1);
         }
-        lanes(|l| if t0[l] <= t1[l] { t0[l] } else { MISS })
+        let inside = t0.cmple(t1);
+        (Vec4::select(inside, t0, Vec4::splat(MISS)), inside.bitmask())
     }
 }
 
 impl Woop {
     /// The watertight test against the four triangles of `b`: per lane the hit distance
-    /// with `δt < t ≤ t_max`, or `+∞` for a miss.
+    /// with `δt < t ≤ t_max`, or `+∞` for a miss, and the bit mask of the lanes hit.
     #[inline(always)]
-    pub fn hit(&self, b: &Block, t_max: f32) -> [f32; LANES] {
-        let sz = self.s[2];
+    pub fn hit(&self, b: &Block, t_max: f32) -> (Vec4, u32) {
         let (ax, ay, az) = self.transform(&b.v[0]);
         let (bx, by, bz) = self.transform(&b.v[1]);
         let (cx, cy, cz) = self.transform(&b.v[2]);
-        let mut e0 = lanes(|l| bx[l] * cy[l] - by[l] * cx[l]);
-        let mut e1 = lanes(|l| cx[l] * ay[l] - cy[l] * ax[l]);
-        let mut e2 = lanes(|l| ax[l] * by[l] - ay[l] * bx[l]);
+        let mut e0 = bx * cy - by * cx;
+        let mut e1 = cx * ay - cy * ax;
+        let mut e2 = ax * by - ay * bx;
         // Inside: no edge function of either sign against the others. Most blocks a ray
         // reaches have no triangle it passes through; they stop here. (A zero counts as
         // both signs, so fixing zeros below can only move a lane out, never in.)
-        let inside_of = |e0: &[f32; LANES], e1: &[f32; LANES], e2: &[f32; LANES]| {
-            let e_min = lanes(|l| min(min(e0[l], e1[l]), e2[l]));
-            let e_max = lanes(|l| max(max(e0[l], e1[l]), e2[l]));
-            lanes_bool(|l| (e_min[l] >= 0.0) | (e_max[l] <= 0.0))
-        };
-        let mut inside = inside_of(&e0, &e1, &e2);
-        if !(inside[0] | inside[1] | inside[2] | inside[3]) {
-            return [MISS; LANES];
+        let inside_of = |e0: Vec4, e1: Vec4, e2: Vec4| min(min(e0, e1), e2).cmpge(Vec4::ZERO) | max(max(e0, e1), e2).cmple(Vec4::ZERO);
+        let mut inside = inside_of(e0, e1, e2);
+        if !inside.any() {
+            return (Vec4::splat(MISS), 0);
         }
-        let zero = lanes_bool(|l| (e0[l] == 0.0) | (e1[l] == 0.0) | (e2[l] == 0.0));
-        if zero[0] | zero[1] | zero[2] | zero[3] {
+        if (e0.cmpeq(Vec4::ZERO) | e1.cmpeq(Vec4::ZERO) | e2.cmpeq(Vec4::ZERO)).any() {
             // Only the zero ones: an edge's value must depend on that edge alone, so that
             // its two triangles see exact negations of each other.
-            for l in 0..LANES {
-                if e0[l] == 0.0 {
-                    e0[l] = exact_edge(bx[l], cy[l], by[l], cx[l]);
-                }
-                if e1[l] == 0.0 {
-                    e1[l] = exact_edge(cx[l], ay[l], cy[l], ax[l]);
-                }
-                if e2[l] == 0.0 {
-                    e2[l] = exact_edge(ax[l], by[l], ay[l], bx[l]);
-                }
-            }
-            inside = inside_of(&e0, &e1, &e2);
+            let exact = |e: Vec4, a: Vec4, b: Vec4, c: Vec4, d: Vec4| {
+                let (e, a, b, c, d) = (e.to_array(), a.to_array(), b.to_array(), c.to_array(), d.to_array());
+                Vec4::from_array(lanes(|l| if e[l] == 0.0 { exact_edge(a[l], b[l], c[l], d[l]) } else { e[l] }))
+            };
+            e0 = exact(e0, bx, cy, by, cx);
+            e1 = exact(e1, cx, ay, cy, ax);
+            e2 = exact(e2, ax, by, ay, bx);
+            inside = inside_of(e0, e1, e2);
         }
-        let (az, bz, cz) = (lanes(|l| sz * az[l]), lanes(|l| sz * bz[l]), lanes(|l| sz * cz[l]));
-        let det = lanes(|l| e0[l] + e1[l] + e2[l]);
-        let inv = lanes(|l| 1.0 / det[l]);
-        let t = lanes(|l| (e0[l] * az[l] + e1[l] * bz[l] + e2[l] * cz[l]) * inv[l]);
+        let sz = self.s[2];
+        let (az, bz, cz) = (sz * az, sz * bz, sz * cz);
+        let det = e0 + e1 + e2;
+        let inv = Vec4::ONE / det;
+        let t = (e0 * az + e1 * bz + e2 * cz) * inv;
         // pbrt-v4's bound on the rounding error of t.
-        let max_zt = lanes(|l| max(max(az[l].abs(), bz[l].abs()), cz[l].abs()));
-        let max_xt = lanes(|l| max(max(ax[l].abs(), bx[l].abs()), cx[l].abs()));
-        let max_yt = lanes(|l| max(max(ay[l].abs(), by[l].abs()), cy[l].abs()));
-        let max_e = lanes(|l| max(max(e0[l].abs(), e1[l].abs()), e2[l].abs()));
-        let delta_t = lanes(|l| {
-            let delta_z = gamma(5) * max_zt[l];
-            let delta_x = gamma(7) * (max_xt[l] + max_zt[l]);
-            let delta_y = gamma(7) * (max_yt[l] + max_zt[l]);
-            let delta_e = 2.0 * (gamma(3) * max_xt[l] * max_yt[l] + delta_y * max_xt[l] + delta_x * max_yt[l]);
-            3.0 * (gamma(4) * max_e[l] * max_zt[l] + delta_e * max_zt[l] + delta_z * max_e[l]) * inv[l].abs()
-        });
-        lanes(|l| {
-            if inside[l] & (det[l] != 0.0) & (t[l] > delta_t[l]) & (t[l] <= t_max) {
-                t[l]
-            } else {
-                MISS
-            }
-        })
+        let max_zt = max(max(az.abs(), bz.abs()), cz.abs());
+        let max_xt = max(max(ax.abs(), bx.abs()), cx.abs());
+        let max_yt = max(max(ay.abs(), by.abs()), cy.abs());
+        let max_e = max(max(e0.abs(), e1.abs()), e2.abs());
+        let delta_z = gamma(5) * max_zt;
+        let delta_x = gamma(7) * (max_xt + max_zt);
+        let delta_y = gamma(7) * (max_yt + max_zt);
+        let delta_e = 2.0 * (gamma(3) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        let delta_t = 3.0 * (gamma(4) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
+        let hit = inside & det.cmpne(Vec4::ZERO) & t.cmpgt(delta_t) & t.cmple(Vec4::splat(t_max));
+        (Vec4::select(hit, t, Vec4::splat(MISS)), hit.bitmask())
     }
 
     /// A block corner translated to the ray origin, permuted and sheared. The origin is
@@ -421,7 +405,7 @@ impl Woop {
     /// gives the translated corner within two roundings of the exact one, so a spawned ray
     /// starts where the `f64` origin says, not where `f32` would put it.
     #[inline(always)]
-    fn transform(&self, c: &[[f32; LANES]; 3]) -> ([f32; LANES], [f32; LANES], [f32; LANES]) {
+    fn transform(&self, c: &[Vec4; 3]) -> (Vec4, Vec4, Vec4) {
         let [sx, sy, _] = self.s;
         let [ox, oy, oz] = self.o;
         let [rx, ry, rz] = self.r;
@@ -431,10 +415,10 @@ impl Woop {
             1 => (&c[2], &c[0], &c[1]),
             _ => (&c[0], &c[1], &c[2]),
         };
-        let z = lanes(|l| (cz[l] - oz) - rz);
-        let x = lanes(|l| (cx[l] - ox) - rx);
-        let y = lanes(|l| (cy[l] - oy) - ry);
-        (lanes(|l| x[l] + sx * z[l]), lanes(|l| y[l] + sy * z[l]), z)
+        let z = (*cz - oz) - rz;
+        let x = (*cx - ox) - rx;
+        let y = (*cy - oy) - ry;
+        (x + sx * z, y + sy * z, z)
     }
 }
 
@@ -445,35 +429,25 @@ fn lanes(f: impl Fn(usize) -> f32) -> [f32; LANES] {
     [f(0), f(1), f(2), f(3)]
 }
 
-/// [`lanes`] for conditions.
+/// The lane-wise `a < b ? a : b`, so that a NaN `a` gives `b`: a NaN slab distance
+/// leaves the interval as it is. That is SSE's `minps`, which `Vec4::min` is on x86; on
+/// other targets `Vec4::min` may return the NaN, so the select is written out.
 #[inline(always)]
-fn lanes_bool(f: impl Fn(usize) -> bool) -> [bool; LANES] {
-    [f(0), f(1), f(2), f(3)]
-}
-
-/// Bit `l` set when lane `l` of `d` (entry or hit distances) is not a miss.
-#[inline(always)]
-fn entered(d: &[f32; LANES]) -> u32 {
-    u32::from(d[0] != MISS) | u32::from(d[1] != MISS) << 1 | u32::from(d[2] != MISS) << 2 | u32::from(d[3] != MISS) << 3
-}
-
-/// The lane-wise minimum (a select, which SSE2 does four at a time).
-#[inline(always)]
-fn min(a: f32, b: f32) -> f32 {
-    if a < b {
-        a
+fn min(a: Vec4, b: Vec4) -> Vec4 {
+    if cfg!(target_feature = "sse2") {
+        a.min(b)
     } else {
-        b
+        Vec4::select(a.cmplt(b), a, b)
     }
 }
 
-/// The lane-wise maximum (a select, which SSE2 does four at a time).
+/// The lane-wise `a > b ? a : b` (SSE's `maxps`; see [`min`]).
 #[inline(always)]
-fn max(a: f32, b: f32) -> f32 {
-    if a > b {
-        a
+fn max(a: Vec4, b: Vec4) -> Vec4 {
+    if cfg!(target_feature = "sse2") {
+        a.max(b)
     } else {
-        b
+        Vec4::select(a.cmpgt(b), a, b)
     }
 }
 
@@ -697,9 +671,9 @@ impl Wide {
                 let w = woop.get_or_insert_with(|| ray.woop());
                 for b in self.leaf(at) {
                     // Most blocks a ray reaches it passes by: one mask says so.
-                    let t = w.hit(b, best_t);
-                    if entered(&t) != 0 {
-                        keep_nearest(&t, &b.id, &mut best_t, &mut best_id);
+                    let (t, hit) = w.hit(b, best_t);
+                    if hit != 0 {
+                        keep_nearest(&t.to_array(), &b.id, &mut best_t, &mut best_id);
                     }
                 }
                 box_limit = prune_limit(best_t);
@@ -747,7 +721,7 @@ impl Wide {
         loop {
             if at & LEAF != 0 {
                 let w = woop.get_or_insert_with(|| ray.woop());
-                if self.leaf(at).iter().any(|b| entered(&w.hit(b, limit)) != 0) {
+                if self.leaf(at).iter().any(|b| w.hit(b, limit).1 != 0) {
                     return true;
                 }
             } else {
@@ -916,7 +890,7 @@ pub fn brute_force(ray: &WideRay, t_max: f64, local: &[[f32; 3]], triangles: &[[
     let w = ray.woop();
     for start in (0..triangles.len() as u32).step_by(LANES) {
         let b = Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
-        keep_nearest(&w.hit(&b, best_t), &b.id, &mut best_t, &mut best_id);
+        keep_nearest(&w.hit(&b, best_t).0.to_array(), &b.id, &mut best_t, &mut best_id);
     }
     (best_id != u32::MAX).then_some((best_t, best_id))
 }
@@ -1195,6 +1169,15 @@ mod tests {
             turned_away += usize::from(root_takes && !r.may_enter(&w.reach));
         }
         assert!(entered > 50_000 && turned_away == 0, "{turned_away} of {entered} rays the root takes are turned away");
+    }
+
+    #[test]
+    fn lane_min_and_max_give_the_second_operand_for_a_nan_first() {
+        let (nan, b) = (Vec4::new(f32::NAN, 1.0, f32::NAN, -0.0), Vec4::new(2.0, 3.0, f32::INFINITY, 0.0));
+        assert_eq!(min(nan, b).to_array(), [2.0, 1.0, f32::INFINITY, 0.0]);
+        assert_eq!(max(nan, b).to_array(), [2.0, 3.0, f32::INFINITY, 0.0]);
+        // Equal operands (here −0 and +0) give the second, as `a < b ? a : b` says.
+        assert!(min(nan, b).to_array()[3].is_sign_positive() && max(nan, b).to_array()[3].is_sign_positive());
     }
 
     #[test]
