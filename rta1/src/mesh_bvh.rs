@@ -7,13 +7,13 @@
 //! with `Triangle4` leaves: Wald, Woop et al., "Embree: a kernel framework for efficient
 //! CPU ray tracing", 2014):
 //!
-//! - **Nodes** hold eight children's boxes as structure-of-arrays `f32` (two halves of
-//!   `[f32; 4]` per axis and bound), so one step reads 224 contiguous bytes and tests
-//!   eight boxes, four at a time, as glam `Vec4`s (one SSE2 register each on baseline
-//!   x86-64: no `unsafe` here, no target flags; each half's "entered" flags come out of
-//!   one `movmskps`, the triangle test's "any lane inside?" likewise). Eight children
-//!   rather than four halve the depth, and so the chain of dependent node loads a ray
-//!   waits on.
+//! - **Nodes** hold eight children's boxes as structure-of-arrays `f32` (for each half of
+//!   four children, one glam `Vec4` per axis and bound), so one step reads 224 contiguous
+//!   bytes and tests eight boxes, four at a time (a `Vec4` is one SSE2 register on
+//!   baseline x86-64: no `unsafe` here, no target flags; each half's "entered" flags come
+//!   out of one `movmskps`, and so does the triangle test's "any lane inside?"). Eight
+//!   children rather than four halve the depth, and so the chain of dependent node loads
+//!   a ray waits on.
 //! - **Leaves** are runs of one to six [`Block`]s: four triangles' corners copied in `f32`,
 //!   lane by lane, with their original indices. A leaf test reads contiguous blocks, with
 //!   no index buffer in between. A node's part of up to 24 triangles is a leaf rather than
