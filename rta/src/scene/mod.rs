@@ -6,7 +6,7 @@
 //!   [`import::frame`] (automatic camera, lamps, floor and sky).
 //!
 //! A loader never panics on its input: every problem becomes an
-//! [`Error::Input`](crate::Error::Input) that names the file, the line, the column and
+//! [`Error::Input`] that names the file, the line, the column and
 //! what was expected there. [`load_bytes`] is the whole path from bytes to a scene, for
 //! callers that have no file (the fuzzers in `fuzz/`).
 
