@@ -98,6 +98,11 @@ impl Mesh {
         (0..self.local.len() as u32).map(|i| self.position(i)).collect()
     }
 
+    /// The number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.local.len()
+    }
+
     /// Vertex `i`'s position.
     pub fn position(&self, i: u32) -> DVec3 {
         self.centre + Vec3::from_array(self.local[i as usize]).as_dvec3()

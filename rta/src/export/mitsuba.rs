@@ -7,7 +7,7 @@
 //! | camera (eye, direction, focal distance) | `perspective` (`thinlens` with an aperture), `lookat` with up = the camera's `v`, vertical `fov = 2 atan(1/(2 df))`, box pixel filter |
 //! | sphere | `sphere` |
 //! | ellipsoid | a triangle mesh (`ply` side file, 96 × 192 vertices with the exact normals): Mitsuba's sphere allows no non-uniform scale |
-//! | triangle mesh | `ply` side file (binary, `f32`) with the world-space positions and triangles, and the vertex normals unless the scene's shading is flat (then `face_normals`); Gouraud shading has no Mitsuba form and is written as Phong's interpolated normals, with a warning |
+//! | triangle mesh | `ply` side file (binary, `f32`) with the world-space positions and triangles, and the vertex normals unless the scene's shading is flat or a vertex has none ([`super::smooth_normals`]; then `face_normals`); Gouraud shading has no Mitsuba form and is written as Phong's interpolated normals, with a warning |
 //! | cylinder (infinite along z) | `cylinder` from z = −1 to z = 10⁵ (open, like rta's) |
 //! | capped cylinder | `cylinder` from z0 to z1, and two `disk`s (outward) when it has caps |
 //! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
@@ -88,7 +88,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                     t.warnings.push(format!("object {n}: mesh {m} does not exist; left out"));
                     continue;
                 };
-                let normals = (scene.shading != Shading::Flat).then(|| mesh.normals());
+                let normals = super::smooth_normals(scene, mesh);
                 ply_shape(&mut t, x, &format!("{}_mesh{n}.ply", o.stem), &mesh.positions(), mesh.triangles(), normals.as_deref(), &bsdf);
             }
             Primitive::Cylinder(c) => cylinder(x, c.centre, c.radius, -1.0, 1e5, &bsdf),

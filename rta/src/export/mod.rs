@@ -13,6 +13,8 @@ pub mod povray;
 
 use crate::cli::{ExportArgs, ExportFormat};
 use crate::Error;
+use glam::DVec3;
+use rta1::mesh::{Mesh, Shading};
 use rta1::scene::Scene;
 use std::path::Path;
 
@@ -28,6 +30,16 @@ pub struct Work {
     pub spp: u32,
     /// Maximum recursion depth of mirror and refracted rays.
     pub max_depth: u32,
+}
+
+/// The vertex normals a twin gives `mesh` under `scene`'s shading: `None` for flat
+/// shading, and for a mesh with a vertex that has no unit normal (a vertex of no
+/// triangle, or of degenerate ones only), which is then written flat rather than with
+/// a zero normal the other renderer would normalize to NaN.
+pub fn smooth_normals(scene: &Scene, mesh: &Mesh) -> Option<Vec<DVec3>> {
+    let normals = mesh.normals();
+    let usable = normals.len() == mesh.vertex_count() && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
+    (scene.shading != Shading::Flat && usable).then_some(normals)
 }
 
 /// The POV-Ray text of `scene`.
@@ -65,4 +77,33 @@ pub fn run(a: &ExportArgs) -> Result<(), Error> {
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     rta2::store::write_atomic(path, |w| w.write_all(bytes)).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rta1::scene::{Object, Primitive};
+
+    /// A tetrahedron, with a fifth vertex of no triangle when `stray`.
+    fn tetrahedron(shading: Shading, stray: bool) -> Scene {
+        let mut p = vec![DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.5), DVec3::new(0.0, 1.0, 0.5), DVec3::new(0.0, 0.0, 1.5)];
+        if stray {
+            p.push(DVec3::new(5.0, 5.0, 5.0));
+        }
+        let mesh = Mesh::new(p, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], None);
+        Scene { objects: vec![Object { shape: Primitive::Mesh(0), ..Default::default() }], meshes: vec![std::sync::Arc::new(mesh)], shading, ..Scene::default() }
+    }
+
+    #[test]
+    fn both_twins_carry_the_normals_only_when_every_vertex_has_one() {
+        let work = Work { width: 8, height: 8, spp: 1, max_depth: 1 };
+        let options = mitsuba::Options { width: 8, height: 8, spp: 1, stem: "tw".into() };
+        for (shading, stray, smooth) in [(Shading::Phong, false, true), (Shading::Gouraud, false, true), (Shading::Flat, false, false), (Shading::Phong, true, false)] {
+            let scene = tetrahedron(shading, stray);
+            assert_eq!(smooth_normals(&scene, &scene.meshes[0]).is_some(), smooth, "{shading:?}, stray vertex {stray}");
+            assert_eq!(povray::write(&scene, &work).contains("normal_vectors"), smooth, "POV-Ray, {shading:?}, stray vertex {stray}");
+            let twin = mitsuba::write(&scene, &options);
+            assert_eq!(!twin.xml.contains("face_normals"), smooth, "Mitsuba, {shading:?}, stray vertex {stray}");
+        }
+    }
 }

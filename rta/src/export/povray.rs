@@ -17,7 +17,8 @@
 //! `(x−cx)² + (z−cz)² − r² = 0` (infinite, like rta's, so the intersection work matches).
 //! The floor is the plane y = 0 with a unit `checker` whose first colour is on squares
 //! with `⌊x⌋ + ⌊y⌋` even, as in rta1::floor. A triangle mesh is a `mesh2` with its
-//! vertices and triangles, and its vertex normals unless the scene's shading is flat
+//! vertices and triangles, and its vertex normals unless the scene's shading is flat or a
+//! vertex has none ([`super::smooth_normals`])
 //! (POV-Ray then interpolates them across each triangle, as rta's Phong shading does).
 //!
 //! **Work.** `max_trace_level` = `--max-depth` (POV-Ray's level 1 already traces one
@@ -37,7 +38,6 @@
 use super::Work;
 use glam::DVec3;
 use rta1::material::Surface;
-use rta1::mesh::Shading;
 use rta1::scene::{Primitive, Scene};
 use rta1::Rgb;
 use std::fmt::Write as _;
@@ -131,13 +131,8 @@ pub fn write(scene: &Scene, work: &Work) -> String {
                     for &p in &positions {
                         let _ = writeln!(out, "  {}", vec(p));
                     }
-                    // Smooth shading (rta's Phong and Gouraud) needs the vertex normals;
-                    // a mesh with a vertex that has none is written flat.
-                    let normals = mesh.normals();
-                    let smooth = scene.shading != Shading::Flat
-                        && normals.len() == positions.len()
-                        && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
-                    if smooth {
+                    // Smooth shading (rta's Phong and Gouraud) needs the vertex normals.
+                    if let Some(normals) = super::smooth_normals(scene, mesh) {
                         let _ = writeln!(out, "}} normal_vectors {{ {}", normals.len());
                         for n in normals {
                             let _ = writeln!(out, "  {}", vec(n));
