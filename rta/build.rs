@@ -22,7 +22,10 @@ fn main() {
                 continue;
             }
             let text = fs::read_to_string(&path).unwrap_or_default();
-            let _ = fs::write(dest.join(entry.file_name()), embed_figures(&text, &book.join("figures")));
+            let _ = fs::write(
+                dest.join(entry.file_name()),
+                embed_figures(&text, &book.join("figures")),
+            );
         }
     }
 }

@@ -31,7 +31,8 @@ fn rta2_does_not_depend_on_rta1() {
     }
     // Nor through anything else: rta2's entry in the lock file lists its dependencies.
     let lock = std::fs::read_to_string(root.join("Cargo.lock")).unwrap_or_default();
-    let entry = lock.split("[[package]]").find(|p| p.contains("name = \"rta2\"")).unwrap_or_default();
+    let entry =
+        lock.split("[[package]]").find(|p| p.contains("name = \"rta2\"")).unwrap_or_default();
     assert!(entry.contains("\"png\""), "the lock entry lists rta2's dependencies:{entry}");
     assert!(!entry.contains("\"rta1\""), "rta2 depends on rta1 in Cargo.lock:{entry}");
 }
@@ -43,13 +44,25 @@ fn rta1_does_no_io() {
     assert!(files.len() >= 5);
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap_or_default();
-        for word in ["std::fs", "std::io", "File::", "println!", "eprintln!", "print!(", "std::env", "std::process"] {
+        for word in [
+            "std::fs",
+            "std::io",
+            "File::",
+            "println!",
+            "eprintln!",
+            "print!(",
+            "std::env",
+            "std::process",
+        ] {
             assert!(!text.contains(word), "{} uses {word}: rta1 does no I/O", f.display());
         }
     }
     let m = dependencies("rta1/Cargo.toml");
     for dep in ["image", "png", "clap", "rta2"] {
-        assert!(!m.contains(&format!("{dep}.workspace")) && !m.contains(&format!("{dep} =")), "rta1 depends on {dep}");
+        assert!(
+            !m.contains(&format!("{dep}.workspace")) && !m.contains(&format!("{dep} =")),
+            "rta1 depends on {dep}"
+        );
     }
 }
 

@@ -3,7 +3,7 @@
 //! panic, and the same stderr whatever `RUST_BACKTRACE` says. Resource limits are
 //! checked before the work and name the flag that raises them.
 
-use crate::support::{rta_command, root, scratch};
+use crate::support::{root, rta_command, scratch};
 use std::process::Output;
 
 fn run(args: &[&str], backtrace: &str) -> Output {
@@ -21,13 +21,17 @@ fn has_location(msg: &str, path: &str) -> bool {
     let Some(rest) = msg.strip_prefix(&format!("rta: {path}:")) else { return false };
     let mut parts = rest.splitn(3, ':');
     let num = |s: Option<&str>| s.and_then(|s| s.parse::<u32>().ok()).is_some_and(|n| n >= 1);
-    num(parts.next()) && num(parts.next()) && parts.next().is_some_and(|s| s.starts_with(" expected "))
+    num(parts.next())
+        && num(parts.next())
+        && parts.next().is_some_and(|s| s.starts_with(" expected "))
 }
 
 #[test]
 fn every_malformed_file_gives_path_line_col_and_exit_code_2() {
     let mut names: Vec<String> = std::fs::read_dir(root().join("tests/data/bad"))
-        .map(|d| d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+        .map(|d| {
+            d.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect()
+        })
         .unwrap_or_default();
     names.sort();
     assert!(names.len() >= 15, "expected the bad-input files, found {names:?}");
@@ -35,7 +39,10 @@ fn every_malformed_file_gives_path_line_col_and_exit_code_2() {
     let png = out.join("x.png").display().to_string();
     for name in &names {
         let path = format!("tests/data/bad/{name}");
-        for args in [vec!["check", path.as_str()], vec!["render", path.as_str(), "-o", png.as_str(), "--width", "8", "--height", "6"]] {
+        for args in [
+            vec!["check", path.as_str()],
+            vec!["render", path.as_str(), "-o", png.as_str(), "--width", "8", "--height", "6"],
+        ] {
             let a = run(&args, "1");
             let b = run(&args, "0");
             let msg = stderr(&a);
@@ -75,10 +82,27 @@ fn resource_limits_are_checked_up_front_and_name_their_flag() {
     let cases: [(&[&str], &str); 6] = [
         (&["check", &scene, "--max-objects", "2"], "--max-objects"),
         (&["check", &scene, "--max-scene-bytes", "10"], "--max-scene-bytes"),
-        (&["render", &scene, "-o", &png, "--width", "5000", "--height", "5000", "--max-pixels", "1000000"], "--max-pixels"),
+        (
+            &[
+                "render",
+                &scene,
+                "-o",
+                &png,
+                "--width",
+                "5000",
+                "--height",
+                "5000",
+                "--max-pixels",
+                "1000000",
+            ],
+            "--max-pixels",
+        ),
         (&["render", &scene, "-o", &png, "--width", "40000"], "--width"),
         (&["render", &scene, "-o", &png, "--max-depth", "257"], "--max-depth"),
-        (&["render", &scene, "-o", &png, "--checkpoint", &png, "--checkpoint-every", "1e300"], "--checkpoint-every"),
+        (
+            &["render", &scene, "-o", &png, "--checkpoint", &png, "--checkpoint-every", "1e300"],
+            "--checkpoint-every",
+        ),
     ];
     for (args, flag) in cases {
         let o = run(args, "1");

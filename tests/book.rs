@@ -82,7 +82,9 @@ fn program_03_casts_the_shadow_of_a_sphere_where_the_lamp_ray_through_its_centre
     assert!(report.counts.shadow > 0);
     let s = ex03::scene();
     let lamp = s.lamps[0].position;
-    let rta1::scene::Primitive::Sphere(ball) = s.objects[0].shape else { panic!("object 0 is a sphere") };
+    let rta1::scene::Primitive::Sphere(ball) = s.objects[0].shape else {
+        panic!("object 0 is a sphere")
+    };
     let d = ball.centre - lamp;
     let shadow = ball.centre + d * (ball.centre.z / -d.z);
     let (x, y) = project(&s.camera, shadow, 96, 72);
@@ -90,8 +92,10 @@ fn program_03_casts_the_shadow_of_a_sphere_where_the_lamp_ray_through_its_centre
     let mut without = s.clone();
     without.objects.remove(0);
     let mut sink = rta2::image::ImageSink::new();
-    let settings = rta::render::Settings { width: 96, height: 72, threads: Some(1), ..Default::default() };
-    rta::render::render(&without, &rta1::illum::thesis::Thesis::default(), &settings, &mut sink).unwrap();
+    let settings =
+        rta::render::Settings { width: 96, height: 72, threads: Some(1), ..Default::default() };
+    rta::render::render(&without, &rta1::illum::thesis::Thesis::default(), &settings, &mut sink)
+        .unwrap();
     let (dark, lit) = (luma(img.get(x, y)), luma(sink.get(x, y)));
     assert!(dark < 0.6 * lit, "pixel ({x}, {y}): {dark} in shadow vs {lit} lit");
 }
@@ -116,8 +120,10 @@ fn program_04_follows_mirror_rays_until_the_depth_limit() {
         let mut d = s.clone();
         d.objects[0].material.surface = rta1::material::Surface::Diffuse;
         let mut sink = rta2::image::ImageSink::new();
-        let settings = rta::render::Settings { width: 64, height: 48, threads: Some(1), ..Default::default() };
-        rta::render::render(&d, &rta1::illum::thesis::Thesis::default(), &settings, &mut sink).unwrap();
+        let settings =
+            rta::render::Settings { width: 64, height: 48, threads: Some(1), ..Default::default() };
+        rta::render::render(&d, &rta1::illum::thesis::Thesis::default(), &settings, &mut sink)
+            .unwrap();
         sink
     };
     let (x, y) = project(&s.camera, glam::DVec3::new(0.0, 1.0 - 1.3, 1.3), 64, 48);
@@ -132,7 +138,9 @@ fn program_05_refracts_through_glass_and_lets_light_through_its_shadow() {
     let s = ex05::scene();
     let lamp = s.lamps[0].position;
     let centre = s.objects[0].shape;
-    let rta1::scene::Primitive::Sphere(glass) = centre else { panic!("object 0 is the glass sphere") };
+    let rta1::scene::Primitive::Sphere(glass) = centre else {
+        panic!("object 0 is the glass sphere")
+    };
     let d = glass.centre - lamp;
     let below = glass.centre + d * (glass.centre.z / -d.z);
     let ray = rta1::ray::Ray::new(below + glam::DVec3::Z * 1e-9, lamp - below);
@@ -150,23 +158,42 @@ fn program_06_makes_vga_palettes_of_64_levels_and_stores_each_with_its_image() {
     let dac: Vec<u8> = (0..64).map(|l| vga.level_code(l)).collect();
     for s in &shown {
         let entries = &s.image.palette.colours;
-        assert!(!entries.is_empty() && entries.len() <= 256, "{:?}: {} entries", s.kind, entries.len());
+        assert!(
+            !entries.is_empty() && entries.len() <= 256,
+            "{:?}: {} entries",
+            s.kind,
+            entries.len()
+        );
         // Every entry is a value a 6-bit DAC can hold.
         assert!(entries.iter().flatten().all(|c| dac.contains(c)), "{:?}", s.kind);
         assert_eq!(s.image.indices.len(), (frame.width * frame.height) as usize);
         let file = dir.join(format!("06_vga_{}_{}.png", s.kind.name(), s.dither.name()));
-        let reader = png::Decoder::new(std::io::BufReader::new(fs::File::open(&file).unwrap())).read_info().unwrap();
+        let reader = png::Decoder::new(std::io::BufReader::new(fs::File::open(&file).unwrap()))
+            .read_info()
+            .unwrap();
         assert_eq!(reader.info().color_type, png::ColorType::Indexed, "{}", file.display());
     }
-    let rmse = |k: rta2::palette::PaletteKind, d: rta2::dither::Dither| shown.iter().find(|s| s.kind == k && s.dither == d).unwrap().quality.rmse;
+    let rmse = |k: rta2::palette::PaletteKind, d: rta2::dither::Dither| {
+        shown.iter().find(|s| s.kind == k && s.dither == d).unwrap().quality.rmse
+    };
     use rta2::dither::Dither::None as Plain;
     use rta2::palette::PaletteKind::{Adaptive, Cube};
     // The image's own colours fit it far better than the fixed cube.
-    assert!(rmse(Adaptive, Plain) < 0.5 * rmse(Cube, Plain), "{} vs {}", rmse(Adaptive, Plain), rmse(Cube, Plain));
+    assert!(
+        rmse(Adaptive, Plain) < 0.5 * rmse(Cube, Plain),
+        "{} vs {}",
+        rmse(Adaptive, Plain),
+        rmse(Cube, Plain)
+    );
     // Dithering costs error pixel by pixel and wins it back in the blurred average.
-    let q = |k: rta2::palette::PaletteKind, d: rta2::dither::Dither| shown.iter().find(|s| s.kind == k && s.dither == d).unwrap().quality;
+    let q = |k: rta2::palette::PaletteKind, d: rta2::dither::Dither| {
+        shown.iter().find(|s| s.kind == k && s.dither == d).unwrap().quality
+    };
     let (plain, fs) = (q(Cube, Plain), q(Cube, rta2::dither::Dither::FloydSteinberg));
-    assert!(fs.rmse > plain.rmse && fs.blurred_rmse < plain.blurred_rmse, "none {plain:?}, floyd-steinberg {fs:?}");
+    assert!(
+        fs.rmse > plain.rmse && fs.blurred_rmse < plain.blurred_rmse,
+        "none {plain:?}, floyd-steinberg {fs:?}"
+    );
 }
 
 #[test]
@@ -184,23 +211,52 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
         f.notes.iter().find(|n| n.0 == name).unwrap().1
     };
     // Fig. 1.2: jittered samples are much closer to the converged image than one ray.
-    let (one, many) = (note("fig1_2_aliasing.png", "RMS error, 1 ray per pixel"), note("fig1_2_aliasing.png", "RMS error, jittered samples"));
+    let (one, many) = (
+        note("fig1_2_aliasing.png", "RMS error, 1 ray per pixel"),
+        note("fig1_2_aliasing.png", "RMS error, jittered samples"),
+    );
     assert!(many < 0.7 * one, "RMS error {many} with jittered samples vs {one} with one ray");
     // TIR: asin(1/1.5) = 41.81°; the rays at 50° and 65° are totally reflected.
-    assert!((note("fig2_3_2_4_optics.png", "critical angle of glass (1.5) to air, degrees") - 41.810_314_895_778_6).abs() < 1e-9);
+    assert!(
+        (note("fig2_3_2_4_optics.png", "critical angle of glass (1.5) to air, degrees")
+            - 41.810_314_895_778_6)
+            .abs()
+            < 1e-9
+    );
     assert_eq!(note("fig2_3_2_4_optics.png", "rays totally reflected in the right panel"), 2.0);
     // Fig. 2.8, m = 0.5 at α = 45°: Beckmann e^(−tan²α/m²)/cos³α = e^(−4)/cos³45°;
     // Trowbridge–Reitz m⁴ cos α/(cos²α (m² − 1) + 1)² = 0.16 cos 45°: the longer tail.
     let c45 = std::f64::consts::FRAC_1_SQRT_2;
-    assert!((note("fig2_8_microfacets.png", "Beckmann D(45°) cos 45° / D(0)") - (-4.0f64).exp() / c45.powi(3)).abs() < 1e-12);
-    assert!((note("fig2_8_microfacets.png", "Trowbridge-Reitz D(45°) cos 45° / D(0)") - 0.16 * c45).abs() < 1e-12);
+    assert!(
+        (note("fig2_8_microfacets.png", "Beckmann D(45°) cos 45° / D(0)")
+            - (-4.0f64).exp() / c45.powi(3))
+        .abs()
+            < 1e-12
+    );
+    assert!(
+        (note("fig2_8_microfacets.png", "Trowbridge-Reitz D(45°) cos 45° / D(0)") - 0.16 * c45)
+            .abs()
+            < 1e-12
+    );
     // Fig. 3.5: inside the point lamp's shadow almost no light, outside almost all; the
     // lamp with a radius lights the inner point partly and shades the outer one partly.
     let pen = |name: &str| note("fig3_5_penumbra.png", name);
-    let (point_in, point_out) = (pen("point lamp: light at 0.85 of the shadow radius"), pen("point lamp: light at 1.15 of the shadow radius"));
-    let (area_in, area_out) = (pen("lamp of radius 1: light at 0.85 of the shadow radius"), pen("lamp of radius 1: light at 1.15 of the shadow radius"));
-    assert!(point_in < 0.1 && point_out > 0.8, "point lamp: {point_in} inside, {point_out} outside");
-    assert!(area_in > point_in + 0.1 && area_out < point_out - 0.1, "lamp of radius 1: {area_in} inside, {area_out} outside");
+    let (point_in, point_out) = (
+        pen("point lamp: light at 0.85 of the shadow radius"),
+        pen("point lamp: light at 1.15 of the shadow radius"),
+    );
+    let (area_in, area_out) = (
+        pen("lamp of radius 1: light at 0.85 of the shadow radius"),
+        pen("lamp of radius 1: light at 1.15 of the shadow radius"),
+    );
+    assert!(
+        point_in < 0.1 && point_out > 0.8,
+        "point lamp: {point_in} inside, {point_out} outside"
+    );
+    assert!(
+        area_in > point_in + 0.1 && area_out < point_out - 0.1,
+        "lamp of radius 1: {area_in} inside, {area_out} outside"
+    );
     // Fig. 3.6: the lens changes nothing in the plane of focus, and blurs in front and behind.
     let dof = |name: &str| note("fig3_6_depth_of_field.png", name);
     let focus = dof("RMS lens − pinhole around the sphere in focus");
@@ -211,7 +267,10 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
     let pc = |name: &str| note("fig_pcrt_banding.png", name);
     assert!(pc("palette entries") <= 128.0);
     assert!(pc("red levels, PC RT") <= 16.0 && pc("red levels, true colour") > 16.0);
-    assert!(pc("blurred RMSE, PC RT with Floyd-Steinberg") < pc("blurred RMSE, PC RT without dithering"));
+    assert!(
+        pc("blurred RMSE, PC RT with Floyd-Steinberg")
+            < pc("blurred RMSE, PC RT without dithering")
+    );
 }
 
 /// Every program in `rta/examples/` is compiled into the test binary by a
@@ -230,7 +289,10 @@ fn every_example_is_included_and_run_by_a_test() {
         .unwrap()
         .filter_map(|e| fs::read_to_string(e.ok()?.path()).ok())
         .collect();
-    let missing: Vec<&String> = found.iter().filter(|n| !tests.contains(&format!("#[path = \"../rta/examples/{n}\"]"))).collect();
+    let missing: Vec<&String> = found
+        .iter()
+        .filter(|n| !tests.contains(&format!("#[path = \"../rta/examples/{n}\"]")))
+        .collect();
     assert!(missing.is_empty(), "examples no test includes: {missing:?}");
 }
 
@@ -239,7 +301,10 @@ fn the_committed_figures_are_the_ones_the_chapters_show() {
     for lang in ["en", "es"] {
         for (file, text) in chapters(lang) {
             for name in text.split("](figures/").skip(1).filter_map(|s| s.split(')').next()) {
-                assert!(repo().join("rta/src/book/figures").join(name).is_file(), "{lang}/{file} shows figures/{name}, which is not committed");
+                assert!(
+                    repo().join("rta/src/book/figures").join(name).is_file(),
+                    "{lang}/{file} shows figures/{name}, which is not committed"
+                );
             }
         }
     }
@@ -253,7 +318,12 @@ fn chapters(lang: &str) -> Vec<(String, String)> {
         .unwrap()
         .filter_map(|e| {
             let p = e.ok()?.path();
-            (p.extension()? == "md").then(|| (p.file_name().unwrap().to_string_lossy().into_owned(), fs::read_to_string(&p).unwrap()))
+            (p.extension()? == "md").then(|| {
+                (
+                    p.file_name().unwrap().to_string_lossy().into_owned(),
+                    fs::read_to_string(&p).unwrap(),
+                )
+            })
         })
         .collect();
     v.sort();
@@ -295,7 +365,11 @@ fn every_english_chapter_has_its_spanish_counterpart_with_the_same_headings_and_
         for (k, (a, b)) in eb.iter().zip(&sb).enumerate() {
             // Rust blocks are the same tested code (their comments may be translated);
             // text blocks (pseudo-code, commands) may be translated but not retyped.
-            assert_eq!(a.lines().next(), b.lines().next(), "{file}: code block {k} has a different kind");
+            assert_eq!(
+                a.lines().next(),
+                b.lines().next(),
+                "{file}: code block {k} has a different kind"
+            );
             if a.starts_with("```rust") {
                 assert_eq!(strip_comments(a), strip_comments(b), "{file}: code block {k} differs");
             }
@@ -307,14 +381,21 @@ fn every_english_chapter_has_its_spanish_counterpart_with_the_same_headings_and_
     let book = fs::read_to_string(repo().join("rta/src/book/mod.rs")).unwrap();
     for (file, _) in &en {
         for lang in ["en", "es"] {
-            assert!(book.contains(&format!("/book/{lang}/{file}\"")), "rta/src/book/mod.rs does not include {lang}/{file}");
+            assert!(
+                book.contains(&format!("/book/{lang}/{file}\"")),
+                "rta/src/book/mod.rs does not include {lang}/{file}"
+            );
         }
     }
 }
 
 /// A code block without `//` comments and trailing blanks.
 fn strip_comments(block: &str) -> String {
-    block.lines().map(|l| l.split("//").next().unwrap_or("").trim_end()).collect::<Vec<_>>().join("\n")
+    block
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or("").trim_end())
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 // ---------------------------------------------------------------------------------
@@ -346,8 +427,13 @@ mod romney {
             let mut i = ambient(n, self.base.k1, self.base.k2, ctx.scene().ambient, hit.colour);
             ctx.for_each_lamp(hit, |light| {
                 // lambert divides by |LP|²; scale by |LP|² / |LP|^x to leave 1/|LP|^x.
-                let scale = if self.x == 2.0 { 1.0 } else { light.dist2 / light.dist2.sqrt().powf(self.x) };
-                i += lambert(&LampLight { intensity: light.intensity * scale, ..light }, n, hit.colour);
+                let scale =
+                    if self.x == 2.0 { 1.0 } else { light.dist2 / light.dist2.sqrt().powf(self.x) };
+                i += lambert(
+                    &LampLight { intensity: light.intensity * scale, ..light },
+                    n,
+                    hit.colour,
+                );
             });
             i
         }
@@ -362,17 +448,25 @@ fn exercise_2_romney_attenuation() {
     let scene = rta::scene::load(None).unwrap();
     let render_with = |model: &dyn rta1::illum::IlluminationModel, scene: &rta1::scene::Scene| {
         let mut sink = rta2::image::ImageSink::new();
-        let settings = rta::render::Settings { width: 40, height: 30, threads: Some(1), ..Default::default() };
+        let settings =
+            rta::render::Settings { width: 40, height: 30, threads: Some(1), ..Default::default() };
         rta::render::render(scene, model, &settings, &mut sink).unwrap();
         sink
     };
     // x = 2 is the thesis model, bit for bit, on every surface type of the default scene.
-    assert_eq!(render_with(&Romney { x: 2.0, base: Thesis::default() }, &scene), render_with(&Thesis::default(), &scene));
+    assert_eq!(
+        render_with(&Romney { x: 2.0, base: Thesis::default() }, &scene),
+        render_with(&Thesis::default(), &scene)
+    );
     // x = 1: a floor point straight below a lamp at height h gets IA·C + In·C/h.
     let (h, c, ia, lamp) = (4.0, 0.5, 0.2, 30.0);
     let floor_only = rta1::scene::Scene {
         camera: rta1::camera::Camera::thesis(DVec3::new(0.5, 0.5, 10.0), -DVec3::Z, 1.0),
-        lamps: vec![rta1::scene::Lamp { position: DVec3::new(0.5, 0.5, h), colour: DVec3::splat(lamp), ..Default::default() }],
+        lamps: vec![rta1::scene::Lamp {
+            position: DVec3::new(0.5, 0.5, h),
+            colour: DVec3::splat(lamp),
+            ..Default::default()
+        }],
         floor: Some(rta1::floor::Floor { colour1: DVec3::splat(c), colour2: DVec3::splat(c) }),
         ambient: DVec3::splat(ia),
         ..Default::default()
@@ -383,6 +477,14 @@ fn exercise_2_romney_attenuation() {
     let want = ia * c + lamp * c / h;
     assert!((got - DVec3::splat(want)).abs().max_element() < 1e-12, "{got} vs {want}");
     // And the thesis model there gives In·C/h², so the exercise changed what it claims to.
-    let thesis = rta1::trace::Tracer::new(&floor_only, &Thesis::default(), 5).pixel(0, 0, 1, 1, 1, 0, &mut Default::default());
+    let thesis = rta1::trace::Tracer::new(&floor_only, &Thesis::default(), 5).pixel(
+        0,
+        0,
+        1,
+        1,
+        1,
+        0,
+        &mut Default::default(),
+    );
     assert!((thesis - DVec3::splat(ia * c + lamp * c / (h * h))).abs().max_element() < 1e-12);
 }

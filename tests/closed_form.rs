@@ -53,7 +53,8 @@ fn expected(i: u32, j: u32, nx: u32, ny: u32) -> DVec3 {
 
 #[test]
 fn a_diffuse_sphere_under_one_lamp_matches_cos_theta_over_d_squared() {
-    let scene = rta::scene::rta_file::parse("closed-form.rta", SCENE).unwrap_or_else(|e| panic!("{e}"));
+    let scene =
+        rta::scene::rta_file::parse("closed-form.rta", SCENE).unwrap_or_else(|e| panic!("{e}"));
     let model = create("thesis").unwrap_or_else(|e| panic!("{e}"));
     let (nx, ny) = (96, 72);
     let settings = Settings { width: nx, height: ny, threads: Some(2), ..Settings::default() };
@@ -80,7 +81,12 @@ fn a_diffuse_sphere_under_one_lamp_matches_cos_theta_over_d_squared() {
             on += 1;
             for k in 0..3 {
                 worst = worst.max((got[k] - e[k]).abs());
-                assert!((got[k] - e[k]).abs() <= tolerance, "pixel ({i}, {j}) channel {k}: got {}, want {}", got[k], e[k]);
+                assert!(
+                    (got[k] - e[k]).abs() <= tolerance,
+                    "pixel ({i}, {j}) channel {k}: got {}, want {}",
+                    got[k],
+                    e[k]
+                );
             }
         }
     }

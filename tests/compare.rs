@@ -12,7 +12,25 @@ fn run(args: &[&str]) -> ExitCode {
 fn compare_writes_the_csv_table_contact_sheet_and_plots() {
     let dir = std::env::temp_dir().join(format!("rta-compare-{}", std::process::id()));
     let out = dir.to_str().unwrap();
-    let code = run(&["compare", "--models", "thesis,pathtrace", "--spp", "1,4,16", "--runs", "2", "--reference", "pathtrace:256", "--width", "24", "--height", "16", "--threads", "2", "--out", out]);
+    let code = run(&[
+        "compare",
+        "--models",
+        "thesis,pathtrace",
+        "--spp",
+        "1,4,16",
+        "--runs",
+        "2",
+        "--reference",
+        "pathtrace:256",
+        "--width",
+        "24",
+        "--height",
+        "16",
+        "--threads",
+        "2",
+        "--out",
+        out,
+    ]);
     assert_eq!(code, ExitCode::SUCCESS);
     let csv = std::fs::read_to_string(dir.join("results.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
@@ -20,13 +38,31 @@ fn compare_writes_the_csv_table_contact_sheet_and_plots() {
     assert_eq!(lines.len(), 1 + 2 * 3 * 2, "a line per model, spp and run");
     // The reference's own model converges towards it: relMSE falls with spp.
     let rel = |spp: &str| -> f64 {
-        let v: Vec<f64> = lines.iter().filter(|l| l.starts_with(&format!("pathtrace,{spp},"))).map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap()).collect();
+        let v: Vec<f64> = lines
+            .iter()
+            .filter(|l| l.starts_with(&format!("pathtrace,{spp},")))
+            .map(|l| l.rsplit(',').next().unwrap().parse::<f64>().unwrap())
+            .collect();
         v.iter().sum::<f64>() / v.len() as f64
     };
-    assert!(rel("16") < rel("4") && rel("4") < rel("1"), "relMSE {} {} {}", rel("1"), rel("4"), rel("16"));
+    assert!(
+        rel("16") < rel("4") && rel("4") < rel("1"),
+        "relMSE {} {} {}",
+        rel("1"),
+        rel("4"),
+        rel("16")
+    );
     let md = std::fs::read_to_string(dir.join("results.md")).unwrap();
     assert!(md.contains("| pathtrace | 16 |") && md.contains("| thesis | 1 |"));
-    for f in ["contact.png", "relmse_vs_time.png", "rmse_vs_time.png", "reference.exr", "reference.png", "pathtrace_16spp.png", "images/thesis_4_1.exr"] {
+    for f in [
+        "contact.png",
+        "relmse_vs_time.png",
+        "rmse_vs_time.png",
+        "reference.exr",
+        "reference.png",
+        "pathtrace_16spp.png",
+        "images/thesis_4_1.exr",
+    ] {
         assert!(dir.join(f).metadata().map(|m| m.len() > 100).unwrap_or(false), "{f} written");
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -6,8 +6,18 @@ use rta2::image::{Encoding, ImageSink};
 use rta2::store::{encode, Format};
 
 fn render_bytes(scene: &Scene, model: &str, threads: usize, seed: u64) -> Vec<u8> {
-    let Ok(m) = rta1::illum::create(model) else { panic!("{model} is in NAMES but create refuses it") };
-    let settings = rta::render::Settings { width: 61, height: 35, spp: 5, max_depth: 6, threads: Some(threads), seed, ..rta::render::Settings::default() };
+    let Ok(m) = rta1::illum::create(model) else {
+        panic!("{model} is in NAMES but create refuses it")
+    };
+    let settings = rta::render::Settings {
+        width: 61,
+        height: 35,
+        spp: 5,
+        max_depth: 6,
+        threads: Some(threads),
+        seed,
+        ..rta::render::Settings::default()
+    };
     let mut sink = ImageSink::new();
     if let Err(e) = rta::render::render(scene, m.as_ref(), &settings, &mut sink) {
         panic!("{model}: {e}");
@@ -20,7 +30,10 @@ fn render_bytes(scene: &Scene, model: &str, threads: usize, seed: u64) -> Vec<u8
 fn every_model_gives_the_same_bytes_across_runs_and_thread_counts() {
     let scenes: Vec<Scene> = ["default.rta", "sparc.rta", "pcrt.rta"]
         .iter()
-        .map(|n| rta::scene::load(Some(&crate::support::root().join("scenes").join(n))).unwrap_or_default())
+        .map(|n| {
+            rta::scene::load(Some(&crate::support::root().join("scenes").join(n)))
+                .unwrap_or_default()
+        })
         .collect();
     assert!(scenes.iter().all(|s| !s.objects.is_empty()), "the scenes load");
     for model in rta1::illum::NAMES {

@@ -55,7 +55,10 @@ fn render_screen(screen: &str, extra: &[&str]) -> Indexed {
     args.extend_from_slice(extra);
     assert_eq!(rta(&args), ExitCode::SUCCESS);
     let img = read_indexed(&out);
-    assert!(img.indices.iter().all(|&i| usize::from(i) < img.palette.len()), "{screen}: an index past the palette");
+    assert!(
+        img.indices.iter().all(|&i| usize::from(i) < img.palette.len()),
+        "{screen}: an index past the palette"
+    );
     img
 }
 
@@ -93,8 +96,14 @@ fn sparc_grey_gives_grey_entries_only() {
     let img = render_screen("sparc-grey", &["--dither", "floyd-steinberg"]);
     assert_eq!((img.width, img.height), (1152, 900));
     assert!(img.palette.len() <= 256);
-    assert!(img.palette.iter().all(|c| c[0] == c[1] && c[1] == c[2]), "a coloured entry in a grey palette");
-    assert!(img.indices.iter().collect::<BTreeSet<_>>().len() > 64, "the image uses few of the greys");
+    assert!(
+        img.palette.iter().all(|c| c[0] == c[1] && c[1] == c[2]),
+        "a coloured entry in a grey palette"
+    );
+    assert!(
+        img.indices.iter().collect::<BTreeSet<_>>().len() > 64,
+        "the image uses few of the greys"
+    );
 }
 
 #[test]
@@ -102,7 +111,19 @@ fn a_palette_screen_keeps_true_colours_in_ppm() {
     let (vga, tc) = (scratch("vga.ppm"), scratch("truecolor.ppm"));
     for (path, screen) in [(&vga, "vga"), (&tc, "truecolor")] {
         let p = path.to_string_lossy().into_owned();
-        let code = rta(&["render", "--display", "none", "--screen", screen, "--width", "320", "--height", "200", "-o", &p]);
+        let code = rta(&[
+            "render",
+            "--display",
+            "none",
+            "--screen",
+            screen,
+            "--width",
+            "320",
+            "--height",
+            "200",
+            "-o",
+            &p,
+        ]);
         assert_eq!(code, ExitCode::SUCCESS);
     }
     let (a, b) = (std::fs::read(&vga).unwrap(), std::fs::read(&tc).unwrap());
@@ -128,8 +149,11 @@ fn gradient(w: u32, h: u32) -> Vec<Rgb8> {
 fn floyd_steinberg_lowers_the_blurred_rmse_of_a_gradient() {
     let (w, h) = (256, 96);
     let truth = gradient(w, h);
-    let grey: Vec<Rgb8> = truth.iter().map(|c| [rta2::palette::luma(c.map(f32::from)).round() as u8; 3]).collect();
-    for (screen, kind) in [("pcrt", PaletteKind::Cube), ("pcrt", PaletteKind::Adaptive), ("pcrt", PaletteKind::Grey)] {
+    let grey: Vec<Rgb8> =
+        truth.iter().map(|c| [rta2::palette::luma(c.map(f32::from)).round() as u8; 3]).collect();
+    for (screen, kind) in
+        [("pcrt", PaletteKind::Cube), ("pcrt", PaletteKind::Adaptive), ("pcrt", PaletteKind::Grey)]
+    {
         // A grey screen is measured against the grey image: colour it cannot show anyway.
         let truth = if kind == PaletteKind::Grey { &grey } else { &truth };
         let screen = Screen::by_name(screen).unwrap();
@@ -153,7 +177,18 @@ fn terminal_output(colours: &str) -> (String, Vec<Rgb8>, u32, u32) {
     let png_path = scratch(&format!("terminal-{colours}.png"));
     let p = png_path.to_string_lossy().into_owned();
     let cli = <rta::cli::Cli as clap::Parser>::try_parse_from([
-        "rta", "render", "--display", "terminal", "--terminal-colors", colours, "--width", "7", "--height", "5", "-o", &p,
+        "rta",
+        "render",
+        "--display",
+        "terminal",
+        "--terminal-colors",
+        colours,
+        "--width",
+        "7",
+        "--height",
+        "5",
+        "-o",
+        &p,
     ])
     .unwrap();
     let mut out = Vec::new();
@@ -169,7 +204,8 @@ fn expected_text(px: &[Rgb8], w: u32, h: u32, code: impl Fn(Rgb8, u8) -> String)
     for y in (0..h).step_by(2) {
         for x in 0..w {
             let top = code(px[(y * w + x) as usize], 3);
-            let bottom = if y + 1 < h { code(px[((y + 1) * w + x) as usize], 4) } else { "49".into() };
+            let bottom =
+                if y + 1 < h { code(px[((y + 1) * w + x) as usize], 4) } else { "49".into() };
             t += &format!("\x1b[{top};{bottom}m▀");
         }
         t += "\x1b[0m\n";
@@ -181,7 +217,8 @@ fn expected_text(px: &[Rgb8], w: u32, h: u32, code: impl Fn(Rgb8, u8) -> String)
 fn terminal_truecolour_output_is_the_image_exactly() {
     let (text, px, w, h) = terminal_output("truecolor");
     assert_eq!((w, h), (7, 5));
-    let expected = expected_text(&px, w, h, |c, layer| format!("{layer}8;2;{};{};{}", c[0], c[1], c[2]));
+    let expected =
+        expected_text(&px, w, h, |c, layer| format!("{layer}8;2;{};{};{}", c[0], c[1], c[2]));
     assert_eq!(text, expected);
     assert_eq!(text.lines().count(), 3); // 5 rows, two per line
 }
@@ -271,7 +308,10 @@ fn x_server() -> XServer {
         let _ = std::io::BufRead::read_line(&mut std::io::BufReader::new(out), &mut line);
     }
     let server = XServer { display: format!(":{}", line.trim()), xvfb: Some(child) };
-    assert!(line.trim().parse::<u32>().is_ok(), "Xvfb did not report a display number (it wrote {line:?})");
+    assert!(
+        line.trim().parse::<u32>().is_ok(),
+        "Xvfb did not report a display number (it wrote {line:?})"
+    );
     server
 }
 
@@ -282,7 +322,11 @@ fn grab(display: &str, title: &str) -> Option<(u32, u32, Vec<Rgb8>)> {
         .args(["-display", display, "-name", title, "-silent"])
         .stderr(Stdio::null())
         .output()
-        .unwrap_or_else(|e| panic!("the window test grabs the screen with xwd: install the package `x11-apps` ({e})"));
+        .unwrap_or_else(|e| {
+            panic!(
+                "the window test grabs the screen with xwd: install the package `x11-apps` ({e})"
+            )
+        });
     if !out.status.success() {
         return None;
     }
@@ -292,7 +336,9 @@ fn grab(display: &str, title: &str) -> Option<(u32, u32, Vec<Rgb8>)> {
 /// The pixels of an XWD dump (X11's `XWDFileHeader`: 25 big-endian 32-bit fields, the
 /// window name, the colour map, then the rows) of a 24-bit TrueColor visual.
 fn parse_xwd(d: &[u8]) -> Option<(u32, u32, Vec<Rgb8>)> {
-    let field = |i: usize| -> Option<u32> { Some(u32::from_be_bytes(d.get(4 * i..4 * i + 4)?.try_into().ok()?)) };
+    let field = |i: usize| -> Option<u32> {
+        Some(u32::from_be_bytes(d.get(4 * i..4 * i + 4)?.try_into().ok()?))
+    };
     let (header, format, w, h) = (field(0)? as usize, field(2)?, field(4)?, field(5)?);
     let (byte_order, bpp, bpl) = (field(7)?, field(11)?, field(12)? as usize);
     let masks = [field(14)?, field(15)?, field(16)?];
@@ -368,8 +414,23 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let _ = std::fs::remove_file(&out);
     let out_s = out.to_string_lossy().into_owned();
     let (ws, hs) = (w.to_string(), h.to_string());
-    let args = ["render", "--display", "window", "--width", &ws, "--height", &hs, "--spp", "256", "--threads", "1", "-o", &out_s];
-    let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args)).unwrap();
+    let args = [
+        "render",
+        "--display",
+        "window",
+        "--width",
+        &ws,
+        "--height",
+        &hs,
+        "--spp",
+        "256",
+        "--threads",
+        "1",
+        "-o",
+        &out_s,
+    ];
+    let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args))
+        .unwrap();
     let rta::cli::Command::Render(render_args) = &cli.command else { unreachable!() };
     let title = rta::display::window_title(render_args);
 
@@ -378,7 +439,10 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let mut grabs = Vec::new();
     let t0 = Instant::now();
     let last = loop {
-        assert!(t0.elapsed() < Duration::from_secs(120), "no window showing the image after 2 minutes");
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no window showing the image after 2 minutes"
+        );
         if let Ok(Some(status)) = child.try_wait() {
             let mut err = String::new();
             if let Some(mut e) = child.stderr.take() {
@@ -402,7 +466,10 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let last = settle(&x.display, &title, &want).unwrap_or(last);
     let differ = last.iter().zip(&want).filter(|(a, b)| a != b).count();
     let first = last.iter().zip(&want).find(|(a, b)| a != b);
-    assert!(differ == 0, "the window does not show the stored image: {differ} pixels differ, first {first:?}");
+    assert!(
+        differ == 0,
+        "the window does not show the stored image: {differ} pixels differ, first {first:?}"
+    );
     assert_eq!(child.try_wait().unwrap(), None, "the window must stay open until closed");
     drop(running);
 
@@ -420,9 +487,12 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
         (done, black)
     };
     let partial = grabs.iter().filter(|g| {
-        let states: Vec<(bool, bool)> =
-            (0..h.div_ceil(16)).flat_map(|ty| (0..w.div_ceil(16)).map(move |tx| (tx, ty))).map(|(tx, ty)| tile_state(g, tx, ty)).collect();
-        states.iter().any(|&(done, black)| done && !black) && states.iter().any(|&(done, black)| black && !done)
+        let states: Vec<(bool, bool)> = (0..h.div_ceil(16))
+            .flat_map(|ty| (0..w.div_ceil(16)).map(move |tx| (tx, ty)))
+            .map(|(tx, ty)| tile_state(g, tx, ty))
+            .collect();
+        states.iter().any(|&(done, black)| done && !black)
+            && states.iter().any(|&(done, black)| black && !done)
     });
     let partial = partial.count();
     eprintln!("window: {} grabs, {partial} with the image partly drawn", grabs.len());
@@ -435,10 +505,13 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let x = x_server();
     let out = scratch("window-exit.png");
     let out_s = out.to_string_lossy().into_owned();
-    let args = ["render", "--display", "window", "--exit-when-done", "--screen", "vga", "-o", &out_s];
+    let args =
+        ["render", "--display", "window", "--exit-when-done", "--screen", "vga", "-o", &out_s];
     let mut running = Running(spawn_rta(&x.display, &args));
     let status = wait_with_timeout(&mut running.0, Duration::from_secs(120));
-    let Some(status) = status else { panic!("--exit-when-done: rta still running after 2 minutes") };
+    let Some(status) = status else {
+        panic!("--exit-when-done: rta still running after 2 minutes")
+    };
     assert!(status.success());
     assert_eq!(read_indexed(&out).width, 320);
 
@@ -446,7 +519,10 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let out2 = scratch("window-none.png");
     let _ = std::fs::remove_file(&out2);
     let out2_s = out2.to_string_lossy().into_owned();
-    let child = spawn_rta(":7919", &["render", "--display", "window", "--width", "8", "--height", "8", "-o", &out2_s]);
+    let child = spawn_rta(
+        ":7919",
+        &["render", "--display", "window", "--width", "8", "--height", "8", "-o", &out2_s],
+    );
     let result = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(result.status.success(), "{stderr}");
@@ -458,8 +534,23 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let out3 = scratch("window-vga.png");
     let _ = std::fs::remove_file(&out3);
     let out3_s = out3.to_string_lossy().into_owned();
-    let args = ["render", "--display", "window", "--screen", "vga", "--width", "64", "--height", "40", "--dither", "ordered", "-o", &out3_s];
-    let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args)).unwrap();
+    let args = [
+        "render",
+        "--display",
+        "window",
+        "--screen",
+        "vga",
+        "--width",
+        "64",
+        "--height",
+        "40",
+        "--dither",
+        "ordered",
+        "-o",
+        &out3_s,
+    ];
+    let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args))
+        .unwrap();
     let rta::cli::Command::Render(render_args) = &cli.command else { unreachable!() };
     let title = rta::display::window_title(render_args);
     let running = Running(spawn_rta(&x.display, &args));
@@ -482,7 +573,18 @@ fn stats_report_the_quantisation_error_against_true_colour() {
     let (vga, tc) = (scratch("stats-vga.png"), scratch("stats-tc.png"));
     let (vga_s, tc_s) = (vga.to_string_lossy().into_owned(), tc.to_string_lossy().into_owned());
     let size = ["--width", "160", "--height", "100"];
-    let mut args = vec!["render", "--display", "none", "--stats", "--screen", "vga", "--dither", "floyd-steinberg", "-o", &vga_s];
+    let mut args = vec![
+        "render",
+        "--display",
+        "none",
+        "--stats",
+        "--screen",
+        "vga",
+        "--dither",
+        "floyd-steinberg",
+        "-o",
+        &vga_s,
+    ];
     args.extend_from_slice(&size);
     let result = spawn_rta("", &args).wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&result.stderr).into_owned();
@@ -491,7 +593,10 @@ fn stats_report_the_quantisation_error_against_true_colour() {
     tc_args.extend_from_slice(&size);
     assert_eq!(rta(&tc_args), ExitCode::SUCCESS);
 
-    let line = stderr.lines().find(|l| l.starts_with("quantise  RMSE ")).unwrap_or_else(|| panic!("no quantise line:\n{stderr}"));
+    let line = stderr
+        .lines()
+        .find(|l| l.starts_with("quantise  RMSE "))
+        .unwrap_or_else(|| panic!("no quantise line:\n{stderr}"));
     let words: Vec<&str> = line.split_whitespace().collect();
     let (rmse, psnr): (f64, f64) = (words[2].parse().unwrap(), words[4].parse().unwrap());
     assert_eq!(words[5], "dB");
@@ -502,7 +607,11 @@ fn stats_report_the_quantisation_error_against_true_colour() {
     let sum: f64 = truth
         .pixels()
         .zip(&shown.indices)
-        .map(|(t, &i)| (0..3).map(|k| (f64::from(t.0[k]) - f64::from(shown.palette[usize::from(i)][k])).powi(2)).sum::<f64>())
+        .map(|(t, &i)| {
+            (0..3)
+                .map(|k| (f64::from(t.0[k]) - f64::from(shown.palette[usize::from(i)][k])).powi(2))
+                .sum::<f64>()
+        })
         .sum();
     let want = (sum / (160.0 * 100.0 * 3.0)).sqrt();
     assert!((rmse - want).abs() < 0.0005 + 1e-9, "reported RMSE {rmse}, from the files {want}");

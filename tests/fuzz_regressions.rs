@@ -21,7 +21,9 @@ fn fuzz_name(f: &Path) -> &'static str {
 }
 
 fn files(dir: &Path) -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir(dir).map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect()).unwrap_or_default();
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+        .unwrap_or_default();
     v.sort();
     v
 }
@@ -34,7 +36,8 @@ fn regression_a_lamp_brighter_than_f32_gives_finite_pixels() {
     let bytes = std::fs::read(path).unwrap_or_default();
     let images = rta::fuzzing::load_and_render("fuzz.rta", &bytes).unwrap_or_default();
     assert!(!images.is_empty(), "the scene parses and renders");
-    let brightest = images.iter().flat_map(|i| i.pixels.iter().flatten()).fold(0.0f32, |a, &b| a.max(b));
+    let brightest =
+        images.iter().flat_map(|i| i.pixels.iter().flatten()).fold(0.0f32, |a, &b| a.max(b));
     assert!(images.iter().all(|i| i.pixels.iter().flatten().all(|v| v.is_finite())));
     assert_eq!(brightest, f32::MAX, "the lamp's light saturates rather than overflowing");
 }
@@ -44,9 +47,12 @@ fn regression_a_lamp_brighter_than_f32_gives_finite_pixels() {
 /// now checks that index first.
 #[test]
 fn regression_a_gltf_position_without_its_accessor_is_an_error() {
-    let path = crate::support::root().join("tests/data/fuzz/gltf_file-position-accessor-missing.gltf");
+    let path =
+        crate::support::root().join("tests/data/fuzz/gltf_file-position-accessor-missing.gltf");
     let bytes = std::fs::read(path).unwrap_or_default();
-    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes).err().map(|e| (e.to_string(), e.exit_code()));
+    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes)
+        .err()
+        .map(|e| (e.to_string(), e.exit_code()));
     assert_eq!(
         err,
         Some(("fuzz.gltf: meshes[0].primitives[0].attributes.POSITION: expected an accessor index below 0, found 0".to_owned(), 2))
@@ -59,7 +65,9 @@ fn regression_a_gltf_position_without_its_accessor_is_an_error() {
 fn regression_gltf_indices_of_a_signed_type_are_an_error() {
     let path = crate::support::root().join("tests/data/fuzz/gltf_file-signed-short-indices.gltf");
     let bytes = std::fs::read(path).unwrap_or_default();
-    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes).err().map(|e| (e.to_string(), e.exit_code()));
+    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes)
+        .err()
+        .map(|e| (e.to_string(), e.exit_code()));
     assert_eq!(
         err,
         Some(("fuzz.gltf: meshes[0].primitives[0]: indices: expected unsigned bytes, shorts or ints, found I16".to_owned(), 2))
@@ -71,9 +79,12 @@ fn regression_gltf_indices_of_a_signed_type_are_an_error() {
 /// types the readers assume) are now checked first.
 #[test]
 fn regression_a_gltf_stride_below_the_element_size_is_an_error() {
-    let path = crate::support::root().join("tests/data/fuzz/gltf_file-stride-below-element-size.gltf");
+    let path =
+        crate::support::root().join("tests/data/fuzz/gltf_file-stride-below-element-size.gltf");
     let bytes = std::fs::read(path).unwrap_or_default();
-    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes).err().map(|e| (e.to_string(), e.exit_code()));
+    let err = rta::fuzzing::parse_scene("fuzz.gltf", &bytes)
+        .err()
+        .map(|e| (e.to_string(), e.exit_code()));
     assert_eq!(
         err,
         Some(("fuzz.gltf: meshes[0].primitives[0]: accessors[1]: expected a byteStride of at least 12 bytes (its element), found 11".to_owned(), 2))
@@ -101,7 +112,11 @@ fn fuzz_corpus_and_bad_files_never_panic_and_render_finite_pixels() {
             if let Ok(images) = rta::fuzzing::load_and_render(name, &bytes) {
                 rendered += 1;
                 for img in images {
-                    assert!(img.pixels.iter().flatten().all(|v| v.is_finite()), "{}: a non-finite pixel", f.display());
+                    assert!(
+                        img.pixels.iter().flatten().all(|v| v.is_finite()),
+                        "{}: a non-finite pixel",
+                        f.display()
+                    );
                 }
             }
         }

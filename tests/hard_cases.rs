@@ -46,7 +46,11 @@ impl Row {
 
 fn unit(rng: &mut Rng) -> DVec3 {
     loop {
-        let v = DVec3::new(rng.next_f64() * 2.0 - 1.0, rng.next_f64() * 2.0 - 1.0, rng.next_f64() * 2.0 - 1.0);
+        let v = DVec3::new(
+            rng.next_f64() * 2.0 - 1.0,
+            rng.next_f64() * 2.0 - 1.0,
+            rng.next_f64() * 2.0 - 1.0,
+        );
         let l2 = v.length_squared();
         if l2 > 1e-6 && l2 <= 1.0 {
             return v / l2.sqrt();
@@ -72,11 +76,27 @@ fn ulps(residual: f64, magnitude: f64) -> f64 {
 }
 
 fn opaque(shape: Primitive) -> Object {
-    Object { shape, material: Material { colour: DVec3::splat(0.8), surface: Surface::Diffuse, ..Material::default() }, ..Object::default() }
+    Object {
+        shape,
+        material: Material {
+            colour: DVec3::splat(0.8),
+            surface: Surface::Diffuse,
+            ..Material::default()
+        },
+        ..Object::default()
+    }
 }
 
 fn glass(shape: Primitive, ior: f64) -> Object {
-    Object { shape, material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior }, ..Material::default() }, ..Object::default() }
+    Object {
+        shape,
+        material: Material {
+            colour: DVec3::ONE,
+            surface: Surface::Transparent { ior },
+            ..Material::default()
+        },
+        ..Object::default()
+    }
 }
 
 // ---------------------------------------------------------------- spheres
@@ -98,7 +118,12 @@ fn s1_small_or_distant_sphere(rows: &mut Vec<Row>) {
                 wrong += 1;
             }
         }
-        rows.push(Row::new("S1", format!("misclassified, r/|c| = {ratio:e}"), wrong as f64 / n as f64, 1e-3));
+        rows.push(Row::new(
+            "S1",
+            format!("misclassified, r/|c| = {ratio:e}"),
+            wrong as f64 / n as f64,
+            1e-3,
+        ));
     }
 }
 
@@ -118,7 +143,12 @@ fn s2_grazing_silhouette(rows: &mut Vec<Row>) {
             wrong += 1;
         }
     }
-    rows.push(Row::new("S2", "misclassified, impact 0.99r–1.01r at 1e3", wrong as f64 / n as f64, 1e-3));
+    rows.push(Row::new(
+        "S2",
+        "misclassified, impact 0.99r–1.01r at 1e3",
+        wrong as f64 / n as f64,
+        1e-3,
+    ));
 }
 
 fn s3_origin_near_a_large_sphere(rows: &mut Vec<Row>) {
@@ -159,7 +189,11 @@ fn s4_origin_inside(rows: &mut Vec<Row>) {
         // Half of them within a hundred error bounds of the surface, but deeper than
         // two: closer than that a point is *on* the surface (see C2).
         let err = rta1::ray::point_error(centre, r);
-        let depth = if rng.next_f64() < 0.5 { rng.next_f64() } else { 1.0 - (2.0 + 98.0 * rng.next_f64()) * err / r };
+        let depth = if rng.next_f64() < 0.5 {
+            rng.next_f64()
+        } else {
+            1.0 - (2.0 + 98.0 * rng.next_f64()) * err / r
+        };
         let o = centre + unit(&mut rng) * (r * depth);
         if !s.contains(o) {
             continue;
@@ -168,7 +202,9 @@ fn s4_origin_inside(rows: &mut Vec<Row>) {
         match s.intersect(&ray, f64::INFINITY) {
             Some(t) => {
                 let sp = s.surface_at(ray.at(t));
-                let far = dd::roots(V3::from(o) - V3::from(centre), V3::from(ray.dir), Dd::from(r)).1.map_or(0.0, |(_, t1)| t1.to_f64());
+                let far = dd::roots(V3::from(o) - V3::from(centre), V3::from(ray.dir), Dd::from(r))
+                    .1
+                    .map_or(0.0, |(_, t1)| t1.to_f64());
                 // The far root, not a zero-t self-hit: t agrees with the reference far root.
                 if t <= sp.err || (t - far).abs() > 1e-9 * r.max(centre.length()) {
                     bad_t += 1;
@@ -179,7 +215,12 @@ fn s4_origin_inside(rows: &mut Vec<Row>) {
             None => bad_t += 1,
         }
     }
-    rows.push(Row::new("S4", "interior rays with no far root or t ≤ error bound", f64::from(bad_t), 0.0));
+    rows.push(Row::new(
+        "S4",
+        "interior rays with no far root or t ≤ error bound",
+        f64::from(bad_t),
+        0.0,
+    ));
     rows.push(Row::new("S4", "exit point residual in ULPs", worst, 4.0));
 }
 
@@ -208,7 +249,12 @@ fn s5_tangent_rays(rows: &mut Vec<Row>) {
         }
     }
     rows.push(Row::new("S5", "tangent rays: NaN roots", f64::from(nan), 0.0));
-    rows.push(Row::new("S5", "tangent rays: intersect ≠ occluded (fraction)", f64::from(disagree) / f64::from(n), 1e-4));
+    rows.push(Row::new(
+        "S5",
+        "tangent rays: intersect ≠ occluded (fraction)",
+        f64::from(disagree) / f64::from(n),
+        1e-4,
+    ));
 }
 
 fn s6_ellipsoid_normals(rows: &mut Vec<Row>) {
@@ -240,8 +286,18 @@ fn s6_ellipsoid_normals(rows: &mut Vec<Row>) {
         }
     }
     assert!(hits > 10_000, "S6 set-up: only {hits} hits");
-    rows.push(Row::new("S6", "ellipsoid normal angle error, rad (axis-aligned; no negative scales exist)", worst, 1e-5));
-    rows.push(Row::new("S6", "normals pointing into the solid (handedness)", f64::from(inward), 0.0));
+    rows.push(Row::new(
+        "S6",
+        "ellipsoid normal angle error, rad (axis-aligned; no negative scales exist)",
+        worst,
+        1e-5,
+    ));
+    rows.push(Row::new(
+        "S6",
+        "normals pointing into the solid (handedness)",
+        f64::from(inward),
+        0.0,
+    ));
 }
 
 fn s7_earth(rows: &mut Vec<Row>) {
@@ -258,13 +314,25 @@ fn s7_earth(rows: &mut Vec<Row>) {
                 // Sub-pixel rows near the horizon make the test grazing on purpose.
                 let ray = cam.ray(f64::from(i) + 0.5, f64::from(j) * 0.01 + 59.5, nx, ny);
                 let hit = earth.intersect(&ray, f64::INFINITY).is_some();
-                if hit != ref_hit(V3::from(ray.origin) - V3::from(centre), V3::from(ray.dir), r, f64::INFINITY) {
+                if hit
+                    != ref_hit(
+                        V3::from(ray.origin) - V3::from(centre),
+                        V3::from(ray.dir),
+                        r,
+                        f64::INFINITY,
+                    )
+                {
                     wrong += 1;
                 }
             }
         }
         let frac = f64::from(wrong) / f64::from(nx * ny);
-        rows.push(Row::new("S7", format!("earth r=6.4e6, eye {h} m: horizon pixels misclassified"), frac, 1e-3));
+        rows.push(Row::new(
+            "S7",
+            format!("earth r=6.4e6, eye {h} m: horizon pixels misclassified"),
+            frac,
+            1e-3,
+        ));
     }
 }
 
@@ -278,7 +346,11 @@ fn c1_parallel_to_the_axis(rows: &mut Vec<Row>) {
         let o = c.centre + unit(&mut rng) * 3.0;
         let exact = k % 2 == 0;
         let d = if exact {
-            if rng.next_f64() < 0.5 { DVec3::Z } else { -DVec3::Z }
+            if rng.next_f64() < 0.5 {
+                DVec3::Z
+            } else {
+                -DVec3::Z
+            }
         } else {
             // Nearly parallel: a tilt of 1e-12 to 1e-6 rad.
             let tilt = 10f64.powf(-12.0 + 6.0 * rng.next_f64());
@@ -301,9 +373,19 @@ fn c1_parallel_to_the_axis(rows: &mut Vec<Row>) {
             }
         }
     }
-    rows.push(Row::new("C1", "rays ∥ axis that hit the side (infinite cylinders: no caps yet)", f64::from(side), 0.0));
+    rows.push(Row::new(
+        "C1",
+        "rays ∥ axis that hit the side (infinite cylinders: no caps yet)",
+        f64::from(side),
+        0.0,
+    ));
     rows.push(Row::new("C1", "NaN/Inf roots", f64::from(nan), 0.0));
-    rows.push(Row::new("C1", "near-parallel rays misclassified vs reference", f64::from(wrong), 0.0));
+    rows.push(Row::new(
+        "C1",
+        "near-parallel rays misclassified vs reference",
+        f64::from(wrong),
+        0.0,
+    ));
 }
 
 fn c2_on_the_surface_line(rows: &mut Vec<Row>) {
@@ -311,15 +393,23 @@ fn c2_on_the_surface_line(rows: &mut Vec<Row>) {
     let (mut escapes, mut tried) = (0, 0);
     for _ in 0..50_000 {
         let r = 10f64.powf(rng.next_f64() * 4.0 - 2.0);
-        let c = Cylinder { centre: DVec3::new(rng.next_f64(), rng.next_f64(), 0.0) * 100.0 * r, radius: r };
+        let c = Cylinder {
+            centre: DVec3::new(rng.next_f64(), rng.next_f64(), 0.0) * 100.0 * r,
+            radius: r,
+        };
         let phi = rng.next_f64() * std::f64::consts::TAU;
         // On the rim, moved inward by 1 to 4 times the surface's error bound: a point
         // closer than that to the surface is *on* it (either answer is allowed, as for
         // the tangent rays of S5), and only the far side of that band must be watertight.
         let err = rta1::ray::point_error(c.centre * DVec3::new(1.0, 1.0, 0.0), r);
         let inset = f64::from(1 + rng.next_u32() % 4) * err;
-        let o = DVec3::new(c.centre.x + (r - inset) * phi.cos(), c.centre.y + (r - inset) * phi.sin(), rng.next_f64() * 10.0);
-        let f = V3::from(DVec3::new(o.x, o.y, 0.0)) - V3::from(DVec3::new(c.centre.x, c.centre.y, 0.0));
+        let o = DVec3::new(
+            c.centre.x + (r - inset) * phi.cos(),
+            c.centre.y + (r - inset) * phi.sin(),
+            rng.next_f64() * 10.0,
+        );
+        let f =
+            V3::from(DVec3::new(o.x, o.y, 0.0)) - V3::from(DVec3::new(c.centre.x, c.centre.y, 0.0));
         if (f.dot(f) - Dd::from(r) * Dd::from(r)).hi >= 0.0 {
             continue; // not strictly inside after rounding
         }
@@ -333,7 +423,12 @@ fn c2_on_the_surface_line(rows: &mut Vec<Row>) {
         }
     }
     assert!(tried > 10_000, "C2 set-up: only {tried} interior origins");
-    rows.push(Row::new("C2", format!("escapes of {tried} rays from 1–4 error bounds inside the rim (no caps yet)"), f64::from(escapes), 0.0));
+    rows.push(Row::new(
+        "C2",
+        format!("escapes of {tried} rays from 1–4 error bounds inside the rim (no caps yet)"),
+        f64::from(escapes),
+        0.0,
+    ));
 }
 
 fn p1_parallel_to_the_floor(rows: &mut Vec<Row>) {
@@ -357,7 +452,11 @@ fn p1_parallel_to_the_floor(rows: &mut Vec<Row>) {
     let scene = Scene {
         camera: Camera::thesis(DVec3::ZERO, DVec3::Y, 1.0),
         floor: Some(floor),
-        lamps: vec![Lamp { position: DVec3::new(0.0, 5.0, 0.0), colour: DVec3::splat(10.0), radius: 0.0 }],
+        lamps: vec![Lamp {
+            position: DVec3::new(0.0, 5.0, 0.0),
+            colour: DVec3::splat(10.0),
+            radius: 0.0,
+        }],
         ambient: DVec3::splat(0.3),
         sky: Sky { horizon: DVec3::splat(0.5), zenith: DVec3::ONE },
         ..Scene::default()
@@ -385,7 +484,10 @@ fn p2_far_checkerboard(rows: &mut Vec<Row>) {
             let mut s = 0.0;
             for a in 0..64 {
                 for b in 0..64 {
-                    s += value(f64::from(i) + (f64::from(a) + 0.5) / 64.0, f64::from(j) + (f64::from(b) + 0.5) / 64.0);
+                    s += value(
+                        f64::from(i) + (f64::from(a) + 0.5) / 64.0,
+                        f64::from(j) + (f64::from(b) + 0.5) / 64.0,
+                    );
                 }
             }
             s / 4096.0
@@ -403,7 +505,10 @@ fn p2_far_checkerboard(rows: &mut Vec<Row>) {
                     let (dx, dy) = if spp == 1 {
                         (0.5, 0.5)
                     } else {
-                        ((f64::from(k % n) + rng.next_f64()) / f64::from(n), (f64::from(k / n) + rng.next_f64()) / f64::from(n))
+                        (
+                            (f64::from(k % n) + rng.next_f64()) / f64::from(n),
+                            (f64::from(k / n) + rng.next_f64()) / f64::from(n),
+                        )
                     };
                     s += value(f64::from(i) + dx, f64::from(j) + dy);
                 }
@@ -413,19 +518,29 @@ fn p2_far_checkerboard(rows: &mut Vec<Row>) {
         }
         mses.push(mse / f64::from(nx * ny));
     }
-    let text = format!("aliasing MSE vs 64×64 reference, spp 1/4/16/64: {:.4}/{:.4}/{:.4}/{:.4}", mses[0], mses[1], mses[2], mses[3]);
+    let text = format!(
+        "aliasing MSE vs 64×64 reference, spp 1/4/16/64: {:.4}/{:.4}/{:.4}/{:.4}",
+        mses[0], mses[1], mses[2], mses[3]
+    );
     rows.push(Row::new("P2", text, mses[3] / mses[0], 0.1));
     // f64 hit points keep the checker parity to 2⁵²: find the first power of two where
     // the squares stop alternating.
     let mut collapse = 0;
     for k in 0..64 {
         let x = 2f64.powi(k);
-        if floor.colour_at(DVec3::new(x + 0.5, 0.5, 0.0)) == floor.colour_at(DVec3::new(x + 1.5, 0.5, 0.0)) {
+        if floor.colour_at(DVec3::new(x + 0.5, 0.5, 0.0))
+            == floor.colour_at(DVec3::new(x + 1.5, 0.5, 0.0))
+        {
             collapse = k;
             break;
         }
     }
-    rows.push(Row::new("P2", format!("checker collapses at 2^{collapse} units (f32 would at 2^24)"), 2f64.powi(24) / 2f64.powi(collapse), 1e-6));
+    rows.push(Row::new(
+        "P2",
+        format!("checker collapses at 2^{collapse} units (f32 would at 2^24)"),
+        2f64.powi(24) / 2f64.powi(collapse),
+        1e-6,
+    ));
 }
 
 // ---------------------------------------------------------------- acne, contact, lights
@@ -437,18 +552,29 @@ pub fn scaled_scene(scale: f64, shift: DVec3) -> Scene {
     let p = |x: f64, y: f64, z: f64| DVec3::new(x, y, z) * scale + shift;
     let objects = vec![
         opaque(Primitive::Sphere(Sphere { centre: p(0.0, 0.0, 1.0), radius: scale })),
-        opaque(Primitive::Ellipsoid(Ellipsoid { centre: p(2.2, 1.0, 0.6), radii: DVec3::new(0.8, 0.5, 0.6) * scale })),
+        opaque(Primitive::Ellipsoid(Ellipsoid {
+            centre: p(2.2, 1.0, 0.6),
+            radii: DVec3::new(0.8, 0.5, 0.6) * scale,
+        })),
         opaque(Primitive::Cylinder(Cylinder { centre: p(-2.5, 2.0, 0.0), radius: 0.4 * scale })),
         Object {
             shape: Primitive::Sphere(Sphere { centre: p(-1.2, -1.5, 0.5), radius: 0.5 * scale }),
-            material: Material { colour: DVec3::splat(0.9), surface: Surface::Mirror, ..Material::default() },
+            material: Material {
+                colour: DVec3::splat(0.9),
+                surface: Surface::Mirror,
+                ..Material::default()
+            },
             ..Object::default()
         },
     ];
     Scene {
         camera: Camera::thesis(p(0.0, -7.0, 2.5), DVec3::new(0.0, 1.0, -0.3), 1.2),
         objects,
-        lamps: vec![Lamp { position: p(4.0, -4.0, 7.0), colour: DVec3::splat(80.0 * scale * scale), radius: 0.0 }],
+        lamps: vec![Lamp {
+            position: p(4.0, -4.0, 7.0),
+            colour: DVec3::splat(80.0 * scale * scale),
+            radius: 0.0,
+        }],
         floor: Some(Floor { colour1: DVec3::splat(0.7), colour2: DVec3::splat(0.7) }),
         ambient: DVec3::splat(0.2),
         sky: Sky { horizon: DVec3::new(0.8, 0.85, 0.9), zenith: DVec3::new(0.2, 0.4, 0.8) },
@@ -477,8 +603,14 @@ pub fn acne_count(scene: &Scene, nx: u32, ny: u32) -> (u32, u32) {
                 rays += 1;
                 let s = hit.spawn(dir);
                 let again = match id {
-                    HitId::Object(n) => scene.objects[n as usize].shape.shape().intersect(&s, f64::INFINITY).is_some(),
-                    HitId::Floor => scene.floor.as_ref().and_then(|f| f.intersect(&s, f64::INFINITY)).is_some(),
+                    HitId::Object(n) => scene.objects[n as usize]
+                        .shape
+                        .shape()
+                        .intersect(&s, f64::INFINITY)
+                        .is_some(),
+                    HitId::Floor => {
+                        scene.floor.as_ref().and_then(|f| f.intersect(&s, f64::INFINITY)).is_some()
+                    }
                     // The scaled scene is quadrics and a floor: no lamp spheres, no meshes.
                     HitId::Lamp(_) | HitId::Triangle { .. } => false,
                 };
@@ -495,7 +627,12 @@ fn a1_acne_across_scales(rows: &mut Vec<Row>) {
     for (scale, shift) in [(1e-3, 0.0), (1.0, 0.0), (1e4, 0.0), (1.0, 1e5), (1e-3, 1e5)] {
         let scene = scaled_scene(scale, DVec3::new(shift, shift, 0.0));
         let (acne, rays) = acne_count(&scene, 96, 72);
-        rows.push(Row::new("A1", format!("self-hits of {rays} shadow+mirror rays, scale {scale:e}, shift {shift:e}"), f64::from(acne), 0.0));
+        rows.push(Row::new(
+            "A1",
+            format!("self-hits of {rays} shadow+mirror rays, scale {scale:e}, shift {shift:e}"),
+            f64::from(acne),
+            0.0,
+        ));
     }
 }
 
@@ -507,7 +644,8 @@ fn a2_contact_and_thin_gaps(rows: &mut Vec<Row>) {
         for gap in [0.0, 1e-4 * scale] {
             // A sphere resting on (or just above) the floor, lit from straight above:
             // every floor point under it is in its shadow, right up to the contact.
-            let shift = DVec3::new(1e5 * (rng.next_f64() - 0.5), 1e5 * (rng.next_f64() - 0.5), 0.0).round();
+            let shift =
+                DVec3::new(1e5 * (rng.next_f64() - 0.5), 1e5 * (rng.next_f64() - 0.5), 0.0).round();
             let centre = shift + DVec3::new(0.0, 0.0, scale + gap);
             let scene = Scene {
                 objects: vec![opaque(Primitive::Sphere(Sphere { centre, radius: scale }))],
@@ -545,7 +683,12 @@ fn a2_contact_and_thin_gaps(rows: &mut Vec<Row>) {
                 misses += 1;
             }
         }
-        rows.push(Row::new("A2", format!("leaks of {tried} contact/gap-1e-4 rays, scale {scale:e}"), f64::from(misses), 0.0));
+        rows.push(Row::new(
+            "A2",
+            format!("leaks of {tried} contact/gap-1e-4 rays, scale {scale:e}"),
+            f64::from(misses),
+            0.0,
+        ));
     }
 }
 
@@ -558,7 +701,9 @@ fn a3_light_near_a_surface(rows: &mut Vec<Row>) {
     for scale in [1e-3, 1.0, 1e4] {
         for delta in [1e-3, 1e-6, 1e-9] {
             let s = Sphere { centre: DVec3::new(3.0, 4.0, 1.0) * scale, radius: scale };
-            for lamp_at in [DVec3::new(0.0, 0.0, delta) * scale, s.centre + DVec3::Z * scale * (1.0 + delta)] {
+            for lamp_at in
+                [DVec3::new(0.0, 0.0, delta) * scale, s.centre + DVec3::Z * scale * (1.0 + delta)]
+            {
                 let scene = Scene {
                     objects: vec![opaque(Primitive::Sphere(s))],
                     floor: Some(Floor { colour1: DVec3::ONE, colour2: DVec3::ONE }),
@@ -567,13 +712,22 @@ fn a3_light_near_a_surface(rows: &mut Vec<Row>) {
                 for _ in 0..300 {
                     // A probe ray from outside everything finds a floor or sphere point.
                     let (target, outward) = if rng.next_f64() < 0.5 {
-                        (DVec3::new(rng.next_f64() * 10.0 - 5.0, rng.next_f64() * 10.0 - 5.0, 0.0) * scale, DVec3::Z)
+                        (
+                            DVec3::new(
+                                rng.next_f64() * 10.0 - 5.0,
+                                rng.next_f64() * 10.0 - 5.0,
+                                0.0,
+                            ) * scale,
+                            DVec3::Z,
+                        )
                     } else {
                         let n = unit(&mut rng);
                         (s.centre + n * scale, n)
                     };
                     let probe = Ray::new(target + outward * 3.0 * scale, -outward);
-                    let Some((t, id)) = scene.closest(&probe, f64::INFINITY, false) else { continue };
+                    let Some((t, id)) = scene.closest(&probe, f64::INFINITY, false) else {
+                        continue;
+                    };
                     let hit = scene.surface_hit(&probe, t, id);
                     let dir = (lamp_at - hit.point).normalize();
                     if hit.facing_normal().dot(dir) <= 0.0 {
@@ -588,8 +742,15 @@ fn a3_light_near_a_surface(rows: &mut Vec<Row>) {
                     let seg = V3::from(lamp_at) - V3::from(hit.point);
                     let len = seg.length();
                     let d = seg.scale(Dd::from(1.0) / len);
-                    let sphere_blocks = id != HitId::Object(0) && ref_hit(V3::from(hit.point) - V3::from(s.centre), d, scale, len.to_f64());
-                    let floor_blocks = id != HitId::Floor && (Dd::from(hit.point.z) * Dd::from(lamp_at.z)).hi < 0.0;
+                    let sphere_blocks = id != HitId::Object(0)
+                        && ref_hit(
+                            V3::from(hit.point) - V3::from(s.centre),
+                            d,
+                            scale,
+                            len.to_f64(),
+                        );
+                    let floor_blocks = id != HitId::Floor
+                        && (Dd::from(hit.point.z) * Dd::from(lamp_at.z)).hi < 0.0;
                     if blocked && !sphere_blocks && !floor_blocks {
                         false_occlusion += 1;
                     }
@@ -601,7 +762,12 @@ fn a3_light_near_a_surface(rows: &mut Vec<Row>) {
         }
     }
     assert!(lit > 1000, "A3 set-up: only {lit} lit points");
-    rows.push(Row::new("A3", format!("false occlusions of {tried} rays to lamps 1e-3…1e-9·r above floor and sphere"), f64::from(false_occlusion), 0.0));
+    rows.push(Row::new(
+        "A3",
+        format!("false occlusions of {tried} rays to lamps 1e-3…1e-9·r above floor and sphere"),
+        f64::from(false_occlusion),
+        0.0,
+    ));
 }
 
 // ---------------------------------------------------------------- refraction, depth
@@ -635,12 +801,22 @@ fn r1_critical_angle(rows: &mut Vec<Row>) {
         }
     }
     rows.push(Row::new("R1", "Snell / unit-length error at θc ± 1e-3…1e-9", worst, 1e-6));
-    rows.push(Row::new("R1", "wrong side of θc (TIR vs refraction) or NaN", f64::from(wrong_side + nan), 0.0));
+    rows.push(Row::new(
+        "R1",
+        "wrong side of θc (TIR vs refraction) or NaN",
+        f64::from(wrong_side + nan),
+        0.0,
+    ));
     // The thesis model splits glass light into mirror and transmitted weights that sum
     // to 1; under TIR the transmitted weight goes to the mirror ray, so R + T = 1 on
     // both sides of θc (there is no Fresnel term in the thesis model).
     let m = rta1::illum::thesis::Thesis::default();
-    rows.push(Row::new("R1", "thesis glass weights |ks + kt − 1|", (m.glass_ks + (1.0 - m.glass_ks) - 1.0).abs(), 1e-6));
+    rows.push(Row::new(
+        "R1",
+        "thesis glass weights |ks + kt − 1|",
+        (m.glass_ks + (1.0 - m.glass_ks) - 1.0).abs(),
+        1e-6,
+    ));
 }
 
 /// Closed form for rays through concentric spheres (Bouguer: `n·r·sin ψ` is the same
@@ -649,11 +825,15 @@ fn r2_nested_dielectrics(rows: &mut Vec<Row>) {
     let (r1, n1, r2, n2) = (2.0, 1.5, 1.0, 1.33);
     let scene_with = |eye: DVec3| Scene {
         camera: Camera::thesis(eye, DVec3::X, 1.0),
-        objects: vec![glass(Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r1 }), n1), glass(Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r2 }), n2)],
+        objects: vec![
+            glass(Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r1 }), n1),
+            glass(Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r2 }), n2),
+        ],
         sky: Sky { horizon: DVec3::ZERO, zenith: DVec3::ONE },
         ..Scene::default()
     };
-    let model = rta1::illum::thesis::Thesis { glass_ks: 0.0, ..rta1::illum::thesis::Thesis::default() };
+    let model =
+        rta1::illum::thesis::Thesis { glass_ks: 0.0, ..rta1::illum::thesis::Thesis::default() };
     let radiance = |scene: &Scene| {
         let tracer = rta1::trace::Tracer::new(scene, &model, 10);
         let mut counts = rta1::trace::RayCounts::default();
@@ -667,7 +847,8 @@ fn r2_nested_dielectrics(rows: &mut Vec<Row>) {
         let (t1, t1p) = ((b / r1).asin(), (b / (n1 * r1)).asin());
         let (t2, t2p) = ((b / (n1 * r2)).asin(), (b / (n2 * r2)).asin());
         let turn = 2.0 * (t1 - t1p) + if b / n1 < r2 { 2.0 * (t2 - t2p) } else { 0.0 };
-        worst = worst.max((radiance(&scene_with(DVec3::new(-10.0, 0.0, -b))) - turn.sin().max(0.0)).abs());
+        worst = worst
+            .max((radiance(&scene_with(DVec3::new(-10.0, 0.0, -b))) - turn.sin().max(0.0)).abs());
     }
     // From an eye inside the inner sphere, at height −h, looking along +X: it leaves the
     // liquid into the glass, then the glass into air, turning by
@@ -677,9 +858,15 @@ fn r2_nested_dielectrics(rows: &mut Vec<Row>) {
         let (p2, p2p) = ((h / r2).asin(), (n2 * h / (n1 * r2)).asin());
         let (p1, p1p) = ((n2 * h / (n1 * r1)).asin(), (n2 * h / r1).asin());
         let turn = (p2p - p2) + (p1p - p1);
-        worst = worst.max((radiance(&scene_with(DVec3::new(0.0, 0.0, -h))) - turn.sin().max(0.0)).abs());
+        worst = worst
+            .max((radiance(&scene_with(DVec3::new(0.0, 0.0, -h))) - turn.sin().max(0.0)).abs());
     }
-    rows.push(Row::new("R2", "nested glass (1.5 around 1.33), exit direction vs closed form (no Mitsuba here)", worst, 1e-9));
+    rows.push(Row::new(
+        "R2",
+        "nested glass (1.5 around 1.33), exit direction vs closed form (no Mitsuba here)",
+        worst,
+        1e-9,
+    ));
 }
 
 fn r3_hall_of_mirrors(rows: &mut Vec<Row>) {
@@ -688,20 +875,39 @@ fn r3_hall_of_mirrors(rows: &mut Vec<Row>) {
         camera: Camera::thesis(DVec3::new(0.1, 0.0, 0.2), DVec3::new(0.3, 1.0, 0.1), 1.0),
         objects: vec![Object {
             shape: Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: 5.0 }),
-            material: Material { colour: DVec3::splat(0.99), surface: Surface::Mirror, ..Material::default() },
+            material: Material {
+                colour: DVec3::splat(0.99),
+                surface: Surface::Mirror,
+                ..Material::default()
+            },
             ..Object::default()
         }],
         ..Scene::default()
     };
     let model = rta1::illum::create("thesis").unwrap_or_else(|_| unreachable!());
-    let settings = rta::render::Settings { width: 16, height: 16, max_depth: 256, threads: Some(2), ..rta::render::Settings::default() };
+    let settings = rta::render::Settings {
+        width: 16,
+        height: 16,
+        max_depth: 256,
+        threads: Some(2),
+        ..rta::render::Settings::default()
+    };
     let mut sink = ImageSink::new();
     let report = rta::render::render(&scene, model.as_ref(), &settings, &mut sink);
     let c = report.map(|r| r.counts).unwrap_or_default();
     // Depth histogram: every camera ray has exactly one reflection at each depth 1…256,
     // and is cut at 257.
-    let off = (c.reflection as f64 - 256.0 * c.camera as f64).abs() + (c.depth_limited as f64 - c.camera as f64).abs();
-    rows.push(Row::new("R3", format!("hall of mirrors, depth 256: {} camera, {} mirror, {} cut rays; histogram off by", c.camera, c.reflection, c.depth_limited), off, 0.0));
+    let off = (c.reflection as f64 - 256.0 * c.camera as f64).abs()
+        + (c.depth_limited as f64 - c.camera as f64).abs();
+    rows.push(Row::new(
+        "R3",
+        format!(
+            "hall of mirrors, depth 256: {} camera, {} mirror, {} cut rays; histogram off by",
+            c.camera, c.reflection, c.depth_limited
+        ),
+        off,
+        0.0,
+    ));
     rows.push(Row::new("R3", "non-finite pixels", f64::from(non_finite(&sink)), 0.0));
 }
 
@@ -741,19 +947,35 @@ fn k2_fov_extremes(rows: &mut Vec<Row>) {
                 // Closed form df·D + ((ny/2 − j − ½)/ny)·v + ((i + ½ − nx/2)/ny)·u, in
                 // double-double from the camera's own basis.
                 let (yy, xx) = (
-                    (Dd::from(f64::from(ny)) / Dd::from(2.0) - Dd::from(f64::from(j) + 0.5)) / Dd::from(f64::from(ny)),
-                    (Dd::from(f64::from(i) + 0.5) - Dd::from(f64::from(nx)) / Dd::from(2.0)) / Dd::from(f64::from(ny)),
+                    (Dd::from(f64::from(ny)) / Dd::from(2.0) - Dd::from(f64::from(j) + 0.5))
+                        / Dd::from(f64::from(ny)),
+                    (Dd::from(f64::from(i) + 0.5) - Dd::from(f64::from(nx)) / Dd::from(2.0))
+                        / Dd::from(f64::from(ny)),
                 );
-                let w = V3::from(c.dir).scale(Dd::from(c.focal)) + V3::from(c.v).scale(yy) + V3::from(c.u).scale(xx);
+                let w = V3::from(c.dir).scale(Dd::from(c.focal))
+                    + V3::from(c.v).scale(yy)
+                    + V3::from(c.u).scale(xx);
                 let want = w.scale(Dd::from(1.0) / w.length()).to_f64();
-                worst = worst.max(if r.dir.is_finite() { (r.dir - want).length() } else { f64::INFINITY });
+                worst = worst.max(if r.dir.is_finite() {
+                    (r.dir - want).length()
+                } else {
+                    f64::INFINITY
+                });
             }
         }
         // The top edge of the image plane is seen at half the field of view.
         let top = c.ray(0.5, 0.0, 1, 1);
-        worst = worst.max((top.dir.cross(c.dir).length().atan2(top.dir.dot(c.dir)) - fov.to_radians() / 2.0).abs());
+        worst = worst.max(
+            (top.dir.cross(c.dir).length().atan2(top.dir.dot(c.dir)) - fov.to_radians() / 2.0)
+                .abs(),
+        );
     }
-    rows.push(Row::new("K2", "ray vs closed form, FOV 0.01°/60°/179°, 1×1 and odd sizes (+0.5 centres, row 0 on top)", worst, 1e-14));
+    rows.push(Row::new(
+        "K2",
+        "ray vs closed form, FOV 0.01°/60°/179°, 1×1 and odd sizes (+0.5 centres, row 0 on top)",
+        worst,
+        1e-14,
+    ));
 }
 
 fn n1_nan_and_inf_inputs(rows: &mut Vec<Row>) {
@@ -763,7 +985,10 @@ fn n1_nan_and_inf_inputs(rows: &mut Vec<Row>) {
         opaque(Primitive::Sphere(Sphere { centre: DVec3::new(nan, 0.0, 1.0), radius: 1.0 })),
         opaque(Primitive::Sphere(Sphere { centre: DVec3::new(0.0, 3.0, 1.0), radius: 0.0 })),
         opaque(Primitive::Sphere(Sphere { centre: DVec3::new(inf, 3.0, 1.0), radius: 1.0 })),
-        opaque(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(1.0, 4.0, 1.0), radii: DVec3::new(0.0, 1.0, nan) })),
+        opaque(Primitive::Ellipsoid(Ellipsoid {
+            centre: DVec3::new(1.0, 4.0, 1.0),
+            radii: DVec3::new(0.0, 1.0, nan),
+        })),
         opaque(Primitive::Cylinder(Cylinder { centre: DVec3::new(-2.0, 4.0, 0.0), radius: inf })),
         glass(Primitive::Sphere(Sphere { centre: DVec3::new(0.0, 2.0, 1.0), radius: 1.0 }), nan),
         opaque(Primitive::Sphere(Sphere { centre: DVec3::new(1.0, 2.0, 1.0), radius: 0.5 })),
@@ -782,12 +1007,26 @@ fn n1_nan_and_inf_inputs(rows: &mut Vec<Row>) {
         ..Scene::default()
     };
     let img = render_image(&scene, 40, 30, 4, 5);
-    let bad_rays = [Ray { origin: DVec3::splat(nan), dir: DVec3::X }, Ray { origin: DVec3::ZERO, dir: DVec3::ZERO }, Ray { origin: DVec3::ZERO, dir: DVec3::splat(inf) }]
-        .iter()
-        .filter(|r| scene.closest(r, f64::INFINITY, true).is_some())
-        .count();
-    rows.push(Row::new("N1", "NaN/Inf pixels with NaN/Inf/zero scene values (guarded per sample)", f64::from(non_finite(&img)), 0.0));
-    rows.push(Row::new("N1", "hits reported for NaN-origin, zero- and Inf-direction rays", bad_rays as f64, 0.0));
+    let bad_rays = [
+        Ray { origin: DVec3::splat(nan), dir: DVec3::X },
+        Ray { origin: DVec3::ZERO, dir: DVec3::ZERO },
+        Ray { origin: DVec3::ZERO, dir: DVec3::splat(inf) },
+    ]
+    .iter()
+    .filter(|r| scene.closest(r, f64::INFINITY, true).is_some())
+    .count();
+    rows.push(Row::new(
+        "N1",
+        "NaN/Inf pixels with NaN/Inf/zero scene values (guarded per sample)",
+        f64::from(non_finite(&img)),
+        0.0,
+    ));
+    rows.push(Row::new(
+        "N1",
+        "hits reported for NaN-origin, zero- and Inf-direction rays",
+        bad_rays as f64,
+        0.0,
+    ));
 }
 
 fn n2_denormals(rows: &mut Vec<Row>) {
@@ -796,8 +1035,18 @@ fn n2_denormals(rows: &mut Vec<Row>) {
     // business, not a test's): the image must equal the unit-scale one.
     let a = render_image(&scaled_scene(1.0, DVec3::ZERO), 48, 36, 1, 5);
     let b = render_image(&scaled_scene(1e-30, DVec3::ZERO), 48, 36, 1, 5);
-    let differ = a.to_rgb8(rta2::image::Encoding::Srgb).iter().zip(b.to_rgb8(rta2::image::Encoding::Srgb)).filter(|(x, y)| x.abs_diff(*y) > 1).count();
-    rows.push(Row::new("N2", "8-bit channels differing by > 1 between scale 1e-30 and 1", differ as f64, 0.0));
+    let differ = a
+        .to_rgb8(rta2::image::Encoding::Srgb)
+        .iter()
+        .zip(b.to_rgb8(rta2::image::Encoding::Srgb))
+        .filter(|(x, y)| x.abs_diff(*y) > 1)
+        .count();
+    rows.push(Row::new(
+        "N2",
+        "8-bit channels differing by > 1 between scale 1e-30 and 1",
+        differ as f64,
+        0.0,
+    ));
 }
 
 // ---------------------------------------------------------------- helpers and the table
@@ -805,7 +1054,14 @@ fn n2_denormals(rows: &mut Vec<Row>) {
 /// Renders `scene` with the thesis model into memory.
 pub fn render_image(scene: &Scene, w: u32, h: u32, spp: u32, max_depth: u32) -> ImageSink {
     let model = rta1::illum::thesis::Thesis::default();
-    let settings = rta::render::Settings { width: w, height: h, spp, max_depth, threads: Some(1), ..rta::render::Settings::default() };
+    let settings = rta::render::Settings {
+        width: w,
+        height: h,
+        spp,
+        max_depth,
+        threads: Some(1),
+        ..rta::render::Settings::default()
+    };
     let mut sink = ImageSink::new();
     let _ = rta::render::render(scene, &model, &settings, &mut sink);
     sink
@@ -845,11 +1101,21 @@ fn catalogue() {
     for case in cases {
         case(&mut rows);
     }
-    let mut table = String::from("| case | what | figure | threshold | ok |\n|---|---|---|---|---|\n");
+    let mut table =
+        String::from("| case | what | figure | threshold | ok |\n|---|---|---|---|---|\n");
     for r in &rows {
-        let _ = writeln!(table, "| {} | {} | {:.3e} | {:.1e} | {} |", r.case, r.what, r.figure, r.threshold, if r.pass() { "ok" } else { "FAIL" });
+        let _ = writeln!(
+            table,
+            "| {} | {} | {:.3e} | {:.1e} | {} |",
+            r.case,
+            r.what,
+            r.figure,
+            r.threshold,
+            if r.pass() { "ok" } else { "FAIL" }
+        );
     }
     println!("{table}");
-    let failed: Vec<_> = rows.iter().filter(|r| !r.pass()).map(|r| format!("{} {}", r.case, r.what)).collect();
+    let failed: Vec<_> =
+        rows.iter().filter(|r| !r.pass()).map(|r| format!("{} {}", r.case, r.what)).collect();
     assert!(failed.is_empty(), "hard cases over their thresholds: {failed:#?}\n{table}");
 }

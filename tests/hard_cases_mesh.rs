@@ -28,15 +28,43 @@ pub fn random_dir(rng: &mut Rng) -> DVec3 {
 pub fn icosphere(level: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let t = (1.0 + 5f64.sqrt()) / 2.0;
     let mut v: Vec<DVec3> = [
-        (-1.0, t, 0.0), (1.0, t, 0.0), (-1.0, -t, 0.0), (1.0, -t, 0.0), (0.0, -1.0, t), (0.0, 1.0, t),
-        (0.0, -1.0, -t), (0.0, 1.0, -t), (t, 0.0, -1.0), (t, 0.0, 1.0), (-t, 0.0, -1.0), (-t, 0.0, 1.0),
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
     ]
     .iter()
     .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
     .collect();
     let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
-        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..level {
         let mut mid = std::collections::HashMap::new();
@@ -71,7 +99,11 @@ pub fn grid(n: u32, x0: f64, y0: f64, z: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
 fn mesh_object(scene: &mut Scene, mesh: Mesh, colour: DVec3, surface: Surface) {
     scene.meshes.push(Arc::new(mesh));
     let id = (scene.meshes.len() - 1) as u32;
-    scene.objects.push(Object { shape: Primitive::Mesh(id), material: Material { colour, surface, ..Material::default() }, ..Object::default() });
+    scene.objects.push(Object {
+        shape: Primitive::Mesh(id),
+        material: Material { colour, surface, ..Material::default() },
+        ..Object::default()
+    });
 }
 
 #[test]
@@ -116,7 +148,12 @@ fn t2_a_ray_spawned_from_a_triangle_never_hits_it_again() {
     for _ in 0..1000 {
         let (a, b, c) = (p_exp(&mut rng), p_exp(&mut rng), p_exp(&mut rng));
         let mut scene = Scene { shading: Shading::Flat, ..Scene::default() };
-        mesh_object(&mut scene, Mesh::new(vec![a, b, c], vec![[0, 1, 2]], None), DVec3::ONE, Surface::Diffuse);
+        mesh_object(
+            &mut scene,
+            Mesh::new(vec![a, b, c], vec![[0, 1, 2]], None),
+            DVec3::ONE,
+            Surface::Diffuse,
+        );
         for _ in 0..1000 {
             // A random point of the triangle, seen from a random origin.
             let (u, w) = (rng.next_f64(), rng.next_f64());
@@ -150,7 +187,12 @@ fn t3_pbrts_bad_case_misses() {
         DVec3::new(-1113.45459, -79.2090149, -56.2431908),
     ];
     let mut scene = Scene::default();
-    mesh_object(&mut scene, Mesh::new(p.to_vec(), vec![[0, 1, 2]], None), DVec3::ONE, Surface::Diffuse);
+    mesh_object(
+        &mut scene,
+        Mesh::new(p.to_vec(), vec![[0, 1, 2]], None),
+        DVec3::ONE,
+        Surface::Diffuse,
+    );
     let o = DVec3::new(-1081.47925, 99.9999542, 87.7701111);
     let d = DVec3::new(-32.1072998, -183.355865, -144.607635);
     let hit = scene.closest(&Ray::new(o, d), 0.9999 * d.length(), false);
@@ -162,17 +204,38 @@ fn t3_pbrts_bad_case_misses() {
 fn t4_degenerate_sliver_and_needle_triangles_give_no_nan_and_zero_area_is_never_hit() {
     let z = 5.0;
     let tris: Vec<(&str, [DVec3; 3], bool)> = vec![
-        ("collinear", [DVec3::new(-1.0, 0.0, z), DVec3::new(0.0, 0.0, z), DVec3::new(1.0, 0.0, z)], true),
+        (
+            "collinear",
+            [DVec3::new(-1.0, 0.0, z), DVec3::new(0.0, 0.0, z), DVec3::new(1.0, 0.0, z)],
+            true,
+        ),
         ("point", [DVec3::new(0.0, 0.0, z); 3], true),
-        ("two equal vertices", [DVec3::new(-1.0, 0.0, z), DVec3::new(-1.0, 0.0, z), DVec3::new(1.0, 0.0, z)], true),
-        ("sliver 1e-7", [DVec3::new(-1.0, 0.0, z), DVec3::new(1.0, 0.0, z), DVec3::new(0.0, 1e-7, z)], false),
-        ("needle 1e-7", [DVec3::new(0.0, -1.0, z), DVec3::new(1e-7, 1.0, z), DVec3::new(-1e-7, 1.0, z)], false),
+        (
+            "two equal vertices",
+            [DVec3::new(-1.0, 0.0, z), DVec3::new(-1.0, 0.0, z), DVec3::new(1.0, 0.0, z)],
+            true,
+        ),
+        (
+            "sliver 1e-7",
+            [DVec3::new(-1.0, 0.0, z), DVec3::new(1.0, 0.0, z), DVec3::new(0.0, 1e-7, z)],
+            false,
+        ),
+        (
+            "needle 1e-7",
+            [DVec3::new(0.0, -1.0, z), DVec3::new(1e-7, 1.0, z), DVec3::new(-1e-7, 1.0, z)],
+            false,
+        ),
     ];
     let mut rng = Rng::for_pixel(4, 0);
     let (mut nan, mut zero_area_hits, mut rays) = (0u64, 0u64, 0u64);
     for (name, p, zero_area) in &tris {
         let mut scene = Scene::default();
-        mesh_object(&mut scene, Mesh::new(p.to_vec(), vec![[0, 1, 2]], None), DVec3::ONE, Surface::Diffuse);
+        mesh_object(
+            &mut scene,
+            Mesh::new(p.to_vec(), vec![[0, 1, 2]], None),
+            DVec3::ONE,
+            Surface::Diffuse,
+        );
         let mut hits = 0;
         for _ in 0..100_000 {
             let target = DVec3::new(2.0 * rng.next_f64() - 1.0, 2e-7 * rng.next_f64() - 1e-7, z);
@@ -181,7 +244,11 @@ fn t4_degenerate_sliver_and_needle_triangles_give_no_nan_and_zero_area_is_never_
             if let Some((t, id)) = scene.closest(&ray, f64::INFINITY, false) {
                 hits += 1;
                 let h = scene.surface_hit(&ray, t, id);
-                if !(t.is_finite() && h.point.is_finite() && h.normal.is_finite() && h.err.is_finite()) {
+                if !(t.is_finite()
+                    && h.point.is_finite()
+                    && h.normal.is_finite()
+                    && h.err.is_finite())
+                {
                     nan += 1;
                 }
                 if *zero_area {
@@ -202,12 +269,25 @@ fn coplanar_scene() -> Scene {
     let mut f2 = f.clone();
     f2.extend(f.iter().copied());
     let mut scene = Scene {
-        camera: rta1::camera::Camera::thesis(DVec3::new(0.3, -6.0, 4.0), DVec3::new(0.0, 1.0, -0.7), 1.2),
-        lamps: vec![rta1::scene::Lamp { position: DVec3::new(3.0, -3.0, 6.0), colour: DVec3::splat(60.0), radius: 0.0 }],
+        camera: rta1::camera::Camera::thesis(
+            DVec3::new(0.3, -6.0, 4.0),
+            DVec3::new(0.0, 1.0, -0.7),
+            1.2,
+        ),
+        lamps: vec![rta1::scene::Lamp {
+            position: DVec3::new(3.0, -3.0, 6.0),
+            colour: DVec3::splat(60.0),
+            radius: 0.0,
+        }],
         ambient: DVec3::splat(0.2),
         ..Scene::default()
     };
-    mesh_object(&mut scene, Mesh::new(v.clone(), f2, None), DVec3::new(0.9, 0.1, 0.1), Surface::Diffuse);
+    mesh_object(
+        &mut scene,
+        Mesh::new(v.clone(), f2, None),
+        DVec3::new(0.9, 0.1, 0.1),
+        Surface::Diffuse,
+    );
     mesh_object(&mut scene, Mesh::new(v, f, None), DVec3::new(0.1, 0.9, 0.1), Surface::Diffuse);
     scene
 }
@@ -240,7 +320,8 @@ fn t5_coplanar_duplicate_faces_have_a_deterministic_winner_and_bit_identical_ima
     let one = render_image(&scene, 1, 96, 64);
     let two = render_image(&scene, 2, 96, 64);
     let again = render_image(&scene, 2, 96, 64);
-    let differing = one.iter().zip(&two).filter(|(a, b)| a.map(f32::to_bits) != b.map(f32::to_bits)).count();
+    let differing =
+        one.iter().zip(&two).filter(|(a, b)| a.map(f32::to_bits) != b.map(f32::to_bits)).count();
     println!("T5 coplanar: {not_lowest} of {rays} hits not won by the lowest (object, triangle); {differing} pixels differ between 1 and 2 threads (thresholds 0, 0)");
     assert_eq!(not_lowest, 0);
     assert_eq!(differing, 0);
@@ -248,11 +329,21 @@ fn t5_coplanar_duplicate_faces_have_a_deterministic_winner_and_bit_identical_ima
 }
 
 fn bunny_scene(offset: DVec3) -> Scene {
-    let mut s = rta::scene::load(Some(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/data/bunny.obj")))).unwrap();
+    let mut s = rta::scene::load(Some(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/bunny.obj"
+    ))))
+    .unwrap();
     let moved: Vec<Arc<Mesh>> = s
         .meshes
         .iter()
-        .map(|m| Arc::new(Mesh::new(m.positions().iter().map(|p| *p + offset).collect(), m.triangles().to_vec(), Some(m.normals().to_vec()))))
+        .map(|m| {
+            Arc::new(Mesh::new(
+                m.positions().iter().map(|p| *p + offset).collect(),
+                m.triangles().to_vec(),
+                Some(m.normals().to_vec()),
+            ))
+        })
         .collect();
     s.meshes = moved;
     s.camera.eye += offset;
@@ -267,7 +358,11 @@ fn t6_a_mesh_far_from_the_origin_renders_like_the_mesh_at_the_origin() {
     // Moved by 1e5 in x and y: the floor's checker parity is unchanged (an even shift).
     let near = render_image(&bunny_scene(DVec3::ZERO), 2, 160, 120);
     let far = render_image(&bunny_scene(DVec3::new(1e5, 1e5, 0.0)), 2, 160, 120);
-    let diff: Vec<f32> = near.iter().zip(&far).map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max)).collect();
+    let diff: Vec<f32> = near
+        .iter()
+        .zip(&far)
+        .map(|(a, b)| (0..3).map(|k| (a[k] - b[k]).abs()).fold(0.0, f32::max))
+        .collect();
     let off = diff.iter().filter(|&&d| d > 2.0 / 255.0).count();
     let mean = diff.iter().sum::<f32>() / diff.len() as f32;
     let nan = far.iter().filter(|p| !p.iter().all(|v| v.is_finite())).count();
@@ -283,7 +378,10 @@ fn t6_a_mesh_far_from_the_origin_renders_like_the_mesh_at_the_origin() {
 /// The mixed scene for B1/B2: triangle meshes with axis-aligned and zero-thickness
 /// boxes, spheres, ellipsoids, an infinite cylinder and the floor.
 pub fn mixed_scene() -> (Scene, Vec<DVec3>, Vec<(DVec3, DVec3)>) {
-    let mut scene = Scene { floor: Some(rta1::floor::Floor { colour1: DVec3::ONE, colour2: DVec3::ZERO }), ..Scene::default() };
+    let mut scene = Scene {
+        floor: Some(rta1::floor::Floor { colour1: DVec3::ONE, colour2: DVec3::ZERO }),
+        ..Scene::default()
+    };
     let (gv, gf) = grid(6, -3.0, -3.0, 0.5);
     let (iv, i_f) = icosphere(2);
     let iv: Vec<DVec3> = iv.iter().map(|p| *p * 1.5 + DVec3::new(1.0, 0.5, 2.0)).collect();
@@ -300,24 +398,43 @@ pub fn mixed_scene() -> (Scene, Vec<DVec3>, Vec<(DVec3, DVec3)>) {
         }
     }
     mesh_object(&mut scene, Mesh::new(gv, gf, None), DVec3::ONE, Surface::Diffuse);
-    mesh_object(&mut scene, Mesh::new(iv, i_f, None), DVec3::ONE, Surface::Transparent { ior: 1.5 });
+    mesh_object(
+        &mut scene,
+        Mesh::new(iv, i_f, None),
+        DVec3::ONE,
+        Surface::Transparent { ior: 1.5 },
+    );
     mesh_object(&mut scene, Mesh::new(wv, wf, None), DVec3::ONE, Surface::Diffuse);
     let mut rng = Rng::for_pixel(99, 0);
     for k in 0..60 {
-        let c = DVec3::new(8.0 * rng.next_f64() - 4.0, 8.0 * rng.next_f64() - 4.0, 4.0 * rng.next_f64());
+        let c = DVec3::new(
+            8.0 * rng.next_f64() - 4.0,
+            8.0 * rng.next_f64() - 4.0,
+            4.0 * rng.next_f64(),
+        );
         let shape = if k % 2 == 0 {
             Primitive::Sphere(Sphere { centre: c, radius: 0.1 + 0.5 * rng.next_f64() })
         } else {
             Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(0.2, 0.5, 0.3) })
         };
         let surface = if k % 5 == 0 { Surface::Transparent { ior: 1.3 } } else { Surface::Diffuse };
-        scene.objects.push(Object { shape, material: Material { colour: DVec3::splat(0.5), surface, ..Material::default() }, ..Object::default() });
+        scene.objects.push(Object {
+            shape,
+            material: Material { colour: DVec3::splat(0.5), surface, ..Material::default() },
+            ..Object::default()
+        });
     }
     // Two identical spheres: equal t, so the lower index must win.
     for _ in 0..2 {
-        scene.objects.push(Object { shape: Primitive::Sphere(Sphere { centre: DVec3::new(-2.0, -2.0, 1.0), radius: 0.7 }), ..Object::default() });
+        scene.objects.push(Object {
+            shape: Primitive::Sphere(Sphere { centre: DVec3::new(-2.0, -2.0, 1.0), radius: 0.7 }),
+            ..Object::default()
+        });
     }
-    scene.objects.push(Object { shape: Primitive::Cylinder(Cylinder { centre: DVec3::new(3.5, -3.5, 0.0), radius: 0.3 }), ..Object::default() });
+    scene.objects.push(Object {
+        shape: Primitive::Cylinder(Cylinder { centre: DVec3::new(3.5, -3.5, 0.0), radius: 0.3 }),
+        ..Object::default()
+    });
     (scene, vertices, edges)
 }
 
@@ -332,7 +449,9 @@ fn transmittance_brute_force(scene: &Scene, ray: &Ray, t_max: f64) -> DVec3 {
     let mut through = DVec3::ONE;
     for o in &scene.objects {
         let hit = match o.shape {
-            Primitive::Mesh(m) => scene.meshes[m as usize].closest_brute_force(ray, t_max).is_some_and(|h| h.0 < t_max),
+            Primitive::Mesh(m) => scene.meshes[m as usize]
+                .closest_brute_force(ray, t_max)
+                .is_some_and(|h| h.0 < t_max),
             _ => o.shape.shape().intersect(ray, t_max).is_some(),
         };
         if hit {
@@ -376,12 +495,17 @@ fn b1_the_bvh_agrees_with_the_brute_force_loop_on_random_and_axis_aligned_rays()
     let axes = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
     // hard-cases.md asks for ≥ 1e7 rays; `cargo test` runs 900 000 and `.ci/run` the
     // full count (`RTA_B1_RAYS=10000000`). Rays are made as they are tested.
-    let count: u32 = std::env::var("RTA_B1_RAYS").ok().and_then(|v| v.parse().ok()).unwrap_or(900_000);
+    let count: u32 =
+        std::env::var("RTA_B1_RAYS").ok().and_then(|v| v.parse().ok()).unwrap_or(900_000);
     let rays = (0..count).map(move |k| {
         let ray = match k % 3 {
             // Random rays through the scene's box.
             0 => {
-                let o = DVec3::new(12.0 * rng.next_f64() - 6.0, 12.0 * rng.next_f64() - 6.0, 6.0 * rng.next_f64() - 1.0);
+                let o = DVec3::new(
+                    12.0 * rng.next_f64() - 6.0,
+                    12.0 * rng.next_f64() - 6.0,
+                    6.0 * rng.next_f64() - 1.0,
+                );
                 Ray::new(o, random_dir(&mut rng))
             }
             // Axis-aligned rays with origins on slab planes (vertex coordinates).
@@ -389,7 +513,11 @@ fn b1_the_bvh_agrees_with_the_brute_force_loop_on_random_and_axis_aligned_rays()
                 let v = vertices[(rng.next_u32() as usize) % vertices.len()];
                 let w = vertices[(rng.next_u32() as usize) % vertices.len()];
                 let d = axes[(rng.next_u32() % 6) as usize];
-                let o = DVec3::new(if d.x != 0.0 { -d.x * 8.0 } else { v.x }, if d.y != 0.0 { -d.y * 8.0 } else { w.y }, if d.z != 0.0 { -d.z * 8.0 } else { v.z });
+                let o = DVec3::new(
+                    if d.x != 0.0 { -d.x * 8.0 } else { v.x },
+                    if d.y != 0.0 { -d.y * 8.0 } else { w.y },
+                    if d.z != 0.0 { -d.z * 8.0 } else { v.z },
+                );
                 Ray { origin: o, dir: d }
             }
             // Axis-aligned rays starting on a face of a flat box (on the grid plane).
@@ -425,7 +553,12 @@ fn packet(kind: u32, rng: &mut Rng, vertices: &[DVec3]) -> [Ray; 16] {
         }
         1 => {
             let o = pick(rng) + 3.0 * random_dir(rng);
-            std::array::from_fn(|k| Ray::new(o, if k % 5 == 0 { axes[(rng.next_u32() % 6) as usize] } else { pick(rng) - o }))
+            std::array::from_fn(|k| {
+                Ray::new(
+                    o,
+                    if k % 5 == 0 { axes[(rng.next_u32() % 6) as usize] } else { pick(rng) - o },
+                )
+            })
         }
         2 => std::array::from_fn(|_| Ray::new(4.0 * random_dir(rng), random_dir(rng))),
         _ => {

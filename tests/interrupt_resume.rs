@@ -10,10 +10,27 @@ use std::time::{Duration, Instant};
 /// The render: the default scene at 320 × 240 with 100 samples on one thread, a few
 /// seconds of work in 300 tiles, saved every 0.1 s.
 fn render_args(out: &Path, ckpt: &Path, resume: bool) -> Vec<String> {
-    let mut a: Vec<String> = ["render", "--width", "320", "--height", "240", "--spp", "100", "--threads", "1", "--checkpoint-every", "0.1"]
-        .map(str::to_owned)
-        .to_vec();
-    a.extend(["-o".to_owned(), out.display().to_string(), "--checkpoint".to_owned(), ckpt.display().to_string()]);
+    let mut a: Vec<String> = [
+        "render",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--spp",
+        "100",
+        "--threads",
+        "1",
+        "--checkpoint-every",
+        "0.1",
+    ]
+    .map(str::to_owned)
+    .to_vec();
+    a.extend([
+        "-o".to_owned(),
+        out.display().to_string(),
+        "--checkpoint".to_owned(),
+        ckpt.display().to_string(),
+    ]);
     if resume {
         a.push("--resume".to_owned());
     }
@@ -22,7 +39,12 @@ fn render_args(out: &Path, ckpt: &Path, resume: bool) -> Vec<String> {
 
 /// Waits until the checkpoint holds at least `tiles` more tiles than `before` bytes
 /// show, then sends `signal`; returns the child's exit code and stderr.
-fn interrupt_after_progress(mut child: Child, ckpt: &Path, before: u64, signal: &str) -> (Option<i32>, String) {
+fn interrupt_after_progress(
+    mut child: Child,
+    ckpt: &Path,
+    before: u64,
+    signal: &str,
+) -> (Option<i32>, String) {
     let tile_bytes = 16 + 16 * 16 * 12;
     let start = Instant::now();
     while std::fs::metadata(ckpt).map_or(0, |m| m.len()) < before + 3 * tile_bytes {
@@ -33,7 +55,9 @@ fn interrupt_after_progress(mut child: Child, ckpt: &Path, before: u64, signal: 
     }
     let _ = Command::new("kill").args([signal, &child.id().to_string()]).status();
     let out = child.wait_with_output();
-    let (code, err) = out.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
+    let (code, err) = out
+        .map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned()))
+        .unwrap_or_default();
     (code, err)
 }
 
@@ -54,7 +78,8 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
             .unwrap_or_else(|e| panic!("cannot start the child: {e}"))
     };
 
-    let (code, msg) = interrupt_after_progress(spawn(render_args(&part, &ckpt, false)), &ckpt, 0, "-INT");
+    let (code, msg) =
+        interrupt_after_progress(spawn(render_args(&part, &ckpt, false)), &ckpt, 0, "-INT");
     println!("SIGINT:  exit {code:?}: {}", msg.trim_end());
     assert_eq!(code, Some(130), "{msg}");
     let first = saved_tiles(&msg).unwrap_or(0);
@@ -62,20 +87,37 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
     assert!(!part.exists(), "no image is stored by an interrupted render");
 
     let size = std::fs::metadata(&ckpt).map_or(0, |m| m.len());
-    let (code, msg) = interrupt_after_progress(spawn(render_args(&part, &ckpt, true)), &ckpt, size, "-TERM");
+    let (code, msg) =
+        interrupt_after_progress(spawn(render_args(&part, &ckpt, true)), &ckpt, size, "-TERM");
     println!("SIGTERM: exit {code:?}: {}", msg.trim_end());
     assert_eq!(code, Some(130), "{msg}");
     let second = saved_tiles(&msg).unwrap_or(0);
-    assert!(second > first && second < 300, "the resumed run kept the first run's tiles and added more: {msg}");
+    assert!(
+        second > first && second < 300,
+        "the resumed run kept the first run's tiles and added more: {msg}"
+    );
 
     let o = spawn(render_args(&part, &ckpt, true)).wait_with_output();
     assert_eq!(o.as_ref().map(|o| o.status.code()).ok().flatten(), Some(0), "{o:?}");
     assert!(!ckpt.exists(), "the checkpoint is removed once the image is stored");
 
-    let o = rta_command(["render", "--width", "320", "--height", "240", "--spp", "100", "--threads", "2", "-o", &full.display().to_string()])
-        .output();
+    let o = rta_command([
+        "render",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--spp",
+        "100",
+        "--threads",
+        "2",
+        "-o",
+        &full.display().to_string(),
+    ])
+    .output();
     assert_eq!(o.as_ref().map(|o| o.status.code()).ok().flatten(), Some(0), "{o:?}");
-    let (a, b) = (std::fs::read(&full).unwrap_or_default(), std::fs::read(&part).unwrap_or_default());
+    let (a, b) =
+        (std::fs::read(&full).unwrap_or_default(), std::fs::read(&part).unwrap_or_default());
     println!("resumed {} bytes, uninterrupted {} bytes, identical: {}", b.len(), a.len(), a == b);
     assert!(!a.is_empty() && a == b, "resumed image differs from the uninterrupted one");
 }
@@ -86,9 +128,22 @@ fn a_checkpoint_from_another_render_is_refused() {
     let ckpt = dir.join("c.ckpt");
     let _ = std::fs::write(&ckpt, b"RTACKPT1\0\0\0\0\0\0\0\0\x08\0\0\0\x06\0\0\0");
     let out = dir.join("o.png").display().to_string();
-    let o = rta_command(["render", "--width", "8", "--height", "6", "-o", &out, "--checkpoint", &ckpt.display().to_string(), "--resume"])
-        .output();
-    let (code, msg) = o.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
+    let o = rta_command([
+        "render",
+        "--width",
+        "8",
+        "--height",
+        "6",
+        "-o",
+        &out,
+        "--checkpoint",
+        &ckpt.display().to_string(),
+        "--resume",
+    ])
+    .output();
+    let (code, msg) = o
+        .map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned()))
+        .unwrap_or_default();
     assert_eq!(code, Some(2), "{msg}");
     assert_eq!(msg, format!("rta: {}: the checkpoint was made for another scene, model or settings; remove it or drop --resume\n", ckpt.display()));
 }
@@ -98,15 +153,29 @@ fn an_interrupt_without_a_checkpoint_exits_130_and_stores_nothing() {
     let dir = scratch("no-ckpt");
     let out = dir.join("o.png");
     // About a minute of work on one thread; it is interrupted after 1.5 s.
-    let child = rta_command(["render", "--width", "320", "--height", "240", "--spp", "1000", "--threads", "1", "-o", &out.display().to_string()])
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
+    let child = rta_command([
+        "render",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--spp",
+        "1000",
+        "--threads",
+        "1",
+        "-o",
+        &out.display().to_string(),
+    ])
+    .stdout(std::process::Stdio::null())
+    .stderr(std::process::Stdio::piped())
+    .spawn()
+    .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
     std::thread::sleep(Duration::from_millis(1500));
     let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
     let o = child.wait_with_output();
-    let (code, msg) = o.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
+    let (code, msg) = o
+        .map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned()))
+        .unwrap_or_default();
     assert_eq!(code, Some(130), "{msg}");
     assert_eq!(msg, "rta: interrupted (--checkpoint FILE keeps finished tiles)\n");
     assert!(!out.exists());

@@ -63,10 +63,13 @@ impl Solid {
     fn residual(&self, p: DVec3) -> f64 {
         let one = Dd::from(1.0);
         let (q, radii) = match self {
-            Solid::Sphere(s) => return crate::hard_cases::dd::sphere_residual(p, s.centre, s.radius),
+            Solid::Sphere(s) => {
+                return crate::hard_cases::dd::sphere_residual(p, s.centre, s.radius)
+            }
             Solid::Ellipsoid(e) => (V3::from(p) - V3::from(e.centre), V3::from(e.radii)),
             Solid::Cylinder(c) => {
-                let q = V3::from(DVec3::new(p.x, p.y, 0.0)) - V3::from(DVec3::new(c.centre.x, c.centre.y, 0.0));
+                let q = V3::from(DVec3::new(p.x, p.y, 0.0))
+                    - V3::from(DVec3::new(c.centre.x, c.centre.y, 0.0));
                 return (q.length() - Dd::from(c.radius)).abs().to_f64();
             }
         };
@@ -79,15 +82,23 @@ impl Solid {
 
 fn solid() -> impl Strategy<Value = Solid> {
     prop_oneof![
-        (position(), magnitude()).prop_map(|(centre, radius)| Solid::Sphere(Sphere { centre, radius })),
-        (position(), magnitude(), magnitude(), magnitude())
-            .prop_map(|(centre, a, b, c)| Solid::Ellipsoid(Ellipsoid { centre, radii: DVec3::new(a, b, c) })),
-        (position(), magnitude()).prop_map(|(centre, radius)| Solid::Cylinder(Cylinder { centre, radius })),
+        (position(), magnitude())
+            .prop_map(|(centre, radius)| Solid::Sphere(Sphere { centre, radius })),
+        (position(), magnitude(), magnitude(), magnitude()).prop_map(|(centre, a, b, c)| {
+            Solid::Ellipsoid(Ellipsoid { centre, radii: DVec3::new(a, b, c) })
+        }),
+        (position(), magnitude())
+            .prop_map(|(centre, radius)| Solid::Cylinder(Cylinder { centre, radius })),
     ]
 }
 
 /// A ray from outside aimed at a point inside the solid, and the hit it makes.
-fn aimed_ray(s: &Solid, aim: DVec3, from: DVec3, dist: f64) -> Option<(Ray, rta1::quadric::SurfacePoint)> {
+fn aimed_ray(
+    s: &Solid,
+    aim: DVec3,
+    from: DVec3,
+    dist: f64,
+) -> Option<(Ray, rta1::quadric::SurfacePoint)> {
     let scale = match s {
         Solid::Ellipsoid(e) => e.radii,
         _ => DVec3::splat(s.size()),
@@ -167,7 +178,10 @@ fn the_generated_rays_nearly_always_hit() {
     let n = 2000;
     let hits = (0..n)
         .filter(|_| {
-            let (s, aim, from, dist) = strategy.new_tree(&mut runner).map(|t| t.current()).unwrap_or_else(|_| unreachable!());
+            let (s, aim, from, dist) = strategy
+                .new_tree(&mut runner)
+                .map(|t| t.current())
+                .unwrap_or_else(|_| unreachable!());
             aimed_ray(&s, aim * 0.99, from, dist).is_some()
         })
         .count();

@@ -36,7 +36,17 @@ fn render_cli(file: &Path, extra: &[&str]) -> (u32, u32, Vec<u8>) {
     static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let k = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let out = tmp(&format!("{}-{k}.png", file.file_name().unwrap().to_string_lossy()));
-    let mut args = vec!["rta", "render", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "80", "--height", "60"];
+    let mut args = vec![
+        "rta",
+        "render",
+        file.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "80",
+        "--height",
+        "60",
+    ];
     args.extend_from_slice(extra);
     assert_eq!(rta::main_with_args(args), ExitCode::SUCCESS, "rta render {}", file.display());
     let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&out).unwrap()));
@@ -54,7 +64,12 @@ fn model_in_view(file: &Path, min: usize) {
     empty.objects.clear();
     let (a, b) = (pixels(&s, 80, 60), pixels(&empty, 80, 60));
     let changed = a.iter().zip(&b).filter(|(x, y)| x != y).count();
-    println!("{}: {} triangles, model covers {changed} of {} pixels", file.display(), triangles(&s), a.len());
+    println!(
+        "{}: {} triangles, model covers {changed} of {} pixels",
+        file.display(),
+        triangles(&s),
+        a.len()
+    );
     assert!(changed >= min, "{}: the model covers only {changed} pixels", file.display());
 }
 
@@ -77,7 +92,9 @@ fn the_bunny_obj_with_its_mtl_renders_out_of_the_box() {
     assert_eq!(m.surface, Surface::Highlight);
     assert_eq!((m.params.shininess, m.params.ior), (Some(40.0), Some(1.45)));
     // Framed: on the floor, 4 units across.
-    let (lo, hi) = s.meshes.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), m| (lo.min(m.bounds().min), hi.max(m.bounds().max)));
+    let (lo, hi) = s.meshes.iter().fold((DVec3::INFINITY, DVec3::NEG_INFINITY), |(lo, hi), m| {
+        (lo.min(m.bounds().min), hi.max(m.bounds().max))
+    });
     assert!(lo.z.abs() < 1e-9 && ((hi - lo).max_element() - 4.0).abs() < 1e-9, "{lo} {hi}");
     let (w, h, _) = render_cli(&file, &[]);
     assert_eq!((w, h), (80, 60));
@@ -123,7 +140,13 @@ fn the_khronos_samples_load_with_their_structure() {
     assert!((cams.cameras[0].yfov - 0.7).abs() < 1e-6);
     // OrientationTest: 13 meshes' worth of arrows and boxes in a hierarchy.
     assert!(load("OrientationTest.gltf").parts.len() >= 13);
-    for n in ["BoxTextured.gltf", "BoxVertexColors.gltf", "SimpleSkin.gltf", "TextureCoordinateTest.gltf", "Cameras.gltf"] {
+    for n in [
+        "BoxTextured.gltf",
+        "BoxVertexColors.gltf",
+        "SimpleSkin.gltf",
+        "TextureCoordinateTest.gltf",
+        "Cameras.gltf",
+    ] {
         let i = load(n);
         println!("{n}: {} parts, {} triangles", i.parts.len(), count(&i));
         assert!(count(&i) > 0);
@@ -139,17 +162,28 @@ fn the_orientation_test_arrows_point_at_their_targets() {
     // centre (the origin); it must lie on the line from the arrow's base to the
     // target: the angle between (tip − base) and (target − base) is small.
     let i = rta::scene::gltf::load(&data("OrientationTest.gltf")).unwrap();
-    let part = |m: usize| i.parts.iter().find(|p| p.name == format!("meshes[{m}].primitives[0]")).unwrap();
-    let centroid = |p: &rta::scene::import::Part| p.positions.iter().sum::<DVec3>() / p.positions.len() as f64;
+    let part =
+        |m: usize| i.parts.iter().find(|p| p.name == format!("meshes[{m}].primitives[0]")).unwrap();
+    let centroid =
+        |p: &rta::scene::import::Part| p.positions.iter().sum::<DVec3>() / p.positions.len() as f64;
     let mut worst: f64 = 0.0;
     for (arrow, target) in [(6, 12), (8, 7), (3, 9), (2, 5), (1, 0), (11, 10)] {
         let (a, t) = (part(arrow), part(target));
         assert_eq!(a.material.colour, t.material.colour);
         let far = |p: &rta::scene::import::Part, sign: f64| {
-            p.positions.iter().copied().max_by(|x, y| (sign * x.length()).total_cmp(&(sign * y.length()))).unwrap()
+            p.positions
+                .iter()
+                .copied()
+                .max_by(|x, y| (sign * x.length()).total_cmp(&(sign * y.length())))
+                .unwrap()
         };
         let (tip, base) = (far(a, 1.0), far(a, -1.0));
-        let angle = (tip - base).normalize().dot((centroid(t) - base).normalize()).clamp(-1.0, 1.0).acos().to_degrees();
+        let angle = (tip - base)
+            .normalize()
+            .dot((centroid(t) - base).normalize())
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees();
         println!("OrientationTest arrow mesh {arrow} → target mesh {target}: {angle:.2}° off");
         worst = worst.max(angle);
     }
@@ -173,7 +207,11 @@ fn a_toml_scene_places_a_mesh_with_its_transform() {
     let raw = rta::scene::obj::load(&data("bunny.obj")).unwrap();
     let (lo, hi) = raw.bounds().unwrap();
     let b = s.meshes[0].bounds();
-    assert!((b.min - (2.0 * lo + DVec3::new(10.0, 0.0, 0.0))).abs().max_element() < 1e-6, "{:?}", b);
+    assert!(
+        (b.min - (2.0 * lo + DVec3::new(10.0, 0.0, 0.0))).abs().max_element() < 1e-6,
+        "{:?}",
+        b
+    );
     assert!((b.max - (2.0 * hi + DVec3::new(10.0, 0.0, 0.0))).abs().max_element() < 1e-6);
     // The file's own material is kept when the object names none.
     assert_eq!(s.objects[0].material.colour, DVec3::new(0.8, 0.55, 0.4));
@@ -184,10 +222,17 @@ fn loader_errors_point_at_the_input() {
     let obj = tmp("bad.obj");
     std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 nope\nf 1 2 3\n").unwrap();
     let e = rta::scene::load(Some(&obj)).unwrap_err();
-    assert_eq!(e.to_string(), format!("{}:3:7: expected a vertex coordinate (a number), found \"nope\"", obj.display()));
+    assert_eq!(
+        e.to_string(),
+        format!("{}:3:7: expected a vertex coordinate (a number), found \"nope\"", obj.display())
+    );
     assert_eq!(e.exit_code(), 2);
     let gltf = tmp("bad.gltf");
-    std::fs::write(&gltf, "{\n  \"asset\": {\"version\": \"2.0\"},\n  \"meshes\": [ {\"primitives\": [ ] ] \n}\n").unwrap();
+    std::fs::write(
+        &gltf,
+        "{\n  \"asset\": {\"version\": \"2.0\"},\n  \"meshes\": [ {\"primitives\": [ ] ] \n}\n",
+    )
+    .unwrap();
     let e = rta::scene::load(Some(&gltf)).unwrap_err().to_string();
     assert!(e.starts_with(&format!("{}:3:", gltf.display())), "{e}");
     let gltf = tmp("bad-index.gltf");
@@ -210,15 +255,27 @@ fn sphere_scene(mesh: bool, shading: Shading) -> Scene {
     let centre = DVec3::new(0.0, 0.0, 1.2);
     let mut s = Scene {
         camera: rta1::camera::Camera::thesis(DVec3::new(0.0, -5.0, 1.2), DVec3::Y, 1.5),
-        lamps: vec![rta1::scene::Lamp { position: DVec3::new(3.0, -4.0, 5.0), colour: DVec3::splat(40.0), radius: 0.0 }],
+        lamps: vec![rta1::scene::Lamp {
+            position: DVec3::new(3.0, -4.0, 5.0),
+            colour: DVec3::splat(40.0),
+            radius: 0.0,
+        }],
         ambient: DVec3::splat(0.2),
         shading,
         ..Scene::default()
     };
-    let material = rta1::material::Material { colour: DVec3::new(0.8, 0.4, 0.3), surface: Surface::Diffuse, ..Default::default() };
+    let material = rta1::material::Material {
+        colour: DVec3::new(0.8, 0.4, 0.3),
+        surface: Surface::Diffuse,
+        ..Default::default()
+    };
     let shape = if mesh {
         let normals: Vec<DVec3> = v.clone();
-        s.meshes.push(Arc::new(Mesh::new(v.iter().map(|p| *p + centre).collect(), f, Some(normals))));
+        s.meshes.push(Arc::new(Mesh::new(
+            v.iter().map(|p| *p + centre).collect(),
+            f,
+            Some(normals),
+        )));
         Primitive::Mesh(0)
     } else {
         Primitive::Sphere(rta1::quadric::Sphere { centre, radius: 1.0 })

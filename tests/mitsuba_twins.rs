@@ -16,17 +16,43 @@ fn the_bunny_twin_has_its_triangles_in_a_ply_beside_the_xml() {
     let dir = scratch("mitsuba-bunny");
     let xml = dir.join("bunny.xml");
     let obj = root().join("tests/data/bunny.obj");
-    let o = rta(&["export", "--to", "mitsuba", &obj.display().to_string(), "-o", &xml.display().to_string(), "--width", "64", "--height", "48"]);
+    let o = rta(&[
+        "export",
+        "--to",
+        "mitsuba",
+        &obj.display().to_string(),
+        "-o",
+        &xml.display().to_string(),
+        "--width",
+        "64",
+        "--height",
+        "48",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&xml).unwrap_or_default();
-    assert!(text.contains("<shape type=\"ply\"><string name=\"filename\" value=\"bunny_mesh0.ply\"/>"), "{text}");
+    assert!(
+        text.contains("<shape type=\"ply\"><string name=\"filename\" value=\"bunny_mesh0.ply\"/>"),
+        "{text}"
+    );
     let ply = std::fs::read(dir.join("bunny_mesh0.ply")).unwrap_or_default();
     let header = ply_header(&ply);
     // tests/data/bunny.obj: 1839 vertices, 3674 triangles, no normals in the file
     // (rta's smooth normals are written, as it shades the mesh with them).
-    for want in ["ply", "format binary_little_endian 1.0", "element vertex 1839", "property float nx", "element face 3674", "property list uchar int vertex_indices"] {
+    for want in [
+        "ply",
+        "format binary_little_endian 1.0",
+        "element vertex 1839",
+        "property float nx",
+        "element face 3674",
+        "property list uchar int vertex_indices",
+    ] {
         assert!(header.iter().any(|l| l == want), "missing {want:?} in {header:?}");
     }
-    let body = ply.len() - (header.iter().map(|l| l.len() + 1).sum::<usize>() + "end_header\n".len());
-    assert_eq!(body, 1839 * 24 + 3674 * 13, "six f32 per vertex, a count byte and three i32 per face");
+    let body =
+        ply.len() - (header.iter().map(|l| l.len() + 1).sum::<usize>() + "end_header\n".len());
+    assert_eq!(
+        body,
+        1839 * 24 + 3674 * 13,
+        "six f32 per vertex, a count byte and three i32 per face"
+    );
 }

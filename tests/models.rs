@@ -27,7 +27,11 @@ fn settings(width: u32, height: u32, max_depth: u32) -> Settings {
     Settings { width, height, max_depth, threads: Some(2), ..Settings::default() }
 }
 
-fn render_scene(scene: &Scene, model: &dyn IlluminationModel, s: &Settings) -> (ImageSink, RayCounts) {
+fn render_scene(
+    scene: &Scene,
+    model: &dyn IlluminationModel,
+    s: &Settings,
+) -> (ImageSink, RayCounts) {
     let mut image = ImageSink::new();
     match render(scene, model, s, &mut image) {
         Ok(report) => (image, report.counts),
@@ -58,7 +62,8 @@ fn at_least_ten_models_are_registered_and_rta_models_lists_each_with_section_and
     let text = rta::models_text();
     println!("{text}");
     for name in NAMES {
-        let (about, section) = describe(name).unwrap_or_else(|| panic!("{name} has no description"));
+        let (about, section) =
+            describe(name).unwrap_or_else(|| panic!("{name} has no description"));
         assert!(!about.is_empty() && section.starts_with('§'), "{name}");
         let line = text.lines().find(|l| l.split_whitespace().next() == Some(name));
         let line = line.unwrap_or_else(|| panic!("rta models does not list {name}"));
@@ -67,7 +72,16 @@ fn at_least_ten_models_are_registered_and_rta_models_lists_each_with_section_and
         assert!(!params.is_empty(), "{name} documents no parameters");
         assert!(text.contains(&format!("parameters: {params}")), "{name}");
     }
-    for name in ["thesis", "bouknight", "phong", "blinn", "torrance-sparrow", "cook-torrance", "whitted", "hall"] {
+    for name in [
+        "thesis",
+        "bouknight",
+        "phong",
+        "blinn",
+        "torrance-sparrow",
+        "cook-torrance",
+        "whitted",
+        "hall",
+    ] {
         assert!(NAMES.contains(&name), "{name}");
     }
 }
@@ -75,7 +89,10 @@ fn at_least_ten_models_are_registered_and_rta_models_lists_each_with_section_and
 #[test]
 fn an_unknown_model_name_lists_the_known_ones() {
     let e = create("gouraud").err().map(|e| e.to_string()).unwrap_or_default();
-    assert_eq!(e, format!("unknown illumination model \"gouraud\"; known models: {}", NAMES.join(", ")));
+    assert_eq!(
+        e,
+        format!("unknown illumination model \"gouraud\"; known models: {}", NAMES.join(", "))
+    );
 }
 
 #[test]
@@ -87,9 +104,13 @@ fn every_registered_model_renders_the_default_scene_differently() {
         .map(|name| {
             let (image, counts) = render_scene(&scene, model(name).as_ref(), &s);
             assert_eq!(counts.non_finite, 0, "{name}");
-            assert!(image.pixels.iter().all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0)), "{name}");
-            let mean: f32 = image.pixels.iter().flat_map(|p| p.map(|v| v.clamp(0.0, 1.0))).sum::<f32>()
-                / (3 * image.pixels.len()) as f32;
+            assert!(
+                image.pixels.iter().all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0)),
+                "{name}"
+            );
+            let mean: f32 =
+                image.pixels.iter().flat_map(|p| p.map(|v| v.clamp(0.0, 1.0))).sum::<f32>()
+                    / (3 * image.pixels.len()) as f32;
             println!("{name:<34} mean {mean:.3}  rays {}", counts.total());
             // Not black, not blown out: every model renders the scene sensibly.
             assert!(mean > 0.15 && mean < 1.0, "{name}: mean {mean}");
@@ -123,7 +144,11 @@ fn an_ideal_diffuse_surface_spawns_no_reflection_or_refraction_ray_under_any_mod
     for name in NAMES {
         let (_, counts) = render_scene(&scene, model(name).as_ref(), &s);
         println!("{name:<34} diffuse only: {counts:?}");
-        assert_eq!((counts.reflection, counts.refraction, counts.adaptive_saved), (0, 0, 0), "{name}");
+        assert_eq!(
+            (counts.reflection, counts.refraction, counts.adaptive_saved),
+            (0, 0, 0),
+            "{name}"
+        );
     }
     // The counters are live: make one ball a mirror and the ray-tracing models reflect.
     scene.objects[1].material.surface = Surface::Mirror;
@@ -175,7 +200,8 @@ fn hall_adaptive_depth_traces_fewer_rays_within_one_colour_step_of_a_deep_fixed_
         d * 256.0
     );
     // The dropped-weight budget is per sample, so the image is the same for any thread count.
-    let (one_thread, one_counts) = render_scene(&scene, &adaptive, &Settings { threads: Some(1), ..s.clone() });
+    let (one_thread, one_counts) =
+        render_scene(&scene, &adaptive, &Settings { threads: Some(1), ..s.clone() });
     assert!(one_thread == cut && one_counts == cut_counts);
     assert!(cut_counts.total() < deep_counts.total());
     assert!(cut_counts.adaptive_saved > 0);
@@ -209,7 +235,9 @@ fn a_per_object_model_replaces_the_global_one_for_that_object_only() {
     let red = 4;
     assert_eq!(scene.objects[red].material.surface, Surface::Diffuse);
     let mut tracer = Tracer::new(&scene, thesis.as_ref(), s.max_depth);
-    tracer.object_models = (0..scene.objects.len()).map(|i| if i == red { Some(model("bouknight")) } else { None }).collect();
+    tracer.object_models = (0..scene.objects.len())
+        .map(|i| if i == red { Some(model("bouknight")) } else { None })
+        .collect();
     let mut mixed = ImageSink::new();
     if let Err(e) = render_with(&tracer, &s, &mut mixed) {
         panic!("{e}");
@@ -222,7 +250,8 @@ fn a_per_object_model_replaces_the_global_one_for_that_object_only() {
 #[test]
 fn the_example_model_outside_rta1_renders_the_default_scene() {
     let (cel, report) = example_07::render_cel(96, 72).unwrap_or_else(|e| panic!("{e}"));
-    let (thesis, _) = render_scene(&default_scene(), model("thesis").as_ref(), &settings(96, 72, 5));
+    let (thesis, _) =
+        render_scene(&default_scene(), model("thesis").as_ref(), &settings(96, 72, 5));
     let outlines = cel.pixels.iter().filter(|p| **p == [0.0, 0.0, 0.0]).count();
     println!("cel: {} rays, {outlines} outline pixels", report.counts.total());
     assert!(outlines > 0);
@@ -236,21 +265,53 @@ fn the_command_line_selects_models_and_atmospheres_and_reports_rays_saved() {
     use crate::support::{rta, scratch, stderr, stdout};
     let dir = scratch("models-cli");
     let out = dir.join("hall.png").display().to_string();
-    let o = rta(&["render", "scenes/mirrors.rta", "--model", "hall", "--max-depth", "40", "--width", "64", "--height", "48", "--stats", "-o", &out]);
+    let o = rta(&[
+        "render",
+        "scenes/mirrors.rta",
+        "--model",
+        "hall",
+        "--max-depth",
+        "40",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "--stats",
+        "-o",
+        &out,
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let saved = stderr(&o).lines().find(|l| l.starts_with("adaptive  rays saved by adaptive depth ")).map(str::to_owned);
+    let saved = stderr(&o)
+        .lines()
+        .find(|l| l.starts_with("adaptive  rays saved by adaptive depth "))
+        .map(str::to_owned);
     println!("{}", saved.as_deref().unwrap_or("no adaptive line"));
     assert!(saved.is_some(), "{}", stderr(&o));
 
     let fog = dir.join("fog.png").display().to_string();
-    let o = rta(&["render", "--model", "phong", "--atmosphere", "fog:5,30", "--width", "32", "--height", "24", "-o", &fog]);
+    let o = rta(&[
+        "render",
+        "--model",
+        "phong",
+        "--atmosphere",
+        "fog:5,30",
+        "--width",
+        "32",
+        "--height",
+        "24",
+        "-o",
+        &fog,
+    ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 
     let o = rta(&["render", "--atmosphere", "mist", "-o", &fog]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         stderr(&o),
-        format!("rta: bad atmosphere \"mist\": unknown attenuation; expected one of: {}\n", rta1::illum::atmosphere::FORMS)
+        format!(
+            "rta: bad atmosphere \"mist\": unknown attenuation; expected one of: {}\n",
+            rta1::illum::atmosphere::FORMS
+        )
     );
 
     let o = rta(&["models"]);
@@ -260,7 +321,7 @@ fn the_command_line_selects_models_and_atmospheres_and_reports_rays_saved() {
 
 #[test]
 fn surface_model_gives_the_objects_of_one_surface_type_their_own_model() {
-    use crate::support::{rta, read_png, scratch, stderr};
+    use crate::support::{read_png, rta, scratch, stderr};
     let dir = scratch("surface-model");
     let (a, b) = (dir.join("a.png").display().to_string(), dir.join("b.png").display().to_string());
     let size = ["--width", "64", "--height", "48"];

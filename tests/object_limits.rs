@@ -31,10 +31,22 @@ intensity = [20, 20, 20]
 
 #[test]
 fn toml_counts_objects_and_lights_against_max_objects() {
-    let err = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(2)).err().map(|e| e.to_string()).unwrap_or_default();
-    assert_eq!(err, "s.toml:16:1: 3 objects and lights, over the limit of 2 (raise it with --max-objects)");
-    let err = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(1)).err().map(|e| e.to_string()).unwrap_or_default();
-    assert_eq!(err, "s.toml:11:1: 3 objects and lights, over the limit of 1 (raise it with --max-objects)");
+    let err = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(2))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert_eq!(
+        err,
+        "s.toml:16:1: 3 objects and lights, over the limit of 2 (raise it with --max-objects)"
+    );
+    let err = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(1))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert_eq!(
+        err,
+        "s.toml:11:1: 3 objects and lights, over the limit of 1 (raise it with --max-objects)"
+    );
     let scene = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(3)).unwrap_or_default();
     assert_eq!((scene.objects.len(), scene.lamps.len()), (2, 1));
 }
@@ -43,13 +55,17 @@ fn toml_counts_objects_and_lights_against_max_objects() {
 fn toml_limit_through_the_command_line_exits_with_2() {
     let dir = scratch("object_limits");
     let scene = write(&dir, "three.toml", TOML_SCENE);
-    let o = rta_command(["check", scene.as_str(), "--max-objects", "2"]).output().unwrap_or_else(|e| panic!("cannot start rta: {e}"));
+    let o = rta_command(["check", scene.as_str(), "--max-objects", "2"])
+        .output()
+        .unwrap_or_else(|e| panic!("cannot start rta: {e}"));
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         String::from_utf8_lossy(&o.stderr),
         format!("rta: {scene}:16:1: 3 objects and lights, over the limit of 2 (raise it with --max-objects)\n")
     );
-    let o = rta_command(["check", scene.as_str(), "--max-objects", "3"]).output().unwrap_or_else(|e| panic!("cannot start rta: {e}"));
+    let o = rta_command(["check", scene.as_str(), "--max-objects", "3"])
+        .output()
+        .unwrap_or_else(|e| panic!("cannot start rta: {e}"));
     assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
@@ -57,7 +73,10 @@ fn toml_limit_through_the_command_line_exits_with_2() {
 fn obj_counts_triangles_against_max_objects() {
     // A quad and a pentagon: triangulated as fans, 2 + 3 triangles.
     let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 1.5 0\nf 1 2 3 4\nf 1 2 3 5 4\n";
-    let err = load_bytes("m.obj", obj.as_bytes(), &limit(4)).err().map(|e| e.to_string()).unwrap_or_default();
+    let err = load_bytes("m.obj", obj.as_bytes(), &limit(4))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert_eq!(err, "m.obj: the mesh has 5 triangles, over the limit of 4 objects (raise it with --max-objects)");
     assert!(load_bytes("m.obj", obj.as_bytes(), &limit(5)).is_ok());
 }
@@ -69,7 +88,11 @@ fn shared_nodes_gltf(levels: usize, prims: usize) -> String {
     let mut nodes = Vec::new();
     for k in 0..levels {
         let (a, b) = (2 * k + 2, 2 * k + 3);
-        let children = if k + 1 < levels { format!("\"children\": [{a}, {b}]") } else { "\"mesh\": 0".to_owned() };
+        let children = if k + 1 < levels {
+            format!("\"children\": [{a}, {b}]")
+        } else {
+            "\"mesh\": 0".to_owned()
+        };
         nodes.push(format!("{{ {children} }}"));
         nodes.push(format!("{{ {children} }}"));
     }
@@ -88,7 +111,10 @@ fn shared_nodes_gltf(levels: usize, prims: usize) -> String {
 #[test]
 fn gltf_counts_triangles_over_every_node_instance() {
     let gltf = shared_nodes_gltf(12, 1); // 2^12 = 4096 instances of one triangle
-    let err = load_bytes("m.gltf", gltf.as_bytes(), &limit(1000)).err().map(|e| e.to_string()).unwrap_or_default();
+    let err = load_bytes("m.gltf", gltf.as_bytes(), &limit(1000))
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
     assert_eq!(
         err,
         "m.gltf: meshes[0].primitives[0]: the scene would have 1001 triangles and lamps or more, over the limit of 1000 objects (raise it with --max-objects)"
@@ -98,6 +124,12 @@ fn gltf_counts_triangles_over_every_node_instance() {
     // The default limit stops 2^19 instances of 1000 triangles (a 40 KB file, 5e8
     // triangles) after 1000 instances, long before the memory is full.
     let bomb = shared_nodes_gltf(19, 1000);
-    let err = rta::scene::gltf::parse("bomb.gltf", bomb.as_bytes(), None).err().map(|e| e.to_string()).unwrap_or_default();
-    assert!(err.contains("over the limit of 1000000 objects (raise it with --max-objects)"), "{err}");
+    let err = rta::scene::gltf::parse("bomb.gltf", bomb.as_bytes(), None)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(
+        err.contains("over the limit of 1000000 objects (raise it with --max-objects)"),
+        "{err}"
+    );
 }

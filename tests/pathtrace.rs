@@ -22,7 +22,14 @@ use std::f64::consts::PI;
 
 /// Renders `scene` on two threads (rows split between them) and returns the pixels row
 /// by row.
-fn render(scene: &Scene, model: &dyn IlluminationModel, (nx, ny): (u32, u32), spp: u32, seed: u64, sampling: Sampling) -> Vec<Rgb> {
+fn render(
+    scene: &Scene,
+    model: &dyn IlluminationModel,
+    (nx, ny): (u32, u32),
+    spp: u32,
+    seed: u64,
+    sampling: Sampling,
+) -> Vec<Rgb> {
     let mut tracer = Tracer::new(scene, model, 5);
     tracer.sampling = sampling;
     let tracer = &tracer;
@@ -33,7 +40,9 @@ fn render(scene: &Scene, model: &dyn IlluminationModel, (nx, ny): (u32, u32), sp
                     let mut out = Vec::new();
                     let mut counts = RayCounts::default();
                     for j in (t..ny).step_by(2) {
-                        let row = (0..nx).map(|i| tracer.pixel(i, j, nx, ny, spp, seed, &mut counts)).collect();
+                        let row = (0..nx)
+                            .map(|i| tracer.pixel(i, j, nx, ny, spp, seed, &mut counts))
+                            .collect();
                         out.push((j, row));
                     }
                     out
@@ -47,7 +56,11 @@ fn render(scene: &Scene, model: &dyn IlluminationModel, (nx, ny): (u32, u32), sp
 }
 
 fn sphere(centre: DVec3, radius: f64, colour: Rgb, surface: Surface) -> Object {
-    Object { shape: Primitive::Sphere(Sphere { centre, radius }), material: Material { colour, surface, ..Material::default() }, ..Object::default() }
+    Object {
+        shape: Primitive::Sphere(Sphere { centre, radius }),
+        material: Material { colour, surface, ..Material::default() },
+        ..Object::default()
+    }
 }
 
 /// A black half-plane `x < 0` (a thin ellipsoid of radius 1e4) perpendicular to `axis`
@@ -66,16 +79,21 @@ fn uniform_sky(l: f64) -> Sky {
 }
 
 /// The ray through the continuous pixel position `(px, py)` hits object `n` first.
-fn hits(scene: &Scene, (nx, ny): (u32, u32), px: f64, py: f64) -> Option<(f64, rta1::scene::HitId)> {
+fn hits(
+    scene: &Scene,
+    (nx, ny): (u32, u32),
+    px: f64,
+    py: f64,
+) -> Option<(f64, rta1::scene::HitId)> {
     scene.closest(&scene.camera.ray(px, py, nx, ny), f64::INFINITY, false)
 }
 
 /// True when the whole of pixel `(i, j)` (its corners and centre) sees object 0.
 fn fully_on_object(scene: &Scene, size: (u32, u32), i: u32, j: u32) -> bool {
     let (x, y) = (f64::from(i), f64::from(j));
-    [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (0.5, 0.5)]
-        .iter()
-        .all(|(dx, dy)| matches!(hits(scene, size, x + dx, y + dy), Some((_, rta1::scene::HitId::Object(0)))))
+    [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (0.5, 0.5)].iter().all(|(dx, dy)| {
+        matches!(hits(scene, size, x + dx, y + dy), Some((_, rta1::scene::HitId::Object(0))))
+    })
 }
 
 /// The mean of `f` over the pixel `(i, j)`, by an `m × m` midpoint rule.
@@ -83,7 +101,10 @@ fn pixel_mean(i: u32, j: u32, m: u32, f: impl Fn(f64, f64) -> f64) -> f64 {
     let mut s = 0.0;
     for a in 0..m {
         for b in 0..m {
-            s += f(f64::from(i) + (f64::from(a) + 0.5) / f64::from(m), f64::from(j) + (f64::from(b) + 0.5) / f64::from(m));
+            s += f(
+                f64::from(i) + (f64::from(a) + 0.5) / f64::from(m),
+                f64::from(j) + (f64::from(b) + 0.5) / f64::from(m),
+            );
         }
     }
     s / f64::from(m * m)
@@ -92,7 +113,9 @@ fn pixel_mean(i: u32, j: u32, m: u32, f: impl Fn(f64, f64) -> f64) -> f64 {
 /// The largest error of the red channel along row 1 of an image of `size` against the
 /// pixel means (256 × 256 midpoint rule) of the closed form `f`.
 fn worst_in_row_1(img: &[Rgb], size: (u32, u32), f: impl Fn(f64, f64) -> f64) -> f64 {
-    (0..size.0).map(|i| (img[(size.0 + i) as usize].x - pixel_mean(i, 1, 256, &f)).abs()).fold(0.0, f64::max)
+    (0..size.0)
+        .map(|i| (img[(size.0 + i) as usize].x - pixel_mean(i, 1, 256, &f)).abs())
+        .fold(0.0, f64::max)
 }
 
 fn furnace_scene(surface: Surface, colour: Rgb) -> Scene {
@@ -214,7 +237,9 @@ fn a_sphere_lit_by_a_small_area_light_matches_the_closed_form() {
                 worst = worst.max((got - want).abs() / want);
             }
         }
-        eprintln!("sphere under a lamp of radius {radius}: {n} pixels, worst relative error {worst:.2e}");
+        eprintln!(
+            "sphere under a lamp of radius {radius}: {n} pixels, worst relative error {worst:.2e}"
+        );
         assert!(n > 100, "{n} pixels compared");
         assert!(worst <= tol, "radius {radius}: worst relative error {worst}");
     }
@@ -247,12 +272,18 @@ fn mse_falls_as_one_over_spp() {
         let mut ys = Vec::new();
         for &spp in &spps {
             // Two seeds per count steady the estimate.
-            let m = (0..2).map(|s| mse(&render(&scene, &pt, size, spp, 7 + s, sampling), &reference)).sum::<f64>() / 2.0;
+            let m = (0..2)
+                .map(|s| mse(&render(&scene, &pt, size, spp, 7 + s, sampling), &reference))
+                .sum::<f64>()
+                / 2.0;
             xs.push(f64::from(spp).ln());
             ys.push(m.ln());
         }
         let k = slope(&xs, &ys);
-        eprintln!("{sampling:?}: MSE {:?} at spp {spps:?}; log-log slope {k:.3}", ys.iter().map(|y| y.exp()).collect::<Vec<_>>());
+        eprintln!(
+            "{sampling:?}: MSE {:?} at spp {spps:?}; log-log slope {k:.3}",
+            ys.iter().map(|y| y.exp()).collect::<Vec<_>>()
+        );
         match sampling {
             Sampling::Independent => assert!((k + 1.0).abs() <= 0.1, "slope {k}"),
             Sampling::Sobol => assert!(k <= -0.9, "slope {k}"),
@@ -285,7 +316,9 @@ fn penumbra_of_a_spherical_lamp_matches_the_mirror_closed_form() {
     };
     let (mut worst, mut penumbra, mut dark) = (0.0f64, 0, 0);
     // Rows whose every ray goes down to the floor (none meets the half-plane above).
-    for j in (0..size.1).filter(|&j| scene.camera.ray(0.0, f64::from(j), size.0, size.1).dir.z < -0.05) {
+    for j in
+        (0..size.1).filter(|&j| scene.camera.ray(0.0, f64::from(j), size.0, size.1).dir.z < -0.05)
+    {
         for i in 0..size.0 / 2 {
             let m = size.0 - 1 - i;
             let got = img[(j * size.0 + i) as usize].x + img[(j * size.0 + m) as usize].x;
@@ -344,7 +377,10 @@ fn glossy_reflection_matches_a_quadrature_of_the_microfacet_lobe() {
         let ray = scene.camera.ray(f64::from(i) + 0.5, f64::from(j) + 0.5, size.0, size.1);
         let want = quadrature(-ray.dir);
         let got = img[(j * size.0 + i) as usize].x;
-        eprintln!("gloss pixel ({i}, {j}): view cos {:.3}: render {got:.5}, quadrature {want:.5}", -ray.dir.z);
+        eprintln!(
+            "gloss pixel ({i}, {j}): view cos {:.3}: render {got:.5}, quadrature {want:.5}",
+            -ray.dir.z
+        );
         worst = worst.max((got - want).abs() / want);
     }
     assert!(worst <= 0.01, "worst relative error {worst}");
@@ -398,7 +434,8 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
         eprintln!("translucency (side {face}): sampled {mc:.5}, quadrature {q:.5}");
         assert!((mc - q).abs() <= 0.01 * q, "side {face}: sampled {mc}, quadrature {q}");
     }
-    let smooth = Bsdf { lobe: Lobe::Dielectric { tint: Rgb::ONE, ior: 1.5, alpha: 0.002 }, n: DVec3::Z };
+    let smooth =
+        Bsdf { lobe: Lobe::Dielectric { tint: Rgb::ONE, ior: 1.5, alpha: 0.002 }, n: DVec3::Z };
     let (refl, trans, _, dir) = estimate(&smooth, 200_000, &mut rng);
     let f = fresnel(th_o.cos(), 1.5);
     let snell = rta1::optics::refract(-wo, DVec3::Z, 1.0 / 1.5).unwrap();
@@ -420,7 +457,13 @@ fn glass_samples_report_the_radiance_scaling_of_their_crossing() {
     let mut rng = rta1::distributed::PathSampler::new(Sampling::Independent, 4, 4);
     for alpha in [0.0, 0.3] {
         for face in [1.0, -1.0] {
-            let bsdf = pt.bsdf_for(Surface::Transparent { ior: 1.5 }, tint, alpha, DVec3::Z, DVec3::Z * face);
+            let bsdf = pt.bsdf_for(
+                Surface::Transparent { ior: 1.5 },
+                tint,
+                alpha,
+                DVec3::Z,
+                DVec3::Z * face,
+            );
             let crossing = if face > 0.0 { 1.0 / 2.25 } else { 2.25 };
             let (mut reflected, mut transmitted) = (0, 0);
             for _ in 0..20_000 {
@@ -431,13 +474,20 @@ fn glass_samples_report_the_radiance_scaling_of_their_crossing() {
                     assert_eq!(s.radiance_scale, 1.0, "α {alpha}, side {face}: a reflection");
                 } else {
                     transmitted += 1;
-                    assert!((s.radiance_scale - crossing).abs() <= 1e-12 * crossing, "α {alpha}, side {face}: {}", s.radiance_scale);
+                    assert!(
+                        (s.radiance_scale - crossing).abs() <= 1e-12 * crossing,
+                        "α {alpha}, side {face}: {}",
+                        s.radiance_scale
+                    );
                     if alpha == 0.0 {
                         assert_eq!(s.weight, tint * s.radiance_scale);
                     }
                 }
             }
-            assert!(reflected > 0 && transmitted > 0, "α {alpha}, side {face}: {reflected} reflected, {transmitted} transmitted");
+            assert!(
+                reflected > 0 && transmitted > 0,
+                "α {alpha}, side {face}: {reflected} reflected, {transmitted} transmitted"
+            );
         }
     }
 }
@@ -461,7 +511,12 @@ fn depth_of_field_matches_the_thin_lens_closed_form() {
         let mut camera = Camera::thesis(DVec3::ZERO, DVec3::Y, 1.0);
         camera.aperture = 0.2;
         camera.focus_distance = focus;
-        let scene = Scene { camera, objects: vec![half_plane(1, d)], sky: uniform_sky(1.0), ..Scene::default() };
+        let scene = Scene {
+            camera,
+            objects: vec![half_plane(1, d)],
+            sky: uniform_sky(1.0),
+            ..Scene::default()
+        };
         let img = render(&scene, model.as_ref(), size, 16384, 6, Sampling::Sobol);
         let k = 0.2 * (1.0 - d / focus);
         let open = |px: f64, _py: f64| {
@@ -471,7 +526,11 @@ fn depth_of_field_matches_the_thin_lens_closed_form() {
                 return if m > 0.0 { 1.0 } else { 0.0 };
             }
             // ℓx k + m > 0
-            if k > 0.0 { 1.0 - disc_below(-m / k) } else { disc_below(-m / k) }
+            if k > 0.0 {
+                1.0 - disc_below(-m / k)
+            } else {
+                disc_below(-m / k)
+            }
         };
         let worst = worst_in_row_1(&img, size, open);
         eprintln!("depth of field, edge at {d}, focus {focus}: worst pixel error {worst:.2e}");
@@ -495,7 +554,9 @@ fn motion_blur_matches_the_closed_form_of_a_moving_edge() {
     edge.velocity = DVec3::new(v, 0.0, 0.0);
     let scene = Scene { camera, objects: vec![edge], sky: uniform_sky(1.0), ..Scene::default() };
     let img = render(&scene, model.as_ref(), size, 16384, 8, Sampling::Sobol);
-    let open = |px: f64, _py: f64| ((px - f64::from(size.0) / 2.0) / f64::from(size.1) * d / v).clamp(0.0, 1.0);
+    let open = |px: f64, _py: f64| {
+        ((px - f64::from(size.0) / 2.0) / f64::from(size.1) * d / v).clamp(0.0, 1.0)
+    };
     let worst = worst_in_row_1(&img, size, open);
     eprintln!("motion blur: worst pixel error {worst:.2e}");
     // As for depth of field: about 4e-3 standard deviation in an edge pixel; 0.01 is 2.5σ.
@@ -511,8 +572,14 @@ fn pathtrace_images_do_not_depend_on_the_thread_count() {
     let mut tracer = Tracer::new(&scene, &pt, 5);
     tracer.sampling = Sampling::Sobol;
     let mut counts = RayCounts::default();
-    let b: Vec<Rgb> = (0..12).flat_map(|j| (0..20).map(move |i| (i, j))).map(|(i, j)| tracer.pixel(i, j, 20, 12, 8, 3, &mut counts)).collect();
-    assert!(a.iter().zip(&b).all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
+    let b: Vec<Rgb> = (0..12)
+        .flat_map(|j| (0..20).map(move |i| (i, j)))
+        .map(|(i, j)| tracer.pixel(i, j, 20, 12, 8, 3, &mut counts))
+        .collect();
+    assert!(a
+        .iter()
+        .zip(&b)
+        .all(|(x, y)| x.to_array().map(f64::to_bits) == y.to_array().map(f64::to_bits)));
 }
 
 /// A model that any author could write: Lambert's term with the lamps sampled as
@@ -554,7 +621,9 @@ fn area_lamps_give_any_model_a_penumbra() {
         rho * intensity * (to.z / d2.sqrt()) * (1.0 + cos_max) / 2.0 / d2
     };
     let (mut worst, mut penumbra) = (0.0f64, 0);
-    for j in (0..size.1).filter(|&j| scene.camera.ray(0.0, f64::from(j), size.0, size.1).dir.z < -0.05) {
+    for j in
+        (0..size.1).filter(|&j| scene.camera.ray(0.0, f64::from(j), size.0, size.1).dir.z < -0.05)
+    {
         for i in 0..size.0 / 2 {
             let m = size.0 - 1 - i;
             let got = img[(j * size.0 + i) as usize].x + img[(j * size.0 + m) as usize].x;

@@ -13,9 +13,13 @@ use std::process::Command;
 /// `png`; panics with POV-Ray's messages if it fails or reports a problem.
 fn povray(pov: &Path, png: &Path, w: u32, h: u32, aa: bool) {
     let mut cmd = Command::new("povray");
-    cmd.arg(format!("+I{}", pov.display()))
-        .arg(format!("+O{}", png.display()))
-        .args([format!("+W{w}"), format!("+H{h}"), "-D".into(), "-V".into(), "+WT1".into()]);
+    cmd.arg(format!("+I{}", pov.display())).arg(format!("+O{}", png.display())).args([
+        format!("+W{w}"),
+        format!("+H{h}"),
+        "-D".into(),
+        "-V".into(),
+        "+WT1".into(),
+    ]);
     if aa {
         cmd.args(["+AM1", "+A0.0", "+R2", "-J"]);
     }
@@ -53,21 +57,36 @@ fn scene_files() -> Vec<std::path::PathBuf> {
 fn every_scene_has_a_twin_that_povray_renders_without_errors() {
     let dir = scratch("povray-twins");
     let scenes = scene_files();
-    let names: Vec<_> = scenes.iter().filter_map(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).collect();
+    let names: Vec<_> = scenes
+        .iter()
+        .filter_map(|p| p.file_name())
+        .map(|n| n.to_string_lossy().into_owned())
+        .collect();
     for want in ["default.rta", "sparc.rta", "pcrt.rta", "spheres1000.rta", "mesh.toml"] {
         assert!(names.iter().any(|n| n == want), "scenes/ holds {want}: {names:?}");
     }
     for scene in &scenes {
         let stem = scene.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         let pov = dir.join(format!("{stem}.pov"));
-        let o = rta(&["export", "--to", "povray", &scene.display().to_string(), "-o", &pov.display().to_string(), "--spp", "4"]);
+        let o = rta(&[
+            "export",
+            "--to",
+            "povray",
+            &scene.display().to_string(),
+            "-o",
+            &pov.display().to_string(),
+            "--spp",
+            "4",
+        ]);
         assert!(o.status.success(), "{}: {}", scene.display(), stderr(&o));
         povray(&pov, &dir.join(format!("{stem}.png")), 32, 24, true);
     }
     // The mesh scene's twin holds the whole bunny, smooth: 1 839 vertices with their
     // normals and 3 674 triangles.
     let text = std::fs::read_to_string(dir.join("mesh.pov")).unwrap_or_default();
-    for want in ["mesh2 { vertex_vectors { 1839\n", "} normal_vectors { 1839\n", "} face_indices { 3674\n"] {
+    for want in
+        ["mesh2 { vertex_vectors { 1839\n", "} normal_vectors { 1839\n", "} face_indices { 3674\n"]
+    {
         assert!(text.contains(want), "mesh.pov lacks {want:?}");
     }
 }
@@ -78,14 +97,25 @@ fn every_scene_has_a_twin_that_povray_renders_without_errors() {
 fn silhouettes(dir: &Path, scene: &str) -> (Vec<bool>, Vec<bool>) {
     let (w, h) = (80, 60);
     let rta_png = dir.join("rta.png");
-    let o = rta(&["render", scene, "-o", &rta_png.display().to_string(), "--width", "80", "--height", "60"]);
+    let o = rta(&[
+        "render",
+        scene,
+        "-o",
+        &rta_png.display().to_string(),
+        "--width",
+        "80",
+        "--height",
+        "60",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let pov = dir.join("twin.pov");
     let o = rta(&["export", "--to", "povray", scene, "-o", &pov.display().to_string()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let pov_png = dir.join("pov.png");
     povray(&pov, &pov_png, w, h, false);
-    let mask = |p: &Path| -> Vec<bool> { read_png(p).2.iter().map(|c| c.iter().any(|&v| v > 8)).collect() };
+    let mask = |p: &Path| -> Vec<bool> {
+        read_png(p).2.iter().map(|c| c.iter().any(|&v| v > 8)).collect()
+    };
     (mask(&rta_png), mask(&pov_png))
 }
 
@@ -109,7 +139,10 @@ fn the_twin_sees_a_sphere_where_rta_sees_it() {
     // The sphere covers a few hundred pixels; only pixels on its outline may differ
     // (the two renderers' lighting differs near the terminator, not the silhouette).
     assert!(covered > 300, "rta shows the sphere: {covered} pixels");
-    assert!(differ * 10 < covered, "{differ} of {covered} sphere pixels differ between rta and its POV-Ray twin");
+    assert!(
+        differ * 10 < covered,
+        "{differ} of {covered} sphere pixels differ between rta and its POV-Ray twin"
+    );
     // And the sphere is up and to the right of the centre in both.
     for m in [&a, &b] {
         let (mut sx, mut sy, mut n) = (0usize, 0usize, 0usize);
@@ -118,7 +151,12 @@ fn the_twin_sees_a_sphere_where_rta_sees_it() {
             sy += k / w as usize;
             n += 1;
         }
-        assert!(n > 0 && sx / n > w as usize / 2 && sy / n < h as usize / 2, "sphere centroid ({}, {})", sx / n.max(1), sy / n.max(1));
+        assert!(
+            n > 0 && sx / n > w as usize / 2 && sy / n < h as usize / 2,
+            "sphere centroid ({}, {})",
+            sx / n.max(1),
+            sy / n.max(1)
+        );
     }
 }
 
@@ -141,8 +179,14 @@ fn the_twin_sees_the_mesh_where_rta_sees_it() {
     // The bunny covers some 850 of the 4 800 pixels; only pixels along its outline
     // (and the ears' thin edges) may differ (1 did when this was written).
     assert!(covered > 600, "rta shows the bunny: {covered} pixels");
-    assert!(differ * 20 < covered, "{differ} of {covered} bunny pixels differ between rta and its POV-Ray twin");
+    assert!(
+        differ * 20 < covered,
+        "{differ} of {covered} bunny pixels differ between rta and its POV-Ray twin"
+    );
     // Mirrored left to right, the silhouettes would differ in far more pixels (~400).
     let mirrored: Vec<bool> = (0..a.len()).map(|k| b[k - k % 80 + 79 - k % 80]).collect();
-    assert!(coverage(&a, &mirrored).1 > 4 * differ.max(1), "the bunny is not left-right symmetric enough to tell");
+    assert!(
+        coverage(&a, &mirrored).1 > 4 * differ.max(1),
+        "the bunny is not left-right symmetric enough to tell"
+    );
 }

@@ -21,7 +21,21 @@ fn one_and_two_threads_give_the_same_bytes_in_png_and_exr() {
         let mut outputs = Vec::new();
         for threads in ["1", "2"] {
             let out = dir.join(format!("t{threads}.{ext}"));
-            let o = rta(&["render", "-o", &out.display().to_string(), "--width", "96", "--height", "64", "--spp", "4", "--seed", "7", "--threads", threads]);
+            let o = rta(&[
+                "render",
+                "-o",
+                &out.display().to_string(),
+                "--width",
+                "96",
+                "--height",
+                "64",
+                "--spp",
+                "4",
+                "--seed",
+                "7",
+                "--threads",
+                threads,
+            ]);
             assert!(o.status.success(), "{}", stderr(&o));
             outputs.push(std::fs::read(&out).unwrap_or_default());
         }
@@ -36,7 +50,19 @@ fn the_seed_moves_the_jittered_samples() {
     let mut outputs = Vec::new();
     for seed in ["1", "2"] {
         let out = dir.join(format!("s{seed}.exr"));
-        let o = rta(&["render", "-o", &out.display().to_string(), "--width", "48", "--height", "32", "--spp", "4", "--seed", seed]);
+        let o = rta(&[
+            "render",
+            "-o",
+            &out.display().to_string(),
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--spp",
+            "4",
+            "--seed",
+            seed,
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         outputs.push(std::fs::read(&out).unwrap_or_default());
     }
@@ -50,11 +76,21 @@ fn a_camera_looking_straight_up_or_down_gives_a_finite_image() {
         let scene = format!("{eye}\n{dir_v}\n1\n0\n0\n1  0.5 0.5 4  1 0 0  1  0\n1  3 3 9  50 50 50  0\n1 1 1  0 0 0  0.2 0.2 0.2  0.9 0.9 0.9  0.1 0.2 0.8\n");
         let path = write(&dir, &format!("{name}.rta"), &scene);
         let out = dir.join(format!("{name}.exr"));
-        let o = rta(&["render", &path, "-o", &out.display().to_string(), "--width", "40", "--height", "30"]);
+        let o = rta(&[
+            "render",
+            &path,
+            "-o",
+            &out.display().to_string(),
+            "--width",
+            "40",
+            "--height",
+            "30",
+        ]);
         assert!(o.status.success(), "{}", stderr(&o));
         let (_, _, px) = read_exr(&out);
         assert!(px.iter().flatten().all(|v| v.is_finite()), "{name}: non-finite pixel");
-        let distinct: std::collections::HashSet<_> = px.iter().map(|p| p.map(f32::to_bits)).collect();
+        let distinct: std::collections::HashSet<_> =
+            px.iter().map(|p| p.map(f32::to_bits)).collect();
         assert!(distinct.len() > 2, "{name}: the image shows something");
     }
 }
@@ -80,12 +116,16 @@ fn stats_of_a_diffuse_only_scene_show_no_reflection_or_refraction_rays() {
 #[test]
 fn a_bad_scene_exits_2_with_its_position_and_keeps_the_old_image() {
     let dir = scratch("bad");
-    let path = write(&dir, "bad.rta", "0 -8 2\n0 1 0\n1\n0 0\n1\n  0 0 1   0.5 0.5 0.5   abc   0\n");
+    let path =
+        write(&dir, "bad.rta", "0 -8 2\n0 1 0\n1\n0 0\n1\n  0 0 1   0.5 0.5 0.5   abc   0\n");
     let out = dir.join("keep.png");
     std::fs::write(&out, b"previous image").unwrap_or_default();
     let o = rta(&["render", &path, "-o", &out.display().to_string()]);
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(stderr(&o), format!("rta: {path}:6:25: expected sphere radius (a number), found \"abc\"\n"));
+    assert_eq!(
+        stderr(&o),
+        format!("rta: {path}:6:25: expected sphere radius (a number), found \"abc\"\n")
+    );
     assert_eq!(std::fs::read(&out).unwrap_or_default(), b"previous image");
 }
 
@@ -93,15 +133,28 @@ fn a_bad_scene_exits_2_with_its_position_and_keeps_the_old_image() {
 fn an_unknown_output_format_or_model_is_an_input_error() {
     let o = rta(&["render", "-o", "x.jpg"]);
     assert_eq!(o.status.code(), Some(2));
-    assert_eq!(stderr(&o), "rta: x.jpg: unknown image format; known extensions: .png, .exr, .ppm\n");
+    assert_eq!(
+        stderr(&o),
+        "rta: x.jpg: unknown image format; known extensions: .png, .exr, .ppm\n"
+    );
     let o = rta(&["render", "-o", "x.png", "--model", "nonesuch"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).starts_with("rta: unknown illumination model \"nonesuch\"; known models: thesis"), "{}", stderr(&o));
+    assert!(
+        stderr(&o)
+            .starts_with("rta: unknown illumination model \"nonesuch\"; known models: thesis"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
 fn a_bad_flag_exits_2() {
-    for args in [&["render", "--width", "0"][..], &["render", "--spp", "x"], &["render", "--max-depth", "100000"], &["frobnicate"]] {
+    for args in [
+        &["render", "--width", "0"][..],
+        &["render", "--spp", "x"],
+        &["render", "--max-depth", "100000"],
+        &["frobnicate"],
+    ] {
         let o = rta(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
     }
@@ -123,9 +176,15 @@ fn check_prints_a_summary_with_what_the_scene_needs() {
     let s = stdout(&o);
     assert!(s.starts_with("scenes/default.rta: ok\ncamera    eye (0, -12, 4.5)"), "{s}");
     assert!(s.contains("objects   1 cylinders, 1 ellipsoids, 4 spheres\n"), "{s}");
-    assert!(s.contains("surfaces  1 diffuse, 1 mirror, 2 highlight, 1 mixed, 1 transparent\n"), "{s}");
+    assert!(
+        s.contains("surfaces  1 diffuse, 1 mirror, 2 highlight, 1 mixed, 1 transparent\n"),
+        "{s}"
+    );
     assert!(s.contains("lamps     2\n"), "{s}");
-    assert!(s.contains("needs     reflection yes, refraction yes, highlights yes, visible lamps no\n"), "{s}");
+    assert!(
+        s.contains("needs     reflection yes, refraction yes, highlights yes, visible lamps no\n"),
+        "{s}"
+    );
     let o = rta(&["check", "scenes/sparc.rta"]);
     assert!(stdout(&o).contains("objects   0 cylinders, 0 ellipsoids, 2 spheres\n"));
 }

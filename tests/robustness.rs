@@ -21,8 +21,18 @@ fn translated_and_scaled_scenes_render_the_same_image() {
     for (scale, shift) in [(1.0, 1e5), (1e-3, 0.0), (1e4, 0.0), (1e4, 1e5), (1e-3, 1e5)] {
         let scene = scaled_scene(scale, DVec3::new(shift, shift, 0.0));
         let img = render_image(&scene, w, h, 1, 5);
-        let max = base.pixels.iter().flatten().zip(img.pixels.iter().flatten()).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
-        let off = base8.iter().zip(img.to_rgb8(rta2::image::Encoding::Srgb)).filter(|(a, b)| a.abs_diff(*b) > 1).count();
+        let max = base
+            .pixels
+            .iter()
+            .flatten()
+            .zip(img.pixels.iter().flatten())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
+        let off = base8
+            .iter()
+            .zip(img.to_rgb8(rta2::image::Encoding::Srgb))
+            .filter(|(a, b)| a.abs_diff(*b) > 1)
+            .count();
         let (acne, rays) = acne_count(&scene, w, h);
         println!("| scale {scale:e}, shift {shift:e} | {max:.2e} | {off} | {acne} / {rays} |");
         assert_eq!(non_finite(&img), 0);
@@ -51,7 +61,9 @@ fn a_sphere_resting_on_the_floor_casts_its_contact_shadow() {
         for j in 0..h {
             for i in 0..w {
                 let ray = scene.camera.ray(f64::from(i) + 0.5, f64::from(j) + 0.5, w, h);
-                let Some((t, HitId::Floor)) = scene.closest(&ray, f64::INFINITY, false) else { continue };
+                let Some((t, HitId::Floor)) = scene.closest(&ray, f64::INFINITY, false) else {
+                    continue;
+                };
                 let p = ray.at(t);
                 if (p - contact).length() > 0.5 * scale {
                     continue;
@@ -86,9 +98,23 @@ fn a_hall_of_mirrors_stops_at_depth_256_in_the_cli() {
     let text = "0.1 0 10.2\n0.3 1 0.1\n1\n0\n0\n1\n 0 0 10  0.99 0.99 0.99  5  1\n1\n 0 0 13  5 5 5  0\n1 1 1\n0 0 0\n0.2 0.2 0.2\n1 1 1\n0 0 1\n";
     let _ = std::fs::write(&scene, text);
     let out = dir.join("hall.png");
-    let o = rta_command(["render", &scene.display().to_string(), "-o", &out.display().to_string(), "--width", "24", "--height", "16", "--max-depth", "256", "--stats"])
-        .output();
-    let (code, err) = o.map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())).unwrap_or_default();
+    let o = rta_command([
+        "render",
+        &scene.display().to_string(),
+        "-o",
+        &out.display().to_string(),
+        "--width",
+        "24",
+        "--height",
+        "16",
+        "--max-depth",
+        "256",
+        "--stats",
+    ])
+    .output();
+    let (code, err) = o
+        .map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned()))
+        .unwrap_or_default();
     println!("{err}");
     assert_eq!(code, Some(0), "{err}");
     // 384 camera rays, each bounced 256 times, then cut.

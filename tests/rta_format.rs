@@ -14,7 +14,10 @@ fn base() -> Vec<Vec<(&'static str, String, &'static str)>> {
     let pos = "(a number greater than 0)";
     let nonneg = "(a number of at least 0)";
     let unit = "(a number from 0 to 1)";
-    let v = |name: &str, vals: [&'static str; 3], range: &'static str| -> Vec<(&'static str, String, &'static str)> {
+    let v = |name: &str,
+             vals: [&'static str; 3],
+             range: &'static str|
+     -> Vec<(&'static str, String, &'static str)> {
         ["x", "y", "z"].iter().zip(vals).map(|(a, t)| (t, format!("{name} {a}"), range)).collect()
     };
     let count = |t: &'static str, what: &str| vec![(t, format!("number of {what}"), "")];
@@ -34,13 +37,21 @@ fn base() -> Vec<Vec<(&'static str, String, &'static str)>> {
             v("ellipsoid position", ["2", "2", "1"], any),
             v("ellipsoid colour", ["0.2", "0.8", "0.2"], unit),
             v("ellipsoid radii", ["1", "0.5", "0.8"], pos),
-            vec![("3", "ellipsoid surface type".into(), ""), ("0.25", "ellipsoid ks".into(), unit), ("0.75", "ellipsoid kd".into(), unit)],
+            vec![
+                ("3", "ellipsoid surface type".into(), ""),
+                ("0.25", "ellipsoid ks".into(), unit),
+                ("0.75", "ellipsoid kd".into(), unit),
+            ],
         ]),
         count("2", "spheres"),
         cat(vec![
             v("sphere position", ["0", "0", "1"], any),
             v("sphere colour", ["0.9", "0.9", "1"], unit),
-            vec![("1", "sphere radius".into(), pos), ("4", "sphere surface type".into(), ""), ("1.5", "sphere refractive index".into(), pos)],
+            vec![
+                ("1", "sphere radius".into(), pos),
+                ("4", "sphere surface type".into(), ""),
+                ("1.5", "sphere refractive index".into(), pos),
+            ],
         ]),
         cat(vec![
             v("sphere position", ["2", "-1", "0.5"], any),
@@ -185,7 +196,10 @@ fn an_absurd_count_is_rejected_before_anything_is_allocated() {
     // Ten million spheres are allowed by the format, but the file ends at once: the
     // parser must fail at the first missing sphere, not reserve room for all of them.
     let text = "0 0 1  0 1 0  1  0 0 10000000";
-    assert_eq!(message(text), "scenes/bad.rta:1:30: expected sphere position x (a number), found end of file");
+    assert_eq!(
+        message(text),
+        "scenes/bad.rta:1:30: expected sphere position x (a number), found end of file"
+    );
 }
 
 #[test]
@@ -205,14 +219,22 @@ fn ks_and_kd_must_sum_to_one() {
 #[test]
 fn a_zero_view_direction_is_rejected_at_its_first_number() {
     let text = "0 -8 2\n  0 0 0\n1";
-    assert_eq!(message(text), "scenes/bad.rta:2:3: expected view direction (a non-zero vector), found \"0 0 0\"");
+    assert_eq!(
+        message(text),
+        "scenes/bad.rta:2:3: expected view direction (a non-zero vector), found \"0 0 0\""
+    );
 }
 
 #[test]
 fn non_finite_numbers_are_not_numbers() {
     for bad in ["nan", "inf", "-inf", "NaN", "1e400"] {
         let (text, line, col) = scene_with(0, Some(bad));
-        assert_eq!(message(&text), format!("scenes/bad.rta:{line}:{col}: expected eye position x (a number), found \"{bad}\""));
+        assert_eq!(
+            message(&text),
+            format!(
+                "scenes/bad.rta:{line}:{col}: expected eye position x (a number), found \"{bad}\""
+            )
+        );
     }
 }
 
@@ -221,7 +243,10 @@ fn anything_after_the_zenith_colour_is_an_error() {
     let (mut text, _, _) = scene_with(usize::MAX, None);
     let line = text.matches('\n').count() + 1;
     text.push_str("  7");
-    assert_eq!(message(&text), format!("scenes/bad.rta:{line}:3: expected end of file, found \"7\""));
+    assert_eq!(
+        message(&text),
+        format!("scenes/bad.rta:{line}:3: expected end of file, found \"7\"")
+    );
 }
 
 #[test]

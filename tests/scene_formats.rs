@@ -51,11 +51,21 @@ fn the_twins_are_what_rta_convert_writes_today() {
     for name in ["default", "sparc", "pcrt", "mirrors"] {
         let out = dir.join(format!("{name}.toml"));
         let rta = root().join("scenes").join(format!("{name}.rta"));
-        let code = rta::main_with_args(["rta", "convert", rta.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        let code = rta::main_with_args([
+            "rta",
+            "convert",
+            rta.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
         assert_eq!(code, std::process::ExitCode::SUCCESS);
         let written = std::fs::read_to_string(&out).unwrap();
-        let committed = std::fs::read_to_string(root().join("scenes").join(format!("{name}.toml"))).unwrap();
-        assert_eq!(written, committed, "scenes/{name}.toml is stale: run rta convert scenes/{name}.rta -o scenes/{name}.toml");
+        let committed =
+            std::fs::read_to_string(root().join("scenes").join(format!("{name}.toml"))).unwrap();
+        assert_eq!(
+            written, committed,
+            "scenes/{name}.toml is stale: run rta convert scenes/{name}.rta -o scenes/{name}.toml"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -87,8 +97,14 @@ fn an_unknown_key_is_reported_at_its_position_with_the_allowed_keys() {
 
 #[test]
 fn a_wrong_type_is_reported_at_the_value() {
-    assert_eq!(error("[camera]\neye = [0, -5, 1]\ndirection = [0, 1, 0]\nfocal = \"far\"\n"), "s.toml:4:9: expected a number, found string \"far\"");
-    assert_eq!(error(&format!("ambient = [0.1, 0.1]\n{CAMERA}")), "s.toml:1:11: expected three numbers of at least 0 [r, g, b], found an array of 2");
+    assert_eq!(
+        error("[camera]\neye = [0, -5, 1]\ndirection = [0, 1, 0]\nfocal = \"far\"\n"),
+        "s.toml:4:9: expected a number, found string \"far\""
+    );
+    assert_eq!(
+        error(&format!("ambient = [0.1, 0.1]\n{CAMERA}")),
+        "s.toml:1:11: expected three numbers of at least 0 [r, g, b], found an array of 2"
+    );
     assert_eq!(
         error(&format!("{CAMERA}[[object]]\nkind = \"cylinder\"\ncentre = [0, 0, 1]\nradius = 1\ncaps = \"yes\"\n")),
         "s.toml:9:8: expected true or false, found string \"yes\""
@@ -98,15 +114,32 @@ fn a_wrong_type_is_reported_at_the_value() {
 #[test]
 fn a_missing_field_is_reported_at_its_table() {
     assert_eq!(error("ambient = [0.1, 0.1, 0.1]\n"), "s.toml:1:1: missing key \"camera\"");
-    assert_eq!(error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\n")), "s.toml:6:1: a sphere needs the key \"radius\"");
-    assert_eq!(error("[camera]\neye = [0, -5, 1]\nfocal = 1.0\n"), "s.toml:1:1: the camera needs the key \"direction\" (thesis form: eye, direction, focal)");
+    assert_eq!(
+        error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\n")),
+        "s.toml:6:1: a sphere needs the key \"radius\""
+    );
+    assert_eq!(
+        error("[camera]\neye = [0, -5, 1]\nfocal = 1.0\n"),
+        "s.toml:1:1: the camera needs the key \"direction\" (thesis form: eye, direction, focal)"
+    );
 }
 
 #[test]
 fn out_of_range_values_and_unknown_names_are_reported_at_the_value() {
-    assert_eq!(error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = -2\n")), "s.toml:9:10: expected a number greater than 0, found -2");
-    assert_eq!(error(&format!("{CAMERA}\n[material.red]\ncolour = [1.5, 0, 0]\n")), "s.toml:7:10: expected three numbers from 0 to 1 [r, g, b], found 1.5 in it");
-    assert_eq!(error(&format!("[render]\nwidth = 0\n{CAMERA}")), "s.toml:2:9: expected a width from 1 to 32768, found 0");
+    assert_eq!(
+        error(&format!(
+            "{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = -2\n"
+        )),
+        "s.toml:9:10: expected a number greater than 0, found -2"
+    );
+    assert_eq!(
+        error(&format!("{CAMERA}\n[material.red]\ncolour = [1.5, 0, 0]\n")),
+        "s.toml:7:10: expected three numbers from 0 to 1 [r, g, b], found 1.5 in it"
+    );
+    assert_eq!(
+        error(&format!("[render]\nwidth = 0\n{CAMERA}")),
+        "s.toml:2:9: expected a width from 1 to 32768, found 0"
+    );
     assert_eq!(
         error(&format!("{CAMERA}[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nmaterial = \"gold\"\n")),
         "s.toml:9:12: unknown material \"gold\"; materials defined: none"
@@ -215,9 +248,14 @@ fn a_complete_scene_loads_every_feature_and_its_settings() {
     let l: Loaded = toml_file::parse("full.toml", FULL, None).unwrap();
     let s = &l.scene;
     assert_eq!(s.objects.len(), 3);
-    assert!(matches!(s.objects[1].shape, rta1::scene::Primitive::CappedCylinder(c) if c.caps && c.z1 == 2.0));
+    assert!(
+        matches!(s.objects[1].shape, rta1::scene::Primitive::CappedCylinder(c) if c.caps && c.z1 == 2.0)
+    );
     assert!(matches!(s.objects[2].shape, rta1::scene::Primitive::Plane(_)));
-    assert_eq!(s.objects[2].material.params.distribution, Some(rta1::material::Distribution::TrowbridgeReitz));
+    assert_eq!(
+        s.objects[2].material.params.distribution,
+        Some(rta1::material::Distribution::TrowbridgeReitz)
+    );
     assert_eq!(s.objects[0].material.params.absorption, Some(glam::DVec3::new(0.1, 0.05, 0.0)));
     assert_eq!(l.object_models, vec![Some("thesis".to_owned()), None, None]);
     assert_eq!(l.settings.width, Some(33));
@@ -229,7 +267,9 @@ fn a_complete_scene_loads_every_feature_and_its_settings() {
     assert!((s.camera.vertical_fov_degrees() - 40.0).abs() < 1e-12);
     // The directional light arrives from straight above with the given irradiance.
     let sun = s.lamps[1];
-    assert!(sun.position.z > 1e5 && (sun.colour.x / sun.position.length_squared() - 0.2).abs() < 1e-12);
+    assert!(
+        sun.position.z > 1e5 && (sun.colour.x / sun.position.length_squared() - 0.2).abs() < 1e-12
+    );
 }
 
 #[test]
@@ -263,7 +303,12 @@ fn the_complete_example_in_scenes_readme_loads() {
         std::fs::copy(root().join("tests/data").join(f), dir.join(f)).unwrap();
     }
     let l = toml_file::parse("README.md example", example, Some(&dir)).unwrap();
-    println!("README example: {} objects, {} lamps, {} meshes", l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len());
+    println!(
+        "README example: {} objects, {} lamps, {} meshes",
+        l.scene.objects.len(),
+        l.scene.lamps.len(),
+        l.scene.meshes.len()
+    );
     assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (5, 3, 1));
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -273,11 +318,20 @@ fn an_image_sky_is_looked_up_by_direction() {
     // An 8 × 4 lat-long EXR: the upper half (towards the zenith) red, the lower half blue.
     let dir = std::env::temp_dir().join(format!("rta-envmap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let img = image::Rgb32FImage::from_fn(8, 4, |_, y| if y < 2 { image::Rgb([2.0, 0.0, 0.0]) } else { image::Rgb([0.0, 0.0, 0.5]) });
+    let img = image::Rgb32FImage::from_fn(8, 4, |_, y| {
+        if y < 2 {
+            image::Rgb([2.0, 0.0, 0.0])
+        } else {
+            image::Rgb([0.0, 0.0, 0.5])
+        }
+    });
     image::DynamicImage::ImageRgb32F(img).save(dir.join("sky.exr")).unwrap();
     let text = "[camera]\neye = [0, 0, 1]\ndirection = [0, 0.01, 1]\nfocal = 1.0\n[sky]\nkind = \"image\"\nfile = \"sky.exr\"\n";
     let up = toml_file::parse("env.toml", text, Some(&dir)).unwrap().scene;
-    let down = toml_file::parse("env.toml", &text.replace("[0, 0.01, 1]", "[0, 0.01, -1]"), Some(&dir)).unwrap().scene;
+    let down =
+        toml_file::parse("env.toml", &text.replace("[0, 0.01, 1]", "[0, 0.01, -1]"), Some(&dir))
+            .unwrap()
+            .scene;
     let (a, b) = (pixels(&up), pixels(&down));
     let centre = 36 * 96 + 48;
     println!("image sky: looking up {:?}, looking down {:?}", a[centre], b[centre]);
@@ -300,7 +354,17 @@ fn an_objects_model_key_shades_that_object_with_that_model() {
     let render = |text: &str, extra: &[&str], name: &str| {
         let (s, out) = (dir.join(format!("{name}.toml")), dir.join(format!("{name}.exr")));
         std::fs::write(&s, text).unwrap();
-        let mut args = vec!["rta", "render", s.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "40", "--height", "30"];
+        let mut args = vec![
+            "rta",
+            "render",
+            s.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "40",
+            "--height",
+            "30",
+        ];
         args.extend_from_slice(extra);
         assert_eq!(rta::main_with_args(args), std::process::ExitCode::SUCCESS);
         image::open(&out).unwrap().to_rgb32f().into_raw()

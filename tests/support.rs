@@ -35,7 +35,8 @@ pub fn stdout(o: &Output) -> String {
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rta-tests-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
+    std::fs::create_dir_all(&dir)
+        .unwrap_or_else(|e| panic!("cannot create {}: {e}", dir.display()));
     dir
 }
 
@@ -48,14 +49,18 @@ pub fn write(dir: &Path, name: &str, text: &str) -> String {
 
 /// Reads an EXR back as linear RGB pixels, with its size.
 pub fn read_exr(path: &Path) -> (u32, u32, Vec<[f32; 3]>) {
-    let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).into_rgb32f();
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+        .into_rgb32f();
     let (w, h) = img.dimensions();
     (w, h, img.pixels().map(|p| p.0).collect())
 }
 
 /// Reads a PNG back as 8-bit RGB pixels, with its size.
 pub fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
-    let img = image::open(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display())).into_rgb8();
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+        .into_rgb8();
     let (w, h) = img.dimensions();
     (w, h, img.pixels().map(|p| p.0).collect())
 }

@@ -53,7 +53,11 @@ fn once(path: &Path, settings: &Settings) -> Option<Run> {
 fn stat(xs: &mut [f64]) -> String {
     xs.sort_by(f64::total_cmp);
     let m = xs.get(xs.len() / 2).copied().unwrap_or(f64::NAN);
-    format!("{m:.3} [{:.3}–{:.3}]", xs.first().copied().unwrap_or(m), xs.last().copied().unwrap_or(m))
+    format!(
+        "{m:.3} [{:.3}–{:.3}]",
+        xs.first().copied().unwrap_or(m),
+        xs.last().copied().unwrap_or(m)
+    )
 }
 
 fn bench(label: &str, path: &Path, s: &Settings, reps: usize) -> Option<f64> {
@@ -84,10 +88,15 @@ fn bench(label: &str, path: &Path, s: &Settings, reps: usize) -> Option<f64> {
 }
 
 fn main() {
-    let reps = std::env::var("RTA_BENCH_REPS").ok().and_then(|v| v.parse().ok()).unwrap_or(3usize).max(1);
-    let scale = std::env::var("RTA_BENCH_SCALE").ok().and_then(|v| v.parse().ok()).unwrap_or(0.5f64);
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default();
-    println!("rta feature costs: {reps} repetitions, resolution × {scale}; median [min–max] seconds\n");
+    let reps =
+        std::env::var("RTA_BENCH_REPS").ok().and_then(|v| v.parse().ok()).unwrap_or(3usize).max(1);
+    let scale =
+        std::env::var("RTA_BENCH_SCALE").ok().and_then(|v| v.parse().ok()).unwrap_or(0.5f64);
+    let root =
+        Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(Path::to_path_buf).unwrap_or_default();
+    println!(
+        "rta feature costs: {reps} repetitions, resolution × {scale}; median [min–max] seconds\n"
+    );
     println!("| scene, variant | threads | parse | build | render | write (PNG) | camera | shadow | reflection | refraction | Mrays/s |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     for &(name, file, w, h, spp) in SCENES {
@@ -97,20 +106,41 @@ fn main() {
             continue;
         }
         let size = |v: u32| ((f64::from(v) * scale).round() as u32).max(1);
-        let base = Settings { width: size(w), height: size(h), spp, max_depth: 5, seed: 0, ..Settings::default() };
+        let base = Settings {
+            width: size(w),
+            height: size(h),
+            spp,
+            max_depth: 5,
+            seed: 0,
+            ..Settings::default()
+        };
         let label = format!("{name} {}×{} spp {spp}", base.width, base.height);
         let mut one = None;
         for threads in [1, 2] {
-            let t = bench(&label, &path, &Settings { threads: Some(threads), ..base.clone() }, reps);
+            let t =
+                bench(&label, &path, &Settings { threads: Some(threads), ..base.clone() }, reps);
             if threads == 1 {
                 one = t;
             } else if let (Some(a), Some(b)) = (one, t) {
-                println!("| {name}: render speed-up of 2 threads over 1: {:.2}× | | | | | | | | | | |", a / b);
+                println!(
+                    "| {name}: render speed-up of 2 threads over 1: {:.2}× | | | | | | | | | | |",
+                    a / b
+                );
             }
         }
-        bench(&format!("{name} without secondary rays (depth 0)"), &path, &Settings { threads: Some(1), max_depth: 0, ..base.clone() }, reps);
+        bench(
+            &format!("{name} without secondary rays (depth 0)"),
+            &path,
+            &Settings { threads: Some(1), max_depth: 0, ..base.clone() },
+            reps,
+        );
         if spp > 1 {
-            bench(&format!("{name} at 1 sample per pixel"), &path, &Settings { threads: Some(1), spp: 1, ..base.clone() }, reps);
+            bench(
+                &format!("{name} at 1 sample per pixel"),
+                &path,
+                &Settings { threads: Some(1), spp: 1, ..base.clone() },
+                reps,
+            );
         }
     }
 }

@@ -22,9 +22,9 @@ use glam::DVec3;
 use rta::export::mitsuba;
 use rta::render::{render, Settings};
 use rta1::camera::Camera;
+use rta1::capped::CappedCylinder;
 use rta1::floor::Floor;
 use rta1::material::{Material, Params, Surface};
-use rta1::capped::CappedCylinder;
 use rta1::plane::Plane;
 use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
@@ -32,7 +32,18 @@ use rta2::image::{Encoding, ImageSink};
 use std::path::Path;
 
 fn object(shape: Primitive, colour: DVec3, surface: Surface, roughness: f64) -> Object {
-    Object { shape, material: Material { colour, surface, params: Params { roughness: (roughness > 0.0).then_some(roughness), ..Params::default() } }, ..Object::default() }
+    Object {
+        shape,
+        material: Material {
+            colour,
+            surface,
+            params: Params {
+                roughness: (roughness > 0.0).then_some(roughness),
+                ..Params::default()
+            },
+        },
+        ..Object::default()
+    }
 }
 
 fn sphere(c: [f64; 3], r: f64) -> Primitive {
@@ -49,9 +60,17 @@ fn bunny(scene: &mut Scene, at: DVec3) -> Option<()> {
     let (lo, hi) = imported.bounds()?;
     let s = 2.2 / (hi - lo).max_element();
     let centre = 0.5 * (lo + hi);
-    imported.transform(&(glam::DMat4::from_translation(at) * glam::DMat4::from_scale(DVec3::splat(s)) * glam::DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z))));
+    imported.transform(
+        &(glam::DMat4::from_translation(at)
+            * glam::DMat4::from_scale(DVec3::splat(s))
+            * glam::DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z))),
+    );
     for p in &mut imported.parts {
-        p.material = Material { colour: DVec3::new(0.8, 0.55, 0.4), surface: Surface::Diffuse, params: Params::default() };
+        p.material = Material {
+            colour: DVec3::new(0.8, 0.55, 0.4),
+            surface: Surface::Diffuse,
+            params: Params::default(),
+        };
     }
     (imported.add_to(scene) > 0).then_some(())
 }
@@ -60,7 +79,11 @@ fn base(objects: Vec<Object>) -> Scene {
     Scene {
         camera: Camera::thesis(DVec3::new(0.0, -5.0, 3.5), DVec3::new(0.0, 1.0, -0.6), 1.2),
         objects,
-        lamps: vec![Lamp { position: DVec3::new(4.0, -3.0, 8.0), colour: DVec3::new(60.0, 58.0, 54.0), radius: 0.8 }],
+        lamps: vec![Lamp {
+            position: DVec3::new(4.0, -3.0, 8.0),
+            colour: DVec3::new(60.0, 58.0, 54.0),
+            radius: 0.8,
+        }],
         floor: Some(Floor { colour1: DVec3::splat(0.8), colour2: DVec3::new(0.3, 0.3, 0.35) }),
         sky: Sky { horizon: DVec3::new(0.5, 0.6, 0.8), zenith: DVec3::new(0.5, 0.6, 0.8) },
         ..Scene::default()
@@ -69,7 +92,12 @@ fn base(objects: Vec<Object>) -> Scene {
 
 /// The cross-check scenes by name.
 fn scenes() -> Vec<(&'static str, Scene)> {
-    let mut mesh = base(vec![object(sphere([1.7, 1.4, 0.6], 0.6), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.2)]);
+    let mut mesh = base(vec![object(
+        sphere([1.7, 1.4, 0.6], 0.6),
+        DVec3::new(0.9, 0.9, 0.9),
+        Surface::Mirror,
+        0.2,
+    )]);
     if bunny(&mut mesh, DVec3::new(-0.4, 0.3, 0.0)).is_none() {
         eprintln!("twins: cannot read tests/data/bunny.obj; the mesh scene has no bunny");
     }
@@ -77,33 +105,112 @@ fn scenes() -> Vec<(&'static str, Scene)> {
         (
             "glass",
             base(vec![
-                object(sphere([0.0, 0.0, 1.0], 1.0), DVec3::ONE, Surface::Transparent { ior: 1.5 }, 0.0),
-                object(sphere([1.6, 2.0, 0.7], 0.7), DVec3::new(0.8, 0.25, 0.2), Surface::Diffuse, 0.0),
+                object(
+                    sphere([0.0, 0.0, 1.0], 1.0),
+                    DVec3::ONE,
+                    Surface::Transparent { ior: 1.5 },
+                    0.0,
+                ),
+                object(
+                    sphere([1.6, 2.0, 0.7], 0.7),
+                    DVec3::new(0.8, 0.25, 0.2),
+                    Surface::Diffuse,
+                    0.0,
+                ),
             ]),
         ),
         (
             "rough",
             base(vec![
-                object(sphere([-1.1, 0.0, 1.0], 1.0), DVec3::new(0.95, 0.75, 0.45), Surface::Mirror, 0.15),
-                object(sphere([1.3, 0.6, 0.8], 0.8), DVec3::new(0.8, 0.8, 0.85), Surface::Mirror, 0.35),
-                object(sphere([0.2, 2.5, 0.6], 0.6), DVec3::new(0.2, 0.4, 0.8), Surface::Diffuse, 0.0),
+                object(
+                    sphere([-1.1, 0.0, 1.0], 1.0),
+                    DVec3::new(0.95, 0.75, 0.45),
+                    Surface::Mirror,
+                    0.15,
+                ),
+                object(
+                    sphere([1.3, 0.6, 0.8], 0.8),
+                    DVec3::new(0.8, 0.8, 0.85),
+                    Surface::Mirror,
+                    0.35,
+                ),
+                object(
+                    sphere([0.2, 2.5, 0.6], 0.6),
+                    DVec3::new(0.2, 0.4, 0.8),
+                    Surface::Diffuse,
+                    0.0,
+                ),
             ]),
         ),
         (
             "ellipsoid",
             base(vec![
-                object(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(-0.9, 0.3, 0.8), radii: DVec3::new(1.2, 0.7, 0.8) }), DVec3::new(0.3, 0.75, 0.35), Surface::Diffuse, 0.0),
-                object(Primitive::Ellipsoid(Ellipsoid { centre: DVec3::new(1.4, 0.0, 0.6), radii: DVec3::new(0.5, 0.9, 0.6) }), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.25),
-                object(Primitive::Cylinder(Cylinder { centre: DVec3::new(0.3, 2.8, 0.0), radius: 0.4 }), DVec3::new(0.85, 0.6, 0.3), Surface::Diffuse, 0.0),
+                object(
+                    Primitive::Ellipsoid(Ellipsoid {
+                        centre: DVec3::new(-0.9, 0.3, 0.8),
+                        radii: DVec3::new(1.2, 0.7, 0.8),
+                    }),
+                    DVec3::new(0.3, 0.75, 0.35),
+                    Surface::Diffuse,
+                    0.0,
+                ),
+                object(
+                    Primitive::Ellipsoid(Ellipsoid {
+                        centre: DVec3::new(1.4, 0.0, 0.6),
+                        radii: DVec3::new(0.5, 0.9, 0.6),
+                    }),
+                    DVec3::new(0.9, 0.9, 0.9),
+                    Surface::Mirror,
+                    0.25,
+                ),
+                object(
+                    Primitive::Cylinder(Cylinder {
+                        centre: DVec3::new(0.3, 2.8, 0.0),
+                        radius: 0.4,
+                    }),
+                    DVec3::new(0.85, 0.6, 0.3),
+                    Surface::Diffuse,
+                    0.0,
+                ),
             ]),
         ),
         ("mesh", mesh),
         (
             "capped",
             base(vec![
-                object(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(-0.8, 0.5, 0.0), radius: 0.7, z0: 0.0, z1: 1.4, caps: true }), DVec3::new(0.3, 0.6, 0.8), Surface::Diffuse, 0.0),
-                object(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(1.2, 0.0, 0.0), radius: 0.5, z0: 0.3, z1: 1.1, caps: true }), DVec3::new(0.9, 0.85, 0.8), Surface::Mirror, 0.3),
-                object(Primitive::Plane(Plane { point: DVec3::new(0.0, 4.0, 0.0), normal: DVec3::new(0.0, -1.0, 0.0) }), DVec3::new(0.7, 0.6, 0.5), Surface::Diffuse, 0.0),
+                object(
+                    Primitive::CappedCylinder(CappedCylinder {
+                        centre: DVec3::new(-0.8, 0.5, 0.0),
+                        radius: 0.7,
+                        z0: 0.0,
+                        z1: 1.4,
+                        caps: true,
+                    }),
+                    DVec3::new(0.3, 0.6, 0.8),
+                    Surface::Diffuse,
+                    0.0,
+                ),
+                object(
+                    Primitive::CappedCylinder(CappedCylinder {
+                        centre: DVec3::new(1.2, 0.0, 0.0),
+                        radius: 0.5,
+                        z0: 0.3,
+                        z1: 1.1,
+                        caps: true,
+                    }),
+                    DVec3::new(0.9, 0.85, 0.8),
+                    Surface::Mirror,
+                    0.3,
+                ),
+                object(
+                    Primitive::Plane(Plane {
+                        point: DVec3::new(0.0, 4.0, 0.0),
+                        normal: DVec3::new(0.0, -1.0, 0.0),
+                    }),
+                    DVec3::new(0.7, 0.6, 0.5),
+                    Surface::Diffuse,
+                    0.0,
+                ),
             ]),
         ),
     ]
@@ -114,10 +221,20 @@ fn main() {
     let num = |k: usize| args.get(k).and_then(|s| s.parse::<u64>().ok());
     match args.first().map(String::as_str) {
         Some("export") => {
-            let (Some(dir), Some(w), Some(h)) = (args.get(1), num(2), num(3)) else { return usage() };
+            let (Some(dir), Some(w), Some(h)) = (args.get(1), num(2), num(3)) else {
+                return usage();
+            };
             for (name, scene) in scenes() {
                 let d = Path::new(dir).join(name);
-                let twin = mitsuba::write(&scene, &mitsuba::Options { width: w as u32, height: h as u32, spp: 64, stem: "twin".into() });
+                let twin = mitsuba::write(
+                    &scene,
+                    &mitsuba::Options {
+                        width: w as u32,
+                        height: h as u32,
+                        spp: 64,
+                        stem: "twin".into(),
+                    },
+                );
                 let ok = std::fs::create_dir_all(&d).is_ok()
                     && std::fs::write(d.join("twin.xml"), &twin.xml).is_ok()
                     && twin.files.iter().all(|(f, b)| std::fs::write(d.join(f), b).is_ok());
@@ -125,15 +242,32 @@ fn main() {
             }
         }
         Some("render") => {
-            let (Some(dir), Some(name), Some(spp), Some(seed), Some(w), Some(h)) = (args.get(1), args.get(2), num(3), num(4), num(5), num(6)) else { return usage() };
-            let Some((_, scene)) = scenes().into_iter().find(|(n, _)| n == name) else { return usage() };
+            let (Some(dir), Some(name), Some(spp), Some(seed), Some(w), Some(h)) =
+                (args.get(1), args.get(2), num(3), num(4), num(5), num(6))
+            else {
+                return usage();
+            };
+            let Some((_, scene)) = scenes().into_iter().find(|(n, _)| n == name) else {
+                return usage();
+            };
             let model = rta1::illum::pathtrace::PathTrace::default();
-            let settings = Settings { width: w as u32, height: h as u32, spp: spp as u32, max_depth: 5, threads: None, seed, progress: false, ..Settings::default() };
+            let settings = Settings {
+                width: w as u32,
+                height: h as u32,
+                spp: spp as u32,
+                max_depth: 5,
+                threads: None,
+                seed,
+                progress: false,
+                ..Settings::default()
+            };
             let mut sink = ImageSink::new();
             match render(&scene, &model, &settings, &mut sink) {
                 Ok(rep) => {
                     let out = Path::new(dir).join(name).join(format!("rta_{spp}_{seed}.exr"));
-                    if rta2::store::save(&sink, &out, rta2::store::Format::Exr, Encoding::Direct).is_err() {
+                    if rta2::store::save(&sink, &out, rta2::store::Format::Exr, Encoding::Direct)
+                        .is_err()
+                    {
                         eprintln!("cannot write {}", out.display());
                     }
                     println!("{}", rep.render.as_secs_f64());
@@ -143,7 +277,10 @@ fn main() {
                 Err(e) => eprintln!("{e}"),
             }
         }
-        _ => println!("twins: nothing to do without arguments (see vs_mitsuba.py); scenes: {}", scenes().iter().map(|s| s.0).collect::<Vec<_>>().join(", ")),
+        _ => println!(
+            "twins: nothing to do without arguments (see vs_mitsuba.py); scenes: {}",
+            scenes().iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
+        ),
     }
 }
 

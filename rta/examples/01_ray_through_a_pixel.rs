@@ -26,7 +26,15 @@ pub struct HandRay {
 }
 
 /// The thesis's construction for pixel `(i, j)` of an `nx × ny` image.
-pub fn ray_by_hand(eye: DVec3, dirvision: DVec3, df: f64, i: u32, j: u32, nx: u32, ny: u32) -> HandRay {
+pub fn ray_by_hand(
+    eye: DVec3,
+    dirvision: DVec3,
+    df: f64,
+    i: u32,
+    j: u32,
+    nx: u32,
+    ny: u32,
+) -> HandRay {
     let d = dirvision.normalize();
     let u = d.cross(ZENITH).normalize(); // u = DIRVISION × CENIT
     let v = u.cross(d); //                  v = u × DIRVISION
@@ -46,7 +54,8 @@ pub fn run(nx: u32, ny: u32) -> Result<String, rta::Error> {
     let scene = rta::scene::load(None)?;
     let c = scene.camera;
     let mut out = String::new();
-    let _ = writeln!(out, "observer: eye {}  direction {}  focal distance {}", c.eye, c.dir, c.focal);
+    let _ =
+        writeln!(out, "observer: eye {}  direction {}  focal distance {}", c.eye, c.dir, c.focal);
     let _ = writeln!(out, "image plane basis: u {:.4}  v {:.4}", c.u, c.v);
     for (i, j) in [(0, 0), (nx / 2, ny / 2), (nx - 1, 0), (0, ny - 1), (nx - 1, ny - 1)] {
         let h = ray_by_hand(c.eye, c.dir, c.focal, i, j, nx, ny);

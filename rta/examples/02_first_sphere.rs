@@ -20,10 +20,19 @@ pub fn scene() -> Scene {
         camera: Camera::thesis(DVec3::new(0.0, -6.0, 1.0), DVec3::Y, 1.5),
         objects: vec![Object {
             shape: Primitive::Sphere(Sphere { centre: DVec3::new(0.0, 0.0, 1.0), radius: 1.0 }),
-            material: Material { colour: DVec3::new(0.9, 0.2, 0.15), surface: Surface::Diffuse, ..Material::default() },
+            material: Material {
+                colour: DVec3::new(0.9, 0.2, 0.15),
+                surface: Surface::Diffuse,
+                ..Material::default()
+            },
             ..Object::default()
         }],
-        lamps: vec![Lamp { position: DVec3::new(4.0, -5.0, 6.0), colour: DVec3::splat(80.0), radius: 0.0, ..Lamp::default() }],
+        lamps: vec![Lamp {
+            position: DVec3::new(4.0, -5.0, 6.0),
+            colour: DVec3::splat(80.0),
+            radius: 0.0,
+            ..Lamp::default()
+        }],
         ambient: DVec3::splat(0.2),
         sky: Sky { horizon: DVec3::new(0.85, 0.88, 0.95), zenith: DVec3::new(0.25, 0.45, 0.85) },
         ..Scene::default()
@@ -37,5 +46,7 @@ pub fn run(out: Option<&Path>, width: u32, height: u32) -> Result<(ImageSink, Re
 }
 
 fn main() -> std::process::ExitCode {
-    example_main("02_first_sphere", run, |r| format!("{} camera rays, {} shadow rays", r.counts.camera, r.counts.shadow))
+    example_main("02_first_sphere", run, |r| {
+        format!("{} camera rays, {} shadow rays", r.counts.camera, r.counts.shadow)
+    })
 }

@@ -33,16 +33,27 @@ pub struct Shown {
 
 /// Renders the default scene at `width × height` for the VGA and shows it with every
 /// palette kind, plain and dithered; stores each in `outdir` when given.
-pub fn run(outdir: Option<&Path>, width: u32, height: u32) -> Result<(ImageSink, Vec<Shown>), rta::Error> {
+pub fn run(
+    outdir: Option<&Path>,
+    width: u32,
+    height: u32,
+) -> Result<(ImageSink, Vec<Shown>), rta::Error> {
     let vga = Screen::by_name("vga").ok_or_else(|| rta::Error::Input("no vga screen".into()))?;
     let scene = rta::scene::load(None)?;
     let model = rta1::illum::thesis::Thesis::default();
     let mut frame = ImageSink::new();
-    render(&scene, &model, &Settings { width, height, threads: Some(2), ..Settings::default() }, &mut frame)?;
+    render(
+        &scene,
+        &model,
+        &Settings { width, height, threads: Some(2), ..Settings::default() },
+        &mut frame,
+    )?;
     // What a palette register holds: 8-bit codes, here through the sRGB curve.
-    let truth: Vec<Rgb8> = frame.pixels.iter().map(|p| p.map(|v| Encoding::Srgb.encode(v))).collect();
+    let truth: Vec<Rgb8> =
+        frame.pixels.iter().map(|p| p.map(|v| Encoding::Srgb.encode(v))).collect();
     if let Some(dir) = outdir {
-        std::fs::create_dir_all(dir).map_err(|e| rta::Error::Runtime(format!("{}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| rta::Error::Runtime(format!("{}: {e}", dir.display())))?;
     }
     let mut shown = Vec::new();
     for kind in [PaletteKind::Adaptive, PaletteKind::Cube, PaletteKind::Grey] {
@@ -52,8 +63,10 @@ pub fn run(outdir: Option<&Path>, width: u32, height: u32) -> Result<(ImageSink,
             let quality = quality(&truth, &image.to_rgb8(), width, height);
             if let Some(dir) = outdir {
                 let path = dir.join(format!("06_vga_{}_{}.png", kind.name(), dither.name()));
-                let bytes = rta2::palette_png::encode(&image, Encoding::Srgb).map_err(|e| rta::Error::Runtime(e.to_string()))?;
-                rta2::store::write_atomic(&path, |w| w.write_all(&bytes)).map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
+                let bytes = rta2::palette_png::encode(&image, Encoding::Srgb)
+                    .map_err(|e| rta::Error::Runtime(e.to_string()))?;
+                rta2::store::write_atomic(&path, |w| w.write_all(&bytes))
+                    .map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
             }
             shown.push(Shown { kind, dither, image, quality });
         }
@@ -65,10 +78,21 @@ fn main() -> std::process::ExitCode {
     let outdir = std::env::args().nth(1).unwrap_or_else(|| ".".into());
     match run(Some(Path::new(&outdir)), 320, 200) {
         Ok((_, shown)) => {
-            println!("{:<9} {:<16} {:>7} {:>8} {:>10} {:>14}", "palette", "dither", "entries", "RMSE", "PSNR (dB)", "blurred RMSE");
+            println!(
+                "{:<9} {:<16} {:>7} {:>8} {:>10} {:>14}",
+                "palette", "dither", "entries", "RMSE", "PSNR (dB)", "blurred RMSE"
+            );
             for s in shown {
                 let q = s.quality;
-                println!("{:<9} {:<16} {:>7} {:>8.3} {:>10.2} {:>14.3}", s.kind.name(), s.dither.name(), s.image.palette.colours.len(), q.rmse, q.psnr, q.blurred_rmse);
+                println!(
+                    "{:<9} {:<16} {:>7} {:>8.3} {:>10.2} {:>14.3}",
+                    s.kind.name(),
+                    s.dither.name(),
+                    s.image.palette.colours.len(),
+                    q.rmse,
+                    q.psnr,
+                    q.blurred_rmse
+                );
             }
             std::process::ExitCode::SUCCESS
         }

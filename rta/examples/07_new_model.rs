@@ -67,7 +67,11 @@ fn main() -> Result<(), rta::Error> {
     let out = std::env::args().nth(1).unwrap_or_else(|| "cel.png".to_owned());
     let scene = rta::scene::load(None)?;
     let settings = Settings { width: 640, height: 480, ..Settings::default() };
-    let mut sink = rta2::store::FileSink::new(out.clone(), rta2::store::Format::Png, rta2::image::Encoding::Srgb);
+    let mut sink = rta2::store::FileSink::new(
+        out.clone(),
+        rta2::store::Format::Png,
+        rta2::image::Encoding::Srgb,
+    );
     let report = render(&scene, &Cel::default(), &settings, &mut sink)?;
     println!("{out}: {} rays", report.counts.total());
     Ok(())

@@ -31,7 +31,8 @@ impl PixelSink for LinePrinter {
     fn put_block(&mut self, b: &Block<'_>) -> Result<(), SinkError> {
         for dy in 0..b.height {
             for dx in 0..b.width {
-                self.page[(b.y + dy) as usize * self.width + (b.x + dx) as usize] = character(b.get(dx, dy));
+                self.page[(b.y + dy) as usize * self.width + (b.x + dx) as usize] =
+                    character(b.get(dx, dy));
             }
         }
         Ok(())
@@ -45,7 +46,11 @@ pub fn print_default_scene(width: u32, height: u32) -> Result<String, rta::Error
     let settings = rta::render::Settings { width, height, ..Default::default() };
     let mut printer = LinePrinter::default();
     rta::render::render(&scene, model.as_ref(), &settings, &mut printer)?;
-    let lines: Vec<String> = printer.page.chunks(width as usize).map(|l| String::from_utf8_lossy(l).into_owned()).collect();
+    let lines: Vec<String> = printer
+        .page
+        .chunks(width as usize)
+        .map(|l| String::from_utf8_lossy(l).into_owned())
+        .collect();
     Ok(lines.join("\n") + "\n")
 }
 

@@ -38,7 +38,8 @@ pub struct Figure {
 
 /// Makes every figure in `outdir`.
 pub fn run(outdir: &Path, quick: bool) -> Result<Vec<Figure>, rta::Error> {
-    std::fs::create_dir_all(outdir).map_err(|e| rta::Error::Runtime(format!("{}: {e}", outdir.display())))?;
+    std::fs::create_dir_all(outdir)
+        .map_err(|e| rta::Error::Runtime(format!("{}: {e}", outdir.display())))?;
     let scene = rta::scene::load(None)?;
     Ok(vec![
         aliasing(&scene, outdir, quick)?,
@@ -77,7 +78,9 @@ fn aliasing(scene: &Scene, outdir: &Path, quick: bool) -> Result<Figure, rta::Er
         for y in cy..cy + ch {
             for x in cx..cx + cw {
                 let (a, b) = (img.get(x, y), reference.get(x, y));
-                sum += (0..3).map(|k| f64::from(a[k].clamp(0.0, 1.0) - b[k].clamp(0.0, 1.0)).powi(2)).sum::<f64>();
+                sum += (0..3)
+                    .map(|k| f64::from(a[k].clamp(0.0, 1.0) - b[k].clamp(0.0, 1.0)).powi(2))
+                    .sum::<f64>();
             }
         }
         (sum / f64::from(3 * cw * ch)).sqrt()
@@ -123,12 +126,20 @@ fn optics(outdir: &Path) -> Result<Figure, rta::Error> {
         }
         fig.line(at(DVec3::new(-1.2, 0.0, 0.0)), at(DVec3::new(1.2, 0.0, 0.0)), black, 1.5);
         fig.line(at(-n * 1.1), at(n * 1.1), grey, 1.0);
-        let list: Vec<f64> = if p == 2 { vec![20.0, 35.0, critical_angle(1.5, 1.0).to_degrees() - 0.5, 50.0, 65.0] } else { angles.to_vec() };
+        let list: Vec<f64> = if p == 2 {
+            vec![20.0, 35.0, critical_angle(1.5, 1.0).to_degrees() - 0.5, 50.0, 65.0]
+        } else {
+            angles.to_vec()
+        };
         for deg in list {
             let th = deg.to_radians();
             // Incident unit direction towards the origin: from above (p = 0, 1) or from
             // below, inside the glass (p = 2).
-            let (i, facing) = if p == 2 { (DVec3::new(th.sin(), th.cos(), 0.0), -n) } else { (DVec3::new(th.sin(), -th.cos(), 0.0), n) };
+            let (i, facing) = if p == 2 {
+                (DVec3::new(th.sin(), th.cos(), 0.0), -n)
+            } else {
+                (DVec3::new(th.sin(), -th.cos(), 0.0), n)
+            };
             fig.arrow(at(-i), at(DVec3::ZERO), black);
             match p {
                 0 => fig.arrow(at(DVec3::ZERO), at(reflect(i, facing)), blue),
@@ -147,7 +158,10 @@ fn optics(outdir: &Path) -> Result<Figure, rta::Error> {
             }
         }
     }
-    let notes = vec![("critical angle of glass (1.5) to air, degrees", critical_angle(1.5, 1.0).to_degrees()), ("rays totally reflected in the right panel", tir_rays)];
+    let notes = vec![
+        ("critical angle of glass (1.5) to air, degrees", critical_angle(1.5, 1.0).to_degrees()),
+        ("rays totally reflected in the right panel", tir_rays),
+    ];
     fig.save(outdir, "fig2_3_2_4_optics.png", Encoding::Srgb, notes)
 }
 
@@ -165,7 +179,8 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let scene = rta::scene::load(Some(path))?;
     let (w, h) = if quick { (96, 96) } else { (200, 200) };
     let img = render_image(&scene, w, h, if quick { 1 } else { 4 })?;
-    let pcrt = rta2::screen::Screen::by_name("pcrt").ok_or_else(|| rta::Error::Input("no pcrt screen".into()))?;
+    let pcrt = rta2::screen::Screen::by_name("pcrt")
+        .ok_or_else(|| rta::Error::Input("no pcrt screen".into()))?;
     let truth: Vec<Rgb8> = img.pixels.iter().map(|p| p.map(|v| Encoding::Srgb.encode(v))).collect();
     let palette = build(PaletteKind::Adaptive, &pcrt, &truth);
     let banded = quantise(&truth, w, h, &palette, Dither::None).to_rgb8();
@@ -176,7 +191,11 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     for (k, codes) in [&truth, &banded, &dithered].into_iter().enumerate() {
         for y in 0..h {
             for x in 0..w {
-                fig.set(k as u32 * (w + 6) + x, y, codes[(y * w + x) as usize].map(|c| f32::from(c) / 255.0));
+                fig.set(
+                    k as u32 * (w + 6) + x,
+                    y,
+                    codes[(y * w + x) as usize].map(|c| f32::from(c) / 255.0),
+                );
             }
         }
     }
@@ -214,7 +233,12 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let ball = if quick { 64 } else { 150 };
     let mut fig = Canvas::new(pw + 6 + 4 * (ball + 4), ph.max(ball), [1.0; 3]);
     // Axes: α on x (−90° … 90°), relative D on y (0 … 1).
-    let at = |deg: f64, y: f64| (10.0 + (deg + 90.0) / 180.0 * f64::from(pw - 20), f64::from(ph) - 10.0 - y * f64::from(ph - 30));
+    let at = |deg: f64, y: f64| {
+        (
+            10.0 + (deg + 90.0) / 180.0 * f64::from(pw - 20),
+            f64::from(ph) - 10.0 - y * f64::from(ph - 30),
+        )
+    };
     fig.line(at(-90.0, 0.0), at(90.0, 0.0), [0.0; 3], 1.0);
     fig.line(at(0.0, 0.0), at(0.0, 1.05), [0.45; 3], 0.8);
     let mut notes = Vec::new();
@@ -236,16 +260,38 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let scene = Scene {
         camera: rta1::camera::Camera::thesis(glam::DVec3::new(0.0, -4.0, 0.0), glam::DVec3::Y, 1.2),
         objects: vec![rta1::scene::Object {
-            shape: rta1::scene::Primitive::Sphere(rta1::quadric::Sphere { centre: glam::DVec3::ZERO, radius: 1.0 }),
-            material: rta1::material::Material { colour: glam::DVec3::new(0.9, 0.6, 0.25), surface: rta1::material::Surface::Mixed { ks: 0.7, kd: 0.3 }, ..Default::default() },
+            shape: rta1::scene::Primitive::Sphere(rta1::quadric::Sphere {
+                centre: glam::DVec3::ZERO,
+                radius: 1.0,
+            }),
+            material: rta1::material::Material {
+                colour: glam::DVec3::new(0.9, 0.6, 0.25),
+                surface: rta1::material::Surface::Mixed { ks: 0.7, kd: 0.3 },
+                ..Default::default()
+            },
             ..Default::default()
         }],
-        lamps: vec![rta1::scene::Lamp { position: glam::DVec3::new(-3.0, -4.0, 3.0), colour: glam::DVec3::splat(60.0), ..Default::default() }],
+        lamps: vec![rta1::scene::Lamp {
+            position: glam::DVec3::new(-3.0, -4.0, 3.0),
+            colour: glam::DVec3::splat(60.0),
+            ..Default::default()
+        }],
         ambient: glam::DVec3::splat(0.1),
-        sky: rta1::scene::Sky { horizon: glam::DVec3::splat(0.08), zenith: glam::DVec3::splat(0.08) },
+        sky: rta1::scene::Sky {
+            horizon: glam::DVec3::splat(0.08),
+            zenith: glam::DVec3::splat(0.08),
+        },
         ..Scene::default()
     };
-    for (k, name) in ["torrance-sparrow", "torrance-sparrow-gaussian", "torrance-sparrow-trowbridge-reitz", "torrance-sparrow-multiscale"].iter().enumerate() {
+    for (k, name) in [
+        "torrance-sparrow",
+        "torrance-sparrow-gaussian",
+        "torrance-sparrow-trowbridge-reitz",
+        "torrance-sparrow-multiscale",
+    ]
+    .iter()
+    .enumerate()
+    {
         let model = rta1::illum::create(name).map_err(|e| rta::Error::Input(e.to_string()))?;
         let img = render_with(&scene, model.as_ref(), ball, ball, if quick { 1 } else { 4 })?;
         let x0 = pw + 6 + k as u32 * (ball + 4);
@@ -264,7 +310,6 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     fig.save(outdir, "fig2_8_microfacets.png", Encoding::Srgb, notes)
 }
 
-
 /// Fig. 3.5 — penumbra. A sphere over the floor under a lamp straight above it, shaded
 /// by `pathtrace`, whose lamps of radius > 0 are spherical area lights (distributed ray
 /// tracing over the light's area, §3.6.6): left a point lamp (radius 0), sharp shadow;
@@ -278,14 +323,29 @@ fn penumbra(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let spp = if quick { 16 } else { 256 };
     let (lamp_h, centre_h, r) = (5.0, 1.2, 0.8);
     let ball = Object {
-        shape: Primitive::Sphere(rta1::quadric::Sphere { centre: DVec3::new(0.0, 0.0, centre_h), radius: r }),
-        material: rta1::material::Material { colour: DVec3::new(0.8, 0.3, 0.2), ..Default::default() },
+        shape: Primitive::Sphere(rta1::quadric::Sphere {
+            centre: DVec3::new(0.0, 0.0, centre_h),
+            radius: r,
+        }),
+        material: rta1::material::Material {
+            colour: DVec3::new(0.8, 0.3, 0.2),
+            ..Default::default()
+        },
         ..Default::default()
     };
     let scene_with = |radius: f64, objects: Vec<Object>| Scene {
-        camera: rta1::camera::Camera::thesis(DVec3::new(0.0, -6.0, 4.5), DVec3::new(0.0, 1.0, -0.75), 1.0),
+        camera: rta1::camera::Camera::thesis(
+            DVec3::new(0.0, -6.0, 4.5),
+            DVec3::new(0.0, 1.0, -0.75),
+            1.0,
+        ),
         objects,
-        lamps: vec![Lamp { position: DVec3::new(0.0, 0.0, lamp_h), colour: DVec3::splat(40.0), radius, ..Default::default() }],
+        lamps: vec![Lamp {
+            position: DVec3::new(0.0, 0.0, lamp_h),
+            colour: DVec3::splat(40.0),
+            radius,
+            ..Default::default()
+        }],
         floor: Some(rta1::floor::Floor { colour1: DVec3::splat(0.75), colour2: DVec3::splat(0.6) }),
         sky: Sky { horizon: DVec3::ZERO, zenith: DVec3::ZERO },
         ..Scene::default()
@@ -336,22 +396,40 @@ fn depth_of_field(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let spp = if quick { 16 } else { 64 };
     // At distances 4.5, 9, 13.5, 18 and 22.5 from the eye, spread across the view so that
     // none hides another.
-    let centres: Vec<DVec3> = [(-2.25, -4.5), (-1.98, 0.0), (0.0, 4.5), (2.88, 9.0), (6.75, 13.5)].iter().map(|&(x, y)| DVec3::new(x, y, 0.7)).collect();
-    let colours = [[0.9, 0.2, 0.15], [0.95, 0.6, 0.1], [0.2, 0.7, 0.3], [0.2, 0.4, 0.9], [0.6, 0.3, 0.8]];
+    let centres: Vec<DVec3> = [(-2.25, -4.5), (-1.98, 0.0), (0.0, 4.5), (2.88, 9.0), (6.75, 13.5)]
+        .iter()
+        .map(|&(x, y)| DVec3::new(x, y, 0.7))
+        .collect();
+    let colours =
+        [[0.9, 0.2, 0.15], [0.95, 0.6, 0.1], [0.2, 0.7, 0.3], [0.2, 0.4, 0.9], [0.6, 0.3, 0.8]];
     let mut scene = Scene {
-        camera: rta1::camera::Camera::thesis(DVec3::new(0.0, -9.0, 1.6), DVec3::new(0.0, 1.0, -0.1), 1.0),
+        camera: rta1::camera::Camera::thesis(
+            DVec3::new(0.0, -9.0, 1.6),
+            DVec3::new(0.0, 1.0, -0.1),
+            1.0,
+        ),
         objects: centres
             .iter()
             .zip(colours)
             .map(|(c, col)| Object {
                 shape: Primitive::Sphere(rta1::quadric::Sphere { centre: *c, radius: 0.7 }),
-                material: rta1::material::Material { colour: DVec3::from(col), ..Default::default() },
+                material: rta1::material::Material {
+                    colour: DVec3::from(col),
+                    ..Default::default()
+                },
                 ..Default::default()
             })
             .collect(),
-        lamps: vec![Lamp { position: DVec3::new(4.0, -6.0, 8.0), colour: DVec3::splat(60.0), ..Default::default() }],
+        lamps: vec![Lamp {
+            position: DVec3::new(4.0, -6.0, 8.0),
+            colour: DVec3::splat(60.0),
+            ..Default::default()
+        }],
         // A soft checkerboard: its blur shows, without swamping the spheres' edges.
-        floor: Some(rta1::floor::Floor { colour1: DVec3::new(0.85, 0.85, 0.82), colour2: DVec3::new(0.6, 0.62, 0.7) }),
+        floor: Some(rta1::floor::Floor {
+            colour1: DVec3::new(0.85, 0.85, 0.82),
+            colour2: DVec3::new(0.6, 0.62, 0.7),
+        }),
         ambient: DVec3::splat(0.3),
         sky: Sky { horizon: DVec3::new(0.85, 0.88, 0.95), zenith: DVec3::new(0.25, 0.45, 0.85) },
         ..Scene::default()
@@ -419,7 +497,10 @@ fn luma_around(img: &ImageSink, x: u32, y: u32) -> f64 {
     let mut s = 0.0;
     for dy in 0..3 {
         for dx in 0..3 {
-            s += luma(img.get((x + dx).saturating_sub(1).min(img.width - 1), (y + dy).saturating_sub(1).min(img.height - 1)));
+            s += luma(img.get(
+                (x + dx).saturating_sub(1).min(img.width - 1),
+                (y + dy).saturating_sub(1).min(img.height - 1),
+            ));
         }
     }
     s / 9.0
@@ -431,7 +512,13 @@ fn render_image(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<Imag
 }
 
 /// Renders `scene` into memory with `model`.
-fn render_with(scene: &Scene, model: &dyn rta1::illum::IlluminationModel, width: u32, height: u32, spp: u32) -> Result<ImageSink, rta::Error> {
+fn render_with(
+    scene: &Scene,
+    model: &dyn rta1::illum::IlluminationModel,
+    width: u32,
+    height: u32,
+    spp: u32,
+) -> Result<ImageSink, rta::Error> {
     let settings = Settings { width, height, spp, threads: Some(2), ..Settings::default() };
     rta::walkthrough::render_to_png(scene, model, &settings, None).map(|(image, _)| image)
 }
@@ -486,9 +573,16 @@ impl Canvas {
         }
     }
 
-    fn save(self, outdir: &Path, name: &str, encoding: Encoding, notes: Vec<(&'static str, f64)>) -> Result<Figure, rta::Error> {
+    fn save(
+        self,
+        outdir: &Path,
+        name: &str,
+        encoding: Encoding,
+        notes: Vec<(&'static str, f64)>,
+    ) -> Result<Figure, rta::Error> {
         let path = outdir.join(name);
-        save(&self.image, &path, Format::Png, encoding).map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
+        save(&self.image, &path, Format::Png, encoding)
+            .map_err(|e| rta::Error::Runtime(format!("{}: {e}", path.display())))?;
         Ok(Figure { path, size: (self.image.width, self.image.height), notes })
     }
 }

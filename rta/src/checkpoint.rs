@@ -58,7 +58,9 @@ pub struct SavedTile {
 /// The key of a render: an FNV-1a hash of everything that decides its pixels (the
 /// scene's full description, the model's name, size, samples, seed and depth).
 pub fn key(parts: &str) -> u64 {
-    parts.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+    parts
+        .bytes()
+        .fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
 /// Writes the tiles to `spec.path` atomically.
@@ -98,7 +100,13 @@ pub fn load(spec: &Spec, width: u32, height: u32) -> Result<Vec<SavedTile>, Erro
 
 /// The tiles in the checkpoint file contents `bytes` (named `name` in messages), if
 /// it belongs to the render with `key` and size `width × height`. Never panics.
-pub fn parse(name: &str, bytes: &[u8], key: u64, width: u32, height: u32) -> Result<Vec<SavedTile>, Error> {
+pub fn parse(
+    name: &str,
+    bytes: &[u8],
+    key: u64,
+    width: u32,
+    height: u32,
+) -> Result<Vec<SavedTile>, Error> {
     let mut r = Bytes { b: bytes, pos: 0 };
     let damaged = |what: &str| Error::Input(format!("{name}: not a usable checkpoint: {what}"));
     if r.take(8) != Some(MAGIC.as_slice()) {
@@ -115,11 +123,17 @@ pub fn parse(name: &str, bytes: &[u8], key: u64, width: u32, height: u32) -> Res
         let (Some(x), Some(y), Some(tw), Some(th)) = (r.u32(), r.u32(), r.u32(), r.u32()) else {
             return Err(damaged("a tile header is cut short"));
         };
-        if tw == 0 || th == 0 || x.checked_add(tw).is_none_or(|e| e > width) || y.checked_add(th).is_none_or(|e| e > height) {
+        if tw == 0
+            || th == 0
+            || x.checked_add(tw).is_none_or(|e| e > width)
+            || y.checked_add(th).is_none_or(|e| e > height)
+        {
             return Err(damaged("a tile lies outside the image"));
         }
         let n = tw as usize * th as usize;
-        let Some(raw) = r.take(n * 12) else { return Err(damaged("a tile's pixels are cut short")) };
+        let Some(raw) = r.take(n * 12) else {
+            return Err(damaged("a tile's pixels are cut short"));
+        };
         let f = |i: usize| f32::from_le_bytes([raw[i], raw[i + 1], raw[i + 2], raw[i + 3]]);
         let pixels = (0..n).map(|p| [f(p * 12), f(p * 12 + 4), f(p * 12 + 8)]).collect();
         tiles.push(SavedTile { x, y, width: tw, height: th, pixels });
@@ -152,14 +166,14 @@ static HANDLER: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
 /// Catches Ctrl-C, SIGTERM and SIGHUP from now on: they set a flag the render loop
 /// polls instead of killing the process. Safe to call more than once.
 pub fn catch_interrupts() {
-    HANDLER.get_or_init(|| ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)).is_ok());
+    HANDLER
+        .get_or_init(|| ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)).is_ok());
 }
 
 /// True once an interrupt has arrived.
 pub fn interrupted() -> bool {
     INTERRUPTED.load(Ordering::Relaxed)
 }
-
 
 #[cfg(test)]
 mod tests {
@@ -175,12 +189,22 @@ mod tests {
     fn saved_tiles_come_back_bit_for_bit() {
         let s = spec("roundtrip");
         let tiles = vec![
-            SavedTile { x: 0, y: 0, width: 2, height: 1, pixels: vec![[0.1, -0.0, f32::MAX], [1e-40, 7.0, 0.5]] },
+            SavedTile {
+                x: 0,
+                y: 0,
+                width: 2,
+                height: 1,
+                pixels: vec![[0.1, -0.0, f32::MAX], [1e-40, 7.0, 0.5]],
+            },
             SavedTile { x: 2, y: 0, width: 1, height: 1, pixels: vec![[3.0, 2.0, 1.0]] },
         ];
         assert!(save(&s, 3, 1, &tiles).is_ok());
         let back = load(&s, 3, 1).unwrap_or_default();
-        let bits = |t: &[SavedTile]| t.iter().flat_map(|t| t.pixels.iter().flatten().map(|v| v.to_bits())).collect::<Vec<_>>();
+        let bits = |t: &[SavedTile]| {
+            t.iter()
+                .flat_map(|t| t.pixels.iter().flatten().map(|v| v.to_bits()))
+                .collect::<Vec<_>>()
+        };
         assert_eq!(bits(&back), bits(&tiles));
         assert_eq!(back.len(), 2);
     }
@@ -198,8 +222,20 @@ mod tests {
         let cases: Vec<(Vec<u8>, &str)> = vec![
             (b"nonsense".to_vec(), "start with RTACKPT1"),
             ([good.clone(), vec![0, 0, 0]].concat(), "header is cut short"),
-            ([good.clone(), [3u32, 0, 2, 1].iter().flat_map(|v| v.to_le_bytes()).collect()].concat(), "outside the image"),
-            ([good.clone(), [0u32, 0, 1, 1].iter().flat_map(|v| v.to_le_bytes()).collect(), vec![0; 5]].concat(), "pixels are cut short"),
+            (
+                [good.clone(), [3u32, 0, 2, 1].iter().flat_map(|v| v.to_le_bytes()).collect()]
+                    .concat(),
+                "outside the image",
+            ),
+            (
+                [
+                    good.clone(),
+                    [0u32, 0, 1, 1].iter().flat_map(|v| v.to_le_bytes()).collect(),
+                    vec![0; 5],
+                ]
+                .concat(),
+                "pixels are cut short",
+            ),
         ];
         for (bytes, want) in cases {
             let _ = std::fs::write(&s.path, &bytes);

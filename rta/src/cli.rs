@@ -195,7 +195,8 @@ pub enum TerminalColorsArg {
 impl RenderArgs {
     /// The image size: `--width`/`--height`, else the screen profile's.
     pub fn size(&self) -> (u32, u32) {
-        let screen = rta2::screen::Screen::by_name(&self.screen).unwrap_or_else(rta2::screen::Screen::truecolor);
+        let screen = rta2::screen::Screen::by_name(&self.screen)
+            .unwrap_or_else(rta2::screen::Screen::truecolor);
         (self.width.unwrap_or(screen.width), self.height.unwrap_or(screen.height))
     }
 }

@@ -102,10 +102,15 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
     let mut models = Vec::new();
     for name in &a.models {
-        models.push((name.clone(), rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?));
+        models.push((
+            name.clone(),
+            rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?,
+        ));
     }
     let images = a.out.join("images");
-    std::fs::create_dir_all(&images).map_err(|e| Error::Runtime(format!("{}: cannot create directory: {e}", images.display())))?;
+    std::fs::create_dir_all(&images).map_err(|e| {
+        Error::Runtime(format!("{}: cannot create directory: {e}", images.display()))
+    })?;
     let settings = |spp: u32, seed: u64| Settings {
         width: a.width,
         height: a.height,
@@ -122,7 +127,8 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
         Some(path) => load_reference(path, a.width, a.height)?,
         None => {
             let (name, spp) = parse_reference(&a.reference)?;
-            let model = rta1::illum::create(&name).map_err(|e| Error::Input(format!("--reference: {e}")))?;
+            let model = rta1::illum::create(&name)
+                .map_err(|e| Error::Input(format!("--reference: {e}")))?;
             if tty {
                 eprintln!("rendering the reference: {name} at {spp} spp, {}×{}", a.width, a.height);
             }
@@ -142,8 +148,10 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
     let jobs = models.len() as u64 * a.spp.len() as u64 * u64::from(a.runs);
     let bar = if tty {
         let b = indicatif::ProgressBar::new(jobs);
-        let style = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        let style = indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
         b.set_style(style);
         Some(b)
     } else {
@@ -153,7 +161,10 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
         Some(b) => b.println(line),
         None => println!("{line}"),
     };
-    say(&format!("{:<14} {:>6} {:>4} {:>10} {:>12} {:>11} {:>11}", "model", "spp", "run", "time (s)", "rays", "RMSE", "relMSE"));
+    say(&format!(
+        "{:<14} {:>6} {:>4} {:>10} {:>12} {:>11} {:>11}",
+        "model", "spp", "run", "time (s)", "rays", "RMSE", "relMSE"
+    ));
     let mut rows = Vec::new();
     let mut finals: Vec<(String, ImageSink)> = Vec::new();
     let max_spp = a.spp.iter().copied().max().unwrap_or(1);
@@ -204,14 +215,20 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
 
     let mut columns = vec![sheet::Column { image: &reference, error: None }];
     for (_, img) in &finals {
-        columns.push(sheet::Column { image: &img.pixels, error: Some(metrics::rel_error_map(&img.pixels, &reference)) });
+        columns.push(sheet::Column {
+            image: &img.pixels,
+            error: Some(metrics::rel_error_map(&img.pixels, &reference)),
+        });
     }
     let (buf, w, h) = sheet::contact_sheet(&columns, a.width, a.height);
     save_rgb8(&buf, w, h, &a.out.join("contact.png"))?;
 
-    for (metric, file) in [(Metric::RelMse, "relmse_vs_time.png"), (Metric::Rmse, "rmse_vs_time.png")] {
+    for (metric, file) in
+        [(Metric::RelMse, "relmse_vs_time.png"), (Metric::Rmse, "rmse_vs_time.png")]
+    {
         let series = series(&rows, &a.models, &a.spp, metric);
-        let buf = plot::error_vs_time(&series, 800, 560).map_err(|e| Error::Runtime(format!("cannot draw the plot: {e}")))?;
+        let buf = plot::error_vs_time(&series, 800, 560)
+            .map_err(|e| Error::Runtime(format!("cannot draw the plot: {e}")))?;
         save_rgb8(&buf, 800, 560, &a.out.join(file))?;
     }
     eprintln!("wrote {}", a.out.display());
@@ -232,11 +249,15 @@ fn series(rows: &[Row], models: &[String], spps: &[u32], metric: Metric) -> Vec<
             points: spps
                 .iter()
                 .map(|&spp| {
-                    let sel: Vec<&Row> = rows.iter().filter(|r| &r.model == m && r.spp == spp).collect();
-                    let v: Vec<f64> = sel.iter().map(|r| match metric {
-                        Metric::RelMse => r.rel_mse,
-                        Metric::Rmse => r.rmse,
-                    }).collect();
+                    let sel: Vec<&Row> =
+                        rows.iter().filter(|r| &r.model == m && r.spp == spp).collect();
+                    let v: Vec<f64> = sel
+                        .iter()
+                        .map(|r| match metric {
+                            Metric::RelMse => r.rel_mse,
+                            Metric::Rmse => r.rmse,
+                        })
+                        .collect();
                     let t = mean(&sel.iter().map(|r| r.seconds).collect::<Vec<_>>());
                     let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
                     let hi = v.iter().copied().fold(0.0, f64::max);
@@ -267,16 +288,26 @@ fn std_dev(v: &[f64]) -> f64 {
 pub fn csv(rows: &[Row]) -> String {
     let mut out = String::from("model,spp,run,seed,seconds,rays,rmse,relmse\n");
     for r in rows {
-        let _ = writeln!(out, "{},{},{},{},{:.6},{},{:.6e},{:.6e}", r.model, r.spp, r.run, r.seed, r.seconds, r.rays, r.rmse, r.rel_mse);
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{:.6},{},{:.6e},{:.6e}",
+            r.model, r.spp, r.run, r.seed, r.seconds, r.rays, r.rmse, r.rel_mse
+        );
     }
     out
 }
 
 fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> String {
     let mut out = String::new();
-    let scene = a.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string());
-    let reference = a.reference_image.as_ref().map_or(a.reference.clone(), |p| p.display().to_string());
-    let _ = writeln!(out, "## rta compare: {scene}, {}×{}, reference {reference}, {} run(s) each\n", a.width, a.height, a.runs);
+    let scene =
+        a.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string());
+    let reference =
+        a.reference_image.as_ref().map_or(a.reference.clone(), |p| p.display().to_string());
+    let _ = writeln!(
+        out,
+        "## rta compare: {scene}, {}×{}, reference {reference}, {} run(s) each\n",
+        a.width, a.height, a.runs
+    );
     let _ = writeln!(out, "relMSE = mean over pixels and channels of (v − ref)² / (ref + 0.01)²; ± is the standard deviation over runs.\n");
     let _ = writeln!(out, "| model | spp | time (s) | rays | Mrays/s | RMSE | relMSE |");
     let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
@@ -290,8 +321,20 @@ fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> S
             let rel: Vec<f64> = sel.iter().map(|r| r.rel_mse).collect();
             let rays = sel.iter().map(|r| r.rays).sum::<u64>() / sel.len().max(1) as u64;
             let rate = if mean(&t) > 0.0 { rays as f64 / mean(&t) / 1e6 } else { 0.0 };
-            let pm = |v: &[f64]| if v.len() > 1 { format!("{:.3e} ± {:.1e}", mean(v), std_dev(v)) } else { format!("{:.3e}", mean(v)) };
-            let _ = writeln!(out, "| {m} | {spp} | {:.4} | {rays} | {rate:.2} | {} | {} |", mean(&t), pm(&rmse), pm(&rel));
+            let pm = |v: &[f64]| {
+                if v.len() > 1 {
+                    format!("{:.3e} ± {:.1e}", mean(v), std_dev(v))
+                } else {
+                    format!("{:.3e}", mean(v))
+                }
+            };
+            let _ = writeln!(
+                out,
+                "| {m} | {spp} | {:.4} | {rays} | {rate:.2} | {} | {} |",
+                mean(&t),
+                pm(&rmse),
+                pm(&rel)
+            );
         }
     }
     let _ = writeln!(out, "\nFiles: `results.csv`; `contact.png` (columns: reference, {}; top: images at {max_spp} spp, bottom: relative error, black 0 → red → yellow → white ≥ 1); `relmse_vs_time.png`, `rmse_vs_time.png` (log-log; lines: {}).", models.join(", "), models.iter().enumerate().map(|(k, m)| format!("{m} {}", plot::PALETTE[k % plot::PALETTE.len()].1)).collect::<Vec<_>>().join(", "));
@@ -299,7 +342,11 @@ fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> S
 }
 
 fn parse_reference(s: &str) -> Result<(String, u32), Error> {
-    let bad = || Error::Input(format!("--reference: expected MODEL:SPP (like pathtrace:4096), found \"{s}\""));
+    let bad = || {
+        Error::Input(format!(
+            "--reference: expected MODEL:SPP (like pathtrace:4096), found \"{s}\""
+        ))
+    };
     let (m, n) = s.split_once(':').ok_or_else(bad)?;
     let spp: u32 = n.parse().map_err(|_| bad())?;
     if m.is_empty() || spp == 0 {
@@ -310,11 +357,17 @@ fn parse_reference(s: &str) -> Result<(String, u32), Error> {
 
 fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
     let name = path.display();
-    let img = image::open(path).map_err(|e| Error::Input(format!("{name}: cannot read the reference image: {e}")))?;
+    let img = image::open(path)
+        .map_err(|e| Error::Input(format!("{name}: cannot read the reference image: {e}")))?;
     if img.width() != w || img.height() != h {
-        return Err(Error::Input(format!("{name}: expected a {w}×{h} reference image, found {}×{}", img.width(), img.height())));
+        return Err(Error::Input(format!(
+            "{name}: expected a {w}×{h} reference image, found {}×{}",
+            img.width(),
+            img.height()
+        )));
     }
-    let exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    let exr =
+        path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
     Ok(if exr {
         img.to_rgb32f().pixels().map(|p| p.0).collect()
     } else {
@@ -323,15 +376,18 @@ fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
 }
 
 fn save_linear(img: &ImageSink, path: &Path, format: Format) -> Result<(), Error> {
-    store::save(img, path, format, Encoding::Srgb).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+    store::save(img, path, format, Encoding::Srgb)
+        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
 }
 
 fn save_rgb8(buf: &[u8], w: u32, h: u32, path: &Path) -> Result<(), Error> {
     let pixels = buf.chunks(3).map(|p| [0, 1, 2].map(|c| f32::from(p[c]) / 255.0)).collect();
     let img = ImageSink { width: w, height: h, pixels };
-    store::save(&img, path, Format::Png, Encoding::Direct).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+    store::save(&img, path, Format::Png, Encoding::Direct)
+        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
 }
 
 fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    store::write_atomic(path, |w| w.write_all(bytes)).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+    store::write_atomic(path, |w| w.write_all(bytes))
+        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
 }

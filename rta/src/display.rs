@@ -5,8 +5,8 @@
 
 use crate::cli::{DisplayArg, RenderArgs, TerminalColorsArg};
 use crate::Error;
-use rta2::dither::Dither;
 use rta2::display::Display;
+use rta2::dither::Dither;
 use rta2::image::Encoding;
 use rta2::palette::PaletteKind;
 use rta2::screen::Screen;
@@ -27,9 +27,12 @@ pub fn build<'a>(
     let unknown = |what: &str, name: &str, known: &[&str]| {
         Error::Input(format!("unknown {what} {name:?}; known: {}", known.join(", ")))
     };
-    let screen = Screen::by_name(&args.screen).ok_or_else(|| unknown("screen", &args.screen, rta2::screen::NAMES))?;
-    let kind = PaletteKind::by_name(&args.palette).ok_or_else(|| unknown("palette", &args.palette, rta2::palette::NAMES))?;
-    let dither = Dither::by_name(&args.dither).ok_or_else(|| unknown("dither", &args.dither, rta2::dither::NAMES))?;
+    let screen = Screen::by_name(&args.screen)
+        .ok_or_else(|| unknown("screen", &args.screen, rta2::screen::NAMES))?;
+    let kind = PaletteKind::by_name(&args.palette)
+        .ok_or_else(|| unknown("palette", &args.palette, rta2::palette::NAMES))?;
+    let dither = Dither::by_name(&args.dither)
+        .ok_or_else(|| unknown("dither", &args.dither, rta2::dither::NAMES))?;
     let (width, height) = args.size();
     let mut display = Display::new(screen, kind, dither, encoding);
     // The file first: it is stored before a window waits to be closed.
@@ -42,13 +45,21 @@ pub fn build<'a>(
                 Some(TerminalColorsArg::Xterm256) => Colours::Xterm256,
                 None => Colours::detect(),
             };
-            display.add(TerminalSink::new(stdout, colours, encoding, rta2::terminal::columns_from_env()));
+            display.add(TerminalSink::new(
+                stdout,
+                colours,
+                encoding,
+                rta2::terminal::columns_from_env(),
+            ));
         }
         DisplayArg::Window => {
             let title = window_title(args);
             match WindowSink::open(&title, width, height, encoding, !args.exit_when_done) {
                 Ok(window) => display.add(window),
-                Err(e) => eprintln!("rta: {e}; going on without a window (the image still goes to {})", args.output.display()),
+                Err(e) => eprintln!(
+                    "rta: {e}; going on without a window (the image still goes to {})",
+                    args.output.display()
+                ),
             }
         }
     }
@@ -58,7 +69,8 @@ pub fn build<'a>(
 /// The window's title: `rta — FILE (SCREEN W×H)`.
 pub fn window_title(args: &RenderArgs) -> String {
     let (width, height) = args.size();
-    let file = args.output.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    let file =
+        args.output.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     format!("rta — {file} ({} {width}×{height})", args.screen)
 }
 

@@ -21,7 +21,14 @@ pub fn parse_scene(name: &str, bytes: &[u8]) -> Result<rta1::scene::Scene, Error
 /// images; their pixels must all be finite (the fuzz target checks).
 pub fn load_and_render(name: &str, bytes: &[u8]) -> Result<Vec<ImageSink>, Error> {
     let scene = parse_scene(name, bytes)?;
-    let settings = crate::render::Settings { width: 8, height: 6, spp: 2, max_depth: 8, threads: Some(1), ..crate::render::Settings::default() };
+    let settings = crate::render::Settings {
+        width: 8,
+        height: 6,
+        spp: 2,
+        max_depth: 8,
+        threads: Some(1),
+        ..crate::render::Settings::default()
+    };
     let mut images = Vec::new();
     for model in rta1::illum::NAMES {
         let model = rta1::illum::create(model).map_err(|e| Error::Input(e.to_string()))?;

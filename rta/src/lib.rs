@@ -112,7 +112,8 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             ShadingArg::Phong => rta1::mesh::Shading::Phong,
         };
     }
-    let model_name = args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
+    let model_name =
+        args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
     let format = Format::from_path(&args.output).ok_or_else(|| {
         Error::Input(format!(
             "{}: unknown image format; known extensions: {}",
@@ -121,7 +122,8 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         ))
     })?;
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
-    let atmosphere = rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
+    let atmosphere =
+        rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
@@ -155,7 +157,15 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         // Everything that decides the pixels: scene, models, size, samples, depth, seed.
         key: checkpoint::key(&format!(
             "{scene:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
-            model_name, args.surface_model, file_models, settings.atmosphere, settings.width, settings.height, settings.spp, settings.max_depth, settings.seed
+            model_name,
+            args.surface_model,
+            file_models,
+            settings.atmosphere,
+            settings.width,
+            settings.height,
+            settings.spp,
+            settings.max_depth,
+            settings.seed
         )),
     });
     let settings = render::Settings { checkpoint, ..settings };
@@ -193,12 +203,19 @@ fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<
     let s = scene::load(Some(input))?;
     let text = match output.extension().and_then(|e| e.to_str()) {
         Some("toml") => {
-            let body = scene::toml_file::write(&s).map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?;
-            let file = input.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
+            let body = scene::toml_file::write(&s)
+                .map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?;
+            let file =
+                input.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
             format!("# {file}, converted by `rta convert`. Format: scenes/README.md.\n{body}")
         }
         Some("rta") => scene::rta_file::write(&s),
-        _ => return Err(Error::Input(format!("{}: unknown output format; known: .toml, .rta", output.display()))),
+        _ => {
+            return Err(Error::Input(format!(
+                "{}: unknown output format; known: .toml, .rta",
+                output.display()
+            )))
+        }
     };
     rta2::store::write_atomic(output, |w| w.write_all(text.as_bytes()))
         .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
@@ -281,7 +298,13 @@ pub fn summary(name: &str, s: &Scene) -> String {
     }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());
     for l in &s.lamps {
-        let _ = writeln!(out, "          at {}  intensity {}  radius {}", v(l.position), v(l.colour), l.radius);
+        let _ = writeln!(
+            out,
+            "          at {}  intensity {}  radius {}",
+            v(l.position),
+            v(l.colour),
+            l.radius
+        );
     }
     let p = s.plan();
     let yn = |b: bool| if b { "yes" } else { "no" };

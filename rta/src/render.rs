@@ -84,7 +84,12 @@ pub struct Report {
 }
 
 /// Renders `scene` with `model` into `sink`.
-pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: &mut dyn PixelSink) -> Result<Report, Error> {
+pub fn render(
+    scene: &Scene,
+    model: &dyn IlluminationModel,
+    s: &Settings,
+    sink: &mut dyn PixelSink,
+) -> Result<Report, Error> {
     let t0 = Instant::now();
     let mut tracer = Tracer::new(scene, model, s.max_depth);
     tracer.atmosphere = s.atmosphere;
@@ -96,13 +101,18 @@ pub fn render(scene: &Scene, model: &dyn IlluminationModel, s: &Settings, sink: 
 
 /// Renders with a tracer prepared by the caller (say, with per-object models in
 /// [`Tracer::object_models`]); `s.max_depth` and `s.atmosphere` are the tracer's own.
-pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) -> Result<Report, Error> {
+pub fn render_with(
+    tracer: &Tracer<'_>,
+    s: &Settings,
+    sink: &mut dyn PixelSink,
+) -> Result<Report, Error> {
     let t0 = Instant::now();
     let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
     if let Some(n) = s.threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
+    let pool =
+        builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
     let threads = pool.current_num_threads();
     let mut tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
         .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
@@ -118,10 +128,12 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
     if let Some(spec) = s.checkpoint.as_ref().filter(|c| c.resume) {
         saved = checkpoint::load(spec, s.width, s.height)?;
         for t in &saved {
-            let block = Block { x: t.x, y: t.y, width: t.width, height: t.height, pixels: &t.pixels };
+            let block =
+                Block { x: t.x, y: t.y, width: t.width, height: t.height, pixels: &t.pixels };
             sink.put_block(&block).map_err(sink_err)?;
         }
-        let done: std::collections::HashSet<(u32, u32)> = saved.iter().map(|t| (t.x, t.y)).collect();
+        let done: std::collections::HashSet<(u32, u32)> =
+            saved.iter().map(|t| (t.x, t.y)).collect();
         tiles.retain(|t| !done.contains(t));
         if let Some(b) = &bar {
             b.inc(saved.len() as u64);
@@ -154,14 +166,26 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
             received += 1;
             counts += tile.counts;
             if failure.is_none() {
-                let block = Block { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: &tile.pixels };
+                let block = Block {
+                    x: tile.x,
+                    y: tile.y,
+                    width: tile.width,
+                    height: tile.height,
+                    pixels: &tile.pixels,
+                };
                 failure = sink.put_block(&block).err();
             }
             if let Some(b) = &bar {
                 b.inc(1);
             }
             if let Some(spec) = &s.checkpoint {
-                saved.push(SavedTile { x: tile.x, y: tile.y, width: tile.width, height: tile.height, pixels: tile.pixels });
+                saved.push(SavedTile {
+                    x: tile.x,
+                    y: tile.y,
+                    width: tile.width,
+                    height: tile.height,
+                    pixels: tile.pixels,
+                });
                 if last_save.elapsed() >= spec.every && save_failure.is_none() {
                     save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
                     last_save = Instant::now();
@@ -189,7 +213,9 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
                     spec.path.display()
                 ))
             }
-            None => Error::Interrupted("interrupted (--checkpoint FILE keeps finished tiles)".to_owned()),
+            None => Error::Interrupted(
+                "interrupted (--checkpoint FILE keeps finished tiles)".to_owned(),
+            ),
         });
     }
     let t1 = Instant::now();
@@ -199,7 +225,15 @@ pub fn render_with(tracer: &Tracer<'_>, s: &Settings, sink: &mut dyn PixelSink) 
         let _ = std::fs::remove_file(&spec.path);
     }
     let pixels = u64::from(s.width) * u64::from(s.height);
-    Ok(Report { counts, build, render: render_time, finish: t1.elapsed(), threads, pixels, plan: tracer.plan })
+    Ok(Report {
+        counts,
+        build,
+        render: render_time,
+        finish: t1.elapsed(),
+        threads,
+        pixels,
+        plan: tracer.plan,
+    })
 }
 
 /// A finished tile.
@@ -221,7 +255,8 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
     let mut cache = ShadowCache::default();
     for j in y..y + height {
         for i in x..x + width {
-            let c = tracer.pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
+            let c =
+                tracer.pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
             pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
         }
     }
@@ -263,8 +298,10 @@ fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
         return None;
     }
     let bar = indicatif::ProgressBar::new(len);
-    let style = indicatif::ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {eta}")
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    let style = indicatif::ProgressStyle::with_template(
+        "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {eta}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
     bar.set_style(style);
     Some(bar)
 }
@@ -298,7 +335,11 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
         per(c.total())
     );
     if c.depth_limited > 0 || c.non_finite > 0 {
-        let _ = writeln!(out, "limits    depth-limited rays {}  non-finite samples {}", c.depth_limited, c.non_finite);
+        let _ = writeln!(
+            out,
+            "limits    depth-limited rays {}  non-finite samples {}",
+            c.depth_limited, c.non_finite
+        );
     }
     if c.scattered > 0 {
         let _ = writeln!(out, "sampled   scattered (diffuse and glossy bounces) {}", c.scattered);

@@ -13,11 +13,17 @@ use std::process::ExitCode;
 
 /// Renders `scene` with `model` into memory, and to the sRGB PNG `out` when given
 /// (written atomically, like `rta render`).
-pub fn render_to_png(scene: &Scene, model: &dyn IlluminationModel, settings: &Settings, out: Option<&Path>) -> Result<(ImageSink, Report), Error> {
+pub fn render_to_png(
+    scene: &Scene,
+    model: &dyn IlluminationModel,
+    settings: &Settings,
+    out: Option<&Path>,
+) -> Result<(ImageSink, Report), Error> {
     let mut image = ImageSink::new();
     let report = render(scene, model, settings, &mut image)?;
     if let Some(path) = out {
-        save(&image, path, Format::Png, Encoding::Srgb).map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
+        save(&image, path, Format::Png, Encoding::Srgb)
+            .map_err(|e| Error::Runtime(format!("{}: {e}", path.display())))?;
     }
     Ok((image, report))
 }
@@ -32,7 +38,8 @@ pub fn example_main(
 ) -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let default = format!("{name}.png");
-    let out = args.iter().find(|a| a.parse::<u32>().is_err()).map_or(default.as_str(), |s| s.as_str());
+    let out =
+        args.iter().find(|a| a.parse::<u32>().is_err()).map_or(default.as_str(), |s| s.as_str());
     let n: Vec<u32> = args.iter().filter_map(|a| a.parse().ok()).collect();
     let (w, h) = if let [w, h, ..] = n[..] { (w.max(1), h.max(1)) } else { (480, 360) };
     match run(Some(Path::new(out)), w, h) {

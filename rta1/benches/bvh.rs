@@ -59,7 +59,10 @@ fn meshes_benchmarks(quick: bool, reps: usize, out: &Path) {
     ];
 
     println!("\n## BVH build (parallel, rayon) and memory");
-    println!("{:<26} {:>10} {:>26} {:>22} {:>12}", "mesh", "triangles", "build ms", "Mtris/s", "bytes/tri");
+    println!(
+        "{:<26} {:>10} {:>26} {:>22} {:>12}",
+        "mesh", "triangles", "build ms", "Mtris/s", "bytes/tri"
+    );
     let mut built = Vec::new();
     for (name, v, f) in &meshes {
         let times = measure(reps, || {
@@ -135,7 +138,8 @@ fn class_costs(mesh: &Mesh, rays: &[Ray], reps: usize) {
         .iter()
         .enumerate()
         .map(|(c, label)| {
-            let sub: Vec<Ray> = rays.iter().zip(&classes).filter(|(_, &k)| k == c).map(|(r, _)| *r).collect();
+            let sub: Vec<Ray> =
+                rays.iter().zip(&classes).filter(|(_, &k)| k == c).map(|(r, _)| *r).collect();
             let (med, _, _) = stats(&measure(reps, || {
                 for r in &sub {
                     black_box(mesh.closest(r, f64::INFINITY));
@@ -150,7 +154,13 @@ fn class_costs(mesh: &Mesh, rays: &[Ray], reps: usize) {
 /// The primary rays (`side × side`, row by row) traced as packets of `S × S` pixels
 /// (`N = S²`) with `Mesh::closest_packet`; prints the rate and checks every hit against
 /// `Mesh::closest`.
-fn packet_rate<const S: usize, const N: usize>(mesh: &Mesh, rays: &[Ray], side: usize, reps: usize, name: &str) {
+fn packet_rate<const S: usize, const N: usize>(
+    mesh: &Mesh,
+    rays: &[Ray],
+    side: usize,
+    reps: usize,
+    name: &str,
+) {
     let tiles: Vec<[Ray; N]> = (0..side / S)
         .flat_map(|tj| (0..side / S).map(move |ti| (ti, tj)))
         .map(|(ti, tj)| std::array::from_fn(|k| rays[(tj * S + k / S) * side + ti * S + k % S]))
@@ -159,10 +169,17 @@ fn packet_rate<const S: usize, const N: usize>(mesh: &Mesh, rays: &[Ray], side: 
     let times = measure(reps, || {
         hits = 0;
         for t in &tiles {
-            hits += black_box(mesh.closest_packet(t, f64::INFINITY)).iter().filter(|h| h.is_some()).count();
+            hits += black_box(mesh.closest_packet(t, f64::INFINITY))
+                .iter()
+                .filter(|h| h.is_some())
+                .count();
         }
     });
-    let differ = tiles.iter().flat_map(|t| t.iter().zip(mesh.closest_packet(t, f64::INFINITY))).filter(|(r, h)| mesh.closest(r, f64::INFINITY) != *h).count();
+    let differ = tiles
+        .iter()
+        .flat_map(|t| t.iter().zip(mesh.closest_packet(t, f64::INFINITY)))
+        .filter(|(r, h)| mesh.closest(r, f64::INFINITY) != *h)
+        .count();
     let (med, lo, hi) = stats(&times);
     let n = (tiles.len() * N) as f64;
     println!(
@@ -176,7 +193,6 @@ fn packet_rate<const S: usize, const N: usize>(mesh: &Mesh, rays: &[Ray], side: 
 }
 
 fn scaling(quick: bool, reps: usize) {
-
     for (layout, about) in [
         (Layout::Field, "a field of spheres of radius 0.3 on the floor at constant density (the field grows with N)"),
         (Layout::Cloud, "a cloud in a fixed 12 x 12 x 4 box, radius ∝ N^(-1/2) (constant total cross-section)"),
@@ -260,9 +276,15 @@ fn read_obj(p: &Path) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     for line in text.lines() {
         let w: Vec<&str> = line.split_whitespace().collect();
         match w.first() {
-            Some(&"v") if w.len() >= 4 => v.push(DVec3::new(w[1].parse().unwrap_or(0.0), w[2].parse().unwrap_or(0.0), w[3].parse().unwrap_or(0.0))),
+            Some(&"v") if w.len() >= 4 => v.push(DVec3::new(
+                w[1].parse().unwrap_or(0.0),
+                w[2].parse().unwrap_or(0.0),
+                w[3].parse().unwrap_or(0.0),
+            )),
             Some(&"f") if w.len() >= 4 => {
-                let i = |s: &str| s.split('/').next().and_then(|x| x.parse::<u32>().ok()).unwrap_or(1) - 1;
+                let i = |s: &str| {
+                    s.split('/').next().and_then(|x| x.parse::<u32>().ok()).unwrap_or(1) - 1
+                };
                 f.push([i(w[1]), i(w[2]), i(w[3])]);
             }
             _ => {}
@@ -296,7 +318,10 @@ fn height_field(n: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let mut v = Vec::new();
     for j in 0..=n {
         for i in 0..=n {
-            let (x, y) = (f64::from(i) / f64::from(n) * 10.0 - 5.0, f64::from(j) / f64::from(n) * 10.0 - 5.0);
+            let (x, y) = (
+                f64::from(i) / f64::from(n) * 10.0 - 5.0,
+                f64::from(j) / f64::from(n) * 10.0 - 5.0,
+            );
             let z = 0.4 * (1.7 * x).sin() * (1.3 * y).cos() + 0.15 * (5.1 * x + 3.3 * y).sin();
             v.push(DVec3::new(x, y, z + 1.0));
         }
@@ -326,7 +351,8 @@ fn random_rays(mesh: &Mesh, n: usize) -> Vec<Ray> {
     let mut rng = Rng::for_pixel(42, 0);
     (0..n)
         .map(|_| {
-            let o = b.min + (b.max - b.min) * DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64());
+            let o = b.min
+                + (b.max - b.min) * DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64());
             let z = 2.0 * rng.next_f64() - 1.0;
             let phi = std::f64::consts::TAU * rng.next_f64();
             let s = (1.0 - z * z).sqrt();
@@ -348,13 +374,23 @@ fn spheres(n: usize, layout: Layout) -> Scene {
     let objects = (0..n)
         .map(|k| {
             let c = match layout {
-                Layout::Cloud => DVec3::new(12.0 * rng.next_f64() - 6.0, 12.0 * rng.next_f64() - 2.0, 0.3 + 4.0 * rng.next_f64()),
-                Layout::Field => DVec3::new(side * (rng.next_f64() - 0.5), -6.0 + side * rng.next_f64(), 0.3),
+                Layout::Cloud => DVec3::new(
+                    12.0 * rng.next_f64() - 6.0,
+                    12.0 * rng.next_f64() - 2.0,
+                    0.3 + 4.0 * rng.next_f64(),
+                ),
+                Layout::Field => {
+                    DVec3::new(side * (rng.next_f64() - 0.5), -6.0 + side * rng.next_f64(), 0.3)
+                }
             };
             let surface = if k % 7 == 0 { Surface::Mirror } else { Surface::Highlight };
             Object {
                 shape: Primitive::Sphere(Sphere { centre: c, radius: r }),
-                material: Material { colour: DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()), surface, ..Material::default() },
+                material: Material {
+                    colour: DVec3::new(rng.next_f64(), rng.next_f64(), rng.next_f64()),
+                    surface,
+                    ..Material::default()
+                },
                 ..Object::default()
             }
         })
@@ -363,7 +399,11 @@ fn spheres(n: usize, layout: Layout) -> Scene {
         camera: Camera::thesis(DVec3::new(0.0, -12.0, 4.5), DVec3::new(0.0, 1.0, -0.3), 1.2),
         objects,
         lamps: vec![
-            Lamp { position: DVec3::new(6.0, -6.0, 10.0), colour: DVec3::splat(150.0), radius: 0.0 },
+            Lamp {
+                position: DVec3::new(6.0, -6.0, 10.0),
+                colour: DVec3::splat(150.0),
+                radius: 0.0,
+            },
             Lamp { position: DVec3::new(-8.0, -5.0, 7.0), colour: DVec3::splat(50.0), radius: 0.0 },
         ],
         floor: Some(Floor { colour1: DVec3::splat(0.9), colour2: DVec3::splat(0.15) }),

@@ -14,10 +14,10 @@
 //! with an empty cell) or built anew.
 
 use crate::bvh::{Aabb, Bvh, SlabRay};
+use crate::mesh::Mesh;
 use crate::quadric::{Shape, SurfacePoint};
 use crate::ray::Ray;
 use crate::scene::{Object, Primitive};
-use crate::mesh::Mesh;
 use glam::DVec3;
 use std::fmt;
 use std::sync::{Arc, OnceLock};
@@ -45,7 +45,9 @@ impl PartialEq for Accel {
 impl fmt::Debug for Accel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.cell.get() {
-            Some(t) => write!(f, "Accel({} bounded, {} unbounded)", t.bounded.len(), t.unbounded.len()),
+            Some(t) => {
+                write!(f, "Accel({} bounded, {} unbounded)", t.bounded.len(), t.unbounded.len())
+            }
             None => write!(f, "Accel(not built)"),
         }
     }
@@ -90,15 +92,27 @@ fn build(objects: &[Object], meshes: &[Arc<Mesh>]) -> Tlas {
 /// The box of a primitive, or `None` when it is infinite.
 pub fn bounds(p: &Primitive, meshes: &[Arc<Mesh>]) -> Option<Aabb> {
     match p {
-        Primitive::Sphere(s) => Some(Aabb { min: s.centre - s.radius, max: s.centre + s.radius }.padded()),
-        Primitive::Ellipsoid(e) => Some(Aabb { min: e.centre - e.radii, max: e.centre + e.radii }.padded()),
+        Primitive::Sphere(s) => {
+            Some(Aabb { min: s.centre - s.radius, max: s.centre + s.radius }.padded())
+        }
+        Primitive::Ellipsoid(e) => {
+            Some(Aabb { min: e.centre - e.radii, max: e.centre + e.radii }.padded())
+        }
         Primitive::Cylinder(_) | Primitive::Plane(_) => None,
         Primitive::CappedCylinder(c) => {
             let r = DVec3::new(c.radius, c.radius, 0.0);
-            let (lo, hi) = (c.centre * DVec3::new(1.0, 1.0, 0.0) - r, c.centre * DVec3::new(1.0, 1.0, 0.0) + r);
-            Some(Aabb { min: DVec3::new(lo.x, lo.y, c.z0), max: DVec3::new(hi.x, hi.y, c.z1) }.padded())
+            let (lo, hi) = (
+                c.centre * DVec3::new(1.0, 1.0, 0.0) - r,
+                c.centre * DVec3::new(1.0, 1.0, 0.0) + r,
+            );
+            Some(
+                Aabb { min: DVec3::new(lo.x, lo.y, c.z0), max: DVec3::new(hi.x, hi.y, c.z1) }
+                    .padded(),
+            )
         }
-        Primitive::Mesh(m) => Some(meshes.get(*m as usize).map_or(Aabb::EMPTY, |m| m.bounds().padded())),
+        Primitive::Mesh(m) => {
+            Some(meshes.get(*m as usize).map_or(Aabb::EMPTY, |m| m.bounds().padded()))
+        }
     }
 }
 
@@ -120,7 +134,13 @@ pub(crate) fn key(object: u32, triangle: u32) -> u64 {
 }
 
 /// The nearest hit of one object with `0 < t ≤ lim`, keyed.
-pub(crate) fn object_hit(n: u32, shape: &Primitive, meshes: &[Arc<Mesh>], r: &Prepared<'_>, lim: f64) -> Option<(f64, u64)> {
+pub(crate) fn object_hit(
+    n: u32,
+    shape: &Primitive,
+    meshes: &[Arc<Mesh>],
+    r: &Prepared<'_>,
+    lim: f64,
+) -> Option<(f64, u64)> {
     match *shape {
         Primitive::Mesh(m) => {
             meshes.get(m as usize)?.closest(r.ray, lim).map(|(t, tri)| (t, key(n, tri)))
@@ -130,7 +150,12 @@ pub(crate) fn object_hit(n: u32, shape: &Primitive, meshes: &[Arc<Mesh>], r: &Pr
 }
 
 /// True when the object is hit with `0 < t < t_max`.
-pub(crate) fn object_blocks(o: &Object, meshes: &[Arc<Mesh>], r: &Prepared<'_>, t_max: f64) -> bool {
+pub(crate) fn object_blocks(
+    o: &Object,
+    meshes: &[Arc<Mesh>],
+    r: &Prepared<'_>,
+    t_max: f64,
+) -> bool {
     match o.shape {
         Primitive::Mesh(m) => meshes.get(m as usize).is_some_and(|m| m.occludes(r.ray, t_max)),
         _ => o.shape.shape().intersect(r.ray, t_max).is_some(),

@@ -60,7 +60,8 @@ impl Default for Aabb {
 
 impl Aabb {
     /// The empty box (it contains nothing; the union with any box is that box).
-    pub const EMPTY: Aabb = Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
+    pub const EMPTY: Aabb =
+        Aabb { min: DVec3::splat(f64::INFINITY), max: DVec3::splat(f64::NEG_INFINITY) };
 
     /// The smallest box containing both.
     pub fn union(&self, o: &Aabb) -> Aabb {
@@ -120,7 +121,10 @@ impl Node {
 
     #[inline]
     fn bounds(&self) -> Aabb {
-        Aabb { min: DVec3::from_array(self.min.map(f64::from)), max: DVec3::from_array(self.max.map(f64::from)) }
+        Aabb {
+            min: DVec3::from_array(self.min.map(f64::from)),
+            max: DVec3::from_array(self.max.map(f64::from)),
+        }
     }
 }
 
@@ -516,7 +520,7 @@ fn split(refs: &mut [Ref], bounds: &Aabb) -> Option<usize> {
     let extent = cb.max - cb.min;
     let area = bounds.half_area();
     let mut best: Option<(f64, usize, usize)> = None; // (cost, axis, bins left of the plane)
-    // Bin along the axis of largest centroid extent (Wald 2007).
+                                                      // Bin along the axis of largest centroid extent (Wald 2007).
     let axis = if extent.x >= extent.y && extent.x >= extent.z {
         0
     } else if extent.y >= extent.z {
@@ -552,7 +556,8 @@ fn split(refs: &mut [Ref], bounds: &Aabb) -> Option<usize> {
                 continue;
             }
             let cost = TRAVERSAL_COST
-                + (acc.half_area() * cnt as f64 + right_area[i + 1] * right_count[i + 1] as f64) / area.max(f64::MIN_POSITIVE);
+                + (acc.half_area() * cnt as f64 + right_area[i + 1] * right_count[i + 1] as f64)
+                    / area.max(f64::MIN_POSITIVE);
             if best.is_none_or(|b| cost < b.0) {
                 best = Some((cost, axis, i + 1));
             }
@@ -601,7 +606,8 @@ mod tests {
         let mut seen = bvh.order.clone();
         seen.sort_unstable();
         assert_eq!(seen, (0..1000).collect::<Vec<u32>>());
-        let leaves: usize = bvh.nodes.iter().filter(|n| n.count > 0).map(|n| n.count as usize).sum();
+        let leaves: usize =
+            bvh.nodes.iter().filter(|n| n.count > 0).map(|n| n.count as usize).sum();
         assert_eq!(leaves, 1000);
     }
 }

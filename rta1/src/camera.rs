@@ -64,7 +64,17 @@ impl Camera {
         }
         let u = u.normalize();
         let v = u.cross(dir).normalize();
-        Camera { eye, dir, look, u, v, focal, aperture: 0.0, focus_distance: 1.0, shutter: (0.0, 0.0) }
+        Camera {
+            eye,
+            dir,
+            look,
+            u,
+            v,
+            focal,
+            aperture: 0.0,
+            focus_distance: 1.0,
+            shutter: (0.0, 0.0),
+        }
     }
 
     /// True when the eye looks along the zenith and the +Y fallback up vector is used.
@@ -126,7 +136,14 @@ mod tests {
         for d in [DVec3::Z, -DVec3::Z, DVec3::new(1e-12, 0.0, 1.0)] {
             let c = Camera::thesis(DVec3::ZERO, d, 1.0);
             assert!(c.uses_fallback_up());
-            for (a, b, want) in [(c.u, c.u, 1.0), (c.v, c.v, 1.0), (c.dir, c.dir, 1.0), (c.u, c.v, 0.0), (c.u, c.dir, 0.0), (c.v, c.dir, 0.0)] {
+            for (a, b, want) in [
+                (c.u, c.u, 1.0),
+                (c.v, c.v, 1.0),
+                (c.dir, c.dir, 1.0),
+                (c.u, c.v, 0.0),
+                (c.u, c.dir, 0.0),
+                (c.v, c.dir, 0.0),
+            ] {
                 assert!((a.dot(b) - want).abs() < 1e-12);
             }
         }

@@ -47,7 +47,9 @@ impl Shape for CappedCylinder {
             // Parallel to the axis: inside the radius, the whole slab interval.
             let (c0, c1) = match side {
                 Some(r) => r,
-                None if d == DVec3::ZERO && f.length() <= self.radius => (f64::NEG_INFINITY, f64::INFINITY),
+                None if d == DVec3::ZERO && f.length() <= self.radius => {
+                    (f64::NEG_INFINITY, f64::INFINITY)
+                }
                 None => return None,
             };
             let (t0, t1) = (c0.max(s0), c1.min(s1));
@@ -68,8 +70,15 @@ impl Shape for CappedCylinder {
         let q = DVec3::new(p.x - self.centre.x, p.y - self.centre.y, 0.0);
         let rho = q.length();
         let to_side = (rho - self.radius).abs();
-        let (to_cap, zc) = if (p.z - self.z0).abs() < (p.z - self.z1).abs() { ((p.z - self.z0).abs(), self.z0) } else { ((p.z - self.z1).abs(), self.z1) };
-        let err = point_error(self.centre * DVec3::new(1.0, 1.0, 0.0), self.radius.max(self.z0.abs()).max(self.z1.abs()));
+        let (to_cap, zc) = if (p.z - self.z0).abs() < (p.z - self.z1).abs() {
+            ((p.z - self.z0).abs(), self.z0)
+        } else {
+            ((p.z - self.z1).abs(), self.z1)
+        };
+        let err = point_error(
+            self.centre * DVec3::new(1.0, 1.0, 0.0),
+            self.radius.max(self.z0.abs()).max(self.z1.abs()),
+        );
         if self.caps && to_cap < to_side {
             let normal = if zc == self.z1 { DVec3::Z } else { -DVec3::Z };
             return SurfacePoint { point: DVec3::new(p.x, p.y, zc), normal, err };
@@ -86,7 +95,8 @@ mod tests {
 
     #[test]
     fn a_ray_along_the_axis_meets_the_caps_only_when_closed() {
-        let mut c = CappedCylinder { centre: DVec3::ZERO, radius: 1.0, z0: 1.0, z1: 3.0, caps: true };
+        let mut c =
+            CappedCylinder { centre: DVec3::ZERO, radius: 1.0, z0: 1.0, z1: 3.0, caps: true };
         let r = Ray::new(DVec3::new(0.5, 0.0, 0.0), DVec3::Z);
         assert_eq!(c.intersect(&r, f64::INFINITY), Some(1.0));
         assert_eq!(c.surface_at(r.at(1.0)).normal, -DVec3::Z);

@@ -63,7 +63,15 @@ impl PathSampler {
     pub fn new(kind: Sampling, seed: u64, pixel: u64) -> PathSampler {
         // A different stream from the pixel-position generator of the same pixel.
         let rng = Rng::for_pixel(seed ^ 0xD1B5_4A32_D192_ED03, pixel);
-        PathSampler { kind, seed: mix64(seed, pixel), reversed_index: 0, dim: 0, rng, seeds: [[0; 3]; CACHED_PAIRS], cached: 0 }
+        PathSampler {
+            kind,
+            seed: mix64(seed, pixel),
+            reversed_index: 0,
+            dim: 0,
+            rng,
+            seeds: [[0; 3]; CACHED_PAIRS],
+            cached: 0,
+        }
     }
 
     /// The kind of samples drawn.
@@ -144,7 +152,11 @@ pub fn concentric_disc(u: (f64, f64)) -> (f64, f64) {
     if a == 0.0 && b == 0.0 {
         return (0.0, 0.0);
     }
-    let (r, phi) = if a.abs() > b.abs() { (a, PI / 4.0 * (b / a)) } else { (b, PI / 2.0 - PI / 4.0 * (a / b)) };
+    let (r, phi) = if a.abs() > b.abs() {
+        (a, PI / 4.0 * (b / a))
+    } else {
+        (b, PI / 2.0 - PI / 4.0 * (a / b))
+    };
     (r * phi.cos(), r * phi.sin())
 }
 
@@ -173,7 +185,10 @@ pub fn basis(n: DVec3) -> (DVec3, DVec3) {
     let sign = 1f64.copysign(n.z);
     let a = -1.0 / (sign + n.z);
     let b = n.x * n.y * a;
-    (DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x), DVec3::new(b, sign + n.y * n.y * a, -n.y))
+    (
+        DVec3::new(1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x),
+        DVec3::new(b, sign + n.y * n.y * a, -n.y),
+    )
 }
 
 /// The cone of directions from `p` that hit the sphere `(centre, radius)`: the unit axis
@@ -291,7 +306,8 @@ mod tests {
     #[test]
     fn the_sampler_gives_the_bits_of_the_textbook_shuffled_scrambled_sobol_pair() {
         let mut rng = Rng::for_pixel(5, 9);
-        let mut words: Vec<u32> = (0..4000).map(|_| (rng.next_f64() * 4_294_967_296.0) as u32).collect();
+        let mut words: Vec<u32> =
+            (0..4000).map(|_| (rng.next_f64() * 4_294_967_296.0) as u32).collect();
         words.extend([0, 1, 2, 3, 255, 256, u32::MAX, 1 << 31]);
         for &i in &words {
             assert_eq!(pascal(i).reverse_bits(), sobol1_by_definition(i), "index {i:#x}");
@@ -314,7 +330,11 @@ mod tests {
                 if d % 3 == 1 {
                     assert_eq!(s.next_1d(), to_unit(x), "pixel {pixel} sample {k} pair {d}");
                 } else {
-                    assert_eq!(s.next_2d(), (to_unit(x), to_unit(y)), "pixel {pixel} sample {k} pair {d}");
+                    assert_eq!(
+                        s.next_2d(),
+                        (to_unit(x), to_unit(y)),
+                        "pixel {pixel} sample {k} pair {d}"
+                    );
                 }
             }
         }

@@ -21,7 +21,10 @@ impl Environment {
     /// A map of `width × height` pixels, row by row from the top; `None` when the sizes
     /// do not match, either is 0, or a value is negative or not finite.
     pub fn new(width: usize, height: usize, pixels: Vec<Rgb>) -> Option<Environment> {
-        let ok = width > 0 && height > 0 && pixels.len() == width * height && pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0);
+        let ok = width > 0
+            && height > 0
+            && pixels.len() == width * height
+            && pixels.iter().all(|p| p.is_finite() && p.min_element() >= 0.0);
         ok.then_some(Environment { width, height, pixels })
     }
 

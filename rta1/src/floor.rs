@@ -69,7 +69,10 @@ mod tests {
     #[test]
     fn a_ray_parallel_to_the_floor_misses_on_and_off_the_plane() {
         let f = Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO };
-        assert_eq!(f.intersect(&Ray::new(DVec3::new(0.0, 0.0, 1.0), DVec3::X), f64::INFINITY), None);
+        assert_eq!(
+            f.intersect(&Ray::new(DVec3::new(0.0, 0.0, 1.0), DVec3::X), f64::INFINITY),
+            None
+        );
         assert_eq!(f.intersect(&Ray::new(DVec3::ZERO, DVec3::X), f64::INFINITY), None);
     }
 
@@ -85,8 +88,29 @@ mod tests {
     #[test]
     fn the_integer_parity_agrees_with_the_floating_point_one() {
         let f = Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO };
-        let reference = |x: f64, y: f64| if (x.floor() + y.floor()).rem_euclid(2.0) < 1.0 { Rgb::ONE } else { Rgb::ZERO };
-        let edges = [0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 1e-300, -1e-300, 2.0 - 1e-15, -(2.0 - 1e-15), 123456.75, -9.0e15, 4.5e15 - 1.0, -4.5e15 + 0.5];
+        let reference = |x: f64, y: f64| {
+            if (x.floor() + y.floor()).rem_euclid(2.0) < 1.0 {
+                Rgb::ONE
+            } else {
+                Rgb::ZERO
+            }
+        };
+        let edges = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -0.5,
+            1e-300,
+            -1e-300,
+            2.0 - 1e-15,
+            -(2.0 - 1e-15),
+            123456.75,
+            -9.0e15,
+            4.5e15 - 1.0,
+            -4.5e15 + 0.5,
+        ];
         for &x in &edges {
             for &y in &edges {
                 assert_eq!(f.colour_at(DVec3::new(x, y, 0.0)), reference(x, y), "({x}, {y})");

@@ -111,22 +111,37 @@ impl LightBuffers {
         // finite cylinders or moving objects go through the scene's BVH instead.
         let thesis_like = n <= MAX_PRIMITIVES
             && scene.objects.iter().all(|o| {
-                matches!(o.shape, Primitive::Sphere(_) | Primitive::Ellipsoid(_) | Primitive::Cylinder(_))
-                    && o.velocity == DVec3::ZERO
+                matches!(
+                    o.shape,
+                    Primitive::Sphere(_) | Primitive::Ellipsoid(_) | Primitive::Cylinder(_)
+                ) && o.velocity == DVec3::ZERO
             });
         if !thesis_like {
             return LightBuffers::default();
         }
         let flat = (n <= FLAT_PRIMITIVES).then(|| Balls::new(scene));
         if n < MIN_PRIMITIVES {
-            return LightBuffers { thesis_like, flat, all: (0..n as u32).collect(), ..LightBuffers::default() };
+            return LightBuffers {
+                thesis_like,
+                flat,
+                all: (0..n as u32).collect(),
+                ..LightBuffers::default()
+            };
         }
         let res = if n <= 64 { 32 } else { 16 };
         // The cells' cones are the same around every apex: computed once.
         let cells = cube_cells(res);
-        let objects = if n <= FLAT_PRIMITIVES { (0..n).map(|_| OnceLock::new()).collect() } else { Vec::new() };
+        let objects = if n <= FLAT_PRIMITIVES {
+            (0..n).map(|_| OnceLock::new()).collect()
+        } else {
+            Vec::new()
+        };
         LightBuffers {
-            lamps: scene.lamps.iter().map(|l| LightBuffer::new(scene, l.position, 0.0, res, &cells)).collect(),
+            lamps: scene
+                .lamps
+                .iter()
+                .map(|l| LightBuffer::new(scene, l.position, 0.0, res, &cells))
+                .collect(),
             eye: Some(LightBuffer::new(scene, scene.camera.eye, 0.0, res, &cells)),
             thesis_like,
             flat,
@@ -145,7 +160,14 @@ impl LightBuffers {
     /// a fraction of a degree). `None` when the scene has no such lists (see
     /// [`LightBuffers::new`]), for a camera with a lens, and for an image size other
     /// than the first one asked (the blocks are built for that one, on first use).
-    pub fn camera_candidates(&self, scene: &Scene, i: u32, j: u32, nx: u32, ny: u32) -> Option<&[u32]> {
+    pub fn camera_candidates(
+        &self,
+        scene: &Scene,
+        i: u32,
+        j: u32,
+        nx: u32,
+        ny: u32,
+    ) -> Option<&[u32]> {
         if !self.thesis_like || scene.camera.aperture > 0.0 || nx == 0 || ny == 0 {
             return None;
         }
@@ -160,7 +182,14 @@ impl LightBuffers {
     /// The nearest thing along the camera ray `ray` closer than `t_max`, testing only
     /// `candidates` (from [`LightBuffers::camera_candidates`] for the pixel the ray
     /// leaves through): exactly [`Scene::closest`]'s answer.
-    pub fn closest_among(&self, scene: &Scene, candidates: &[u32], ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+    pub fn closest_among(
+        &self,
+        scene: &Scene,
+        candidates: &[u32],
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+    ) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
@@ -180,7 +209,14 @@ impl LightBuffers {
     /// every ray in turn, so that the processor works on the rays' independent tests
     /// at once. Each ray meets the candidates in the same order as alone: the same
     /// answers.
-    pub fn closest_among_each(&self, scene: &Scene, candidates: &[u32], rays: &[Ray], see_lamps: bool, found: &mut [Option<(f64, HitId)>]) {
+    pub fn closest_among_each(
+        &self,
+        scene: &Scene,
+        candidates: &[u32],
+        rays: &[Ray],
+        see_lamps: bool,
+        found: &mut [Option<(f64, HitId)>],
+    ) {
         let found = &mut found[..rays.len()];
         let mut t_best = [f64::INFINITY; 4];
         let t_best = &mut t_best[..rays.len().min(4)];
@@ -210,9 +246,17 @@ impl LightBuffers {
     /// meet are tested (in scene order, with the same tie rule: the lower index keeps a
     /// tie); any other ray goes through the flat loop of a small scene, else to
     /// [`Scene::closest`].
-    pub fn closest(&self, scene: &Scene, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+    pub fn closest(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+    ) -> Option<(f64, HitId)> {
         match (self.eye.as_ref().filter(|e| e.apex == ray.origin), &self.flat) {
-            (Some(eye), _) => self.closest_among(scene, eye.candidates(ray.dir), ray, t_max, see_lamps),
+            (Some(eye), _) => {
+                self.closest_among(scene, eye.candidates(ray.dir), ray, t_max, see_lamps)
+            }
             (None, Some(flat)) => flat.closest(scene, ray, t_max, see_lamps),
             (None, None) => scene.closest(ray, t_max, see_lamps),
         }
@@ -222,7 +266,14 @@ impl LightBuffers {
     /// mirror or glass ray): when that object has cells and the ray starts within its
     /// bounding ball, only the primitives the ray's direction can meet from anywhere in
     /// the ball are tested. Exactly [`Scene::closest`]'s answer.
-    pub fn closest_from(&self, scene: &Scene, from: u32, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+    pub fn closest_from(
+        &self,
+        scene: &Scene,
+        from: u32,
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+    ) -> Option<(f64, HitId)> {
         match self.object_buffer(scene, from as usize) {
             Some(b) if (ray.origin - b.cells.apex).length_squared() <= b.limit2 => {
                 self.closest_among(scene, b.cells.candidates(ray.dir), ray, t_max, see_lamps)
@@ -236,7 +287,15 @@ impl LightBuffers {
     /// `from_lamp` is any vector from the lamp towards the ray's origin (`−ray.dir`, or
     /// the unnormalized vector the ray was made from: the cell is found without waiting
     /// for the normalization).
-    pub fn transmittance(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
+    pub fn transmittance(
+        &self,
+        scene: &Scene,
+        lamp: usize,
+        from_lamp: DVec3,
+        ray: &Ray,
+        t_max: f64,
+        refraction: bool,
+    ) -> Rgb {
         self.shadow(scene, lamp, from_lamp, ray, t_max, refraction, &mut ShadowMemo::default())
     }
 
@@ -247,7 +306,16 @@ impl LightBuffers {
     /// else lies there, and a cell's list holds every primitive any direction of its
     /// cone can meet.
     #[allow(clippy::too_many_arguments)]
-    pub fn shadow(&self, scene: &Scene, lamp: usize, from_lamp: DVec3, ray: &Ray, t_max: f64, refraction: bool, memo: &mut ShadowMemo) -> Rgb {
+    pub fn shadow(
+        &self,
+        scene: &Scene,
+        lamp: usize,
+        from_lamp: DVec3,
+        ray: &Ray,
+        t_max: f64,
+        refraction: bool,
+        memo: &mut ShadowMemo,
+    ) -> Rgb {
         let valid = ray.is_valid();
         if let Some(o) = scene.objects.get(memo.blocker as usize) {
             let opaque = !(refraction && o.material.surface.is_transparent());
@@ -306,7 +374,10 @@ impl LightBuffers {
             let cells = self.object_cells.get_or_init(|| cube_cells(OBJECT_RES));
             let spread = r * (1.0 + 1e-6);
             let limit2 = spread * spread * (1.0 - 1e-9);
-            Some(ObjectBuffer { limit2, cells: LightBuffer::new(scene, apex, spread, OBJECT_RES, cells) })
+            Some(ObjectBuffer {
+                limit2,
+                cells: LightBuffer::new(scene, apex, spread, OBJECT_RES, cells),
+            })
         })
         .as_ref()
     }
@@ -364,7 +435,11 @@ impl Balls {
                 Primitive::Ellipsoid(e) => {
                     let big = e.radii.max_element();
                     // The ellipsoid's own test skips the ball beyond 10⁴ : 1.
-                    let r2 = if big <= 1e4 * e.radii.min_element() { ball_r2(big) } else { f64::INFINITY };
+                    let r2 = if big <= 1e4 * e.radii.min_element() {
+                        ball_r2(big)
+                    } else {
+                        f64::INFINITY
+                    };
                     (e.centre, 1.0, r2)
                 }
                 Primitive::Cylinder(c) => (c.centre, 0.0, ball_r2(c.radius)),
@@ -378,7 +453,13 @@ impl Balls {
     /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
     /// answer (the loop of [`Scene::closest_brute_force`], which the BVH is tested to
     /// equal).
-    pub fn closest(&self, scene: &Scene, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+    pub fn closest(
+        &self,
+        scene: &Scene,
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+    ) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
@@ -414,7 +495,8 @@ struct EyeGrid {
 impl EyeGrid {
     fn new(scene: &Scene, nx: u32, ny: u32) -> EyeGrid {
         let camera = &scene.camera;
-        let covers: Vec<Cover> = scene.objects.iter().map(|o| Cover::of(&o.shape, camera.eye, 0.0)).collect();
+        let covers: Vec<Cover> =
+            scene.objects.iter().map(|o| Cover::of(&o.shape, camera.eye, 0.0)).collect();
         let (cols, rows) = (nx.div_ceil(EYE_BLOCK), ny.div_ceil(EYE_BLOCK));
         let mut start = Vec::with_capacity((cols * rows) as usize + 1);
         let mut items = Vec::new();
@@ -439,7 +521,9 @@ impl EyeGrid {
                     .fold(0.0, f64::max);
                 let cell = Cell::around(axis, beta);
                 start.push(items.len() as u32);
-                items.extend((0..covers.len() as u32).filter(|&k| covers[k as usize].may_meet(&cell)));
+                items.extend(
+                    (0..covers.len() as u32).filter(|&k| covers[k as usize].may_meet(&cell)),
+                );
             }
         }
         start.push(items.len() as u32);
@@ -494,7 +578,8 @@ impl LightBuffer {
     /// the same bound widened to `r + spread`). 0 for a lamp or the eye.
     fn new(scene: &Scene, apex: DVec3, spread: f64, res: usize, cells: &[Cell]) -> LightBuffer {
         // What each primitive covers of the directions from the apex.
-        let covers: Vec<Cover> = scene.objects.iter().map(|o| Cover::of(&o.shape, apex, spread)).collect();
+        let covers: Vec<Cover> =
+            scene.objects.iter().map(|o| Cover::of(&o.shape, apex, spread)).collect();
         let mut start = Vec::with_capacity(cells.len() + 1);
         let mut items = Vec::new();
         for cell in cells {
@@ -515,7 +600,8 @@ impl LightBuffer {
         if !(along > 0.0 && along * along >= memo.cos2 * dir.length_squared()) {
             let c = cell_of(dir, self.res);
             let (axis, cos2) = self.cones[c];
-            (memo.first, memo.end, memo.axis, memo.cos2) = (self.start[c], self.start[c + 1], axis, cos2);
+            (memo.first, memo.end, memo.axis, memo.cos2) =
+                (self.start[c], self.start[c + 1], axis, cos2);
         }
         &self.items[memo.first as usize..memo.end as usize]
     }
@@ -578,14 +664,16 @@ impl Cover {
             Cover::All => true,
             Cover::Ball(u, alpha, sin_a, cos_a) => {
                 // angle(u, axis) ≤ α + β  ⇔  u·axis ≥ cos(α + β), for α + β < π.
-                alpha + cell.half >= std::f64::consts::PI || u.dot(cell.axis) >= cos_a * cell.cos - sin_a * cell.sin
+                alpha + cell.half >= std::f64::consts::PI
+                    || u.dot(cell.axis) >= cos_a * cell.cos - sin_a * cell.sin
             }
             Cover::Wedge { azimuth, half } => match cell.azimuths {
                 None => true,
                 Some((centre, spread)) => {
                     // Both azimuths are in [−π, π]: the angle between them is at most π.
                     let gap = (centre - azimuth).abs();
-                    let gap = if gap > std::f64::consts::PI { std::f64::consts::TAU - gap } else { gap };
+                    let gap =
+                        if gap > std::f64::consts::PI { std::f64::consts::TAU - gap } else { gap };
                     gap <= half + spread + MARGIN
                 }
             },
@@ -691,7 +779,9 @@ mod tests {
                 Primitive::Ellipsoid(e) => e.centre,
                 Primitive::Cylinder(c) => c.centre,
                 // The test scenes hold quadrics only.
-                Primitive::Mesh(_) | Primitive::Plane(_) | Primitive::CappedCylinder(_) => DVec3::ZERO,
+                Primitive::Mesh(_) | Primitive::Plane(_) | Primitive::CappedCylinder(_) => {
+                    DVec3::ZERO
+                }
             }
         }
     }
@@ -700,11 +790,15 @@ mod tests {
     fn every_direction_falls_in_a_cell_whose_cone_holds_it() {
         let mut rng = Rng::for_pixel(5, 6);
         for _ in 0..20_000 {
-            let d = DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5).normalize();
+            let d = DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5)
+                .normalize();
             let c = cell_of(d, 8);
             let (face, rest) = (c / 64, c % 64);
             let (axis, half) = cell_cone(face, rest % 8, rest / 8, 8);
-            assert!(axis.dot(d).clamp(-1.0, 1.0).acos() <= half + 1e-12, "{d:?} outside its cell {c}");
+            assert!(
+                axis.dot(d).clamp(-1.0, 1.0).acos() <= half + 1e-12,
+                "{d:?} outside its cell {c}"
+            );
         }
     }
 
@@ -720,17 +814,33 @@ mod tests {
                 _ => Surface::Diffuse,
             };
             let shape = match k % 5 {
-                0 => Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(0.3 + u(), 0.3 + u(), 0.3 + u()) }),
+                0 => Primitive::Ellipsoid(Ellipsoid {
+                    centre: c,
+                    radii: DVec3::new(0.3 + u(), 0.3 + u(), 0.3 + u()),
+                }),
                 1 if k < 10 => Primitive::Cylinder(Cylinder { centre: c, radius: 0.2 + 0.3 * u() }),
                 _ => Primitive::Sphere(Sphere { centre: c, radius: 0.2 + u() }),
             };
-            objects.push(Object { shape, material: Material { colour: DVec3::new(0.9, 0.5 + 0.4 * u(), 0.7), surface, ..Material::default() }, ..Object::default() });
+            objects.push(Object {
+                shape,
+                material: Material {
+                    colour: DVec3::new(0.9, 0.5 + 0.4 * u(), 0.7),
+                    surface,
+                    ..Material::default()
+                },
+                ..Object::default()
+            });
         }
         let lamps = vec![
             Lamp { position: DVec3::new(4.0, -3.0, 9.0), colour: Rgb::ONE, radius: 0.0 },
             Lamp { position: DVec3::new(-1.0, 0.5, 1.5), colour: Rgb::ONE, radius: 0.0 },
         ];
-        Scene { objects, lamps, floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO }), ..Scene::default() }
+        Scene {
+            objects,
+            lamps,
+            floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ZERO }),
+            ..Scene::default()
+        }
     }
 
     /// The buffer's answer equals `Scene::transmittance` on shadow rays from random
@@ -739,7 +849,8 @@ mod tests {
     fn the_light_buffer_gives_the_same_shadows_as_the_full_loop() {
         let mut rng = Rng::for_pixel(9, 9);
         // Three objects: too few for buffers, shadow rays test them all in one loop.
-        for (scene, least) in [(random_scene(40, &mut rng), 1000), (random_scene(3, &mut rng), 100)] {
+        for (scene, least) in [(random_scene(40, &mut rng), 1000), (random_scene(3, &mut rng), 100)]
+        {
             shadows_match(&scene, least, &mut rng);
         }
     }
@@ -765,9 +876,25 @@ mod tests {
                 let t_max = (lamp.position - p).length();
                 for refraction in [true, false] {
                     let want = scene.transmittance(&ray, t_max, refraction);
-                    assert_eq!(buffers.transmittance(scene, n, p - lamp.position, &ray, t_max, refraction), want, "{ray:?}");
+                    assert_eq!(
+                        buffers.transmittance(scene, n, p - lamp.position, &ray, t_max, refraction),
+                        want,
+                        "{ray:?}"
+                    );
                     // With the last blocker remembered across rays (the shadow cache).
-                    assert_eq!(buffers.shadow(scene, n, p - lamp.position, &ray, t_max, refraction, &mut cache[n]), want, "{ray:?}");
+                    assert_eq!(
+                        buffers.shadow(
+                            scene,
+                            n,
+                            p - lamp.position,
+                            &ray,
+                            t_max,
+                            refraction,
+                            &mut cache[n]
+                        ),
+                        want,
+                        "{ray:?}"
+                    );
                     match want {
                         w if w == Rgb::ONE => lit += 1,
                         w if w == Rgb::ZERO => dark += 1,
@@ -776,12 +903,20 @@ mod tests {
                 }
             }
         }
-        assert!(lit > least && dark > least && tinted > least, "all cases exercised: {lit} {dark} {tinted}");
+        assert!(
+            lit > least && dark > least && tinted > least,
+            "all cases exercised: {lit} {dark} {tinted}"
+        );
 
         // Camera rays from an eye among the objects, and one inside a sphere: the eye's
         // buffer finds the same nearest hit as the full loop.
-        for eye in [DVec3::new(0.5, -9.0, 2.0), DVec3::new(0.0, 0.0, 1.0), scene.objects[2].shape_centre()] {
-            let scene = Scene { camera: crate::camera::Camera::thesis(eye, DVec3::Y, 1.0), ..scene.clone() };
+        for eye in
+            [DVec3::new(0.5, -9.0, 2.0), DVec3::new(0.0, 0.0, 1.0), scene.objects[2].shape_centre()]
+        {
+            let scene = Scene {
+                camera: crate::camera::Camera::thesis(eye, DVec3::Y, 1.0),
+                ..scene.clone()
+            };
             let buffers = LightBuffers::new(&scene);
             let mut hits = 0;
             for _ in 0..30_000 {
@@ -803,20 +938,32 @@ mod tests {
         let base = random_scene(40, &mut rng);
         let (nx, ny) = (203, 141);
         for eye in [DVec3::new(0.5, -9.0, 2.0), base.objects[2].shape_centre()] {
-            let scene = Scene { camera: crate::camera::Camera::thesis(eye, DVec3::new(0.1, 1.0, -0.2), 0.8), ..base.clone() };
+            let scene = Scene {
+                camera: crate::camera::Camera::thesis(eye, DVec3::new(0.1, 1.0, -0.2), 0.8),
+                ..base.clone()
+            };
             let buffers = LightBuffers::new(&scene);
             let (mut hits, mut listed) = (0, 0);
             for n in 0..40_000 {
-                let (i, j) = ((rng.next_f64() * f64::from(nx)) as u32, (rng.next_f64() * f64::from(ny)) as u32);
+                let (i, j) = (
+                    (rng.next_f64() * f64::from(nx)) as u32,
+                    (rng.next_f64() * f64::from(ny)) as u32,
+                );
                 let (dx, dy) = match n % 4 {
                     0 => (0.0, 0.0),
                     1 => (1.0, 1.0),
                     _ => (rng.next_f64(), rng.next_f64()),
                 };
                 let ray = scene.camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
-                let Some(candidates) = buffers.camera_candidates(&scene, i, j, nx, ny) else { panic!("no lists") };
+                let Some(candidates) = buffers.camera_candidates(&scene, i, j, nx, ny) else {
+                    panic!("no lists")
+                };
                 let want = scene.closest(&ray, f64::INFINITY, false);
-                assert_eq!(buffers.closest_among(&scene, candidates, &ray, f64::INFINITY, false), want, "{ray:?}");
+                assert_eq!(
+                    buffers.closest_among(&scene, candidates, &ray, f64::INFINITY, false),
+                    want,
+                    "{ray:?}"
+                );
                 hits += usize::from(matches!(want, Some((_, HitId::Object(_)))));
                 listed += candidates.len();
             }
@@ -825,7 +972,10 @@ mod tests {
             assert!(listed < 40_000 * 8, "{listed} candidates listed for 40 000 rays");
             // Another image size, or a lens: no lists.
             assert_eq!(buffers.camera_candidates(&scene, 0, 0, nx + 1, ny), None);
-            let lens = Scene { camera: crate::camera::Camera { aperture: 0.1, ..scene.camera }, ..scene.clone() };
+            let lens = Scene {
+                camera: crate::camera::Camera { aperture: 0.1, ..scene.camera },
+                ..scene.clone()
+            };
             assert_eq!(LightBuffers::new(&lens).camera_candidates(&lens, 0, 0, nx, ny), None);
         }
     }
@@ -841,19 +991,34 @@ mod tests {
         let (mut from_cells, mut hits) = (0, 0);
         for (k, o) in scene.objects.iter().enumerate() {
             let with_cells = buffers.object_buffer(&scene, k).is_some();
-            assert_eq!(with_cells, !matches!(o.shape, Primitive::Cylinder(_)) && o.material.surface != Surface::Diffuse, "object {k}");
+            assert_eq!(
+                with_cells,
+                !matches!(o.shape, Primitive::Cylinder(_))
+                    && o.material.surface != Surface::Diffuse,
+                "object {k}"
+            );
             for _ in 0..2_000 {
                 // A surface point, and a ray leaving it to either side.
                 let sp = o.shape.shape().surface_at(o.shape_centre() + DVec3::new(u(), u(), u()));
-                let ray = Ray::spawn(sp.point, sp.normal, sp.err, DVec3::new(u(), u(), u()).normalize());
+                let ray =
+                    Ray::spawn(sp.point, sp.normal, sp.err, DVec3::new(u(), u(), u()).normalize());
                 let want = scene.closest(&ray, f64::INFINITY, false);
-                assert_eq!(buffers.closest_from(&scene, k as u32, &ray, f64::INFINITY, false), want, "object {k}, {ray:?}");
+                assert_eq!(
+                    buffers.closest_from(&scene, k as u32, &ray, f64::INFINITY, false),
+                    want,
+                    "object {k}, {ray:?}"
+                );
                 let b = buffers.object_buffer(&scene, k);
-                from_cells += usize::from(b.is_some_and(|b| (ray.origin - b.cells.apex).length_squared() <= b.limit2));
+                from_cells += usize::from(
+                    b.is_some_and(|b| (ray.origin - b.cells.apex).length_squared() <= b.limit2),
+                );
                 hits += usize::from(matches!(want, Some((_, HitId::Object(n))) if n as usize != k));
             }
         }
-        assert!(from_cells > 20_000 && hits > 5_000, "{from_cells} rays used cells, {hits} met another object");
+        assert!(
+            from_cells > 20_000 && hits > 5_000,
+            "{from_cells} rays used cells, {hits} met another object"
+        );
         assert!(buffers.flat.is_some(), "40 objects: the flat loop");
         for _ in 0..30_000 {
             let ray = Ray::new(DVec3::new(u(), u(), 0.3 + u()) * 12.0, DVec3::new(u(), u(), u()));

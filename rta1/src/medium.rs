@@ -51,7 +51,11 @@ mod tests {
     fn glass(r: f64, ior: f64) -> Object {
         Object {
             shape: Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: r }),
-            material: Material { colour: DVec3::ONE, surface: Surface::Transparent { ior }, ..Material::default() },
+            material: Material {
+                colour: DVec3::ONE,
+                surface: Surface::Transparent { ior },
+                ..Material::default()
+            },
             ..Object::default()
         }
     }
@@ -59,9 +63,17 @@ mod tests {
     #[test]
     fn the_inner_of_two_nested_glasses_sees_the_outer_one_beyond_its_surface() {
         let scene = Scene { objects: vec![glass(2.0, 1.5), glass(1.0, 1.33)], ..Scene::default() };
-        let hit = scene.surface_hit(&crate::ray::Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X), 4.0, HitId::Object(1));
+        let hit = scene.surface_hit(
+            &crate::ray::Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X),
+            4.0,
+            HitId::Object(1),
+        );
         assert_eq!(ior_beyond(&scene, &hit), 1.5);
-        let hit = scene.surface_hit(&crate::ray::Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X), 3.0, HitId::Object(0));
+        let hit = scene.surface_hit(
+            &crate::ray::Ray::new(DVec3::new(-5.0, 0.0, 0.0), DVec3::X),
+            3.0,
+            HitId::Object(0),
+        );
         assert_eq!(ior_beyond(&scene, &hit), AIR);
     }
 }

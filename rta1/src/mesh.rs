@@ -72,24 +72,39 @@ impl Mesh {
     /// `normals` are unit vertex normals, one per position; when they are missing (or
     /// their count is wrong) they are computed as area-weighted averages of the face
     /// normals. The BVH is built here, in parallel.
-    pub fn new(positions: Vec<DVec3>, triangles: Vec<[u32; 3]>, normals: Option<Vec<DVec3>>) -> Mesh {
+    pub fn new(
+        positions: Vec<DVec3>,
+        triangles: Vec<[u32; 3]>,
+        normals: Option<Vec<DVec3>>,
+    ) -> Mesh {
         let n = positions.len();
-        let usable = |t: &[u32; 3]| t.iter().all(|&i| (i as usize) < n && positions[i as usize].is_finite());
-        let raw = triangles.iter().filter(|t| usable(t)).flatten().fold(Aabb::EMPTY, |b, &i| b.grow(positions[i as usize]));
-        let centre = if raw.min.is_finite() { raw.centre().as_vec3().as_dvec3() } else { DVec3::ZERO };
-        let local: Vec<[f32; 3]> = positions.iter().map(|&p| (p - centre).as_vec3().to_array()).collect();
+        let usable =
+            |t: &[u32; 3]| t.iter().all(|&i| (i as usize) < n && positions[i as usize].is_finite());
+        let raw = triangles
+            .iter()
+            .filter(|t| usable(t))
+            .flatten()
+            .fold(Aabb::EMPTY, |b, &i| b.grow(positions[i as usize]));
+        let centre =
+            if raw.min.is_finite() { raw.centre().as_vec3().as_dvec3() } else { DVec3::ZERO };
+        let local: Vec<[f32; 3]> =
+            positions.iter().map(|&p| (p - centre).as_vec3().to_array()).collect();
         let triangles: Vec<[u32; 3]> = triangles
             .into_iter()
-            .filter(|t| usable(t) && t.iter().all(|&i| local[i as usize].iter().all(|x| x.is_finite())))
+            .filter(|t| {
+                usable(t) && t.iter().all(|&i| local[i as usize].iter().all(|x| x.is_finite()))
+            })
             .collect();
-        let canonical: Vec<DVec3> = local.iter().map(|&l| centre + Vec3::from_array(l).as_dvec3()).collect();
+        let canonical: Vec<DVec3> =
+            local.iter().map(|&l| centre + Vec3::from_array(l).as_dvec3()).collect();
         let normals = match normals {
             Some(v) if v.len() == n => v.into_iter().map(|v| v.normalize_or_zero()).collect(),
             _ => smooth_normals(&canonical, &triangles),
         };
         let normals = normals.into_iter().map(|v| v.as_vec3().to_array()).collect();
         let wide = Wide::build(&local, &triangles);
-        let bounds = triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(canonical[i as usize]));
+        let bounds =
+            triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(canonical[i as usize]));
         Mesh { centre, local, triangles, normals, bounds, wide }
     }
 
@@ -136,7 +151,9 @@ impl Mesh {
 
     /// Bytes held by the mesh: positions, indices, normals, BVH nodes and triangle blocks.
     pub fn bytes(&self) -> usize {
-        (self.local.capacity() + self.normals.capacity()) * 12 + self.triangles.capacity() * 12 + self.wide.bytes()
+        (self.local.capacity() + self.normals.capacity()) * 12
+            + self.triangles.capacity() * 12
+            + self.wide.bytes()
     }
 
     /// The mesh's 8-wide BVH.
@@ -157,7 +174,11 @@ impl Mesh {
     /// tile of neighbouring pixels), with the same results: the packet is culled against
     /// the mesh's tree as a whole before each ray's own traversal (see
     /// [`Wide::closest_packet`]).
-    pub fn closest_packet<const N: usize>(&self, rays: &[Ray; N], t_max: f64) -> [Option<(f64, u32)>; N] {
+    pub fn closest_packet<const N: usize>(
+        &self,
+        rays: &[Ray; N],
+        t_max: f64,
+    ) -> [Option<(f64, u32)>; N] {
         let mut out = [None; N];
         self.wide.closest_packet(rays, self.centre, t_max, &mut out);
         out.map(|h| h.map(|(t, i)| (f64::from(t), i)))
@@ -172,7 +193,8 @@ impl Mesh {
     /// reference the BVH is checked against).
     pub fn closest_brute_force(&self, ray: &Ray, t_max: f64) -> Option<(f64, u32)> {
         let r = WideRay::new(ray, self.centre)?;
-        mesh_bvh::brute_force(&r, t_max, &self.local, &self.triangles).map(|(t, i)| (f64::from(t), i))
+        mesh_bvh::brute_force(&r, t_max, &self.local, &self.triangles)
+            .map(|(t, i)| (f64::from(t), i))
     }
 
     /// The watertight `f64` test of `ray` against triangle `i` alone (for the barycentric

@@ -139,7 +139,8 @@ struct Node {
 }
 
 impl Node {
-    const EMPTY: Node = Node { half: [[[Vec4::INFINITY; 3], [Vec4::NEG_INFINITY; 3]]; 2], child: [EMPTY; WIDTH] };
+    const EMPTY: Node =
+        Node { half: [[[Vec4::INFINITY; 3], [Vec4::NEG_INFINITY; 3]]; 2], child: [EMPTY; WIDTH] };
 
     fn set(&mut self, lane: usize, b: &Bounds, child: u32) {
         let (h, l) = (lane / LANES, lane % LANES);
@@ -153,7 +154,10 @@ impl Node {
     /// The box of child `lane`.
     fn bounds(&self, lane: usize) -> Bounds {
         let (h, l) = (lane / LANES, lane % LANES);
-        Bounds { lo: [0, 1, 2].map(|a| self.half[h][0][a][l]), hi: [0, 1, 2].map(|a| self.half[h][1][a][l]) }
+        Bounds {
+            lo: [0, 1, 2].map(|a| self.half[h][0][a][l]),
+            hi: [0, 1, 2].map(|a| self.half[h][1][a][l]),
+        }
     }
 
     /// The box of all the children.
@@ -179,7 +183,11 @@ pub struct Block {
 impl Block {
     /// The block of triangles `ids` (at most four) of a mesh with local corner positions
     /// `local` and index buffer `triangles`.
-    pub fn new(ids: impl IntoIterator<Item = u32>, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Block {
+    pub fn new(
+        ids: impl IntoIterator<Item = u32>,
+        local: &[[f32; 3]],
+        triangles: &[[u32; 3]],
+    ) -> Block {
         let mut b = Block { v: [[Vec4::ZERO; 3]; 3], id: [u32::MAX; LANES] };
         for (l, i) in ids.into_iter().take(LANES).enumerate() {
             b.id[l] = i;
@@ -313,8 +321,12 @@ impl WideRay {
             }
             // Relative to the coordinates, and never below the f32 grain near zero (the
             // node test brackets an origin there by a denormal step).
-            let m = (reach[0][a].abs() + reach[1][a].abs() + self.o[a].abs()) * REACH_MARGIN + REACH_FLOOR;
-            let (lo, hi) = ((reach[0][a] - m - self.o[a]) * self.inv64[a], (reach[1][a] + m - self.o[a]) * self.inv64[a]);
+            let m = (reach[0][a].abs() + reach[1][a].abs() + self.o[a].abs()) * REACH_MARGIN
+                + REACH_FLOOR;
+            let (lo, hi) = (
+                (reach[0][a] - m - self.o[a]) * self.inv64[a],
+                (reach[1][a] + m - self.o[a]) * self.inv64[a],
+            );
             let (near, far) = if self.inv64[a] < 0.0 { (hi, lo) } else { (lo, hi) };
             t0 = t0.max(near);
             t1 = t1.min(far);
@@ -364,7 +376,9 @@ impl Woop {
         // Inside: no edge function of either sign against the others. Most blocks a ray
         // reaches have no triangle it passes through; they stop here. (A zero counts as
         // both signs, so fixing zeros below can only move a lane out, never in.)
-        let inside_of = |e0: Vec4, e1: Vec4, e2: Vec4| min(min(e0, e1), e2).cmpge(Vec4::ZERO) | max(max(e0, e1), e2).cmple(Vec4::ZERO);
+        let inside_of = |e0: Vec4, e1: Vec4, e2: Vec4| {
+            min(min(e0, e1), e2).cmpge(Vec4::ZERO) | max(max(e0, e1), e2).cmple(Vec4::ZERO)
+        };
         let mut inside = inside_of(e0, e1, e2);
         if !inside.any() {
             return (Vec4::splat(MISS), 0);
@@ -373,8 +387,15 @@ impl Woop {
             // Only the zero ones: an edge's value must depend on that edge alone, so that
             // its two triangles see exact negations of each other.
             let exact = |e: Vec4, a: Vec4, b: Vec4, c: Vec4, d: Vec4| {
-                let (e, a, b, c, d) = (e.to_array(), a.to_array(), b.to_array(), c.to_array(), d.to_array());
-                Vec4::from_array(lanes(|l| if e[l] == 0.0 { exact_edge(a[l], b[l], c[l], d[l]) } else { e[l] }))
+                let (e, a, b, c, d) =
+                    (e.to_array(), a.to_array(), b.to_array(), c.to_array(), d.to_array());
+                Vec4::from_array(lanes(|l| {
+                    if e[l] == 0.0 {
+                        exact_edge(a[l], b[l], c[l], d[l])
+                    } else {
+                        e[l]
+                    }
+                }))
             };
             e0 = exact(e0, bx, cy, by, cx);
             e1 = exact(e1, cx, ay, cy, ax);
@@ -395,7 +416,8 @@ impl Woop {
         let delta_x = gamma(7) * (max_xt + max_zt);
         let delta_y = gamma(7) * (max_yt + max_zt);
         let delta_e = 2.0 * (gamma(3) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-        let delta_t = 3.0 * (gamma(4) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
+        let delta_t =
+            3.0 * (gamma(4) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
         let hit = inside & det.cmpne(Vec4::ZERO) & t.cmpgt(delta_t) & t.cmple(Vec4::splat(t_max));
         (Vec4::select(hit, t, Vec4::splat(MISS)), hit.bitmask())
     }
@@ -568,14 +590,22 @@ impl Wide {
                 for &v in t {
                     b.add(&local[v as usize], &local[v as usize]);
                 }
-                Ref { lo: b.lo, hi: b.hi, c: std::array::from_fn(|a| 0.5 * b.lo[a] + 0.5 * b.hi[a]), index: i as u32 }
+                Ref {
+                    lo: b.lo,
+                    hi: b.hi,
+                    c: std::array::from_fn(|a| 0.5 * b.lo[a] + 0.5 * b.hi[a]),
+                    index: i as u32,
+                }
             })
             .collect();
         if refs.is_empty() {
             return Wide::default();
         }
         let (nodes, root) = build_parallel(&mut refs, 0);
-        let blocks = refs.par_chunks(LANES).map(|c| Block::new(c.iter().map(|r| r.index), local, triangles)).collect();
+        let blocks = refs
+            .par_chunks(LANES)
+            .map(|c| Block::new(c.iter().map(|r| r.index), local, triangles))
+            .collect();
         // The root's children already bound every triangle (empty lanes add nothing); a
         // root that is a leaf has a few triangles.
         let b = if root & LEAF == 0 { nodes[root as usize].union() } else { Bounds::of(&refs) };
@@ -585,7 +615,8 @@ impl Wide {
 
     /// Bytes held by the nodes and blocks.
     pub fn bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<Node>() + self.blocks.capacity() * std::mem::size_of::<Block>()
+        self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.blocks.capacity() * std::mem::size_of::<Block>()
     }
 
     /// Number of nodes and of blocks.
@@ -608,7 +639,13 @@ impl Wide {
     /// whole (interval arithmetic, see the module doc): a subtree no ray of the packet can
     /// enter is skipped for all of them at the cost of one box test, and the subtrees left
     /// (at most eight) are where each ray's own traversal starts.
-    pub fn closest_packet(&self, rays: &[Ray], centre: DVec3, t_max: f64, out: &mut [Option<(f32, u32)>]) {
+    pub fn closest_packet(
+        &self,
+        rays: &[Ray],
+        centre: DVec3,
+        t_max: f64,
+        out: &mut [Option<(f32, u32)>],
+    ) {
         let start = match Frustum::new(rays, centre) {
             _ if self.root == EMPTY => Start::Miss,
             Some(f) if self.root & LEAF == 0 => self.cut(&f, t_max),
@@ -619,7 +656,9 @@ impl Wide {
             *o = match (&start, WideRay::new(r, centre)) {
                 (Start::Miss, _) | (_, None) => None,
                 (Start::Root, Some(r)) => self.closest_from(&r, &r.slabs(), t_max, self.root, None),
-                (Start::Node(n), Some(r)) => self.closest_from(&r, &r.slabs(), t_max, EMPTY, Some(n)),
+                (Start::Node(n), Some(r)) => {
+                    self.closest_from(&r, &r.slabs(), t_max, EMPTY, Some(n))
+                }
             };
         }
     }
@@ -654,7 +693,14 @@ impl Wide {
 
     /// The nearest hit from the subtree `at`, or from the children of `first` when given.
     #[inline(always)]
-    fn closest_from(&self, ray: &WideRay, slabs: &Slabs, t_max: f64, mut at: u32, first: Option<&Node>) -> Option<(f32, u32)> {
+    fn closest_from(
+        &self,
+        ray: &WideRay,
+        slabs: &Slabs,
+        t_max: f64,
+        mut at: u32,
+        first: Option<&Node>,
+    ) -> Option<(f32, u32)> {
         let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
@@ -870,7 +916,8 @@ impl Frustum {
                 let (lo, hi) = (f64::from(b.lo[a]), f64::from(b.hi[a]));
                 let (near, far) = if self.sign[a] > 0.0 { (lo, hi) } else { (-hi, -lo) };
                 // The earliest entry and the latest exit over all rays of the packet.
-                let m = FRUSTUM_MARGIN * (near.abs() + far.abs() + self.o_lo[a].abs() + self.o_hi[a].abs());
+                let m = FRUSTUM_MARGIN
+                    * (near.abs() + far.abs() + self.o_lo[a].abs() + self.o_hi[a].abs());
                 let enter = near - self.o_hi[a] - m;
                 let exit = far - self.o_lo[a] + m;
                 t0 = t0.max(enter * if enter >= 0.0 { self.inv_lo[a] } else { self.inv_hi[a] });
@@ -885,11 +932,17 @@ impl Frustum {
 
 /// The nearest hit with `0 < t ≤ t_max` among triangles `triangles` (indices into
 /// `local`), testing every one in index order with the same block test as the tree.
-pub fn brute_force(ray: &WideRay, t_max: f64, local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Option<(f32, u32)> {
+pub fn brute_force(
+    ray: &WideRay,
+    t_max: f64,
+    local: &[[f32; 3]],
+    triangles: &[[u32; 3]],
+) -> Option<(f32, u32)> {
     let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
     let w = ray.woop();
     for start in (0..triangles.len() as u32).step_by(LANES) {
-        let b = Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
+        let b =
+            Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
         keep_nearest(&w.hit(&b, best_t).0.to_array(), &b.id, &mut best_t, &mut best_id);
     }
     (best_id != u32::MAX).then_some((best_t, best_id))
@@ -971,11 +1024,13 @@ fn build_parallel(refs: &mut [Ref], first: usize) -> (Vec<Node>, u32) {
         taken = p.1;
         rest = r;
     }
-    let subs: Vec<(Vec<Node>, u32, Bounds)> =
-        slices.into_par_iter().map(|(f, s, b)| {
+    let subs: Vec<(Vec<Node>, u32, Bounds)> = slices
+        .into_par_iter()
+        .map(|(f, s, b)| {
             let (n, r) = build_parallel(s, f);
             (n, r, b)
-        }).collect();
+        })
+        .collect();
     let mut nodes = Vec::with_capacity(1 + subs.iter().map(|s| s.0.len()).sum::<usize>());
     nodes.push(Node::EMPTY);
     for (lane, (sub, root, bounds)) in subs.into_iter().enumerate() {
@@ -1017,9 +1072,10 @@ fn build_serial(refs: &mut [Ref], first: usize, nodes: &mut Vec<Node>) -> u32 {
 fn split_node(refs: &mut [Ref]) -> Vec<(usize, usize, Bounds)> {
     let mut parts = vec![(0, refs.len(), Bounds::of(refs))];
     while parts.len() < WIDTH {
-        let Some(k) = (0..parts.len())
-            .filter(|&k| parts[k].1 - parts[k].0 > LANES)
-            .max_by(|&a, &b| parts[a].2.half_area().total_cmp(&parts[b].2.half_area()).then(b.cmp(&a)))
+        let Some(k) =
+            (0..parts.len()).filter(|&k| parts[k].1 - parts[k].0 > LANES).max_by(|&a, &b| {
+                parts[a].2.half_area().total_cmp(&parts[b].2.half_area()).then(b.cmp(&a))
+            })
         else {
             break;
         };
@@ -1077,7 +1133,9 @@ fn split2(refs: &mut [Ref]) -> usize {
     let (_, axis, left) = best;
     // Round to whole blocks, keeping at least one triangle on the right.
     let k = ((left + LANES / 2) / LANES * LANES).clamp(LANES, (n - 1) / LANES * LANES);
-    refs.select_nth_unstable_by(k, |a, b| a.c[axis].total_cmp(&b.c[axis]).then(a.index.cmp(&b.index)));
+    refs.select_nth_unstable_by(k, |a, b| {
+        a.c[axis].total_cmp(&b.c[axis]).then(a.index.cmp(&b.index))
+    });
     k
 }
 
@@ -1099,18 +1157,30 @@ mod tests {
     fn every_triangle_is_in_exactly_one_block_and_blocks_are_full() {
         let (v, f) = grid(90);
         let w = Wide::build(&v, &f);
-        let mut ids: Vec<u32> = w.blocks.iter().flat_map(|b| b.id).filter(|&i| i != u32::MAX).collect();
+        let mut ids: Vec<u32> =
+            w.blocks.iter().flat_map(|b| b.id).filter(|&i| i != u32::MAX).collect();
         ids.sort_unstable();
         assert_eq!(ids, (0..f.len() as u32).collect::<Vec<_>>());
         assert_eq!(w.blocks.len(), f.len().div_ceil(LANES));
         // The pretest's box is the box of every corner.
-        let corner = |pick: fn(f32, f32) -> f32, a: usize| f64::from(v.iter().map(|p| p[a]).reduce(pick).unwrap_or(0.0));
-        assert_eq!(w.reach, [[0, 1, 2].map(|a| corner(f32::min, a)), [0, 1, 2].map(|a| corner(f32::max, a))]);
+        let corner = |pick: fn(f32, f32) -> f32, a: usize| {
+            f64::from(v.iter().map(|p| p[a]).reduce(pick).unwrap_or(0.0))
+        };
+        assert_eq!(
+            w.reach,
+            [[0, 1, 2].map(|a| corner(f32::min, a)), [0, 1, 2].map(|a| corner(f32::max, a))]
+        );
         // The leaves' runs of blocks cover every block once, none longer than LEAF_BLOCKS.
-        let mut runs: Vec<(usize, usize)> = w.nodes.iter().flat_map(|n| n.child).filter(|&c| c != EMPTY && c & LEAF != 0).map(|c| {
-            let first = (c & BLOCK) as usize;
-            (first, w.leaf(c).len())
-        }).collect();
+        let mut runs: Vec<(usize, usize)> = w
+            .nodes
+            .iter()
+            .flat_map(|n| n.child)
+            .filter(|&c| c != EMPTY && c & LEAF != 0)
+            .map(|c| {
+                let first = (c & BLOCK) as usize;
+                (first, w.leaf(c).len())
+            })
+            .collect();
         runs.sort_unstable();
         assert!(runs.iter().all(|r| (1..=LEAF_BLOCKS).contains(&r.1)));
         assert!(runs.windows(2).all(|p| p[0].0 + p[0].1 == p[1].0) && runs[0].0 == 0);
@@ -1120,8 +1190,14 @@ mod tests {
     #[test]
     fn the_tree_is_the_same_on_one_thread_and_on_many() {
         let (v, f) = grid(120);
-        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().map(|p| p.install(|| Wide::build(&v, &f)));
-        let many = rayon::ThreadPoolBuilder::new().num_threads(4).build().map(|p| p.install(|| Wide::build(&v, &f)));
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .map(|p| p.install(|| Wide::build(&v, &f)));
+        let many = rayon::ThreadPoolBuilder::new()
+            .num_threads(4)
+            .build()
+            .map(|p| p.install(|| Wide::build(&v, &f)));
         assert!(one.is_ok() && one.ok() == many.ok());
     }
 
@@ -1135,7 +1211,8 @@ mod tests {
         // The bumpy grid, and the same grid flat at z = 0 (a box of zero height there).
         let flat: Vec<[f32; 3]> = v.iter().map(|p| [p[0], p[1], 0.0]).collect();
         let (mut entered, mut turned_away) = (0, 0);
-        for (k, w) in (0..200_000).zip([Wide::build(&v, &f), Wide::build(&flat, &f)].iter().cycle()) {
+        for (k, w) in (0..200_000).zip([Wide::build(&v, &f), Wide::build(&flat, &f)].iter().cycle())
+        {
             let root = &w.nodes[w.root as usize];
             let [lo, hi] = w.reach;
             let mut rng = crate::sampling::Rng::for_pixel(5, k);
@@ -1150,7 +1227,9 @@ mod tests {
                 x + (rng.next_f64() - 0.5) * 8.0 * f64::from(f32::EPSILON) * (1.0 + x.abs())
             });
             let dist = 10f64.powf(rng.next_f64() * 8.0 - 2.0) * (hi[0] - lo[0]);
-            let mut d = DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5).normalize();
+            let mut d =
+                DVec3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5)
+                    .normalize();
             match k % 5 {
                 0 => d = DVec3::new(0.0, 0.0, d.z.signum()),
                 1 => d.x = 1e-35 * d.x.signum(),
@@ -1168,25 +1247,36 @@ mod tests {
             entered += usize::from(root_takes);
             turned_away += usize::from(root_takes && !r.may_enter(&w.reach));
         }
-        assert!(entered > 50_000 && turned_away == 0, "{turned_away} of {entered} rays the root takes are turned away");
+        assert!(
+            entered > 50_000 && turned_away == 0,
+            "{turned_away} of {entered} rays the root takes are turned away"
+        );
     }
 
     #[test]
     fn lane_min_and_max_give_the_second_operand_for_a_nan_first() {
-        let (nan, b) = (Vec4::new(f32::NAN, 1.0, f32::NAN, -0.0), Vec4::new(2.0, 3.0, f32::INFINITY, 0.0));
+        let (nan, b) =
+            (Vec4::new(f32::NAN, 1.0, f32::NAN, -0.0), Vec4::new(2.0, 3.0, f32::INFINITY, 0.0));
         assert_eq!(min(nan, b).to_array(), [2.0, 1.0, f32::INFINITY, 0.0]);
         assert_eq!(max(nan, b).to_array(), [2.0, 3.0, f32::INFINITY, 0.0]);
         // Equal operands (here −0 and +0) give the second, as `a < b ? a : b` says.
-        assert!(min(nan, b).to_array()[3].is_sign_positive() && max(nan, b).to_array()[3].is_sign_positive());
+        assert!(
+            min(nan, b).to_array()[3].is_sign_positive()
+                && max(nan, b).to_array()[3].is_sign_positive()
+        );
     }
 
     #[test]
     fn a_ray_in_the_plane_of_a_flat_box_still_enters_it() {
         let mut n = Node::EMPTY;
         n.set(0, &Bounds { lo: [0.0, 0.0, 0.0], hi: [1.0, 1.0, 0.0] }, LEAF);
-        let enter = |o: DVec3| WideRay::new(&Ray::new(o, DVec3::X), DVec3::ZERO).map(|r| r.slabs().enter(&n, f32::MAX).0[0]);
+        let enter = |o: DVec3| {
+            WideRay::new(&Ray::new(o, DVec3::X), DVec3::ZERO)
+                .map(|r| r.slabs().enter(&n, f32::MAX).0[0])
+        };
         // The origin is bracketed by its f32 neighbours: the entry is at most one ULP early.
-        let near_one = |t: Option<f32>| t.is_some_and(|t| (1.0 - 2.0 * f32::EPSILON..=1.0).contains(&t));
+        let near_one =
+            |t: Option<f32>| t.is_some_and(|t| (1.0 - 2.0 * f32::EPSILON..=1.0).contains(&t));
         assert!(near_one(enter(DVec3::new(-1.0, 0.5, 0.0))));
         assert!(near_one(enter(DVec3::new(-1.0, 0.0, 0.0))));
         assert_eq!(enter(DVec3::new(-1.0, 0.5, 1e-30)), Some(MISS));

@@ -69,7 +69,10 @@ mod tests {
             None => {}
             Some(t) => {
                 assert!(t.is_finite());
-                assert!(t.y.abs() < 1e-6, "a transmitted ray at the critical angle grazes the surface: {t}");
+                assert!(
+                    t.y.abs() < 1e-6,
+                    "a transmitted ray at the critical angle grazes the surface: {t}"
+                );
             }
         }
     }

@@ -27,7 +27,11 @@ impl Shape for Plane {
     fn surface_at(&self, p: DVec3) -> SurfacePoint {
         let off = (p - self.point).dot(self.normal);
         let q = p - off * self.normal;
-        SurfacePoint { point: q, normal: self.normal, err: point_error(self.point, (q - self.point).length()) }
+        SurfacePoint {
+            point: q,
+            normal: self.normal,
+            err: point_error(self.point, (q - self.point).length()),
+        }
     }
 }
 
@@ -37,7 +41,10 @@ mod tests {
 
     #[test]
     fn a_tilted_plane_is_hit_where_the_formula_says() {
-        let pl = Plane { point: DVec3::new(0.0, 0.0, 2.0), normal: DVec3::new(0.0, 1.0, 1.0).normalize() };
+        let pl = Plane {
+            point: DVec3::new(0.0, 0.0, 2.0),
+            normal: DVec3::new(0.0, 1.0, 1.0).normalize(),
+        };
         let r = Ray::new(DVec3::ZERO, DVec3::Z);
         assert_eq!(pl.intersect(&r, f64::INFINITY), Some(2.0));
         assert_eq!(pl.roots(&Ray::new(DVec3::ZERO, DVec3::X)), None);

@@ -207,7 +207,9 @@ impl Shape for Ellipsoid {
     #[inline]
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         let big = self.radii.max_element();
-        if big <= 1e4 * self.radii.min_element() && misses_ball(ray.origin - self.centre, ray.dir, big) {
+        if big <= 1e4 * self.radii.min_element()
+            && misses_ball(ray.origin - self.centre, ray.dir, big)
+        {
             return None;
         }
         nearest(self.roots(ray)?, t_max)
@@ -330,10 +332,18 @@ mod tests {
         let shapes: Vec<Box<dyn Shape>> = vec![
             Box::new(Sphere { centre: DVec3::new(0.3, -0.2, 1.1), radius: 0.7 }),
             Box::new(Sphere { centre: DVec3::new(1e4, 0.0, 0.0), radius: 1e-2 }),
-            Box::new(Ellipsoid { centre: DVec3::new(-1.0, 2.0, 0.5), radii: DVec3::new(1.5, 0.4, 0.8) }),
+            Box::new(Ellipsoid {
+                centre: DVec3::new(-1.0, 2.0, 0.5),
+                radii: DVec3::new(1.5, 0.4, 0.8),
+            }),
             Box::new(Cylinder { centre: DVec3::new(0.5, 0.5, 0.0), radius: 0.6 }),
         ];
-        let centres = [DVec3::new(0.3, -0.2, 1.1), DVec3::new(1e4, 0.0, 0.0), DVec3::new(-1.0, 2.0, 0.5), DVec3::new(0.5, 0.5, 0.0)];
+        let centres = [
+            DVec3::new(0.3, -0.2, 1.1),
+            DVec3::new(1e4, 0.0, 0.0),
+            DVec3::new(-1.0, 2.0, 0.5),
+            DVec3::new(0.5, 0.5, 0.0),
+        ];
         let radii = [0.7, 1e-2, 1.5, 0.6];
         let (mut hits, mut misses) = (0, 0);
         for (k, s) in shapes.iter().enumerate() {
@@ -345,7 +355,8 @@ mod tests {
                     0 | 1 => {
                         let to = centres[k] - origin;
                         let side = to.cross(DVec3::new(u(), u(), u())).normalize_or(DVec3::X);
-                        let miss = radii[k] * (1.0 + [1e-12, -1e-12, 1e-7, -1e-7][n % 4 + (n / 4) % 2 * 2]);
+                        let miss = radii[k]
+                            * (1.0 + [1e-12, -1e-12, 1e-7, -1e-7][n % 4 + (n / 4) % 2 * 2]);
                         to + side * miss
                     }
                     _ => DVec3::new(u(), u(), u()),
@@ -354,7 +365,11 @@ mod tests {
                 for t_max in [f64::INFINITY, 1.0] {
                     let exact = s.roots(&ray).and_then(|r| nearest(r, t_max));
                     assert_eq!(s.intersect(&ray, t_max), exact, "shape {k}, ray {ray:?}");
-                    if exact.is_some() { hits += 1 } else { misses += 1 }
+                    if exact.is_some() {
+                        hits += 1
+                    } else {
+                        misses += 1
+                    }
                 }
                 // From a point on the surface, outwards and inwards.
                 if let Some((t0, _)) = s.roots(&ray) {
@@ -362,7 +377,10 @@ mod tests {
                     let sp = s.surface_at(p);
                     for d in [dir, -dir] {
                         let r = Ray::spawn(sp.point, sp.normal, sp.err, d.normalize());
-                        assert_eq!(s.intersect(&r, f64::INFINITY), s.roots(&r).and_then(|x| nearest(x, f64::INFINITY)));
+                        assert_eq!(
+                            s.intersect(&r, f64::INFINITY),
+                            s.roots(&r).and_then(|x| nearest(x, f64::INFINITY))
+                        );
                     }
                 }
             }

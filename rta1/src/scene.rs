@@ -4,10 +4,10 @@
 use crate::accel::{self, Accel, MeshShape, Prepared};
 use crate::camera::Camera;
 use crate::capped::CappedCylinder;
-use crate::plane::Plane;
 use crate::floor::Floor;
 use crate::material::{Material, Surface};
 use crate::mesh::{Mesh, Shading};
+use crate::plane::Plane;
 use crate::quadric::{Cylinder, Ellipsoid, Shape, Sphere, SurfacePoint};
 use crate::ray::Ray;
 use crate::{Rgb, ZENITH};
@@ -324,7 +324,13 @@ impl Scene {
     }
 
     /// [`Scene::closest`] with every object where its velocity puts it at `time`.
-    pub fn closest_at(&self, ray: &Ray, t_max: f64, see_lamps: bool, time: f64) -> Option<(f64, HitId)> {
+    pub fn closest_at(
+        &self,
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+        time: f64,
+    ) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
@@ -340,20 +346,27 @@ impl Scene {
         });
         for &n in &tlas.unbounded {
             let lim = best.map_or(t_max, |b| b.0);
-            if let Some((t, k)) = accel::object_hit(n, &objects[n as usize].shape, meshes, &r, lim) {
+            if let Some((t, k)) = accel::object_hit(n, &objects[n as usize].shape, meshes, &r, lim)
+            {
                 if best.is_none_or(|(bt, bk)| t < bt || (t == bt && k < bk)) {
                     best = Some((t, k));
                 }
             }
         }
-        let best: Option<(f64, HitId)> = best.filter(|b| b.0 < t_max).map(|(t, k)| (t, self.hit_id(k)));
+        let best: Option<(f64, HitId)> =
+            best.filter(|b| b.0 < t_max).map(|(t, k)| (t, self.hit_id(k)));
         let t_best = best.map_or(t_max, |b| b.0);
         self.floor_and_lamps(ray, best, t_best, see_lamps)
     }
 
     /// The thesis's loop over every primitive, without the BVH: what
     /// [`Scene::closest`] must return, kept as the reference for tests.
-    pub fn closest_brute_force(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+    pub fn closest_brute_force(
+        &self,
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+    ) -> Option<(f64, HitId)> {
         self.closest_brute_force_at(ray, t_max, see_lamps, 0.0)
     }
 
@@ -363,7 +376,13 @@ impl Scene {
     }
 
     /// [`Scene::closest_brute_force`] with every object where it stands at `time`.
-    pub fn closest_brute_force_at(&self, ray: &Ray, t_max: f64, see_lamps: bool, time: f64) -> Option<(f64, HitId)> {
+    pub fn closest_brute_force_at(
+        &self,
+        ray: &Ray,
+        t_max: f64,
+        see_lamps: bool,
+        time: f64,
+    ) -> Option<(f64, HitId)> {
         if !ray.is_valid() {
             return None;
         }
@@ -373,7 +392,11 @@ impl Scene {
             let moved = o.ray_at(ray, time);
             match o.shape {
                 Primitive::Mesh(m) => {
-                    if let Some((t, tri)) = self.meshes.get(m as usize).and_then(|m| m.closest_brute_force(&moved, t_best)) {
+                    if let Some((t, tri)) = self
+                        .meshes
+                        .get(m as usize)
+                        .and_then(|m| m.closest_brute_force(&moved, t_best))
+                    {
                         if t < t_best {
                             t_best = t;
                             best = Some((t, HitId::Triangle { object: n as u32, triangle: tri }));
@@ -394,7 +417,13 @@ impl Scene {
     /// The rest of every closest-hit search: the floor and the lamp spheres (when
     /// `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
-    pub fn floor_and_lamps(&self, ray: &Ray, mut best: Option<(f64, HitId)>, mut t_best: f64, see_lamps: bool) -> Option<(f64, HitId)> {
+    pub fn floor_and_lamps(
+        &self,
+        ray: &Ray,
+        mut best: Option<(f64, HitId)>,
+        mut t_best: f64,
+        see_lamps: bool,
+    ) -> Option<(f64, HitId)> {
         if let Some(t) = self.floor.as_ref().and_then(|f| f.intersect(ray, t_best)) {
             t_best = t;
             best = Some((t, HitId::Floor));
@@ -465,7 +494,11 @@ impl Scene {
             }
             HitId::Floor => match &self.floor {
                 Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
-                None => (SurfacePoint { point: p, normal: -ray.dir, err: 0.0 }, Rgb::ZERO, Surface::Diffuse),
+                None => (
+                    SurfacePoint { point: p, normal: -ray.dir, err: 0.0 },
+                    Rgb::ZERO,
+                    Surface::Diffuse,
+                ),
             },
             HitId::Lamp(n) => {
                 let l = &self.lamps[n as usize];
@@ -474,10 +507,23 @@ impl Scene {
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
-                (self.triangle_point(ray, &o.shape, triangle, p), o.material.colour, o.material.surface)
+                (
+                    self.triangle_point(ray, &o.shape, triangle, p),
+                    o.material.colour,
+                    o.material.surface,
+                )
             }
         };
-        SurfaceHit { id, t, point: sp.point, normal: sp.normal, err: sp.err, incident: ray.dir, colour, surface }
+        SurfaceHit {
+            id,
+            t,
+            point: sp.point,
+            normal: sp.normal,
+            err: sp.err,
+            incident: ray.dir,
+            colour,
+            surface,
+        }
     }
 
     /// How much of a lamp's light passes along the shadow ray `ray` up to `t_max`:
@@ -545,8 +591,15 @@ impl Scene {
     /// The surface point of triangle `triangle` of mesh object `shape` hit by `ray`
     /// near `p`: barycentric point with its error bound, and the normal chosen by
     /// [`Scene::shading`].
-    fn triangle_point(&self, ray: &Ray, shape: &Primitive, triangle: u32, p: DVec3) -> SurfacePoint {
-        let fallback = SurfacePoint { point: p, normal: -ray.dir, err: crate::ray::point_error(p, 0.0) };
+    fn triangle_point(
+        &self,
+        ray: &Ray,
+        shape: &Primitive,
+        triangle: u32,
+        p: DVec3,
+    ) -> SurfacePoint {
+        let fallback =
+            SurfacePoint { point: p, normal: -ray.dir, err: crate::ray::point_error(p, 0.0) };
         let Primitive::Mesh(m) = *shape else { return fallback };
         let Some(mesh) = self.meshes.get(m as usize) else { return fallback };
         let [a, b, c] = mesh.corners(triangle);
@@ -557,7 +610,8 @@ impl Scene {
             return SurfacePoint { point, normal: ng, err };
         }
         let t = mesh.triangles()[triangle as usize];
-        let n = (w[0] * mesh.normal(t[0]) + w[1] * mesh.normal(t[1]) + w[2] * mesh.normal(t[2])).normalize_or(ng);
+        let n = (w[0] * mesh.normal(t[0]) + w[1] * mesh.normal(t[1]) + w[2] * mesh.normal(t[2]))
+            .normalize_or(ng);
         // Vertex normals wound against the face are turned to its side; the offset of
         // a spawned ray along a tilted normal is stretched so that its distance from
         // the plane is still at least the error bound.
@@ -578,9 +632,18 @@ mod tests {
     fn a_primitive_answers_every_shape_method_as_its_variant() {
         let c = DVec3::new(0.5, -0.25, 1.0);
         let shapes: [(Primitive, &dyn Shape); 3] = [
-            (Primitive::Sphere(Sphere { centre: c, radius: 0.75 }), &Sphere { centre: c, radius: 0.75 }),
-            (Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }), &Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }),
-            (Primitive::Cylinder(Cylinder { centre: c, radius: 0.5 }), &Cylinder { centre: c, radius: 0.5 }),
+            (
+                Primitive::Sphere(Sphere { centre: c, radius: 0.75 }),
+                &Sphere { centre: c, radius: 0.75 },
+            ),
+            (
+                Primitive::Ellipsoid(Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) }),
+                &Ellipsoid { centre: c, radii: DVec3::new(1.0, 0.5, 0.25) },
+            ),
+            (
+                Primitive::Cylinder(Cylinder { centre: c, radius: 0.5 }),
+                &Cylinder { centre: c, radius: 0.5 },
+            ),
         ];
         let ray = Ray::new(DVec3::new(-3.0, -0.2, 1.1), DVec3::new(1.0, 0.05, 0.02));
         for (p, inner) in shapes {
@@ -589,7 +652,12 @@ mod tests {
             assert_eq!(s.intersect(&ray, f64::INFINITY), inner.intersect(&ray, f64::INFINITY));
             assert_eq!(s.surface_at(c + DVec3::X), inner.surface_at(c + DVec3::X));
             assert_eq!(s.volume().to_bits(), inner.volume().to_bits());
-            for q in [c, c + DVec3::new(0.4, 0.0, 0.0), c + DVec3::new(0.0, 0.0, 5.0), c + DVec3::new(3.0, 0.0, 0.0)] {
+            for q in [
+                c,
+                c + DVec3::new(0.4, 0.0, 0.0),
+                c + DVec3::new(0.0, 0.0, 5.0),
+                c + DVec3::new(3.0, 0.0, 0.0),
+            ] {
                 assert_eq!(s.contains(q), inner.contains(q), "{p:?} at {q:?}");
             }
         }

@@ -18,8 +18,8 @@
 //! A path also carries a weight ([`Context::weight`]), the product of the branch
 //! weights given to [`Context::trace_weighted`], for Hall's adaptive depth control.
 
-use crate::illum::atmosphere::Atmosphere;
 use crate::distributed::{concentric_disc, sphere_cone, uniform_cone, PathSampler, Sampling};
+use crate::illum::atmosphere::Atmosphere;
 use crate::illum::IlluminationModel;
 use crate::light_buffer::{LightBuffers, ShadowMemo};
 use crate::ray::Ray;
@@ -127,10 +127,12 @@ impl<'a> Tracer<'a> {
     /// The model that shades what `id` names: the object's own model if it has one.
     pub fn model_for(&self, id: HitId) -> &dyn IlluminationModel {
         match id {
-            HitId::Object(n) | HitId::Triangle { object: n, .. } => match self.object_models.get(n as usize) {
-                Some(Some(m)) => m.as_ref(),
-                _ => self.model,
-            },
+            HitId::Object(n) | HitId::Triangle { object: n, .. } => {
+                match self.object_models.get(n as usize) {
+                    Some(Some(m)) => m.as_ref(),
+                    _ => self.model,
+                }
+            }
             _ => self.model,
         }
     }
@@ -143,7 +145,16 @@ impl<'a> Tracer<'a> {
     /// instant in the shutter interval (when it is not empty); models draw further
     /// dimensions through [`Context::sample_2d`].
     #[allow(clippy::too_many_arguments)]
-    pub fn pixel(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts) -> Rgb {
+    pub fn pixel(
+        &self,
+        i: u32,
+        j: u32,
+        nx: u32,
+        ny: u32,
+        spp: u32,
+        seed: u64,
+        counts: &mut RayCounts,
+    ) -> Rgb {
         self.pixel_with(i, j, nx, ny, spp, seed, counts, &mut ShadowCache::default())
     }
 
@@ -151,7 +162,17 @@ impl<'a> Tracer<'a> {
     /// to the next (neighbouring pixels' shadow rays meet the same blockers and cells).
     /// The colour is the same whatever the cache holds.
     #[allow(clippy::too_many_arguments)]
-    pub fn pixel_with(&self, i: u32, j: u32, nx: u32, ny: u32, spp: u32, seed: u64, counts: &mut RayCounts, shadow_cache: &mut ShadowCache) -> Rgb {
+    pub fn pixel_with(
+        &self,
+        i: u32,
+        j: u32,
+        nx: u32,
+        ny: u32,
+        spp: u32,
+        seed: u64,
+        counts: &mut RayCounts,
+        shadow_cache: &mut ShadowCache,
+    ) -> Rgb {
         let index = u64::from(j) * u64::from(nx) + u64::from(i);
         let mut rng = Rng::for_pixel(seed, index);
         let sampler = PixelSampler::new(spp, &mut rng);
@@ -162,7 +183,8 @@ impl<'a> Tracer<'a> {
         // per-pixel random permutation of k, so that the two are not correlated (the
         // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
         // index, which would pick the grid column).
-        let shuffle = Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
+        let shuffle =
+            Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
         // Every sample of a pinhole camera leaves the eye through this pixel: the
         // primitives they can meet are looked up once.
         let candidates = self.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
@@ -186,11 +208,25 @@ impl<'a> Tracer<'a> {
                 }
                 let mut found = [None; PACKET as usize];
                 let see_lamps = self.plan.visible_lamps;
-                self.light_buffers.closest_among_each(self.scene, candidates, &rays[..m as usize], see_lamps, &mut found);
+                self.light_buffers.closest_among_each(
+                    self.scene,
+                    candidates,
+                    &rays[..m as usize],
+                    see_lamps,
+                    &mut found,
+                );
                 for l in 0..m as usize {
                     path.start(crate::sampling::permute(first + l as u32, n, shuffle));
                     let mut dropped = 0.0;
-                    let mut ctx = Context::camera(self, &mut dropped, counts, &mut path, 0.0, shadow_cache, None);
+                    let mut ctx = Context::camera(
+                        self,
+                        &mut dropped,
+                        counts,
+                        &mut path,
+                        0.0,
+                        shadow_cache,
+                        None,
+                    );
                     let c = ctx.light_from(&rays[l], found[l]);
                     sum += finite_or_counted(c, counts);
                 }
@@ -212,7 +248,16 @@ impl<'a> Tracer<'a> {
             };
             let time = if close > open { open + (close - open) * path.next_1d() } else { open };
             let mut dropped = 0.0;
-            let c = Context::camera(self, &mut dropped, counts, &mut path, time, shadow_cache, candidates).radiance(&ray);
+            let c = Context::camera(
+                self,
+                &mut dropped,
+                counts,
+                &mut path,
+                time,
+                shadow_cache,
+                candidates,
+            )
+            .radiance(&ray);
             sum += finite_or_counted(c, counts);
         }
         sum / f64::from(spp.max(1))
@@ -460,10 +505,15 @@ impl<'t> Context<'t> {
         let n = hit.facing_normal();
         let scene = self.tracer.scene;
         for (index, lamp) in scene.lamps.iter().enumerate() {
-            let Some((axis, dist, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius) else {
+            let Some((axis, dist, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius)
+            else {
                 continue;
             };
-            let dir = if lamp.radius > 0.0 { uniform_cone(axis, cos_max, self.sampler.next_2d()) } else { axis };
+            let dir = if lamp.radius > 0.0 {
+                uniform_cone(axis, cos_max, self.sampler.next_2d())
+            } else {
+                axis
+            };
             if n.dot(dir).is_nan() || n.dot(dir) <= 0.0 {
                 continue;
             }
@@ -473,7 +523,8 @@ impl<'t> Context<'t> {
             let b = dir.dot(lamp.position - ray.origin);
             let c = (lamp.position - ray.origin).length_squared() - lamp.radius * lamp.radius;
             let t_max = (b - (b * b - c).max(0.0).sqrt()).max(0.0);
-            let shadow = scene.transmittance_at(&ray, t_max, self.tracer.plan.refraction, self.time);
+            let shadow =
+                scene.transmittance_at(&ray, t_max, self.tracer.plan.refraction, self.time);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
             }
@@ -527,9 +578,14 @@ impl<'t> Context<'t> {
                 match self.shadow_cache.0.get_mut(index) {
                     Some(memos) => {
                         let memo = &mut memos[usize::from(self.depth > 0)];
-                        self.tracer.light_buffers.shadow(scene, index, -lp, &ray, t_max, refraction, memo)
+                        self.tracer
+                            .light_buffers
+                            .shadow(scene, index, -lp, &ray, t_max, refraction, memo)
                     }
-                    None => self.tracer.light_buffers.transmittance(scene, index, -lp, &ray, t_max, refraction),
+                    None => self
+                        .tracer
+                        .light_buffers
+                        .transmittance(scene, index, -lp, &ray, t_max, refraction),
                 }
             };
             if shadow != Rgb::ZERO {

@@ -58,7 +58,11 @@ impl RayShear {
         let kx = (kz + 1) % 3;
         let ky = (kx + 1) % 3;
         let d = ray.dir;
-        RayShear { origin: ray.origin, k: [kx, ky, kz], s: [-d[kx] / d[kz], -d[ky] / d[kz], 1.0 / d[kz]] }
+        RayShear {
+            origin: ray.origin,
+            k: [kx, ky, kz],
+            s: [-d[kx] / d[kz], -d[ky] / d[kz], 1.0 / d[kz]],
+        }
     }
 }
 
@@ -116,7 +120,8 @@ pub fn intersect(r: &RayShear, p0: DVec3, p1: DVec3, p2: DVec3, t_max: f64) -> O
     let delta_y = gamma(5) * (max_yt + max_zt);
     let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
     let max_e = e0.abs().max(e1.abs()).max(e2.abs());
-    let delta_t = 3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv.abs();
     if t.is_nan() || t <= delta_t || t > t_max {
         return None;
     }
@@ -189,7 +194,8 @@ mod tests {
 
     #[test]
     fn a_ray_through_the_centroid_hits_with_equal_weights() {
-        let (p0, p1, p2) = (DVec3::new(-1.0, -1.0, 5.0), DVec3::new(2.0, -1.0, 5.0), DVec3::new(-1.0, 2.0, 5.0));
+        let (p0, p1, p2) =
+            (DVec3::new(-1.0, -1.0, 5.0), DVec3::new(2.0, -1.0, 5.0), DVec3::new(-1.0, 2.0, 5.0));
         let h = intersect(&shear(DVec3::ZERO, DVec3::Z), p0, p1, p2, f64::INFINITY);
         let h = h.map(|h| (h.t, h.b));
         assert_eq!(h.map(|h| h.0), Some(5.0));

@@ -29,8 +29,21 @@ pub struct Display<'a> {
 impl<'a> Display<'a> {
     /// A display for `screen`, making palettes of `kind` and mapping with `dither`;
     /// `encoding` turns linear values into the 8-bit codes a palette holds.
-    pub fn new(screen: Screen, kind: PaletteKind, dither: Dither, encoding: Encoding) -> Display<'a> {
-        Display { screen, kind, dither, encoding, frame: ImageSink::new(), outputs: Vec::new(), shown: None }
+    pub fn new(
+        screen: Screen,
+        kind: PaletteKind,
+        dither: Dither,
+        encoding: Encoding,
+    ) -> Display<'a> {
+        Display {
+            screen,
+            kind,
+            dither,
+            encoding,
+            frame: ImageSink::new(),
+            outputs: Vec::new(),
+            shown: None,
+        }
     }
 
     /// Adds an output; outputs get every call in the order they were added.
@@ -87,7 +100,8 @@ impl PixelSink for Display<'_> {
 
     fn finish_frame(&mut self) -> Result<(), SinkError> {
         if self.screen.colours.is_some() {
-            let truth: Vec<Rgb8> = self.frame.pixels.iter().map(|p| p.map(|v| self.encoding.encode(v))).collect();
+            let truth: Vec<Rgb8> =
+                self.frame.pixels.iter().map(|p| p.map(|v| self.encoding.encode(v))).collect();
             let palette = build(self.kind, &self.screen, &truth);
             let img = quantise(&truth, self.frame.width, self.frame.height, &palette, self.dither);
             let q = quality(&truth, &img.to_rgb8(), self.frame.width, self.frame.height);

@@ -68,7 +68,13 @@ const BAYER8: [[u8; 8]; 8] = [
 
 /// Maps the true-colour `pixels` (`width × height`, 8-bit codes) to `palette`.
 /// A grey palette shows each pixel's luma.
-pub fn quantise(pixels: &[Rgb8], width: u32, height: u32, palette: &Palette, dither: Dither) -> IndexedImage {
+pub fn quantise(
+    pixels: &[Rgb8],
+    width: u32,
+    height: u32,
+    palette: &Palette,
+    dither: Dither,
+) -> IndexedImage {
     let (w, h) = (width as usize, height as usize);
     let mut work: Vec<[f32; 3]> = pixels
         .iter()
@@ -166,7 +172,11 @@ pub fn psnr(rmse: f64) -> f64 {
 
 fn rmse_of(a: &[[f32; 3]], b: &[[f32; 3]]) -> f64 {
     let n = (a.len().min(b.len()) * 3).max(1) as f64;
-    let sum: f64 = a.iter().zip(b).map(|(p, q)| (0..3).map(|k| f64::from(p[k] - q[k]).powi(2)).sum::<f64>()).sum();
+    let sum: f64 = a
+        .iter()
+        .zip(b)
+        .map(|(p, q)| (0..3).map(|k| f64::from(p[k] - q[k]).powi(2)).sum::<f64>())
+        .sum();
     (sum / n).sqrt()
 }
 

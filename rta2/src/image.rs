@@ -99,7 +99,9 @@ impl SrgbTable {
             *t = f32::from_bits(lo);
         }
         let mut table = SrgbTable { threshold, start: Vec::new() };
-        table.start = (0..SrgbTable::BINS).map(|b| table.count(b as f32 / SrgbTable::BINS as f32, 0)).collect();
+        table.start = (0..SrgbTable::BINS)
+            .map(|b| table.count(b as f32 / SrgbTable::BINS as f32, 0))
+            .collect();
         table
     }
 

@@ -26,8 +26,8 @@
 //! The walkthrough (`rta::book` in `cargo doc --open -p rta`, English and Spanish) tours this
 //! crate in its chapter 3, and its exercise ports it to a new display.
 
-pub mod dither;
 pub mod display;
+pub mod dither;
 pub mod image;
 pub mod palette;
 pub mod palette_png;

@@ -144,7 +144,12 @@ pub fn to_f32(c: Rgb8) -> [f32; 3] {
 }
 
 fn cube(screen: &Screen, n: usize) -> Vec<Rgb8> {
-    let side = (1..=16usize).take_while(|s| s * s * s <= n).last().unwrap_or(1).max(2).min(screen.levels as usize);
+    let side = (1..=16usize)
+        .take_while(|s| s * s * s <= n)
+        .last()
+        .unwrap_or(1)
+        .max(2)
+        .min(screen.levels as usize);
     let top = (side - 1) as f32;
     let value = |i: usize| screen.snap(i as f32 * 255.0 / top);
     let mut out = Vec::with_capacity(side * side * side);
@@ -162,7 +167,8 @@ fn cube(screen: &Screen, n: usize) -> Vec<Rgb8> {
 fn grey_ramp(screen: &Screen, n: usize) -> Vec<Rgb8> {
     let tones = n.min(screen.levels as usize).max(2);
     let top = (tones - 1) as f32;
-    let mut out: Vec<Rgb8> = (0..tones).map(|i| screen.snap(i as f32 * 255.0 / top)).map(|v| [v; 3]).collect();
+    let mut out: Vec<Rgb8> =
+        (0..tones).map(|i| screen.snap(i as f32 * 255.0 / top)).map(|v| [v; 3]).collect();
     out.dedup();
     out.truncate(n);
     out
@@ -179,7 +185,9 @@ impl Cut {
         let (mean, _) = weighted_mean(&colours);
         let error = colours
             .iter()
-            .map(|(c, w)| f64::from(*w) * (0..3).map(|k| (f64::from(c[k]) - mean[k]).powi(2)).sum::<f64>())
+            .map(|(c, w)| {
+                f64::from(*w) * (0..3).map(|k| (f64::from(c[k]) - mean[k]).powi(2)).sum::<f64>()
+            })
             .sum();
         Cut { colours, error }
     }
@@ -188,7 +196,11 @@ impl Cut {
     fn widest_channel(&self) -> usize {
         let (mean, total) = weighted_mean(&self.colours);
         let var = |k: usize| -> f64 {
-            self.colours.iter().map(|(c, w)| f64::from(*w) * (f64::from(c[k]) - mean[k]).powi(2)).sum::<f64>() / total
+            self.colours
+                .iter()
+                .map(|(c, w)| f64::from(*w) * (f64::from(c[k]) - mean[k]).powi(2))
+                .sum::<f64>()
+                / total
         };
         let v = [var(0), var(1), var(2)];
         (0..3).fold(0, |best, k| if v[k] > v[best] { k } else { best })
@@ -246,10 +258,8 @@ fn median_cut(screen: &Screen, pixels: &[Rgb8], n: usize) -> Vec<Rgb8> {
         cuts.push(Cut::new(cut.colours));
         cuts.push(Cut::new(upper));
     }
-    let mut out: Vec<Rgb8> = cuts
-        .iter()
-        .map(|c| weighted_mean(&c.colours).0.map(|v| screen.snap(v as f32)))
-        .collect();
+    let mut out: Vec<Rgb8> =
+        cuts.iter().map(|c| weighted_mean(&c.colours).0.map(|v| screen.snap(v as f32))).collect();
     out.sort_unstable();
     out.dedup();
     out
@@ -272,7 +282,8 @@ mod tests {
 
     #[test]
     fn median_cut_keeps_to_the_size_and_the_levels() {
-        let px: Vec<Rgb8> = (0..4096u32).map(|i| [(i % 256) as u8, (i / 16) as u8, (i * 7 % 256) as u8]).collect();
+        let px: Vec<Rgb8> =
+            (0..4096u32).map(|i| [(i % 256) as u8, (i / 16) as u8, (i * 7 % 256) as u8]).collect();
         let pcrt = screen("pcrt");
         let p = build(PaletteKind::Adaptive, &pcrt, &px);
         assert!(p.colours.len() <= 128 && p.colours.len() > 100, "{} entries", p.colours.len());

@@ -11,7 +11,9 @@ use std::io;
 pub fn encode(image: &IndexedImage, encoding: Encoding) -> io::Result<Vec<u8>> {
     let entries = image.palette.colours.len();
     if entries == 0 || entries > 256 {
-        return Err(io::Error::other(format!("a PNG palette holds 1 to 256 entries, not {entries}")));
+        return Err(io::Error::other(format!(
+            "a PNG palette holds 1 to 256 entries, not {entries}"
+        )));
     }
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, image.width, image.height);
@@ -41,7 +43,8 @@ mod tests {
             indices: vec![1, 0, 1],
         };
         let bytes = encode(&img, Encoding::Direct).unwrap_or_default();
-        let mut reader = png::Decoder::new(io::Cursor::new(bytes)).read_info().map_err(io::Error::other);
+        let mut reader =
+            png::Decoder::new(io::Cursor::new(bytes)).read_info().map_err(io::Error::other);
         let Ok(reader) = reader.as_mut() else { panic!("not a PNG") };
         let info = reader.info();
         assert_eq!(info.color_type, png::ColorType::Indexed);

@@ -38,20 +38,76 @@ pub const NAMES: &[&str] = &["vga", "pcrt", "sparc", "sparc-grey", "truecolor"];
 impl Screen {
     /// The profile called `name`, or `None` (the known names are [`NAMES`]).
     pub fn by_name(name: &str) -> Option<Screen> {
-        let s = |name, width, height, colours, levels, grey, about| Screen { name, width, height, colours, levels, grey, about };
+        let s = |name, width, height, colours, levels, grey, about| Screen {
+            name,
+            width,
+            height,
+            colours,
+            levels,
+            grey,
+            about,
+        };
         Some(match name {
-            "vga" => s("vga", 320, 200, Some(256), 64, false, "IBM PS/2 MCGA/VGA: 256 of 262,144 colours"),
-            "pcrt" => s("pcrt", 1024, 1024, Some(128), 16, false, "IBM PC RT model 25: 128 colours, 16 levels"),
-            "sparc" => s("sparc", 1152, 900, Some(256), 256, false, "Sun SPARCstation 1: 256 of 16.7 M colours"),
-            "sparc-grey" => s("sparc-grey", 1152, 900, Some(256), 256, true, "Sun SPARCstation 1: 256 grey tones"),
-            "truecolor" => s("truecolor", 640, 480, None, 256, false, "no palette: 8 bits per channel per pixel"),
+            "vga" => s(
+                "vga",
+                320,
+                200,
+                Some(256),
+                64,
+                false,
+                "IBM PS/2 MCGA/VGA: 256 of 262,144 colours",
+            ),
+            "pcrt" => s(
+                "pcrt",
+                1024,
+                1024,
+                Some(128),
+                16,
+                false,
+                "IBM PC RT model 25: 128 colours, 16 levels",
+            ),
+            "sparc" => s(
+                "sparc",
+                1152,
+                900,
+                Some(256),
+                256,
+                false,
+                "Sun SPARCstation 1: 256 of 16.7 M colours",
+            ),
+            "sparc-grey" => s(
+                "sparc-grey",
+                1152,
+                900,
+                Some(256),
+                256,
+                true,
+                "Sun SPARCstation 1: 256 grey tones",
+            ),
+            "truecolor" => s(
+                "truecolor",
+                640,
+                480,
+                None,
+                256,
+                false,
+                "no palette: 8 bits per channel per pixel",
+            ),
             _ => return None,
         })
     }
 
     /// Today's screen, the default: no palette.
     pub fn truecolor() -> Screen {
-        Screen { name: "truecolor", width: 640, height: 480, colours: None, levels: 256, grey: false, about: "" }
+        Screen {
+            name: "truecolor",
+            width: 640,
+            height: 480,
+            colours: None,
+            levels: 256,
+            grey: false,
+            about: "",
+        }
     }
 
     /// The 8-bit code a palette entry at `level` (0 ..= `levels − 1`) is stored as:
@@ -79,7 +135,10 @@ mod tests {
             assert_eq!(Screen::by_name(name).map(|s| s.name), Some(*name));
         }
         assert_eq!(Screen::by_name("ega"), None);
-        assert_eq!(Screen::by_name("truecolor").map(|s| s.colours), Some(Screen::truecolor().colours));
+        assert_eq!(
+            Screen::by_name("truecolor").map(|s| s.colours),
+            Some(Screen::truecolor().colours)
+        );
     }
 
     #[test]

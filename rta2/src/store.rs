@@ -40,7 +40,10 @@ impl Format {
 /// Writes `bytes` produced by `fill` to `path` atomically: a temporary file in the same
 /// directory, flushed and synced, then renamed over `path`. On any error the temporary
 /// file is removed and `path` is untouched.
-pub fn write_atomic(path: &Path, fill: impl FnOnce(&mut dyn Write) -> io::Result<()>) -> io::Result<()> {
+pub fn write_atomic(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<()> {
     let tmp = temporary_path(path);
     let result = (|| {
         let mut file = io::BufWriter::new(fs::File::create(&tmp)?);

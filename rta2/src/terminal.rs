@@ -52,7 +52,14 @@ pub struct TerminalSink<W: Write> {
 impl<W: Write> TerminalSink<W> {
     /// A terminal sink writing to `out`, at most `columns` cells wide.
     pub fn new(out: W, colours: Colours, encoding: Encoding, columns: u32) -> TerminalSink<W> {
-        TerminalSink { out, colours, encoding, columns: columns.max(1), frame: ImageSink::new(), shown: None }
+        TerminalSink {
+            out,
+            colours,
+            encoding,
+            columns: columns.max(1),
+            frame: ImageSink::new(),
+            shown: None,
+        }
     }
 
     /// The writer, given back.
@@ -63,7 +70,11 @@ impl<W: Write> TerminalSink<W> {
 
 /// The terminal's width: `COLUMNS` when set, else 80.
 pub fn columns_from_env() -> u32 {
-    std::env::var("COLUMNS").ok().and_then(|c| c.trim().parse().ok()).filter(|&c| c > 0).unwrap_or(80)
+    std::env::var("COLUMNS")
+        .ok()
+        .and_then(|c| c.trim().parse().ok())
+        .filter(|&c| c > 0)
+        .unwrap_or(80)
 }
 
 /// The xterm 256-colour index nearest to `c` (cube 16–231 or grey 232–255; on a tie
@@ -83,7 +94,13 @@ pub fn xterm256(c: Rgb8) -> u8 {
 }
 
 /// The ANSI text for an image of `width × height` 8-bit pixels, at most `columns` wide.
-pub fn render_text(pixels: &[Rgb8], width: u32, height: u32, colours: Colours, columns: u32) -> String {
+pub fn render_text(
+    pixels: &[Rgb8],
+    width: u32,
+    height: u32,
+    colours: Colours,
+    columns: u32,
+) -> String {
     let f = width.div_ceil(columns.max(1)).max(1) as usize;
     let (w, h) = (width as usize, height as usize);
     let (cw, ch) = (w.div_ceil(f), h.div_ceil(f));
@@ -139,7 +156,8 @@ impl<W: Write> PixelSink for TerminalSink<W> {
             Some(p) => p,
             None => self.frame.pixels.iter().map(|p| p.map(|v| self.encoding.encode(v))).collect(),
         };
-        let text = render_text(&pixels, self.frame.width, self.frame.height, self.colours, self.columns);
+        let text =
+            render_text(&pixels, self.frame.width, self.frame.height, self.colours, self.columns);
         self.out.write_all(text.as_bytes())?;
         self.out.flush()?;
         Ok(())
@@ -164,7 +182,10 @@ mod tests {
     fn half_blocks_pair_rows_and_an_odd_row_keeps_the_default_background() {
         let px = [[255, 0, 0], [0, 0, 255], [1, 2, 3]];
         let t = render_text(&px, 1, 3, Colours::Truecolor, 80);
-        assert_eq!(t, "\x1b[38;2;255;0;0;48;2;0;0;255m\u{2580}\x1b[0m\n\x1b[38;2;1;2;3;49m\u{2580}\x1b[0m\n");
+        assert_eq!(
+            t,
+            "\x1b[38;2;255;0;0;48;2;0;0;255m\u{2580}\x1b[0m\n\x1b[38;2;1;2;3;49m\u{2580}\x1b[0m\n"
+        );
     }
 
     #[test]

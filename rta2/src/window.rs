@@ -30,11 +30,21 @@ pub struct WindowSink {
 impl WindowSink {
     /// Opens a `width × height` window titled `title`. With `hold`, finishing the frame
     /// waits until the window is closed; without, it returns at once.
-    pub fn open(title: &str, width: u32, height: u32, encoding: Encoding, hold: bool) -> Result<WindowSink, SinkError> {
+    pub fn open(
+        title: &str,
+        width: u32,
+        height: u32,
+        encoding: Encoding,
+        hold: bool,
+    ) -> Result<WindowSink, SinkError> {
         let (w, h) = (width as usize, height as usize);
         let mut window = Window::new(title, w, h, WindowOptions::default()).map_err(|e| {
             let display = std::env::var("DISPLAY").unwrap_or_default();
-            let why = if display.is_empty() { "DISPLAY is not set".to_string() } else { format!("DISPLAY is {display:?}") };
+            let why = if display.is_empty() {
+                "DISPLAY is not set".to_string()
+            } else {
+                format!("DISPLAY is {display:?}")
+            };
             SinkError(format!("cannot open a window ({why}): {e}"))
         })?;
         // The sink paces itself (REDRAW_EVERY); minifb's own limit would sleep in the
@@ -85,7 +95,8 @@ impl PixelSink for WindowSink {
         for dy in 0..block.height {
             let row = (block.y + dy) as usize * self.width + block.x as usize;
             for dx in 0..block.width {
-                self.buffer[row + dx as usize] = pack(block.get(dx, dy).map(|v| self.encoding.encode(v)));
+                self.buffer[row + dx as usize] =
+                    pack(block.get(dx, dy).map(|v| self.encoding.encode(v)));
             }
         }
         if self.last_redraw.elapsed() >= REDRAW_EVERY {
@@ -105,7 +116,10 @@ impl PixelSink for WindowSink {
         self.redraw()?;
         if self.hold {
             self.window.set_target_fps(20);
-            while self.window.is_open() && !self.window.is_key_down(Key::Escape) && !self.window.is_key_down(Key::Q) {
+            while self.window.is_open()
+                && !self.window.is_key_down(Key::Escape)
+                && !self.window.is_key_down(Key::Q)
+            {
                 self.redraw()?;
             }
         }

@@ -45,7 +45,11 @@ fn mean(v: &[Linear], reference: &[Linear], f: impl Fn(f64, f64) -> f64) -> f64 
     if n == 0 {
         return 0.0;
     }
-    let s: f64 = v.iter().zip(reference).map(|(a, r)| (0..3).map(|c| f(f64::from(a[c]), f64::from(r[c]))).sum::<f64>()).sum();
+    let s: f64 = v
+        .iter()
+        .zip(reference)
+        .map(|(a, r)| (0..3).map(|c| f(f64::from(a[c]), f64::from(r[c]))).sum::<f64>())
+        .sum();
     s / (3 * n) as f64
 }
 

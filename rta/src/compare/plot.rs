@@ -32,7 +32,11 @@ pub const PALETTE: &[((u8, u8, u8), &str)] = &[
 /// Draws the plot into an RGB8 buffer of `w × h` pixels.
 pub fn error_vs_time(series: &[Series], w: u32, h: u32) -> Result<Vec<u8>, String> {
     let mut buf = vec![255u8; (w * h * 3) as usize];
-    let all: Vec<(f64, f64, f64, f64)> = series.iter().flat_map(|s| s.points.iter().copied()).filter(|p| p.0 > 0.0 && p.2 > 0.0).collect();
+    let all: Vec<(f64, f64, f64, f64)> = series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(|p| p.0 > 0.0 && p.2 > 0.0)
+        .collect();
     let (x0, x1) = decade_range(all.iter().map(|p| p.0));
     let (y0, y1) = decade_range(all.iter().flat_map(|p| [p.2, p.3]));
     let err = |e: &dyn std::fmt::Display| e.to_string();
@@ -67,13 +71,23 @@ pub fn error_vs_time(series: &[Series], w: u32, h: u32) -> Result<Vec<u8>, Strin
         for (k, s) in series.iter().enumerate() {
             let (c, _) = PALETTE[k % PALETTE.len()];
             let colour = RGBColor(c.0, c.1, c.2);
-            let pts: Vec<(f64, f64, f64, f64)> = s.points.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
+            let pts: Vec<(f64, f64, f64, f64)> =
+                s.points.iter().copied().filter(|p| p.0 > 0.0 && p.1 > 0.0).collect();
             chart
-                .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), colour.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    pts.iter().map(|p| (p.0, p.1)),
+                    colour.stroke_width(2),
+                ))
                 .map_err(|e| err(&e))?;
-            chart.draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 4, colour.filled()))).map_err(|e| err(&e))?;
             chart
-                .draw_series(pts.iter().filter(|p| p.3 > p.2 && p.2 > 0.0).map(|p| ErrorBar::new_vertical(p.0, p.2, p.1, p.3, colour, 6)))
+                .draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 4, colour.filled())))
+                .map_err(|e| err(&e))?;
+            chart
+                .draw_series(
+                    pts.iter()
+                        .filter(|p| p.3 > p.2 && p.2 > 0.0)
+                        .map(|p| ErrorBar::new_vertical(p.0, p.2, p.1, p.3, colour, 6)),
+                )
                 .map_err(|e| err(&e))?;
         }
         for (px, py, text, below) in ticks {
@@ -116,7 +130,12 @@ fn decade_label(e: i32) -> String {
 
 /// Draws `text` with the 5 × 7 font, top-left corner at `(x, y)`, one pixel of
 /// spacing between characters.
-fn draw_text<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, text: &str, x: i32, y: i32) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+fn draw_text<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    text: &str,
+    x: i32,
+    y: i32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     for (k, ch) in text.chars().enumerate() {
         let rows = glyph(ch);
         for (r, bits) in rows.iter().enumerate() {
@@ -156,7 +175,14 @@ mod tests {
 
     #[test]
     fn a_plot_draws_its_lines_in_the_model_colours() {
-        let s = vec![Series { name: "a".into(), points: vec![(0.01, 0.1, 0.08, 0.12), (0.04, 0.025, 0.02, 0.03), (0.16, 0.006, 0.005, 0.007)] }];
+        let s = vec![Series {
+            name: "a".into(),
+            points: vec![
+                (0.01, 0.1, 0.08, 0.12),
+                (0.04, 0.025, 0.02, 0.03),
+                (0.16, 0.006, 0.005, 0.007),
+            ],
+        }];
         let buf = error_vs_time(&s, 320, 240).unwrap_or_default();
         assert_eq!(buf.len(), 320 * 240 * 3);
         let (r, g, b) = PALETTE[0].0;

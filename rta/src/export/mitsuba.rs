@@ -71,17 +71,32 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"utf-8\"?>");
     let _ = writeln!(x, "<!-- Written by rta export --to mitsuba: the physical interpretation of the pathtrace model. -->");
     let _ = writeln!(x, "<scene version=\"3.0.0\">");
-    let _ = writeln!(x, "  <integrator type=\"path\"><integer name=\"max_depth\" value=\"-1\"/></integrator>");
+    let _ = writeln!(
+        x,
+        "  <integrator type=\"path\"><integer name=\"max_depth\" value=\"-1\"/></integrator>"
+    );
     sensor(x, scene, o);
     for (n, obj) in scene.objects.iter().enumerate() {
-        let bsdf = bsdf(&obj.material.surface, obj.material.colour, obj.material.params.roughness.unwrap_or(0.0));
+        let bsdf = bsdf(
+            &obj.material.surface,
+            obj.material.colour,
+            obj.material.params.roughness.unwrap_or(0.0),
+        );
         match obj.shape {
             Primitive::Sphere(s) => {
                 let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(s.centre), s.radius);
             }
             Primitive::Ellipsoid(e) => {
                 let (p, tris, normals) = ellipsoid_mesh(e.centre, e.radii);
-                ply_shape(&mut t, x, &format!("{}_ellipsoid{n}.ply", o.stem), &p, &tris, Some(&normals), &bsdf);
+                ply_shape(
+                    &mut t,
+                    x,
+                    &format!("{}_ellipsoid{n}.ply", o.stem),
+                    &p,
+                    &tris,
+                    Some(&normals),
+                    &bsdf,
+                );
             }
             Primitive::Mesh(m) => {
                 let Some(mesh) = scene.meshes.get(m as usize) else {
@@ -89,7 +104,15 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                     continue;
                 };
                 let normals = super::smooth_normals(scene, mesh);
-                ply_shape(&mut t, x, &format!("{}_mesh{n}.ply", o.stem), &mesh.positions(), mesh.triangles(), normals.as_deref(), &bsdf);
+                ply_shape(
+                    &mut t,
+                    x,
+                    &format!("{}_mesh{n}.ply", o.stem),
+                    &mesh.positions(),
+                    mesh.triangles(),
+                    normals.as_deref(),
+                    &bsdf,
+                );
             }
             Primitive::Cylinder(c) => cylinder(x, c.centre, c.radius, -1.0, 1e5, &bsdf),
             Primitive::CappedCylinder(c) => {
@@ -98,21 +121,39 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                     let (centre, r) = (DVec3::new(c.centre.x, c.centre.y, 0.0), c.radius);
                     // Mitsuba's disk is the unit disc of z = 0 facing +z; the bottom one
                     // is turned over (its frame stays right-handed).
-                    shape_at(x, "disk", [r * DVec3::X, r * DVec3::Y, DVec3::Z], centre + c.z1 * DVec3::Z, &bsdf);
-                    shape_at(x, "disk", [r * DVec3::X, -r * DVec3::Y, -DVec3::Z], centre + c.z0 * DVec3::Z, &bsdf);
+                    shape_at(
+                        x,
+                        "disk",
+                        [r * DVec3::X, r * DVec3::Y, DVec3::Z],
+                        centre + c.z1 * DVec3::Z,
+                        &bsdf,
+                    );
+                    shape_at(
+                        x,
+                        "disk",
+                        [r * DVec3::X, -r * DVec3::Y, -DVec3::Z],
+                        centre + c.z0 * DVec3::Z,
+                        &bsdf,
+                    );
                 }
             }
             Primitive::Plane(p) => {
                 // rta shades a plane from both sides (the facing normal); glass keeps its
                 // one outward side, the boundary of a half-space.
-                let two_sided = if matches!(obj.material.surface, Surface::Transparent { .. }) { bsdf.clone() } else { format!("<bsdf type=\"twosided\">{bsdf}</bsdf>") };
+                let two_sided = if matches!(obj.material.surface, Surface::Transparent { .. }) {
+                    bsdf.clone()
+                } else {
+                    format!("<bsdf type=\"twosided\">{bsdf}</bsdf>")
+                };
                 let n = p.normal.normalize_or(DVec3::Z);
                 let (u, v) = rta1::distributed::basis(n);
                 shape_at(x, "rectangle", [FLOOR_HALF * u, FLOOR_HALF * v, n], p.point, &two_sided);
             }
         }
         if obj.velocity != DVec3::ZERO {
-            t.warnings.push(format!("object {n}: its velocity is not exported (Mitsuba 3 has no motion blur)"));
+            t.warnings.push(format!(
+                "object {n}: its velocity is not exported (Mitsuba 3 has no motion blur)"
+            ));
         }
     }
     if let Some(f) = &scene.floor {
@@ -133,7 +174,11 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     let sky = scene.sky;
     if sky.horizon == sky.zenith {
         if sky.zenith != DVec3::ZERO {
-            let _ = writeln!(x, "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"{}\"/></emitter>", v3(sky.zenith));
+            let _ = writeln!(
+                x,
+                "  <emitter type=\"constant\"><rgb name=\"radiance\" value=\"{}\"/></emitter>",
+                v3(sky.zenith)
+            );
         }
     } else {
         let name = format!("{}_sky.exr", o.stem);
@@ -142,10 +187,15 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
         let _ = writeln!(x, "  <emitter type=\"envmap\"><string name=\"filename\" value=\"{name}\"/><transform name=\"to_world\"><rotate x=\"1\" angle=\"90\"/></transform></emitter>");
     }
     if scene.ambient != DVec3::ZERO {
-        t.warnings.push("the ambient light is not exported (no physical counterpart; pathtrace ignores it too)".to_owned());
+        t.warnings.push(
+            "the ambient light is not exported (no physical counterpart; pathtrace ignores it too)"
+                .to_owned(),
+        );
     }
     let _ = writeln!(x, "</scene>");
-    if scene.shading == Shading::Gouraud && scene.objects.iter().any(|o| matches!(o.shape, Primitive::Mesh(_))) {
+    if scene.shading == Shading::Gouraud
+        && scene.objects.iter().any(|o| matches!(o.shape, Primitive::Mesh(_)))
+    {
         t.warnings.push("Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)".to_owned());
     }
     t.xml = xml;
@@ -162,7 +212,12 @@ fn cylinder(x: &mut String, centre: DVec3, radius: f64, z0: f64, z1: f64, bsdf: 
 /// images of x, y, z) and `origin`.
 fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVec3, bsdf: &str) {
     let [a, b, c] = axes;
-    let rows = [[a.x, b.x, c.x, origin.x], [a.y, b.y, c.y, origin.y], [a.z, b.z, c.z, origin.z], [0.0, 0.0, 0.0, 1.0]];
+    let rows = [
+        [a.x, b.x, c.x, origin.x],
+        [a.y, b.y, c.y, origin.y],
+        [a.z, b.z, c.z, origin.z],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
     let m: Vec<String> = rows.iter().flatten().map(f64::to_string).collect();
     let _ = writeln!(x, "  <shape type=\"{kind}\"><transform name=\"to_world\"><matrix value=\"{}\"/></transform>{bsdf}</shape>", m.join(" "));
 }
@@ -175,10 +230,21 @@ fn sensor(x: &mut String, scene: &Scene, o: &Options) {
         ("perspective", String::new())
     };
     let _ = writeln!(x, "  <sensor type=\"{kind}\">");
-    let _ = writeln!(x, "    <float name=\"fov\" value=\"{}\"/><string name=\"fov_axis\" value=\"y\"/>{lens}", c.vertical_fov_degrees());
-    let _ = writeln!(x, "    <float name=\"near_clip\" value=\"0.001\"/><float name=\"far_clip\" value=\"1e7\"/>");
+    let _ = writeln!(
+        x,
+        "    <float name=\"fov\" value=\"{}\"/><string name=\"fov_axis\" value=\"y\"/>{lens}",
+        c.vertical_fov_degrees()
+    );
+    let _ = writeln!(
+        x,
+        "    <float name=\"near_clip\" value=\"0.001\"/><float name=\"far_clip\" value=\"1e7\"/>"
+    );
     let _ = writeln!(x, "    <transform name=\"to_world\"><lookat origin=\"{}\" target=\"{}\" up=\"{}\"/></transform>", v3(c.eye), v3(c.eye + c.dir), v3(c.v));
-    let _ = writeln!(x, "    <sampler type=\"independent\"><integer name=\"sample_count\" value=\"{}\"/></sampler>", o.spp);
+    let _ = writeln!(
+        x,
+        "    <sampler type=\"independent\"><integer name=\"sample_count\" value=\"{}\"/></sampler>",
+        o.spp
+    );
     let _ = writeln!(x, "    <film type=\"hdrfilm\"><integer name=\"width\" value=\"{}\"/><integer name=\"height\" value=\"{}\"/><string name=\"pixel_format\" value=\"rgb\"/><rfilter type=\"box\"/></film>", o.width, o.height);
     let _ = writeln!(x, "  </sensor>");
 }
@@ -192,7 +258,9 @@ fn bsdf(s: &Surface, c: DVec3, alpha: f64) -> String {
             format!("<bsdf type=\"conductor\"><string name=\"material\" value=\"none\"/><rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
         }
     };
-    let diffuse = |c: DVec3| format!("<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"{}\"/></bsdf>", v3(c));
+    let diffuse = |c: DVec3| {
+        format!("<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"{}\"/></bsdf>", v3(c))
+    };
     match *s {
         Surface::Diffuse => diffuse(c),
         Surface::Mirror => conductor(c),
@@ -221,10 +289,22 @@ fn v3(v: DVec3) -> String {
 
 /// Adds a `ply` shape of the triangles to the twin: the side file `name` and its
 /// element in the XML (flat-shaded when there are no normals, as rta's `flat`).
-fn ply_shape(t: &mut Twin, x: &mut String, name: &str, positions: &[DVec3], triangles: &[[u32; 3]], normals: Option<&[DVec3]>, bsdf: &str) {
+fn ply_shape(
+    t: &mut Twin,
+    x: &mut String,
+    name: &str,
+    positions: &[DVec3],
+    triangles: &[[u32; 3]],
+    normals: Option<&[DVec3]>,
+    bsdf: &str,
+) {
     t.files.push((name.to_owned(), ply(positions, triangles, normals)));
-    let flat = if normals.is_none() { "<boolean name=\"face_normals\" value=\"true\"/>" } else { "" };
-    let _ = writeln!(x, "  <shape type=\"ply\"><string name=\"filename\" value=\"{name}\"/>{flat}{bsdf}</shape>");
+    let flat =
+        if normals.is_none() { "<boolean name=\"face_normals\" value=\"true\"/>" } else { "" };
+    let _ = writeln!(
+        x,
+        "  <shape type=\"ply\"><string name=\"filename\" value=\"{name}\"/>{flat}{bsdf}</shape>"
+    );
 }
 
 /// A binary little-endian PLY file of a triangle mesh: `f32` positions (and normals,
@@ -234,9 +314,14 @@ pub fn ply(positions: &[DVec3], triangles: &[[u32; 3]], normals: Option<&[DVec3]
     if normals.is_some() {
         header.push_str("property float nx\nproperty float ny\nproperty float nz\n");
     }
-    let _ = write!(header, "element face {}\nproperty list uchar int vertex_indices\nend_header\n", triangles.len());
+    let _ = write!(
+        header,
+        "element face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        triangles.len()
+    );
     let per_vertex = if normals.is_some() { 24 } else { 12 };
-    let mut b = Vec::with_capacity(header.len() + positions.len() * per_vertex + triangles.len() * 13);
+    let mut b =
+        Vec::with_capacity(header.len() + positions.len() * per_vertex + triangles.len() * 13);
     b.extend_from_slice(header.as_bytes());
     let put = |b: &mut Vec<u8>, v: DVec3| {
         for c in v.to_array() {
@@ -266,7 +351,8 @@ fn ellipsoid_mesh(centre: DVec3, r: DVec3) -> (Vec<DVec3>, Vec<[u32; 3]>, Vec<DV
     for i in 0..=nt {
         // The south pole exactly (sin π is not 0 in floating point): the fan around it
         // closes without a sliver of a hole.
-        let (st, ct) = if i == nt { (0.0, -1.0) } else { (PI * f64::from(i) / f64::from(nt)).sin_cos() };
+        let (st, ct) =
+            if i == nt { (0.0, -1.0) } else { (PI * f64::from(i) / f64::from(nt)).sin_cos() };
         for j in 0..np {
             let ph = 2.0 * PI * f64::from(j) / f64::from(np);
             let u = DVec3::new(st * ph.cos(), st * ph.sin(), ct);
@@ -312,7 +398,19 @@ mod tests {
     fn the_default_scene_exports_every_kind_of_thing() {
         let scene = crate::scene::load(None).unwrap_or_default();
         let t = write(&scene, &Options { width: 64, height: 48, spp: 16, stem: "twin".into() });
-        for want in ["type=\"perspective\"", "type=\"sphere\"", "type=\"cylinder\"", "type=\"ply\"", "type=\"dielectric\"", "type=\"conductor\"", "type=\"blendbsdf\"", "type=\"roughplastic\"", "type=\"point\"", "type=\"envmap\"", "checkerboard"] {
+        for want in [
+            "type=\"perspective\"",
+            "type=\"sphere\"",
+            "type=\"cylinder\"",
+            "type=\"ply\"",
+            "type=\"dielectric\"",
+            "type=\"conductor\"",
+            "type=\"blendbsdf\"",
+            "type=\"roughplastic\"",
+            "type=\"point\"",
+            "type=\"envmap\"",
+            "checkerboard",
+        ] {
             assert!(t.xml.contains(want), "missing {want}");
         }
         assert_eq!(t.files.len(), 2, "an ellipsoid mesh and the sky map");
@@ -322,9 +420,17 @@ mod tests {
     /// Reads back a PLY written by [`ply`]: the header lines and the vertex and face
     /// records as numbers.
     fn read_ply(b: &[u8]) -> (Vec<String>, Vec<f32>, Vec<[i32; 3]>) {
-        let end = b.windows(11).position(|w| w == b"end_header\n").map(|i| i + 11).unwrap_or(b.len());
-        let header: Vec<String> = String::from_utf8_lossy(&b[..end]).lines().map(str::to_owned).collect();
-        let count = |what: &str| header.iter().find_map(|l| l.strip_prefix(what)).and_then(|n| n.trim().parse::<usize>().ok()).unwrap_or(0);
+        let end =
+            b.windows(11).position(|w| w == b"end_header\n").map(|i| i + 11).unwrap_or(b.len());
+        let header: Vec<String> =
+            String::from_utf8_lossy(&b[..end]).lines().map(str::to_owned).collect();
+        let count = |what: &str| {
+            header
+                .iter()
+                .find_map(|l| l.strip_prefix(what))
+                .and_then(|n| n.trim().parse::<usize>().ok())
+                .unwrap_or(0)
+        };
         let (nv, nf) = (count("element vertex "), count("element face "));
         let floats = header.iter().filter(|l| l.starts_with("property float")).count();
         let f32_at = |i: usize| f32::from_le_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
@@ -334,7 +440,14 @@ mod tests {
             .map(|k| {
                 let o = faces_at + 13 * k;
                 assert_eq!(b[o], 3, "face {k} has three corners");
-                [0, 1, 2].map(|c| i32::from_le_bytes([b[o + 1 + 4 * c], b[o + 2 + 4 * c], b[o + 3 + 4 * c], b[o + 4 + 4 * c]]))
+                [0, 1, 2].map(|c| {
+                    i32::from_le_bytes([
+                        b[o + 1 + 4 * c],
+                        b[o + 2 + 4 * c],
+                        b[o + 3 + 4 * c],
+                        b[o + 4 + 4 * c],
+                    ])
+                })
             })
             .collect();
         assert_eq!(b.len(), faces_at + 13 * nf, "no bytes after the faces");
@@ -342,15 +455,29 @@ mod tests {
     }
 
     fn tetrahedron_scene(shading: Shading) -> Scene {
-        let p = vec![DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.5), DVec3::new(0.0, 1.0, 0.5), DVec3::new(0.0, 0.0, 1.5)];
+        let p = vec![
+            DVec3::new(0.0, 0.0, 0.5),
+            DVec3::new(1.0, 0.0, 0.5),
+            DVec3::new(0.0, 1.0, 0.5),
+            DVec3::new(0.0, 0.0, 1.5),
+        ];
         let tris = vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
         let mesh = rta1::mesh::Mesh::new(p, tris, None);
         let obj = rta1::scene::Object {
             shape: Primitive::Mesh(0),
-            material: rta1::material::Material { colour: DVec3::new(0.7, 0.5, 0.3), surface: Surface::Mirror, params: rta1::material::Params { roughness: Some(0.3), ..Default::default() } },
+            material: rta1::material::Material {
+                colour: DVec3::new(0.7, 0.5, 0.3),
+                surface: Surface::Mirror,
+                params: rta1::material::Params { roughness: Some(0.3), ..Default::default() },
+            },
             ..Default::default()
         };
-        Scene { objects: vec![obj], meshes: vec![std::sync::Arc::new(mesh)], shading, ..Scene::default() }
+        Scene {
+            objects: vec![obj],
+            meshes: vec![std::sync::Arc::new(mesh)],
+            shading,
+            ..Scene::default()
+        }
     }
 
     #[test]
@@ -365,7 +492,10 @@ mod tests {
         assert_eq!(name, "tw_mesh0.ply");
         let (header, v, f) = read_ply(bytes);
         assert_eq!(header[1], "format binary_little_endian 1.0");
-        assert!(header.contains(&"element vertex 4".to_owned()) && header.contains(&"element face 4".to_owned()));
+        assert!(
+            header.contains(&"element vertex 4".to_owned())
+                && header.contains(&"element face 4".to_owned())
+        );
         assert!(header.contains(&"property float nx".to_owned()));
         let mesh = &scene.meshes[0];
         assert_eq!(f, mesh.triangles().iter().map(|t| t.map(|i| i as i32)).collect::<Vec<_>>());
@@ -375,17 +505,31 @@ mod tests {
         }
         // The corner at the origin has its smooth normal along −(1, 1, 1) minus the
         // apex: not a face normal, so the normals really are the mesh's.
-        assert!((mesh.normals()[0].x - mesh.normals()[0].y).abs() < 1e-12 && mesh.normals()[0].z < 0.0);
+        assert!(
+            (mesh.normals()[0].x - mesh.normals()[0].y).abs() < 1e-12 && mesh.normals()[0].z < 0.0
+        );
     }
 
     #[test]
     fn a_flat_shaded_mesh_has_no_normals_and_asks_mitsuba_for_face_normals() {
-        let t = write(&tetrahedron_scene(Shading::Flat), &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
-        assert!(t.xml.contains("value=\"tw_mesh0.ply\"/><boolean name=\"face_normals\" value=\"true\"/>"), "{}", t.xml);
+        let t = write(
+            &tetrahedron_scene(Shading::Flat),
+            &Options { width: 8, height: 8, spp: 1, stem: "tw".into() },
+        );
+        assert!(
+            t.xml.contains(
+                "value=\"tw_mesh0.ply\"/><boolean name=\"face_normals\" value=\"true\"/>"
+            ),
+            "{}",
+            t.xml
+        );
         let (header, v, f) = read_ply(&t.files[0].1);
         assert!(!header.iter().any(|l| l.contains("nx")));
         assert_eq!((v.len(), f.len()), (12, 4));
-        let g = write(&tetrahedron_scene(Shading::Gouraud), &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        let g = write(
+            &tetrahedron_scene(Shading::Gouraud),
+            &Options { width: 8, height: 8, spp: 1, stem: "tw".into() },
+        );
         assert_eq!(g.warnings, ["Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)"]);
     }
 
@@ -393,10 +537,14 @@ mod tests {
     fn matrices(xml: &str, kind: &str) -> Vec<[[f64; 4]; 4]> {
         xml.lines()
             .filter(|l| l.contains(&format!("<shape type=\"{kind}\">")))
-            .filter_map(|l| l.split("<matrix value=\"").nth(1)?.split('"').next().map(str::to_owned))
+            .filter_map(|l| {
+                l.split("<matrix value=\"").nth(1)?.split('"').next().map(str::to_owned)
+            })
             .map(|m| {
                 let v: Vec<f64> = m.split(' ').filter_map(|x| x.parse().ok()).collect();
-                std::array::from_fn(|i| std::array::from_fn(|j| v.get(4 * i + j).copied().unwrap_or(f64::NAN)))
+                std::array::from_fn(|i| {
+                    std::array::from_fn(|j| v.get(4 * i + j).copied().unwrap_or(f64::NAN))
+                })
             })
             .collect()
     }
@@ -411,11 +559,27 @@ mod tests {
         use rta1::capped::CappedCylinder;
         use rta1::plane::Plane;
         let n = DVec3::new(0.0, -0.6, 0.8);
-        let thing = |shape, surface| rta1::scene::Object { shape, material: rta1::material::Material { surface, ..Default::default() }, ..Default::default() };
+        let thing = |shape, surface| rta1::scene::Object {
+            shape,
+            material: rta1::material::Material { surface, ..Default::default() },
+            ..Default::default()
+        };
         let scene = Scene {
             objects: vec![
-                thing(Primitive::Plane(Plane { point: DVec3::new(1.0, 2.0, 3.0), normal: n }), Surface::Diffuse),
-                thing(Primitive::CappedCylinder(CappedCylinder { centre: DVec3::new(0.5, -1.0, 7.0), radius: 0.25, z0: 0.5, z1: 2.0, caps: true }), Surface::Mirror),
+                thing(
+                    Primitive::Plane(Plane { point: DVec3::new(1.0, 2.0, 3.0), normal: n }),
+                    Surface::Diffuse,
+                ),
+                thing(
+                    Primitive::CappedCylinder(CappedCylinder {
+                        centre: DVec3::new(0.5, -1.0, 7.0),
+                        radius: 0.25,
+                        z0: 0.5,
+                        z1: 2.0,
+                        caps: true,
+                    }),
+                    Surface::Mirror,
+                ),
             ],
             ..Scene::default()
         };
@@ -438,7 +602,11 @@ mod tests {
         assert_eq!(disks.len(), 2);
         for (m, z, up) in [(&disks[0], 2.0, 1.0), (&disks[1], 0.5, -1.0)] {
             assert_eq!(apply(m, DVec3::ZERO, 1.0), DVec3::new(0.5, -1.0, z));
-            assert_eq!(apply(m, DVec3::Z, 0.0), DVec3::new(0.0, 0.0, up), "the cap at z = {z} faces out");
+            assert_eq!(
+                apply(m, DVec3::Z, 0.0),
+                DVec3::new(0.0, 0.0, up),
+                "the cap at z = {z} faces out"
+            );
             assert_eq!(apply(m, DVec3::X, 0.0).length(), 0.25);
             assert!(apply(m, DVec3::X, 0.0).cross(apply(m, DVec3::Y, 0.0)).z * up > 0.0);
         }
@@ -461,9 +629,15 @@ mod tests {
             let [a, b, d] = t.map(|i| p[i as usize] - c);
             volume += a.dot(b.cross(d)) / 6.0;
         }
-        assert!(edges.iter().all(|(&(a, b), &k)| k == 1 && edges.get(&(b, a)) == Some(&1)), "not a closed 2-manifold");
+        assert!(
+            edges.iter().all(|(&(a, b), &k)| k == 1 && edges.get(&(b, a)) == Some(&1)),
+            "not a closed 2-manifold"
+        );
         let exact = 4.0 / 3.0 * PI * r.x * r.y * r.z;
         assert!((volume - exact).abs() < 1e-3 * exact, "{volume} vs {exact}");
-        assert!(p.iter().zip(&n).all(|(q, m)| (m.length() - 1.0).abs() < 1e-12 && m.dot(*q - c) > 0.0));
+        assert!(p
+            .iter()
+            .zip(&n)
+            .all(|(q, m)| (m.length() - 1.0).abs() < 1e-12 && m.dot(*q - c) > 0.0));
     }
 }

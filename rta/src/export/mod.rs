@@ -38,7 +38,8 @@ pub struct Work {
 /// a zero normal the other renderer would normalize to NaN.
 pub fn smooth_normals(scene: &Scene, mesh: &Mesh) -> Option<Vec<DVec3>> {
     let normals = mesh.normals();
-    let usable = normals.len() == mesh.vertex_count() && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
+    let usable = normals.len() == mesh.vertex_count()
+        && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
     (scene.shading != Shading::Flat && usable).then_some(normals)
 }
 
@@ -47,7 +48,15 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
     match format {
         ExportFormat::Povray => povray::write(scene, work),
         ExportFormat::Mitsuba => {
-            let twin = mitsuba::write(scene, &mitsuba::Options { width: work.width, height: work.height, spp: work.spp, stem: "twin".into() });
+            let twin = mitsuba::write(
+                scene,
+                &mitsuba::Options {
+                    width: work.width,
+                    height: work.height,
+                    spp: work.spp,
+                    stem: "twin".into(),
+                },
+            );
             twin.xml
         }
     }
@@ -61,7 +70,10 @@ pub fn run(a: &ExportArgs) -> Result<(), Error> {
         ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
         ExportFormat::Mitsuba => {
             let stem = a.output.file_stem().and_then(|s| s.to_str()).unwrap_or("twin").to_owned();
-            let twin = mitsuba::write(&scene, &mitsuba::Options { width: a.width, height: a.height, spp: a.spp, stem });
+            let twin = mitsuba::write(
+                &scene,
+                &mitsuba::Options { width: a.width, height: a.height, spp: a.spp, stem },
+            );
             write(&a.output, twin.xml.as_bytes())?;
             let dir = a.output.parent().unwrap_or(Path::new("."));
             for (name, bytes) in &twin.files {
@@ -76,7 +88,8 @@ pub fn run(a: &ExportArgs) -> Result<(), Error> {
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    rta2::store::write_atomic(path, |w| w.write_all(bytes)).map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
+    rta2::store::write_atomic(path, |w| w.write_all(bytes))
+        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
 }
 
 #[cfg(test)]
@@ -86,24 +99,51 @@ mod tests {
 
     /// A tetrahedron, with a fifth vertex of no triangle when `stray`.
     fn tetrahedron(shading: Shading, stray: bool) -> Scene {
-        let mut p = vec![DVec3::new(0.0, 0.0, 0.5), DVec3::new(1.0, 0.0, 0.5), DVec3::new(0.0, 1.0, 0.5), DVec3::new(0.0, 0.0, 1.5)];
+        let mut p = vec![
+            DVec3::new(0.0, 0.0, 0.5),
+            DVec3::new(1.0, 0.0, 0.5),
+            DVec3::new(0.0, 1.0, 0.5),
+            DVec3::new(0.0, 0.0, 1.5),
+        ];
         if stray {
             p.push(DVec3::new(5.0, 5.0, 5.0));
         }
         let mesh = Mesh::new(p, vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]], None);
-        Scene { objects: vec![Object { shape: Primitive::Mesh(0), ..Default::default() }], meshes: vec![std::sync::Arc::new(mesh)], shading, ..Scene::default() }
+        Scene {
+            objects: vec![Object { shape: Primitive::Mesh(0), ..Default::default() }],
+            meshes: vec![std::sync::Arc::new(mesh)],
+            shading,
+            ..Scene::default()
+        }
     }
 
     #[test]
     fn both_twins_carry_the_normals_only_when_every_vertex_has_one() {
         let work = Work { width: 8, height: 8, spp: 1, max_depth: 1 };
         let options = mitsuba::Options { width: 8, height: 8, spp: 1, stem: "tw".into() };
-        for (shading, stray, smooth) in [(Shading::Phong, false, true), (Shading::Gouraud, false, true), (Shading::Flat, false, false), (Shading::Phong, true, false)] {
+        for (shading, stray, smooth) in [
+            (Shading::Phong, false, true),
+            (Shading::Gouraud, false, true),
+            (Shading::Flat, false, false),
+            (Shading::Phong, true, false),
+        ] {
             let scene = tetrahedron(shading, stray);
-            assert_eq!(smooth_normals(&scene, &scene.meshes[0]).is_some(), smooth, "{shading:?}, stray vertex {stray}");
-            assert_eq!(povray::write(&scene, &work).contains("normal_vectors"), smooth, "POV-Ray, {shading:?}, stray vertex {stray}");
+            assert_eq!(
+                smooth_normals(&scene, &scene.meshes[0]).is_some(),
+                smooth,
+                "{shading:?}, stray vertex {stray}"
+            );
+            assert_eq!(
+                povray::write(&scene, &work).contains("normal_vectors"),
+                smooth,
+                "POV-Ray, {shading:?}, stray vertex {stray}"
+            );
             let twin = mitsuba::write(&scene, &options);
-            assert_eq!(!twin.xml.contains("face_normals"), smooth, "Mitsuba, {shading:?}, stray vertex {stray}");
+            assert_eq!(
+                !twin.xml.contains("face_normals"),
+                smooth,
+                "Mitsuba, {shading:?}, stray vertex {stray}"
+            );
         }
     }
 }

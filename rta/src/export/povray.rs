@@ -47,12 +47,25 @@ pub fn write(scene: &Scene, work: &Work) -> String {
     let mut out = String::new();
     let n = grid(work.spp);
     let aa = if work.spp > 1 { format!(" +AM1 +A0.0 +R{n} -J") } else { " -A".to_owned() };
-    let _ = writeln!(out, "// POV-Ray 3.7 twin of an rta scene, written by `rta export --to povray`.");
-    let _ = writeln!(out, "// Render: povray +Itwin.pov +Otwin.png +W{} +H{}{aa} -D", work.width, work.height);
+    let _ =
+        writeln!(out, "// POV-Ray 3.7 twin of an rta scene, written by `rta export --to povray`.");
+    let _ = writeln!(
+        out,
+        "// Render: povray +Itwin.pov +Otwin.png +W{} +H{}{aa} -D",
+        work.width, work.height
+    );
     if work.spp > 1 && n * n != work.spp {
-        let _ = writeln!(out, "// (rta's {} samples per pixel are not a square; POV-Ray uses the nearest n × n = {})", work.spp, n * n);
+        let _ = writeln!(
+            out,
+            "// (rta's {} samples per pixel are not a square; POV-Ray uses the nearest n × n = {})",
+            work.spp,
+            n * n
+        );
     }
-    let _ = writeln!(out, "// Axes: rta (x, y, z), z up, right-handed = POV-Ray <x, z, y>, y up, left-handed.");
+    let _ = writeln!(
+        out,
+        "// Axes: rta (x, y, z), z up, right-handed = POV-Ray <x, z, y>, y up, left-handed."
+    );
     let _ = writeln!(out, "#version 3.7;");
     let _ = writeln!(
         out,
@@ -77,7 +90,12 @@ pub fn write(scene: &Scene, work: &Work) -> String {
         rgb(sky.zenith)
     );
     for l in &scene.lamps {
-        let _ = write!(out, "light_source {{ {} {} fade_distance 1 fade_power 2", vec(l.position), rgb(l.colour / 2.0));
+        let _ = write!(
+            out,
+            "light_source {{ {} {} fade_distance 1 fade_power 2",
+            vec(l.position),
+            rgb(l.colour / 2.0)
+        );
         if l.radius > 0.0 {
             let _ = write!(
                 out,
@@ -100,7 +118,9 @@ pub fn write(scene: &Scene, work: &Work) -> String {
         let m = &o.material;
         let look = material(m.colour, &m.surface);
         let _ = match o.shape {
-            Primitive::Sphere(s) => writeln!(out, "sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius)),
+            Primitive::Sphere(s) => {
+                writeln!(out, "sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius))
+            }
             Primitive::Ellipsoid(e) => writeln!(
                 out,
                 "sphere {{ 0, 1 scale {} translate {} {look} }}",
@@ -118,11 +138,25 @@ pub fn write(scene: &Scene, work: &Work) -> String {
                     num(cx * cx + cz * cz - r * r)
                 )
             }
-            Primitive::Plane(p) => writeln!(out, "plane {{ {}, {} {look} }}", vec(p.normal), num(p.normal.dot(p.point))),
+            Primitive::Plane(p) => writeln!(
+                out,
+                "plane {{ {}, {} {look} }}",
+                vec(p.normal),
+                num(p.normal.dot(p.point))
+            ),
             Primitive::CappedCylinder(c) => {
-                let (a, b) = (DVec3::new(c.centre.x, c.centre.y, c.z0), DVec3::new(c.centre.x, c.centre.y, c.z1));
+                let (a, b) = (
+                    DVec3::new(c.centre.x, c.centre.y, c.z0),
+                    DVec3::new(c.centre.x, c.centre.y, c.z1),
+                );
                 let open = if c.caps { "" } else { " open" };
-                writeln!(out, "cylinder {{ {}, {}, {}{open} {look} }}", vec(a), vec(b), num(c.radius))
+                writeln!(
+                    out,
+                    "cylinder {{ {}, {}, {}{open} {look} }}",
+                    vec(a),
+                    vec(b),
+                    num(c.radius)
+                )
             }
             Primitive::Mesh(m) => match scene.meshes.get(m as usize) {
                 Some(mesh) => {

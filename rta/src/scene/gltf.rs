@@ -47,7 +47,8 @@ pub fn load(path: &Path) -> Result<Imported, Error> {
 /// [`load`], refusing more than `max_objects` triangles and lamps (`--max-objects`).
 pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read glTF: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read glTF: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     parse_limited(&name, &bytes, Some(&dir), max_objects)
 }
@@ -63,17 +64,24 @@ pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, E
 /// (`--max-objects`), counted over every node instance. Each primitive's count is
 /// checked from its accessor before the primitive is read, so a small file whose nodes
 /// share a mesh many times over fails before it fills the memory.
-pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: u64) -> Result<Imported, Error> {
+pub fn parse_limited(
+    name: &str,
+    bytes: &[u8],
+    dir: Option<&Path>,
+    max_objects: u64,
+) -> Result<Imported, Error> {
     // gltf-json's validation indexes the POSITION accessor unchecked (it panics on a
     // bad index, found by fuzzing), so that index is checked first, unvalidated.
-    let raw = gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| Error::Input(describe(name, e)))?;
+    let raw = gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| Error::Input(describe(name, e)))?;
     check_position_indices(name, raw.document.as_json())?;
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| Error::Input(describe(name, e)))?;
     let buffers = load_buffers(name, &gltf, dir)?;
     let mut out = Imported::default();
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
     let Some(scene) = scene else { return Ok(out) };
-    let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> = scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
+    let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> =
+        scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
     let mut visited = 0usize;
     let mut objects = 0u64;
     let over = |at: &str, n: u64| {
@@ -85,12 +93,18 @@ pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: 
             return Err(Error::Input(format!("{name}: nodes[{}]: expected at most {MAX_NODE_VISITS} node instances (do nodes share children many times over?)", node.index())));
         }
         if depth > 256 {
-            return Err(Error::Input(format!("{name}: nodes[{}]: expected a node hierarchy at most 256 deep (is it cyclic?)", node.index())));
+            return Err(Error::Input(format!(
+                "{name}: nodes[{}]: expected a node hierarchy at most 256 deep (is it cyclic?)",
+                node.index()
+            )));
         }
         let local = DMat4::from_cols_array_2d(&node.transform().matrix().map(|c| c.map(f64::from)));
         let world = parent * local;
         if !world.is_finite() {
-            return Err(Error::Input(format!("{name}: nodes[{}]: expected a finite transform", node.index())));
+            return Err(Error::Input(format!(
+                "{name}: nodes[{}]: expected a finite transform",
+                node.index()
+            )));
         }
         if let Some(mesh) = node.mesh() {
             for (k, prim) in mesh.primitives().enumerate() {
@@ -115,7 +129,8 @@ pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: 
         }
         if let Some(light) = node.light() {
             let c = light.color();
-            let colour = DVec3::new(c[0].into(), c[1].into(), c[2].into()) * f64::from(light.intensity());
+            let colour =
+                DVec3::new(c[0].into(), c[1].into(), c[2].into()) * f64::from(light.intensity());
             let pos = world.transform_point3(DVec3::ZERO);
             let lamp = match light.kind() {
                 gltf::khr_lights_punctual::Kind::Directional => {
@@ -128,7 +143,10 @@ pub fn parse_limited(name: &str, bytes: &[u8], dir: Option<&Path>, max_objects: 
             if lamp.colour.is_finite() && lamp.colour.min_element() >= 0.0 {
                 objects += 1;
                 if objects > max_objects {
-                    return Err(over(&format!("nodes[{}].extensions.KHR_lights_punctual", node.index()), objects));
+                    return Err(over(
+                        &format!("nodes[{}].extensions.KHR_lights_punctual", node.index()),
+                        objects,
+                    ));
                 }
                 out.lamps.push(lamp);
             }
@@ -198,7 +216,14 @@ fn describe(name: &str, e: gltf::Error) -> String {
                 Some((p, e)) => (p.to_string(), e.to_string()),
                 None => (String::new(), String::from("invalid")),
             };
-            format!("{name}: {path}: {err}{}", if list.len() > 1 { format!(" (and {} more)", list.len() - 1) } else { String::new() })
+            format!(
+                "{name}: {path}: {err}{}",
+                if list.len() > 1 {
+                    format!(" (and {} more)", list.len() - 1)
+                } else {
+                    String::new()
+                }
+            )
         }
         other => format!("{name}: cannot read glTF: {other}"),
     }
@@ -209,40 +234,60 @@ fn load_buffers(name: &str, gltf: &gltf::Gltf, dir: Option<&Path>) -> Result<Vec
     for b in gltf.buffers() {
         let at = format!("{name}: buffers[{}]", b.index());
         let data = match b.source() {
-            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| Error::Input(format!("{at}: expected the GLB binary chunk, found none")))?,
+            gltf::buffer::Source::Bin => gltf.blob.clone().ok_or_else(|| {
+                Error::Input(format!("{at}: expected the GLB binary chunk, found none"))
+            })?,
             gltf::buffer::Source::Uri(uri) => {
                 if let Some(rest) = uri.strip_prefix("data:") {
                     let Some((_, b64)) = rest.split_once(";base64,") else {
                         return Err(Error::Input(format!("{at}.uri: expected a base64 data URI")));
                     };
-                    base64(b64).ok_or_else(|| Error::Input(format!("{at}.uri: expected valid base64 data")))?
+                    base64(b64).ok_or_else(|| {
+                        Error::Input(format!("{at}.uri: expected valid base64 data"))
+                    })?
                 } else {
                     let Some(dir) = dir else {
-                        return Err(Error::Input(format!("{at}.uri: external file \"{uri}\" cannot be read here")));
+                        return Err(Error::Input(format!(
+                            "{at}.uri: external file \"{uri}\" cannot be read here"
+                        )));
                     };
                     if uri.contains("://") || uri.starts_with('/') {
-                        return Err(Error::Input(format!("{at}.uri: expected a relative file name, found \"{uri}\"")));
+                        return Err(Error::Input(format!(
+                            "{at}.uri: expected a relative file name, found \"{uri}\""
+                        )));
                     }
                     let p = dir.join(percent_decode(uri));
-                    std::fs::read(&p).map_err(|e| Error::Input(format!("{at}.uri: cannot read \"{}\": {e}", p.display())))?
+                    std::fs::read(&p).map_err(|e| {
+                        Error::Input(format!("{at}.uri: cannot read \"{}\": {e}", p.display()))
+                    })?
                 }
             }
         };
         if data.len() < b.length() {
-            return Err(Error::Input(format!("{at}: expected {} bytes, found {}", b.length(), data.len())));
+            return Err(Error::Input(format!(
+                "{at}: expected {} bytes, found {}",
+                b.length(),
+                data.len()
+            )));
         }
         out.push(data);
     }
     Ok(out)
 }
 
-fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8>]) -> Result<Option<Part>, Error> {
+fn primitive(
+    name: &str,
+    at: &str,
+    prim: &gltf::Primitive<'_>,
+    buffers: &[Vec<u8>],
+) -> Result<Option<Part>, Error> {
     let err = |what: &str| Error::Input(format!("{name}: {at}: {what}"));
     let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     // gltf's readers take POSITION and NORMAL as three f32s and assert on a smaller
     // element, e.g. from a byteStride below the element's size (found by fuzzing), so
     // types and strides are checked first.
-    let accessors = [prim.get(&gltf::Semantic::Positions), prim.get(&gltf::Semantic::Normals), prim.indices()];
+    let accessors =
+        [prim.get(&gltf::Semantic::Positions), prim.get(&gltf::Semantic::Normals), prim.indices()];
     for a in accessors.iter().flatten() {
         if let Some(stride) = a.view().and_then(|v| v.stride()) {
             if stride < a.size() {
@@ -250,10 +295,18 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
             }
         }
     }
-    for (semantic, what) in [(gltf::Semantic::Positions, "POSITION"), (gltf::Semantic::Normals, "NORMAL")] {
+    for (semantic, what) in
+        [(gltf::Semantic::Positions, "POSITION"), (gltf::Semantic::Normals, "NORMAL")]
+    {
         if let Some(a) = prim.get(&semantic) {
-            if a.data_type() != gltf::accessor::DataType::F32 || a.dimensions() != gltf::accessor::Dimensions::Vec3 {
-                return Err(err(&format!("attributes.{what}: expected VEC3 of floats, found {:?} of {:?}", a.dimensions(), a.data_type())));
+            if a.data_type() != gltf::accessor::DataType::F32
+                || a.dimensions() != gltf::accessor::Dimensions::Vec3
+            {
+                return Err(err(&format!(
+                    "attributes.{what}: expected VEC3 of floats, found {:?} of {:?}",
+                    a.dimensions(),
+                    a.data_type()
+                )));
             }
         }
     }
@@ -264,14 +317,20 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
     if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
         return Err(err(&format!("attributes.POSITION[{i}]: expected finite numbers")));
     }
-    let normals: Option<Vec<DVec3>> =
-        reader.read_normals().map(|it| it.map(|n| DVec3::new(n[0].into(), n[1].into(), n[2].into())).collect());
+    let normals: Option<Vec<DVec3>> = reader
+        .read_normals()
+        .map(|it| it.map(|n| DVec3::new(n[0].into(), n[1].into(), n[2].into())).collect());
     // gltf's reader reaches `unreachable!()` on indices of another component type
     // (found by fuzzing), so the type is checked first.
     if let Some(a) = prim.indices() {
         use gltf::accessor::DataType;
-        if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32) || a.dimensions() != gltf::accessor::Dimensions::Scalar {
-            return Err(err(&format!("indices: expected unsigned bytes, shorts or ints, found {:?}", a.data_type())));
+        if !matches!(a.data_type(), DataType::U8 | DataType::U16 | DataType::U32)
+            || a.dimensions() != gltf::accessor::Dimensions::Scalar
+        {
+            return Err(err(&format!(
+                "indices: expected unsigned bytes, shorts or ints, found {:?}",
+                a.data_type()
+            )));
         }
     }
     let indices: Vec<u32> = match reader.read_indices() {
@@ -279,18 +338,35 @@ fn primitive(name: &str, at: &str, prim: &gltf::Primitive<'_>, buffers: &[Vec<u8
         None => (0..positions.len() as u32).collect(),
     };
     if let Some(&i) = indices.iter().find(|&&i| i as usize >= positions.len()) {
-        return Err(err(&format!("indices: expected vertex indices below {}, found {i}", positions.len())));
+        return Err(err(&format!(
+            "indices: expected vertex indices below {}, found {i}",
+            positions.len()
+        )));
     }
     let triangles: Vec<[u32; 3]> = match prim.mode() {
         Mode::Triangles => indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
         Mode::TriangleStrip => (2..indices.len())
-            .map(|k| if k % 2 == 0 { [indices[k - 2], indices[k - 1], indices[k]] } else { [indices[k - 1], indices[k - 2], indices[k]] })
+            .map(|k| {
+                if k % 2 == 0 {
+                    [indices[k - 2], indices[k - 1], indices[k]]
+                } else {
+                    [indices[k - 1], indices[k - 2], indices[k]]
+                }
+            })
             .collect(),
-        Mode::TriangleFan => (2..indices.len()).map(|k| [indices[0], indices[k - 1], indices[k]]).collect(),
+        Mode::TriangleFan => {
+            (2..indices.len()).map(|k| [indices[0], indices[k - 1], indices[k]]).collect()
+        }
         _ => return Ok(None),
     };
     let normals = normals.filter(|n| n.len() == positions.len());
-    Ok(Some(Part { name: at.to_string(), positions, triangles, normals, material: material(&prim.material()) }))
+    Ok(Some(Part {
+        name: at.to_string(),
+        positions,
+        triangles,
+        normals,
+        material: material(&prim.material()),
+    }))
 }
 
 /// The thesis material for a glTF material (see the module docs).
@@ -320,7 +396,15 @@ pub fn material(m: &gltf::Material<'_>) -> Material {
     let absorption = m.volume().and_then(|v| {
         let d = f64::from(v.attenuation_distance());
         let c = v.attenuation_color().map(f64::from);
-        (d > 0.0 && d.is_finite()).then(|| DVec3::new(c[0], c[1], c[2]).max(DVec3::splat(1e-9)).min(DVec3::ONE).to_array().map(|x| -x.ln() / d)).map(DVec3::from_array)
+        (d > 0.0 && d.is_finite())
+            .then(|| {
+                DVec3::new(c[0], c[1], c[2])
+                    .max(DVec3::splat(1e-9))
+                    .min(DVec3::ONE)
+                    .to_array()
+                    .map(|x| -x.ln() / d)
+            })
+            .map(DVec3::from_array)
     });
     let params = Params {
         kd: Some(1.0 - metallic),
@@ -332,7 +416,12 @@ pub fn material(m: &gltf::Material<'_>) -> Material {
         emission: (emission != DVec3::ZERO).then_some(emission),
         ..Params::default()
     };
-    Material { colour: if m.index().is_none() { DVec3::splat(0.8) } else { base }, surface, params, ..Material::default() }
+    Material {
+        colour: if m.index().is_none() { DVec3::splat(0.8) } else { base },
+        surface,
+        params,
+        ..Material::default()
+    }
 }
 
 /// Decodes standard base64 (with or without padding); `None` on a bad character.

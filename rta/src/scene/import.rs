@@ -107,7 +107,9 @@ impl Imported {
 
     /// The box of all vertices, or `None` when there are none.
     pub fn bounds(&self) -> Option<(DVec3, DVec3)> {
-        let mut it = self.parts.iter().flat_map(|p| p.triangles.iter().flat_map(|t| t.iter().map(|&i| p.positions[i as usize])));
+        let mut it = self.parts.iter().flat_map(|p| {
+            p.triangles.iter().flat_map(|t| t.iter().map(|&i| p.positions[i as usize]))
+        });
         let first = it.next()?;
         Some(it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
     }
@@ -122,7 +124,11 @@ impl Imported {
             }
             scene.meshes.push(Arc::new(mesh));
             let id = (scene.meshes.len() - 1) as u32;
-            scene.objects.push(Object { shape: Primitive::Mesh(id), material: p.material, ..Object::default() });
+            scene.objects.push(Object {
+                shape: Primitive::Mesh(id),
+                material: p.material,
+                ..Object::default()
+            });
             added += 1;
         }
         added
@@ -138,7 +144,8 @@ pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
     let size = (hi - lo).max_element();
     let s = if size > 0.0 && size.is_finite() { FRAME_SIZE / size } else { 1.0 };
     let centre = 0.5 * (lo + hi);
-    let m = DMat4::from_scale(DVec3::splat(s)) * DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z));
+    let m = DMat4::from_scale(DVec3::splat(s))
+        * DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z));
     imported.transform(&m);
     let (lo, hi) = imported.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
     let target = 0.5 * (lo + hi);
@@ -162,12 +169,19 @@ pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
         let fill = target + 3.0 * radius * DVec3::new(-2.0, -1.0, 1.0);
         let i = |p: DVec3, k: f64| DVec3::splat(k * (p - target).length_squared());
         lamps.push(Lamp { position: key, colour: i(key, 1.0), ..Lamp::default() });
-        lamps.push(Lamp { position: fill, colour: i(fill, 0.35) * DVec3::new(0.9, 0.9, 1.0), ..Lamp::default() });
+        lamps.push(Lamp {
+            position: fill,
+            colour: i(fill, 0.35) * DVec3::new(0.9, 0.9, 1.0),
+            ..Lamp::default()
+        });
     }
     let mut scene = Scene {
         camera,
         lamps,
-        floor: Some(Floor { colour1: DVec3::new(0.9, 0.9, 0.88), colour2: DVec3::new(0.15, 0.15, 0.2) }),
+        floor: Some(Floor {
+            colour1: DVec3::new(0.9, 0.9, 0.88),
+            colour2: DVec3::new(0.15, 0.15, 0.2),
+        }),
         ambient: DVec3::splat(0.3),
         sky: Sky { horizon: DVec3::new(0.85, 0.88, 0.95), zenith: DVec3::new(0.25, 0.45, 0.85) },
         ..Scene::default()

@@ -75,7 +75,8 @@ pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> 
     if let Some(other) = ext.as_deref().filter(|e| !matches!(*e, "rta" | "toml")) {
         return Err(unknown_format(&name, other));
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
     load_bytes_full(&name, &bytes, limits, Some(path.parent().unwrap_or(Path::new("."))))
 }
 
@@ -92,7 +93,9 @@ pub fn load_mesh_file_with(path: &Path, max_objects: u64) -> Result<import::Impo
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("obj") => obj::load_limited(path, max_objects),
         Some("gltf" | "glb") => gltf::load_limited(path, max_objects),
-        _ => Err(Error::Input(format!("{name}: unknown mesh format; known formats: .obj, .gltf, .glb"))),
+        _ => Err(Error::Input(format!(
+            "{name}: unknown mesh format; known formats: .obj, .gltf, .glb"
+        ))),
     }
 }
 
@@ -104,14 +107,31 @@ pub fn load_bytes(name: &str, bytes: &[u8], limits: &Limits) -> Result<Scene, Er
 
 /// [`load_bytes`] with what the file says beyond the scene; `dir` is where a TOML
 /// scene's relative mesh and image paths start (none: they are errors).
-pub fn load_bytes_full(name: &str, bytes: &[u8], limits: &Limits, dir: Option<&Path>) -> Result<Loaded, Error> {
+pub fn load_bytes_full(
+    name: &str,
+    bytes: &[u8],
+    limits: &Limits,
+    dir: Option<&Path>,
+) -> Result<Loaded, Error> {
     if bytes.len() as u64 > limits.max_bytes {
         return Err(too_big(name, bytes.len() as u64, limits));
     }
     // Mesh files, framed on their own (a `.glb` is binary: no UTF-8 check).
-    match Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("obj") => return framed(name, obj::parse_limited(name, bytes, obj::no_materials, limits.max_objects)?),
-        Some("gltf" | "glb") => return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?),
+    match Path::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("obj") => {
+            return framed(
+                name,
+                obj::parse_limited(name, bytes, obj::no_materials, limits.max_objects)?,
+            )
+        }
+        Some("gltf" | "glb") => {
+            return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?)
+        }
         _ => {}
     }
     let text = std::str::from_utf8(bytes).map_err(|e| {
@@ -121,17 +141,28 @@ pub fn load_bytes_full(name: &str, bytes: &[u8], limits: &Limits, dir: Option<&P
         let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
         let col = 1 + String::from_utf8_lossy(&good[line_start..]).chars().count();
         let bad = bytes.get(e.valid_up_to()).copied().unwrap_or(0);
-        Error::Input(format!("{name}:{line}:{col}: expected UTF-8 text, found the byte 0x{bad:02X}"))
+        Error::Input(format!(
+            "{name}:{line}:{col}: expected UTF-8 text, found the byte 0x{bad:02X}"
+        ))
     })?;
-    match Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("rta") | None => rta_file::parse_limited(name, text, limits.max_objects).map(scene_only),
+    match Path::new(name)
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("rta") | None => {
+            rta_file::parse_limited(name, text, limits.max_objects).map(scene_only)
+        }
         Some("toml") => toml_file::parse_limited(name, text, dir, limits.max_objects),
         Some(other) => Err(unknown_format(name, other)),
     }
 }
 
 fn unknown_format(name: &str, ext: &str) -> Error {
-    Error::Input(format!("{name}: unknown scene format \".{ext}\"; known formats: .rta, .toml, .obj, .gltf, .glb"))
+    Error::Input(format!(
+        "{name}: unknown scene format \".{ext}\"; known formats: .rta, .toml, .obj, .gltf, .glb"
+    ))
 }
 
 /// A mesh file shown on its own: placed by [`import::frame`]; a file without triangles
@@ -149,7 +180,8 @@ fn scene_only(scene: Scene) -> Loaded {
 }
 
 fn check_size(name: &str, path: &Path, limits: &Limits) -> Result<(), Error> {
-    let meta = std::fs::metadata(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
+    let meta = std::fs::metadata(path)
+        .map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
     if meta.len() > limits.max_bytes {
         return Err(too_big(name, meta.len(), limits));
     }

@@ -33,30 +33,47 @@ pub fn load(path: &Path) -> Result<Imported, Error> {
 /// [`load`], refusing more than `max_objects` triangles (`--max-objects`).
 pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read mesh: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read mesh: {e}")))?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse_limited(&name, &bytes, |mtl| {
-        let p = dir.join(mtl);
-        let f = std::fs::File::open(&p).map_err(|_| tobj::LoadError::OpenFileFailed)?;
-        tobj::load_mtl_buf(&mut BufReader::new(f))
-    }, max_objects)
+    parse_limited(
+        &name,
+        &bytes,
+        |mtl| {
+            let p = dir.join(mtl);
+            let f = std::fs::File::open(&p).map_err(|_| tobj::LoadError::OpenFileFailed)?;
+            tobj::load_mtl_buf(&mut BufReader::new(f))
+        },
+        max_objects,
+    )
 }
 
 /// Parses OBJ text; `mtl` loads a material library by its name in the file. Never
 /// panics, whatever the bytes (the fuzzing entry point, with an `mtl` that fails).
-pub fn parse(name: &str, bytes: &[u8], mtl: impl Fn(&Path) -> tobj::MTLLoadResult) -> Result<Imported, Error> {
+pub fn parse(
+    name: &str,
+    bytes: &[u8],
+    mtl: impl Fn(&Path) -> tobj::MTLLoadResult,
+) -> Result<Imported, Error> {
     parse_limited(name, bytes, mtl, super::MAX_OBJECTS)
 }
 
 /// [`parse`], refusing more than `max_objects` triangles (`--max-objects`); the count is
 /// checked before the triangles are converted.
-pub fn parse_limited(name: &str, bytes: &[u8], mtl: impl Fn(&Path) -> tobj::MTLLoadResult, max_objects: u64) -> Result<Imported, Error> {
-    let options = tobj::LoadOptions { triangulate: true, single_index: true, ..tobj::LoadOptions::default() };
+pub fn parse_limited(
+    name: &str,
+    bytes: &[u8],
+    mtl: impl Fn(&Path) -> tobj::MTLLoadResult,
+    max_objects: u64,
+) -> Result<Imported, Error> {
+    let options =
+        tobj::LoadOptions { triangulate: true, single_index: true, ..tobj::LoadOptions::default() };
     let (models, materials) = match tobj::load_obj_buf(&mut &bytes[..], &options, mtl) {
         Ok(r) => r,
         Err(e) => return Err(Error::Input(locate(name, bytes, e))),
     };
-    let materials = materials.map_err(|e| Error::Input(format!("{name}: cannot load its material library: {e}")))?;
+    let materials = materials
+        .map_err(|e| Error::Input(format!("{name}: cannot load its material library: {e}")))?;
     let triangles: u64 = models.iter().map(|m| m.mesh.indices.len() as u64 / 3).sum();
     if triangles > max_objects {
         return Err(Error::Input(format!(
@@ -66,13 +83,21 @@ pub fn parse_limited(name: &str, bytes: &[u8], mtl: impl Fn(&Path) -> tobj::MTLL
     let mut parts = Vec::new();
     for m in models {
         let mesh = &m.mesh;
-        let positions: Vec<DVec3> = mesh.positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
-        let normals: Vec<DVec3> = mesh.normals.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+        let positions: Vec<DVec3> =
+            mesh.positions.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
+        let normals: Vec<DVec3> =
+            mesh.normals.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
         if let Some(bad) = positions.iter().position(|p| !p.is_finite()) {
-            return Err(Error::Input(format!("{name}: object \"{}\": vertex {} is not finite", m.name, bad + 1)));
+            return Err(Error::Input(format!(
+                "{name}: object \"{}\": vertex {} is not finite",
+                m.name,
+                bad + 1
+            )));
         }
-        let triangles: Vec<[u32; 3]> = mesh.indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let material = mesh.material_id.and_then(|i| materials.get(i)).map_or_else(default_material, convert);
+        let triangles: Vec<[u32; 3]> =
+            mesh.indices.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+        let material =
+            mesh.material_id.and_then(|i| materials.get(i)).map_or_else(default_material, convert);
         let normals = (normals.len() == positions.len()).then_some(normals);
         parts.push(Part { name: m.name.clone(), positions, triangles, normals, material });
     }
@@ -105,7 +130,11 @@ fn convert(m: &tobj::Material) -> Material {
     } else {
         Surface::Diffuse
     };
-    let emission = m.unknown_param.get("Ke").and_then(|s| parse3(s)).or(m.emissive.map(|c| DVec3::new(c[0], c[1], c[2])));
+    let emission = m
+        .unknown_param
+        .get("Ke")
+        .and_then(|s| parse3(s))
+        .or(m.emissive.map(|c| DVec3::new(c[0], c[1], c[2])));
     let params = Params {
         kd: Some(kd.max_element()),
         ks: Some(ks.max_element()),
@@ -133,7 +162,14 @@ fn locate(name: &str, bytes: &[u8], e: tobj::LoadError) -> String {
         let mut words = trimmed.split_whitespace();
         let Some(kw) = words.next() else { continue };
         let col_of = |w: &str| indent + (w.as_ptr() as usize - trimmed.as_ptr() as usize) + 1;
-        let at = |w: &str, expected: &str| format!("{name}:{}:{}: expected {expected}, found \"{}\"", ln + 1, col_of(w), w.escape_debug());
+        let at = |w: &str, expected: &str| {
+            format!(
+                "{name}:{}:{}: expected {expected}, found \"{}\"",
+                ln + 1,
+                col_of(w),
+                w.escape_debug()
+            )
+        };
         let numbers = |min: usize, max: usize, what: &str| -> Option<String> {
             let args: Vec<&str> = trimmed.split_whitespace().skip(1).collect();
             for w in &args {
@@ -142,7 +178,12 @@ fn locate(name: &str, bytes: &[u8], e: tobj::LoadError) -> String {
                 }
             }
             if args.len() < min || args.len() > max {
-                return Some(format!("{name}:{}:{}: expected {min} to {max} numbers after \"{kw}\", found {}", ln + 1, indent + 1, args.len()));
+                return Some(format!(
+                    "{name}:{}:{}: expected {min} to {max} numbers after \"{kw}\", found {}",
+                    ln + 1,
+                    indent + 1,
+                    args.len()
+                ));
             }
             None
         };
@@ -163,7 +204,12 @@ fn locate(name: &str, bytes: &[u8], e: tobj::LoadError) -> String {
                 let mut msg = None;
                 let verts: Vec<&str> = words.collect();
                 if verts.len() < 3 {
-                    msg = Some(format!("{name}:{}:{}: expected at least 3 vertices after \"f\", found {}", ln + 1, indent + 1, verts.len()));
+                    msg = Some(format!(
+                        "{name}:{}:{}: expected at least 3 vertices after \"f\", found {}",
+                        ln + 1,
+                        indent + 1,
+                        verts.len()
+                    ));
                 }
                 for w in verts {
                     for (k, (part, count)) in w.split('/').zip([nv, nt, nn]).enumerate() {
@@ -199,14 +245,20 @@ mod tests {
     #[test]
     fn a_bad_coordinate_is_reported_at_its_line_and_column() {
         let text = "v 0 0 0\nv 1 0 0\nv 0 x 0\nf 1 2 3\n";
-        let e = parse("m.obj", text.as_bytes(), no_mtl).err().map(|e| e.to_string()).unwrap_or_default();
+        let e = parse("m.obj", text.as_bytes(), no_mtl)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
         assert_eq!(e, "m.obj:3:5: expected a vertex coordinate (a number), found \"x\"");
     }
 
     #[test]
     fn a_face_index_out_of_range_is_reported() {
         let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n  f 1 2 4\n";
-        let e = parse("m.obj", text.as_bytes(), no_mtl).err().map(|e| e.to_string()).unwrap_or_default();
+        let e = parse("m.obj", text.as_bytes(), no_mtl)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
         assert_eq!(e, "m.obj:4:9: expected a face vertex whose vertex index is a defined vertex (1 to 3, or −1 to −3), found \"4\"");
     }
 

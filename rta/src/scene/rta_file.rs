@@ -61,17 +61,26 @@ pub fn parse_limited(name: &str, text: &str, max_objects: u64) -> Result<Scene, 
     let mut objects = Vec::new();
     for _ in 0..r.count("number of cylinders")? {
         objects.push(r.object("cylinder", |r, centre| {
-            Ok(Primitive::Cylinder(Cylinder { centre, radius: r.number("cylinder radius", Range::Positive)? }))
+            Ok(Primitive::Cylinder(Cylinder {
+                centre,
+                radius: r.number("cylinder radius", Range::Positive)?,
+            }))
         })?);
     }
     for _ in 0..r.count("number of ellipsoids")? {
         objects.push(r.object("ellipsoid", |r, centre| {
-            Ok(Primitive::Ellipsoid(Ellipsoid { centre, radii: r.vec3("ellipsoid radii", Range::Positive)? }))
+            Ok(Primitive::Ellipsoid(Ellipsoid {
+                centre,
+                radii: r.vec3("ellipsoid radii", Range::Positive)?,
+            }))
         })?);
     }
     for _ in 0..r.count("number of spheres")? {
         objects.push(r.object("sphere", |r, centre| {
-            Ok(Primitive::Sphere(Sphere { centre, radius: r.number("sphere radius", Range::Positive)? }))
+            Ok(Primitive::Sphere(Sphere {
+                centre,
+                radius: r.number("sphere radius", Range::Positive)?,
+            }))
         })?);
     }
     let mut lamps = Vec::new();
@@ -113,7 +122,13 @@ pub fn write(scene: &Scene) -> String {
     };
     let mut out = String::new();
     let c = &scene.camera;
-    let _ = writeln!(out, "{}        # eye\n{}        # view direction\n{}        # focal distance", v(c.eye), v(c.look), c.focal);
+    let _ = writeln!(
+        out,
+        "{}        # eye\n{}        # view direction\n{}        # focal distance",
+        v(c.eye),
+        v(c.look),
+        c.focal
+    );
     for kind in ["cylinder", "ellipsoid", "sphere"] {
         let pick = || scene.objects.iter().filter(move |o| o.shape.kind() == kind);
         let _ = writeln!(out, "{}        # {kind}s", pick().count());
@@ -125,7 +140,14 @@ pub fn write(scene: &Scene) -> String {
                 // Not one of the three groups: never picked.
                 _ => continue,
             };
-            let _ = writeln!(out, "  {}   {}   {}   {}", v(pos), v(o.material.colour), size, surface(&o.material.surface));
+            let _ = writeln!(
+                out,
+                "  {}   {}   {}   {}",
+                v(pos),
+                v(o.material.colour),
+                size,
+                surface(&o.material.surface)
+            );
         }
     }
     let _ = writeln!(out, "{}        # lamps", scene.lamps.len());
@@ -133,8 +155,19 @@ pub fn write(scene: &Scene) -> String {
         let _ = writeln!(out, "  {}   {}   {}", v(l.position), v(l.colour), l.radius);
     }
     let floor = scene.floor.unwrap_or(Floor { colour1: DVec3::ZERO, colour2: DVec3::ZERO });
-    let _ = writeln!(out, "{}        # floor colour 1\n{}        # floor colour 2", v(floor.colour1), v(floor.colour2));
-    let _ = writeln!(out, "{}        # ambient\n{}        # horizon\n{}        # zenith", v(scene.ambient), v(scene.sky.horizon), v(scene.sky.zenith));
+    let _ = writeln!(
+        out,
+        "{}        # floor colour 1\n{}        # floor colour 2",
+        v(floor.colour1),
+        v(floor.colour2)
+    );
+    let _ = writeln!(
+        out,
+        "{}        # ambient\n{}        # horizon\n{}        # zenith",
+        v(scene.ambient),
+        v(scene.sky.horizon),
+        v(scene.sky.zenith)
+    );
     out
 }
 
@@ -194,11 +227,20 @@ impl<'a> Reader<'a> {
         // A runaway token (a file that is one long word) is cut to keep the message short.
         let shown: String = found.chars().take(40).collect();
         let more = if shown.len() < found.len() { "…" } else { "" };
-        Error::Input(format!("{}:{}:{}: expected {expected}, found \"{}\"{more}", self.name, at.line, at.col, shown.escape_debug()))
+        Error::Input(format!(
+            "{}:{}:{}: expected {expected}, found \"{}\"{more}",
+            self.name,
+            at.line,
+            at.col,
+            shown.escape_debug()
+        ))
     }
 
     fn eof_error(&self, expected: &str) -> Error {
-        Error::Input(format!("{}:{}:{}: expected {expected}, found end of file", self.name, self.line, self.col))
+        Error::Input(format!(
+            "{}:{}:{}: expected {expected}, found end of file",
+            self.name, self.line, self.col
+        ))
     }
 
     /// Skips whitespace and comments, leaving `pos` at the next token.
@@ -246,10 +288,18 @@ impl<'a> Reader<'a> {
     }
 
     fn number(&mut self, what: &str, range: Range) -> Result<f64, Error> {
-        let tok = self.next_token().ok_or_else(|| self.eof_error(&format!("{what} {}", Range::Any.phrase())))?;
+        let tok = self
+            .next_token()
+            .ok_or_else(|| self.eof_error(&format!("{what} {}", Range::Any.phrase())))?;
         let x: f64 = match tok.text.parse::<f64>() {
             Ok(x) if x.is_finite() => x,
-            _ => return Err(self.error_at(tok.at, &format!("{what} {}", Range::Any.phrase()), tok.text)),
+            _ => {
+                return Err(self.error_at(
+                    tok.at,
+                    &format!("{what} {}", Range::Any.phrase()),
+                    tok.text,
+                ))
+            }
         };
         if !range.contains(x) {
             return Err(self.error_at(tok.at, &format!("{what} {}", range.phrase()), tok.text));
@@ -292,7 +342,11 @@ impl<'a> Reader<'a> {
         let colour = self.vec3(&format!("{kind} colour"), Range::Unit)?;
         let shape = size(self, centre)?;
         let surface = self.surface(kind)?;
-        Ok(Object { shape, material: Material { colour, surface, ..Material::default() }, ..Object::default() })
+        Ok(Object {
+            shape,
+            material: Material { colour, surface, ..Material::default() },
+            ..Object::default()
+        })
     }
 
     fn surface(&mut self, kind: &str) -> Result<Surface, Error> {
@@ -308,11 +362,17 @@ impl<'a> Reader<'a> {
                 let kd = self.number(&format!("{kind} kd"), Range::Unit)?;
                 if (ks + kd - 1.0).abs() > 1e-6 {
                     let found = self.text_at(at);
-                    return Err(self.error_at(at, &format!("{kind} kd with ks + kd = 1 (ks is {ks})"), found));
+                    return Err(self.error_at(
+                        at,
+                        &format!("{kind} kd with ks + kd = 1 (ks is {ks})"),
+                        found,
+                    ));
                 }
                 Surface::Mixed { ks, kd }
             }
-            "4" => Surface::Transparent { ior: self.number(&format!("{kind} refractive index"), Range::Positive)? },
+            "4" => Surface::Transparent {
+                ior: self.number(&format!("{kind} refractive index"), Range::Positive)?,
+            },
             other => return Err(self.error_at(tok.at, &expected, other)),
         })
     }

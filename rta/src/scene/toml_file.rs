@@ -75,8 +75,12 @@ pub struct Lens {
 /// Parses TOML scene bytes; mesh files are read relative to `dir` (`None`: a scene
 /// with meshes is an error). Never panics (the fuzzing entry point, with `dir = None`).
 pub fn parse_bytes(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Loaded, Error> {
-    let text = std::str::from_utf8(bytes)
-        .map_err(|e| Error::Input(format!("{name}: expected UTF-8 text, found a byte that is not (at byte {})", e.valid_up_to())))?;
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        Error::Input(format!(
+            "{name}: expected UTF-8 text, found a byte that is not (at byte {})",
+            e.valid_up_to()
+        ))
+    })?;
     parse(name, text, dir)
 }
 
@@ -88,7 +92,12 @@ pub fn parse(name: &str, text: &str, dir: Option<&Path>) -> Result<Loaded, Error
 /// [`parse`], refusing scenes that declare more than `max_objects` objects plus lights,
 /// or a mesh of more triangles (`--max-objects`); the count is checked before any
 /// object is built.
-pub fn parse_limited(name: &str, text: &str, dir: Option<&Path>, max_objects: u64) -> Result<Loaded, Error> {
+pub fn parse_limited(
+    name: &str,
+    text: &str,
+    dir: Option<&Path>,
+    max_objects: u64,
+) -> Result<Loaded, Error> {
     let file: File = toml::from_str(text).map_err(|e| {
         let msg = rephrase(e.message());
         match e.span() {
@@ -101,7 +110,10 @@ pub fn parse_limited(name: &str, text: &str, dir: Option<&Path>, max_objects: u6
         let first_over = usize::try_from(max_objects).unwrap_or(usize::MAX);
         let span = match file.object.get(first_over) {
             Some(o) => o.span(),
-            None => file.light.get(first_over.saturating_sub(file.object.len())).map_or(0..0, Spanned::span),
+            None => file
+                .light
+                .get(first_over.saturating_sub(file.object.len()))
+                .map_or(0..0, Spanned::span),
         };
         return Err(at(name, text, span, &format!("{declared} objects and lights, over the limit of {max_objects} (raise it with --max-objects)")));
     }
@@ -127,10 +139,16 @@ fn rephrase(msg: &str) -> String {
     let msg = msg.trim_end();
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         if let Some((key, allowed)) = rest.split_once("`, expected one of ") {
-            return format!("unknown key \"{key}\"; allowed keys here: {}", allowed.replace('`', ""));
+            return format!(
+                "unknown key \"{key}\"; allowed keys here: {}",
+                allowed.replace('`', "")
+            );
         }
         if let Some((key, allowed)) = rest.split_once("`, expected ") {
-            return format!("unknown key \"{key}\"; allowed keys here: {}", allowed.replace('`', ""));
+            return format!(
+                "unknown key \"{key}\"; allowed keys here: {}",
+                allowed.replace('`', "")
+            );
         }
         if let Some(key) = rest.strip_suffix("`, there are no fields") {
             return format!("unknown key \"{key}\"; no keys are allowed here");
@@ -321,12 +339,19 @@ macro_rules! checked_vec3 {
         struct $name(DVec3);
         impl<'de> Deserialize<'de> for $name {
             fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                let v = <[f64; 3]>::deserialize(d)
-                    .map_err(|e| D::Error::custom(format!(concat!("expected ", $phrase, ", found {}"), found_of(&e.to_string()))))?;
+                let v = <[f64; 3]>::deserialize(d).map_err(|e| {
+                    D::Error::custom(format!(
+                        concat!("expected ", $phrase, ", found {}"),
+                        found_of(&e.to_string())
+                    ))
+                })?;
                 let ok: fn(f64) -> bool = $ok;
                 match v.iter().find(|x| !(x.is_finite() && ok(**x))) {
                     None => Ok($name(DVec3::from_array(v))),
-                    Some(bad) => Err(D::Error::custom(format!(concat!("expected ", $phrase, ", found {} in it"), bad))),
+                    Some(bad) => Err(D::Error::custom(format!(
+                        concat!("expected ", $phrase, ", found {} in it"),
+                        bad
+                    ))),
                 }
             }
         }
@@ -354,8 +379,12 @@ impl<'de> Deserialize<'de> for Scale {
             other => num(other).map(DVec3::splat),
         };
         match s {
-            Some(s) if s.is_finite() && s.min_element().abs() > 0.0 && s.x * s.y * s.z != 0.0 => Ok(Scale(s)),
-            _ => Err(D::Error::custom("expected a scale: a non-zero number or three non-zero numbers [sx, sy, sz]")),
+            Some(s) if s.is_finite() && s.min_element().abs() > 0.0 && s.x * s.y * s.z != 0.0 => {
+                Ok(Scale(s))
+            }
+            _ => Err(D::Error::custom(
+                "expected a scale: a non-zero number or three non-zero numbers [sx, sy, sz]",
+            )),
         }
     }
 }
@@ -407,7 +436,14 @@ impl Builder<'_> {
                 None => super::obj::default_material(),
                 Some(m) => *materials.get(m.get_ref()).ok_or_else(|| {
                     let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                    self.err(m.span(), &format!("unknown material \"{}\"; materials defined: {}", m.get_ref(), if known.is_empty() { "none".to_owned() } else { known.join(", ") }))
+                    self.err(
+                        m.span(),
+                        &format!(
+                            "unknown material \"{}\"; materials defined: {}",
+                            m.get_ref(),
+                            if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                        ),
+                    )
                 })?,
             };
             let model = match &o.get_ref().model {
@@ -425,20 +461,27 @@ impl Builder<'_> {
         }
         let mut settings = RenderSettings::default();
         if let Some(r) = &f.render {
-            let positive = |v: &Option<Spanned<u32>>, max: u32, what: &str| -> Result<Option<u32>, Error> {
-                match v {
-                    Some(s) if *s.get_ref() < 1 || *s.get_ref() > max => {
-                        Err(self.err(s.span(), &format!("expected {what} from 1 to {max}, found {}", s.get_ref())))
+            let positive =
+                |v: &Option<Spanned<u32>>, max: u32, what: &str| -> Result<Option<u32>, Error> {
+                    match v {
+                        Some(s) if *s.get_ref() < 1 || *s.get_ref() > max => Err(self.err(
+                            s.span(),
+                            &format!("expected {what} from 1 to {max}, found {}", s.get_ref()),
+                        )),
+                        Some(s) => Ok(Some(*s.get_ref())),
+                        None => Ok(None),
                     }
-                    Some(s) => Ok(Some(*s.get_ref())),
-                    None => Ok(None),
-                }
-            };
+                };
             settings.width = positive(&r.width, 32768, "a width")?;
             settings.height = positive(&r.height, 32768, "a height")?;
             settings.spp = positive(&r.spp, 65536, "a number of samples")?;
             settings.max_depth = match &r.max_depth {
-                Some(s) if *s.get_ref() > 256 => return Err(self.err(s.span(), &format!("expected a depth from 0 to 256, found {}", s.get_ref()))),
+                Some(s) if *s.get_ref() > 256 => {
+                    return Err(self.err(
+                        s.span(),
+                        &format!("expected a depth from 0 to 256, found {}", s.get_ref()),
+                    ))
+                }
                 other => other.as_ref().map(|s| *s.get_ref()),
             };
             if let Some(m) = &r.model {
@@ -446,7 +489,14 @@ impl Builder<'_> {
             }
             if let Some(s) = &r.shading {
                 settings.shading = Some(Shading::from_name(s.get_ref()).ok_or_else(|| {
-                    self.err(s.span(), &format!("expected a shading ({}), found \"{}\"", Shading::NAMES.join(", "), s.get_ref()))
+                    self.err(
+                        s.span(),
+                        &format!(
+                            "expected a shading ({}), found \"{}\"",
+                            Shading::NAMES.join(", "),
+                            s.get_ref()
+                        ),
+                    )
                 })?);
             }
         }
@@ -460,7 +510,14 @@ impl Builder<'_> {
         if rta1::illum::NAMES.contains(&m.get_ref().as_str()) {
             Ok(m.get_ref().clone())
         } else {
-            Err(self.err(m.span(), &format!("unknown illumination model \"{}\"; known models: {}", m.get_ref(), rta1::illum::NAMES.join(", "))))
+            Err(self.err(
+                m.span(),
+                &format!(
+                    "unknown illumination model \"{}\"; known models: {}",
+                    m.get_ref(),
+                    rta1::illum::NAMES.join(", ")
+                ),
+            ))
         }
     }
 
@@ -468,24 +525,31 @@ impl Builder<'_> {
         let span = c.span();
         let c = c.get_ref();
         let thesis = c.eye.is_some() || c.direction.is_some() || c.focal.is_some();
-        let modern = c.position.is_some() || c.look_at.is_some() || c.up.is_some() || c.fov.is_some();
+        let modern =
+            c.position.is_some() || c.look_at.is_some() || c.up.is_some() || c.fov.is_some();
         let camera = match (thesis, modern) {
             (true, true) => {
                 let s = c.position.as_ref().map_or(span.clone(), Spanned::span);
                 return Err(self.err(s, "expected either the thesis camera (eye, direction, focal) or position, look_at, up, fov, found keys of both"));
             }
             (true, false) => {
-                let need = |what: &str| self.err(span.clone(), &format!("the camera needs the key \"{what}\" (thesis form: eye, direction, focal)"));
+                let need = |what: &str| {
+                    self.err(span.clone(), &format!("the camera needs the key \"{what}\" (thesis form: eye, direction, focal)"))
+                };
                 let eye = c.eye.as_ref().ok_or_else(|| need("eye"))?.get_ref().0;
                 let dir = c.direction.as_ref().ok_or_else(|| need("direction"))?;
                 let focal = c.focal.ok_or_else(|| need("focal"))?.0;
                 if dir.get_ref().0 == DVec3::ZERO {
-                    return Err(self.err(dir.span(), "expected a non-zero view direction, found [0, 0, 0]"));
+                    return Err(
+                        self.err(dir.span(), "expected a non-zero view direction, found [0, 0, 0]")
+                    );
                 }
                 Camera::thesis(eye, dir.get_ref().0, focal)
             }
             (false, _) => {
-                let need = |what: &str| self.err(span.clone(), &format!("the camera needs the key \"{what}\" (position, look_at, fov; up is optional)"));
+                let need = |what: &str| {
+                    self.err(span.clone(), &format!("the camera needs the key \"{what}\" (position, look_at, fov; up is optional)"))
+                };
                 let eye = c.position.as_ref().ok_or_else(|| need("position"))?.get_ref().0;
                 let look = c.look_at.as_ref().ok_or_else(|| need("look_at"))?;
                 let fov = c.fov.as_ref().ok_or_else(|| need("fov"))?;
@@ -495,7 +559,8 @@ impl Builder<'_> {
                 }
                 let dir = look.get_ref().0 - eye;
                 if dir == DVec3::ZERO || !dir.is_finite() {
-                    return Err(self.err(look.span(), "expected a look_at point different from the position"));
+                    return Err(self
+                        .err(look.span(), "expected a look_at point different from the position"));
                 }
                 let focal = 0.5 / (0.5 * f.to_radians()).tan();
                 match &c.up {
@@ -504,17 +569,31 @@ impl Builder<'_> {
                         let d = dir.normalize();
                         let u = d.cross(up.get_ref().0);
                         if !(u.length() > 1e-9) {
-                            return Err(self.err(up.span(), "expected an up vector not parallel to the view direction"));
+                            return Err(self.err(
+                                up.span(),
+                                "expected an up vector not parallel to the view direction",
+                            ));
                         }
                         let u = u.normalize();
-                        Camera { eye, dir: d, look: dir, u, v: u.cross(d).normalize(), focal, ..Camera::default() }
+                        Camera {
+                            eye,
+                            dir: d,
+                            look: dir,
+                            u,
+                            v: u.cross(d).normalize(),
+                            focal,
+                            ..Camera::default()
+                        }
                     }
                 }
             }
         };
         let lens = match (c.aperture, c.focus_distance) {
             (None, None) => None,
-            (a, fd) => Some(Lens { aperture: a.map_or(0.0, |a| a.0), focus_distance: fd.map_or(camera.focal, |f| f.0) }),
+            (a, fd) => Some(Lens {
+                aperture: a.map_or(0.0, |a| a.0),
+                focus_distance: fd.map_or(camera.focal, |f| f.0),
+            }),
         };
         Ok((camera, lens))
     }
@@ -526,17 +605,33 @@ impl Builder<'_> {
         if s.horizon.is_some() || s.zenith.is_some() || s.colour.is_some() {
             return Err(self.err(span, "an image sky takes file, not horizon, zenith or colour"));
         }
-        let file = s.file.as_ref().ok_or_else(|| self.err(span.clone(), "an image sky needs the key \"file\" (an .exr or .hdr lat-long map)"))?;
+        let file = s.file.as_ref().ok_or_else(|| {
+            self.err(
+                span.clone(),
+                "an image sky needs the key \"file\" (an .exr or .hdr lat-long map)",
+            )
+        })?;
         let Some(dir) = self.dir else {
-            return Err(self.err(file.span(), "image files cannot be read here (no directory for the scene)"));
+            return Err(self
+                .err(file.span(), "image files cannot be read here (no directory for the scene)"));
         };
         let path = dir.join(file.get_ref());
-        let img = image::open(&path).map_err(|e| self.err(file.span(), &format!("cannot read the sky image \"{}\": {e}", file.get_ref())))?;
+        let img = image::open(&path).map_err(|e| {
+            self.err(file.span(), &format!("cannot read the sky image \"{}\": {e}", file.get_ref()))
+        })?;
         let rgb = img.to_rgb32f();
         let (w, h) = (rgb.width() as usize, rgb.height() as usize);
-        let pixels = rgb.pixels().map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect();
-        rta1::environment::Environment::new(w, h, pixels)
-            .ok_or_else(|| self.err(file.span(), &format!("the sky image \"{}\" is empty or has negative or non-finite values", file.get_ref())))
+        let pixels =
+            rgb.pixels().map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect();
+        rta1::environment::Environment::new(w, h, pixels).ok_or_else(|| {
+            self.err(
+                file.span(),
+                &format!(
+                    "the sky image \"{}\" is empty or has negative or non-finite values",
+                    file.get_ref()
+                ),
+            )
+        })
     }
 
     fn sky(&self, s: &Spanned<SkyT>) -> Result<Sky, Error> {
@@ -549,21 +644,40 @@ impl Builder<'_> {
         match kind {
             "gradient" => {
                 if let Some(c) = &s.colour {
-                    return Err(self.err(c.span(), "a gradient sky takes horizon and zenith, not colour"));
+                    return Err(
+                        self.err(c.span(), "a gradient sky takes horizon and zenith, not colour")
+                    );
                 }
-                let need = |w: &str| self.err(span.clone(), &format!("a gradient sky needs the key \"{w}\""));
-                Ok(Sky { horizon: s.horizon.ok_or_else(|| need("horizon"))?.0, zenith: s.zenith.ok_or_else(|| need("zenith"))?.0 })
+                let need = |w: &str| {
+                    self.err(span.clone(), &format!("a gradient sky needs the key \"{w}\""))
+                };
+                Ok(Sky {
+                    horizon: s.horizon.ok_or_else(|| need("horizon"))?.0,
+                    zenith: s.zenith.ok_or_else(|| need("zenith"))?.0,
+                })
             }
             "constant" => {
                 if s.horizon.is_some() || s.zenith.is_some() {
-                    return Err(self.err(span, "a constant sky takes colour, not horizon or zenith"));
+                    return Err(
+                        self.err(span, "a constant sky takes colour, not horizon or zenith")
+                    );
                 }
-                let c = s.colour.as_ref().ok_or_else(|| self.err(span.clone(), "a constant sky needs the key \"colour\""))?.get_ref().0;
+                let c = s
+                    .colour
+                    .as_ref()
+                    .ok_or_else(|| {
+                        self.err(span.clone(), "a constant sky needs the key \"colour\"")
+                    })?
+                    .get_ref()
+                    .0;
                 Ok(Sky { horizon: c, zenith: c })
             }
             other => {
                 let k = s.kind.as_ref().map_or(span, Spanned::span);
-                Err(self.err(k, &format!("expected a sky kind (gradient, constant, image), found \"{other}\"")))
+                Err(self.err(
+                    k,
+                    &format!("expected a sky kind (gradient, constant, image), found \"{other}\""),
+                ))
             }
         }
     }
@@ -578,7 +692,9 @@ impl Builder<'_> {
             "mirror" => Surface::Mirror,
             "highlight" => Surface::Highlight,
             "mixed" => {
-                let need = |w: &str| self.err(span.clone(), &format!("a mixed surface needs the key \"{w}\""));
+                let need = |w: &str| {
+                    self.err(span.clone(), &format!("a mixed surface needs the key \"{w}\""))
+                };
                 let ks = m.ks.as_ref().ok_or_else(|| need("ks"))?;
                 let kd = m.kd.as_ref().ok_or_else(|| need("kd"))?;
                 let (a, b) = (ks.get_ref().0, kd.get_ref().0);
@@ -588,17 +704,35 @@ impl Builder<'_> {
                 Surface::Mixed { ks: a, kd: b }
             }
             "transparent" => Surface::Transparent {
-                ior: m.ior.ok_or_else(|| self.err(span.clone(), "a transparent surface needs the key \"ior\""))?.0,
+                ior: m
+                    .ior
+                    .ok_or_else(|| {
+                        self.err(span.clone(), "a transparent surface needs the key \"ior\"")
+                    })?
+                    .0,
             },
             other => {
                 let s = m.surface.as_ref().map_or(span, Spanned::span);
-                return Err(self.err(s, &format!("expected a surface type ({}), found \"{other}\"", SURFACES.join(", "))));
+                return Err(self.err(
+                    s,
+                    &format!(
+                        "expected a surface type ({}), found \"{other}\"",
+                        SURFACES.join(", ")
+                    ),
+                ));
             }
         };
         let distribution = match &m.distribution {
             None => None,
             Some(d) => Some(Distribution::from_name(d.get_ref()).ok_or_else(|| {
-                self.err(d.span(), &format!("expected a distribution ({}), found \"{}\"", Distribution::NAMES.join(", "), d.get_ref()))
+                self.err(
+                    d.span(),
+                    &format!(
+                        "expected a distribution ({}), found \"{}\"",
+                        Distribution::NAMES.join(", "),
+                        d.get_ref()
+                    ),
+                )
             })?),
         };
         // What the surface type holds (ks, kd of a mixed surface; η of a transparent one)
@@ -618,7 +752,12 @@ impl Builder<'_> {
         Ok(Material { colour, surface, params, ..Material::default() })
     }
 
-    fn object(&self, o: &Spanned<ObjectT>, material: Material, scene: &mut Scene) -> Result<(), Error> {
+    fn object(
+        &self,
+        o: &Spanned<ObjectT>,
+        material: Material,
+        scene: &mut Scene,
+    ) -> Result<(), Error> {
         let span = o.span();
         let o = o.get_ref();
         let (kind, kind_span) = match (&o.kind, &o.mesh) {
@@ -626,12 +765,18 @@ impl Builder<'_> {
             (None, Some(m)) => ("mesh", m.span()),
             (None, None) => {
                 let kinds: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
-                return Err(self.err(span, &format!("an object needs the key \"kind\" ({}) or \"mesh\"", kinds.join(", "))));
+                return Err(self.err(
+                    span,
+                    &format!("an object needs the key \"kind\" ({}) or \"mesh\"", kinds.join(", ")),
+                ));
             }
         };
         let Some(allowed) = kind_keys(kind) else {
             let kinds: Vec<&str> = KINDS.iter().map(|k| k.0).collect();
-            return Err(self.err(kind_span, &format!("expected an object kind ({}), found \"{kind}\"", kinds.join(", "))));
+            return Err(self.err(
+                kind_span,
+                &format!("expected an object kind ({}), found \"{kind}\"", kinds.join(", ")),
+            ));
         };
         // Keys of other kinds are errors, with the keys this kind allows.
         let present: [(&str, Option<Range<usize>>); 13] = [
@@ -693,7 +838,11 @@ impl Builder<'_> {
             "plane" => {
                 let point = o.point.as_ref().ok_or_else(|| need("point"))?.get_ref().0;
                 let n = o.normal.as_ref().ok_or_else(|| need("normal"))?;
-                let normal = n.get_ref().0.try_normalize().ok_or_else(|| self.err(n.span(), "expected a non-zero normal"))?;
+                let normal = n
+                    .get_ref()
+                    .0
+                    .try_normalize()
+                    .ok_or_else(|| self.err(n.span(), "expected a non-zero normal"))?;
                 Primitive::Plane(Plane { point, normal })
             }
             _ => return self.mesh(o, span, material, scene),
@@ -702,25 +851,41 @@ impl Builder<'_> {
         Ok(())
     }
 
-    fn mesh(&self, o: &ObjectT, span: Range<usize>, material: Material, scene: &mut Scene) -> Result<(), Error> {
-        let file = o.mesh.as_ref().ok_or_else(|| self.err(span.clone(), "a mesh needs the key \"mesh\" (a .obj, .gltf or .glb file)"))?;
+    fn mesh(
+        &self,
+        o: &ObjectT,
+        span: Range<usize>,
+        material: Material,
+        scene: &mut Scene,
+    ) -> Result<(), Error> {
+        let file = o.mesh.as_ref().ok_or_else(|| {
+            self.err(span.clone(), "a mesh needs the key \"mesh\" (a .obj, .gltf or .glb file)")
+        })?;
         let Some(dir) = self.dir else {
-            return Err(self.err(file.span(), "mesh files cannot be read here (no directory for the scene)"));
+            return Err(self
+                .err(file.span(), "mesh files cannot be read here (no directory for the scene)"));
         };
         let path: PathBuf = dir.join(file.get_ref());
-        let mut imported = super::load_mesh_file_with(&path, self.max_objects).map_err(|e| self.err(file.span(), &format!("in mesh \"{}\": {e}", file.get_ref())))?;
+        let mut imported = super::load_mesh_file_with(&path, self.max_objects)
+            .map_err(|e| self.err(file.span(), &format!("in mesh \"{}\": {e}", file.get_ref())))?;
         let y_up = match &o.up {
             None => true,
             Some(u) => match u.get_ref().as_str() {
                 "y" => true,
                 "z" => false,
-                other => return Err(self.err(u.span(), &format!("expected the file's up axis (\"y\" or \"z\"), found \"{other}\""))),
+                other => {
+                    return Err(self.err(
+                        u.span(),
+                        &format!("expected the file's up axis (\"y\" or \"z\"), found \"{other}\""),
+                    ))
+                }
             },
         };
         let t = o.translate.as_ref().map_or(DVec3::ZERO, |t| t.get_ref().0);
         let r = o.rotate.as_ref().map_or(DVec3::ZERO, |r| r.get_ref().0);
         let s = o.scale.as_ref().map_or(DVec3::ONE, |s| s.get_ref().0);
-        let rot = DMat4::from_euler(EulerRot::ZYX, r.z.to_radians(), r.y.to_radians(), r.x.to_radians());
+        let rot =
+            DMat4::from_euler(EulerRot::ZYX, r.z.to_radians(), r.y.to_radians(), r.x.to_radians());
         let up = if y_up { y_up_to_z_up() } else { DMat4::IDENTITY };
         imported.transform(&(DMat4::from_translation(t) * rot * DMat4::from_scale(s) * up));
         // An object's material replaces the file's own; without one the file's are kept.
@@ -732,7 +897,9 @@ impl Builder<'_> {
         imported.cameras.clear();
         imported.lamps.clear();
         if imported.add_to(scene) == 0 {
-            return Err(self.err(file.span(), &format!("mesh \"{}\" has no triangles", file.get_ref())));
+            return Err(
+                self.err(file.span(), &format!("mesh \"{}\" has no triangles", file.get_ref()))
+            );
         }
         Ok(())
     }
@@ -742,7 +909,8 @@ impl Builder<'_> {
         let l = l.get_ref();
         let kind = l.kind.as_ref().map_or("point", |k| k.get_ref().as_str());
         let colour = l.intensity.0;
-        let need = |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
+        let need =
+            |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
         let refuse = |s: Option<Range<usize>>, w: &str| match s {
             Some(s) => Err(self.err(s, &format!("a {kind} light does not take the key \"{w}\""))),
             None => Ok(()),
@@ -754,24 +922,45 @@ impl Builder<'_> {
                 if kind == "point" {
                     if let Some(r) = &l.radius {
                         if r.get_ref().0 > 0.0 {
-                            return Err(self.err(r.span(), "a point light has no radius; use kind = \"sphere\""));
+                            return Err(self.err(
+                                r.span(),
+                                "a point light has no radius; use kind = \"sphere\"",
+                            ));
                         }
                     }
                 } else if !(radius > 0.0) {
                     return Err(need("radius"));
                 }
-                Ok(Lamp { position: l.position.as_ref().ok_or_else(|| need("position"))?.get_ref().0, colour, radius, ..Lamp::default() })
+                Ok(Lamp {
+                    position: l.position.as_ref().ok_or_else(|| need("position"))?.get_ref().0,
+                    colour,
+                    radius,
+                    ..Lamp::default()
+                })
             }
             "directional" => {
                 refuse(l.position.as_ref().map(Spanned::span), "position")?;
                 refuse(l.radius.as_ref().map(Spanned::span), "radius")?;
                 let d = l.direction.as_ref().ok_or_else(|| need("direction"))?;
-                let dir = d.get_ref().0.try_normalize().ok_or_else(|| self.err(d.span(), "expected a non-zero direction"))?;
-                Ok(Lamp { position: -DIRECTIONAL_DISTANCE * dir, colour: colour * DIRECTIONAL_DISTANCE * DIRECTIONAL_DISTANCE, ..Lamp::default() })
+                let dir = d
+                    .get_ref()
+                    .0
+                    .try_normalize()
+                    .ok_or_else(|| self.err(d.span(), "expected a non-zero direction"))?;
+                Ok(Lamp {
+                    position: -DIRECTIONAL_DISTANCE * dir,
+                    colour: colour * DIRECTIONAL_DISTANCE * DIRECTIONAL_DISTANCE,
+                    ..Lamp::default()
+                })
             }
             other => {
                 let k = l.kind.as_ref().map_or(span, Spanned::span);
-                Err(self.err(k, &format!("expected a light kind (point, sphere, directional), found \"{other}\"")))
+                Err(self.err(
+                    k,
+                    &format!(
+                        "expected a light kind (point, sphere, directional), found \"{other}\""
+                    ),
+                ))
             }
         }
     }
@@ -789,14 +978,28 @@ pub const DIRECTIONAL_DISTANCE: f64 = 1e6;
 /// written (they live in their own files): an error names the first mesh object.
 pub fn write(scene: &Scene) -> Result<String, String> {
     if scene.environment.is_some() {
-        return Err("the scene's sky is an environment image, which a scene file refers to but cannot hold".to_owned());
+        return Err(
+            "the scene's sky is an environment image, which a scene file refers to but cannot hold"
+                .to_owned(),
+        );
     }
     let v = |d: DVec3| format!("[{:?}, {:?}, {:?}]", d.x, d.y, d.z);
     let mut out = String::new();
     let c = &scene.camera;
     let _ = writeln!(out, "ambient = {}\n", v(scene.ambient));
-    let _ = writeln!(out, "[camera]\neye = {}\ndirection = {}\nfocal = {:?}\n", v(c.eye), v(direction_for(c)), c.focal);
-    let _ = writeln!(out, "[sky]\nkind = \"gradient\"\nhorizon = {}\nzenith = {}\n", v(scene.sky.horizon), v(scene.sky.zenith));
+    let _ = writeln!(
+        out,
+        "[camera]\neye = {}\ndirection = {}\nfocal = {:?}\n",
+        v(c.eye),
+        v(direction_for(c)),
+        c.focal
+    );
+    let _ = writeln!(
+        out,
+        "[sky]\nkind = \"gradient\"\nhorizon = {}\nzenith = {}\n",
+        v(scene.sky.horizon),
+        v(scene.sky.zenith)
+    );
     if let Some(f) = &scene.floor {
         let _ = writeln!(out, "[floor]\ncolour1 = {}\ncolour2 = {}\n", v(f.colour1), v(f.colour2));
     }
@@ -808,7 +1011,13 @@ pub fn write(scene: &Scene) -> Result<String, String> {
         }
     }
     for (i, m) in mats.iter().enumerate() {
-        let _ = writeln!(out, "[material.m{}]\ncolour = {}\nsurface = \"{}\"", i + 1, v(m.colour), SURFACES[m.surface.type_number() as usize]);
+        let _ = writeln!(
+            out,
+            "[material.m{}]\ncolour = {}\nsurface = \"{}\"",
+            i + 1,
+            v(m.colour),
+            SURFACES[m.surface.type_number() as usize]
+        );
         match m.surface {
             Surface::Mixed { ks, kd } => {
                 let _ = writeln!(out, "ks = {ks:?}\nkd = {kd:?}");
@@ -854,13 +1063,28 @@ pub fn write(scene: &Scene) -> Result<String, String> {
         let _ = writeln!(out, "[[object]]");
         match o.shape {
             Primitive::Sphere(s) => {
-                let _ = writeln!(out, "kind = \"sphere\"\ncentre = {}\nradius = {:?}", v(s.centre), s.radius);
+                let _ = writeln!(
+                    out,
+                    "kind = \"sphere\"\ncentre = {}\nradius = {:?}",
+                    v(s.centre),
+                    s.radius
+                );
             }
             Primitive::Ellipsoid(e) => {
-                let _ = writeln!(out, "kind = \"ellipsoid\"\ncentre = {}\nradii = {}", v(e.centre), v(e.radii));
+                let _ = writeln!(
+                    out,
+                    "kind = \"ellipsoid\"\ncentre = {}\nradii = {}",
+                    v(e.centre),
+                    v(e.radii)
+                );
             }
             Primitive::Cylinder(c) => {
-                let _ = writeln!(out, "kind = \"cylinder\"\ncentre = {}\nradius = {:?}", v(c.centre), c.radius);
+                let _ = writeln!(
+                    out,
+                    "kind = \"cylinder\"\ncentre = {}\nradius = {:?}",
+                    v(c.centre),
+                    c.radius
+                );
             }
             Primitive::CappedCylinder(c) => {
                 let _ = writeln!(
@@ -874,15 +1098,29 @@ pub fn write(scene: &Scene) -> Result<String, String> {
                 );
             }
             Primitive::Plane(p) => {
-                let _ = writeln!(out, "kind = \"plane\"\npoint = {}\nnormal = {}", v(p.point), v(p.normal));
+                let _ = writeln!(
+                    out,
+                    "kind = \"plane\"\npoint = {}\nnormal = {}",
+                    v(p.point),
+                    v(p.normal)
+                );
             }
-            Primitive::Mesh(_) => return Err(format!("object {n} is a mesh, which a scene file refers to but cannot hold")),
+            Primitive::Mesh(_) => {
+                return Err(format!(
+                    "object {n} is a mesh, which a scene file refers to but cannot hold"
+                ))
+            }
         }
         let _ = writeln!(out, "material = \"m{mi}\"\n");
     }
     for l in &scene.lamps {
         let kind = if l.radius > 0.0 { "sphere" } else { "point" };
-        let _ = writeln!(out, "[[light]]\nkind = \"{kind}\"\nposition = {}\nintensity = {}", v(l.position), v(l.colour));
+        let _ = writeln!(
+            out,
+            "[[light]]\nkind = \"{kind}\"\nposition = {}\nintensity = {}",
+            v(l.position),
+            v(l.colour)
+        );
         if l.radius > 0.0 {
             let _ = writeln!(out, "radius = {:?}", l.radius);
         }

@@ -101,9 +101,15 @@ impl Atmosphere {
             ("warnock", []) => Ok(Atmosphere::Warnock { d0: DEFAULT_D0 }),
             ("warnock", [d0]) if *d0 > 0.0 => Ok(Atmosphere::Warnock { d0: *d0 }),
             ("romney", [x]) if *x >= 0.0 => Ok(Atmosphere::Romney { x: *x, d0: DEFAULT_D0 }),
-            ("romney", [x, d0]) if *x >= 0.0 && *d0 > 0.0 => Ok(Atmosphere::Romney { x: *x, d0: *d0 }),
-            ("fog", [near, far]) if *near >= 0.0 && far > near => Ok(Atmosphere::Fog { near: *near, far: *far }),
-            ("none" | "warnock" | "romney" | "fog", _) => Err(bad("wrong or out-of-range parameters")),
+            ("romney", [x, d0]) if *x >= 0.0 && *d0 > 0.0 => {
+                Ok(Atmosphere::Romney { x: *x, d0: *d0 })
+            }
+            ("fog", [near, far]) if *near >= 0.0 && far > near => {
+                Ok(Atmosphere::Fog { near: *near, far: *far })
+            }
+            ("none" | "warnock" | "romney" | "fog", _) => {
+                Err(bad("wrong or out-of-range parameters"))
+            }
             _ => Err(bad("unknown attenuation")),
         }
     }
@@ -154,7 +160,10 @@ mod tests {
         assert_eq!(Atmosphere::parse("none"), Ok(Atmosphere::None));
         assert_eq!(Atmosphere::parse("warnock"), Ok(Atmosphere::Warnock { d0: DEFAULT_D0 }));
         assert_eq!(Atmosphere::parse("warnock:3"), Ok(Atmosphere::Warnock { d0: 3.0 }));
-        assert_eq!(Atmosphere::parse("romney:1.5"), Ok(Atmosphere::Romney { x: 1.5, d0: DEFAULT_D0 }));
+        assert_eq!(
+            Atmosphere::parse("romney:1.5"),
+            Ok(Atmosphere::Romney { x: 1.5, d0: DEFAULT_D0 })
+        );
         assert_eq!(Atmosphere::parse("romney:2,4"), Ok(Atmosphere::Romney { x: 2.0, d0: 4.0 }));
         assert_eq!(Atmosphere::parse("fog:5,30"), Ok(Atmosphere::Fog { near: 5.0, far: 30.0 }));
     }

@@ -99,10 +99,19 @@ impl CookTorrance {
         let c = hit.colour;
         let lobe = |kd, ks, m, f| CtLobe { kd, ks, colour: c, m, f };
         match hit.surface {
-            Surface::Diffuse => (lobe(1.0, 0.0, self.m, Fresnel::ColourShift { f0: Rgb::ZERO }), false),
-            Surface::Mirror => (lobe(0.0, 1.0, self.m_polished, Fresnel::ColourShift { f0: c }), true),
-            Surface::Highlight => (lobe(1.0, 1.0, self.m, Fresnel::ColourShift { f0: Rgb::splat(self.plastic_f0) }), false),
-            Surface::Mixed { ks, kd } => (lobe(kd, ks, self.m, Fresnel::ColourShift { f0: c }), false),
+            Surface::Diffuse => {
+                (lobe(1.0, 0.0, self.m, Fresnel::ColourShift { f0: Rgb::ZERO }), false)
+            }
+            Surface::Mirror => {
+                (lobe(0.0, 1.0, self.m_polished, Fresnel::ColourShift { f0: c }), true)
+            }
+            Surface::Highlight => (
+                lobe(1.0, 1.0, self.m, Fresnel::ColourShift { f0: Rgb::splat(self.plastic_f0) }),
+                false,
+            ),
+            Surface::Mixed { ks, kd } => {
+                (lobe(kd, ks, self.m, Fresnel::ColourShift { f0: c }), false)
+            }
             Surface::Transparent { ior } => {
                 let eta = relative_eta(hit, ior);
                 debug_assert!(f0_from_eta(eta) >= 0.0);
@@ -118,7 +127,8 @@ impl IlluminationModel for CookTorrance {
         let n = hit.facing_normal();
         let v = view(hit);
         // Ra = π Rd = C.
-        let mut i = if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
+        let mut i =
+            if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
         ctx.for_each_lamp(hit, |light| {
             let in_dw = PI * lamp_light(&light);
             i += in_dw * n.dot(light.dir) * lobe.brdf(n, light.dir, v);
@@ -149,8 +159,13 @@ mod tests {
         let mut worst: f64 = 0.0;
         for m in SLOPES {
             for deg in ANGLES {
-                for (kd, ks, f0) in [(0.0, 1.0, Rgb::ONE), (0.5, 0.5, Rgb::splat(0.04)), (0.3, 0.7, Rgb::new(1.0, 0.78, 0.34))] {
-                    let lobe = CtLobe { kd, ks, colour: Rgb::ONE, m, f: Fresnel::ColourShift { f0 } };
+                for (kd, ks, f0) in [
+                    (0.0, 1.0, Rgb::ONE),
+                    (0.5, 0.5, Rgb::splat(0.04)),
+                    (0.3, 0.7, Rgb::new(1.0, 0.78, 0.34)),
+                ] {
+                    let lobe =
+                        CtLobe { kd, ks, colour: Rgb::ONE, m, f: Fresnel::ColourShift { f0 } };
                     let a = albedo(&|n, l, v| lobe.brdf(n, l, v), deg.to_radians()).max_element();
                     worst = worst.max(a);
                     assert!(a <= 1.0 + 1e-3, "m {m} at {deg}° (kd {kd}, ks {ks}): energy {a}");

@@ -112,12 +112,23 @@ impl Hall {
         let shift = |f0| Fresnel::ColourShift { f0 };
         let (n, np) = (self.n, self.n_polished);
         match hit.surface {
-            Surface::Diffuse => Coefficients { kd: 1.0, ks: 0.0, kt: 0.0, n, f: shift(Rgb::ZERO), mirror: false },
-            Surface::Mirror => Coefficients { kd: 0.0, ks: 1.0, kt: 0.0, n: np, f: shift(c), mirror: true },
-            Surface::Highlight => {
-                Coefficients { kd: 1.0, ks: 1.0, kt: 0.0, n, f: shift(Rgb::splat(self.glossy_f0)), mirror: false }
+            Surface::Diffuse => {
+                Coefficients { kd: 1.0, ks: 0.0, kt: 0.0, n, f: shift(Rgb::ZERO), mirror: false }
             }
-            Surface::Mixed { ks, kd } => Coefficients { kd, ks, kt: 0.0, n, f: shift(c), mirror: true },
+            Surface::Mirror => {
+                Coefficients { kd: 0.0, ks: 1.0, kt: 0.0, n: np, f: shift(c), mirror: true }
+            }
+            Surface::Highlight => Coefficients {
+                kd: 1.0,
+                ks: 1.0,
+                kt: 0.0,
+                n,
+                f: shift(Rgb::splat(self.glossy_f0)),
+                mirror: false,
+            },
+            Surface::Mixed { ks, kd } => {
+                Coefficients { kd, ks, kt: 0.0, n, f: shift(c), mirror: true }
+            }
             Surface::Transparent { ior } => Coefficients {
                 kd: 0.0,
                 ks: 1.0,
@@ -201,7 +212,11 @@ mod tests {
 
     impl IlluminationModel for Probe {
         fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
-            let drops = if ctx.depth() == 0 { (0..5).map(|_| ctx.drop_branch(0.001, 1.0 / 256.0)).collect() } else { Vec::new() };
+            let drops = if ctx.depth() == 0 {
+                (0..5).map(|_| ctx.drop_branch(0.001, 1.0 / 256.0)).collect()
+            } else {
+                Vec::new()
+            };
             if let Ok(mut log) = self.0.lock() {
                 log.push((ctx.depth(), ctx.weight(), drops));
             }

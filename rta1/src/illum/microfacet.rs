@@ -216,9 +216,11 @@ impl Fresnel {
     pub fn eval(&self, c: f64) -> Rgb {
         match *self {
             Fresnel::Dielectric { eta } => Rgb::splat(fresnel(c, eta)),
-            Fresnel::FromF0 { f0 } => {
-                Rgb::new(fresnel(c, eta_from_f0(f0.x)), fresnel(c, eta_from_f0(f0.y)), fresnel(c, eta_from_f0(f0.z)))
-            }
+            Fresnel::FromF0 { f0 } => Rgb::new(
+                fresnel(c, eta_from_f0(f0.x)),
+                fresnel(c, eta_from_f0(f0.y)),
+                fresnel(c, eta_from_f0(f0.z)),
+            ),
             Fresnel::ColourShift { f0 } => colour_shift(f0, c),
         }
     }
@@ -250,7 +252,10 @@ mod tests {
         // tan² 30° = 1/3, cos⁴ 30° = 9/16; m = 0.5: exp(−4/3) / (π · 0.25 · 9/16).
         let want = (-4.0f64 / 3.0).exp() * 64.0 / (9.0 * PI);
         assert!((beckmann((30.0 * DEG).cos(), 0.5) - want).abs() < 1e-14);
-        assert_eq!(Distribution::Beckmann { m: 0.5 }.eval((30.0 * DEG).cos()), beckmann((30.0 * DEG).cos(), 0.5));
+        assert_eq!(
+            Distribution::Beckmann { m: 0.5 }.eval((30.0 * DEG).cos()),
+            beckmann((30.0 * DEG).cos(), 0.5)
+        );
     }
 
     #[test]
@@ -275,7 +280,9 @@ mod tests {
     fn blinn_forms_peak_at_one_once_the_normalisation_is_removed() {
         for m in [0.1, 0.4, 0.9] {
             assert!((Distribution::Beckmann { m }.eval(1.0) * PI * m * m - 1.0).abs() < 1e-14);
-            assert!((Distribution::TrowbridgeReitz { m }.eval(1.0) * PI * m * m - 1.0).abs() < 1e-14);
+            assert!(
+                (Distribution::TrowbridgeReitz { m }.eval(1.0) * PI * m * m - 1.0).abs() < 1e-14
+            );
         }
         let n = 20.0;
         assert!((Distribution::Phong { n }.eval(1.0) * 2.0 * PI / (n + 2.0) - 1.0).abs() < 1e-14);
@@ -331,7 +338,11 @@ mod tests {
 
     #[test]
     fn distributions_vanish_for_microfacets_facing_away() {
-        for d in [Distribution::Beckmann { m: 0.3 }, Distribution::TrowbridgeReitz { m: 0.3 }, Distribution::gaussian(0.3)] {
+        for d in [
+            Distribution::Beckmann { m: 0.3 },
+            Distribution::TrowbridgeReitz { m: 0.3 },
+            Distribution::gaussian(0.3),
+        ] {
             assert_eq!(d.eval(0.0), 0.0);
             assert_eq!(d.eval(-0.5), 0.0);
         }

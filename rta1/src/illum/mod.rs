@@ -70,10 +70,10 @@ pub mod thesis;
 pub mod torrance_sparrow;
 pub mod whitted;
 
-use microfacet::Distribution;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+use microfacet::Distribution;
 use std::fmt;
 
 /// An illumination model.
@@ -135,12 +135,17 @@ pub fn create(name: &str) -> Result<Box<dyn IlluminationModel>, UnknownModel> {
             Distribution::gaussian(0.3),
             Distribution::gaussian(0.05),
         ))),
-        "torrance-sparrow-trowbridge-reitz" => Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-            Distribution::TrowbridgeReitz { m: 0.3 },
-            Distribution::TrowbridgeReitz { m: 0.05 },
-        ))),
+        "torrance-sparrow-trowbridge-reitz" => {
+            Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
+                Distribution::TrowbridgeReitz { m: 0.3 },
+                Distribution::TrowbridgeReitz { m: 0.05 },
+            )))
+        }
         "torrance-sparrow-multiscale" => Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-            Distribution::Sum(vec![(0.7, Distribution::Beckmann { m: 0.15 }), (0.3, Distribution::Beckmann { m: 0.5 })]),
+            Distribution::Sum(vec![
+                (0.7, Distribution::Beckmann { m: 0.15 }),
+                (0.3, Distribution::Beckmann { m: 0.5 }),
+            ]),
             Distribution::Beckmann { m: 0.05 },
         ))),
         "cook-torrance" => Ok(Box::new(cook_torrance::CookTorrance::default())),

@@ -118,7 +118,9 @@ impl IlluminationModel for PathTrace {
                         1.0
                     } else {
                         sphere_cone(hit.point, lamp.position, lamp.radius)
-                            .map_or(1.0, |(_, _, cos_max)| power_heuristic(s.pdf, cone_pdf(cos_max)))
+                            .map_or(1.0, |(_, _, cos_max)| {
+                                power_heuristic(s.pdf, cone_pdf(cos_max))
+                            })
                     };
                     l += beta * w * emitted(&lamp);
                     break;
@@ -141,7 +143,11 @@ impl PathTrace {
     /// The physical material at `hit` (see the table in the module documentation).
     pub fn bsdf(&self, hit: &SurfaceHit, ctx: &Context<'_>) -> Bsdf {
         let roughness = match hit.id {
-            HitId::Object(n) => ctx.scene().objects.get(n as usize).map_or(0.0, |o| o.material.params.roughness.unwrap_or(0.0)),
+            HitId::Object(n) => ctx
+                .scene()
+                .objects
+                .get(n as usize)
+                .map_or(0.0, |o| o.material.params.roughness.unwrap_or(0.0)),
             _ => 0.0,
         };
         self.bsdf_for(hit.surface, hit.colour, roughness, hit.facing_normal(), hit.normal)
@@ -150,7 +156,14 @@ impl PathTrace {
     /// The material of surface type `surface` with colour `c` and roughness `alpha`;
     /// `facing` is the normal on the side of the incoming ray, `outward` the normal
     /// pointing out of the solid.
-    pub fn bsdf_for(&self, surface: Surface, c: Rgb, alpha: f64, facing: DVec3, outward: DVec3) -> Bsdf {
+    pub fn bsdf_for(
+        &self,
+        surface: Surface,
+        c: Rgb,
+        alpha: f64,
+        facing: DVec3,
+        outward: DVec3,
+    ) -> Bsdf {
         let lobe = match surface {
             Surface::Diffuse => Lobe::Diffuse { albedo: c },
             Surface::Mirror => Lobe::Conductor { reflectance: c, alpha: smooth_below(alpha) },
@@ -160,7 +173,9 @@ impl PathTrace {
                 ior: self.coat_ior,
             },
             Surface::Mixed { ks, kd } => Lobe::Mix { colour: c, ks: ks.max(0.0), kd: kd.max(0.0) },
-            Surface::Transparent { ior } => Lobe::Dielectric { tint: c, ior, alpha: smooth_below(alpha) },
+            Surface::Transparent { ior } => {
+                Lobe::Dielectric { tint: c, ior, alpha: smooth_below(alpha) }
+            }
         };
         let n = if matches!(lobe, Lobe::Dielectric { .. }) { outward } else { facing };
         Bsdf { lobe, n }
@@ -298,7 +313,13 @@ impl Bsdf {
     pub fn sample(&self, wo: DVec3, u_lobe: f64, u: (f64, f64)) -> Option<BsdfSample> {
         let n = self.n;
         let co = wo.dot(n);
-        let mirror = |weight: Rgb| BsdfSample { wi: reflect_out(wo, n), weight, pdf: 0.0, delta: true, radiance_scale: 1.0 };
+        let mirror = |weight: Rgb| BsdfSample {
+            wi: reflect_out(wo, n),
+            weight,
+            pdf: 0.0,
+            delta: true,
+            radiance_scale: 1.0,
+        };
         let wi = match self.lobe {
             Lobe::Diffuse { .. } => cosine_hemisphere(n, u),
             Lobe::Conductor { reflectance, alpha } => {
@@ -357,7 +378,13 @@ impl Bsdf {
             }
             _ => 1.0,
         };
-        Some(BsdfSample { wi, weight: f * wi.dot(n).abs() / pdf, pdf, delta: false, radiance_scale })
+        Some(BsdfSample {
+            wi,
+            weight: f * wi.dot(n).abs() / pdf,
+            pdf,
+            delta: false,
+            radiance_scale,
+        })
     }
 }
 
@@ -416,7 +443,10 @@ fn direct(hit: &SurfaceHit, bsdf: &Bsdf, wo: DVec3, ctx: &mut Context<'_>) -> Rg
         let lamp = ctx.scene().lamps[k];
         let u = ctx.sample_2d();
         if lamp.radius > 0.0 {
-            let Some((axis, _, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius) else { continue };
+            let Some((axis, _, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius)
+            else {
+                continue;
+            };
             let wi = uniform_cone(axis, cos_max, u);
             let (f, pdf_b) = bsdf.eval(wo, wi);
             if f == Rgb::ZERO {
@@ -424,12 +454,14 @@ fn direct(hit: &SurfaceHit, bsdf: &Bsdf, wo: DVec3, ctx: &mut Context<'_>) -> Rg
             }
             let to = lamp.position - hit.point;
             let b = wi.dot(to);
-            let dist = b - (b * b - to.length_squared() + lamp.radius * lamp.radius).max(0.0).sqrt();
+            let dist =
+                b - (b * b - to.length_squared() + lamp.radius * lamp.radius).max(0.0).sqrt();
             if !ctx.unoccluded(hit, wi, dist) {
                 continue;
             }
             let pdf_l = cone_pdf(cos_max);
-            l += f * wi.dot(bsdf.n).abs() * emitted(&lamp) * (power_heuristic(pdf_l, pdf_b) / pdf_l);
+            l +=
+                f * wi.dot(bsdf.n).abs() * emitted(&lamp) * (power_heuristic(pdf_l, pdf_b) / pdf_l);
         } else {
             let to = lamp.position - hit.point;
             let d2 = to.length_squared();
@@ -553,7 +585,13 @@ fn smooth_dielectric(n: DVec3, wo: DVec3, ior: f64, tint: Rgb, u: f64) -> Option
     let (nn, eta_it) = if co > 0.0 { (n, 1.0 / ior) } else { (-n, ior) };
     let f = fresnel(co, ior);
     if u < f {
-        return Some(BsdfSample { wi: reflect_out(wo, nn), weight: Rgb::ONE, pdf: 0.0, delta: true, radiance_scale: 1.0 });
+        return Some(BsdfSample {
+            wi: reflect_out(wo, nn),
+            weight: Rgb::ONE,
+            pdf: 0.0,
+            delta: true,
+            radiance_scale: 1.0,
+        });
     }
     let wi = refract(-wo, nn, eta_it)?;
     // Radiance is scaled by (ηo/ηi)² on crossing, ηo the index on ωo's side: a camera

@@ -1,7 +1,7 @@
 //! Pieces shared by the illumination models, as free functions named after their terms.
 
-use crate::optics::{reflect, refract};
 use crate::material::Surface;
+use crate::optics::{reflect, refract};
 use crate::scene::SurfaceHit;
 use crate::trace::{Context, LampLight, RayKind};
 use crate::{Rgb, ZENITH};
@@ -41,7 +41,8 @@ pub fn mirror(hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
 pub fn transmitted(hit: &SurfaceHit, ior: f64, ctx: &mut Context<'_>) -> Rgb {
     let entering = hit.normal.dot(hit.incident) < 0.0;
     let outside = crate::medium::ior_beyond(ctx.scene(), hit);
-    let (n, eta) = if entering { (hit.normal, outside / ior) } else { (-hit.normal, ior / outside) };
+    let (n, eta) =
+        if entering { (hit.normal, outside / ior) } else { (-hit.normal, ior / outside) };
     let dir = refract(hit.incident, n, eta).unwrap_or_else(|| reflect(hit.incident, n));
     ctx.trace(hit.spawn(dir), RayKind::Refraction)
 }
@@ -98,7 +99,14 @@ pub fn fresnel_branches(hit: &SurfaceHit, fr: Rgb, ctx: &mut Context<'_>) -> Rgb
 /// ([`Context::weight`] times the branch's largest component) falls below it is not
 /// traced, as [`Context::drop_branch`] decides. 0 traces every branch, down to the
 /// depth limit.
-pub fn smooth_branches(hit: &SurfaceHit, wr: Rgb, wt: Rgb, ior: Option<f64>, min_weight: f64, ctx: &mut Context<'_>) -> Rgb {
+pub fn smooth_branches(
+    hit: &SurfaceHit,
+    wr: Rgb,
+    wt: Rgb,
+    ior: Option<f64>,
+    min_weight: f64,
+    ctx: &mut Context<'_>,
+) -> Rgb {
     let mut i = Rgb::ZERO;
     let wr_max = wr.max_element();
     if wr_max > 0.0 && !ctx.drop_branch(wr_max, min_weight) {
@@ -131,7 +139,14 @@ mod tests {
     fn the_highlight_zone_is_thirteen_degrees_around_the_mirror_direction() {
         let cos13 = 13f64.to_radians().cos();
         let r = DVec3::Z;
-        for (deg, inside) in [(0.0, true), (12.0, true), (12.999, true), (13.001, false), (14.0, false), (90.0, false)] {
+        for (deg, inside) in [
+            (0.0, true),
+            (12.0, true),
+            (12.999, true),
+            (13.001, false),
+            (14.0, false),
+            (90.0, false),
+        ] {
             assert_eq!(in_highlight(at_angle(deg), r, cos13), inside, "{deg}°");
         }
     }

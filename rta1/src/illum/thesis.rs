@@ -72,9 +72,13 @@ impl Thesis {
             Surface::Mirror => Weights { ambient: false, kd: 0.0, kh: 0.0, ks: 1.0, kt: 0.0 },
             Surface::Highlight => Weights { ambient: true, kd: 1.0, kh: 1.0, ks: 0.0, kt: 0.0 },
             Surface::Mixed { ks, kd } => Weights { ambient: true, kd, kh: 0.0, ks, kt: 0.0 },
-            Surface::Transparent { .. } => {
-                Weights { ambient: false, kd: 0.0, kh: 1.0, ks: self.glass_ks, kt: 1.0 - self.glass_ks }
-            }
+            Surface::Transparent { .. } => Weights {
+                ambient: false,
+                kd: 0.0,
+                kh: 1.0,
+                ks: self.glass_ks,
+                kt: 1.0 - self.glass_ks,
+            },
         }
     }
 }
@@ -127,6 +131,9 @@ impl IlluminationModel for Thesis {
     }
 
     fn parameters(&self) -> String {
-        format!("k1 = {}, k2 = {}, highlight_degrees = {}, glass_ks = {}", self.k1, self.k2, self.highlight_degrees, self.glass_ks)
+        format!(
+            "k1 = {}, k2 = {}, highlight_degrees = {}, glass_ks = {}",
+            self.k1, self.k2, self.highlight_degrees, self.glass_ks
+        )
     }
 }

@@ -111,7 +111,13 @@ impl TorranceSparrow {
     /// The model with D `distribution` for rough and `polished` for smooth surfaces,
     /// other parameters at their defaults.
     pub fn with(distribution: Distribution, polished: Distribution) -> TorranceSparrow {
-        TorranceSparrow { ka: 1.0, distribution, polished, conductor_fresnel: ConductorFresnel::Exact, plastic_eta: 1.5 }
+        TorranceSparrow {
+            ka: 1.0,
+            distribution,
+            polished,
+            conductor_fresnel: ConductorFresnel::Exact,
+            plastic_eta: 1.5,
+        }
     }
 
     fn conductor(&self, f0: Rgb) -> Fresnel {
@@ -127,13 +133,21 @@ impl TorranceSparrow {
         let c = hit.colour;
         let lobe = |kd, ks, d, f| Lobe { kd, ks, colour: c, d, f };
         match hit.surface {
-            Surface::Diffuse => (lobe(1.0, 0.0, &self.distribution, Fresnel::Dielectric { eta: 1.0 }), false),
-            Surface::Mirror => (lobe(0.0, 1.0, &self.polished, self.conductor(c)), true),
-            Surface::Highlight => (lobe(1.0, 1.0, &self.distribution, Fresnel::Dielectric { eta: self.plastic_eta }), false),
-            Surface::Mixed { ks, kd } => (lobe(kd, ks, &self.distribution, self.conductor(c)), false),
-            Surface::Transparent { ior } => {
-                (lobe(0.0, 1.0, &self.polished, Fresnel::Dielectric { eta: relative_eta(hit, ior) }), true)
+            Surface::Diffuse => {
+                (lobe(1.0, 0.0, &self.distribution, Fresnel::Dielectric { eta: 1.0 }), false)
             }
+            Surface::Mirror => (lobe(0.0, 1.0, &self.polished, self.conductor(c)), true),
+            Surface::Highlight => (
+                lobe(1.0, 1.0, &self.distribution, Fresnel::Dielectric { eta: self.plastic_eta }),
+                false,
+            ),
+            Surface::Mixed { ks, kd } => {
+                (lobe(kd, ks, &self.distribution, self.conductor(c)), false)
+            }
+            Surface::Transparent { ior } => (
+                lobe(0.0, 1.0, &self.polished, Fresnel::Dielectric { eta: relative_eta(hit, ior) }),
+                true,
+            ),
         }
     }
 }
@@ -143,7 +157,8 @@ impl IlluminationModel for TorranceSparrow {
         let (lobe, smooth) = self.lobe(hit);
         let n = hit.facing_normal();
         let v = view(hit);
-        let mut i = if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
+        let mut i =
+            if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
         ctx.for_each_lamp(hit, |light| {
             i += lobe.brdf(n, light.dir, v) * (n.dot(light.dir) * PI) * lamp_light(&light);
         });
@@ -203,7 +218,8 @@ pub(crate) mod tests {
     #[test]
     fn the_albedo_integrator_finds_one_for_a_white_lambertian_surface() {
         let d = Distribution::Beckmann { m: 0.3 };
-        let lobe = Lobe { kd: 1.0, ks: 0.0, colour: Rgb::ONE, d: &d, f: Fresnel::Dielectric { eta: 1.5 } };
+        let lobe =
+            Lobe { kd: 1.0, ks: 0.0, colour: Rgb::ONE, d: &d, f: Fresnel::Dielectric { eta: 1.5 } };
         for deg in ANGLES {
             let a = albedo(&|n, l, v| lobe.brdf(n, l, v), deg.to_radians());
             assert!((a.x - 1.0).abs() < 1e-3, "{deg}°: {a}");
@@ -218,22 +234,41 @@ pub(crate) mod tests {
                 Distribution::gaussian(m),
                 Distribution::Beckmann { m },
                 Distribution::TrowbridgeReitz { m },
-                Distribution::Sum(vec![(0.7, Distribution::Beckmann { m }), (0.3, Distribution::Beckmann { m: 2.0 * m })]),
+                Distribution::Sum(vec![
+                    (0.7, Distribution::Beckmann { m }),
+                    (0.3, Distribution::Beckmann { m: 2.0 * m }),
+                ]),
             ];
             for d in &ds {
                 // Worst case: all light reflected by the facets (F = 1), no diffuse part;
                 // and a plastic: kd + ks = 1 with F of glass.
-                let mirror = Lobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d, f: Fresnel::ColourShift { f0: Rgb::ONE } };
-                let plastic = Lobe { kd: 0.5, ks: 0.5, colour: Rgb::ONE, d, f: Fresnel::Dielectric { eta: 1.5 } };
+                let mirror = Lobe {
+                    kd: 0.0,
+                    ks: 1.0,
+                    colour: Rgb::ONE,
+                    d,
+                    f: Fresnel::ColourShift { f0: Rgb::ONE },
+                };
+                let plastic = Lobe {
+                    kd: 0.5,
+                    ks: 0.5,
+                    colour: Rgb::ONE,
+                    d,
+                    f: Fresnel::Dielectric { eta: 1.5 },
+                };
                 for deg in ANGLES {
                     for lobe in [mirror, plastic] {
-                        let a = albedo(&|n, l, v| lobe.brdf(n, l, v), deg.to_radians()).max_element();
+                        let a =
+                            albedo(&|n, l, v| lobe.brdf(n, l, v), deg.to_radians()).max_element();
                         worst = worst.max(a);
                         assert!(a <= 1.0 + 1e-3, "{d:?} at {deg}°: energy {a}");
                     }
                 }
             }
         }
-        assert!(worst > 0.9, "the grid reaches the mirror limit, where the energy is close to 1: {worst}");
+        assert!(
+            worst > 0.9,
+            "the grid reaches the mirror limit, where the energy is close to 1: {worst}"
+        );
     }
 }

@@ -61,7 +61,9 @@ impl Whitted {
         match *surface {
             Surface::Diffuse => Coefficients { kd: 1.0, kh: 0.0, ks: 0.0, kt: 0.0, n },
             Surface::Mirror => Coefficients { kd: 0.0, kh: 1.0, ks: 1.0, kt: 0.0, n: np },
-            Surface::Highlight => Coefficients { kd: 1.0, kh: self.highlight_ks, ks: 0.0, kt: 0.0, n },
+            Surface::Highlight => {
+                Coefficients { kd: 1.0, kh: self.highlight_ks, ks: 0.0, kt: 0.0, n }
+            }
             Surface::Mixed { ks, kd } => Coefficients { kd, kh: ks, ks, kt: 0.0, n },
             Surface::Transparent { .. } => {
                 Coefficients { kd: 0.0, kh: 1.0, ks: self.glass_ks, kt: 1.0 - self.glass_ks, n: np }
