@@ -288,9 +288,17 @@ impl Drop for XServer {
 /// One window test at a time: they may share a server, and they start their own.
 static X_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-fn x_server() -> XServer {
+/// `None` (the test is skipped, saying so) when neither a display nor Xvfb is there, or
+/// when `xwd` is missing to grab the window.
+fn x_server(test: &str) -> Option<XServer> {
+    if !super::support::peer(test, "xwd", "apt-get install x11-apps, as .ci/run does") {
+        return None;
+    }
     if let Some(d) = std::env::var("DISPLAY").ok().filter(|d| !d.is_empty()) {
-        return XServer { display: d, xvfb: None };
+        return Some(XServer { display: d, xvfb: None });
+    }
+    if !super::support::peer(test, "Xvfb", "apt-get install xvfb libxcursor1, as .ci/run does") {
+        return None;
     }
     // Other test runs may start servers on this machine at the same moment: Xvfb picks
     // a free display itself and writes its number to `-displayfd` once it accepts
@@ -312,7 +320,7 @@ fn x_server() -> XServer {
         line.trim().parse::<u32>().is_ok(),
         "Xvfb did not report a display number (it wrote {line:?})"
     );
-    server
+    Some(server)
 }
 
 /// A window's pixels grabbed with `xwd` (package x11-apps), or `None` when it is not
@@ -408,7 +416,10 @@ fn wait_with_timeout(child: &mut Child, limit: Duration) -> Option<std::process:
 #[test]
 fn the_window_shows_the_image_progressively_and_stays_until_closed() {
     let _one = X_LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let x = x_server();
+    let Some(x) = x_server("the_window_shows_the_image_progressively_and_stays_until_closed")
+    else {
+        return;
+    };
     let (w, h) = (96u32, 64u32);
     let out = scratch("window.png");
     let _ = std::fs::remove_file(&out);
@@ -502,7 +513,9 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
 #[test]
 fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let _one = X_LOCK.lock().unwrap_or_else(|e| e.into_inner());
-    let x = x_server();
+    let Some(x) = x_server("the_window_closes_when_done_and_falls_back_without_a_display") else {
+        return;
+    };
     let out = scratch("window-exit.png");
     let out_s = out.to_string_lossy().into_owned();
     let args =

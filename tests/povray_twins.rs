@@ -3,11 +3,15 @@
 //! the same camera (axes, handedness and field of view mapped correctly).
 //!
 //! These tests need the `povray` command (Debian package `povray`, installed by
-//! `.ci/run`); without it they fail and say so, they are not skipped.
+//! `.ci/run`); without it they print `skipped: …` and pass, unless `RTA_REQUIRE_PEERS=1`
+//! (as `.ci/run` sets), where they fail naming it.
 
 use super::support::{read_png, root, rta, scratch, stderr, write};
 use std::path::Path;
 use std::process::Command;
+
+/// How to get POV-Ray, for the skip message.
+const POVRAY_INSTALL: &str = "apt-get install povray; mkdir -p ~/.povray/3.7";
 
 /// Renders `pov` with POV-Ray at `w × h` (with `+R2` supersampling when `aa`) into
 /// `png`; panics with POV-Ray's messages if it fails or reports a problem.
@@ -55,6 +59,13 @@ fn scene_files() -> Vec<std::path::PathBuf> {
 
 #[test]
 fn every_scene_has_a_twin_that_povray_renders_without_errors() {
+    if !super::support::peer(
+        "every_scene_has_a_twin_that_povray_renders_without_errors",
+        "povray",
+        POVRAY_INSTALL,
+    ) {
+        return;
+    }
     let dir = scratch("povray-twins");
     let scenes = scene_files();
     let names: Vec<_> = scenes
@@ -126,6 +137,9 @@ fn coverage(a: &[bool], b: &[bool]) -> (usize, usize) {
 
 #[test]
 fn the_twin_sees_a_sphere_where_rta_sees_it() {
+    if !super::support::peer("the_twin_sees_a_sphere_where_rta_sees_it", "povray", POVRAY_INSTALL) {
+        return;
+    }
     // One white diffuse sphere up and to the right of the view centre, lit from the
     // eye; black floor, sky and ambient: a pixel is lit exactly where the sphere is.
     // A mirrored or rotated twin (wrong handedness or axes) or a different field of
@@ -162,6 +176,9 @@ fn the_twin_sees_a_sphere_where_rta_sees_it() {
 
 #[test]
 fn the_twin_sees_the_mesh_where_rta_sees_it() {
+    if !super::support::peer("the_twin_sees_the_mesh_where_rta_sees_it", "povray", POVRAY_INSTALL) {
+        return;
+    }
     // The bunny alone, white and diffuse, lit from the eye, on black: the mesh2 twin
     // must put every triangle where rta does (a wrong axis swap, winding or vertex
     // order would move, mirror or tear the silhouette).

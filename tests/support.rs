@@ -77,3 +77,33 @@ where
     cmd.args(args).current_dir(root()).env_remove("RUST_BACKTRACE");
     cmd
 }
+
+/// Whether the system program `program` is on `PATH`, for a test that needs it.
+///
+/// The README's `cargo test` must pass on a machine with only a Rust toolchain, so a test
+/// whose peer is missing prints `skipped: TEST: PROGRAM not found (HOW TO INSTALL)` and
+/// returns early. With `RTA_REQUIRE_PEERS=1` (set by `.ci/run`) a missing peer fails the
+/// test instead, naming it, so CI runs every test or goes red.
+pub fn peer(test: &str, program: &str, install: &str) -> bool {
+    if on_path(program) {
+        return true;
+    }
+    let line = format!("skipped: {test}: {program} not found ({install})");
+    if std::env::var("RTA_REQUIRE_PEERS").is_ok_and(|v| v == "1") {
+        panic!("RTA_REQUIRE_PEERS=1 but {program} is missing: {line}");
+    }
+    eprintln!("{line}");
+    println!("{line}");
+    false
+}
+
+/// Whether an executable file named `program` is in one of `PATH`'s directories.
+pub fn on_path(program: &str) -> bool {
+    use std::os::unix::fs::PermissionsExt;
+    std::env::var_os("PATH").is_some_and(|paths| {
+        std::env::split_paths(&paths).any(|dir| {
+            std::fs::metadata(dir.join(program))
+                .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
+        })
+    })
+}
