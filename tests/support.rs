@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -88,12 +89,13 @@ pub fn peer(test: &str, program: &str, install: &str) -> bool {
     if on_path(program) {
         return true;
     }
-    let line = format!("skipped: {test}: {program} not found ({install})");
     if std::env::var("RTA_REQUIRE_PEERS").is_ok_and(|v| v == "1") {
-        panic!("RTA_REQUIRE_PEERS=1 but {program} is missing: {line}");
+        panic!("{test}: {program} not found, and RTA_REQUIRE_PEERS=1 requires it ({install})");
     }
-    eprintln!("{line}");
-    println!("{line}");
+    let line = format!("skipped: {test}: {program} not found ({install})");
+    // Written to the process's stderr directly, not through `eprintln!`, which the test
+    // harness captures and hides for a passing test: the skip must show in `cargo test`.
+    let _ = writeln!(std::io::stderr(), "{line}");
     false
 }
 
