@@ -21,7 +21,7 @@ fn render_args(out: &Path, ckpt: &Path, resume: bool) -> Vec<String> {
         "--threads",
         "1",
         "--checkpoint-every",
-        "0.1",
+        "1",
     ]
     .map(str::to_owned)
     .to_vec();

@@ -6,7 +6,7 @@ use crate::support::{rta_command, scratch, write};
 use rta::scene::{load_bytes, Limits};
 
 fn limit(max_objects: u64) -> Limits {
-    Limits { max_bytes: 1 << 20, max_objects }
+    Limits { max_bytes: 1 << 20, max_objects, ..Limits::default() }
 }
 
 const TOML_SCENE: &str = "[camera]
@@ -37,7 +37,7 @@ fn toml_counts_objects_and_lights_against_max_objects() {
         .unwrap_or_default();
     assert_eq!(
         err,
-        "s.toml:16:1: 3 objects and lights, over the limit of 2 (raise it with --max-objects)"
+        "s.toml:16:1: 3 objects and lights or more, over the limit of 2 (raise it with --max-objects)"
     );
     let err = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(1))
         .err()
@@ -45,7 +45,7 @@ fn toml_counts_objects_and_lights_against_max_objects() {
         .unwrap_or_default();
     assert_eq!(
         err,
-        "s.toml:11:1: 3 objects and lights, over the limit of 1 (raise it with --max-objects)"
+        "s.toml:11:1: 2 objects and lights or more, over the limit of 1 (raise it with --max-objects)"
     );
     let scene = load_bytes("s.toml", TOML_SCENE.as_bytes(), &limit(3)).unwrap_or_default();
     assert_eq!((scene.objects.len(), scene.lamps.len()), (2, 1));
@@ -61,7 +61,7 @@ fn toml_limit_through_the_command_line_exits_with_2() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         String::from_utf8_lossy(&o.stderr),
-        format!("rta: {scene}:16:1: 3 objects and lights, over the limit of 2 (raise it with --max-objects)\n")
+        format!("rta: {scene}:16:1: 3 objects and lights or more, over the limit of 2 (raise it with --max-objects)\n")
     );
     let o = rta_command(["check", scene.as_str(), "--max-objects", "3"])
         .output()
@@ -77,7 +77,7 @@ fn obj_counts_triangles_against_max_objects() {
         .err()
         .map(|e| e.to_string())
         .unwrap_or_default();
-    assert_eq!(err, "m.obj: the mesh has 5 triangles, over the limit of 4 objects (raise it with --max-objects)");
+    assert_eq!(err, "m.obj:7:1: this face brings the scene over the limit of 4 objects and triangles (raise it with --max-objects)");
     assert!(load_bytes("m.obj", obj.as_bytes(), &limit(5)).is_ok());
 }
 

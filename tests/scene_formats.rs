@@ -339,7 +339,7 @@ fn an_image_sky_is_looked_up_by_direction() {
     assert_eq!(b[centre], [0.0, 0.0, 0.5]);
     assert_eq!(
         error("[camera]\neye = [0, 0, 1]\ndirection = [0, 1, 0]\nfocal = 1.0\n[sky]\nkind = \"image\"\nfile = \"sky.exr\"\n"),
-        "s.toml:7:8: image files cannot be read here (no directory for the scene)"
+        "s.toml:7:8: the sky image \"sky.exr\" cannot be read here (no directory for the scene)"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -126,9 +126,15 @@ pub struct RenderArgs {
     #[arg(long, requires = "checkpoint")]
     pub resume: bool,
 
-    /// Seconds between checkpoint saves.
+    /// Seconds between checkpoint saves (at least 1; each save appends only the new
+    /// tiles).
     #[arg(long, default_value_t = 30.0, value_parser = parse_seconds)]
     pub checkpoint_every: f64,
+
+    /// When interrupted, also store the image of the tiles finished so far (the others
+    /// black) at `-o`.
+    #[arg(long)]
+    pub write_partial: bool,
 
     /// Resource limits.
     #[command(flatten)]
@@ -264,17 +270,27 @@ pub enum ExportFormat {
 /// Limits checked before any work, each with the flag that raises it.
 #[derive(clap::Args, Debug, Clone)]
 pub struct LimitArgs {
-    /// Largest scene file read, in bytes.
+    /// Most bytes read for a scene: every file (the scene, its meshes, MTL, buffers,
+    /// images) and images' decoded pixels.
     #[arg(long, default_value_t = crate::scene::MAX_SCENE_BYTES)]
     pub max_scene_bytes: u64,
 
-    /// Most primitives and lamps a scene may declare.
+    /// Most objects, lamps and triangles a scene may have, over all its files.
     #[arg(long, default_value_t = crate::scene::MAX_OBJECTS)]
     pub max_objects: u64,
 
     /// Largest image, in pixels (width × height).
     #[arg(long, default_value_t = MAX_PIXELS)]
     pub max_pixels: u64,
+
+    /// Largest image a scene refers to (sky, texture), in pixels.
+    #[arg(long, default_value_t = crate::scene::MAX_IMAGE_PIXELS)]
+    pub max_image_pixels: u64,
+
+    /// Let the scene read files under DIR too (repeatable). Without it, every file a
+    /// scene refers to must lie in the scene file's directory or below.
+    #[arg(long, value_name = "DIR")]
+    pub allow_path: Vec<PathBuf>,
 }
 
 /// Default of `--max-pixels`: 8192 × 8192.
@@ -283,14 +299,27 @@ pub const MAX_PIXELS: u64 = 8192 * 8192;
 impl LimitArgs {
     /// The scene-loading limits.
     pub fn scene(&self) -> crate::scene::Limits {
-        crate::scene::Limits { max_bytes: self.max_scene_bytes, max_objects: self.max_objects }
+        crate::scene::Limits {
+            max_bytes: self.max_scene_bytes,
+            max_objects: self.max_objects,
+            max_image_pixels: self.max_image_pixels,
+        }
+    }
+
+    /// The scene-loading options: the limits and the allowed directories.
+    pub fn options(&self) -> crate::scene::Options {
+        crate::scene::Options { limits: self.scene(), base: None, allowed: self.allow_path.clone() }
     }
 }
 
 fn parse_seconds(s: &str) -> Result<f64, String> {
+    let min = crate::checkpoint::MIN_EVERY.as_secs_f64();
     match s.parse::<f64>() {
         // The upper bound keeps `Duration::from_secs_f64` from overflowing.
-        Ok(x) if (0.0..=1e9).contains(&x) => Ok(x),
-        _ => Err(format!("expected a number of seconds from 0 to 1e9, found \"{s}\"")),
+        Ok(x) if (min..=1e9).contains(&x) => Ok(x),
+        _ => Err(format!(
+            "expected a number of seconds from {min} to 1e9, found {}",
+            crate::error::quote(s)
+        )),
     }
 }

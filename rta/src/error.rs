@@ -36,3 +36,75 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// Longest token a message quotes, in characters; a longer one is cut and ends in `…`.
+pub const QUOTE_CHARS: usize = 40;
+
+/// A token of the input as a message shows it: in double quotes, cut after
+/// [`QUOTE_CHARS`] characters (then `…`), with control characters, quotes and
+/// backslashes escaped, so that a message stays one short line and never sends a
+/// terminal escape sequence. Every loader quotes through this.
+pub fn quote(token: &str) -> String {
+    let mut out = String::from("\"");
+    for (n, c) in token.chars().enumerate() {
+        if n == QUOTE_CHARS {
+            out.push_str("\"…");
+            return out;
+        }
+        out.extend(c.escape_debug());
+    }
+    out.push('"');
+    out
+}
+
+/// A message built by another crate (toml, gltf, image) made safe to print the same
+/// way: control characters escaped, and every double-quoted run longer than
+/// [`QUOTE_CHARS`] characters cut with `…`. Already-quoted tokens pass unchanged.
+pub fn clean(message: &str) -> String {
+    let mut out = String::with_capacity(message.len().min(512));
+    let mut quoted: Option<usize> = None; // characters inside the current quotes
+    let mut chars = message.chars();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('\\', Some(n)) => {
+                // An escape inside quotes (`\"`, `\\`) stays a pair; it counts as one
+                // character.
+                if let Some(d) = chars.next().filter(|_| n < QUOTE_CHARS) {
+                    if d.is_control() {
+                        out.extend(d.escape_debug());
+                    } else {
+                        out.push('\\');
+                        out.push(d);
+                    }
+                }
+                quoted = Some(n + 1);
+            }
+            ('"', Some(n)) => {
+                if n > QUOTE_CHARS {
+                    out.push_str("\"…");
+                } else {
+                    out.push('"');
+                }
+                quoted = None;
+            }
+            ('"', None) => {
+                out.push('"');
+                quoted = Some(0);
+            }
+            (c, Some(n)) => {
+                if n < QUOTE_CHARS {
+                    out.extend(c.escape_debug());
+                }
+                quoted = Some(n + 1);
+            }
+            (c, None) if c.is_control() => out.extend(c.escape_debug()),
+            (c, None) => out.push(c),
+        }
+    }
+    if let Some(n) = quoted {
+        if n > QUOTE_CHARS {
+            out.push('…');
+        }
+    }
+    out
+}

@@ -9,7 +9,8 @@ use crate::Error;
 use rta2::image::ImageSink;
 
 /// Limits for fuzzed scenes: 64 KiB, 32 primitives and lamps.
-pub const FUZZ_LIMITS: Limits = Limits { max_bytes: 64 * 1024, max_objects: 32 };
+pub const FUZZ_LIMITS: Limits =
+    Limits { max_bytes: 64 * 1024, max_objects: 32, max_image_pixels: 64 * 64 };
 
 /// Parses `bytes` as the scene file `name` (its extension picks the format).
 pub fn parse_scene(name: &str, bytes: &[u8]) -> Result<rta1::scene::Scene, Error> {

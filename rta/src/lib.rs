@@ -32,6 +32,7 @@ pub mod display;
 pub mod error;
 pub mod export;
 pub mod fuzzing;
+pub mod preflight;
 pub mod render;
 pub mod scene;
 pub mod walkthrough;
@@ -43,7 +44,6 @@ use cli::{Cli, Command, EncodingArg, RenderArgs, ShadingArg};
 use rta1::material::Surface;
 use rta1::scene::Scene;
 use rta2::image::Encoding;
-use rta2::store::Format;
 use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -83,8 +83,9 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
     match &cli.command {
         Command::Render(args) => render_command(args, stdout),
         Command::Check { scene, limits } => {
-            let s = scene::load_with(Some(scene), &limits.scene())?;
-            print!("{}", summary(&scene.display().to_string(), &s));
+            let s = scene::load_source(scene::Source::Path(scene), &limits.options())?;
+            warn(&s.inputs);
+            print!("{}", summary(&scene.display().to_string(), &s.scene));
             Ok(())
         }
         Command::Convert { scene, output } => convert_command(scene, output),
@@ -98,9 +99,13 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
 }
 
 fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
+    let format = preflight::before_scene(args)?;
     let t0 = Instant::now();
-    let loaded = scene::load_full(args.scene.as_deref(), &args.limits.scene())?;
+    let source = args.scene.as_deref().map_or(scene::Source::Default, scene::Source::Path);
+    let loaded = scene::load_source(source, &args.limits.options())?;
     let parse_time = t0.elapsed();
+    warn(&loaded.inputs);
+    preflight::after_scene(args, &loaded.inputs)?;
     // Flags override the scene file's [render] settings, which override the defaults.
     let file = &loaded.settings;
     let file_models = &loaded.object_models;
@@ -114,13 +119,6 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     }
     let model_name =
         args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
-    let format = Format::from_path(&args.output).ok_or_else(|| {
-        Error::Input(format!(
-            "{}: unknown image format; known extensions: {}",
-            args.output.display(),
-            Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
-        ))
-    })?;
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere =
         rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
@@ -132,13 +130,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let (width, height) = args.size();
     let width = if args.width.is_none() { file.width.unwrap_or(width) } else { width };
     let height = if args.height.is_none() { file.height.unwrap_or(height) } else { height };
-    let pixels = u64::from(width) * u64::from(height);
-    if pixels > args.limits.max_pixels {
-        return Err(Error::Input(format!(
-            "an image of {width} × {height} = {pixels} pixels is over the limit of {} pixels (raise it with --max-pixels)",
-            args.limits.max_pixels
-        )));
-    }
+    preflight::check_pixels(width, height, args.limits.max_pixels)?;
     let settings = render::Settings {
         width,
         height,
@@ -149,24 +141,31 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         progress: std::io::stderr().is_terminal(),
         atmosphere,
         checkpoint: None,
+        write_partial: args.write_partial,
     };
     let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
         path: path.clone(),
         resume: args.resume,
         every: std::time::Duration::from_secs_f64(args.checkpoint_every),
-        // Everything that decides the pixels: scene, models, size, samples, depth, seed.
-        key: checkpoint::key(&format!(
-            "{scene:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
-            model_name,
-            args.surface_model,
-            file_models,
-            settings.atmosphere,
-            settings.width,
-            settings.height,
-            settings.spp,
-            settings.max_depth,
-            settings.seed
-        )),
+        // Everything that decides the pixels: the scene's files, models, size, samples,
+        // depth, seed, and the flags that change the scene.
+        key: checkpoint::key(
+            loaded.inputs.hash,
+            &format!(
+                "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
+                args.shading,
+                file,
+                model_name,
+                args.surface_model,
+                file_models,
+                settings.atmosphere,
+                settings.width,
+                settings.height,
+                settings.spp,
+                settings.max_depth,
+                settings.seed
+            ),
+        ),
     });
     let settings = render::Settings { checkpoint, ..settings };
     checkpoint::catch_interrupts();
@@ -196,6 +195,13 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         eprint!("{}", sink.stats_text());
     }
     Ok(())
+}
+
+/// Prints the warnings of a scene load to stderr.
+fn warn(inputs: &scene::Inputs) {
+    for w in &inputs.warnings {
+        eprintln!("rta: warning: {w}");
+    }
 }
 
 /// `rta convert`: reads a scene and writes it in the format of `output`'s extension.

@@ -45,6 +45,9 @@ pub struct Settings {
     pub atmosphere: Atmosphere,
     /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
     pub checkpoint: Option<checkpoint::Spec>,
+    /// On an interrupt, store the image of the finished tiles (the others black)
+    /// through the sink (`--write-partial`).
+    pub write_partial: bool,
 }
 
 impl Default for Settings {
@@ -59,6 +62,7 @@ impl Default for Settings {
             progress: false,
             atmosphere: Atmosphere::None,
             checkpoint: None,
+            write_partial: false,
         }
     }
 }
@@ -141,6 +145,7 @@ pub fn render_with(
     }
     let loaded = saved.len();
     let mut received = 0usize;
+    let mut saver = s.checkpoint.as_ref().map(|c| checkpoint::Saver::new(c, s.width, s.height));
     let mut last_save = Instant::now();
     let mut save_failure = None;
 
@@ -178,7 +183,7 @@ pub fn render_with(
             if let Some(b) = &bar {
                 b.inc(1);
             }
-            if let Some(spec) = &s.checkpoint {
+            if let Some(saver) = &mut saver {
                 saved.push(SavedTile {
                     x: tile.x,
                     y: tile.y,
@@ -186,8 +191,8 @@ pub fn render_with(
                     height: tile.height,
                     pixels: tile.pixels,
                 });
-                if last_save.elapsed() >= spec.every && save_failure.is_none() {
-                    save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
+                if last_save.elapsed() >= saver.spec().every && save_failure.is_none() {
+                    save_failure = saver.save(&saved).err();
                     last_save = Instant::now();
                 }
             }
@@ -205,12 +210,15 @@ pub fn render_with(
     }
     let finished = loaded + received;
     if checkpoint::interrupted() && finished < total_tiles {
-        return Err(match &s.checkpoint {
-            Some(spec) => {
-                checkpoint::save(spec, s.width, s.height, &saved)?;
+        if s.write_partial {
+            sink.finish_frame().map_err(sink_err)?;
+        }
+        return Err(match &mut saver {
+            Some(saver) => {
+                saver.save(&saved)?;
                 Error::Interrupted(format!(
                     "interrupted; {finished} of {total_tiles} tiles saved in {} (continue with --resume)",
-                    spec.path.display()
+                    saver.spec().path.display()
                 ))
             }
             None => Error::Interrupted(

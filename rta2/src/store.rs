@@ -1,7 +1,8 @@
 //! Storing a frame on disk: PNG (8-bit), EXR (linear float, unclamped) and PPM (8-bit).
 //!
-//! Every file is written to a temporary file beside its destination and renamed over
-//! it only when complete, so an existing image is never left half-overwritten.
+//! Every file is written to a temporary file beside its destination (random name,
+//! created exclusively) and renamed over it only when complete, so an existing image is
+//! never left half-overwritten and a planted symlink is never followed.
 
 use crate::image::{Encoding, ImageSink};
 use crate::{Block, FrameInfo, PixelSink, SinkError};
@@ -38,29 +39,67 @@ impl Format {
 }
 
 /// Writes `bytes` produced by `fill` to `path` atomically: a temporary file in the same
-/// directory, flushed and synced, then renamed over `path`. On any error the temporary
-/// file is removed and `path` is untouched.
+/// directory (see [`create_atomic`]), flushed and synced, then renamed over `path`. On
+/// any error the temporary file is removed and `path` is untouched.
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> io::Result<()> {
-    let tmp = temporary_path(path);
-    let result = (|| {
-        let mut file = io::BufWriter::new(fs::File::create(&tmp)?);
-        fill(&mut file)?;
-        let file = file.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    create_atomic(path, fill).map(drop)
 }
 
-fn temporary_path(path: &Path) -> PathBuf {
+/// Ending of rta's temporary files: `.NAME.XXXXXX.rta-tmp` beside `NAME`.
+pub const TEMP_SUFFIX: &str = ".rta-tmp";
+
+/// Age past which a temporary file of rta's naming is taken to be left by a killed
+/// process and removed by the next write into its directory.
+pub const STALE_AFTER: std::time::Duration = std::time::Duration::from_secs(24 * 60 * 60);
+
+/// [`write_atomic`], returning the written file, open for more writing (a checkpoint
+/// appends to it). The temporary file has a random name and is created exclusively
+/// (`O_EXCL`, so a symlink planted at any name is never followed: creating it fails
+/// and another name is tried); it is removed if anything fails, and the rename moves
+/// the file itself, never a link's target. Temporary files of rta's naming older than
+/// [`STALE_AFTER`] in the directory are removed first.
+pub fn create_atomic(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> io::Result<fs::File> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    remove_stale(dir);
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp{}", std::process::id()))
+    let tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(TEMP_SUFFIX)
+        .tempfile_in(dir)?;
+    let mut file = io::BufWriter::new(tmp);
+    fill(&mut file)?;
+    let tmp = file.into_inner().map_err(|e| e.into_error())?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)
+}
+
+/// Removes temporary files of rta's naming in `dir` older than [`STALE_AFTER`]
+/// (regular files only; links and other files are left alone). Failures are ignored:
+/// this is tidying, not the write.
+pub fn remove_stale(dir: &Path) {
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        if !(name.starts_with('.') && name.ends_with(TEMP_SUFFIX)) {
+            continue;
+        }
+        let Ok(meta) = fs::symlink_metadata(e.path()) else { continue };
+        let old =
+            meta.modified().ok().and_then(|m| m.elapsed().ok()).is_some_and(|a| a > STALE_AFTER);
+        if meta.is_file() && old {
+            let _ = fs::remove_file(e.path());
+        }
+    }
 }
 
 /// Encodes `image` as `format` into bytes.

@@ -27,7 +27,9 @@
 //! Errors name the file and the element: `model.gltf: meshes[0].primitives[1]: …`;
 //! JSON syntax errors give `path:line:col`.
 
+use super::files::{percent_decode, Files};
 use super::import::{FileCamera, Imported, Part};
+use crate::error::{clean, quote};
 use crate::Error;
 use glam::{DMat4, DVec3};
 use gltf::mesh::Mode;
@@ -39,51 +41,61 @@ use std::path::Path;
 /// counted once per path; this bounds a file whose sharing would multiply them).
 pub const MAX_NODE_VISITS: usize = 1_000_000;
 
-/// Reads the glTF or GLB file at `path`; external buffers are read relative to it.
+/// The `.gltf`/`.glb` entry of [`super::FORMATS`].
+pub const FORMAT: super::Format =
+    super::Format { extensions: &["gltf", "glb"], reader: super::Reader::Mesh(read), scan: None };
+
+fn read(input: &super::Input<'_>) -> Result<Imported, Error> {
+    let files = input.files;
+    let dir = input.dir.filter(|_| files.base().is_some());
+    parse_in(input.name, input.bytes, dir, files)
+}
+
+/// Reads the glTF or GLB file at `path`; external buffers are read relative to it,
+/// from its directory only, under the default limits.
 pub fn load(path: &Path) -> Result<Imported, Error> {
-    load_limited(path, super::MAX_OBJECTS)
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let files = Files::new(&super::Options { base: Some(dir), ..super::Options::default() })?;
+    super::read_mesh(&files, &path.display().to_string(), Path::new(""), &path.to_string_lossy())
 }
 
-/// [`load`], refusing more than `max_objects` triangles and lamps (`--max-objects`).
-pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
-    let name = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read glTF: {e}")))?;
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse_limited(&name, &bytes, Some(&dir), max_objects)
-}
-
-/// Parses glTF or GLB bytes. `dir` is where external buffer files are looked up
-/// (`None`: only embedded buffers). Never panics, whatever the bytes (the fuzzing entry
-/// point, with `dir = None`).
+/// Parses glTF or GLB bytes. `dir` is where external buffer files are looked up (and
+/// the only directory they may come from; `None`: only embedded buffers). Never
+/// panics, whatever the bytes.
 pub fn parse(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Imported, Error> {
-    parse_limited(name, bytes, dir, super::MAX_OBJECTS)
+    let files = Files::new(&super::Options {
+        base: dir.map(Path::to_path_buf),
+        ..super::Options::default()
+    })?;
+    parse_in(name, bytes, dir, &files)
 }
 
-/// [`parse`], refusing scenes of more than `max_objects` triangles and lamps
-/// (`--max-objects`), counted over every node instance. Each primitive's count is
-/// checked from its accessor before the primitive is read, so a small file whose nodes
-/// share a mesh many times over fails before it fills the memory.
-pub fn parse_limited(
+/// The glTF reader. Triangles and lamps count against `--max-objects` over the whole
+/// scene, over every node instance, each primitive's from its accessor before the
+/// primitive is read, so a small file whose nodes share a mesh many times over fails
+/// before it fills the memory.
+fn parse_in(
     name: &str,
     bytes: &[u8],
     dir: Option<&Path>,
-    max_objects: u64,
+    files: &Files,
 ) -> Result<Imported, Error> {
     // gltf-json's validation indexes the POSITION accessor unchecked (it panics on a
     // bad index, found by fuzzing), so that index is checked first, unvalidated.
     let raw = gltf::Gltf::from_slice_without_validation(bytes)
-        .map_err(|e| Error::Input(describe(name, e)))?;
+        .map_err(|e| Error::Input(describe(name, bytes, e)))?;
     check_position_indices(name, raw.document.as_json())?;
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| Error::Input(describe(name, e)))?;
-    let buffers = load_buffers(name, &gltf, dir)?;
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| Error::Input(describe(name, bytes, e)))?;
+    let buffers = load_buffers(name, &gltf, dir, files)?;
     let mut out = Imported::default();
     let scene = gltf.default_scene().or_else(|| gltf.scenes().next());
     let Some(scene) = scene else { return Ok(out) };
     let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> =
         scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
     let mut visited = 0usize;
-    let mut objects = 0u64;
+    // Counted from what the scene's other files already hold.
+    let max_objects = files.limits().max_objects;
+    let mut objects = files.objects();
     let over = |at: &str, n: u64| {
         Error::Input(format!("{name}: {at}: the scene would have {n} triangles and lamps or more, over the limit of {max_objects} objects (raise it with --max-objects)"))
     };
@@ -155,6 +167,8 @@ pub fn parse_limited(
             stack.push((child, world, depth + 1));
         }
     }
+    let triangles: usize = out.parts.iter().map(|p| p.triangles.len()).sum();
+    files.charge_objects(name, (triangles + out.lamps.len()) as u64)?;
     Ok(out)
 }
 
@@ -206,30 +220,62 @@ fn scene_size(gltf: &gltf::Gltf, _buffers: &[Vec<u8>]) -> f64 {
     size
 }
 
-fn describe(name: &str, e: gltf::Error) -> String {
+/// A glTF error in this program's words. In a GLB file, errors name the chunk (the
+/// 12-byte header, the JSON chunk, the BIN chunk) and the element path; the numbers
+/// and bytes of a binary file are never repeated.
+fn describe(name: &str, bytes: &[u8], e: gltf::Error) -> String {
+    use gltf::binary::{ChunkType, Error as Glb};
+    let chunk = |ty: &ChunkType| match ty {
+        ChunkType::Json => "the JSON chunk",
+        ChunkType::Bin => "the BIN chunk",
+    };
+    let glb = bytes.starts_with(b"glTF");
+    let json = if glb { ": JSON chunk" } else { "" };
     match e {
         gltf::Error::Deserialize(j) => {
-            format!("{name}:{}:{}: expected valid glTF JSON: {j}", j.line(), j.column())
+            let what = clean(&j.to_string());
+            format!("{name}{json}:{}:{}: expected valid glTF JSON: {what}", j.line(), j.column())
         }
         gltf::Error::Validation(list) => {
             let (path, err) = match list.first() {
                 Some((p, e)) => (p.to_string(), e.to_string()),
                 None => (String::new(), String::from("invalid")),
             };
-            format!(
-                "{name}: {path}: {err}{}",
-                if list.len() > 1 {
-                    format!(" (and {} more)", list.len() - 1)
-                } else {
-                    String::new()
-                }
-            )
+            let more = if list.len() > 1 {
+                format!(" (and {} more)", list.len() - 1)
+            } else {
+                String::new()
+            };
+            format!("{name}{json}: {}: {}{more}", clean(&path), clean(&err))
         }
-        other => format!("{name}: cannot read glTF: {other}"),
+        gltf::Error::Binary(b) => match b {
+            Glb::Magic(_) => format!("{name}: header: expected the GLB magic \"glTF\""),
+            Glb::Version(_) => format!("{name}: header: expected GLB version 2"),
+            Glb::Length { length, .. } => format!(
+                "{name}: header: the length field says {length} bytes, more than the file has"
+            ),
+            Glb::ChunkLength { ty, length, .. } => format!(
+                "{name}: {}: its length field says {length} bytes, more than the file has",
+                chunk(&ty)
+            ),
+            Glb::ChunkType(ty) => {
+                format!("{name}: {}: not expected at this place in the file", chunk(&ty))
+            }
+            Glb::UnknownChunkType(_) => {
+                format!("{name}: a chunk after the header: expected the type JSON or BIN")
+            }
+            Glb::Io(e) => format!("{name}: cannot read GLB: {e}"),
+        },
+        other => format!("{name}: cannot read glTF: {}", clean(&other.to_string())),
     }
 }
 
-fn load_buffers(name: &str, gltf: &gltf::Gltf, dir: Option<&Path>) -> Result<Vec<Vec<u8>>, Error> {
+fn load_buffers(
+    name: &str,
+    gltf: &gltf::Gltf,
+    dir: Option<&Path>,
+    files: &Files,
+) -> Result<Vec<Vec<u8>>, Error> {
     let mut out = Vec::new();
     for b in gltf.buffers() {
         let at = format!("{name}: buffers[{}]", b.index());
@@ -242,32 +288,36 @@ fn load_buffers(name: &str, gltf: &gltf::Gltf, dir: Option<&Path>) -> Result<Vec
                     let Some((_, b64)) = rest.split_once(";base64,") else {
                         return Err(Error::Input(format!("{at}.uri: expected a base64 data URI")));
                     };
-                    base64(b64).ok_or_else(|| {
+                    let data = base64(b64).ok_or_else(|| {
                         Error::Input(format!("{at}.uri: expected valid base64 data"))
-                    })?
+                    })?;
+                    files.charge_bytes(&format!("{at}.uri"), data.len() as u64)?;
+                    data
                 } else {
-                    let Some(dir) = dir else {
+                    if uri.contains("://") {
                         return Err(Error::Input(format!(
-                            "{at}.uri: external file \"{uri}\" cannot be read here"
-                        )));
-                    };
-                    if uri.contains("://") || uri.starts_with('/') {
-                        return Err(Error::Input(format!(
-                            "{at}.uri: expected a relative file name, found \"{uri}\""
+                            "{at}.uri: expected a relative file name, found {}",
+                            quote(uri)
                         )));
                     }
-                    let p = dir.join(percent_decode(uri));
-                    std::fs::read(&p).map_err(|e| {
-                        Error::Input(format!("{at}.uri: cannot read \"{}\": {e}", p.display()))
-                    })?
+                    // Decoded first: "%2Fetc%2Fpasswd" is "/etc/passwd" and confined as such.
+                    let reference = percent_decode(uri);
+                    let at = format!("{at}.uri");
+                    let path = files.resolve(
+                        &at,
+                        "buffer file",
+                        dir.unwrap_or(Path::new("")),
+                        &reference,
+                    )?;
+                    files.read_checked(&path.display().to_string(), &path, None)?
                 }
             }
         };
         if data.len() < b.length() {
+            // The size is not repeated: the file may not be the scene's own.
             return Err(Error::Input(format!(
-                "{at}: expected {} bytes, found {}",
-                b.length(),
-                data.len()
+                "{at}: expected {} bytes, found fewer (not a valid buffer for this glTF)",
+                b.length()
             )));
         }
         out.push(data);
@@ -337,9 +387,10 @@ fn primitive(
         Some(i) => i.into_u32().collect(),
         None => (0..positions.len() as u32).collect(),
     };
-    if let Some(&i) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+    // The index itself is not shown: a buffer's bytes are not the scene's text.
+    if let Some(k) = indices.iter().position(|&i| i as usize >= positions.len()) {
         return Err(err(&format!(
-            "indices: expected vertex indices below {}, found {i}",
+            "indices[{k}]: not a valid vertex index (expected one below {})",
             positions.len()
         )));
     }
@@ -449,25 +500,6 @@ fn base64(s: &str) -> Option<Vec<u8>> {
         }
     }
     Some(out)
-}
-
-fn percent_decode(s: &str) -> String {
-    let hex = |c: u8| (c as char).to_digit(16);
-    let b = s.as_bytes();
-    let mut out = Vec::with_capacity(b.len());
-    let mut i = 0;
-    while i < b.len() {
-        if b[i] == b'%' && i + 2 < b.len() {
-            if let (Some(h), Some(l)) = (hex(b[i + 1]), hex(b[i + 2])) {
-                out.push((h * 16 + l) as u8);
-                i += 3;
-                continue;
-            }
-        }
-        out.push(b[i]);
-        i += 1;
-    }
-    String::from_utf8_lossy(&out).into_owned()
 }
 
 #[cfg(test)]

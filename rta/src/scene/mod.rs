@@ -7,16 +7,25 @@
 //!
 //! A loader never panics on its input: every problem becomes an
 //! [`Error::Input`] that names the file, the line, the column and
-//! what was expected there. [`load_bytes`] is the whole path from bytes to a scene, for
-//! callers that have no file (the fuzzers in `fuzz/`).
+//! what was expected there.
+//!
+//! The formats are one table, [`FORMATS`] (each entry sits beside its reader), and
+//! [`load_source`] is the one way in: a [`Source`] (the default scene, a path, or bytes
+//! with a name) and [`Options`] (limits, base directory, allowed directories). Every
+//! file a scene refers to is read through [`files::Files`], which confines it to the
+//! scene's directory and counts it against the scene-wide limits.
 
+pub mod files;
 pub mod gltf;
+mod image_file;
 pub mod import;
+pub mod mtl;
 pub mod obj;
 pub mod rta_file;
 pub mod toml_file;
 
 use crate::Error;
+pub use files::{Files, Inputs, Options};
 use rta1::scene::Scene;
 use std::path::Path;
 pub use toml_file::{Loaded, RenderSettings};
@@ -34,20 +43,180 @@ pub const MAX_SCENE_BYTES: u64 = 256 * 1024 * 1024;
 /// Most primitives and lamps a scene may declare by default; `--max-objects` raises it.
 pub const MAX_OBJECTS: u64 = 1_000_000;
 
-/// Resource limits checked before the work they guard: the file size before reading,
-/// every count before its objects are read.
+/// Largest image (sky, texture) by default, in pixels; `--max-image-pixels` raises it.
+pub const MAX_IMAGE_PIXELS: u64 = 64 * 1024 * 1024;
+
+/// Resource limits over the whole scene, checked before the work they guard: file sizes
+/// before reading, counts while reading.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Limits {
-    /// Largest scene file, in bytes (`--max-scene-bytes`).
+    /// Most bytes read over all the scene's files, decoded images included
+    /// (`--max-scene-bytes`).
     pub max_bytes: u64,
-    /// Most primitives plus lamps (`--max-objects`).
+    /// Most objects, lamps and triangles over all the scene's files (`--max-objects`).
     pub max_objects: u64,
+    /// Largest image a scene refers to, in pixels (`--max-image-pixels`).
+    pub max_image_pixels: u64,
 }
 
 impl Default for Limits {
     fn default() -> Limits {
-        Limits { max_bytes: MAX_SCENE_BYTES, max_objects: MAX_OBJECTS }
+        Limits {
+            max_bytes: MAX_SCENE_BYTES,
+            max_objects: MAX_OBJECTS,
+            max_image_pixels: MAX_IMAGE_PIXELS,
+        }
     }
+}
+
+/// Where a scene comes from.
+#[derive(Clone, Copy, Debug)]
+pub enum Source<'a> {
+    /// The embedded default scene.
+    Default,
+    /// A file; its extension picks the format.
+    Path(&'a Path),
+    /// Bytes with a name (its extension picks the format; it names them in messages);
+    /// references resolve from [`Options::base`], or are errors without one.
+    Bytes {
+        /// The name, e.g. `scene.toml`.
+        name: &'a str,
+        /// The contents.
+        bytes: &'a [u8],
+    },
+}
+
+/// What a format's reader gets: the file's name and bytes, its directory (where its
+/// references start), and the scene's view of the file system.
+pub struct Input<'a> {
+    /// The file's name in messages.
+    pub name: &'a str,
+    /// Its contents.
+    pub bytes: &'a [u8],
+    /// Its directory, when it has one.
+    pub dir: Option<&'a Path>,
+    /// Limits, confinement and the record of what was read.
+    pub files: &'a Files,
+}
+
+impl Input<'_> {
+    /// The contents as UTF-8 text; else an error at the first bad byte.
+    pub fn text(&self) -> Result<&str, Error> {
+        std::str::from_utf8(self.bytes).map_err(|e| {
+            // Point at the first bad byte: line and column of the text before it.
+            let good = &self.bytes[..e.valid_up_to()];
+            let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
+            let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let col = 1 + String::from_utf8_lossy(&good[line_start..]).chars().count();
+            let bad = self.bytes.get(e.valid_up_to()).copied().unwrap_or(0);
+            Error::Input(format!(
+                "{}:{line}:{col}: expected UTF-8 text, found the byte 0x{bad:02X}",
+                self.name
+            ))
+        })
+    }
+}
+
+/// How a format is read.
+#[derive(Clone, Copy)]
+pub enum Reader {
+    /// A scene file.
+    Scene(fn(&Input<'_>) -> Result<Loaded, Error>),
+    /// A mesh file: framed on its own ([`import::frame`]) or placed by a TOML object.
+    Mesh(fn(&Input<'_>) -> Result<import::Imported, Error>),
+}
+
+/// One scene format: the extensions it goes by and its reader.
+#[derive(Clone, Copy)]
+pub struct Format {
+    /// Lower-case extensions, without the dot; the first is the main one.
+    pub extensions: &'static [&'static str],
+    /// The reader.
+    pub reader: Reader,
+    /// A check of the bytes as they are read (counts, line lengths), so a file far
+    /// over a limit is refused before it is all in memory.
+    pub scan: Option<fn(&str, &Files) -> Box<dyn files::Scan>>,
+}
+
+/// The formats rta reads. A file without an extension is read as `.rta`.
+pub const FORMATS: &[&Format] =
+    &[&rta_file::FORMAT, &toml_file::FORMAT, &obj::FORMAT, &gltf::FORMAT];
+
+/// The format of the file `name`, by its extension (none: `.rta`).
+pub fn format_of(name: &str) -> Result<&'static Format, Error> {
+    let ext = Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = ext.as_deref().unwrap_or("rta");
+    FORMATS.iter().copied().find(|f| f.extensions.contains(&ext)).ok_or_else(|| {
+        let known: Vec<String> =
+            FORMATS.iter().flat_map(|f| f.extensions).map(|e| format!(".{e}")).collect();
+        Error::Input(format!(
+            "{name}: unknown scene format \".{ext}\"; known formats: {}",
+            known.join(", ")
+        ))
+    })
+}
+
+/// Loads a scene from `source` under `options`: the one entry point of the scene
+/// database. [`Loaded::inputs`] tells what was read.
+pub fn load_source(source: Source<'_>, options: &Options) -> Result<Loaded, Error> {
+    let (name, bytes, dir, files) = match source {
+        Source::Default => {
+            let files = Files::new(&Options { base: None, ..options.clone() })?;
+            files.hash_bytes(DEFAULT_SCENE.as_bytes());
+            let bytes = std::borrow::Cow::Borrowed(DEFAULT_SCENE.as_bytes());
+            (DEFAULT_SCENE_NAME.to_owned(), bytes, None, files)
+        }
+        Source::Path(path) => {
+            let name = path.display().to_string();
+            let format = format_of(&name)?;
+            let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+            let files = Files::new(&Options { base: Some(dir.clone()), ..options.clone() })?;
+            let scan = format.scan.map(|s| s(&name, &files));
+            let bytes = files.read_scene(path, scan)?;
+            (name, std::borrow::Cow::Owned(bytes), Some(dir), files)
+        }
+        Source::Bytes { name, bytes } => {
+            let files = Files::new(options)?;
+            files.charge_bytes(name, bytes.len() as u64)?;
+            files.hash_bytes(bytes);
+            if let Some(scan) = format_of(name)?.scan {
+                scan(name, &files).feed(bytes)?;
+            }
+            let dir = options.base.clone();
+            (name.to_owned(), std::borrow::Cow::Borrowed(bytes), dir, files)
+        }
+    };
+    let input = Input { name: &name, bytes: &bytes, dir: dir.as_deref(), files: &files };
+    let mut loaded = match format_of(&name)?.reader {
+        Reader::Scene(read) => read(&input)?,
+        Reader::Mesh(read) => framed(&name, read(&input)?)?,
+    };
+    drop(input);
+    loaded.inputs = files.into_inputs();
+    Ok(loaded)
+}
+
+/// Reads the mesh file a scene refers to (`reference`, relative to `dir`): confined,
+/// counted, and read by its format's reader. `at` is the reference's location.
+pub fn read_mesh(
+    files: &Files,
+    at: &str,
+    dir: &Path,
+    reference: &str,
+) -> Result<import::Imported, Error> {
+    let path = files.resolve(at, "mesh", dir, reference)?;
+    let name = path.display().to_string();
+    let format = format_of(&name)?;
+    let Reader::Mesh(read) = format.reader else {
+        return Err(Error::Input(format!(
+            "{at}: expected a mesh file (.obj, .gltf, .glb), found {}",
+            crate::error::quote(reference)
+        )));
+    };
+    let scan = format.scan.map(|s| s(&name, files));
+    let bytes = files.read_checked(&name, &path, scan)?;
+    let dir = path.parent().map(Path::to_path_buf);
+    read(&Input { name: &name, bytes: &bytes, dir: dir.as_deref(), files })
 }
 
 /// Loads the scene at `path`, or the default scene when `path` is `None`.
@@ -57,112 +226,16 @@ pub fn load(path: Option<&Path>) -> Result<Scene, Error> {
 
 /// [`load`] with explicit limits.
 pub fn load_with(path: Option<&Path>, limits: &Limits) -> Result<Scene, Error> {
-    load_full(path, limits).map(|l| l.scene)
-}
-
-/// Loads a scene file of any known format (`.rta`, `.toml`, or a mesh file `.obj`,
-/// `.gltf`, `.glb` framed automatically), with what the file says beyond the scene.
-pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> {
-    let Some(path) = path else {
-        return rta_file::parse(DEFAULT_SCENE_NAME, DEFAULT_SCENE).map(scene_only);
-    };
-    let name = path.display().to_string();
-    check_size(&name, path, limits)?;
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    if let Some("obj" | "gltf" | "glb") = ext.as_deref() {
-        return framed(&name, load_mesh_file_with(path, limits.max_objects)?);
-    }
-    if let Some(other) = ext.as_deref().filter(|e| !matches!(*e, "rta" | "toml")) {
-        return Err(unknown_format(&name, other));
-    }
-    let bytes =
-        std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
-    load_bytes_full(&name, &bytes, limits, Some(path.parent().unwrap_or(Path::new("."))))
-}
-
-/// Reads a mesh file (`.obj`, `.gltf`, `.glb`) without placing it.
-pub fn load_mesh_file(path: &Path) -> Result<import::Imported, Error> {
-    load_mesh_file_with(path, MAX_OBJECTS)
-}
-
-/// [`load_mesh_file`], refusing meshes of more than `max_objects` triangles
-/// (`--max-objects`).
-pub fn load_mesh_file_with(path: &Path, max_objects: u64) -> Result<import::Imported, Error> {
-    let name = path.display().to_string();
-    check_size(&name, path, &Limits::default())?;
-    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("obj") => obj::load_limited(path, max_objects),
-        Some("gltf" | "glb") => gltf::load_limited(path, max_objects),
-        _ => Err(Error::Input(format!(
-            "{name}: unknown mesh format; known formats: .obj, .gltf, .glb"
-        ))),
-    }
+    let source = path.map_or(Source::Default, Source::Path);
+    load_source(source, &Options { limits: *limits, ..Options::default() }).map(|l| l.scene)
 }
 
 /// Parses the scene file contents `bytes`; `name` (a path) chooses the format by its
-/// extension and is used in messages. Never panics, whatever the bytes.
+/// extension and is used in messages; references are errors. Never panics, whatever
+/// the bytes.
 pub fn load_bytes(name: &str, bytes: &[u8], limits: &Limits) -> Result<Scene, Error> {
-    load_bytes_full(name, bytes, limits, None).map(|l| l.scene)
-}
-
-/// [`load_bytes`] with what the file says beyond the scene; `dir` is where a TOML
-/// scene's relative mesh and image paths start (none: they are errors).
-pub fn load_bytes_full(
-    name: &str,
-    bytes: &[u8],
-    limits: &Limits,
-    dir: Option<&Path>,
-) -> Result<Loaded, Error> {
-    if bytes.len() as u64 > limits.max_bytes {
-        return Err(too_big(name, bytes.len() as u64, limits));
-    }
-    // Mesh files, framed on their own (a `.glb` is binary: no UTF-8 check).
-    match Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("obj") => {
-            return framed(
-                name,
-                obj::parse_limited(name, bytes, obj::no_materials, limits.max_objects)?,
-            )
-        }
-        Some("gltf" | "glb") => {
-            return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?)
-        }
-        _ => {}
-    }
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        // Point at the first bad byte: line and column of the text before it.
-        let good = &bytes[..e.valid_up_to()];
-        let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
-        let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        let col = 1 + String::from_utf8_lossy(&good[line_start..]).chars().count();
-        let bad = bytes.get(e.valid_up_to()).copied().unwrap_or(0);
-        Error::Input(format!(
-            "{name}:{line}:{col}: expected UTF-8 text, found the byte 0x{bad:02X}"
-        ))
-    })?;
-    match Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("rta") | None => {
-            rta_file::parse_limited(name, text, limits.max_objects).map(scene_only)
-        }
-        Some("toml") => toml_file::parse_limited(name, text, dir, limits.max_objects),
-        Some(other) => Err(unknown_format(name, other)),
-    }
-}
-
-fn unknown_format(name: &str, ext: &str) -> Error {
-    Error::Input(format!(
-        "{name}: unknown scene format \".{ext}\"; known formats: .rta, .toml, .obj, .gltf, .glb"
-    ))
+    load_source(Source::Bytes { name, bytes }, &Options { limits: *limits, ..Options::default() })
+        .map(|l| l.scene)
 }
 
 /// A mesh file shown on its own: placed by [`import::frame`]; a file without triangles
@@ -174,23 +247,8 @@ fn framed(name: &str, imported: import::Imported) -> Result<Loaded, Error> {
     Ok(scene_only(import::frame(imported, true)))
 }
 
-fn scene_only(scene: Scene) -> Loaded {
+/// A scene with nothing else from its file.
+pub fn scene_only(scene: Scene) -> Loaded {
     let n = scene.objects.len();
     Loaded { scene, object_models: vec![None; n], ..Loaded::default() }
-}
-
-fn check_size(name: &str, path: &Path, limits: &Limits) -> Result<(), Error> {
-    let meta = std::fs::metadata(path)
-        .map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
-    if meta.len() > limits.max_bytes {
-        return Err(too_big(name, meta.len(), limits));
-    }
-    Ok(())
-}
-
-fn too_big(name: &str, len: u64, limits: &Limits) -> Error {
-    Error::Input(format!(
-        "{name}: scene file is {len} bytes, over the limit of {} bytes (raise it with --max-scene-bytes)",
-        limits.max_bytes
-    ))
 }

@@ -14,72 +14,148 @@
 //! | `illum` 3 and `Ks` = 1 1 1 | mirror (thesis type 1) |
 //! | `Ke` | emission |
 //!
+//! MTL libraries are read by [`super::mtl`] (confined like every referenced file; a
+//! missing one is a warning and its faces get the default material).
+//!
 //! tobj reports errors without positions; on an error this loader scans the text
 //! itself for the first line that causes it, so that messages read
 //! `path:line:col: expected …, found "…"` like the `.rta` parser's.
 
+use super::files::{Files, Lines, Scan};
 use super::import::{Imported, Part};
+use crate::error::quote;
 use crate::Error;
 use glam::DVec3;
 use rta1::material::{Material, Params, Surface};
-use std::io::BufReader;
+use std::cell::RefCell;
 use std::path::Path;
 
-/// Reads the OBJ file at `path`, with its MTL files from the same directory.
-pub fn load(path: &Path) -> Result<Imported, Error> {
-    load_limited(path, super::MAX_OBJECTS)
+/// The `.obj` entry of [`super::FORMATS`].
+pub const FORMAT: super::Format =
+    super::Format { extensions: &["obj"], reader: super::Reader::Mesh(read), scan: Some(counts) };
+
+/// The check while reading: a face line's vertices are counted as they arrive, so a
+/// file whose triangles would pass `--max-objects` (over the whole scene) is refused at
+/// the first face that crosses it, before it is all read; lines are capped at
+/// [`super::files::MAX_LINE_BYTES`].
+fn counts(name: &str, files: &Files) -> Box<dyn Scan> {
+    let (spent, max) = (files.objects(), files.limits().max_objects);
+    let mut triangles = 0u64;
+    let mut face = false;
+    Box::new(Lines::new(name, move |_, k, word| {
+        if k == 0 {
+            face = word == b"f";
+        } else if face && k >= 3 {
+            triangles += 1;
+            if spent + triangles > max {
+                return Err(format!(
+                    "this face brings the scene over the limit of {max} objects and triangles (raise it with --max-objects)"
+                ));
+            }
+        }
+        Ok(())
+    }))
 }
 
-/// [`load`], refusing more than `max_objects` triangles (`--max-objects`).
-pub fn load_limited(path: &Path, max_objects: u64) -> Result<Imported, Error> {
-    let name = path.display().to_string();
-    let bytes =
-        std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read mesh: {e}")))?;
-    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    parse_limited(
-        &name,
-        &bytes,
-        |mtl| {
-            let p = dir.join(mtl);
-            let f = std::fs::File::open(&p).map_err(|_| tobj::LoadError::OpenFileFailed)?;
-            tobj::load_mtl_buf(&mut BufReader::new(f))
-        },
-        max_objects,
-    )
+fn read(input: &super::Input<'_>) -> Result<Imported, Error> {
+    let files = input.files;
+    let imported = parse_with(input.name, input.bytes, &|lib: &Path| {
+        library(input.name, input.bytes, input.dir, files, lib)
+    })?;
+    let triangles: u64 = imported.parts.iter().map(|p| p.triangles.len() as u64).sum();
+    files.charge_objects(input.name, triangles)?;
+    Ok(imported)
+}
+
+/// The material library `lib` named by the OBJ file `name`: confined to the scene's
+/// directories and read by [`super::mtl`]. A missing library is a warning, and its
+/// faces get the default material (what Blender and tobj users expect).
+fn library(
+    name: &str,
+    obj: &[u8],
+    dir: Option<&Path>,
+    files: &Files,
+    lib: &Path,
+) -> Result<Option<super::mtl::Library>, Error> {
+    let reference = lib.to_string_lossy();
+    let at = mtllib_location(name, obj, &reference);
+    let Some(dir) = dir else {
+        files.warn(format!(
+            "{at}: the MTL library {} is not read (no directory for the scene); its faces get the default material",
+            quote(&reference)
+        ));
+        return Ok(None);
+    };
+    if !dir.join(lib).exists() {
+        files.warn(format!(
+            "{at}: the MTL library {} is missing; its faces get the default material",
+            quote(&reference)
+        ));
+        return Ok(None);
+    }
+    let path = files.resolve(&at, "MTL library", dir, &reference)?;
+    let mtl_name = path.display().to_string();
+    let bytes = files.read_checked(&mtl_name, &path, None)?;
+    super::mtl::parse(&mtl_name, &bytes).map(Some)
+}
+
+/// `name:line:1` of the `mtllib` statement naming `lib`, or just `name`.
+fn mtllib_location(name: &str, obj: &[u8], lib: &str) -> String {
+    let text = String::from_utf8_lossy(obj);
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start();
+            l.starts_with("mtllib") && l.contains(lib)
+        })
+        .map_or_else(|| name.to_owned(), |n| format!("{name}:{}:1", n + 1))
+}
+
+/// Reads the OBJ file at `path`, with its MTL files from the same directory (the
+/// default limits; the directory is the only one it may read).
+pub fn load(path: &Path) -> Result<Imported, Error> {
+    let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+    let files = Files::new(&super::Options { base: Some(dir), ..super::Options::default() })?;
+    super::read_mesh(&files, &path.display().to_string(), Path::new(""), &path.to_string_lossy())
 }
 
 /// Parses OBJ text; `mtl` loads a material library by its name in the file. Never
-/// panics, whatever the bytes (the fuzzing entry point, with an `mtl` that fails).
+/// panics, whatever the bytes.
 pub fn parse(
     name: &str,
     bytes: &[u8],
     mtl: impl Fn(&Path) -> tobj::MTLLoadResult,
 ) -> Result<Imported, Error> {
-    parse_limited(name, bytes, mtl, super::MAX_OBJECTS)
+    parse_with(name, bytes, &|lib: &Path| Ok(mtl(lib).ok()))
 }
 
-/// [`parse`], refusing more than `max_objects` triangles (`--max-objects`); the count is
-/// checked before the triangles are converted.
-pub fn parse_limited(
+/// The OBJ reader: tobj triangulates and indexes; `library` gives each material
+/// library (`None`: missing, default material). Non-finite vertices are refused.
+fn parse_with(
     name: &str,
     bytes: &[u8],
-    mtl: impl Fn(&Path) -> tobj::MTLLoadResult,
-    max_objects: u64,
+    library: &dyn Fn(&Path) -> Result<Option<super::mtl::Library>, Error>,
 ) -> Result<Imported, Error> {
     let options =
         tobj::LoadOptions { triangulate: true, single_index: true, ..tobj::LoadOptions::default() };
-    let (models, materials) = match tobj::load_obj_buf(&mut &bytes[..], &options, mtl) {
+    // tobj's loader callback can only say "failed"; the message waits here.
+    let failure: RefCell<Option<Error>> = RefCell::new(None);
+    let loaded = tobj::load_obj_buf(&mut &bytes[..], &options, |lib| match library(lib) {
+        Ok(Some(l)) => Ok(l),
+        Ok(None) => Ok((Vec::new(), Default::default())),
+        Err(e) => {
+            failure.borrow_mut().get_or_insert(e);
+            Err(tobj::LoadError::MaterialParseError)
+        }
+    });
+    if let Some(e) = failure.into_inner() {
+        return Err(e);
+    }
+    let (models, materials) = match loaded {
         Ok(r) => r,
         Err(e) => return Err(Error::Input(locate(name, bytes, e))),
     };
-    let materials = materials
-        .map_err(|e| Error::Input(format!("{name}: cannot load its material library: {e}")))?;
-    let triangles: u64 = models.iter().map(|m| m.mesh.indices.len() as u64 / 3).sum();
-    if triangles > max_objects {
-        return Err(Error::Input(format!(
-            "{name}: the mesh has {triangles} triangles, over the limit of {max_objects} objects (raise it with --max-objects)"
-        )));
-    }
+    // tobj reports "no materials" as an error; every real failure was caught above.
+    let materials = materials.unwrap_or_default();
     let mut parts = Vec::new();
     for m in models {
         let mesh = &m.mesh;
@@ -89,8 +165,8 @@ pub fn parse_limited(
             mesh.normals.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect();
         if let Some(bad) = positions.iter().position(|p| !p.is_finite()) {
             return Err(Error::Input(format!(
-                "{name}: object \"{}\": vertex {} is not finite",
-                m.name,
+                "{name}: object {}: vertex {} is not finite",
+                quote(&m.name),
                 bad + 1
             )));
         }
@@ -163,12 +239,7 @@ fn locate(name: &str, bytes: &[u8], e: tobj::LoadError) -> String {
         let Some(kw) = words.next() else { continue };
         let col_of = |w: &str| indent + (w.as_ptr() as usize - trimmed.as_ptr() as usize) + 1;
         let at = |w: &str, expected: &str| {
-            format!(
-                "{name}:{}:{}: expected {expected}, found \"{}\"",
-                ln + 1,
-                col_of(w),
-                w.escape_debug()
-            )
+            format!("{name}:{}:{}: expected {expected}, found {}", ln + 1, col_of(w), quote(w))
         };
         let numbers = |min: usize, max: usize, what: &str| -> Option<String> {
             let args: Vec<&str> = trimmed.split_whitespace().skip(1).collect();
@@ -216,7 +287,10 @@ fn locate(name: &str, bytes: &[u8], e: tobj::LoadError) -> String {
                         if part.is_empty() && k > 0 {
                             continue;
                         }
-                        let ok = part.parse::<i64>().ok().filter(|&i| i != 0 && (i.abs() <= count));
+                        let ok = part
+                            .parse::<i64>()
+                            .ok()
+                            .filter(|&i| i != 0 && i.unsigned_abs() <= count.unsigned_abs());
                         if ok.is_none() && msg.is_none() {
                             let what = ["vertex", "texture coordinate", "normal"][k];
                             msg = Some(at(w, &format!("a face vertex whose {what} index is a defined {what} (1 to {count}, or −1 to −{count})")));

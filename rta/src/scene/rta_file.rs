@@ -39,6 +39,17 @@ use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
 /// The largest count of any kind of primitive or lamp.
 pub const MAX_COUNT: u64 = 10_000_000;
 
+/// The `.rta` entry of [`super::FORMATS`].
+pub const FORMAT: super::Format =
+    super::Format { extensions: &["rta"], reader: super::Reader::Scene(read), scan: None };
+
+fn read(input: &super::Input<'_>) -> Result<super::Loaded, Error> {
+    let files = input.files;
+    let scene = parse_limited(input.name, input.text()?, files.limits().max_objects)?;
+    files.charge_objects(input.name, (scene.objects.len() + scene.lamps.len()) as u64)?;
+    Ok(super::scene_only(scene))
+}
+
 /// Parses the text of a `.rta` file; `name` is the path used in messages.
 pub fn parse(name: &str, text: &str) -> Result<Scene, Error> {
     parse_limited(name, text, u64::MAX)
@@ -225,14 +236,12 @@ struct Reader<'a> {
 impl<'a> Reader<'a> {
     fn error_at(&self, at: Location, expected: &str, found: &str) -> Error {
         // A runaway token (a file that is one long word) is cut to keep the message short.
-        let shown: String = found.chars().take(40).collect();
-        let more = if shown.len() < found.len() { "…" } else { "" };
         Error::Input(format!(
-            "{}:{}:{}: expected {expected}, found \"{}\"{more}",
+            "{}:{}:{}: expected {expected}, found {}",
             self.name,
             at.line,
             at.col,
-            shown.escape_debug()
+            crate::error::quote(found)
         ))
     }
 

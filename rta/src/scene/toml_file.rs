@@ -28,8 +28,10 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::ops::Range;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use toml::Spanned;
+
+mod include;
 
 /// A scene as a TOML file describes it: the scene, and what the scene database does not
 /// hold (illumination model per object, render settings, lens).
@@ -44,6 +46,8 @@ pub struct Loaded {
     pub settings: RenderSettings,
     /// The camera's `aperture` and `focus_distance`, for depth of field.
     pub lens: Option<Lens>,
+    /// The files read and the warnings (filled in by [`super::load_source`]).
+    pub inputs: super::Inputs,
 }
 
 /// Render settings from a scene file; `None` where the file says nothing.
@@ -72,8 +76,36 @@ pub struct Lens {
     pub focus_distance: f64,
 }
 
-/// Parses TOML scene bytes; mesh files are read relative to `dir` (`None`: a scene
-/// with meshes is an error). Never panics (the fuzzing entry point, with `dir = None`).
+/// The `.toml` entry of [`super::FORMATS`].
+pub const FORMAT: super::Format =
+    super::Format { extensions: &["toml"], reader: super::Reader::Scene(read), scan: Some(counts) };
+
+/// The check while reading: `[[object]]` and `[[light]]` headers are counted as they
+/// arrive, so a file over `--max-objects` is refused at the first table that crosses
+/// it, before it is parsed (the count after parsing catches inline tables too).
+fn counts(name: &str, files: &super::Files) -> Box<dyn super::files::Scan> {
+    let (spent, max) = (files.objects(), files.limits().max_objects);
+    let mut tables = 0u64;
+    Box::new(super::files::Lines::new(name, move |_, k, word| {
+        if k == 0 && (word == b"[[object]]" || word == b"[[light]]") {
+            tables += 1;
+            if spent + tables > max {
+                return Err(format!(
+                    "{} objects and lights or more, over the limit of {max} (raise it with --max-objects)",
+                    spent + tables
+                ));
+            }
+        }
+        Ok(())
+    }))
+}
+
+fn read(input: &super::Input<'_>) -> Result<Loaded, Error> {
+    parse_in(input.name, input.text()?, input.dir, input.files)
+}
+
+/// Parses TOML scene bytes; mesh files are read relative to `dir`, and only from
+/// there (`None`: a scene with meshes is an error). Never panics.
 pub fn parse_bytes(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Loaded, Error> {
     let text = std::str::from_utf8(bytes).map_err(|e| {
         Error::Input(format!(
@@ -84,28 +116,35 @@ pub fn parse_bytes(name: &str, bytes: &[u8], dir: Option<&Path>) -> Result<Loade
     parse(name, text, dir)
 }
 
-/// Parses the text of a TOML scene; `name` is the path used in messages.
+/// Parses the text of a TOML scene; `name` is the path used in messages; references
+/// are read from `dir` only, under the default limits.
 pub fn parse(name: &str, text: &str, dir: Option<&Path>) -> Result<Loaded, Error> {
-    parse_limited(name, text, dir, super::MAX_OBJECTS)
+    let files = super::Files::new(&super::Options {
+        base: dir.map(Path::to_path_buf),
+        ..super::Options::default()
+    })?;
+    let mut loaded = parse_in(name, text, dir, &files)?;
+    loaded.inputs = files.into_inputs();
+    Ok(loaded)
 }
 
-/// [`parse`], refusing scenes that declare more than `max_objects` objects plus lights,
-/// or a mesh of more triangles (`--max-objects`); the count is checked before any
-/// object is built.
-pub fn parse_limited(
+/// The TOML reader. A scene declaring more objects plus lights than `--max-objects`
+/// allows (over the whole scene) is refused before any object is built.
+fn parse_in(
     name: &str,
     text: &str,
     dir: Option<&Path>,
-    max_objects: u64,
+    files: &super::Files,
 ) -> Result<Loaded, Error> {
     let file: File = toml::from_str(text).map_err(|e| {
         let msg = rephrase(e.message());
         match e.span() {
             Some(s) => at(name, text, s, &msg),
-            None => Error::Input(format!("{name}: {msg}")),
+            None => Error::Input(format!("{name}: {}", crate::error::clean(&msg))),
         }
     })?;
     let declared = (file.object.len() + file.light.len()) as u64;
+    let max_objects = files.limits().max_objects.saturating_sub(files.objects());
     if declared > max_objects {
         let first_over = usize::try_from(max_objects).unwrap_or(usize::MAX);
         let span = match file.object.get(first_over) {
@@ -117,7 +156,8 @@ pub fn parse_limited(
         };
         return Err(at(name, text, span, &format!("{declared} objects and lights, over the limit of {max_objects} (raise it with --max-objects)")));
     }
-    Builder { name, text, dir, max_objects }.build(file)
+    files.charge_objects(name, declared)?;
+    Builder { name, text, dir, files }.build(file)
 }
 
 /// The location `path:line:col` of byte `offset` in `text` (1-based; columns in characters).
@@ -131,7 +171,8 @@ pub fn location(text: &str, offset: usize) -> (usize, usize) {
 
 fn at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
     let (l, c) = location(text, span.start);
-    Error::Input(format!("{name}:{l}:{c}: {msg}"))
+    // Every message passes here: quoted input is cut and control characters escaped.
+    Error::Input(format!("{name}:{l}:{c}: {}", crate::error::clean(msg)))
 }
 
 /// serde's "unknown field `x`, expected one of `a`, `b`" in this program's words.
@@ -188,6 +229,8 @@ fn found_of(msg: &str) -> String {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct File {
+    #[serde(default)]
+    include: Vec<Spanned<String>>,
     render: Option<RenderT>,
     camera: Spanned<CameraT>,
     ambient: Option<NonNeg3>,
@@ -396,7 +439,7 @@ struct Builder<'a> {
     name: &'a str,
     text: &'a str,
     dir: Option<&'a Path>,
-    max_objects: u64,
+    files: &'a super::Files,
 }
 
 impl Builder<'_> {
@@ -411,10 +454,18 @@ impl Builder<'_> {
             camera.aperture = l.aperture / 2.0;
             camera.focus_distance = l.focus_distance;
         }
+        let included = self.included(&f.include)?;
         let mut materials = BTreeMap::new();
         for (name, m) in &f.material {
+            if let Some((_, file)) = included.get(name) {
+                return Err(self.err(
+                    m.span(),
+                    &format!("the material \"{name}\" is already defined in {file}"),
+                ));
+            }
             materials.insert(name.clone(), self.material(m)?);
         }
+        materials.extend(included.into_iter().map(|(k, (m, _))| (k, m)));
         let mut scene = Scene {
             camera,
             ambient: f.ambient.map_or(DVec3::ZERO, |a| a.0),
@@ -503,7 +554,7 @@ impl Builder<'_> {
         if let Some(s) = settings.shading {
             scene.shading = s;
         }
-        Ok(Loaded { scene, object_models, settings, lens })
+        Ok(Loaded { scene, object_models, settings, lens, ..Loaded::default() })
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
@@ -611,18 +662,11 @@ impl Builder<'_> {
                 "an image sky needs the key \"file\" (an .exr or .hdr lat-long map)",
             )
         })?;
-        let Some(dir) = self.dir else {
-            return Err(self
-                .err(file.span(), "image files cannot be read here (no directory for the scene)"));
-        };
-        let path = dir.join(file.get_ref());
-        let img = image::open(&path).map_err(|e| {
-            self.err(file.span(), &format!("cannot read the sky image \"{}\": {e}", file.get_ref()))
-        })?;
-        let rgb = img.to_rgb32f();
-        let (w, h) = (rgb.width() as usize, rgb.height() as usize);
-        let pixels =
-            rgb.pixels().map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect();
+        let (l, c) = location(self.text, file.span().start);
+        let at = format!("{}:{l}:{c}", self.name);
+        let dir = self.dir.unwrap_or(Path::new(""));
+        let (w, h, pixels) =
+            super::image_file::read_rgb(self.files, &at, "sky image", dir, file.get_ref())?;
         rta1::environment::Environment::new(w, h, pixels).ok_or_else(|| {
             self.err(
                 file.span(),
@@ -861,13 +905,10 @@ impl Builder<'_> {
         let file = o.mesh.as_ref().ok_or_else(|| {
             self.err(span.clone(), "a mesh needs the key \"mesh\" (a .obj, .gltf or .glb file)")
         })?;
-        let Some(dir) = self.dir else {
-            return Err(self
-                .err(file.span(), "mesh files cannot be read here (no directory for the scene)"));
-        };
-        let path: PathBuf = dir.join(file.get_ref());
-        let mut imported = super::load_mesh_file_with(&path, self.max_objects)
-            .map_err(|e| self.err(file.span(), &format!("in mesh \"{}\": {e}", file.get_ref())))?;
+        let (l, c) = location(self.text, file.span().start);
+        let at = format!("{}:{l}:{c}", self.name);
+        let dir = self.dir.unwrap_or(Path::new(""));
+        let mut imported = super::read_mesh(self.files, &at, dir, file.get_ref())?;
         let y_up = match &o.up {
             None => true,
             Some(u) => match u.get_ref().as_str() {
