@@ -17,6 +17,22 @@ pub fn parse_scene(name: &str, bytes: &[u8]) -> Result<rta1::scene::Scene, Error
     scene::load_bytes(name, bytes, &FUZZ_LIMITS)
 }
 
+/// Reads `bytes` as an MTL library (`fuzz.mtl`).
+pub fn parse_mtl(bytes: &[u8]) -> Result<scene::mtl::Library, Error> {
+    scene::mtl::parse("fuzz.mtl", bytes)
+}
+
+/// Splits `bytes` at its first NUL into an OBJ file (`fuzz.obj`) and the MTL library
+/// every `mtllib` of it names (`fuzz.mtl`), and reads both, then frames the mesh as
+/// `rta render fuzz.obj` would.
+pub fn parse_obj_with_mtl(bytes: &[u8]) -> Result<rta1::scene::Scene, Error> {
+    let cut = bytes.iter().position(|&b| b == 0).unwrap_or(bytes.len());
+    let (obj, mtl) = (&bytes[..cut], bytes.get(cut + 1..).unwrap_or_default());
+    let files = scene::Files::new(&scene::Options { limits: FUZZ_LIMITS, ..Default::default() })?;
+    let imported = scene::obj::parse_with_mtl("fuzz.obj", obj, "fuzz.mtl", mtl, &files)?;
+    Ok(scene::import::frame(imported, true))
+}
+
 /// Parses `bytes` as the scene file `name` and renders it at 8 × 6 pixels, 2 samples per
 /// pixel, depth 8, on one thread, with every registered illumination model. Returns the
 /// images; their pixels must all be finite (the fuzz target checks).

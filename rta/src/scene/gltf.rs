@@ -251,13 +251,12 @@ fn describe(name: &str, bytes: &[u8], e: gltf::Error) -> String {
         gltf::Error::Binary(b) => match b {
             Glb::Magic(_) => format!("{name}: header: expected the GLB magic \"glTF\""),
             Glb::Version(_) => format!("{name}: header: expected GLB version 2"),
-            Glb::Length { length, .. } => format!(
-                "{name}: header: the length field says {length} bytes, more than the file has"
-            ),
-            Glb::ChunkLength { ty, length, .. } => format!(
-                "{name}: {}: its length field says {length} bytes, more than the file has",
-                chunk(&ty)
-            ),
+            Glb::Length { .. } => {
+                format!("{name}: header: the file is shorter than its length field says")
+            }
+            Glb::ChunkLength { ty, .. } => {
+                format!("{name}: {}: the file is shorter than its length field says", chunk(&ty))
+            }
             Glb::ChunkType(ty) => {
                 format!("{name}: {}: not expected at this place in the file", chunk(&ty))
             }

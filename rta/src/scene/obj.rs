@@ -128,6 +128,22 @@ pub fn parse(
     parse_with(name, bytes, &|lib: &Path| Ok(mtl(lib).ok()))
 }
 
+/// Parses OBJ text whose every `mtllib` is the MTL text `mtl` (named `mtl_name`), under
+/// `files`' limits: the two-file fuzzing entry point. Never panics.
+pub fn parse_with_mtl(
+    name: &str,
+    bytes: &[u8],
+    mtl_name: &str,
+    mtl: &[u8],
+    files: &Files,
+) -> Result<Imported, Error> {
+    counts(name, files).feed(bytes)?;
+    let imported = parse_with(name, bytes, &|_| super::mtl::parse(mtl_name, mtl).map(Some))?;
+    let triangles: u64 = imported.parts.iter().map(|p| p.triangles.len() as u64).sum();
+    files.charge_objects(name, triangles)?;
+    Ok(imported)
+}
+
 /// The OBJ reader: tobj triangulates and indexes; `library` gives each material
 /// library (`None`: missing, default material). Non-finite vertices are refused.
 fn parse_with(
