@@ -126,7 +126,14 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
 fn a_checkpoint_from_another_render_is_refused() {
     let dir = scratch("foreign-ckpt");
     let ckpt = dir.join("c.ckpt");
-    let _ = std::fs::write(&ckpt, b"RTACKPT1\0\0\0\0\0\0\0\0\x08\0\0\0\x06\0\0\0");
+    // A sound checkpoint of an 8 × 6 render with another key.
+    let spec = rta::checkpoint::Spec {
+        path: ckpt.clone(),
+        resume: true,
+        every: rta::checkpoint::MIN_EVERY,
+        key: 1,
+    };
+    assert!(rta::checkpoint::Saver::new(&spec, 8, 6).save(&[]).is_ok());
     let out = dir.join("o.png").display().to_string();
     let o = rta_command([
         "render",
@@ -179,4 +186,40 @@ fn an_interrupt_without_a_checkpoint_exits_130_and_stores_nothing() {
     assert_eq!(code, Some(130), "{msg}");
     assert_eq!(msg, "rta: interrupted (--checkpoint FILE keeps finished tiles)\n");
     assert!(!out.exists());
+}
+
+#[test]
+fn write_partial_stores_the_finished_tiles_on_an_interrupt() {
+    let dir = scratch("write-partial");
+    let out = dir.join("o.exr");
+    let child = rta_command([
+        "render",
+        "--width",
+        "320",
+        "--height",
+        "240",
+        "--spp",
+        "1000",
+        "--threads",
+        "1",
+        "--write-partial",
+        "-o",
+        &out.display().to_string(),
+    ])
+    .stdout(std::process::Stdio::null())
+    .stderr(std::process::Stdio::piped())
+    .spawn()
+    .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
+    std::thread::sleep(Duration::from_millis(2500));
+    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    let o = child.wait_with_output();
+    let code = o.map(|o| o.status.code()).unwrap_or_default();
+    assert_eq!(code, Some(130));
+    let (w, h, px) = crate::support::read_exr(&out);
+    assert_eq!((w, h), (320, 240));
+    // The first tile (top left, rendered first on one thread) is there; the last is black.
+    let first = px[0];
+    let last = px[px.len() - 1];
+    println!("partial image: first pixel {first:?}, last pixel {last:?}");
+    assert!(first != [0.0; 3] && last == [0.0; 3], "{first:?} {last:?}");
 }

@@ -57,6 +57,9 @@ mod models;
 mod hard_cases_mesh;
 // OBJ/MTL and glTF loading, automatic framing, flat/Gouraud/Phong shading.
 mod meshes;
+// The files a scene reads (confinement, FIFOs, scene-wide limits, MTL, includes, quoting)
+// and the checkpoint rules.
+mod scene_files;
 // The TOML scene format: .rta twins, exact error messages, settings and flags.
 mod scene_formats;
 

@@ -214,6 +214,35 @@ mod tests {
     }
 
     #[test]
+    fn stale_temporary_files_are_removed_and_fresh_ones_and_links_kept() {
+        let dir = std::env::temp_dir().join(format!("rta2-stale-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap_or_default();
+        let day_old =
+            std::time::SystemTime::now() - STALE_AFTER - std::time::Duration::from_secs(60);
+        for name in [".a.png.OLD123.rta-tmp", ".a.png.NEW456.rta-tmp", "keep.rta-tmp"] {
+            fs::write(dir.join(name), b"x").unwrap_or_default();
+        }
+        for name in [".a.png.OLD123.rta-tmp", "keep.rta-tmp"] {
+            let f = fs::File::options().write(true).open(dir.join(name));
+            assert!(f.and_then(|f| f.set_modified(day_old)).is_ok());
+        }
+        #[cfg(unix)]
+        let _ = std::os::unix::fs::symlink("elsewhere", dir.join(".b.png.LINK.rta-tmp"));
+        assert!(write_atomic(&dir.join("a.png"), |w| w.write_all(b"new")).is_ok());
+        let mut left: Vec<String> = fs::read_dir(&dir)
+            .map(|d| d.flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+            .unwrap_or_default();
+        left.sort();
+        let mut want = vec![".a.png.NEW456.rta-tmp", "a.png", "keep.rta-tmp"];
+        if cfg!(unix) {
+            want.insert(1, ".b.png.LINK.rta-tmp");
+        }
+        assert_eq!(left, want);
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
     fn formats_follow_the_extension() {
         assert_eq!(Format::from_path(Path::new("a/b.PNG")), Some(Format::Png));
         assert_eq!(Format::from_path(Path::new("x.exr")), Some(Format::Exr));
