@@ -135,8 +135,11 @@ pub struct Format {
     pub reader: Reader,
     /// A check of the bytes as they are read (counts, line lengths), so a file far
     /// over a limit is refused before it is all in memory.
-    pub scan: Option<fn(&str, &Files) -> Box<dyn files::Scan>>,
+    pub scan: Option<ScanMaker>,
 }
+
+/// Makes a format's [`files::Scan`] for the file named by the first argument.
+pub type ScanMaker = fn(&str, &Files) -> Box<dyn files::Scan>;
 
 /// The formats rta reads. A file without an extension is read as `.rta`.
 pub const FORMATS: &[&Format] =
@@ -191,7 +194,6 @@ pub fn load_source(source: Source<'_>, options: &Options) -> Result<Loaded, Erro
         Reader::Scene(read) => read(&input)?,
         Reader::Mesh(read) => framed(&name, read(&input)?)?,
     };
-    drop(input);
     loaded.inputs = files.into_inputs();
     Ok(loaded)
 }
