@@ -40,9 +40,12 @@ fail=0
 rows=()
 
 # run BIN ARGS… → sets rc, msg (first stderr line), ms, rss_mb, opened_outside
+prep=""
 run() {
     local bin=$1
     shift
+    # Files a case needs afresh before each binary (the old one may delete them).
+    [ -n "$prep" ] && $prep
     local err="$work/stderr" tr="$work/trace" tm="$work/time"
     rm -f "$tr" "$tm"
     local pre=()
@@ -191,10 +194,14 @@ case_ model-before-scene 2 'unknown illumination model' 200 render nothere.toml 
 # --- Checkpoints ----------------------------------------------------------------------
 # The old binary deletes the scene or the image in some of these: written before each.
 sphere() { printf "$camera[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\n[[light]]\nposition = [0, -5, 5]\nintensity = [1, 1, 1]\n" >"$scene/s.toml"; }
-ckpt_case() {
+ckpt_files() {
     sphere
     printf 'junk' >"$scene/old.ckpt"
+}
+ckpt_case() {
+    prep=ckpt_files
     case_ "$@"
+    prep=""
 }
 ckpt_case checkpoint-is-output 2 'it is the output image' 200 render s.toml -o s.png --width 8 --height 8 --checkpoint s.png
 ckpt_case checkpoint-is-scene 2 'it is the scene file' 200 render s.toml -o s.png --width 8 --height 8 --checkpoint s.toml
