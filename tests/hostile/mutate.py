@@ -6,7 +6,10 @@ Pass: every exit code is 0, 1 or 2, no stderr mentions a panic, no run hangs. A 
 MTL file is loaded through a small OBJ that names it; glTF files keep their neighbours
 (external buffers) beside them.
 
-    tests/hostile/mutate.py [RTA [RUNS [JOBS]]]      (defaults: target/release/rta, 20000, 2)
+    tests/hostile/mutate.py [RTA [RUNS [JOBS [SAMPLE]]]]   (defaults: target/release/rta, 20000, 2)
+
+With SAMPLE (a file name), only the runs of that sample are made (to find a bad run again:
+run k mutates sample k mod the number of samples with the seed k).
 """
 import glob
 import os
@@ -22,6 +25,7 @@ root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 rta = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "target/release/rta"))
 runs = int(sys.argv[2]) if len(sys.argv) > 2 else 20000
 jobs = int(sys.argv[3]) if len(sys.argv) > 3 else 2
+only = sys.argv[4] if len(sys.argv) > 4 else None
 samples = sorted(
     glob.glob(os.path.join(root, "scenes/*.rta"))
     + glob.glob(os.path.join(root, "scenes/*.toml"))
@@ -67,7 +71,7 @@ def one(k):
         p = subprocess.run(cmd, capture_output=True)
         err = p.stderr.decode(errors="replace")
         bad = p.returncode not in (0, 1, 2) or "panicked" in err
-        return (os.path.basename(src), how, p.returncode, bad, err.strip().splitlines()[:1])
+        return (os.path.basename(src), how, p.returncode, bad, err.strip().splitlines()[:1], k)
     finally:
         shutil.rmtree(d, ignore_errors=True)
 
@@ -75,7 +79,8 @@ def one(k):
 if __name__ == "__main__":
     os.nice(19)
     with Pool(jobs) as pool:
-        results = pool.map(one, range(runs), chunksize=64)
+        ks = [k for k in range(runs) if only is None or os.path.basename(samples[k % len(samples)]) == only]
+        results = pool.map(one, ks, chunksize=16)
     codes = Counter(r[2] for r in results)
     bad = [r for r in results if r[3]]
     print(f"{len(results)} runs over {len(samples)} samples; exit codes: {dict(sorted(codes.items()))}")
