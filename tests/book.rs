@@ -4,6 +4,7 @@
 
 #![allow(clippy::unwrap_used)]
 
+use rta1::scene::Query;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -82,7 +83,7 @@ fn program_03_casts_the_shadow_of_a_sphere_where_the_lamp_ray_through_its_centre
     assert!(report.counts.shadow > 0);
     let s = ex03::scene();
     let lamp = s.lamps[0].position;
-    let rta1::scene::Primitive::Sphere(ball) = s.objects[0].shape else {
+    let rta1::primitives::Primitive::Sphere(ball) = s.objects[0].shape else {
         panic!("object 0 is a sphere")
     };
     let d = ball.centre - lamp;
@@ -118,7 +119,7 @@ fn program_04_follows_mirror_rays_until_the_depth_limit() {
     // (white) colour times the ambient alone — it must differ from a diffuse render.
     let diffuse = {
         let mut d = s.clone();
-        d.objects[0].material.surface = rta1::material::Surface::Diffuse;
+        d.objects[0].material.surface = rta1::scene::material::Surface::Diffuse;
         let mut sink = rta2::image::ImageSink::new();
         let settings =
             rta::render::Settings { width: 64, height: 48, threads: Some(1), ..Default::default() };
@@ -138,15 +139,18 @@ fn program_05_refracts_through_glass_and_lets_light_through_its_shadow() {
     let s = ex05::scene();
     let lamp = s.lamps[0].position;
     let centre = s.objects[0].shape;
-    let rta1::scene::Primitive::Sphere(glass) = centre else {
+    let rta1::primitives::Primitive::Sphere(glass) = centre else {
         panic!("object 0 is the glass sphere")
     };
     let d = glass.centre - lamp;
     let below = glass.centre + d * (glass.centre.z / -d.z);
     let ray = rta1::ray::Ray::new(below + glam::DVec3::Z * 1e-9, lamp - below);
-    let through = s.transmittance(&ray, (lamp - below).length(), true);
+    let through = s.transmittance(&Query::new(&ray).within((lamp - below).length()), true);
     assert!(through.min_element() > 0.9, "{through}");
-    assert_eq!(s.transmittance(&ray, (lamp - below).length(), false), glam::DVec3::ZERO);
+    assert_eq!(
+        s.transmittance(&Query::new(&ray).within((lamp - below).length()), false),
+        glam::DVec3::ZERO
+    );
 }
 
 #[test]
@@ -407,7 +411,7 @@ mod romney {
     use rta1::illum::terms::{ambient, lambert};
     use rta1::illum::thesis::Thesis;
     use rta1::illum::IlluminationModel;
-    use rta1::material::Surface;
+    use rta1::scene::material::Surface;
     use rta1::scene::SurfaceHit;
     use rta1::trace::{Context, LampLight};
     use rta1::Rgb;
@@ -467,7 +471,10 @@ fn exercise_2_romney_attenuation() {
             colour: DVec3::splat(lamp),
             ..Default::default()
         }],
-        floor: Some(rta1::floor::Floor { colour1: DVec3::splat(c), colour2: DVec3::splat(c) }),
+        floor: Some(rta1::primitives::floor::Floor {
+            colour1: DVec3::splat(c),
+            colour2: DVec3::splat(c),
+        }),
         ambient: DVec3::splat(ia),
         ..Default::default()
     };

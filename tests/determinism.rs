@@ -1,5 +1,5 @@
 //! Same scene + seed → the same bytes, run after run and for one or two threads, for
-//! every model in `rta1::illum::NAMES` (new models are covered as they register).
+//! every model in `rta1::illum::MODELS` (new models are covered as they register).
 
 use rta1::scene::Scene;
 use rta2::image::{Encoding, ImageSink};
@@ -7,7 +7,7 @@ use rta2::store::{encode, Format};
 
 fn render_bytes(scene: &Scene, model: &str, threads: usize, seed: u64) -> Vec<u8> {
     let Ok(m) = rta1::illum::create(model) else {
-        panic!("{model} is in NAMES but create refuses it")
+        panic!("{model} is in MODELS but create refuses it")
     };
     let settings = rta::render::Settings {
         width: 61,
@@ -36,7 +36,7 @@ fn every_model_gives_the_same_bytes_across_runs_and_thread_counts() {
         })
         .collect();
     assert!(scenes.iter().all(|s| !s.objects.is_empty()), "the scenes load");
-    for model in rta1::illum::NAMES {
+    for model in rta1::illum::names() {
         for (k, scene) in scenes.iter().enumerate() {
             let one = render_bytes(scene, model, 1, 7);
             let again = render_bytes(scene, model, 1, 7);

@@ -1,4 +1,4 @@
-//! RTA2, the display layer (issue 3): the thesis's screens and their palettes stored in
+//! RTA2, the display layer: the thesis's screens and their palettes stored in
 //! indexed PNGs, dithering, the window under Xvfb, the terminal's ANSI output, the
 //! example display outside rta2, and rta2's independence from rta1.
 
@@ -66,7 +66,7 @@ fn distinct_per_channel(p: &[Rgb8]) -> [usize; 3] {
     [0, 1, 2].map(|k| p.iter().map(|c| c[k]).collect::<BTreeSet<_>>().len())
 }
 
-// Acceptance 1: the screens' palettes, stored with the image and read back.
+// The screens' palettes, stored with the image and read back.
 
 #[test]
 fn vga_writes_a_320_by_200_indexed_png_with_256_entries_of_64_levels() {
@@ -131,7 +131,7 @@ fn a_palette_screen_keeps_true_colours_in_ppm() {
     assert!(a == b, "the .ppm of a vga render differs from the true-colour one");
 }
 
-// Acceptance 2: dithering.
+// Dithering.
 
 /// A smooth colour gradient, blurred by construction: red rises left to right, green
 /// top to bottom, blue is a slow sine.
@@ -171,7 +171,7 @@ fn floyd_steinberg_lowers_the_blurred_rmse_of_a_gradient() {
     }
 }
 
-// Acceptance 4: the terminal.
+// The terminal.
 
 fn terminal_output(colours: &str) -> (String, Vec<Rgb8>, u32, u32) {
     let png_path = scratch(&format!("terminal-{colours}.png"));
@@ -245,7 +245,7 @@ fn terminal_256_colour_output_uses_the_nearest_xterm_colours() {
     assert_eq!(text, expected);
 }
 
-// Acceptance 5: the display outside rta2, and the boundary.
+// The display outside rta2, and the boundary.
 
 #[test]
 fn the_example_display_outside_rta2_prints_the_render() {
@@ -267,7 +267,7 @@ fn the_example_display_outside_rta2_prints_the_render() {
     assert!(page.bytes().collect::<BTreeSet<_>>().len() >= 5, "a flat page:\n{page}");
 }
 
-// Acceptance 3: the window, under Xvfb.
+// The window, under Xvfb.
 
 /// An X server to show windows on: `DISPLAY` when set, else an Xvfb started here
 /// (killed on drop).

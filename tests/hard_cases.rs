@@ -1,4 +1,4 @@
-//! The hard-case catalogue (`shared/spec/hard-cases.md`) as one table: every row builds
+//! The hard-case catalogue (`tests/HARD_CASES.md`) as one table: every row builds
 //! its setup, measures its figure against a higher-precision reference (double-double,
 //! [`dd`], or a closed form) and checks its threshold.
 //!
@@ -17,12 +17,15 @@ pub mod dd;
 use dd::{Dd, V3};
 use glam::DVec3;
 use rta1::camera::Camera;
-use rta1::floor::Floor;
-use rta1::material::{Material, Surface};
-use rta1::quadric::{Cylinder, Ellipsoid, Shape, Sphere};
+use rta1::primitives::floor::Floor;
+use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::primitives::Primitive;
+use rta1::primitives::Shape;
 use rta1::ray::Ray;
 use rta1::sampling::Rng;
-use rta1::scene::{HitId, Lamp, Object, Primitive, Scene, Sky};
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::Query;
+use rta1::scene::{HitId, Lamp, Object, Scene, Sky};
 use rta2::image::ImageSink;
 use std::fmt::Write as _;
 
@@ -243,7 +246,7 @@ fn s5_tangent_rays(rows: &mut Vec<Row>) {
         }
         let hit = s.intersect(&ray, 6.0 * r).is_some();
         let scene = Scene { objects: vec![opaque(Primitive::Sphere(s))], ..Scene::default() };
-        let occluded = scene.transmittance(&ray, 6.0 * r, false) == DVec3::ZERO;
+        let occluded = scene.transmittance(&Query::new(&ray).within(6.0 * r), false) == DVec3::ZERO;
         if hit != occluded {
             disagree += 1;
         }
@@ -590,7 +593,7 @@ pub fn acne_count(scene: &Scene, nx: u32, ny: u32) -> (u32, u32) {
     for j in 0..ny {
         for i in 0..nx {
             let ray = scene.camera.ray(f64::from(i) + 0.5, f64::from(j) + 0.5, nx, ny);
-            let Some((t, id)) = scene.closest(&ray, f64::INFINITY, false) else { continue };
+            let Some((t, id)) = scene.closest(&Query::new(&ray)) else { continue };
             let hit = scene.surface_hit(&ray, t, id);
             let mut dirs = vec![hit.reflected()];
             for l in &scene.lamps {
@@ -661,7 +664,9 @@ fn a2_contact_and_thin_gaps(rows: &mut Vec<Row>) {
                 let dir = (lamp - hit.point).normalize();
                 let s = hit.spawn(dir);
                 tried += 1;
-                if scene.transmittance(&s, (lamp - s.origin).length(), false) != DVec3::ZERO {
+                if scene.transmittance(&Query::new(&s).within((lamp - s.origin).length()), false)
+                    != DVec3::ZERO
+                {
                     misses += 1;
                 }
             }
@@ -725,7 +730,7 @@ fn a3_light_near_a_surface(rows: &mut Vec<Row>) {
                         (s.centre + n * scale, n)
                     };
                     let probe = Ray::new(target + outward * 3.0 * scale, -outward);
-                    let Some((t, id)) = scene.closest(&probe, f64::INFINITY, false) else {
+                    let Some((t, id)) = scene.closest(&Query::new(&probe)) else {
                         continue;
                     };
                     let hit = scene.surface_hit(&probe, t, id);
@@ -736,7 +741,8 @@ fn a3_light_near_a_surface(rows: &mut Vec<Row>) {
                     tried += 1;
                     let sr = hit.spawn(dir);
                     let t_max = (lamp_at - sr.origin).length();
-                    let blocked = scene.transmittance(&sr, t_max, false) == DVec3::ZERO;
+                    let blocked =
+                        scene.transmittance(&Query::new(&sr).within(t_max), false) == DVec3::ZERO;
                     // Reference: the segment from the hit point to the lamp, against the
                     // sphere (when the point is not on it) and the floor, in double-double.
                     let seg = V3::from(lamp_at) - V3::from(hit.point);
@@ -1013,7 +1019,7 @@ fn n1_nan_and_inf_inputs(rows: &mut Vec<Row>) {
         Ray { origin: DVec3::ZERO, dir: DVec3::splat(inf) },
     ]
     .iter()
-    .filter(|r| scene.closest(r, f64::INFINITY, true).is_some())
+    .filter(|r| scene.closest(&Query::new(r).seeing_lamps(true)).is_some())
     .count();
     rows.push(Row::new(
         "N1",

@@ -1,4 +1,4 @@
-//! Hard cases T1–T6 and B1–B2 of `shared/spec/hard-cases.md`: watertight triangles,
+//! Hard cases T1–T6 and B1–B2 of `tests/HARD_CASES.md`: watertight triangles,
 //! re-intersection, pbrt's bad case, degenerate triangles, coplanar faces, a mesh far
 //! from the origin, and the BVH against the brute-force loop (and packet traversal against
 //! single rays). Each test prints its figure and asserts the threshold.
@@ -7,12 +7,15 @@
 
 use glam::DVec3;
 use rta::render::{render, Settings};
-use rta1::material::{Material, Surface};
-use rta1::mesh::{Mesh, Shading};
-use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::accel::SceneIndex;
+use rta1::primitives::mesh::{Mesh, Shading};
+use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::primitives::Primitive;
 use rta1::ray::Ray;
 use rta1::sampling::Rng;
-use rta1::scene::{HitId, Object, Primitive, Scene};
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::Query;
+use rta1::scene::{HitId, Object, Scene};
 use rta2::image::ImageSink;
 use std::sync::Arc;
 
@@ -93,7 +96,7 @@ pub fn grid(n: u32, x0: f64, y0: f64, z: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
             v.push(DVec3::new(x0 + f64::from(i), y0 + f64::from(j), z));
         }
     }
-    (v, rta1::mesh::grid_triangles(n))
+    (v, rta1::primitives::mesh::grid_triangles(n))
 }
 
 fn mesh_object(scene: &mut Scene, mesh: Mesh, colour: DVec3, surface: Surface) {
@@ -112,6 +115,7 @@ fn t1_a_closed_mesh_leaks_no_ray_shot_from_inside_through_its_vertices_and_edges
     let mesh = Mesh::new(v.clone(), f.clone(), None);
     let mut scene = Scene::default();
     mesh_object(&mut scene, mesh, DVec3::ONE, Surface::Diffuse);
+    let index = SceneIndex::new(&scene);
     let mut rng = Rng::for_pixel(1, 0);
     let (mut rays, mut escapes) = (0u64, 0u64);
     for k in 0..300_000u32 {
@@ -126,7 +130,7 @@ fn t1_a_closed_mesh_leaks_no_ray_shot_from_inside_through_its_vertices_and_edges
         };
         let ray = Ray::new(o, target - o);
         rays += 1;
-        if scene.closest(&ray, f64::INFINITY, false).is_none() {
+        if index.closest(&Query::new(&ray)).is_none() {
             escapes += 1;
         }
     }
@@ -165,11 +169,11 @@ fn t2_a_ray_spawned_from_a_triangle_never_hits_it_again() {
                 continue;
             }
             tested += 1;
-            let Some((t, id)) = scene.closest(&ray, f64::INFINITY, false) else { continue };
+            let Some((t, id)) = scene.closest(&Query::new(&ray)) else { continue };
             let hit = scene.surface_hit(&ray, t, id);
             let out = hit.spawn(random_dir(&mut rng));
             spawned += 1;
-            if scene.closest(&out, f64::INFINITY, false).is_some() {
+            if scene.closest(&Query::new(&out)).is_some() {
                 rehits += 1;
             }
         }
@@ -195,7 +199,7 @@ fn t3_pbrts_bad_case_misses() {
     );
     let o = DVec3::new(-1081.47925, 99.9999542, 87.7701111);
     let d = DVec3::new(-32.1072998, -183.355865, -144.607635);
-    let hit = scene.closest(&Ray::new(o, d), 0.9999 * d.length(), false);
+    let hit = scene.closest(&Query::new(&Ray::new(o, d)).within(0.9999 * d.length()));
     println!("T3 pbrt BadCases: {hit:?} (expected None)");
     assert_eq!(hit, None);
 }
@@ -241,7 +245,7 @@ fn t4_degenerate_sliver_and_needle_triangles_give_no_nan_and_zero_area_is_never_
             let target = DVec3::new(2.0 * rng.next_f64() - 1.0, 2e-7 * rng.next_f64() - 1e-7, z);
             let ray = Ray::new(DVec3::new(0.0, 0.0, 0.0), target);
             rays += 1;
-            if let Some((t, id)) = scene.closest(&ray, f64::INFINITY, false) {
+            if let Some((t, id)) = scene.closest(&Query::new(&ray)) {
                 hits += 1;
                 let h = scene.surface_hit(&ray, t, id);
                 if !(t.is_finite()
@@ -309,7 +313,7 @@ fn t5_coplanar_duplicate_faces_have_a_deterministic_winner_and_bit_identical_ima
         let target = DVec3::new(4.0 * rng.next_f64() - 2.0, 4.0 * rng.next_f64() - 2.0, 0.0);
         let o = DVec3::new(0.0, 0.0, 3.0) + random_dir(&mut rng).abs() * DVec3::new(1.0, 1.0, 0.5);
         let ray = Ray::new(o, target - o);
-        if let Some((_, id)) = scene.closest(&ray, f64::INFINITY, false) {
+        if let Some((_, id)) = scene.closest(&Query::new(&ray)) {
             rays += 1;
             // Object 0 wins, and within it the first copy (triangles 0..32).
             if !matches!(id, HitId::Triangle { object: 0, triangle } if triangle < 32) {
@@ -379,7 +383,7 @@ fn t6_a_mesh_far_from_the_origin_renders_like_the_mesh_at_the_origin() {
 /// boxes, spheres, ellipsoids, an infinite cylinder and the floor.
 pub fn mixed_scene() -> (Scene, Vec<DVec3>, Vec<(DVec3, DVec3)>) {
     let mut scene = Scene {
-        floor: Some(rta1::floor::Floor { colour1: DVec3::ONE, colour2: DVec3::ZERO }),
+        floor: Some(rta1::primitives::floor::Floor { colour1: DVec3::ONE, colour2: DVec3::ZERO }),
         ..Scene::default()
     };
     let (gv, gf) = grid(6, -3.0, -3.0, 0.5);
@@ -467,11 +471,12 @@ fn transmittance_brute_force(scene: &Scene, ray: &Ray, t_max: f64) -> DVec3 {
 
 /// Counts disagreements between the BVH and the brute-force loop over `rays`.
 fn disagreements(scene: &Scene, rays: impl Iterator<Item = (Ray, f64)>) -> (u64, u64, u64) {
+    let index = SceneIndex::new(scene);
     let (mut n, mut closest, mut shadow) = (0u64, 0u64, 0u64);
     for (ray, t_max) in rays {
         n += 1;
-        let a = scene.closest(&ray, t_max, false);
-        let b = scene.closest_brute_force(&ray, t_max, false);
+        let a = index.closest(&Query::new(&ray).within(t_max));
+        let b = scene.closest(&Query::new(&ray).within(t_max));
         if a.map(|(t, id)| (t.to_bits(), id)) != b.map(|(t, id)| (t.to_bits(), id)) {
             if closest < 5 {
                 println!("disagree: {ray:?} t_max {t_max}: bvh {a:?} brute {b:?}");
@@ -480,7 +485,8 @@ fn disagreements(scene: &Scene, rays: impl Iterator<Item = (Ray, f64)>) -> (u64,
         }
         if n % 8 == 0 {
             let lim = if t_max.is_finite() { t_max } else { 20.0 };
-            if scene.transmittance(&ray, lim, true) != transmittance_brute_force(scene, &ray, lim) {
+            let q = Query::new(&ray).within(lim);
+            if index.transmittance(&q, true) != transmittance_brute_force(scene, &ray, lim) {
                 shadow += 1;
             }
         }
@@ -493,7 +499,7 @@ fn b1_the_bvh_agrees_with_the_brute_force_loop_on_random_and_axis_aligned_rays()
     let (scene, vertices, _) = mixed_scene();
     let mut rng = Rng::for_pixel(7, 0);
     let axes = [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z];
-    // hard-cases.md asks for ≥ 1e7 rays; `cargo test` runs 900 000 and `.ci/run` the
+    // HARD_CASES.md asks for ≥ 1e7 rays; `cargo test` runs 900 000 and `.ci/run` the
     // full count (`RTA_B1_RAYS=10000000`). Rays are made as they are tested.
     let count: u32 =
         std::env::var("RTA_B1_RAYS").ok().and_then(|v| v.parse().ok()).unwrap_or(900_000);

@@ -11,7 +11,8 @@ use crate::hard_cases::dd::{Dd, V3};
 use glam::DVec3;
 use proptest::prelude::*;
 use proptest::test_runner::FileFailurePersistence;
-use rta1::quadric::{Cylinder, Ellipsoid, Shape, Sphere};
+use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::primitives::Shape;
 use rta1::ray::Ray;
 
 fn magnitude() -> impl Strategy<Value = f64> {
@@ -98,7 +99,7 @@ fn aimed_ray(
     aim: DVec3,
     from: DVec3,
     dist: f64,
-) -> Option<(Ray, rta1::quadric::SurfacePoint)> {
+) -> Option<(Ray, rta1::primitives::SurfacePoint)> {
     let scale = match s {
         Solid::Ellipsoid(e) => e.radii,
         _ => DVec3::splat(s.size()),

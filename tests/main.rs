@@ -21,7 +21,7 @@ mod render_cli;
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 
-// The hard-case catalogue (shared/spec/hard-cases.md) as one printed table of figures.
+// The hard-case catalogue (tests/HARD_CASES.md) as one printed table of figures.
 mod hard_cases;
 
 // Malformed files under tests/data/bad give path:line:col and exit 2; resource limits.

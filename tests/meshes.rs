@@ -8,9 +8,10 @@ use crate::hard_cases_mesh::icosphere;
 use glam::DVec3;
 use rta::render::{render, Settings};
 use rta::scene::import::Imported;
-use rta1::material::Surface;
-use rta1::mesh::{Mesh, Shading};
-use rta1::scene::{Object, Primitive, Scene};
+use rta1::primitives::mesh::{Mesh, Shading};
+use rta1::primitives::Primitive;
+use rta1::scene::material::Surface;
+use rta1::scene::{Object, Scene};
 use rta2::image::ImageSink;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -264,7 +265,7 @@ fn sphere_scene(mesh: bool, shading: Shading) -> Scene {
         shading,
         ..Scene::default()
     };
-    let material = rta1::material::Material {
+    let material = rta1::scene::material::Material {
         colour: DVec3::new(0.8, 0.4, 0.3),
         surface: Surface::Diffuse,
         ..Default::default()
@@ -278,7 +279,7 @@ fn sphere_scene(mesh: bool, shading: Shading) -> Scene {
         )));
         Primitive::Mesh(0)
     } else {
-        Primitive::Sphere(rta1::quadric::Sphere { centre, radius: 1.0 })
+        Primitive::Sphere(rta1::primitives::quadric::Sphere { centre, radius: 1.0 })
     };
     s.objects.push(Object { shape, material, ..Object::default() });
     s

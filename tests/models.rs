@@ -1,4 +1,4 @@
-//! The illumination-model catalogue (issue 4): every registered model renders the
+//! The illumination-model catalogue: every registered model renders the
 //! default scene, and differently; `rta models` lists them; an ideal diffuse surface
 //! spawns no secondary ray under any model; Hall's adaptive depth saves rays within one
 //! colour step; atmospheric attenuation and per-object models compose with any model;
@@ -8,12 +8,13 @@
 #![allow(clippy::needless_update)]
 
 use rta::render::{render, render_with, Settings};
-use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::hall::Hall;
-use rta1::illum::{create, describe, IlluminationModel, NAMES};
-use rta1::material::{Material, Surface};
-use rta1::quadric::Sphere;
-use rta1::scene::{Object, Primitive, Scene};
+use rta1::illum::{create, entry, names, IlluminationModel};
+use rta1::primitives::quadric::Sphere;
+use rta1::primitives::Primitive;
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::{Object, Scene};
+use rta1::trace::atmosphere::Atmosphere;
 use rta1::trace::{RayCounts, Tracer};
 use rta1::{DVec3, Rgb};
 use rta2::image::ImageSink;
@@ -58,12 +59,12 @@ fn max_difference(a: &ImageSink, b: &ImageSink) -> f32 {
 
 #[test]
 fn at_least_ten_models_are_registered_and_rta_models_lists_each_with_section_and_parameters() {
-    assert!(NAMES.len() >= 10, "{NAMES:?}");
+    assert!(names().len() >= 10, "{:?}", names());
     let text = rta::models_text();
     println!("{text}");
-    for name in NAMES {
-        let (about, section) =
-            describe(name).unwrap_or_else(|| panic!("{name} has no description"));
+    for name in names() {
+        let e = entry(name).unwrap_or_else(|| panic!("{name} has no entry"));
+        let (about, section) = (e.description, e.section);
         assert!(!about.is_empty() && section.starts_with('§'), "{name}");
         let line = text.lines().find(|l| l.split_whitespace().next() == Some(name));
         let line = line.unwrap_or_else(|| panic!("rta models does not list {name}"));
@@ -82,7 +83,7 @@ fn at_least_ten_models_are_registered_and_rta_models_lists_each_with_section_and
         "whitted",
         "hall",
     ] {
-        assert!(NAMES.contains(&name), "{name}");
+        assert!(names().contains(&name), "{name}");
     }
 }
 
@@ -91,7 +92,7 @@ fn an_unknown_model_name_lists_the_known_ones() {
     let e = create("gouraud").err().map(|e| e.to_string()).unwrap_or_default();
     assert_eq!(
         e,
-        format!("unknown illumination model \"gouraud\"; known models: {}", NAMES.join(", "))
+        format!("unknown illumination model \"gouraud\"; known models: {}", names().join(", "))
     );
 }
 
@@ -99,7 +100,7 @@ fn an_unknown_model_name_lists_the_known_ones() {
 fn every_registered_model_renders_the_default_scene_differently() {
     let scene = default_scene();
     let s = settings(96, 72, 5);
-    let images: Vec<(&str, ImageSink)> = NAMES
+    let images: Vec<(&str, ImageSink)> = names()
         .iter()
         .map(|name| {
             let (image, counts) = render_scene(&scene, model(name).as_ref(), &s);
@@ -141,7 +142,7 @@ fn an_ideal_diffuse_surface_spawns_no_reflection_or_refraction_ray_under_any_mod
     let mut scene = default_scene();
     scene.objects = vec![ball(-1.2, Surface::Diffuse), ball(1.2, Surface::Diffuse)];
     let s = settings(48, 36, 5);
-    for name in NAMES {
+    for name in names() {
         let (_, counts) = render_scene(&scene, model(name).as_ref(), &s);
         println!("{name:<34} diffuse only: {counts:?}");
         assert_eq!(
@@ -216,7 +217,7 @@ fn fog_composes_with_every_model() {
     let mut s = settings(32, 24, 5);
     s.atmosphere = Atmosphere::Fog { near: 0.0, far: 1.0 };
     let horizon = scene.sky.horizon.as_vec3().to_array();
-    for name in NAMES {
+    for name in names() {
         let (image, _) = render_scene(&scene, model(name).as_ref(), &s);
         // The bottom row sees the floor.
         for x in 0..32 {
@@ -310,7 +311,7 @@ fn the_command_line_selects_models_and_atmospheres_and_reports_rays_saved() {
         stderr(&o),
         format!(
             "rta: bad atmosphere \"mist\": unknown attenuation; expected one of: {}\n",
-            rta1::illum::atmosphere::FORMS
+            rta1::trace::atmosphere::FORMS
         )
     );
 
@@ -343,7 +344,7 @@ fn surface_model_gives_the_objects_of_one_surface_type_their_own_model() {
             stderr(&o),
             format!(
                 "rta: --surface-model \"{bad}\": expected TYPE=NAME with TYPE a .rta surface type 0–4 and NAME one of: {}\n",
-                NAMES.join(", ")
+                names().join(", ")
             )
         );
     }

@@ -9,13 +9,15 @@
 
 use glam::DVec3;
 use rta1::camera::Camera;
-use rta1::distributed::Sampling;
-use rta1::floor::Floor;
 use rta1::illum::pathtrace::{fresnel, Bsdf, Lobe, PathTrace};
 use rta1::illum::IlluminationModel;
-use rta1::material::{Material, Surface};
-use rta1::quadric::{Ellipsoid, Sphere};
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::primitives::floor::Floor;
+use rta1::primitives::quadric::{Ellipsoid, Sphere};
+use rta1::primitives::Primitive;
+use rta1::sampling::sobol::Sampling;
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::Query;
+use rta1::scene::{Lamp, Object, Scene, Sky};
 use rta1::trace::{RayCounts, Tracer};
 use rta1::Rgb;
 use std::f64::consts::PI;
@@ -85,7 +87,7 @@ fn hits(
     px: f64,
     py: f64,
 ) -> Option<(f64, rta1::scene::HitId)> {
-    scene.closest(&scene.camera.ray(px, py, nx, ny), f64::INFINITY, false)
+    scene.closest(&Query::new(&scene.camera.ray(px, py, nx, ny)))
 }
 
 /// True when the whole of pixel `(i, j)` (its corners and centre) sees object 0.
@@ -214,7 +216,7 @@ fn a_sphere_lit_by_a_small_area_light_matches_the_closed_form() {
         let img = render(&scene, &PathTrace::default(), size, spp, 3, Sampling::Sobol);
         let closed = |px: f64, py: f64| {
             let ray = scene.camera.ray(px, py, size.0, size.1);
-            let Some((t, _)) = scene.closest(&ray, f64::INFINITY, false) else { return f64::NAN };
+            let Some((t, _)) = scene.closest(&Query::new(&ray)) else { return f64::NAN };
             let p = ray.at(t);
             let to = light - p;
             let d2 = to.length_squared();
@@ -396,8 +398,8 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
     let env = |w: DVec3| 1.0 + 0.5 * w.x + 0.3 * w.z + 0.2 * w.y * w.y;
     let th_o = 35f64.to_radians();
     let wo = DVec3::new(th_o.sin(), 0.0, th_o.cos());
-    let mut rng = rta1::distributed::PathSampler::new(Sampling::Independent, 9, 9);
-    let estimate = |bsdf: &Bsdf, n: u32, rng: &mut rta1::distributed::PathSampler| {
+    let mut rng = rta1::sampling::sobol::PathSampler::new(Sampling::Independent, 9, 9);
+    let estimate = |bsdf: &Bsdf, n: u32, rng: &mut rta1::sampling::sobol::PathSampler| {
         let (mut refl, mut trans, mut gathered, mut dir_t) = (0.0, 0.0, 0.0, DVec3::ZERO);
         for _ in 0..n {
             let u = rng.next_1d();
@@ -454,7 +456,7 @@ fn glass_samples_report_the_radiance_scaling_of_their_crossing() {
     let pt = PathTrace::default();
     let tint = Rgb::new(0.9, 0.8, 0.7);
     let wo = DVec3::new(0.3, 0.1, 0.9).normalize();
-    let mut rng = rta1::distributed::PathSampler::new(Sampling::Independent, 4, 4);
+    let mut rng = rta1::sampling::sobol::PathSampler::new(Sampling::Independent, 4, 4);
     for alpha in [0.0, 0.3] {
         for face in [1.0, -1.0] {
             let bsdf = pt.bsdf_for(

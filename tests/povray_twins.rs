@@ -1,5 +1,5 @@
 //! `rta export --to povray`: every scene in `scenes/` has a POV-Ray twin that POV-Ray
-//! renders without errors (issue 8, acceptance 3), and the twin sees the scene through
+//! renders without errors, and the twin sees the scene through
 //! the same camera (axes, handedness and field of view mapped correctly).
 //!
 //! These tests need the `povray` command (Debian package `povray`, installed by

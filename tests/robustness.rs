@@ -6,8 +6,9 @@
 use crate::hard_cases::{acne_count, non_finite, render_image, scaled_scene};
 use crate::support::{rta_command, scratch};
 use glam::DVec3;
-use rta1::quadric::Shape;
+use rta1::primitives::Shape;
 use rta1::scene::HitId;
+use rta1::scene::Query;
 
 #[test]
 fn translated_and_scaled_scenes_render_the_same_image() {
@@ -52,7 +53,7 @@ fn a_sphere_resting_on_the_floor_casts_its_contact_shadow() {
         let (w, h) = (320, 240);
         let img = render_image(&scene, w, h, 1, 5);
         let sphere = match scene.objects[0].shape {
-            rta1::scene::Primitive::Sphere(s) => s,
+            rta1::primitives::Primitive::Sphere(s) => s,
             _ => unreachable!(),
         };
         let contact = DVec3::new(sphere.centre.x, sphere.centre.y, 0.0);
@@ -61,7 +62,7 @@ fn a_sphere_resting_on_the_floor_casts_its_contact_shadow() {
         for j in 0..h {
             for i in 0..w {
                 let ray = scene.camera.ray(f64::from(i) + 0.5, f64::from(j) + 0.5, w, h);
-                let Some((t, HitId::Floor)) = scene.closest(&ray, f64::INFINITY, false) else {
+                let Some((t, HitId::Floor)) = scene.closest(&Query::new(&ray)) else {
                     continue;
                 };
                 let p = ray.at(t);

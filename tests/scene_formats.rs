@@ -144,7 +144,7 @@ fn out_of_range_values_and_unknown_names_are_reported_at_the_value() {
         error(&format!("{CAMERA}[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nmaterial = \"gold\"\n")),
         "s.toml:9:12: unknown material \"gold\"; materials defined: none"
     );
-    let names = rta1::illum::NAMES.join(", ");
+    let names = rta1::illum::names().join(", ");
     assert_eq!(
         error(&format!("{CAMERA}[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nmodel = \"no-such-model\"\n")),
         format!("s.toml:9:9: unknown illumination model \"no-such-model\"; known models: {names}")
@@ -249,18 +249,18 @@ fn a_complete_scene_loads_every_feature_and_its_settings() {
     let s = &l.scene;
     assert_eq!(s.objects.len(), 3);
     assert!(
-        matches!(s.objects[1].shape, rta1::scene::Primitive::CappedCylinder(c) if c.caps && c.z1 == 2.0)
+        matches!(s.objects[1].shape, rta1::primitives::Primitive::CappedCylinder(c) if c.caps && c.z1 == 2.0)
     );
-    assert!(matches!(s.objects[2].shape, rta1::scene::Primitive::Plane(_)));
+    assert!(matches!(s.objects[2].shape, rta1::primitives::Primitive::Plane(_)));
     assert_eq!(
         s.objects[2].material.params.distribution,
-        Some(rta1::material::Distribution::TrowbridgeReitz)
+        Some(rta1::scene::material::Distribution::TrowbridgeReitz)
     );
     assert_eq!(s.objects[0].material.params.absorption, Some(glam::DVec3::new(0.1, 0.05, 0.0)));
     assert_eq!(l.object_models, vec![Some("thesis".to_owned()), None, None]);
     assert_eq!(l.settings.width, Some(33));
     assert_eq!(l.settings.max_depth, Some(3));
-    assert_eq!(s.shading, rta1::mesh::Shading::Flat);
+    assert_eq!(s.shading, rta1::primitives::mesh::Shading::Flat);
     assert_eq!(s.sky.horizon, s.sky.zenith);
     assert_eq!(l.lens.map(|x| x.focus_distance), Some(9.5));
     // fov 40° ⇔ focal distance 0.5 / tan 20°.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rta against POV-Ray 3.7 on the same work, side by side (issue 8).
+"""rta against POV-Ray 3.7 on the same work, side by side.
 
 For each benchmark scene the script writes the POV-Ray twin with `rta export --to
 povray` (same camera, primitives, floor, lamps, depth, sampling), then renders it with

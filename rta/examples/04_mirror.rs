@@ -8,11 +8,12 @@ use glam::DVec3;
 use rta::render::{Report, Settings};
 use rta::walkthrough::{example_main, render_to_png};
 use rta1::camera::Camera;
-use rta1::floor::Floor;
 use rta1::illum::thesis::Thesis;
-use rta1::material::{Material, Surface};
-use rta1::quadric::Sphere;
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::primitives::floor::Floor;
+use rta1::primitives::quadric::Sphere;
+use rta1::primitives::Primitive;
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::{Lamp, Object, Scene, Sky};
 use rta2::image::ImageSink;
 use std::path::Path;
 

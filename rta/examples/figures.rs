@@ -260,13 +260,13 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let scene = Scene {
         camera: rta1::camera::Camera::thesis(glam::DVec3::new(0.0, -4.0, 0.0), glam::DVec3::Y, 1.2),
         objects: vec![rta1::scene::Object {
-            shape: rta1::scene::Primitive::Sphere(rta1::quadric::Sphere {
+            shape: rta1::primitives::Primitive::Sphere(rta1::primitives::quadric::Sphere {
                 centre: glam::DVec3::ZERO,
                 radius: 1.0,
             }),
-            material: rta1::material::Material {
+            material: rta1::scene::material::Material {
                 colour: glam::DVec3::new(0.9, 0.6, 0.25),
-                surface: rta1::material::Surface::Mixed { ks: 0.7, kd: 0.3 },
+                surface: rta1::scene::material::Surface::Mixed { ks: 0.7, kd: 0.3 },
                 ..Default::default()
             },
             ..Default::default()
@@ -318,16 +318,17 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
 /// with the sphere removed (mean of 8 points around the shadow).
 fn penumbra(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     use glam::DVec3;
-    use rta1::scene::{Lamp, Object, Primitive, Sky};
+    use rta1::primitives::Primitive;
+    use rta1::scene::{Lamp, Object, Sky};
     let (w, h) = if quick { (128, 96) } else { (240, 180) };
     let spp = if quick { 16 } else { 256 };
     let (lamp_h, centre_h, r) = (5.0, 1.2, 0.8);
     let ball = Object {
-        shape: Primitive::Sphere(rta1::quadric::Sphere {
+        shape: Primitive::Sphere(rta1::primitives::quadric::Sphere {
             centre: DVec3::new(0.0, 0.0, centre_h),
             radius: r,
         }),
-        material: rta1::material::Material {
+        material: rta1::scene::material::Material {
             colour: DVec3::new(0.8, 0.3, 0.2),
             ..Default::default()
         },
@@ -346,7 +347,10 @@ fn penumbra(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
             radius,
             ..Default::default()
         }],
-        floor: Some(rta1::floor::Floor { colour1: DVec3::splat(0.75), colour2: DVec3::splat(0.6) }),
+        floor: Some(rta1::primitives::floor::Floor {
+            colour1: DVec3::splat(0.75),
+            colour2: DVec3::splat(0.6),
+        }),
         sky: Sky { horizon: DVec3::ZERO, zenith: DVec3::ZERO },
         ..Scene::default()
     };
@@ -391,7 +395,8 @@ fn penumbra(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
 /// sphere, measured on the spheres alone against a plain sky.
 fn depth_of_field(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     use glam::DVec3;
-    use rta1::scene::{Lamp, Object, Primitive, Sky};
+    use rta1::primitives::Primitive;
+    use rta1::scene::{Lamp, Object, Sky};
     let (w, h) = if quick { (96, 64) } else { (300, 200) };
     let spp = if quick { 16 } else { 64 };
     // At distances 4.5, 9, 13.5, 18 and 22.5 from the eye, spread across the view so that
@@ -412,8 +417,11 @@ fn depth_of_field(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
             .iter()
             .zip(colours)
             .map(|(c, col)| Object {
-                shape: Primitive::Sphere(rta1::quadric::Sphere { centre: *c, radius: 0.7 }),
-                material: rta1::material::Material {
+                shape: Primitive::Sphere(rta1::primitives::quadric::Sphere {
+                    centre: *c,
+                    radius: 0.7,
+                }),
+                material: rta1::scene::material::Material {
                     colour: DVec3::from(col),
                     ..Default::default()
                 },
@@ -426,7 +434,7 @@ fn depth_of_field(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
             ..Default::default()
         }],
         // A soft checkerboard: its blur shows, without swamping the spheres' edges.
-        floor: Some(rta1::floor::Floor {
+        floor: Some(rta1::primitives::floor::Floor {
             colour1: DVec3::new(0.85, 0.85, 0.82),
             colour2: DVec3::new(0.6, 0.62, 0.7),
         }),

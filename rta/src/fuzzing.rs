@@ -30,7 +30,7 @@ pub fn load_and_render(name: &str, bytes: &[u8]) -> Result<Vec<ImageSink>, Error
         ..crate::render::Settings::default()
     };
     let mut images = Vec::new();
-    for model in rta1::illum::NAMES {
+    for model in rta1::illum::names() {
         let model = rta1::illum::create(model).map_err(|e| Error::Input(e.to_string()))?;
         let mut sink = ImageSink::new();
         crate::render::render(&scene, model.as_ref(), &settings, &mut sink)?;

@@ -40,7 +40,7 @@ pub use error::Error;
 
 use clap::Parser;
 use cli::{Cli, Command, EncodingArg, RenderArgs, ShadingArg};
-use rta1::material::Surface;
+use rta1::scene::material::Surface;
 use rta1::scene::Scene;
 use rta2::image::Encoding;
 use rta2::store::Format;
@@ -107,9 +107,9 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let mut scene = loaded.scene;
     if let Some(s) = args.shading {
         scene.shading = match s {
-            ShadingArg::Flat => rta1::mesh::Shading::Flat,
-            ShadingArg::Gouraud => rta1::mesh::Shading::Gouraud,
-            ShadingArg::Phong => rta1::mesh::Shading::Phong,
+            ShadingArg::Flat => rta1::primitives::mesh::Shading::Flat,
+            ShadingArg::Gouraud => rta1::primitives::mesh::Shading::Gouraud,
+            ShadingArg::Phong => rta1::primitives::mesh::Shading::Phong,
         };
     }
     let model_name =
@@ -123,7 +123,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     })?;
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere =
-        rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
+        rta1::trace::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
@@ -228,13 +228,13 @@ fn surface_models(specs: &[String]) -> Result<[Option<&'static str>; 5], Error> 
         let bad = || {
             Error::Input(format!(
                 "--surface-model \"{spec}\": expected TYPE=NAME with TYPE a .rta surface type 0–4 and NAME one of: {}",
-                rta1::illum::NAMES.join(", ")
+                rta1::illum::names().join(", ")
             ))
         };
         let (t, name) = spec.split_once('=').ok_or_else(bad)?;
         let t: usize = t.trim().parse().ok().filter(|t| *t < 5).ok_or_else(bad)?;
-        let name = rta1::illum::NAMES.iter().find(|n| **n == name.trim()).ok_or_else(bad)?;
-        by_type[t] = Some(*name);
+        let name = rta1::illum::entry(name.trim()).map(|e| e.name).ok_or_else(bad)?;
+        by_type[t] = Some(name);
     }
     Ok(by_type)
 }
@@ -243,12 +243,10 @@ fn surface_models(specs: &[String]) -> Result<[Option<&'static str>; 5], Error> 
 /// on the next line its parameters with their default values.
 pub fn models_text() -> String {
     let mut out = String::new();
-    for name in rta1::illum::NAMES {
-        let (about, section) = rta1::illum::describe(name).unwrap_or(("", ""));
+    for e in rta1::illum::MODELS {
+        let (name, section, about) = (e.name, e.section, e.description);
         let _ = writeln!(out, "{name:<34} {section:<16} {about}");
-        if let Ok(model) = rta1::illum::create(name) {
-            let _ = writeln!(out, "{:<34} parameters: {}", "", model.parameters());
-        }
+        let _ = writeln!(out, "{:<34} parameters: {}", "", (e.create)().parameters());
     }
     out
 }

@@ -9,9 +9,9 @@
 
 use crate::checkpoint::{self, SavedTile};
 use crate::Error;
-use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
+use rta1::trace::atmosphere::Atmosphere;
 use rta1::trace::{RayCounts, ShadowCache, Tracer};
 use rta2::{Block, FrameInfo, Linear, PixelSink};
 use std::fmt::Write as _;

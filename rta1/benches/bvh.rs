@@ -11,15 +11,16 @@
 //! only the mesh tables.
 
 use glam::DVec3;
-use rta1::bvh::SlabRay;
+use rta1::accel::bvh::SlabRay;
 use rta1::camera::Camera;
-use rta1::floor::Floor;
-use rta1::material::{Material, Surface};
-use rta1::mesh::Mesh;
-use rta1::quadric::Sphere;
+use rta1::primitives::floor::Floor;
+use rta1::primitives::mesh::Mesh;
+use rta1::primitives::quadric::Sphere;
+use rta1::primitives::Primitive;
 use rta1::ray::Ray;
 use rta1::sampling::Rng;
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::{Lamp, Object, Scene, Sky};
 use rta1::trace::{RayCounts, Tracer};
 use std::hint::black_box;
 use std::io::Write;
@@ -204,11 +205,11 @@ fn scaling(quick: bool, reps: usize) {
     let sizes: &[usize] = if quick { &[10, 100, 1000, 10_000] } else { &[10, 100, 1000, 10_000, 100_000] };
     for &n in sizes {
         let scene = spheres(n, layout);
-        let t0 = Instant::now();
-        scene.prepare();
-        let build = t0.elapsed().as_secs_f64();
         let model = rta1::illum::create("thesis").unwrap_or_else(|_| unreachable_model());
+        // The tracer builds the scene's index (BVH and light buffers): that is the build.
+        let t0 = Instant::now();
         let tracer = Tracer::new(&scene, model.as_ref(), 5);
+        let build = t0.elapsed().as_secs_f64();
         let mut rays = 0u64;
         let times = measure(reps.min(5), || {
             let mut counts = RayCounts::default();
@@ -326,7 +327,7 @@ fn height_field(n: u32) -> (Vec<DVec3>, Vec<[u32; 3]>) {
             v.push(DVec3::new(x, y, z + 1.0));
         }
     }
-    (v, rta1::mesh::grid_triangles(n))
+    (v, rta1::primitives::mesh::grid_triangles(n))
 }
 
 /// A camera's rays through an `n × n` image, framing the mesh.

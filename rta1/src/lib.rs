@@ -5,13 +5,22 @@
 //! ray tracing, illumination and vectors. *This is the module to edit when one wants
 //! to change the illumination model.*" (thesis §4.3).
 //!
-//! Reading order for a first visit:
+//! Reading order for a first visit — the thesis's sentence, "primitives, vectors, tracing
+//! and illumination", one folder each:
 //!
-//! 1. [`camera`] — how a pixel becomes a ray (thesis §4.3.1–4.3.3).
-//! 2. [`quadric`] and [`floor`] — where a ray meets a surface (§4.3.5–4.3.6).
-//! 3. [`scene`] — the scene database the tracer walks, and its [`scene::Plan`].
-//! 4. [`trace`] — the tracer, which owns recursion, shadows, the sky and the depth limit.
+//! 1. [`camera`], [`ray`], [`optics`] — the vectors: how a pixel becomes a ray (thesis
+//!    §4.3.1–4.3.3), rays, reflection and refraction.
+//! 2. [`primitives`] — where a ray meets a surface (§4.3.5–4.3.6): the [`primitives::Shape`]
+//!    trait and one file per shape.
+//! 3. [`scene`] — the scene database the tracer walks: objects, materials, lamps, the sky,
+//!    and its [`scene::Plan`].
+//! 4. [`trace`] — the tracer, which owns recursion, shadows, the sky and the depth limit,
+//!    and the [`trace::Context`] a model asks for them.
 //! 5. [`illum`] — illumination models; [`illum::thesis`] is the thesis's own (§4.4).
+//! 6. [`sampling`] — pixel samples, Sobol sequences and warps for distributed ray tracing.
+//!
+//! [`accel`] holds the acceleration structures: speed only — every answer equals the
+//! plain loop's; skip it on a first reading.
 //!
 //! The walkthrough (`rta::book` in `cargo doc --open -p rta`, English and Spanish) tours this
 //! crate in its chapter 2, with runnable programs in `rta/examples/`.
@@ -26,7 +35,7 @@
 //! and the cost on a CPU is small: the hot loops are bound by branches and memory, not by
 //! vector width. Pixels leave this crate as `f32` linear RGB.
 //!
-//! One exception, by measurement: triangle meshes ([`mesh`], [`mesh_bvh`]) keep their
+//! One exception, by measurement: triangle meshes ([`primitives::mesh`], [`accel::mesh_bvh`]) keep their
 //! vertices in `f32` about the mesh's centre — the precision of the OBJ and glTF files
 //! they come from — and trace them in four-lane `f32`, with the same watertightness and
 //! self-intersection guarantees (`f32` error bounds) and the ray origin kept to `f64`
@@ -38,27 +47,21 @@
 //! It does no I/O and does not fail: every function returns a value or an `Option`.
 //! Non-finite inputs (a NaN in a ray) give "no hit", never a NaN pixel.
 
-pub mod accel;
-pub mod bvh;
 pub mod camera;
-pub mod capped;
-pub mod distributed;
-pub mod environment;
-pub mod floor;
-pub mod illum;
-pub mod light_buffer;
-pub mod material;
-pub mod medium;
-pub mod mesh;
-pub mod mesh_bvh;
 pub mod optics;
-pub mod plane;
-pub mod quadric;
 pub mod ray;
-pub mod sampling;
+
+pub mod primitives;
+
 pub mod scene;
+
 pub mod trace;
-pub mod triangle;
+
+pub mod illum;
+
+pub mod sampling;
+
+pub mod accel;
 
 pub use glam::DVec3;
 

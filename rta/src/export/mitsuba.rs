@@ -27,9 +27,10 @@
 //! lamps out of view.
 
 use glam::DVec3;
-use rta1::material::Surface;
-use rta1::mesh::Shading;
-use rta1::scene::{Primitive, Scene};
+use rta1::primitives::mesh::Shading;
+use rta1::primitives::Primitive;
+use rta1::scene::material::Surface;
+use rta1::scene::Scene;
 use rta2::image::{Encoding, ImageSink};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -146,7 +147,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                     format!("<bsdf type=\"twosided\">{bsdf}</bsdf>")
                 };
                 let n = p.normal.normalize_or(DVec3::Z);
-                let (u, v) = rta1::distributed::basis(n);
+                let (u, v) = rta1::sampling::warps::basis(n);
                 shape_at(x, "rectangle", [FLOOR_HALF * u, FLOOR_HALF * v, n], p.point, &two_sided);
             }
         }
@@ -462,13 +463,16 @@ mod tests {
             DVec3::new(0.0, 0.0, 1.5),
         ];
         let tris = vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
-        let mesh = rta1::mesh::Mesh::new(p, tris, None);
+        let mesh = rta1::primitives::mesh::Mesh::new(p, tris, None);
         let obj = rta1::scene::Object {
             shape: Primitive::Mesh(0),
-            material: rta1::material::Material {
+            material: rta1::scene::material::Material {
                 colour: DVec3::new(0.7, 0.5, 0.3),
                 surface: Surface::Mirror,
-                params: rta1::material::Params { roughness: Some(0.3), ..Default::default() },
+                params: rta1::scene::material::Params {
+                    roughness: Some(0.3),
+                    ..Default::default()
+                },
             },
             ..Default::default()
         };
@@ -556,12 +560,12 @@ mod tests {
 
     #[test]
     fn planes_and_capped_cylinders_are_placed_by_their_frames() {
-        use rta1::capped::CappedCylinder;
-        use rta1::plane::Plane;
+        use rta1::primitives::capped::CappedCylinder;
+        use rta1::primitives::plane::Plane;
         let n = DVec3::new(0.0, -0.6, 0.8);
         let thing = |shape, surface| rta1::scene::Object {
             shape,
-            material: rta1::material::Material { surface, ..Default::default() },
+            material: rta1::scene::material::Material { surface, ..Default::default() },
             ..Default::default()
         };
         let scene = Scene {

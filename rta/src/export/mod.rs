@@ -1,6 +1,6 @@
 //! `rta export`: the same scene written for another renderer, so that rta can be
-//! measured side by side with it on the same work (issue 8) and cross-checked against a
-//! physically based renderer (issue 7).
+//! measured side by side with it on the same work and cross-checked against a
+//! physically based renderer.
 //!
 //! - [`povray`] — a POV-Ray 3.7 scene (`rta export --to povray SCENE -o twin.pov`).
 //! - [`mitsuba`] — Mitsuba 3 XML (`rta export --to mitsuba SCENE -o twin.xml`), with its
@@ -14,7 +14,7 @@ pub mod povray;
 use crate::cli::{ExportArgs, ExportFormat};
 use crate::Error;
 use glam::DVec3;
-use rta1::mesh::{Mesh, Shading};
+use rta1::primitives::mesh::{Mesh, Shading};
 use rta1::scene::Scene;
 use std::path::Path;
 
@@ -95,7 +95,8 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rta1::scene::{Object, Primitive};
+    use rta1::primitives::Primitive;
+    use rta1::scene::Object;
 
     /// A tetrahedron, with a fifth vertex of no triangle when `stray`.
     fn tetrahedron(shading: Shading, stray: bool) -> Scene {

@@ -16,7 +16,7 @@
 //! scaled by its radii; the infinite z cylinder is a POV-Ray `quadric`
 //! `(x−cx)² + (z−cz)² − r² = 0` (infinite, like rta's, so the intersection work matches).
 //! The floor is the plane y = 0 with a unit `checker` whose first colour is on squares
-//! with `⌊x⌋ + ⌊y⌋` even, as in rta1::floor. A triangle mesh is a `mesh2` with its
+//! with `⌊x⌋ + ⌊y⌋` even, as in rta1::primitives::floor. A triangle mesh is a `mesh2` with its
 //! vertices and triangles, and its vertex normals unless the scene's shading is flat or a
 //! vertex has none ([`super::smooth_normals`])
 //! (POV-Ray then interpolates them across each triangle, as rta's Phong shading does).
@@ -37,8 +37,9 @@
 
 use super::Work;
 use glam::DVec3;
-use rta1::material::Surface;
-use rta1::scene::{Primitive, Scene};
+use rta1::primitives::Primitive;
+use rta1::scene::material::Surface;
+use rta1::scene::Scene;
 use rta1::Rgb;
 use std::fmt::Write as _;
 

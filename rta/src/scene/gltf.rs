@@ -31,7 +31,7 @@ use super::import::{FileCamera, Imported, Part};
 use crate::Error;
 use glam::{DMat4, DVec3};
 use gltf::mesh::Mode;
-use rta1::material::{Material, Params, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use rta1::scene::Lamp;
 use std::path::Path;
 

@@ -22,10 +22,11 @@
 
 use glam::{DMat3, DMat4, DVec3};
 use rta1::camera::Camera;
-use rta1::floor::Floor;
-use rta1::material::Material;
-use rta1::mesh::Mesh;
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::primitives::floor::Floor;
+use rta1::primitives::mesh::Mesh;
+use rta1::primitives::Primitive;
+use rta1::scene::material::Material;
+use rta1::scene::{Lamp, Object, Scene, Sky};
 use std::sync::Arc;
 
 /// The largest side of an automatically framed model, in floor squares.

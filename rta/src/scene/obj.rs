@@ -21,7 +21,7 @@
 use super::import::{Imported, Part};
 use crate::Error;
 use glam::DVec3;
-use rta1::material::{Material, Params, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use std::io::BufReader;
 use std::path::Path;
 

@@ -31,10 +31,11 @@
 use crate::Error;
 use glam::DVec3;
 use rta1::camera::Camera;
-use rta1::floor::Floor;
-use rta1::material::{Material, Surface};
-use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::primitives::floor::Floor;
+use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::primitives::Primitive;
+use rta1::scene::material::{Material, Surface};
+use rta1::scene::{Lamp, Object, Scene, Sky};
 
 /// The largest count of any kind of primitive or lamp.
 pub const MAX_COUNT: u64 = 10_000_000;

@@ -16,13 +16,14 @@ use super::import::y_up_to_z_up;
 use crate::Error;
 use glam::{DMat4, DVec3, EulerRot};
 use rta1::camera::Camera;
-use rta1::capped::CappedCylinder;
-use rta1::floor::Floor;
-use rta1::material::{Distribution, Material, Params, Surface};
-use rta1::mesh::Shading;
-use rta1::plane::Plane;
-use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::primitives::capped::CappedCylinder;
+use rta1::primitives::floor::Floor;
+use rta1::primitives::mesh::Shading;
+use rta1::primitives::plane::Plane;
+use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
+use rta1::primitives::Primitive;
+use rta1::scene::material::{Distribution, Material, Params, Surface};
+use rta1::scene::{Lamp, Object, Scene, Sky};
 use serde::de::{Deserializer, Error as _};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -38,7 +39,7 @@ pub struct Loaded {
     /// The scene.
     pub scene: Scene,
     /// The `model` key of each object, by object index (`None`: the render's model).
-    /// Names are checked against [`rta1::illum::NAMES`].
+    /// Names are checked against [`rta1::illum::MODELS`].
     pub object_models: Vec<Option<String>>,
     /// The `[render]` table; command-line flags override it.
     pub settings: RenderSettings,
@@ -507,7 +508,7 @@ impl Builder<'_> {
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
-        if rta1::illum::NAMES.contains(&m.get_ref().as_str()) {
+        if rta1::illum::names().contains(&m.get_ref().as_str()) {
             Ok(m.get_ref().clone())
         } else {
             Err(self.err(
@@ -515,7 +516,7 @@ impl Builder<'_> {
                 &format!(
                     "unknown illumination model \"{}\"; known models: {}",
                     m.get_ref(),
-                    rta1::illum::NAMES.join(", ")
+                    rta1::illum::names().join(", ")
                 ),
             ))
         }
@@ -598,8 +599,11 @@ impl Builder<'_> {
         Ok((camera, lens))
     }
 
-    /// `[sky] kind = "image"`: a lat-long EXR or HDR file (see [`rta1::environment`]).
-    fn environment(&self, s: &Spanned<SkyT>) -> Result<rta1::environment::Environment, Error> {
+    /// `[sky] kind = "image"`: a lat-long EXR or HDR file (see [`rta1::scene::environment`]).
+    fn environment(
+        &self,
+        s: &Spanned<SkyT>,
+    ) -> Result<rta1::scene::environment::Environment, Error> {
         let span = s.span();
         let s = s.get_ref();
         if s.horizon.is_some() || s.zenith.is_some() || s.colour.is_some() {
@@ -623,7 +627,7 @@ impl Builder<'_> {
         let (w, h) = (rgb.width() as usize, rgb.height() as usize);
         let pixels =
             rgb.pixels().map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())).collect();
-        rta1::environment::Environment::new(w, h, pixels).ok_or_else(|| {
+        rta1::scene::environment::Environment::new(w, h, pixels).ok_or_else(|| {
             self.err(
                 file.span(),
                 &format!(

@@ -23,10 +23,18 @@
 
 use super::phong::local_coefficients;
 use super::terms::{lamp_light, view};
-use super::IlluminationModel;
+use super::{IlluminationModel, ModelEntry};
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+
+/// The registry's entry: `rta models` lists it, `--model blinn` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "blinn",
+    section: "§3.5.4",
+    description: "ambient + Lambert + half-vector highlights (N·H)^n, coloured lamps anywhere",
+    create: || Box::new(Blinn::default()),
+};
 
 /// Parameters of Blinn's model.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -14,10 +14,18 @@
 //! | 0 – 4 | `ka IA C + kd (N·L) I C` (type 3 too: its ks part is lost) |
 
 use super::terms::view;
-use super::IlluminationModel;
+use super::{IlluminationModel, ModelEntry};
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+
+/// The registry's entry: `rta models` lists it, `--model bouknight` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "bouknight",
+    section: "§3.5.1",
+    description: "ambient + Lambert, one light at infinity behind the eye",
+    create: || Box::new(Bouknight::default()),
+};
 
 /// Parameters of Bouknight's model.
 #[derive(Clone, Copy, Debug, PartialEq)]

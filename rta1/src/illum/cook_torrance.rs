@@ -33,13 +33,21 @@
 
 use super::microfacet::{beckmann_cook_torrance, f0_from_eta, g_torrance_sparrow, Fresnel};
 use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
 use glam::DVec3;
 use std::f64::consts::PI;
+
+/// The registry's entry: `rta models` lists it, `--model cook-torrance` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "cook-torrance",
+    section: "§3.7",
+    description: "energy formulation: Rbd = D G F / (π (N·L)(N·V)), Beckmann D, colour-shift F",
+    create: || Box::new(CookTorrance::default()),
+};
 
 /// Parameters of the Cook–Torrance model.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -21,7 +21,7 @@
 //! ```
 //! use rta1::illum::terms::{ambient, in_highlight, lambert, mirror};
 //! use rta1::illum::IlluminationModel;
-//! use rta1::material::Surface;
+//! use rta1::scene::material::Surface;
 //! use rta1::scene::SurfaceHit;
 //! use rta1::trace::Context;
 //! use rta1::Rgb;
@@ -65,7 +65,7 @@
 //! The thesis's three steps:
 //!
 //! 1. *Primitives get a refractive index.* That is the `.rta` surface type 4,
-//!    [`Surface::Transparent { ior }`](crate::material::Surface::Transparent).
+//!    [`Surface::Transparent { ior }`](crate::scene::material::Surface::Transparent).
 //! 2. *Add `Kt Itra C`*, with `Itra` traced along Snell's direction
 //!    `T = η I + (η cos θi − √(1 + η² (cos² θi − 1))) N`, and the mirror direction under
 //!    total internal reflection. [`terms::transmitted`](super::terms::transmitted) is
@@ -83,7 +83,7 @@
 //! # use rta1::illum::terms::{ambient, in_highlight, lambert, mirror};
 //! use rta1::illum::terms::transmitted;
 //! use rta1::illum::IlluminationModel;
-//! use rta1::material::{Material, Surface};
+//! use rta1::scene::material::{Material, Surface};
 //! use rta1::scene::SurfaceHit;
 //! use rta1::trace::Context;
 //! use rta1::Rgb;
@@ -138,8 +138,9 @@
 //! //
 //! // A glass ball in front of a red ball, seen through the middle pixel of a 9 × 9 image.
 //! use rta1::camera::Camera;
-//! use rta1::quadric::Sphere;
-//! use rta1::scene::{Lamp, Object, Primitive, Scene};
+//! use rta1::primitives::quadric::Sphere;
+//! use rta1::primitives::Primitive;
+//! use rta1::scene::{Lamp, Object, Scene};
 //! use rta1::trace::{RayCounts, Tracer};
 //! use rta1::DVec3;
 //!
@@ -176,13 +177,22 @@
 //! ## 4. Making it selectable
 //!
 //! To offer the new model to `rta render --model`, give it a file in `rta1/src/illum/`
-//! opening with its formula and thesis section, then add its name to
-//! [`NAMES`](super::NAMES), a line to [`describe`](super::describe) and one arm to the
-//! `match` in [`create`](super::create):
+//! opening with its formula and thesis section, and declare its registry entry there,
+//! beside its code:
 //!
 //! ```text
-//! "with-transmission" => Ok(Box::new(with_transmission::WithTransmission::default())),
+//! pub const ENTRY: ModelEntry = ModelEntry {
+//!     name: "with-transmission",
+//!     section: "§4.4",
+//!     description: "the base model of §4.3 plus transmission",
+//!     create: || Box::new(WithTransmission::default()),
+//! };
 //! ```
+//!
+//! Then name the file once in `illum/mod.rs`: `pub mod with_transmission;` and
+//! `with_transmission::ENTRY,` in [`MODELS`](super::MODELS) — the two lines that
+//! say where `rta models` lists it. Nothing else changes: `--model`, `rta models`, the
+//! TOML `model` key and `--surface-model` all read the table.
 //!
 //! The test `every_registered_model_renders_the_default_scene_differently` in
 //! `tests/models.rs` will then render it. A model can also live outside this crate

@@ -43,12 +43,20 @@
 
 use super::microfacet::{fresnel, Fresnel};
 use super::terms::{lamp_light, relative_eta, seen_from_inside, smooth_branches, view};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
 use glam::DVec3;
+
+/// The registry's entry: `rta models` lists it, `--model hall` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "hall",
+    section: "§3.6.4–3.6.5",
+    description: "Hall–Greenberg: Fresnel-weighted reflection/transmission, transmission highlights, absorption, adaptive depth",
+    create: || Box::new(Hall::default()),
+};
 
 /// Parameters of the Hall–Greenberg model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -200,8 +208,9 @@ mod tests {
     use super::*;
     use crate::camera::Camera;
     use crate::optics::refract;
-    use crate::quadric::Sphere;
-    use crate::scene::{Object, Primitive, Scene};
+    use crate::primitives::quadric::Sphere;
+    use crate::primitives::Primitive;
+    use crate::scene::{Object, Scene};
     use crate::trace::{RayCounts, RayKind, Tracer};
     use std::sync::Mutex;
 

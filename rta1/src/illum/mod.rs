@@ -9,11 +9,12 @@
 //! D, G and F terms), so that each model's file reads like its formula. The chapter
 //! [`guide`] walks through changing the model, as the thesis's §4.4 does.
 //!
-//! The registry is [`create`]: one `match` over [`NAMES`]. `rta models` lists them;
+//! The registry is [`MODELS`], one table whose entries each model file declares beside
+//! its code; [`create`] looks a name up in it. `rta models` lists them;
 //! `rta render --model NAME` picks one for a render, and
 //! [`Tracer::object_models`](crate::trace::Tracer::object_models) one per object (from
 //! the command line, per `.rta` surface type: `--surface-model 4=hall`).
-//! Atmospheric attenuation ([`atmosphere`]) composes with any of them.
+//! Atmospheric attenuation ([`crate::trace::atmosphere`]) composes with any of them.
 //!
 //! | name | file | thesis |
 //! |---|---|---|
@@ -28,7 +29,7 @@
 //!
 //! ## `.rta` surface types in every model
 //!
-//! The `.rta` format gives each surface a type (see [`Surface`](crate::material::Surface)),
+//! The `.rta` format gives each surface a type (see [`Surface`](crate::scene::material::Surface)),
 //! not a model's parameters. Every model maps each type to its own parameters with one
 //! exhaustive `match`, so every model renders every `.rta` scene (until a scene format
 //! gives objects their own parameters, these are the per-surface-type defaults). The
@@ -56,7 +57,6 @@
 //! the same diffuse brightness under every model, and the BRDFs themselves stay
 //! physical (hemisphere energy ≤ 1, tested in each file).
 
-pub mod atmosphere;
 pub mod blinn;
 pub mod bouknight;
 pub mod cook_torrance;
@@ -73,7 +73,6 @@ pub mod whitted;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
-use microfacet::Distribution;
 use std::fmt;
 
 /// An illumination model.
@@ -88,81 +87,59 @@ pub trait IlluminationModel: Send + Sync {
     }
 }
 
-/// The names [`create`] knows, in the order `rta models` lists them.
-pub const NAMES: &[&str] = &[
-    "thesis",
-    "bouknight",
-    "phong",
-    "blinn",
-    "torrance-sparrow",
-    "torrance-sparrow-gaussian",
-    "torrance-sparrow-trowbridge-reitz",
-    "torrance-sparrow-multiscale",
-    "cook-torrance",
-    "whitted",
-    "hall",
-    "pathtrace",
+/// One illumination model in the registry: declared in its model's file, beside its code,
+/// so that a model cannot be half-registered.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelEntry {
+    /// The name `--model` takes.
+    pub name: &'static str,
+    /// The thesis section it follows.
+    pub section: &'static str,
+    /// One line about it, for `rta models`.
+    pub description: &'static str,
+    /// The model with its default parameters.
+    pub create: fn() -> Box<dyn IlluminationModel>,
+}
+
+/// Every model, in the order `rta models` lists them. Adding a model is its file (with its
+/// `ENTRY`), its `mod` line above and one line here.
+pub const MODELS: &[ModelEntry] = &[
+    thesis::ENTRY,
+    bouknight::ENTRY,
+    phong::ENTRY,
+    blinn::ENTRY,
+    torrance_sparrow::ENTRY,
+    torrance_sparrow::GAUSSIAN,
+    torrance_sparrow::TROWBRIDGE_REITZ,
+    torrance_sparrow::MULTISCALE,
+    cook_torrance::ENTRY,
+    whitted::ENTRY,
+    hall::ENTRY,
+    pathtrace::ENTRY,
 ];
 
-/// One line about each model: its description and thesis section.
-pub fn describe(name: &str) -> Option<(&'static str, &'static str)> {
-    match name {
-        "thesis" => Some(("the thesis's own model: zenith ambient, Lambert, 13° highlights, mirror, glass", "§4.4")),
-        "bouknight" => Some(("ambient + Lambert, one light at infinity behind the eye", "§3.5.1")),
-        "phong" => Some(("ambient + Lambert + white highlights (R·L)^n, local", "§3.5.3")),
-        "blinn" => Some(("ambient + Lambert + half-vector highlights (N·H)^n, coloured lamps anywhere", "§3.5.4")),
-        "torrance-sparrow" => Some(("Blinn's physically based specular D·G·F/(N·V), Beckmann D", "§3.6.1, §2.3.7")),
-        "torrance-sparrow-gaussian" => Some(("torrance-sparrow with Torrance–Sparrow's Gaussian D", "§3.6.1, §2.3.7.2")),
-        "torrance-sparrow-trowbridge-reitz" => Some(("torrance-sparrow with Trowbridge–Reitz's D", "§3.6.1")),
-        "torrance-sparrow-multiscale" => Some(("torrance-sparrow with a weighted sum of two Beckmann D (two scales of roughness)", "§2.3.7.2")),
-        "cook-torrance" => Some(("energy formulation: Rbd = D G F / (π (N·L)(N·V)), Beckmann D, colour-shift F", "§3.7")),
-        "whitted" => Some(("local Phong-style term + ks·reflected + kt·refracted, depth limit", "§3.6.3")),
-        "hall" => Some(("Hall–Greenberg: Fresnel-weighted reflection/transmission, transmission highlights, absorption, adaptive depth", "§3.6.4–3.6.5")),
-        "pathtrace" => Some(("physically based reference: unbiased path tracing, NEE + MIS, Russian roulette", "§3.7")),
-        _ => None,
-    }
+/// The names of [`MODELS`], in order.
+pub fn names() -> Vec<&'static str> {
+    MODELS.iter().map(|e| e.name).collect()
+}
+
+/// The registry's entry called `name`.
+pub fn entry(name: &str) -> Option<&'static ModelEntry> {
+    MODELS.iter().find(|e| e.name == name)
 }
 
 /// The model called `name`, with its default parameters.
 pub fn create(name: &str) -> Result<Box<dyn IlluminationModel>, UnknownModel> {
-    match name {
-        "thesis" => Ok(Box::new(thesis::Thesis::default())),
-        "bouknight" => Ok(Box::new(bouknight::Bouknight::default())),
-        "phong" => Ok(Box::new(phong::Phong::default())),
-        "blinn" => Ok(Box::new(blinn::Blinn::default())),
-        "torrance-sparrow" => Ok(Box::new(torrance_sparrow::TorranceSparrow::default())),
-        "torrance-sparrow-gaussian" => Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-            Distribution::gaussian(0.3),
-            Distribution::gaussian(0.05),
-        ))),
-        "torrance-sparrow-trowbridge-reitz" => {
-            Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-                Distribution::TrowbridgeReitz { m: 0.3 },
-                Distribution::TrowbridgeReitz { m: 0.05 },
-            )))
-        }
-        "torrance-sparrow-multiscale" => Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-            Distribution::Sum(vec![
-                (0.7, Distribution::Beckmann { m: 0.15 }),
-                (0.3, Distribution::Beckmann { m: 0.5 }),
-            ]),
-            Distribution::Beckmann { m: 0.05 },
-        ))),
-        "cook-torrance" => Ok(Box::new(cook_torrance::CookTorrance::default())),
-        "whitted" => Ok(Box::new(whitted::Whitted::default())),
-        "hall" => Ok(Box::new(hall::Hall::default())),
-        "pathtrace" => Ok(Box::new(pathtrace::PathTrace::default())),
-        _ => Err(UnknownModel(name.to_owned())),
-    }
+    entry(name).map(|e| (e.create)()).ok_or_else(|| UnknownModel(name.to_owned()))
 }
 
-/// A model name that is not in [`NAMES`].
+/// A model name that is not in [`MODELS`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct UnknownModel(pub String);
 
 impl fmt::Display for UnknownModel {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "unknown illumination model \"{}\"; known models: {}", self.0, NAMES.join(", "))
+        write!(f, "unknown illumination model \"{}\"; known models: {}", self.0, names().join(", "))
     }
 }
 

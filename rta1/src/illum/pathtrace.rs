@@ -40,15 +40,23 @@
 //! caustics from point lamps, which no path can hit). Only Trowbridge–Reitz is
 //! implemented (no Beckmann).
 
-use super::IlluminationModel;
-use crate::distributed::{cone_pdf, cosine_hemisphere, sphere_cone, uniform_cone};
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
 use crate::optics::refract;
+use crate::sampling::warps::{cone_pdf, cosine_hemisphere, sphere_cone, uniform_cone};
+use crate::scene::material::Surface;
 use crate::scene::{HitId, Lamp, SurfaceHit};
 use crate::trace::{Cast, Context, RayKind};
 use crate::Rgb;
 use glam::DVec3;
 use std::f64::consts::PI;
+
+/// The registry's entry: `rta models` lists it, `--model pathtrace` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "pathtrace",
+    section: "§3.7",
+    description: "physically based reference: unbiased path tracing, NEE + MIS, Russian roulette",
+    create: || Box::new(PathTrace::default()),
+};
 
 /// Parameters of the path tracer.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -520,7 +528,7 @@ fn sample_ggx(alpha: f64, u: (f64, f64)) -> DVec3 {
 }
 
 fn local_to_world(n: DVec3, v: DVec3) -> DVec3 {
-    let (t, b) = crate::distributed::basis(n);
+    let (t, b) = crate::sampling::warps::basis(n);
     (v.x * t + v.y * b + v.z * n).normalize()
 }
 

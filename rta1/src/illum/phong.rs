@@ -24,12 +24,20 @@
 //! so a mirror renders as a polished surface of its colour.
 
 use super::terms::{lamp_light, view};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
 use crate::optics::reflect;
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+
+/// The registry's entry: `rta models` lists it, `--model phong` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "phong",
+    section: "§3.5.3",
+    description: "ambient + Lambert + white highlights (R·L)^n, local",
+    create: || Box::new(Phong::default()),
+};
 
 /// Parameters of Phong's model.
 #[derive(Clone, Copy, Debug, PartialEq)]

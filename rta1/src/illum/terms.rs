@@ -1,7 +1,7 @@
 //! Pieces shared by the illumination models, as free functions named after their terms.
 
-use crate::material::Surface;
 use crate::optics::{reflect, refract};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::{Context, LampLight, RayKind};
 use crate::{Rgb, ZENITH};
@@ -35,12 +35,12 @@ pub fn mirror(hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
 /// Light arriving through a transparent surface of refractive index `ior` (§4.4):
 /// the ray bends by Snell's law, entering or leaving depending on which side it came
 /// from. The thesis's outside is air; here it is whatever medium lies beyond the
-/// surface ([`crate::medium::ior_beyond`]), so glass inside glass bends by the ratio of
+/// surface ([`crate::scene::medium::ior_beyond`]), so glass inside glass bends by the ratio of
 /// the two indices (hard case R2). Under total internal reflection the mirror direction
 /// is traced instead, as the thesis prescribes.
 pub fn transmitted(hit: &SurfaceHit, ior: f64, ctx: &mut Context<'_>) -> Rgb {
     let entering = hit.normal.dot(hit.incident) < 0.0;
-    let outside = crate::medium::ior_beyond(ctx.scene(), hit);
+    let outside = crate::scene::medium::ior_beyond(ctx.scene(), hit);
     let (n, eta) =
         if entering { (hit.normal, outside / ior) } else { (-hit.normal, ior / outside) };
     let dir = refract(hit.incident, n, eta).unwrap_or_else(|| reflect(hit.incident, n));

@@ -30,12 +30,20 @@
 //! receives the full ambient light `IA`, a vertical one half, one facing down none.
 
 use super::terms::{ambient, in_highlight, lambert, mirror, transmitted};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
 use std::cell::Cell;
+
+/// The registry's entry: `rta models` lists it, `--model thesis` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "thesis",
+    section: "§4.4",
+    description: "the thesis's own model: zenith ambient, Lambert, 13° highlights, mirror, glass",
+    create: || Box::new(Thesis::default()),
+};
 
 /// Parameters of the thesis model.
 #[derive(Clone, Copy, Debug, PartialEq)]

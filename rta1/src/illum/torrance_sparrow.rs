@@ -34,8 +34,8 @@
 
 use super::microfacet::{g_torrance_sparrow, Distribution, Fresnel};
 use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
@@ -51,6 +51,53 @@ pub enum ConductorFresnel {
     /// Cook and Torrance's colour-shift approximation.
     ColourShift,
 }
+
+/// The registry's entry: `rta models` lists it, `--model torrance-sparrow` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "torrance-sparrow",
+    section: "§3.6.1, §2.3.7",
+    description: "Blinn's physically based specular D·G·F/(N·V), Beckmann D",
+    create: || Box::new(TorranceSparrow::default()),
+};
+
+/// The registry's entry for `--model torrance-sparrow-gaussian`.
+pub const GAUSSIAN: ModelEntry = ModelEntry {
+    name: "torrance-sparrow-gaussian",
+    section: "§3.6.1, §2.3.7.2",
+    description: "torrance-sparrow with Torrance–Sparrow's Gaussian D",
+    create: || {
+        Box::new(TorranceSparrow::with(Distribution::gaussian(0.3), Distribution::gaussian(0.05)))
+    },
+};
+
+/// The registry's entry for `--model torrance-sparrow-trowbridge-reitz`.
+pub const TROWBRIDGE_REITZ: ModelEntry = ModelEntry {
+    name: "torrance-sparrow-trowbridge-reitz",
+    section: "§3.6.1",
+    description: "torrance-sparrow with Trowbridge–Reitz's D",
+    create: || {
+        Box::new(TorranceSparrow::with(
+            Distribution::TrowbridgeReitz { m: 0.3 },
+            Distribution::TrowbridgeReitz { m: 0.05 },
+        ))
+    },
+};
+
+/// The registry's entry for `--model torrance-sparrow-multiscale`.
+pub const MULTISCALE: ModelEntry = ModelEntry {
+    name: "torrance-sparrow-multiscale",
+    section: "§2.3.7.2",
+    description: "torrance-sparrow with a weighted sum of two Beckmann D (two scales of roughness)",
+    create: || {
+        Box::new(TorranceSparrow::with(
+            Distribution::Sum(vec![
+                (0.7, Distribution::Beckmann { m: 0.15 }),
+                (0.3, Distribution::Beckmann { m: 0.5 }),
+            ]),
+            Distribution::Beckmann { m: 0.05 },
+        ))
+    },
+};
 
 /// Parameters of the Torrance–Sparrow model.
 #[derive(Clone, Debug, PartialEq)]

@@ -19,11 +19,19 @@
 //! | 4 transparent | 0 | [`Whitted::glass_ks`] | 1 − glass_ks | [`Whitted::n_polished`] |
 
 use super::terms::{lamp_light, mirror, transmitted, view};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
+
+/// The registry's entry: `rta models` lists it, `--model whitted` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "whitted",
+    section: "§3.6.3",
+    description: "local Phong-style term + ks·reflected + kt·refracted, depth limit",
+    create: || Box::new(Whitted::default()),
+};
 
 /// Parameters of Whitted's model.
 #[derive(Clone, Copy, Debug, PartialEq)]

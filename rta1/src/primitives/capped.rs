@@ -7,7 +7,9 @@
 //! the caps and a ray along the rim cannot slip through the seam (hard cases C1, C2).
 //! An open one is a tube: only side roots inside the slab count.
 
-use crate::quadric::{unit_roots, Shape, SurfacePoint};
+use crate::accel::bvh::Aabb;
+use crate::primitives::quadric::unit_roots;
+use crate::primitives::{Shape, SurfacePoint};
 use crate::ray::{point_error, Ray};
 use glam::DVec3;
 
@@ -28,6 +30,16 @@ pub struct CappedCylinder {
 }
 
 impl Shape for CappedCylinder {
+    fn bounds(&self) -> Option<Aabb> {
+        let r = DVec3::new(self.radius, self.radius, 0.0);
+        let axis = self.centre * DVec3::new(1.0, 1.0, 0.0);
+        let (lo, hi) = (axis - r, axis + r);
+        Some(
+            Aabb { min: DVec3::new(lo.x, lo.y, self.z0), max: DVec3::new(hi.x, hi.y, self.z1) }
+                .padded(),
+        )
+    }
+
     fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         let xy = DVec3::new(1.0, 1.0, 0.0);
         let f = (ray.origin - self.centre) * xy;

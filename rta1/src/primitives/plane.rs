@@ -1,10 +1,10 @@
 //! An infinite plane with a material (the thesis floor is the special plane z = 0 with
-//! a checkerboard, [`crate::floor`]; this one takes any position and orientation).
+//! a checkerboard, [`crate::primitives::floor`]; this one takes any position and orientation).
 //!
 //! `(o + t·d − q)·n = 0` gives `t = (q − o)·n / (d·n)`; a ray parallel to the plane
 //! (`d·n = 0`) misses (hard case P1). The hit point is projected back onto the plane.
 
-use crate::quadric::{Shape, SurfacePoint};
+use crate::primitives::{Shape, SurfacePoint};
 use crate::ray::{point_error, Ray};
 use glam::DVec3;
 

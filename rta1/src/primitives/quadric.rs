@@ -17,58 +17,10 @@
 //! ULPs of the centre's and the radius's magnitude; that bound travels with the hit
 //! (see [`crate::ray`]).
 
+use super::{nearest, Shape, SurfacePoint};
+use crate::accel::bvh::Aabb;
 use crate::ray::{point_error, Ray};
 use glam::DVec3;
-
-/// The surface point a ray hit, with the outward unit normal and an error bound.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SurfacePoint {
-    /// The hit point, projected onto the surface.
-    pub point: DVec3,
-    /// Unit normal pointing out of the solid.
-    pub normal: DVec3,
-    /// Bound on the distance of `point` from the true surface.
-    pub err: f64,
-}
-
-/// A shape the tracer can intersect.
-pub trait Shape {
-    /// The two parametric distances where the ray's line meets the surface, nearest
-    /// first, or `None` when it does not.
-    fn roots(&self, ray: &Ray) -> Option<(f64, f64)>;
-
-    /// Where, exactly, on the surface the ray's point `p` lies, and its normal.
-    fn surface_at(&self, p: DVec3) -> SurfacePoint;
-
-    /// True when `p` lies strictly inside the solid the surface bounds. Used to find
-    /// the medium around a point (nested glass, [`crate::medium`]); a shape that
-    /// bounds no solid keeps the default, `false`.
-    fn contains(&self, _p: DVec3) -> bool {
-        false
-    }
-
-    /// The volume of the solid (infinite for an unbounded one): of two nested solids
-    /// the smaller is the inner one.
-    fn volume(&self) -> f64 {
-        f64::INFINITY
-    }
-
-    /// The nearest hit with `0 < t < t_max`.
-    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
-        nearest(self.roots(ray)?, t_max)
-    }
-}
-
-/// The nearest of two roots (nearest first) with `0 < t < t_max`.
-fn nearest((t0, t1): (f64, f64), t_max: f64) -> Option<f64> {
-    if t0 > 0.0 && t0 < t_max {
-        Some(t0)
-    } else if t1 > 0.0 && t1 < t_max {
-        Some(t1)
-    } else {
-        None
-    }
-}
 
 /// True when the ray `f + t·d` (`f`: origin minus centre) certainly has no hit with
 /// `t > 0` in the ball of radius `r`: it starts outside and moves away from the centre,
@@ -98,7 +50,7 @@ pub(crate) fn ball_r2(r: f64) -> f64 {
 }
 
 /// [`misses_ball`] on components, with `r2` from [`ball_r2`]: the one formula, run by
-/// each primitive's `intersect` and by [`crate::light_buffer::Balls`]'s loop over
+/// each primitive's `intersect` and by [`crate::accel::light_buffer::Balls`]'s loop over
 /// every primitive — the same operations in the same order, so the same answer to the
 /// bit.
 ///
@@ -156,6 +108,10 @@ pub struct Sphere {
 }
 
 impl Shape for Sphere {
+    fn bounds(&self) -> Option<Aabb> {
+        Some(Aabb { min: self.centre - self.radius, max: self.centre + self.radius }.padded())
+    }
+
     fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         unit_roots(ray.origin - self.centre, ray.dir, self.radius)
     }
@@ -197,6 +153,10 @@ pub struct Ellipsoid {
 }
 
 impl Shape for Ellipsoid {
+    fn bounds(&self) -> Option<Aabb> {
+        Some(Aabb { min: self.centre - self.radii, max: self.centre + self.radii }.padded())
+    }
+
     fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
         unit_roots((ray.origin - self.centre) / self.radii, ray.dir / self.radii, 1.0)
     }

@@ -4,6 +4,9 @@
 //! index, so an image does not depend on which thread rendered which pixel, nor on
 //! the order tiles finish in.
 
+pub mod sobol;
+pub mod warps;
+
 /// A small, fast generator (PCG-XSH-RR 64/32, O'Neill 2014).
 #[derive(Clone, Debug)]
 pub struct Rng {

@@ -1,15 +1,17 @@
 //! The scene database the tracer walks (thesis §4.3: "primitives, scene, observer and a
 //! flat surface"), and the [`Plan`] that says which machinery a scene needs.
 
-use crate::accel::{self, Accel, MeshShape, Prepared};
+pub mod environment;
+pub mod material;
+pub mod medium;
+
 use crate::camera::Camera;
-use crate::capped::CappedCylinder;
-use crate::floor::Floor;
-use crate::material::{Material, Surface};
-use crate::mesh::{Mesh, Shading};
-use crate::plane::Plane;
-use crate::quadric::{Cylinder, Ellipsoid, Shape, Sphere, SurfacePoint};
+use crate::primitives::floor::Floor;
+use crate::primitives::mesh::{Mesh, Shading};
+use crate::primitives::quadric::Sphere;
+use crate::primitives::{Primitive, Shape, SurfacePoint};
 use crate::ray::Ray;
+use crate::scene::material::{Material, Surface};
 use crate::{Rgb, ZENITH};
 use glam::DVec3;
 use std::sync::Arc;
@@ -37,9 +39,7 @@ pub struct Scene {
     /// How meshes are shaded (quadrics are always shaded with their exact normal).
     pub shading: Shading,
     /// An environment image that replaces the sky's colours when present.
-    pub environment: Option<Arc<crate::environment::Environment>>,
-    /// The BVH over the objects, built on first use (see [`crate::accel`]).
-    pub accel: Accel,
+    pub environment: Option<Arc<crate::scene::environment::Environment>>,
 }
 
 /// One primitive with its material.
@@ -62,115 +62,6 @@ impl Object {
             *ray
         } else {
             Ray { origin: ray.origin - self.velocity * time, dir: ray.dir }
-        }
-    }
-}
-
-/// The thesis's three quadrics, and triangle meshes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Primitive {
-    /// A sphere.
-    Sphere(Sphere),
-    /// An axis-aligned ellipsoid.
-    Ellipsoid(Ellipsoid),
-    /// An infinite cylinder along z.
-    Cylinder(Cylinder),
-    /// The triangle mesh number `n` of [`Scene::meshes`].
-    Mesh(u32),
-    /// An infinite plane.
-    Plane(Plane),
-    /// A cylinder along z cut to a height range, open or with caps.
-    CappedCylinder(CappedCylinder),
-}
-
-impl Default for Primitive {
-    /// A unit sphere at the origin.
-    fn default() -> Primitive {
-        Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: 1.0 })
-    }
-}
-
-impl Primitive {
-    /// The kind's name, as the scene formats spell it.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Primitive::Sphere(_) => "sphere",
-            Primitive::Ellipsoid(_) => "ellipsoid",
-            Primitive::Cylinder(_) => "cylinder",
-            Primitive::Mesh(_) => "mesh",
-            Primitive::Plane(_) => "plane",
-            Primitive::CappedCylinder(_) => "finite cylinder",
-        }
-    }
-
-    /// The shape behind the variant.
-    ///
-    /// This is the primitive itself, whose [`Shape`] methods are one `match` over the
-    /// variants: the vtable is then always the same one, so the compiler calls
-    /// `Primitive::intersect` directly and inlines each variant's test into it, instead
-    /// of an indirect call per primitive per ray.
-    #[inline]
-    pub fn shape(&self) -> &dyn Shape {
-        self
-    }
-}
-
-impl Shape for Primitive {
-    #[inline]
-    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
-        match self {
-            Primitive::Sphere(s) => s.roots(ray),
-            Primitive::Ellipsoid(e) => e.roots(ray),
-            Primitive::Cylinder(c) => c.roots(ray),
-            Primitive::Mesh(_) => MeshShape.roots(ray),
-            Primitive::Plane(q) => q.roots(ray),
-            Primitive::CappedCylinder(c) => c.roots(ray),
-        }
-    }
-
-    #[inline]
-    fn surface_at(&self, p: DVec3) -> SurfacePoint {
-        match self {
-            Primitive::Sphere(s) => s.surface_at(p),
-            Primitive::Ellipsoid(e) => e.surface_at(p),
-            Primitive::Cylinder(c) => c.surface_at(p),
-            Primitive::Mesh(_) => MeshShape.surface_at(p),
-            Primitive::Plane(q) => q.surface_at(p),
-            Primitive::CappedCylinder(c) => c.surface_at(p),
-        }
-    }
-
-    fn contains(&self, p: DVec3) -> bool {
-        match self {
-            Primitive::Sphere(s) => s.contains(p),
-            Primitive::Ellipsoid(e) => e.contains(p),
-            Primitive::Cylinder(c) => c.contains(p),
-            Primitive::Mesh(_) => MeshShape.contains(p),
-            Primitive::Plane(q) => q.contains(p),
-            Primitive::CappedCylinder(c) => c.contains(p),
-        }
-    }
-
-    fn volume(&self) -> f64 {
-        match self {
-            Primitive::Sphere(s) => s.volume(),
-            Primitive::Ellipsoid(e) => e.volume(),
-            Primitive::Cylinder(c) => c.volume(),
-            Primitive::Mesh(_) => MeshShape.volume(),
-            Primitive::Plane(q) => q.volume(),
-            Primitive::CappedCylinder(c) => c.volume(),
-        }
-    }
-
-    #[inline]
-    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
-        match self {
-            Primitive::Sphere(s) => s.intersect(ray, t_max),
-            Primitive::Ellipsoid(e) => e.intersect(ray, t_max),
-            Primitive::Cylinder(c) => c.intersect(ray, t_max),
-            Primitive::Mesh(_) => MeshShape.intersect(ray, t_max),
-            Primitive::Plane(q) => q.intersect(ray, t_max),
-            Primitive::CappedCylinder(c) => c.intersect(ray, t_max),
         }
     }
 }
@@ -304,6 +195,44 @@ pub struct Plan {
     pub visible_lamps: bool,
 }
 
+/// A closest-hit or shadow query: one struct for what every search shares.
+///
+/// `Query::new(&ray)` looks as far as infinity, at time 0, without lamp spheres; the
+/// builders narrow it: `Query::new(&ray).within(d).seeing_lamps(true).at(time)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Query<'r> {
+    /// The ray.
+    pub ray: &'r Ray,
+    /// Only hits with `t < t_max` count.
+    pub t_max: f64,
+    /// Lamp spheres (lamps with a radius) are hit too.
+    pub see_lamps: bool,
+    /// The instant of the shutter interval: objects stand where their velocity puts them.
+    pub time: f64,
+}
+
+impl<'r> Query<'r> {
+    /// A query along `ray` to infinity, at time 0, not seeing lamps.
+    pub fn new(ray: &'r Ray) -> Query<'r> {
+        Query { ray, t_max: f64::INFINITY, see_lamps: false, time: 0.0 }
+    }
+
+    /// Only hits closer than `t_max`.
+    pub fn within(self, t_max: f64) -> Query<'r> {
+        Query { t_max, ..self }
+    }
+
+    /// Lamp spheres count as hits when `see` is true.
+    pub fn seeing_lamps(self, see: bool) -> Query<'r> {
+        Query { see_lamps: see, ..self }
+    }
+
+    /// Objects where they stand at `time`.
+    pub fn at(self, time: f64) -> Query<'r> {
+        Query { time, ..self }
+    }
+}
+
 impl Scene {
     /// The plan for this scene.
     pub fn plan(&self) -> Plan {
@@ -316,73 +245,15 @@ impl Scene {
         }
     }
 
-    /// The nearest thing along `ray` closer than `t_max`: the thesis's loop over every
-    /// primitive list, keeping the smallest positive `t`. Ties keep the lower index, so
-    /// the winner is deterministic. Lamp spheres count only when `see_lamps` is true.
-    pub fn closest(&self, ray: &Ray, t_max: f64, see_lamps: bool) -> Option<(f64, HitId)> {
-        self.closest_at(ray, t_max, see_lamps, 0.0)
-    }
-
-    /// [`Scene::closest`] with every object where its velocity puts it at `time`.
-    pub fn closest_at(
-        &self,
-        ray: &Ray,
-        t_max: f64,
-        see_lamps: bool,
-        time: f64,
-    ) -> Option<(f64, HitId)> {
-        if !ray.is_valid() {
-            return None;
-        }
-        if time != 0.0 && self.has_motion() {
-            // The BVH holds the objects at rest; moving ones are tested one by one.
-            return self.closest_brute_force_at(ray, t_max, see_lamps, time);
-        }
-        let tlas = self.accel.get(&self.objects, &self.meshes);
-        let r = Prepared::new(ray);
-        let (objects, meshes) = (&self.objects, &self.meshes);
-        let mut best = tlas.bvh.closest(&r.slab, t_max, |p, lim| {
-            accel::object_hit(tlas.bounded[p as usize], &tlas.prims[p as usize], meshes, &r, lim)
-        });
-        for &n in &tlas.unbounded {
-            let lim = best.map_or(t_max, |b| b.0);
-            if let Some((t, k)) = accel::object_hit(n, &objects[n as usize].shape, meshes, &r, lim)
-            {
-                if best.is_none_or(|(bt, bk)| t < bt || (t == bt && k < bk)) {
-                    best = Some((t, k));
-                }
-            }
-        }
-        let best: Option<(f64, HitId)> =
-            best.filter(|b| b.0 < t_max).map(|(t, k)| (t, self.hit_id(k)));
-        let t_best = best.map_or(t_max, |b| b.0);
-        self.floor_and_lamps(ray, best, t_best, see_lamps)
-    }
-
-    /// The thesis's loop over every primitive, without the BVH: what
-    /// [`Scene::closest`] must return, kept as the reference for tests.
-    pub fn closest_brute_force(
-        &self,
-        ray: &Ray,
-        t_max: f64,
-        see_lamps: bool,
-    ) -> Option<(f64, HitId)> {
-        self.closest_brute_force_at(ray, t_max, see_lamps, 0.0)
-    }
-
-    /// True when some object moves during the shutter interval (motion blur).
-    pub fn has_motion(&self) -> bool {
-        self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
-    }
-
-    /// [`Scene::closest_brute_force`] with every object where it stands at `time`.
-    pub fn closest_brute_force_at(
-        &self,
-        ray: &Ray,
-        t_max: f64,
-        see_lamps: bool,
-        time: f64,
-    ) -> Option<(f64, HitId)> {
+    /// The nearest thing along the query's ray closer than its `t_max`: the thesis's loop
+    /// over every primitive list, keeping the smallest positive `t`, with every object
+    /// where its velocity puts it at the query's time. Ties keep the lower index, so the
+    /// winner is deterministic; lamp spheres count only when the query sees lamps.
+    ///
+    /// [`SceneIndex::closest`](crate::accel::SceneIndex::closest) answers the same, faster;
+    /// this loop is the reference it is tested against.
+    pub fn closest(&self, q: &Query<'_>) -> Option<(f64, HitId)> {
+        let Query { ray, t_max, see_lamps, time } = *q;
         if !ray.is_valid() {
             return None;
         }
@@ -414,6 +285,45 @@ impl Scene {
         self.floor_and_lamps(ray, best, t_best, see_lamps)
     }
 
+    /// How much of a lamp's light passes along the query's shadow ray up to its `t_max`:
+    /// zero when an opaque surface (or the floor) blocks it; otherwise the product of the
+    /// colours of the transparent objects it crosses, each counted once, in object order
+    /// (the thesis's light through transparent objects). With `refraction` false the
+    /// scene has no glass, and the first blocker ends the search. Lamp spheres never
+    /// block. The plain loop, as [`Scene::closest`]; the index answers the same faster.
+    pub fn transmittance(&self, q: &Query<'_>, refraction: bool) -> Rgb {
+        let Query { ray, t_max, time, .. } = *q;
+        if !ray.is_valid() {
+            return Rgb::ZERO;
+        }
+        if self.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
+            return Rgb::ZERO;
+        }
+        let mut through = Rgb::ONE;
+        for o in &self.objects {
+            let moved = o.ray_at(ray, time);
+            let blocks = match o.shape {
+                Primitive::Mesh(m) => {
+                    self.meshes.get(m as usize).is_some_and(|m| m.occludes(&moved, t_max))
+                }
+                _ => o.shape.shape().intersect(&moved, t_max).is_some(),
+            };
+            if blocks {
+                if refraction && o.material.surface.is_transparent() {
+                    through *= o.material.colour;
+                } else {
+                    return Rgb::ZERO;
+                }
+            }
+        }
+        through
+    }
+
+    /// True when some object moves during the shutter interval (motion blur).
+    pub fn has_motion(&self) -> bool {
+        self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
+    }
+
     /// The rest of every closest-hit search: the floor and the lamp spheres (when
     /// `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
@@ -442,12 +352,8 @@ impl Scene {
         best
     }
 
-    /// Builds the acceleration structure now (in parallel) rather than on the first ray.
-    pub fn prepare(&self) {
-        let _ = self.accel.get(&self.objects, &self.meshes);
-    }
-
-    fn hit_id(&self, key: u64) -> HitId {
+    /// The hit id of a BVH key: object index in the high half, triangle in the low half.
+    pub(crate) fn hit_id(&self, key: u64) -> HitId {
         let n = (key >> 32) as u32;
         match self.objects.get(n as usize).map(|o| o.shape) {
             Some(Primitive::Mesh(_)) => HitId::Triangle { object: n, triangle: key as u32 },
@@ -526,68 +432,6 @@ impl Scene {
         }
     }
 
-    /// How much of a lamp's light passes along the shadow ray `ray` up to `t_max`:
-    /// zero when an opaque surface (or the floor) blocks it; otherwise the product of
-    /// the colours of the transparent objects it crosses, each counted once (the
-    /// thesis's light through transparent objects). With `refraction` false the scene
-    /// has no glass, and the first blocker ends the search.
-    pub fn transmittance(&self, ray: &Ray, t_max: f64, refraction: bool) -> Rgb {
-        self.transmittance_at(ray, t_max, refraction, 0.0)
-    }
-
-    /// [`Scene::transmittance`] with every object where it stands at `time`.
-    pub fn transmittance_at(&self, ray: &Ray, t_max: f64, refraction: bool, time: f64) -> Rgb {
-        if !ray.is_valid() {
-            return Rgb::ZERO;
-        }
-        if self.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
-            return Rgb::ZERO;
-        }
-        if time != 0.0 && self.has_motion() {
-            // The BVH holds the objects at rest; with motion, test every object.
-            let mut through = Rgb::ONE;
-            for o in &self.objects {
-                let moved = o.ray_at(ray, time);
-                if accel::object_blocks(o, &self.meshes, &Prepared::new(&moved), t_max) {
-                    if refraction && o.material.surface.is_transparent() {
-                        through *= o.material.colour;
-                    } else {
-                        return Rgb::ZERO;
-                    }
-                }
-            }
-            return through;
-        }
-        let tlas = self.accel.get(&self.objects, &self.meshes);
-        let r = Prepared::new(ray);
-        let mut glass: Vec<u32> = Vec::new();
-        let mut blocks = |n: u32| {
-            let o = &self.objects[n as usize];
-            if !accel::object_blocks(o, &self.meshes, &r, t_max) {
-                return false;
-            }
-            if refraction && o.material.surface.is_transparent() {
-                glass.push(n);
-                false
-            } else {
-                true
-            }
-        };
-        if tlas.bvh.any(&r.slab, t_max, |p| blocks(tlas.bounded[p as usize])) {
-            return Rgb::ZERO;
-        }
-        if tlas.unbounded.iter().any(|&n| blocks(n)) {
-            return Rgb::ZERO;
-        }
-        // Multiply in object order, as the loop over all objects does (same bits).
-        glass.sort_unstable();
-        let mut through = Rgb::ONE;
-        for n in glass {
-            through *= self.objects[n as usize].material.colour;
-        }
-        through
-    }
-
     /// The surface point of triangle `triangle` of mesh object `shape` hit by `ray`
     /// near `p`: barycentric point with its error bound, and the normal chosen by
     /// [`Scene::shading`].
@@ -604,8 +448,10 @@ impl Scene {
         let Some(mesh) = self.meshes.get(m as usize) else { return fallback };
         let [a, b, c] = mesh.corners(triangle);
         let w = mesh.hit_triangle(ray, triangle).map_or([1.0 / 3.0; 3], |h| h.b);
-        let (point, err) = crate::triangle::point_at(w, a, b, c);
-        let Some(ng) = crate::triangle::geometric_normal(a, b, c) else { return fallback };
+        let (point, err) = crate::primitives::triangle::point_at(w, a, b, c);
+        let Some(ng) = crate::primitives::triangle::geometric_normal(a, b, c) else {
+            return fallback;
+        };
         if self.shading == Shading::Flat {
             return SurfacePoint { point, normal: ng, err };
         }
@@ -623,7 +469,7 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::quadric::{Cylinder, Ellipsoid};
+    use crate::primitives::quadric::{Cylinder, Ellipsoid};
 
     /// `Primitive::shape()` is the primitive itself: every `Shape` method must answer
     /// as the variant's own shape does (a method left to the trait's default would

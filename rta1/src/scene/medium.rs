@@ -24,7 +24,9 @@ pub fn ior_beyond(scene: &Scene, hit: &SurfaceHit) -> f64 {
     };
     let mut best: Option<(f64, f64)> = None;
     for (n, o) in scene.objects.iter().enumerate() {
-        let crate::material::Surface::Transparent { ior } = o.material.surface else { continue };
+        let crate::scene::material::Surface::Transparent { ior } = o.material.surface else {
+            continue;
+        };
         if n == own {
             continue;
         }
@@ -43,9 +45,10 @@ pub fn ior_beyond(scene: &Scene, hit: &SurfaceHit) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::material::{Material, Surface};
-    use crate::quadric::Sphere;
-    use crate::scene::{Object, Primitive};
+    use crate::primitives::quadric::Sphere;
+    use crate::primitives::Primitive;
+    use crate::scene::material::{Material, Surface};
+    use crate::scene::Object;
     use glam::DVec3;
 
     fn glass(r: f64, ior: f64) -> Object {

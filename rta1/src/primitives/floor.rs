@@ -5,7 +5,7 @@
 //! which keeps fractional bits out to 2⁵² units; the far field therefore aliases rather
 //! than collapsing (hard case P2).
 
-use crate::quadric::SurfacePoint;
+use crate::primitives::SurfacePoint;
 use crate::ray::Ray;
 use crate::Rgb;
 use glam::DVec3;

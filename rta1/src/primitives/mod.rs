@@ -1,0 +1,235 @@
+//! The primitives: where a ray meets a surface (thesis §4.3.5–4.3.6).
+//!
+//! A primitive answers three questions, the methods of [`Shape`]: where does the ray's
+//! line meet the surface (`roots`, nearest first), what are the exact point and the
+//! outward normal there (`surface_at`), and what box holds it (`bounds`). Everything
+//! else — the nearest hit of a scene, shadows, the BVH — is built on these.
+//!
+//! One file per shape: [`quadric`] (the thesis's sphere, ellipsoid and infinite cylinder,
+//! one stable root finder for all three), [`floor`] (the checkerboard plane z = 0),
+//! [`plane`], [`capped`] (a finite cylinder), [`triangle`] (the watertight test) and
+//! [`mesh`] (indexed triangles). [`Primitive`] is the closed list the scene stores, and
+//! its `impl Shape` is the one dispatch `match`: adding a primitive means its file, a
+//! variant here, and its keys in the loaders (the chapter "Adding a primitive" in
+//! [`guide`]).
+
+pub mod capped;
+pub mod floor;
+pub mod guide;
+pub mod mesh;
+pub mod plane;
+pub mod quadric;
+pub mod triangle;
+
+use crate::accel::bvh::Aabb;
+use crate::ray::Ray;
+use capped::CappedCylinder;
+use glam::DVec3;
+use mesh::Mesh;
+use plane::Plane;
+use quadric::{Cylinder, Ellipsoid, Sphere};
+use std::sync::Arc;
+
+/// The surface point a ray hit, with the outward unit normal and an error bound.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfacePoint {
+    /// The hit point, projected onto the surface.
+    pub point: DVec3,
+    /// Unit normal pointing out of the solid.
+    pub normal: DVec3,
+    /// Bound on the distance of `point` from the true surface.
+    pub err: f64,
+}
+
+/// A shape the tracer can intersect.
+pub trait Shape {
+    /// The two parametric distances where the ray's line meets the surface, nearest
+    /// first, or `None` when it does not.
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)>;
+
+    /// Where, exactly, on the surface the ray's point `p` lies, and its normal.
+    fn surface_at(&self, p: DVec3) -> SurfacePoint;
+
+    /// True when `p` lies strictly inside the solid the surface bounds. Used to find
+    /// the medium around a point (nested glass, [`crate::scene::medium`]); a shape that
+    /// bounds no solid keeps the default, `false`.
+    fn contains(&self, _p: DVec3) -> bool {
+        false
+    }
+
+    /// The volume of the solid (infinite for an unbounded one): of two nested solids
+    /// the smaller is the inner one.
+    fn volume(&self) -> f64 {
+        f64::INFINITY
+    }
+
+    /// The shape's axis-aligned box, padded for rounding, or `None` when it is unbounded
+    /// (the thesis's infinite cylinders and planes): the acceleration structures put
+    /// bounded shapes in a BVH and test the others on every ray.
+    fn bounds(&self) -> Option<Aabb> {
+        None
+    }
+
+    /// The nearest hit with `0 < t < t_max`.
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        nearest(self.roots(ray)?, t_max)
+    }
+}
+
+/// The nearest of two roots (nearest first) with `0 < t < t_max`.
+pub(crate) fn nearest((t0, t1): (f64, f64), t_max: f64) -> Option<f64> {
+    if t0 > 0.0 && t0 < t_max {
+        Some(t0)
+    } else if t1 > 0.0 && t1 < t_max {
+        Some(t1)
+    } else {
+        None
+    }
+}
+
+/// The thesis's three quadrics, and triangle meshes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Primitive {
+    /// A sphere.
+    Sphere(Sphere),
+    /// An axis-aligned ellipsoid.
+    Ellipsoid(Ellipsoid),
+    /// An infinite cylinder along z.
+    Cylinder(Cylinder),
+    /// The triangle mesh number `n` of [`Scene::meshes`](crate::scene::Scene::meshes).
+    Mesh(u32),
+    /// An infinite plane.
+    Plane(Plane),
+    /// A cylinder along z cut to a height range, open or with caps.
+    CappedCylinder(CappedCylinder),
+}
+
+impl Default for Primitive {
+    /// A unit sphere at the origin.
+    fn default() -> Primitive {
+        Primitive::Sphere(Sphere { centre: DVec3::ZERO, radius: 1.0 })
+    }
+}
+
+impl Primitive {
+    /// The kind's name, as the scene formats spell it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Primitive::Sphere(_) => "sphere",
+            Primitive::Ellipsoid(_) => "ellipsoid",
+            Primitive::Cylinder(_) => "cylinder",
+            Primitive::Mesh(_) => "mesh",
+            Primitive::Plane(_) => "plane",
+            Primitive::CappedCylinder(_) => "finite cylinder",
+        }
+    }
+
+    /// The shape behind the variant.
+    ///
+    /// This is the primitive itself, whose [`Shape`] methods are one `match` over the
+    /// variants: the vtable is then always the same one, so the compiler calls
+    /// `Primitive::intersect` directly and inlines each variant's test into it, instead
+    /// of an indirect call per primitive per ray.
+    #[inline]
+    pub fn shape(&self) -> &dyn Shape {
+        self
+    }
+
+    /// The primitive's box, or `None` when it is unbounded; a mesh's box comes from
+    /// `meshes`, the scene's list its index points into.
+    pub fn bounds_in(&self, meshes: &[Arc<Mesh>]) -> Option<Aabb> {
+        match self {
+            Primitive::Mesh(m) => {
+                Some(meshes.get(*m as usize).map_or(Aabb::EMPTY, |m| m.bounds().padded()))
+            }
+            _ => self.bounds(),
+        }
+    }
+}
+
+impl Shape for Primitive {
+    #[inline]
+    fn roots(&self, ray: &Ray) -> Option<(f64, f64)> {
+        match self {
+            Primitive::Sphere(s) => s.roots(ray),
+            Primitive::Ellipsoid(e) => e.roots(ray),
+            Primitive::Cylinder(c) => c.roots(ray),
+            Primitive::Mesh(_) => MeshShape.roots(ray),
+            Primitive::Plane(q) => q.roots(ray),
+            Primitive::CappedCylinder(c) => c.roots(ray),
+        }
+    }
+
+    #[inline]
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        match self {
+            Primitive::Sphere(s) => s.surface_at(p),
+            Primitive::Ellipsoid(e) => e.surface_at(p),
+            Primitive::Cylinder(c) => c.surface_at(p),
+            Primitive::Mesh(_) => MeshShape.surface_at(p),
+            Primitive::Plane(q) => q.surface_at(p),
+            Primitive::CappedCylinder(c) => c.surface_at(p),
+        }
+    }
+
+    fn contains(&self, p: DVec3) -> bool {
+        match self {
+            Primitive::Sphere(s) => s.contains(p),
+            Primitive::Ellipsoid(e) => e.contains(p),
+            Primitive::Cylinder(c) => c.contains(p),
+            Primitive::Mesh(_) => MeshShape.contains(p),
+            Primitive::Plane(q) => q.contains(p),
+            Primitive::CappedCylinder(c) => c.contains(p),
+        }
+    }
+
+    fn volume(&self) -> f64 {
+        match self {
+            Primitive::Sphere(s) => s.volume(),
+            Primitive::Ellipsoid(e) => e.volume(),
+            Primitive::Cylinder(c) => c.volume(),
+            Primitive::Mesh(_) => MeshShape.volume(),
+            Primitive::Plane(q) => q.volume(),
+            Primitive::CappedCylinder(c) => c.volume(),
+        }
+    }
+
+    fn bounds(&self) -> Option<Aabb> {
+        match self {
+            Primitive::Sphere(s) => s.bounds(),
+            Primitive::Ellipsoid(e) => e.bounds(),
+            Primitive::Cylinder(c) => c.bounds(),
+            Primitive::Mesh(_) => MeshShape.bounds(),
+            Primitive::Plane(q) => q.bounds(),
+            Primitive::CappedCylinder(c) => c.bounds(),
+        }
+    }
+
+    #[inline]
+    fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
+        match self {
+            Primitive::Sphere(s) => s.intersect(ray, t_max),
+            Primitive::Ellipsoid(e) => e.intersect(ray, t_max),
+            Primitive::Cylinder(c) => c.intersect(ray, t_max),
+            Primitive::Mesh(_) => MeshShape.intersect(ray, t_max),
+            Primitive::Plane(q) => q.intersect(ray, t_max),
+            Primitive::CappedCylinder(c) => c.intersect(ray, t_max),
+        }
+    }
+}
+
+/// What [`Primitive::shape`] returns for a mesh: an empty shape. A mesh's triangles live
+/// in the scene ([`Scene::meshes`](crate::scene::Scene::meshes)), so only the scene can
+/// intersect them; code that loops over `objects` calling `shape()` sees no mesh.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeshShape;
+
+impl Shape for MeshShape {
+    fn roots(&self, _: &Ray) -> Option<(f64, f64)> {
+        None
+    }
+
+    fn surface_at(&self, p: DVec3) -> SurfacePoint {
+        SurfacePoint { point: p, normal: DVec3::Z, err: 0.0 }
+    }
+}
