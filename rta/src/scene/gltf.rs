@@ -33,7 +33,7 @@ use crate::error::{clean, quote};
 use crate::Error;
 use glam::{DMat4, DVec3};
 use gltf::mesh::Mode;
-use rta1::material::{Material, Params, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use rta1::scene::Lamp;
 use std::path::Path;
 

@@ -26,7 +26,7 @@ use super::import::{Imported, Part};
 use crate::error::quote;
 use crate::Error;
 use glam::DVec3;
-use rta1::material::{Material, Params, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use std::cell::RefCell;
 use std::path::Path;
 

@@ -7,7 +7,7 @@
 use super::{at, location, Builder, MaterialT};
 use crate::error::quote;
 use crate::Error;
-use rta1::material::Material;
+use rta1::scene::material::Material;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::Path;
