@@ -480,17 +480,19 @@ fn exercise_2_romney_attenuation() {
     };
     let romney = Romney { x: 1.0, base: Thesis::default() };
     let tracer = rta1::trace::Tracer::new(&floor_only, &romney, 5);
-    let got = tracer.pixel(0, 0, 1, 1, 1, 0, &mut Default::default());
+    let got = tracer.pixel(
+        0,
+        0,
+        rta1::trace::Frame { width: 1, height: 1, spp: 1, seed: 0 },
+        &mut Default::default(),
+    );
     let want = ia * c + lamp * c / h;
     assert!((got - DVec3::splat(want)).abs().max_element() < 1e-12, "{got} vs {want}");
     // And the thesis model there gives In·C/h², so the exercise changed what it claims to.
     let thesis = rta1::trace::Tracer::new(&floor_only, &Thesis::default(), 5).pixel(
         0,
         0,
-        1,
-        1,
-        1,
-        0,
+        rta1::trace::Frame { width: 1, height: 1, spp: 1, seed: 0 },
         &mut Default::default(),
     );
     assert!((thesis - DVec3::splat(ia * c + lamp * c / (h * h))).abs().max_element() < 1e-12);

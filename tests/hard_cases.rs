@@ -843,7 +843,9 @@ fn r2_nested_dielectrics(rows: &mut Vec<Row>) {
     let radiance = |scene: &Scene| {
         let tracer = rta1::trace::Tracer::new(scene, &model, 10);
         let mut counts = rta1::trace::RayCounts::default();
-        tracer.pixel(0, 0, 1, 1, 1, 0, &mut counts).x
+        tracer
+            .pixel(0, 0, rta1::trace::Frame { width: 1, height: 1, spp: 1, seed: 0 }, &mut counts)
+            .x
     };
     let mut worst = 0.0f64;
     // From outside (air) at impact parameter b below the centre: the ray turns up by

@@ -18,7 +18,7 @@ use rta1::sampling::sobol::Sampling;
 use rta1::scene::material::{Material, Surface};
 use rta1::scene::Query;
 use rta1::scene::{Lamp, Object, Scene, Sky};
-use rta1::trace::{RayCounts, Tracer};
+use rta1::trace::{Frame, RayCounts, Tracer};
 use rta1::Rgb;
 use std::f64::consts::PI;
 
@@ -43,7 +43,14 @@ fn render(
                     let mut counts = RayCounts::default();
                     for j in (t..ny).step_by(2) {
                         let row = (0..nx)
-                            .map(|i| tracer.pixel(i, j, nx, ny, spp, seed, &mut counts))
+                            .map(|i| {
+                                tracer.pixel(
+                                    i,
+                                    j,
+                                    Frame { width: nx, height: ny, spp, seed },
+                                    &mut counts,
+                                )
+                            })
                             .collect();
                         out.push((j, row));
                     }
@@ -576,7 +583,9 @@ fn pathtrace_images_do_not_depend_on_the_thread_count() {
     let mut counts = RayCounts::default();
     let b: Vec<Rgb> = (0..12)
         .flat_map(|j| (0..20).map(move |i| (i, j)))
-        .map(|(i, j)| tracer.pixel(i, j, 20, 12, 8, 3, &mut counts))
+        .map(|(i, j)| {
+            tracer.pixel(i, j, Frame { width: 20, height: 12, spp: 8, seed: 3 }, &mut counts)
+        })
         .collect();
     assert!(a
         .iter()

@@ -12,7 +12,7 @@ use crate::Error;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
 use rta1::trace::atmosphere::Atmosphere;
-use rta1::trace::{RayCounts, ShadowCache, Tracer};
+use rta1::trace::{Frame, RayCounts, ShadowCache, Tracer};
 use rta2::{Block, FrameInfo, Linear, PixelSink};
 use std::fmt::Write as _;
 use std::sync::mpsc;
@@ -255,8 +255,13 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
     let mut cache = ShadowCache::default();
     for j in y..y + height {
         for i in x..x + width {
-            let c =
-                tracer.pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
+            let c = tracer.pixel_with(
+                i,
+                j,
+                Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed },
+                &mut counts,
+                &mut cache,
+            );
             pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
         }
     }

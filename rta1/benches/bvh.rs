@@ -21,7 +21,7 @@ use rta1::ray::Ray;
 use rta1::sampling::Rng;
 use rta1::scene::material::{Material, Surface};
 use rta1::scene::{Lamp, Object, Scene, Sky};
-use rta1::trace::{RayCounts, Tracer};
+use rta1::trace::{Frame, RayCounts, Tracer};
 use std::hint::black_box;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -215,7 +215,7 @@ fn scaling(quick: bool, reps: usize) {
             let mut counts = RayCounts::default();
             for j in 0..240 {
                 for i in 0..320 {
-                    black_box(tracer.pixel(i, j, 320, 240, 1, 0, &mut counts));
+                    black_box(tracer.pixel(i, j, Frame { width: 320, height: 240, spp: 1, seed: 0 }, &mut counts));
                 }
             }
             rays = counts.total();

@@ -33,7 +33,7 @@ use std::sync::Arc;
 pub struct SceneIndex<'s> {
     /// The scene indexed.
     pub scene: &'s Scene,
-    tlas: Tlas,
+    tlas: ObjectBvh,
     /// Per lamp and for the eye, the primitives each direction can meet.
     pub(crate) light_buffers: LightBuffers,
 }
@@ -129,7 +129,7 @@ impl<'s> SceneIndex<'s> {
 }
 
 /// The top level: the BVH over bounded objects and the list of the others.
-struct Tlas {
+struct ObjectBvh {
     bvh: Bvh,
     /// Object index of each BVH primitive (in leaf order).
     bounded: Vec<u32>,
@@ -139,7 +139,7 @@ struct Tlas {
     unbounded: Vec<u32>,
 }
 
-fn build(objects: &[Object], meshes: &[Arc<Mesh>]) -> Tlas {
+fn build(objects: &[Object], meshes: &[Arc<Mesh>]) -> ObjectBvh {
     let mut bounded = Vec::new();
     let mut unbounded = Vec::new();
     let mut boxes = Vec::new();
@@ -155,7 +155,7 @@ fn build(objects: &[Object], meshes: &[Arc<Mesh>]) -> Tlas {
     let mut bvh = Bvh::build(&boxes);
     let bounded: Vec<u32> = bvh.renumber().into_iter().map(|i| bounded[i as usize]).collect();
     let prims = bounded.iter().map(|&n| objects[n as usize].shape).collect();
-    Tlas { bvh, bounded, prims, unbounded }
+    ObjectBvh { bvh, bounded, prims, unbounded }
 }
 
 /// A ray with everything the tests need precomputed.

@@ -141,7 +141,7 @@
 //! use rta1::primitives::quadric::Sphere;
 //! use rta1::primitives::Primitive;
 //! use rta1::scene::{Lamp, Object, Scene};
-//! use rta1::trace::{RayCounts, Tracer};
+//! use rta1::trace::{Frame, RayCounts, Tracer};
 //! use rta1::DVec3;
 //!
 //! let ball = |x: f64, y: f64, r: f64, colour: Rgb, surface: Surface| Object {
@@ -160,7 +160,7 @@
 //!     ..Default::default()
 //! };
 //! let centre = |model: &dyn IlluminationModel, counts: &mut RayCounts| {
-//!     Tracer::new(&scene, model, 5).pixel(4, 4, 9, 9, 1, 0, counts)
+//!     Tracer::new(&scene, model, 5).pixel(4, 4, Frame { width: 9, height: 9, spp: 1, seed: 0 }, counts)
 //! };
 //! let (mut before, mut after) = (RayCounts::default(), RayCounts::default());
 //! let base = centre(&Base, &mut before);

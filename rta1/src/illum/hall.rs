@@ -211,7 +211,7 @@ mod tests {
     use crate::primitives::quadric::Sphere;
     use crate::primitives::Primitive;
     use crate::scene::{Object, Scene};
-    use crate::trace::{RayCounts, RayKind, Tracer};
+    use crate::trace::{Frame, RayCounts, RayKind, Tracer};
     use std::sync::Mutex;
 
     /// Records, at each hit, the depth, the path weight, and at depth 0 the answers of
@@ -249,7 +249,12 @@ mod tests {
         };
         let probe = Probe::default();
         let mut counts = RayCounts::default();
-        Tracer::new(&scene, &probe, 5).pixel(0, 0, 1, 1, 1, 0, &mut counts);
+        Tracer::new(&scene, &probe, 5).pixel(
+            0,
+            0,
+            Frame { width: 1, height: 1, spp: 1, seed: 0 },
+            &mut counts,
+        );
         let log = probe.0.lock().map(|l| l.clone()).unwrap_or_default();
         // 0.001, 0.002, 0.003 stay below 1/256 = 0.0039; a fourth would reach 0.004.
         assert_eq!(log[0], (0, 1.0, vec![true, true, true, false, false]));

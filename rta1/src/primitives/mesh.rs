@@ -16,7 +16,7 @@
 //! every point).
 
 use crate::accel::bvh::Aabb;
-use crate::accel::mesh_bvh::{self, Wide, WideRay};
+use crate::accel::mesh_bvh::{self, MeshBvh, WideRay};
 use crate::primitives::triangle::{self, RayShear, TriangleHit};
 use crate::ray::Ray;
 use glam::{DVec3, Vec3};
@@ -62,7 +62,7 @@ pub struct Mesh {
     triangles: Vec<[u32; 3]>,
     normals: Vec<[f32; 3]>,
     bounds: Aabb,
-    wide: Wide,
+    wide: MeshBvh,
 }
 
 impl Mesh {
@@ -102,7 +102,7 @@ impl Mesh {
             _ => smooth_normals(&canonical, &triangles),
         };
         let normals = normals.into_iter().map(|v| v.as_vec3().to_array()).collect();
-        let wide = Wide::build(&local, &triangles);
+        let wide = MeshBvh::build(&local, &triangles);
         let bounds =
             triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(canonical[i as usize]));
         Mesh { centre, local, triangles, normals, bounds, wide }
@@ -157,7 +157,7 @@ impl Mesh {
     }
 
     /// The mesh's 8-wide BVH.
-    pub fn bvh(&self) -> &Wide {
+    pub fn bvh(&self) -> &MeshBvh {
         &self.wide
     }
 
@@ -173,7 +173,7 @@ impl Mesh {
     /// [`Mesh::closest`] for a packet of `N` coherent rays (a camera's rays through a
     /// tile of neighbouring pixels), with the same results: the packet is culled against
     /// the mesh's tree as a whole before each ray's own traversal (see
-    /// [`Wide::closest_packet`]).
+    /// [`MeshBvh::closest_packet`]).
     pub fn closest_packet<const N: usize>(
         &self,
         rays: &[Ray; N],

@@ -50,7 +50,7 @@ pub(crate) fn ball_r2(r: f64) -> f64 {
 }
 
 /// [`misses_ball`] on components, with `r2` from [`ball_r2`]: the one formula, run by
-/// each primitive's `intersect` and by [`crate::accel::light_buffer::Balls`]'s loop over
+/// each primitive's `intersect` and by [`crate::accel::light_buffer::BoundingBalls`]'s loop over
 /// every primitive — the same operations in the same order, so the same answer to the
 /// bit.
 ///

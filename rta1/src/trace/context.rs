@@ -28,8 +28,8 @@ impl<'t> Context<'t> {
             time,
             shadow_cache,
             camera_candidates,
-            from_object: u32::MAX,
-            shading_object: u32::MAX,
+            from_object: None,
+            shading_object: None,
         }
     }
 }
@@ -64,12 +64,12 @@ pub struct Context<'t> {
     /// For a camera ray from a pinhole camera: the primitives it can meet
     /// ([`LightBuffers::camera_candidates`]); `None` for every other ray.
     camera_candidates: Option<&'t [u32]>,
-    /// The object whose surface this context's ray was spawned on (`u32::MAX`: none,
+    /// The object whose surface this context's ray was spawned on (`None`: the camera,
     /// or not an object), for [`LightBuffers::closest_from`].
-    from_object: u32,
-    /// The object this context is shading (`u32::MAX`: none): the `from_object` of the
-    /// rays it traces.
-    shading_object: u32,
+    from_object: Option<u32>,
+    /// The object this context is shading (`None`: not an object): the `from_object` of
+    /// the rays it traces.
+    shading_object: Option<u32>,
 }
 
 /// What a ray cast by [`Context::cast`] met first.
@@ -179,7 +179,7 @@ impl<'t> Context<'t> {
             time: self.time,
             camera_candidates: None,
             from_object: self.shading_object,
-            shading_object: u32::MAX,
+            shading_object: None,
         }
         .radiance(&ray)
     }
@@ -351,8 +351,8 @@ impl<'t> Context<'t> {
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
             Some((t, id)) => {
                 self.shading_object = match id {
-                    HitId::Object(n) => n,
-                    _ => u32::MAX,
+                    HitId::Object(n) => Some(n),
+                    _ => None,
                 };
                 let hit = scene.surface_hit_at(ray, t, id, self.time);
                 // Gouraud shading of a mesh: the model at the three vertices, blended.

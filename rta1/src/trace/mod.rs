@@ -96,115 +96,55 @@ impl<'a> Tracer<'a> {
     /// [`PathSampler`], a point on the lens (when the camera has an aperture) and an
     /// instant in the shutter interval (when it is not empty); models draw further
     /// dimensions through [`Context::sample_2d`].
-    #[allow(clippy::too_many_arguments)]
-    pub fn pixel(
-        &self,
-        i: u32,
-        j: u32,
-        nx: u32,
-        ny: u32,
-        spp: u32,
-        seed: u64,
-        counts: &mut RayCounts,
-    ) -> Rgb {
-        self.pixel_with(i, j, nx, ny, spp, seed, counts, &mut ShadowCache::default())
+    pub fn pixel(&self, i: u32, j: u32, frame: Frame, counts: &mut RayCounts) -> Rgb {
+        self.pixel_with(i, j, frame, counts, &mut ShadowCache::default())
     }
 
     /// [`pixel`](Self::pixel) with a [`ShadowCache`] kept by the caller from one pixel
     /// to the next (neighbouring pixels' shadow rays meet the same blockers and cells).
     /// The colour is the same whatever the cache holds.
-    #[allow(clippy::too_many_arguments)]
     pub fn pixel_with(
         &self,
         i: u32,
         j: u32,
-        nx: u32,
-        ny: u32,
-        spp: u32,
-        seed: u64,
+        frame: Frame,
         counts: &mut RayCounts,
         shadow_cache: &mut ShadowCache,
     ) -> Rgb {
-        let index = u64::from(j) * u64::from(nx) + u64::from(i);
-        let mut rng = Rng::for_pixel(seed, index);
-        let sampler = PixelSampler::new(spp, &mut rng);
-        let mut path = PathSampler::new(self.sampling, seed, index);
+        let mut px = PixelSamples::new(self, i, j, frame);
         let camera = &self.scene.camera;
-        let mut sum = Rgb::ZERO;
-        // The stratified pixel positions are indexed by k; the Sobol points by a
-        // per-pixel random permutation of k, so that the two are not correlated (the
-        // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
-        // index, which would pick the grid column).
-        let shuffle =
-            Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
         // Every sample of a pinhole camera leaves the eye through this pixel: the
         // primitives they can meet are looked up once.
-        let candidates = self.index.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
+        let candidates =
+            self.index.light_buffers.camera_candidates(self.scene, i, j, frame.width, frame.height);
         let (open, close) = camera.shutter;
         if let (Some(candidates), Sampling::Sobol, false, false) =
             (candidates, self.sampling, camera.aperture > 0.0, close > open || open != 0.0)
         {
-            // A pinhole camera at the instant 0, with stratified pixel positions: the
-            // camera rays need nothing from the path sampler, so a packet of them is
-            // made and traced together — each primitive of the pixel's list meets four
-            // rays in a row (four independent computations the processor overlaps) —
-            // and the samples are then shaded one by one, as below.
-            const PACKET: u32 = 4;
-            let n = spp.max(1);
-            for first in (0..n).step_by(PACKET as usize) {
-                let m = PACKET.min(n - first);
-                let mut rays = [Ray { origin: camera.eye, dir: DVec3::ZERO }; PACKET as usize];
-                for (l, ray) in rays.iter_mut().enumerate().take(m as usize) {
-                    let (dx, dy) = sampler.offset(first + l as u32, &mut rng);
-                    *ray = camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
-                }
-                let mut found = [None; PACKET as usize];
-                let see_lamps = self.plan.visible_lamps;
-                self.index.light_buffers.closest_among_each(
-                    self.scene,
-                    candidates,
-                    &rays[..m as usize],
-                    see_lamps,
-                    &mut found,
-                );
-                for l in 0..m as usize {
-                    path.start(crate::sampling::permute(first + l as u32, n, shuffle));
-                    let mut dropped = 0.0;
-                    let mut ctx = Context::camera(
-                        self,
-                        &mut dropped,
-                        counts,
-                        &mut path,
-                        0.0,
-                        shadow_cache,
-                        None,
-                    );
-                    let c = ctx.light_from(&rays[l], found[l]);
-                    sum += finite_or_counted(c, counts);
-                }
-            }
-            return sum / f64::from(n);
+            return self.pinhole_packets(&mut px, candidates, counts, shadow_cache);
         }
-        for k in 0..spp.max(1) {
-            path.start(crate::sampling::permute(k, spp.max(1), shuffle));
+        let n = px.n;
+        let mut sum = Rgb::ZERO;
+        for k in 0..n {
+            px.path.start(crate::sampling::permute(k, n, px.shuffle));
             let (dx, dy) = match self.sampling {
-                Sampling::Independent => path.next_2d(),
-                Sampling::Sobol => sampler.offset(k, &mut rng),
+                Sampling::Independent => px.path.next_2d(),
+                Sampling::Sobol => px.sampler.offset(k, &mut px.rng),
             };
-            let (px, py) = (f64::from(i) + dx, f64::from(j) + dy);
+            let (x, y) = (f64::from(i) + dx, f64::from(j) + dy);
             let ray = if camera.aperture > 0.0 {
-                let lens = concentric_disc(path.next_2d());
-                camera.ray_through_lens(px, py, nx, ny, lens)
+                let lens = concentric_disc(px.path.next_2d());
+                camera.ray_through_lens(x, y, frame.width, frame.height, lens)
             } else {
-                camera.ray(px, py, nx, ny)
+                camera.ray(x, y, frame.width, frame.height)
             };
-            let time = if close > open { open + (close - open) * path.next_1d() } else { open };
+            let time = if close > open { open + (close - open) * px.path.next_1d() } else { open };
             let mut dropped = 0.0;
             let c = Context::camera(
                 self,
                 &mut dropped,
                 counts,
-                &mut path,
+                &mut px.path,
                 time,
                 shadow_cache,
                 candidates,
@@ -212,7 +152,103 @@ impl<'a> Tracer<'a> {
             .radiance(&ray);
             sum += finite_or_counted(c, counts);
         }
-        sum / f64::from(spp.max(1))
+        sum / f64::from(n)
+    }
+
+    /// The samples of a pinhole camera at the instant 0, with stratified pixel positions:
+    /// the camera rays need nothing from the path sampler, so a packet of them is made and
+    /// traced together — each primitive of the pixel's list meets four rays in a row (four
+    /// independent computations the processor overlaps) — and the samples are then shaded
+    /// one by one, as [`pixel_with`](Self::pixel_with) shades them. The same colour.
+    fn pinhole_packets(
+        &self,
+        px: &mut PixelSamples,
+        candidates: &[u32],
+        counts: &mut RayCounts,
+        shadow_cache: &mut ShadowCache,
+    ) -> Rgb {
+        const PACKET: u32 = 4;
+        let camera = &self.scene.camera;
+        let n = px.n;
+        let mut sum = Rgb::ZERO;
+        for first in (0..n).step_by(PACKET as usize) {
+            let m = PACKET.min(n - first);
+            let mut rays = [Ray { origin: camera.eye, dir: DVec3::ZERO }; PACKET as usize];
+            for (l, ray) in rays.iter_mut().enumerate().take(m as usize) {
+                let (dx, dy) = px.sampler.offset(first + l as u32, &mut px.rng);
+                let (x, y) = (f64::from(px.i) + dx, f64::from(px.j) + dy);
+                *ray = camera.ray(x, y, px.frame.width, px.frame.height);
+            }
+            let mut found = [None; PACKET as usize];
+            let see_lamps = self.plan.visible_lamps;
+            self.index.light_buffers.closest_among_each(
+                self.scene,
+                candidates,
+                &rays[..m as usize],
+                see_lamps,
+                &mut found,
+            );
+            for l in 0..m as usize {
+                px.path.start(crate::sampling::permute(first + l as u32, n, px.shuffle));
+                let mut dropped = 0.0;
+                let mut ctx = Context::camera(
+                    self,
+                    &mut dropped,
+                    counts,
+                    &mut px.path,
+                    0.0,
+                    shadow_cache,
+                    None,
+                );
+                let c = ctx.light_from(&rays[l], found[l]);
+                sum += finite_or_counted(c, counts);
+            }
+        }
+        sum / f64::from(n)
+    }
+}
+
+/// The image a pixel belongs to and how it is sampled: what every pixel of a render shares.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Frame {
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Samples per pixel (0 is taken as 1).
+    pub spp: u32,
+    /// The render seed: a pixel's samples depend only on it and the pixel's index.
+    pub seed: u64,
+}
+
+/// The generators of one pixel, all seeded from the render seed and the pixel's index
+/// only, so a pixel is the same bits whichever thread renders it and whatever the split.
+struct PixelSamples {
+    i: u32,
+    j: u32,
+    frame: Frame,
+    /// Samples to take (at least 1).
+    n: u32,
+    rng: Rng,
+    sampler: PixelSampler,
+    path: PathSampler,
+    /// The stratified pixel positions are indexed by k; the Sobol points by a per-pixel
+    /// random permutation of k (this seed), so that the two are not correlated (the
+    /// leading bits of Owen-scrambled Sobol coordinates follow the low bits of the index,
+    /// which would pick the grid column).
+    shuffle: u32,
+}
+
+impl PixelSamples {
+    fn new(tracer: &Tracer<'_>, i: u32, j: u32, frame: Frame) -> PixelSamples {
+        let Frame { width, spp, seed, .. } = frame;
+        let index = u64::from(j) * u64::from(width) + u64::from(i);
+        let mut rng = Rng::for_pixel(seed, index);
+        let sampler = PixelSampler::new(spp, &mut rng);
+        let path = PathSampler::new(tracer.sampling, seed, index);
+        let shuffle =
+            Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
+        PixelSamples { i, j, frame, n: spp.max(1), rng, sampler, path, shuffle }
     }
 }
 

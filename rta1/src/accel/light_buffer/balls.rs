@@ -20,7 +20,7 @@ use crate::primitives::quadric::{ball_r2, misses_ball_parts};
 /// lanes was tried: the compiler vectorizes it, but with the lists this short it saved
 /// nothing measurable, so the plain loop stays.)
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Balls {
+pub struct BoundingBalls {
     balls: Vec<Ball>,
 }
 
@@ -33,10 +33,10 @@ struct Ball {
     r2: f64,
 }
 
-impl Balls {
+impl BoundingBalls {
     /// The balls of `scene`'s objects, which must all be spheres, ellipsoids or
     /// cylinders (see [`LightBuffers::new`]); anything else gets a ball never rejected.
-    pub fn new(scene: &Scene) -> Balls {
+    pub fn new(scene: &Scene) -> BoundingBalls {
         let ball = |o: &crate::scene::Object| {
             let (centre, zw, r2) = match o.shape {
                 Primitive::Sphere(s) => (s.centre, 1.0, ball_r2(s.radius)),
@@ -55,11 +55,11 @@ impl Balls {
             };
             Ball { centre: centre.to_array(), zw, r2 }
         };
-        Balls { balls: scene.objects.iter().map(ball).collect() }
+        BoundingBalls { balls: scene.objects.iter().map(ball).collect() }
     }
 
     /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
-    /// answer (the loop of [`Scene::closest_brute_force`], which the BVH is tested to
+    /// answer (the loop of [`Scene::closest`], which the BVH is tested to
     /// equal).
     pub fn closest(
         &self,

@@ -32,8 +32,8 @@ pub(super) struct EyeGrid {
 impl EyeGrid {
     pub(super) fn new(scene: &Scene, nx: u32, ny: u32) -> EyeGrid {
         let camera = &scene.camera;
-        let covers: Vec<Cover> =
-            scene.objects.iter().map(|o| Cover::of(&o.shape, camera.eye, 0.0)).collect();
+        let covers: Vec<DirectionCone> =
+            scene.objects.iter().map(|o| DirectionCone::of(&o.shape, camera.eye, 0.0)).collect();
         let (cols, rows) = (nx.div_ceil(EYE_BLOCK), ny.div_ceil(EYE_BLOCK));
         let mut start = Vec::with_capacity((cols * rows) as usize + 1);
         let mut items = Vec::new();
@@ -97,8 +97,8 @@ impl LightBuffer {
         cells: &[Cell],
     ) -> LightBuffer {
         // What each primitive covers of the directions from the apex.
-        let covers: Vec<Cover> =
-            scene.objects.iter().map(|o| Cover::of(&o.shape, apex, spread)).collect();
+        let covers: Vec<DirectionCone> =
+            scene.objects.iter().map(|o| DirectionCone::of(&o.shape, apex, spread)).collect();
         let mut start = Vec::with_capacity(cells.len() + 1);
         let mut items = Vec::new();
         for cell in cells {
@@ -136,7 +136,7 @@ impl LightBuffer {
 
 /// The directions from the apex in which a primitive may be met.
 #[derive(Clone, Copy, Debug)]
-enum Cover {
+enum DirectionCone {
     /// Any direction (the apex is inside the primitive's bound, or it has none).
     All,
     /// The cone of a bounding ball: unit axis, half-angle α, sin α, cos α.
@@ -146,19 +146,19 @@ enum Cover {
     Wedge { azimuth: f64, half: f64 },
 }
 
-impl Cover {
+impl DirectionCone {
     /// What `p`'s bound, widened by `spread`, covers of the directions from `apex`.
-    fn of(p: &Primitive, apex: DVec3, spread: f64) -> Cover {
+    fn of(p: &Primitive, apex: DVec3, spread: f64) -> DirectionCone {
         let ball = |centre: DVec3, radius: f64| {
             let radius = radius + spread;
             let to = centre - apex;
             let d = to.length();
             if !(d > radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
-                return Cover::All;
+                return DirectionCone::All;
             }
             let alpha = (radius / d).asin();
             let (sin_a, cos_a) = alpha.sin_cos();
-            Cover::Ball(to / d, alpha, sin_a, cos_a)
+            DirectionCone::Ball(to / d, alpha, sin_a, cos_a)
         };
         match p {
             Primitive::Sphere(s) => ball(s.centre, s.radius),
@@ -168,25 +168,25 @@ impl Cover {
                 let d = to.length();
                 let radius = c.radius + spread;
                 if !(d > radius * (1.0 + 1e-6) + 1e-12) || !d.is_finite() {
-                    return Cover::All;
+                    return DirectionCone::All;
                 }
-                Cover::Wedge { azimuth: to.y.atan2(to.x), half: (radius / d).asin() }
+                DirectionCone::Wedge { azimuth: to.y.atan2(to.x), half: (radius / d).asin() }
             }
             #[allow(unreachable_patterns)]
-            _ => Cover::All,
+            _ => DirectionCone::All,
         }
     }
 
     /// False only when no direction of `cell` meets the primitive (with a margin).
     fn may_meet(&self, cell: &Cell) -> bool {
         match *self {
-            Cover::All => true,
-            Cover::Ball(u, alpha, sin_a, cos_a) => {
+            DirectionCone::All => true,
+            DirectionCone::Ball(u, alpha, sin_a, cos_a) => {
                 // angle(u, axis) ≤ α + β  ⇔  u·axis ≥ cos(α + β), for α + β < π.
                 alpha + cell.half >= std::f64::consts::PI
                     || u.dot(cell.axis) >= cos_a * cell.cos - sin_a * cell.sin
             }
-            Cover::Wedge { azimuth, half } => match cell.azimuths {
+            DirectionCone::Wedge { azimuth, half } => match cell.azimuths {
                 None => true,
                 Some((centre, spread)) => {
                     // Both azimuths are in [−π, π]: the angle between them is at most π.

@@ -30,7 +30,7 @@
 //! - **Shadow rays of neighbouring points** fall in the same cell: the last cell's cone is
 //!   tested first (no division), with the last blocker ([`ShadowMemo`]).
 //! - **Anything else** in a scene of at most [`FLAT_PRIMITIVES`] objects loops over every
-//!   primitive's quick-rejection ball ([`Balls`]) instead of walking the BVH.
+//!   primitive's quick-rejection ball ([`BoundingBalls`]) instead of walking the BVH.
 
 mod balls;
 mod cells;
@@ -42,7 +42,7 @@ use crate::primitives::Primitive;
 use crate::ray::Ray;
 use crate::scene::{HitId, Query, Scene};
 use crate::Rgb;
-pub use balls::Balls;
+pub use balls::BoundingBalls;
 use cells::{cube_cells, Cell, EyeGrid, LightBuffer};
 use glam::DVec3;
 use std::sync::OnceLock;
@@ -52,7 +52,7 @@ use std::sync::OnceLock;
 /// And one for the eye: every camera ray starts there, so the primitives a camera ray
 /// can meet are known by its direction too ([`LightBuffers::closest`]), and, finer, by
 /// the block of pixels it leaves through ([`LightBuffers::camera_candidates`]).
-/// Secondary rays of a small scene go through [`Balls`], the thesis's loop over every
+/// Secondary rays of a small scene go through [`BoundingBalls`], the thesis's loop over every
 /// primitive with the quick rejections done four primitives at a time.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LightBuffers {
@@ -62,7 +62,7 @@ pub struct LightBuffers {
     /// [`MAX_PRIMITIVES`] of them: what every structure here assumes.
     thesis_like: bool,
     /// Every object, for the flat loop of a small scene (at most [`FLAT_PRIMITIVES`]).
-    flat: Option<Balls>,
+    flat: Option<BoundingBalls>,
     /// `0, 1, …, n − 1`: the candidates of a shadow ray in a scene too small for lamp
     /// buffers (fewer than [`MIN_PRIMITIVES`]).
     all: Vec<u32>,
@@ -99,7 +99,7 @@ pub const MAX_PRIMITIVES: usize = 4096;
 pub const MIN_PRIMITIVES: usize = 5;
 
 /// Largest number of primitives for which rays that do not start at the eye loop over
-/// every primitive ([`Balls`]) rather than walk the scene's BVH: a quick rejection costs
+/// every primitive ([`BoundingBalls`]) rather than walk the scene's BVH: a quick rejection costs
 /// a few instructions per primitive, four at a time, and a BVH walk of a few dozen
 /// primitives costs more than that loop (measured on `pcrt`: ~1 700 instructions per
 /// mirror ray through the BVH of 22 primitives against ~400 for the loop).
@@ -127,7 +127,7 @@ impl LightBuffers {
         if !thesis_like {
             return LightBuffers::default();
         }
-        let flat = (n <= FLAT_PRIMITIVES).then(|| Balls::new(scene));
+        let flat = (n <= FLAT_PRIMITIVES).then(|| BoundingBalls::new(scene));
         if n < MIN_PRIMITIVES {
             return LightBuffers {
                 thesis_like,
@@ -278,13 +278,13 @@ impl LightBuffers {
     pub fn closest_from(
         &self,
         index: &SceneIndex<'_>,
-        from: u32,
+        from: Option<u32>,
         ray: &Ray,
         t_max: f64,
         see_lamps: bool,
     ) -> Option<(f64, HitId)> {
         let scene = index.scene;
-        match self.object_buffer(scene, from as usize) {
+        match from.and_then(|k| self.object_buffer(scene, k as usize)) {
             Some(b) if (ray.origin - b.cells.apex).length_squared() <= b.limit2 => {
                 self.closest_among(scene, b.cells.candidates(ray.dir), ray, t_max, see_lamps)
             }
@@ -328,7 +328,7 @@ impl LightBuffers {
     ) -> Rgb {
         let scene = index.scene;
         let valid = ray.is_valid();
-        if let Some(o) = scene.objects.get(memo.blocker as usize) {
+        if let Some(o) = memo.blocker.and_then(|k| scene.objects.get(k as usize)) {
             let opaque = !(refraction && o.material.surface.is_transparent());
             if opaque && valid && o.shape.shape().intersect(ray, t_max).is_some() {
                 return Rgb::ZERO;
@@ -353,7 +353,7 @@ impl LightBuffers {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {
-                    memo.blocker = k;
+                    memo.blocker = Some(k);
                     return Rgb::ZERO;
                 }
             }
@@ -400,8 +400,8 @@ impl LightBuffers {
 /// the same cone finds its list without the division and rounding of `cell_of`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ShadowMemo {
-    /// The primitive that blocked the lamp last (`u32::MAX`: none).
-    blocker: u32,
+    /// The primitive that blocked the lamp last, if any.
+    blocker: Option<u32>,
     /// The last cell's list, `items[first..end]` (`end == 0`: no cell yet).
     first: u32,
     end: u32,
@@ -414,6 +414,6 @@ pub struct ShadowMemo {
 
 impl Default for ShadowMemo {
     fn default() -> ShadowMemo {
-        ShadowMemo { blocker: u32::MAX, first: 0, end: 0, axis: DVec3::ZERO, cos2: f64::INFINITY }
+        ShadowMemo { blocker: None, first: 0, end: 0, axis: DVec3::ZERO, cos2: f64::INFINITY }
     }
 }

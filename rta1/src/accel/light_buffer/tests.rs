@@ -233,7 +233,7 @@ fn secondary_rays_meet_the_same_nearest_hit_as_the_full_loop() {
                 Ray::spawn(sp.point, sp.normal, sp.err, DVec3::new(u(), u(), u()).normalize());
             let want = scene.closest(&Query::new(&ray));
             assert_eq!(
-                buffers.closest_from(&index, k as u32, &ray, f64::INFINITY, false),
+                buffers.closest_from(&index, Some(k as u32), &ray, f64::INFINITY, false),
                 want,
                 "object {k}, {ray:?}"
             );

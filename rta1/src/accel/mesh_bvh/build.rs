@@ -5,9 +5,9 @@
 use super::*;
 use rayon::prelude::*;
 
-impl Wide {
+impl MeshBvh {
     /// Builds the tree over `triangles` (indices into `local`, whose corners are finite).
-    pub fn build(local: &[[f32; 3]], triangles: &[[u32; 3]]) -> Wide {
+    pub fn build(local: &[[f32; 3]], triangles: &[[u32; 3]]) -> MeshBvh {
         let mut refs: Vec<Ref> = triangles
             .par_iter()
             .enumerate()
@@ -25,7 +25,7 @@ impl Wide {
             })
             .collect();
         if refs.is_empty() {
-            return Wide::default();
+            return MeshBvh::default();
         }
         let (nodes, root) = build_parallel(&mut refs, 0);
         let blocks = refs
@@ -36,7 +36,7 @@ impl Wide {
         // root that is a leaf has a few triangles.
         let b = if root & LEAF == 0 { nodes[root as usize].union() } else { Bounds::of(&refs) };
         let reach = [b.lo.map(f64::from), b.hi.map(f64::from)];
-        Wide { nodes, blocks, root, reach }
+        MeshBvh { nodes, blocks, root, reach }
     }
 }
 

@@ -65,7 +65,7 @@
 //! ([`Woop`]) when the first leaf is reached (most rays that enter the box still miss
 //! the mesh after a few nodes).
 //!
-//! **Packets** ([`Wide::closest_packet`]): coherent rays (a camera's rays through a tile
+//! **Packets** ([`MeshBvh::closest_packet`]): coherent rays (a camera's rays through a tile
 //! of pixels) are first taken down the tree together, as intervals of origins and
 //! inverse directions (interval arithmetic on the slab test, in `f64`, with a margin
 //! [`FRUSTUM_MARGIN`] wider than the single-ray test's own widening, so the packet
@@ -73,7 +73,7 @@
 //! for all its rays at once; a packet that enters nothing is a miss for every ray,
 //! without preparing any of them; otherwise the (at most eight) subtrees it enters form
 //! the node each ray's own traversal starts from. The results are those of
-//! [`Wide::closest`], ray by ray (test B1, packets).
+//! [`MeshBvh::closest`], ray by ray (test B1, packets).
 
 use crate::ray::Ray;
 use glam::{DVec3, Vec4};
@@ -260,7 +260,7 @@ pub const REACH_FLOOR: f64 = 8.0 * f32::MIN_POSITIVE as f64;
 
 /// The 8-wide BVH of a mesh and its triangle blocks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Wide {
+pub struct MeshBvh {
     nodes: Vec<Node>,
     blocks: Vec<Block>,
     root: u32,
@@ -268,10 +268,10 @@ pub struct Wide {
     reach: [[f64; 3]; 2],
 }
 
-impl Default for Wide {
+impl Default for MeshBvh {
     /// The tree of no triangles.
-    fn default() -> Wide {
-        Wide { nodes: Vec::new(), blocks: Vec::new(), root: EMPTY, reach: [[0.0; 3]; 2] }
+    fn default() -> MeshBvh {
+        MeshBvh { nodes: Vec::new(), blocks: Vec::new(), root: EMPTY, reach: [[0.0; 3]; 2] }
     }
 }
 
@@ -320,7 +320,7 @@ impl Bounds {
     }
 }
 
-impl Wide {
+impl MeshBvh {
     /// Bytes held by the nodes and blocks.
     pub fn bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<Node>()
@@ -385,7 +385,7 @@ mod tests {
     #[test]
     fn every_triangle_is_in_exactly_one_block_and_blocks_are_full() {
         let (v, f) = grid(90);
-        let w = Wide::build(&v, &f);
+        let w = MeshBvh::build(&v, &f);
         let mut ids: Vec<u32> =
             w.blocks.iter().flat_map(|b| b.id).filter(|&i| i != u32::MAX).collect();
         ids.sort_unstable();
@@ -422,11 +422,11 @@ mod tests {
         let one = rayon::ThreadPoolBuilder::new()
             .num_threads(1)
             .build()
-            .map(|p| p.install(|| Wide::build(&v, &f)));
+            .map(|p| p.install(|| MeshBvh::build(&v, &f)));
         let many = rayon::ThreadPoolBuilder::new()
             .num_threads(4)
             .build()
-            .map(|p| p.install(|| Wide::build(&v, &f)));
+            .map(|p| p.install(|| MeshBvh::build(&v, &f)));
         assert!(one.is_ok() && one.ok() == many.ok());
     }
 
@@ -440,7 +440,8 @@ mod tests {
         // The bumpy grid, and the same grid flat at z = 0 (a box of zero height there).
         let flat: Vec<[f32; 3]> = v.iter().map(|p| [p[0], p[1], 0.0]).collect();
         let (mut entered, mut turned_away) = (0, 0);
-        for (k, w) in (0..200_000).zip([Wide::build(&v, &f), Wide::build(&flat, &f)].iter().cycle())
+        for (k, w) in
+            (0..200_000).zip([MeshBvh::build(&v, &f), MeshBvh::build(&flat, &f)].iter().cycle())
         {
             let root = &w.nodes[w.root as usize];
             let [lo, hi] = w.reach;

@@ -1,11 +1,11 @@
 //! Packets of coherent rays: a camera tile's rays taken down the tree together as
 //! intervals (interval arithmetic on the slab test), then each ray on its own from the
-//! subtrees the packet enters — the same answers as [`Wide::closest`], ray by ray.
+//! subtrees the packet enters — the same answers as [`MeshBvh::closest`], ray by ray.
 
 use super::*;
 
-impl Wide {
-    /// [`Wide::closest`] for each ray of a coherent packet (rays of neighbouring pixels
+impl MeshBvh {
+    /// [`MeshBvh::closest`] for each ray of a coherent packet (rays of neighbouring pixels
     /// from one camera, in the world frame; `centre` is the mesh's), written to `out` (as
     /// long as `rays`), with the same results. The packet first descends the tree as a
     /// whole (interval arithmetic, see the module doc): a subtree no ray of the packet can

@@ -268,7 +268,7 @@ pub fn prune_limit(t: f32) -> f32 {
     (t * (1.0 + 1.0 / 4096.0)).min(f32::MAX)
 }
 
-impl Wide {
+impl MeshBvh {
     /// The nearest hit with `0 < t ≤ t_max`: `(t, original index)`; ties go to the lower
     /// index.
     pub fn closest(&self, ray: &WideRay, t_max: f64) -> Option<(f32, u32)> {
