@@ -60,6 +60,10 @@ mod meshes;
 // The TOML scene format: .rta twins, exact error messages, settings and flags.
 mod scene_formats;
 
+// Material parameters reach the models: each used key changes the image as it means,
+// each ignored one is warned about (`--strict`: refused); the key × model table.
+mod material_params;
+
 // The physically based reference and distributed ray tracing against closed forms.
 mod pathtrace;
 

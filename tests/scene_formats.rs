@@ -254,7 +254,7 @@ fn a_complete_scene_loads_every_feature_and_its_settings() {
     assert!(matches!(s.objects[2].shape, rta1::scene::Primitive::Plane(_)));
     assert_eq!(
         s.objects[2].material.params.distribution,
-        Some(rta1::material::Distribution::TrowbridgeReitz)
+        Some(rta1::illum::microfacet::Distribution::TrowbridgeReitz)
     );
     assert_eq!(s.objects[0].material.params.absorption, Some(glam::DVec3::new(0.1, 0.05, 0.0)));
     assert_eq!(l.object_models, vec![Some("thesis".to_owned()), None, None]);

@@ -221,13 +221,13 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
 /// Gaussian, Trowbridge–Reitz and the two-scale sum. Notes: each D at 45° relative to
 /// its peak.
 fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
-    use rta1::illum::microfacet::Distribution;
+    use rta1::illum::microfacet::{Distribution, Microfacets};
     let m = 0.5;
     let curves = [
-        (Distribution::Beckmann { m }, [0.05, 0.2, 0.9]),
-        (Distribution::gaussian(m), [0.0, 0.55, 0.1]),
-        (Distribution::TrowbridgeReitz { m }, [0.9, 0.05, 0.05]),
-        (Distribution::Phong { n: 2.0 / (m * m) - 2.0 }, [0.95, 0.55, 0.0]),
+        (Microfacets::One(Distribution::Beckmann, m), [0.05, 0.2, 0.9]),
+        (Microfacets::One(Distribution::Gaussian, m), [0.0, 0.55, 0.1]),
+        (Microfacets::One(Distribution::TrowbridgeReitz, m), [0.9, 0.05, 0.05]),
+        (Microfacets::Phong(2.0 / (m * m) - 2.0), [0.95, 0.55, 0.0]),
     ];
     let (pw, ph) = (300u32, 200u32);
     let ball = if quick { 64 } else { 150 };

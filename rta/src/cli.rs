@@ -28,7 +28,12 @@ pub enum Command {
         limits: LimitArgs,
     },
     /// List the illumination models.
-    Models,
+    Models {
+        /// Print instead the table of which material keys each model reads ("used") and
+        /// which it ignores (a scene giving one gets a warning).
+        #[arg(long)]
+        params: bool,
+    },
     /// Convert a scene file to another format (`.rta` → `.toml`), losslessly.
     Convert {
         /// The scene to read (.rta or .toml).
@@ -115,6 +120,11 @@ pub struct RenderArgs {
     /// palette screen, the palette and its quantisation error).
     #[arg(long)]
     pub stats: bool,
+
+    /// Refuse (exit 2) a scene whose material gives an object a key its model does not
+    /// read (see `rta models --params`), instead of warning about it.
+    #[arg(long)]
+    pub strict: bool,
 
     /// Save finished tiles to FILE every `--checkpoint-every` seconds and when
     /// interrupted (Ctrl-C, SIGTERM: exit code 130); removed once the image is stored.

@@ -21,6 +21,7 @@
 //! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
+//! - [`material_keys`] — which model reads which material key; warnings for the rest.
 //! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish.
 
 #[cfg(any(doc, doctest))]
@@ -32,6 +33,7 @@ pub mod display;
 pub mod error;
 pub mod export;
 pub mod fuzzing;
+pub mod material_keys;
 pub mod render;
 pub mod scene;
 pub mod walkthrough;
@@ -90,8 +92,12 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
         Command::Convert { scene, output } => convert_command(scene, output),
         Command::Compare(args) => compare::run(args),
         Command::Export(args) => export::run(args),
-        Command::Models => {
-            print!("{}", models_text());
+        Command::Models { params } => {
+            if *params {
+                print!("{}", material_keys::table());
+            } else {
+                print!("{}", models_text());
+            }
             Ok(())
         }
     }
@@ -125,6 +131,13 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let atmosphere =
         rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
+    // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
+    let per_object = material_keys::per_object(&scene, &by_type, file_models);
+    let unused = material_keys::unused(&loaded.material_keys, &per_object, &model_name);
+    match unused.first() {
+        Some(first) if args.strict => return Err(Error::Input(first.clone())),
+        _ => unused.iter().for_each(|w| eprintln!("rta: warning: {w}")),
+    }
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
@@ -174,18 +187,9 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
-    // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
-    if by_type.iter().any(Option::is_some) || file_models.iter().any(Option::is_some) {
-        tracer.object_models = scene
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(n, o)| {
-                let name = by_type[usize::from(o.material.surface.type_number())]
-                    .or_else(|| file_models.get(n).and_then(|m| m.as_deref()));
-                name.and_then(|name| rta1::illum::create(name).ok())
-            })
-            .collect();
+    if per_object.iter().any(Option::is_some) {
+        tracer.object_models =
+            per_object.iter().map(|name| name.and_then(|n| rta1::illum::create(n).ok())).collect();
     }
     let built = t_build.elapsed();
     let mut report = render::render_with(&tracer, &settings, &mut sink)?;

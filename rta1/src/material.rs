@@ -1,5 +1,6 @@
 //! Surface types of the `.rta` format (thesis §4.2, §4.4).
 
+use crate::illum::microfacet::Distribution;
 use crate::Rgb;
 
 /// How a surface responds to light: the thesis's surface type `t`.
@@ -68,45 +69,11 @@ pub struct Material {
     pub params: Params,
 }
 
-/// The microfacet distribution `D` a model with roughness uses.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Distribution {
-    /// Beckmann's distribution (Cook–Torrance's choice).
-    #[default]
-    Beckmann,
-    /// The Gaussian of Torrance and Sparrow.
-    Gaussian,
-    /// Trowbridge–Reitz (known as GGX).
-    TrowbridgeReitz,
-}
-
-impl Distribution {
-    /// The names scene files use, in order.
-    pub const NAMES: &'static [&'static str] = &["beckmann", "gaussian", "trowbridge-reitz"];
-
-    /// The distribution called `name`.
-    pub fn from_name(name: &str) -> Option<Distribution> {
-        match name {
-            "beckmann" => Some(Distribution::Beckmann),
-            "gaussian" => Some(Distribution::Gaussian),
-            "trowbridge-reitz" => Some(Distribution::TrowbridgeReitz),
-            _ => None,
-        }
-    }
-
-    /// The name of this distribution.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Distribution::Beckmann => "beckmann",
-            Distribution::Gaussian => "gaussian",
-            Distribution::TrowbridgeReitz => "trowbridge-reitz",
-        }
-    }
-}
-
 /// Explicit parameters for illumination models beyond the thesis's, as scene files
-/// (TOML, MTL, glTF) give them. Every field is optional: a model uses those it knows
-/// and its own defaults for the rest; the thesis model reads none of them.
+/// (TOML, MTL, glTF) give them. Every field is optional: a model uses those it declares
+/// ([`IlluminationModel::material_keys`](crate::illum::IlluminationModel::material_keys))
+/// and its own defaults for the rest; a material without any renders as its surface
+/// type alone. Every hit carries its material's ([`SurfaceHit::params`](crate::scene::SurfaceHit::params)).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Params {
     /// Diffuse weight `kd`.
@@ -130,4 +97,26 @@ pub struct Params {
     pub absorption: Option<Rgb>,
     /// Emitted light, per channel.
     pub emission: Option<Rgb>,
+}
+
+/// The names of the [`Params`] fields, as scene files spell the keys, in field order.
+pub const KEYS: &[&str] =
+    &["kd", "ks", "shininess", "roughness", "distribution", "ior", "f0", "absorption", "emission"];
+
+impl Params {
+    /// The keys ([`KEYS`]) this material gives, in field order.
+    pub fn given(&self) -> Vec<&'static str> {
+        let set = [
+            self.kd.is_some(),
+            self.ks.is_some(),
+            self.shininess.is_some(),
+            self.roughness.is_some(),
+            self.distribution.is_some(),
+            self.ior.is_some(),
+            self.f0.is_some(),
+            self.absorption.is_some(),
+            self.emission.is_some(),
+        ];
+        KEYS.iter().zip(set).filter(|(_, s)| *s).map(|(k, _)| *k).collect()
+    }
 }

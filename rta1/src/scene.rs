@@ -5,7 +5,7 @@ use crate::accel::{self, Accel, MeshShape, Prepared};
 use crate::camera::Camera;
 use crate::capped::CappedCylinder;
 use crate::floor::Floor;
-use crate::material::{Material, Surface};
+use crate::material::{Material, Params, Surface};
 use crate::mesh::{Mesh, Shading};
 use crate::plane::Plane;
 use crate::quadric::{Cylinder, Ellipsoid, Shape, Sphere, SurfacePoint};
@@ -265,6 +265,9 @@ pub struct SurfaceHit {
     pub colour: Rgb,
     /// Surface type.
     pub surface: Surface,
+    /// The material's explicit model parameters (none for the floor and lamps, and
+    /// for `.rta` scenes): what a model reads instead of its own defaults.
+    pub params: Params,
 }
 
 impl SurfaceHit {
@@ -484,26 +487,28 @@ impl Scene {
     /// [`Scene::surface_hit`] for a hit found by [`Scene::closest_at`] at `time`.
     pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
         let p = ray.at(t);
-        let (sp, colour, surface) = match id {
+        let plain = Params::default();
+        let (sp, colour, surface, params) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
                 let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
                 let mut sp = o.shape.shape().surface_at(p - shift);
                 sp.point += shift;
-                (sp, o.material.colour, o.material.surface)
+                (sp, o.material.colour, o.material.surface, o.material.params)
             }
             HitId::Floor => match &self.floor {
-                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
+                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse, plain),
                 None => (
                     SurfacePoint { point: p, normal: -ray.dir, err: 0.0 },
                     Rgb::ZERO,
                     Surface::Diffuse,
+                    plain,
                 ),
             },
             HitId::Lamp(n) => {
                 let l = &self.lamps[n as usize];
                 let s = Sphere { centre: l.position, radius: l.radius };
-                (s.surface_at(p), l.glow(), Surface::Diffuse)
+                (s.surface_at(p), l.glow(), Surface::Diffuse, plain)
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
@@ -511,6 +516,7 @@ impl Scene {
                     self.triangle_point(ray, &o.shape, triangle, p),
                     o.material.colour,
                     o.material.surface,
+                    o.material.params,
                 )
             }
         };
@@ -523,6 +529,7 @@ impl Scene {
             incident: ray.dir,
             colour,
             surface,
+            params,
         }
     }
 

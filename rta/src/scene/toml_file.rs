@@ -18,7 +18,8 @@ use glam::{DMat4, DVec3, EulerRot};
 use rta1::camera::Camera;
 use rta1::capped::CappedCylinder;
 use rta1::floor::Floor;
-use rta1::material::{Distribution, Material, Params, Surface};
+use rta1::illum::microfacet::Distribution;
+use rta1::material::{Material, Params, Surface};
 use rta1::mesh::Shading;
 use rta1::plane::Plane;
 use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
@@ -44,7 +45,29 @@ pub struct Loaded {
     pub settings: RenderSettings,
     /// The camera's `aperture` and `focus_distance`, for depth of field.
     pub lens: Option<Lens>,
+    /// Where the model parameters of each object's material are written, by object
+    /// index (`None`: its material gives none in this file — the default material, or
+    /// a mesh file's own, which carry every key their format has).
+    pub material_keys: Vec<Option<MaterialKeys>>,
 }
+
+/// The model parameters an object's material gives in a TOML file, with their
+/// locations: what [`crate::material_keys`] checks against the object's model.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MaterialKeys {
+    /// The object's number among the file's `[[object]]` tables, from 1.
+    pub object: usize,
+    /// The object's kind (sphere, mesh, …).
+    pub kind: String,
+    /// The material's name.
+    pub material: String,
+    /// Each key of [`rta1::material::KEYS`] the material gives, with where it is
+    /// written (`path:line:col`).
+    pub keys: KeyLocations,
+}
+
+/// Material keys with the places they are written, `path:line:col`.
+pub type KeyLocations = Vec<(&'static str, String)>;
 
 /// Render settings from a scene file; `None` where the file says nothing.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -250,13 +273,13 @@ struct MaterialT {
     surface: Option<Spanned<String>>,
     ks: Option<Spanned<Unit>>,
     kd: Option<Spanned<Unit>>,
-    ior: Option<Positive>,
-    shininess: Option<NonNeg>,
-    roughness: Option<Positive>,
+    ior: Option<Spanned<Positive>>,
+    shininess: Option<Spanned<NonNeg>>,
+    roughness: Option<Spanned<Positive>>,
     distribution: Option<Spanned<String>>,
-    f0: Option<Unit3>,
-    absorption: Option<NonNeg3>,
-    emission: Option<NonNeg3>,
+    f0: Option<Spanned<Unit3>>,
+    absorption: Option<Spanned<NonNeg3>>,
+    emission: Option<Spanned<NonNeg3>>,
 }
 
 /// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is
@@ -431,20 +454,32 @@ impl Builder<'_> {
             }
         }
         let mut object_models = Vec::new();
-        for o in &f.object {
-            let material = match &o.get_ref().material {
-                None => super::obj::default_material(),
-                Some(m) => *materials.get(m.get_ref()).ok_or_else(|| {
-                    let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                    self.err(
-                        m.span(),
-                        &format!(
-                            "unknown material \"{}\"; materials defined: {}",
-                            m.get_ref(),
-                            if known.is_empty() { "none".to_owned() } else { known.join(", ") }
-                        ),
-                    )
-                })?,
+        let mut material_keys = Vec::new();
+        for (number, o) in f.object.iter().enumerate() {
+            let (material, keys) = match &o.get_ref().material {
+                None => (super::obj::default_material(), None),
+                Some(m) => materials
+                    .get(m.get_ref())
+                    .map(|(mat, keys): &(Material, KeyLocations)| {
+                        let given = MaterialKeys {
+                            object: number + 1,
+                            kind: String::new(),
+                            material: m.get_ref().clone(),
+                            keys: keys.clone(),
+                        };
+                        (*mat, Some(given).filter(|g| !g.keys.is_empty()))
+                    })
+                    .ok_or_else(|| {
+                        let known: Vec<&str> = materials.keys().map(String::as_str).collect();
+                        self.err(
+                            m.span(),
+                            &format!(
+                                "unknown material \"{}\"; materials defined: {}",
+                                m.get_ref(),
+                                if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                            ),
+                        )
+                    })?,
             };
             let model = match &o.get_ref().model {
                 None => None,
@@ -452,8 +487,10 @@ impl Builder<'_> {
             };
             let before = scene.objects.len();
             self.object(o, material, &mut scene)?;
-            for _ in before..scene.objects.len() {
+            for n in before..scene.objects.len() {
                 object_models.push(model.clone());
+                let kind = scene.objects[n].shape.kind().to_owned();
+                material_keys.push(keys.clone().map(|k| MaterialKeys { kind, ..k }));
             }
         }
         for l in &f.light {
@@ -503,7 +540,7 @@ impl Builder<'_> {
         if let Some(s) = settings.shading {
             scene.shading = s;
         }
-        Ok(Loaded { scene, object_models, settings, lens })
+        Ok(Loaded { scene, object_models, settings, lens, material_keys })
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
@@ -682,7 +719,7 @@ impl Builder<'_> {
         }
     }
 
-    fn material(&self, m: &Spanned<MaterialT>) -> Result<Material, Error> {
+    fn material(&self, m: &Spanned<MaterialT>) -> Result<(Material, KeyLocations), Error> {
         let span = m.span();
         let m = m.get_ref();
         let colour = m.colour.map_or(DVec3::splat(0.8), |c| c.0);
@@ -706,9 +743,11 @@ impl Builder<'_> {
             "transparent" => Surface::Transparent {
                 ior: m
                     .ior
+                    .as_ref()
                     .ok_or_else(|| {
                         self.err(span.clone(), "a transparent surface needs the key \"ior\"")
                     })?
+                    .get_ref()
                     .0,
             },
             other => {
@@ -741,15 +780,41 @@ impl Builder<'_> {
         let params = Params {
             kd: m.kd.as_ref().filter(|_| !mixed).map(|k| k.get_ref().0),
             ks: m.ks.as_ref().filter(|_| !mixed).map(|k| k.get_ref().0),
-            shininess: m.shininess.map(|s| s.0),
-            roughness: m.roughness.map(|s| s.0),
+            shininess: m.shininess.as_ref().map(|s| s.get_ref().0),
+            roughness: m.roughness.as_ref().map(|s| s.get_ref().0),
             distribution,
-            ior: m.ior.filter(|_| !surface.is_transparent()).map(|s| s.0),
-            f0: m.f0.map(|s| s.0),
-            absorption: m.absorption.map(|s| s.0),
-            emission: m.emission.map(|s| s.0),
+            ior: m.ior.as_ref().filter(|_| !surface.is_transparent()).map(|s| s.get_ref().0),
+            f0: m.f0.as_ref().map(|s| s.get_ref().0),
+            absorption: m.absorption.as_ref().map(|s| s.get_ref().0),
+            emission: m.emission.as_ref().map(|s| s.get_ref().0),
         };
-        Ok(Material { colour, surface, params, ..Material::default() })
+        // Where each key the parameters hold is written, for the report of unused keys.
+        let spans = [
+            ("kd", m.kd.as_ref().map(Spanned::span)),
+            ("ks", m.ks.as_ref().map(Spanned::span)),
+            ("shininess", m.shininess.as_ref().map(Spanned::span)),
+            ("roughness", m.roughness.as_ref().map(Spanned::span)),
+            ("distribution", m.distribution.as_ref().map(Spanned::span)),
+            ("ior", m.ior.as_ref().map(Spanned::span)),
+            ("f0", m.f0.as_ref().map(Spanned::span)),
+            ("absorption", m.absorption.as_ref().map(Spanned::span)),
+            ("emission", m.emission.as_ref().map(Spanned::span)),
+        ];
+        let given = params.given();
+        let keys = spans
+            .into_iter()
+            .filter(|(k, _)| given.contains(k))
+            .filter_map(|(k, s)| s.map(|s| (k, self.key_location(k, s.start))))
+            .collect();
+        Ok((Material { colour, surface, params, ..Material::default() }, keys))
+    }
+
+    /// `path:line:col` of the key `key` whose value starts at byte `value`: the last
+    /// place the key's name is written before its value.
+    fn key_location(&self, key: &str, value: usize) -> String {
+        let before = self.text.get(..value).unwrap_or(self.text);
+        let (l, c) = location(self.text, before.rfind(key).unwrap_or(value));
+        format!("{}:{l}:{c}", self.name)
     }
 
     fn object(

@@ -11,7 +11,8 @@
 //! `n`, Blinn's exponent is about `4n`; the defaults keep Phong's numbers, so Blinn's
 //! highlights are broader.
 //!
-//! Surface types map to `(kd, ks, n)` exactly as for [`phong`](super::phong):
+//! Surface types map to `(kd, ks, n)` exactly as for [`phong`](super::phong), and a
+//! material's `kd`, `ks` and `shininess` replace them as there:
 //!
 //! | type | kd | ks | n |
 //! |---|---|---|---|
@@ -45,9 +46,16 @@ impl Default for Blinn {
     }
 }
 
+/// The material keys the model reads: Phong's, through the same coefficients.
+pub const PARAMS: &[&str] = super::phong::PARAMS;
+
 impl IlluminationModel for Blinn {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
-        let (kd, ks, n_exp) = local_coefficients(&hit.surface, self.n, self.n_polished);
+        let (kd, ks, n_exp) = local_coefficients(hit, self.n, self.n_polished);
         let n = hit.facing_normal();
         let v = view(hit);
         let c = hit.colour;

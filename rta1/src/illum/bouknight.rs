@@ -12,6 +12,8 @@
 //! | type | shading |
 //! |---|---|
 //! | 0 – 4 | `ka IA C + kd (N·L) I C` (type 3 too: its ks part is lost) |
+//!
+//! A material's `kd` replaces the model's.
 
 use super::terms::view;
 use super::IlluminationModel;
@@ -36,12 +38,20 @@ impl Default for Bouknight {
     }
 }
 
+/// The material keys the model reads: `kd` replaces [`Bouknight::kd`].
+pub const PARAMS: &[&str] = &["kd"];
+
 impl IlluminationModel for Bouknight {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
         let n = hit.facing_normal();
         let l = view(hit);
         let c = hit.colour;
-        self.ka * ctx.scene().ambient * c + self.kd * n.dot(l).max(0.0) * self.light * c
+        let kd = hit.params.kd.unwrap_or(self.kd);
+        self.ka * ctx.scene().ambient * c + kd * n.dot(l).max(0.0) * self.light * c
     }
 
     fn parameters(&self) -> String {

@@ -31,7 +31,9 @@
 //! | 3 mixed | kd | ks | `m` | C | — |
 //! | 4 transparent | 0 | 1 | `m_polished` | from η: ((η−1)/(η+1))², exact F | mirror · F, refraction · (1 − F) C |
 
-use super::microfacet::{beckmann_cook_torrance, f0_from_eta, g_torrance_sparrow, Fresnel};
+use super::microfacet::{
+    beckmann_cook_torrance, f0_from_eta, g_torrance_sparrow, Distribution, Fresnel,
+};
 use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
 use super::IlluminationModel;
 use crate::material::Surface;
@@ -69,13 +71,24 @@ pub struct CtLobe {
     pub ks: f64,
     /// Surface colour `C` (so `Rd = C/π`).
     pub colour: Rgb,
-    /// Beckmann slope `m`.
+    /// Shape of D (Beckmann in Cook and Torrance's paper).
+    pub d: Distribution,
+    /// Slope `m` of D.
     pub m: f64,
     /// Fresnel term.
     pub f: Fresnel,
 }
 
 impl CtLobe {
+    /// D in Cook and Torrance's form, `π/4` times the normalised one: their own
+    /// formula for Beckmann (§3.7.3), the normalised D of another shape scaled.
+    fn d_ct(&self, cos_a: f64) -> f64 {
+        match self.d {
+            Distribution::Beckmann => beckmann_cook_torrance(cos_a, self.m),
+            other => PI / 4.0 * other.eval(cos_a, self.m),
+        }
+    }
+
     /// `kd Rd + ks Rbd` for unit `n`, `l` (to the light) and `v` (to the viewer).
     pub fn brdf(&self, n: DVec3, l: DVec3, v: DVec3) -> Rgb {
         let (nl, nv) = (n.dot(l), n.dot(v));
@@ -86,7 +99,7 @@ impl CtLobe {
         if self.ks > 0.0 {
             let h = (l + v).normalize();
             let (nh, vh) = (n.dot(h), v.dot(h));
-            let dg = beckmann_cook_torrance(nh, self.m) * g_torrance_sparrow(nh, nv, nl, vh);
+            let dg = self.d_ct(nh) * g_torrance_sparrow(nh, nv, nl, vh);
             f += self.ks * dg * self.f.eval(vh) / (PI * nl * nv);
         }
         f
@@ -94,10 +107,20 @@ impl CtLobe {
 }
 
 impl CookTorrance {
-    /// The lobe of the hit's surface type (the table above), and whether it is smooth.
+    /// The lobe of the hit's surface type (the table above), with the material's `kd`,
+    /// `ks`, `roughness`, `distribution` and `f0` (colour shift) where it gives them, and
+    /// whether it is smooth.
     pub fn lobe(&self, hit: &SurfaceHit) -> (CtLobe, bool) {
         let c = hit.colour;
-        let lobe = |kd, ks, m, f| CtLobe { kd, ks, colour: c, m, f };
+        let p = &hit.params;
+        let lobe = |kd: f64, ks: f64, m: f64, f: Fresnel| CtLobe {
+            kd: p.kd.unwrap_or(kd),
+            ks: p.ks.unwrap_or(ks),
+            colour: c,
+            d: p.distribution.unwrap_or_default(),
+            m: p.roughness.unwrap_or(m),
+            f: p.f0.map_or(f, |f0| Fresnel::ColourShift { f0 }),
+        };
         match hit.surface {
             Surface::Diffuse => {
                 (lobe(1.0, 0.0, self.m, Fresnel::ColourShift { f0: Rgb::ZERO }), false)
@@ -121,7 +144,14 @@ impl CookTorrance {
     }
 }
 
+/// The material keys the model reads (see [`CookTorrance::lobe`]).
+pub const PARAMS: &[&str] = &["kd", "ks", "roughness", "distribution", "f0"];
+
 impl IlluminationModel for CookTorrance {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
         let (lobe, smooth) = self.lobe(hit);
         let n = hit.facing_normal();
@@ -149,7 +179,7 @@ impl IlluminationModel for CookTorrance {
 
 #[cfg(test)]
 mod tests {
-    use super::super::microfacet::Distribution;
+    use super::super::microfacet::Microfacets;
     use super::super::torrance_sparrow::tests::{albedo, ANGLES, SLOPES};
     use super::super::torrance_sparrow::Lobe;
     use super::*;
@@ -164,8 +194,14 @@ mod tests {
                     (0.5, 0.5, Rgb::splat(0.04)),
                     (0.3, 0.7, Rgb::new(1.0, 0.78, 0.34)),
                 ] {
-                    let lobe =
-                        CtLobe { kd, ks, colour: Rgb::ONE, m, f: Fresnel::ColourShift { f0 } };
+                    let lobe = CtLobe {
+                        kd,
+                        ks,
+                        colour: Rgb::ONE,
+                        d: Distribution::Beckmann,
+                        m,
+                        f: Fresnel::ColourShift { f0 },
+                    };
                     let a = albedo(&|n, l, v| lobe.brdf(n, l, v), deg.to_radians()).max_element();
                     worst = worst.max(a);
                     assert!(a <= 1.0 + 1e-3, "m {m} at {deg}° (kd {kd}, ks {ks}): energy {a}");
@@ -178,9 +214,10 @@ mod tests {
     #[test]
     fn rbd_equals_the_normalised_microfacet_brdf() {
         // D_CT/π = D_Beckmann/4, so Cook and Torrance's Rbd is Torrance–Sparrow's BRDF.
-        let d = Distribution::Beckmann { m: 0.25 };
+        let d = Microfacets::One(Distribution::Beckmann, 0.25);
         let f = Fresnel::ColourShift { f0: Rgb::new(0.9, 0.6, 0.3) };
-        let ct = CtLobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, m: 0.25, f };
+        let ct =
+            CtLobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: Distribution::Beckmann, m: 0.25, f };
         let ts = Lobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: &d, f };
         let n = DVec3::Z;
         for (l, v) in [

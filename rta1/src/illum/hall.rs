@@ -40,6 +40,10 @@
 //! | 2 highlights | 1 | 1 (highlights only), n = `n` | 0 | colour shift, F0 = `glossy_f0` | — |
 //! | 3 mixed | kd | ks, n = `n` | 0 | colour shift, F0 = C | mirror |
 //! | 4 transparent | 0 | 1, n = `n_polished` | 1, n' = `n_transmission` | exact, η of the surface | mirror, refraction |
+//!
+//! A material's keys replace these (see [`PARAMS`]): `kd`, `ks`, `shininess` (n),
+//! `f0` (F = colour shift from it), `ior` (F = exact dielectric, for a surface that is
+//! not transparent) and `absorption` (`A^d = e^(−a d)`).
 
 use super::microfacet::{fresnel, Fresnel};
 use super::terms::{lamp_light, relative_eta, seen_from_inside, smooth_branches, view};
@@ -106,8 +110,29 @@ struct Coefficients {
     mirror: bool,
 }
 
+/// The material keys the model reads: `kd`, `ks` and `shininess` (`n`) replace the
+/// type's; `f0` makes F Cook and Torrance's colour shift from it, `ior` (of a surface
+/// that is not transparent, without `f0`) the exact Fresnel of a dielectric of that
+/// index; `absorption` a, per unit length and channel, makes glass absorb `e^(−a d)`
+/// instead of `C^d`.
+pub const PARAMS: &[&str] = &["kd", "ks", "shininess", "ior", "f0", "absorption"];
+
 impl Hall {
     fn coefficients(&self, hit: &SurfaceHit) -> Coefficients {
+        let mut k = self.type_coefficients(hit);
+        let p = &hit.params;
+        k.kd = p.kd.unwrap_or(k.kd);
+        k.ks = p.ks.unwrap_or(k.ks);
+        k.n = p.shininess.unwrap_or(k.n);
+        if let Some(f0) = p.f0 {
+            k.f = Fresnel::ColourShift { f0 };
+        } else if let Some(eta) = p.ior {
+            k.f = Fresnel::Dielectric { eta };
+        }
+        k
+    }
+
+    fn type_coefficients(&self, hit: &SurfaceHit) -> Coefficients {
         let c = hit.colour;
         let shift = |f0| Fresnel::ColourShift { f0 };
         let (n, np) = (self.n, self.n_polished);
@@ -142,6 +167,10 @@ impl Hall {
 }
 
 impl IlluminationModel for Hall {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
         let k = self.coefficients(hit);
         let n = hit.facing_normal();
@@ -179,10 +208,15 @@ impl IlluminationModel for Hall {
         let wr = if k.mirror { k.ks * fr } else { Rgb::ZERO };
         let wt = if k.kt > 0.0 { k.kt * (Rgb::ONE - fr) } else { Rgb::ZERO };
         i += smooth_branches(hit, wr, wt, ior, self.min_weight, ctx);
-        if seen_from_inside(hit) && self.absorption_length > 0.0 {
+        if seen_from_inside(hit) {
             // A^d: the light crossed hit.t of the material to get back to the previous point.
-            let d = hit.t / self.absorption_length;
-            i *= Rgb::new(c.x.powf(d), c.y.powf(d), c.z.powf(d));
+            if let Some(a) = hit.params.absorption {
+                let d = hit.t;
+                i *= Rgb::new((-a.x * d).exp(), (-a.y * d).exp(), (-a.z * d).exp());
+            } else if self.absorption_length > 0.0 {
+                let d = hit.t / self.absorption_length;
+                i *= Rgb::new(c.x.powf(d), c.y.powf(d), c.z.powf(d));
+            }
         }
         i
     }

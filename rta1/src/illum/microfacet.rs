@@ -30,46 +30,115 @@
 //! thing: `D_CT / π = D_Beckmann / 4`.
 
 use crate::Rgb;
+use std::cell::Cell;
 use std::f64::consts::PI;
 
-/// A normalised microfacet distribution `D(α)`, as a function of `cos α = N·H`.
-#[derive(Clone, Debug, PartialEq)]
+/// The shape of a normalised microfacet distribution `D(α)`: the `distribution` key of
+/// a material, and the one D function of the crate ([`Distribution::eval`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Distribution {
-    /// Torrance–Sparrow's Gaussian `c · exp(−(α/m)²)`; build it with
-    /// [`Distribution::gaussian`], which finds `c`.
-    Gaussian {
-        /// Mean slope `m` (> 0).
-        m: f64,
-        /// The normalising constant `c`.
-        c: f64,
-    },
-    /// Beckmann: `exp(−(tan α / m)²) / (π m² cos⁴ α)`.
-    Beckmann {
-        /// Mean slope `m` (> 0).
-        m: f64,
-    },
+    /// Beckmann: `exp(−(tan α / m)²) / (π m² cos⁴ α)` (Cook–Torrance's choice).
+    #[default]
+    Beckmann,
+    /// Torrance–Sparrow's Gaussian `c · exp(−(α/m)²)`, `c` found by quadrature.
+    Gaussian,
     /// Trowbridge–Reitz: `m² / (π (cos² α (m² − 1) + 1)²)` (today's "GGX").
-    TrowbridgeReitz {
-        /// Mean slope `m` (> 0).
-        m: f64,
-    },
-    /// Phong's lobe as a distribution: `(n + 2)/(2π) · cosⁿ α`.
-    Phong {
-        /// Exponent `n` (≥ 0).
-        n: f64,
-    },
-    /// Several scales of roughness: `Σj wj Dj` with `Σ wj = 1`.
-    Sum(Vec<(f64, Distribution)>),
+    TrowbridgeReitz,
 }
 
-impl std::fmt::Display for Distribution {
+impl Distribution {
+    /// The names scene files use, in order.
+    pub const NAMES: &'static [&'static str] = &["beckmann", "gaussian", "trowbridge-reitz"];
+
+    /// The distribution called `name`.
+    pub fn from_name(name: &str) -> Option<Distribution> {
+        match name {
+            "beckmann" => Some(Distribution::Beckmann),
+            "gaussian" => Some(Distribution::Gaussian),
+            "trowbridge-reitz" => Some(Distribution::TrowbridgeReitz),
+            _ => None,
+        }
+    }
+
+    /// The name of this distribution, as scene files spell it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Distribution::Beckmann => "beckmann",
+            Distribution::Gaussian => "gaussian",
+            Distribution::TrowbridgeReitz => "trowbridge-reitz",
+        }
+    }
+
+    /// `D` of mean slope `m` (> 0) for `cos α = N·H`; 0 for microfacets facing away
+    /// (`cos α ≤ 0`).
+    pub fn eval(&self, cos_a: f64, m: f64) -> f64 {
+        if cos_a <= 0.0 {
+            return 0.0;
+        }
+        let cos_a = cos_a.min(1.0);
+        match self {
+            Distribution::Gaussian => gaussian_constant(m) * (-(cos_a.acos() / m).powi(2)).exp(),
+            Distribution::Beckmann => beckmann(cos_a, m),
+            Distribution::TrowbridgeReitz => trowbridge_reitz(cos_a, m),
+        }
+    }
+}
+
+/// The normalising constant of the Gaussian of slope `m`:
+/// `c = 1 / (2π ∫₀^{π/2} exp(−(α/m)²) cos α sin α dα)`, by Simpson's rule. The last
+/// few slopes asked on a thread are remembered: a render asks for a handful of slopes
+/// (rough and polished surfaces, a material's own), millions of times.
+pub fn gaussian_constant(m: f64) -> f64 {
+    const KEPT: usize = 4;
+    type Kept = [Option<(u64, f64)>; KEPT];
+    thread_local!(static KNOWN: Cell<(Kept, usize)> = const { Cell::new(([None; KEPT], 0)) });
+    KNOWN.with(|known| {
+        let (mut slots, next) = known.get();
+        if let Some((_, c)) = slots.iter().flatten().find(|(bits, _)| *bits == m.to_bits()) {
+            return *c;
+        }
+        // Only the part of [0, π/2] where the integrand is not negligible (exp(−64) is
+        // below f64's resolution relative to the peak).
+        let top = (8.0 * m).min(PI / 2.0);
+        let n = 2048;
+        let h = top / f64::from(n);
+        let f = |a: f64| (-(a / m).powi(2)).exp() * a.cos() * a.sin();
+        let mut s = f(0.0) + f(top);
+        for k in 1..n {
+            s += f(f64::from(k) * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        let c = 1.0 / (2.0 * PI * s * h / 3.0);
+        slots[next] = Some((m.to_bits(), c));
+        known.set((slots, (next + 1) % KEPT));
+        c
+    })
+}
+
+/// The microfacets a model gives a surface: one [`Distribution`] with its slope, Phong's
+/// lobe, or a weighted sum of several (several scales of roughness).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Microfacets {
+    /// One distribution of mean slope `m` (> 0).
+    One(Distribution, f64),
+    /// Phong's lobe as a distribution: `(n + 2)/(2π) · cosⁿ α`, exponent `n` ≥ 0.
+    Phong(f64),
+    /// Several scales of roughness: `Σj wj Dj` with `Σ wj = 1`.
+    Sum(Vec<(f64, Microfacets)>),
+}
+
+impl std::fmt::Display for Microfacets {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Distribution::Gaussian { m, .. } => write!(f, "Gaussian(m = {m})"),
-            Distribution::Beckmann { m } => write!(f, "Beckmann(m = {m})"),
-            Distribution::TrowbridgeReitz { m } => write!(f, "Trowbridge–Reitz(m = {m})"),
-            Distribution::Phong { n } => write!(f, "Phong(n = {n})"),
-            Distribution::Sum(terms) => {
+            Microfacets::One(d, m) => {
+                let name = match d {
+                    Distribution::Gaussian => "Gaussian",
+                    Distribution::Beckmann => "Beckmann",
+                    Distribution::TrowbridgeReitz => "Trowbridge–Reitz",
+                };
+                write!(f, "{name}(m = {m})")
+            }
+            Microfacets::Phong(n) => write!(f, "Phong(n = {n})"),
+            Microfacets::Sum(terms) => {
                 for (k, (w, d)) in terms.iter().enumerate() {
                     write!(f, "{}{w}·{d}", if k > 0 { " + " } else { "" })?;
                 }
@@ -79,39 +148,43 @@ impl std::fmt::Display for Distribution {
     }
 }
 
-impl Distribution {
-    /// The normalised Gaussian of slope `m`: `c = 1 / (2π ∫₀^{π/2} exp(−(α/m)²) cos α sin α dα)`.
-    pub fn gaussian(m: f64) -> Distribution {
-        // Simpson's rule over the part of [0, π/2] where the integrand is not negligible
-        // (exp(−64) is below f64's resolution relative to the peak).
-        let top = (8.0 * m).min(PI / 2.0);
-        let n = 2048;
-        let h = top / f64::from(n);
-        let f = |a: f64| (-(a / m).powi(2)).exp() * a.cos() * a.sin();
-        let mut s = f(0.0) + f(top);
-        for k in 1..n {
-            s += f(f64::from(k) * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
-        }
-        let integral = 2.0 * PI * s * h / 3.0;
-        Distribution::Gaussian { m, c: 1.0 / integral }
-    }
-
+impl Microfacets {
     /// `D` for `cos α = N·H`; 0 for microfacets facing away (`cos α ≤ 0`).
     pub fn eval(&self, cos_a: f64) -> f64 {
-        if cos_a <= 0.0 {
-            return 0.0;
-        }
-        let cos_a = cos_a.min(1.0);
         match self {
-            Distribution::Gaussian { m, c } => c * (-(cos_a.acos() / m).powi(2)).exp(),
-            Distribution::Beckmann { m } => beckmann(cos_a, *m),
-            Distribution::TrowbridgeReitz { m } => {
-                let m2 = m * m;
-                let d = cos_a * cos_a * (m2 - 1.0) + 1.0;
-                m2 / (PI * d * d)
+            Microfacets::One(d, m) => d.eval(cos_a, *m),
+            Microfacets::Phong(n) => {
+                if cos_a <= 0.0 {
+                    return 0.0;
+                }
+                (n + 2.0) / (2.0 * PI) * cos_a.min(1.0).powf(*n)
             }
-            Distribution::Phong { n } => (n + 2.0) / (2.0 * PI) * cos_a.powf(*n),
-            Distribution::Sum(terms) => terms.iter().map(|(w, d)| w * d.eval(cos_a)).sum(),
+            Microfacets::Sum(terms) => terms.iter().map(|(w, d)| w * d.eval(cos_a)).sum(),
+        }
+    }
+
+    /// These microfacets with a material's `distribution` and `roughness` where it gives
+    /// them (`None`: this value is kept). A shape or a slope replaces Phong's lobe by
+    /// one distribution (a slope `m` is Phong's `n = 2/m² − 2`); a slope replaces a sum
+    /// by one distribution of its first term's shape.
+    pub fn with(&self, shape: Option<Distribution>, slope: Option<f64>) -> Microfacets {
+        match (self, shape, slope) {
+            (_, None, None) => self.clone(),
+            (Microfacets::One(d, m), s, r) => Microfacets::One(s.unwrap_or(*d), r.unwrap_or(*m)),
+            (Microfacets::Phong(n), s, r) => Microfacets::One(
+                s.unwrap_or_default(),
+                r.unwrap_or_else(|| (2.0 / (n + 2.0)).sqrt()),
+            ),
+            (Microfacets::Sum(terms), s, None) => {
+                Microfacets::Sum(terms.iter().map(|(w, d)| (*w, d.with(s, None))).collect())
+            }
+            (Microfacets::Sum(terms), s, Some(m)) => {
+                let first = match terms.first() {
+                    Some((_, Microfacets::One(d, _))) => *d,
+                    _ => Distribution::default(),
+                };
+                Microfacets::One(s.unwrap_or(first), m)
+            }
         }
     }
 }
@@ -124,6 +197,17 @@ pub fn beckmann(cos_a: f64, m: f64) -> f64 {
     let c2 = cos_a * cos_a;
     let tan2 = (1.0 - c2) / c2;
     (-tan2 / (m * m)).exp() / (PI * m * m * c2 * c2)
+}
+
+/// Trowbridge and Reitz's distribution (GGX), normalised:
+/// `m² / (π (cos² α (m² − 1) + 1)²)`; 0 for `cos α ≤ 0`.
+pub fn trowbridge_reitz(cos_a: f64, m: f64) -> f64 {
+    if cos_a <= 0.0 {
+        return 0.0;
+    }
+    let m2 = m * m;
+    let d = cos_a * cos_a * (m2 - 1.0) + 1.0;
+    m2 / (PI * d * d)
 }
 
 /// Beckmann's distribution in Cook and Torrance's form (§3.7.3):
@@ -150,10 +234,13 @@ pub fn g_torrance_sparrow(n_h: f64, n_v: f64, n_l: f64, v_h: f64) -> f64 {
 /// Fresnel's reflectance of unpolarised light for a dielectric (`k = 0`) with relative
 /// index `eta = n_t / n_i`, at `c = cos θ` of the angle of incidence:
 /// `F = ½ (g−c)²/(g+c)² (1 + [c(g+c)−1]²/[c(g−c)+1]²)`, `g² = η² + c² − 1`.
-/// Beyond the critical angle (`g² < 0`, light inside a denser medium) all light is
-/// reflected: 1.
+/// A negative `c` is measured from the other side: the light arrives from inside, and
+/// the index is `1/eta`. Beyond the critical angle (`g² < 0`, light inside a denser
+/// medium) all light is reflected: 1. This is the one Fresnel function of the crate;
+/// [`Fresnel`] builds the models' variants on it.
 pub fn fresnel(c: f64, eta: f64) -> f64 {
-    let c = c.clamp(0.0, 1.0);
+    let (c, eta) = if c < 0.0 { (-c, 1.0 / eta) } else { (c, eta) };
+    let c = c.min(1.0);
     let g2 = eta * eta + c * c - 1.0;
     if g2 < 0.0 {
         return 1.0;
@@ -233,7 +320,7 @@ mod tests {
     const DEG: f64 = PI / 180.0;
 
     /// `∫ D (N·H) dω` over the hemisphere, by the midpoint rule in θ (D depends on θ only).
-    fn projected_area(d: &Distribution) -> f64 {
+    fn projected_area(d: &Microfacets) -> f64 {
         let n = 200_000;
         let h = (PI / 2.0) / f64::from(n);
         (0..n)
@@ -253,7 +340,7 @@ mod tests {
         let want = (-4.0f64 / 3.0).exp() * 64.0 / (9.0 * PI);
         assert!((beckmann((30.0 * DEG).cos(), 0.5) - want).abs() < 1e-14);
         assert_eq!(
-            Distribution::Beckmann { m: 0.5 }.eval((30.0 * DEG).cos()),
+            Microfacets::One(Distribution::Beckmann, 0.5).eval((30.0 * DEG).cos()),
             beckmann((30.0 * DEG).cos(), 0.5)
         );
     }
@@ -272,25 +359,30 @@ mod tests {
     #[test]
     fn trowbridge_reitz_matches_its_closed_form_at_45_degrees() {
         // cos² 45° = 1/2, m = 0.5: 0.25 / (π (0.5 · (−0.75) + 1)²) = 0.25 / (π · 0.625²) = 0.64/π.
-        let d = Distribution::TrowbridgeReitz { m: 0.5 }.eval((45.0 * DEG).cos());
+        let d = Microfacets::One(Distribution::TrowbridgeReitz, 0.5).eval((45.0 * DEG).cos());
         assert!((d - 0.64 / PI).abs() < 1e-14, "{d}");
     }
 
     #[test]
     fn blinn_forms_peak_at_one_once_the_normalisation_is_removed() {
         for m in [0.1, 0.4, 0.9] {
-            assert!((Distribution::Beckmann { m }.eval(1.0) * PI * m * m - 1.0).abs() < 1e-14);
             assert!(
-                (Distribution::TrowbridgeReitz { m }.eval(1.0) * PI * m * m - 1.0).abs() < 1e-14
+                (Microfacets::One(Distribution::Beckmann, m).eval(1.0) * PI * m * m - 1.0).abs()
+                    < 1e-14
+            );
+            assert!(
+                (Microfacets::One(Distribution::TrowbridgeReitz, m).eval(1.0) * PI * m * m - 1.0)
+                    .abs()
+                    < 1e-14
             );
         }
         let n = 20.0;
-        assert!((Distribution::Phong { n }.eval(1.0) * 2.0 * PI / (n + 2.0) - 1.0).abs() < 1e-14);
+        assert!((Microfacets::Phong(n).eval(1.0) * 2.0 * PI / (n + 2.0) - 1.0).abs() < 1e-14);
     }
 
     #[test]
     fn gaussian_falls_as_exp_of_minus_alpha_over_m_squared() {
-        let d = Distribution::gaussian(0.3);
+        let d = Microfacets::One(Distribution::Gaussian, 0.3);
         let ratio = d.eval((15.0 * DEG).cos()) / d.eval(1.0);
         let want = (-(15.0 * DEG / 0.3).powi(2)).exp();
         assert!((ratio - want).abs() < 1e-12, "{ratio} {want}");
@@ -300,17 +392,14 @@ mod tests {
     fn gaussian_constant_tends_to_one_over_pi_m_squared_for_small_slopes() {
         // For small m, ∫ exp(−α²/m²) α dα · 2π = π m²; the cos·sin/α correction is O(m²).
         let m = 0.02;
-        if let Distribution::Gaussian { c, .. } = Distribution::gaussian(m) {
-            assert!((c * PI * m * m - 1.0).abs() < 1e-3, "{}", c * PI * m * m);
-        } else {
-            unreachable!("gaussian() builds a Gaussian");
-        }
+        let c = gaussian_constant(m);
+        assert!((c * PI * m * m - 1.0).abs() < 1e-3, "{}", c * PI * m * m);
     }
 
     #[test]
     fn phong_distribution_matches_its_closed_form() {
         // n = 10 at 60°: 12/(2π) · 0.5¹⁰.
-        let d = Distribution::Phong { n: 10.0 }.eval(0.5);
+        let d = Microfacets::Phong(10.0).eval(0.5);
         assert!((d - 6.0 / PI / 1024.0).abs() < 1e-15);
     }
 
@@ -318,17 +407,17 @@ mod tests {
     fn every_distribution_is_normalised_over_the_hemisphere() {
         let mut all = Vec::new();
         for m in [0.05, 0.1, 0.3, 0.6, 1.0] {
-            all.push(Distribution::gaussian(m));
-            all.push(Distribution::Beckmann { m });
-            all.push(Distribution::TrowbridgeReitz { m });
+            all.push(Microfacets::One(Distribution::Gaussian, m));
+            all.push(Microfacets::One(Distribution::Beckmann, m));
+            all.push(Microfacets::One(Distribution::TrowbridgeReitz, m));
         }
         for n in [1.0, 10.0, 100.0, 1000.0] {
-            all.push(Distribution::Phong { n });
+            all.push(Microfacets::Phong(n));
         }
-        all.push(Distribution::Sum(vec![
-            (0.6, Distribution::Beckmann { m: 0.15 }),
-            (0.3, Distribution::TrowbridgeReitz { m: 0.5 }),
-            (0.1, Distribution::gaussian(0.05)),
+        all.push(Microfacets::Sum(vec![
+            (0.6, Microfacets::One(Distribution::Beckmann, 0.15)),
+            (0.3, Microfacets::One(Distribution::TrowbridgeReitz, 0.5)),
+            (0.1, Microfacets::One(Distribution::Gaussian, 0.05)),
         ]));
         for d in &all {
             let a = projected_area(d);
@@ -339,9 +428,9 @@ mod tests {
     #[test]
     fn distributions_vanish_for_microfacets_facing_away() {
         for d in [
-            Distribution::Beckmann { m: 0.3 },
-            Distribution::TrowbridgeReitz { m: 0.3 },
-            Distribution::gaussian(0.3),
+            Microfacets::One(Distribution::Beckmann, 0.3),
+            Microfacets::One(Distribution::TrowbridgeReitz, 0.3),
+            Microfacets::One(Distribution::Gaussian, 0.3),
         ] {
             assert_eq!(d.eval(0.0), 0.0);
             assert_eq!(d.eval(-0.5), 0.0);

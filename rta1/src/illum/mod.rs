@@ -30,8 +30,11 @@
 //!
 //! The `.rta` format gives each surface a type (see [`Surface`](crate::material::Surface)),
 //! not a model's parameters. Every model maps each type to its own parameters with one
-//! exhaustive `match`, so every model renders every `.rta` scene (until a scene format
-//! gives objects their own parameters, these are the per-surface-type defaults). The
+//! exhaustive `match`, so every model renders every `.rta` scene. These are the
+//! per-surface-type defaults: a material's explicit keys ([`crate::material::Params`],
+//! which every [`SurfaceHit`] carries) replace them in the models that read them, each
+//! model declaring which in its file (a `PARAMS` list, returned by
+//! [`IlluminationModel::material_keys`]; `rta models --params` prints the table). The
 //! table of each model is in its file; in short:
 //!
 //! | type | thesis | bouknight | phong, blinn | whitted | torrance-sparrow, cook-torrance | hall |
@@ -73,7 +76,7 @@ pub mod whitted;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
-use microfacet::Distribution;
+use microfacet::{Distribution, Microfacets};
 use std::fmt;
 
 /// An illumination model.
@@ -85,6 +88,14 @@ pub trait IlluminationModel: Send + Sync {
     /// Defaults to nothing, so a model needs only [`shade`](Self::shade).
     fn parameters(&self) -> String {
         String::new()
+    }
+
+    /// The material keys ([`crate::material::KEYS`]) this model reads from a hit's
+    /// [`params`](crate::scene::SurfaceHit::params); a scene that gives another one to an
+    /// object shaded by this model gets a warning naming it. Defaults to none, so a
+    /// model that reads no material parameters need not say so.
+    fn material_keys(&self) -> &'static [&'static str] {
+        &[]
     }
 }
 
@@ -132,21 +143,21 @@ pub fn create(name: &str) -> Result<Box<dyn IlluminationModel>, UnknownModel> {
         "blinn" => Ok(Box::new(blinn::Blinn::default())),
         "torrance-sparrow" => Ok(Box::new(torrance_sparrow::TorranceSparrow::default())),
         "torrance-sparrow-gaussian" => Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-            Distribution::gaussian(0.3),
-            Distribution::gaussian(0.05),
+            Microfacets::One(Distribution::Gaussian, 0.3),
+            Microfacets::One(Distribution::Gaussian, 0.05),
         ))),
         "torrance-sparrow-trowbridge-reitz" => {
             Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-                Distribution::TrowbridgeReitz { m: 0.3 },
-                Distribution::TrowbridgeReitz { m: 0.05 },
+                Microfacets::One(Distribution::TrowbridgeReitz, 0.3),
+                Microfacets::One(Distribution::TrowbridgeReitz, 0.05),
             )))
         }
         "torrance-sparrow-multiscale" => Ok(Box::new(torrance_sparrow::TorranceSparrow::with(
-            Distribution::Sum(vec![
-                (0.7, Distribution::Beckmann { m: 0.15 }),
-                (0.3, Distribution::Beckmann { m: 0.5 }),
+            Microfacets::Sum(vec![
+                (0.7, Microfacets::One(Distribution::Beckmann, 0.15)),
+                (0.3, Microfacets::One(Distribution::Beckmann, 0.5)),
             ]),
-            Distribution::Beckmann { m: 0.05 },
+            Microfacets::One(Distribution::Beckmann, 0.05),
         ))),
         "cook-torrance" => Ok(Box::new(cook_torrance::CookTorrance::default())),
         "whitted" => Ok(Box::new(whitted::Whitted::default())),

@@ -40,11 +40,12 @@
 //! caustics from point lamps, which no path can hit). Only Trowbridge–Reitz is
 //! implemented (no Beckmann).
 
+use super::microfacet::{fresnel, trowbridge_reitz};
 use super::IlluminationModel;
 use crate::distributed::{cone_pdf, cosine_hemisphere, sphere_cone, uniform_cone};
 use crate::material::Surface;
 use crate::optics::refract;
-use crate::scene::{HitId, Lamp, SurfaceHit};
+use crate::scene::{Lamp, SurfaceHit};
 use crate::trace::{Cast, Context, RayKind};
 use crate::Rgb;
 use glam::DVec3;
@@ -71,7 +72,14 @@ impl Default for PathTrace {
     }
 }
 
+/// The material keys the model reads.
+pub const PARAMS: &[&str] = &["roughness", "distribution", "f0", "absorption", "ior", "emission"];
+
 impl IlluminationModel for PathTrace {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, first: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
         let mut l = Rgb::ZERO;
         let mut beta = Rgb::ONE;
@@ -141,15 +149,8 @@ impl IlluminationModel for PathTrace {
 
 impl PathTrace {
     /// The physical material at `hit` (see the table in the module documentation).
-    pub fn bsdf(&self, hit: &SurfaceHit, ctx: &Context<'_>) -> Bsdf {
-        let roughness = match hit.id {
-            HitId::Object(n) => ctx
-                .scene()
-                .objects
-                .get(n as usize)
-                .map_or(0.0, |o| o.material.params.roughness.unwrap_or(0.0)),
-            _ => 0.0,
-        };
+    pub fn bsdf(&self, hit: &SurfaceHit, _ctx: &Context<'_>) -> Bsdf {
+        let roughness = hit.params.roughness.unwrap_or(0.0);
         self.bsdf_for(hit.surface, hit.colour, roughness, hit.facing_normal(), hit.normal)
     }
 
@@ -388,32 +389,6 @@ impl Bsdf {
     }
 }
 
-/// Fresnel reflectance of a dielectric interface for unpolarized light (exact):
-/// `cos_i` is measured on the side the light arrives from when positive, from inside
-/// when negative; `eta = ηt/ηi` for light arriving from outside.
-pub fn fresnel(cos_i: f64, eta: f64) -> f64 {
-    let (c, eta) = if cos_i < 0.0 { (-cos_i, 1.0 / eta) } else { (cos_i, eta) };
-    let c = c.min(1.0);
-    let sin2_t = (1.0 - c * c) / (eta * eta);
-    if sin2_t >= 1.0 {
-        return 1.0;
-    }
-    let ct = (1.0 - sin2_t).sqrt();
-    let r_par = (eta * c - ct) / (eta * c + ct);
-    let r_perp = (c - eta * ct) / (c + eta * ct);
-    0.5 * (r_par * r_par + r_perp * r_perp)
-}
-
-/// The Trowbridge–Reitz (GGX) normal distribution `D(m) = α² / (π ((m·n)²(α² − 1) + 1)²)`.
-pub fn ggx_d(cos_m: f64, alpha: f64) -> f64 {
-    if cos_m <= 0.0 {
-        return 0.0;
-    }
-    let a2 = alpha * alpha;
-    let t = cos_m * cos_m * (a2 - 1.0) + 1.0;
-    a2 / (PI * t * t)
-}
-
 /// Smith's masking for GGX, `G1(v) = 2 / (1 + √(1 + α² tan²θv))`, zero when `v` sees
 /// the back of the microfacet `m`.
 pub fn ggx_g1(v: DVec3, m: DVec3, n: DVec3, alpha: f64) -> f64 {
@@ -533,7 +508,7 @@ fn ggx_reflection(n: DVec3, wo: DVec3, wi: DVec3, alpha: f64) -> (f64, f64) {
     if h == DVec3::ZERO || ch <= 0.0 {
         return (0.0, 0.0);
     }
-    let d = ggx_d(ch, alpha);
+    let d = trowbridge_reitz(ch, alpha);
     let g = ggx_g1(wo, h, n, alpha) * ggx_g1(wi, h, n, alpha);
     (d * g / (4.0 * co * ci), d * ch / (4.0 * wo.dot(h).abs()))
 }
@@ -564,7 +539,7 @@ fn rough_dielectric(n: DVec3, wo: DVec3, wi: DVec3, ior: f64, alpha: f64) -> (f6
         return (0.0, 0.0, !reflect);
     }
     let f_r = fresnel(om, ior);
-    let d = ggx_d(m.dot(n), alpha);
+    let d = trowbridge_reitz(m.dot(n), alpha);
     let g = ggx_g1(wo, m, n, alpha) * ggx_g1(wi, m, n, alpha);
     let pdf_m = d * m.dot(n);
     if reflect {

@@ -21,7 +21,8 @@
 //! | 3 mixed | kd | ks | [`Phong::n`] |
 //! | 4 transparent | 0.1 | 0.9 | [`Phong::n_polished`] |
 //!
-//! so a mirror renders as a polished surface of its colour.
+//! so a mirror renders as a polished surface of its colour. A material's `kd`, `ks` and
+//! `shininess` replace the type's `kd`, `ks` and `n`.
 
 use super::terms::{lamp_light, view};
 use super::IlluminationModel;
@@ -48,20 +49,31 @@ impl Default for Phong {
     }
 }
 
-/// `(kd, ks, n)` of a surface type.
-pub(crate) fn local_coefficients(surface: &Surface, n: f64, n_polished: f64) -> (f64, f64, f64) {
-    match *surface {
+/// The material keys the model reads: they replace the surface type's `kd`, `ks` and
+/// `n` (shininess) of the table above.
+pub const PARAMS: &[&str] = &["kd", "ks", "shininess"];
+
+/// `(kd, ks, n)` of the hit: its surface type's, replaced by its material's `kd`, `ks`
+/// and `shininess` where it gives them.
+pub(crate) fn local_coefficients(hit: &SurfaceHit, n: f64, n_polished: f64) -> (f64, f64, f64) {
+    let (kd, ks, n) = match hit.surface {
         Surface::Diffuse => (1.0, 0.0, n),
         Surface::Mirror => (0.25, 0.75, n_polished),
         Surface::Highlight => (1.0, 1.0, n),
         Surface::Mixed { ks, kd } => (kd, ks, n),
         Surface::Transparent { .. } => (0.1, 0.9, n_polished),
-    }
+    };
+    let p = &hit.params;
+    (p.kd.unwrap_or(kd), p.ks.unwrap_or(ks), p.shininess.unwrap_or(n))
 }
 
 impl IlluminationModel for Phong {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
-        let (kd, ks, n_exp) = local_coefficients(&hit.surface, self.n, self.n_polished);
+        let (kd, ks, n_exp) = local_coefficients(hit, self.n, self.n_polished);
         let n = hit.facing_normal();
         let c = hit.colour;
         let rv = reflect(-view(hit), n);

@@ -22,6 +22,9 @@
 //! | 3 mixed | yes | kd | — | ks | 0 |
 //! | 4 transparent | — | 0 | yes, weight 1 | [`Thesis::glass_ks`] | 1 − glass_ks |
 //!
+//! A material's `kd` and `ks` replace the type's Kd and Ks (glass then transmits
+//! `Kt = 1 − ks`); the thesis's own scenes give none.
+//!
 //! A glass surface has no diffuse part, so its highlight term `Bn In` is weighted 1
 //! rather than by `Kd`: a polished glass ball shows the lamps' glints.
 //!
@@ -65,8 +68,26 @@ struct Weights {
     kt: f64,
 }
 
+/// The material keys the model reads: `kd` replaces the type's Kd (the Lambert term's
+/// weight), `ks` its Ks (the mirror ray's; glass then transmits `1 − ks`).
+pub const PARAMS: &[&str] = &["kd", "ks"];
+
 impl Thesis {
-    fn weights(&self, surface: &Surface) -> Weights {
+    fn weights(&self, hit: &SurfaceHit) -> Weights {
+        let mut w = self.type_weights(&hit.surface);
+        if let Some(kd) = hit.params.kd {
+            w.kd = kd;
+        }
+        if let Some(ks) = hit.params.ks {
+            w.ks = ks;
+            if hit.surface.is_transparent() {
+                w.kt = 1.0 - ks;
+            }
+        }
+        w
+    }
+
+    fn type_weights(&self, surface: &Surface) -> Weights {
         match *surface {
             Surface::Diffuse => Weights { ambient: true, kd: 1.0, kh: 0.0, ks: 0.0, kt: 0.0 },
             Surface::Mirror => Weights { ambient: false, kd: 0.0, kh: 0.0, ks: 1.0, kt: 0.0 },
@@ -99,8 +120,12 @@ fn cos_degrees(degrees: f64) -> f64 {
 }
 
 impl IlluminationModel for Thesis {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
-        let w = self.weights(&hit.surface);
+        let w = self.weights(hit);
         let n = hit.facing_normal();
         let c = hit.colour;
         let mut i = Rgb::ZERO;

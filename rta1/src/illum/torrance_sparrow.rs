@@ -7,7 +7,7 @@
 //! I  = ka IA C + Σn π Sn In/|LPn|² (N·Ln) [ kd C/π + ks D G F / (4 (N·Ln)(N·V)) ]
 //! ```
 //!
-//! D is selectable ([`Distribution`]: Gaussian, Beckmann, Trowbridge–Reitz, Phong, or
+//! D is selectable ([`Microfacets`]: Gaussian, Beckmann, Trowbridge–Reitz, Phong, or
 //! a weighted sum for several scales of roughness), G is Torrance and Sparrow's
 //! ([`g_torrance_sparrow`]) and F exact Fresnel (from η, or from F0 per channel) or
 //! Cook and Torrance's colour shift ([`ConductorFresnel`]), evaluated at `c = V·H`.
@@ -32,7 +32,7 @@
 //! | 3 mixed | kd | ks | `distribution` | conductor, F0 = C | — |
 //! | 4 transparent | 0 | 1 | `polished` | dielectric, η = the surface's | mirror · F, refraction · (1 − F) C |
 
-use super::microfacet::{g_torrance_sparrow, Distribution, Fresnel};
+use super::microfacet::{g_torrance_sparrow, Distribution, Fresnel, Microfacets};
 use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
 use super::IlluminationModel;
 use crate::material::Surface;
@@ -58,9 +58,9 @@ pub struct TorranceSparrow {
     /// Ambient coefficient `ka` (default 1).
     pub ka: f64,
     /// D of rough surfaces, types 2 and 3 (default Beckmann, m = 0.3).
-    pub distribution: Distribution,
+    pub distribution: Microfacets,
     /// D of smooth surfaces, types 1 and 4 (default Beckmann, m = 0.05).
-    pub polished: Distribution,
+    pub polished: Microfacets,
     /// F of conductors (default exact).
     pub conductor_fresnel: ConductorFresnel,
     /// Refractive index of type-2 surfaces (default 1.5, a plastic).
@@ -69,7 +69,10 @@ pub struct TorranceSparrow {
 
 impl Default for TorranceSparrow {
     fn default() -> TorranceSparrow {
-        TorranceSparrow::with(Distribution::Beckmann { m: 0.3 }, Distribution::Beckmann { m: 0.05 })
+        TorranceSparrow::with(
+            Microfacets::One(Distribution::Beckmann, 0.3),
+            Microfacets::One(Distribution::Beckmann, 0.05),
+        )
     }
 }
 
@@ -83,7 +86,7 @@ pub struct Lobe<'a> {
     /// Surface colour `C`.
     pub colour: Rgb,
     /// Microfacet distribution.
-    pub d: &'a Distribution,
+    pub d: &'a Microfacets,
     /// Fresnel term.
     pub f: Fresnel,
 }
@@ -110,7 +113,7 @@ impl Lobe<'_> {
 impl TorranceSparrow {
     /// The model with D `distribution` for rough and `polished` for smooth surfaces,
     /// other parameters at their defaults.
-    pub fn with(distribution: Distribution, polished: Distribution) -> TorranceSparrow {
+    pub fn with(distribution: Microfacets, polished: Microfacets) -> TorranceSparrow {
         TorranceSparrow {
             ka: 1.0,
             distribution,
@@ -127,34 +130,55 @@ impl TorranceSparrow {
         }
     }
 
-    /// The lobe of a surface type (the table above) for the hit, and whether the
-    /// surface is smooth (traces its mirror and refraction directions).
-    pub fn lobe(&self, hit: &SurfaceHit) -> (Lobe<'_>, bool) {
+    /// The lobe of a surface type (the table above) for the hit, with the material's
+    /// `kd`, `ks`, `roughness`, `distribution` and `f0` where it gives them, and whether
+    /// the surface is smooth (traces its mirror and refraction directions). Microfacets
+    /// the material makes of the model's are kept in `own`.
+    pub fn lobe<'a>(
+        &'a self,
+        hit: &SurfaceHit,
+        own: &'a mut Option<Microfacets>,
+    ) -> (Lobe<'a>, bool) {
         let c = hit.colour;
-        let lobe = |kd, ks, d, f| Lobe { kd, ks, colour: c, d, f };
-        match hit.surface {
-            Surface::Diffuse => {
-                (lobe(1.0, 0.0, &self.distribution, Fresnel::Dielectric { eta: 1.0 }), false)
+        let p = &hit.params;
+        let smooth = matches!(hit.surface, Surface::Mirror | Surface::Transparent { .. });
+        let base = if smooth { &self.polished } else { &self.distribution };
+        let d: &Microfacets = if p.distribution.is_some() || p.roughness.is_some() {
+            own.insert(base.with(p.distribution, p.roughness))
+        } else {
+            base
+        };
+        let lobe = |kd: f64, ks: f64, f: Fresnel| Lobe {
+            kd: p.kd.unwrap_or(kd),
+            ks: p.ks.unwrap_or(ks),
+            colour: c,
+            d,
+            f: p.f0.map_or(f, |f0| self.conductor(f0)),
+        };
+        let lobe = match hit.surface {
+            Surface::Diffuse => lobe(1.0, 0.0, Fresnel::Dielectric { eta: 1.0 }),
+            Surface::Mirror => lobe(0.0, 1.0, self.conductor(c)),
+            Surface::Highlight => lobe(1.0, 1.0, Fresnel::Dielectric { eta: self.plastic_eta }),
+            Surface::Mixed { ks, kd } => lobe(kd, ks, self.conductor(c)),
+            Surface::Transparent { ior } => {
+                lobe(0.0, 1.0, Fresnel::Dielectric { eta: relative_eta(hit, ior) })
             }
-            Surface::Mirror => (lobe(0.0, 1.0, &self.polished, self.conductor(c)), true),
-            Surface::Highlight => (
-                lobe(1.0, 1.0, &self.distribution, Fresnel::Dielectric { eta: self.plastic_eta }),
-                false,
-            ),
-            Surface::Mixed { ks, kd } => {
-                (lobe(kd, ks, &self.distribution, self.conductor(c)), false)
-            }
-            Surface::Transparent { ior } => (
-                lobe(0.0, 1.0, &self.polished, Fresnel::Dielectric { eta: relative_eta(hit, ior) }),
-                true,
-            ),
-        }
+        };
+        (lobe, smooth)
     }
 }
 
+/// The material keys the model reads (see [`TorranceSparrow::lobe`]).
+pub const PARAMS: &[&str] = &["kd", "ks", "roughness", "distribution", "f0"];
+
 impl IlluminationModel for TorranceSparrow {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
-        let (lobe, smooth) = self.lobe(hit);
+        let mut own = None;
+        let (lobe, smooth) = self.lobe(hit, &mut own);
         let n = hit.facing_normal();
         let v = view(hit);
         let mut i =
@@ -217,7 +241,7 @@ pub(crate) mod tests {
 
     #[test]
     fn the_albedo_integrator_finds_one_for_a_white_lambertian_surface() {
-        let d = Distribution::Beckmann { m: 0.3 };
+        let d = Microfacets::One(Distribution::Beckmann, 0.3);
         let lobe =
             Lobe { kd: 1.0, ks: 0.0, colour: Rgb::ONE, d: &d, f: Fresnel::Dielectric { eta: 1.5 } };
         for deg in ANGLES {
@@ -231,12 +255,12 @@ pub(crate) mod tests {
         let mut worst: f64 = 0.0;
         for m in SLOPES {
             let ds = [
-                Distribution::gaussian(m),
-                Distribution::Beckmann { m },
-                Distribution::TrowbridgeReitz { m },
-                Distribution::Sum(vec![
-                    (0.7, Distribution::Beckmann { m }),
-                    (0.3, Distribution::Beckmann { m: 2.0 * m }),
+                Microfacets::One(Distribution::Gaussian, m),
+                Microfacets::One(Distribution::Beckmann, m),
+                Microfacets::One(Distribution::TrowbridgeReitz, m),
+                Microfacets::Sum(vec![
+                    (0.7, Microfacets::One(Distribution::Beckmann, m)),
+                    (0.3, Microfacets::One(Distribution::Beckmann, 2.0 * m)),
                 ]),
             ];
             for d in &ds {

@@ -17,6 +17,9 @@
 //! | 2 highlights | 1 | highlight only, [`Whitted::highlight_ks`] | 0 | [`Whitted::n`] |
 //! | 3 mixed | kd | ks | 0 | [`Whitted::n`] |
 //! | 4 transparent | 0 | [`Whitted::glass_ks`] | 1 − glass_ks | [`Whitted::n_polished`] |
+//!
+//! A material's `kd`, `ks` and `shininess` replace the type's kd, ks (both the
+//! highlight's and S's; glass then transmits `kt = 1 − ks`) and n.
 
 use super::terms::{lamp_light, mirror, transmitted, view};
 use super::IlluminationModel;
@@ -55,8 +58,26 @@ struct Coefficients {
     n: f64,
 }
 
+/// The material keys the model reads: `kd`, `ks` (the highlight's and S's weight; glass
+/// then transmits `kt = 1 − ks`) and `shininess` (`n`) replace the type's.
+pub const PARAMS: &[&str] = &["kd", "ks", "shininess"];
+
 impl Whitted {
-    fn coefficients(&self, surface: &Surface) -> Coefficients {
+    fn coefficients(&self, hit: &SurfaceHit) -> Coefficients {
+        let mut k = self.type_coefficients(&hit.surface);
+        let p = &hit.params;
+        k.kd = p.kd.unwrap_or(k.kd);
+        if let Some(ks) = p.ks {
+            (k.kh, k.ks) = (ks, ks);
+            if hit.surface.is_transparent() {
+                k.kt = 1.0 - ks;
+            }
+        }
+        k.n = p.shininess.unwrap_or(k.n);
+        k
+    }
+
+    fn type_coefficients(&self, surface: &Surface) -> Coefficients {
         let (n, np) = (self.n, self.n_polished);
         match *surface {
             Surface::Diffuse => Coefficients { kd: 1.0, kh: 0.0, ks: 0.0, kt: 0.0, n },
@@ -73,8 +94,12 @@ impl Whitted {
 }
 
 impl IlluminationModel for Whitted {
+    fn material_keys(&self) -> &'static [&'static str] {
+        PARAMS
+    }
+
     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
-        let k = self.coefficients(&hit.surface);
+        let k = self.coefficients(hit);
         let n = hit.facing_normal();
         let v = view(hit);
         let c = hit.colour;

@@ -1,0 +1,422 @@
+//! Material parameters reach the models: for every (key, model) that `rta models
+//! --params` marks "used", a sphere rendered with two values of the key differs in the
+//! direction the key means (higher `shininess` → fewer highlight pixels, higher `kd` →
+//! brighter, …); for every "ignored" pair the warning is asserted word for word, and
+//! `--strict` turns it into an input error; the table in `scenes/README.md` is the one
+//! the models declare.
+
+use crate::support::{rta, scratch, stderr, stdout, write};
+use rta::material_keys::{table, used_by};
+use rta::render::{render, Settings};
+use rta1::illum::{create, NAMES};
+use rta1::material::KEYS;
+use rta2::image::ImageSink;
+
+/// A grey sphere in front of the eye, one lamp up and to the left, a grey sky (so
+/// mirrors reflect something) and a little ambient light; `material` is the body of
+/// the sphere's `[material.m]` table.
+fn scene_text(material: &str) -> String {
+    format!(
+        r#"ambient = [0.1, 0.1, 0.1]
+
+[camera]
+eye = [0, -6, 0]
+direction = [0, 1, 0]
+focal = 1.2
+
+[sky]
+kind = "constant"
+colour = [0.5, 0.5, 0.5]
+
+[material.m]
+{material}
+
+[[object]]
+kind = "sphere"
+centre = [0, 0, 0]
+radius = 1.5
+material = "m"
+
+[[light]]
+position = [-4, -6, 5]
+intensity = [60, 60, 60]
+"#
+    )
+}
+
+/// The sphere with `material`, rendered by `model` at 64 × 48, one sample per pixel:
+/// each pixel's r + g + b.
+fn render_with(model: &str, material: &str) -> Vec<f64> {
+    let loaded = rta::scene::toml_file::parse("params.toml", &scene_text(material), None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let m = create(model).unwrap_or_else(|e| panic!("{e}"));
+    let s = Settings { width: 64, height: 48, threads: Some(2), ..Settings::default() };
+    let mut image = ImageSink::new();
+    render(&loaded.scene, m.as_ref(), &s, &mut image).unwrap_or_else(|e| panic!("{e}"));
+    image.pixels.iter().map(|p| p.iter().map(|&c| f64::from(c)).sum()).collect()
+}
+
+fn total(image: &[f64]) -> f64 {
+    image.iter().sum()
+}
+
+fn peak(image: &[f64]) -> f64 {
+    image.iter().copied().fold(0.0, f64::max)
+}
+
+/// Pixels where `image` exceeds `base` (the same scene without the lobe) by more than
+/// `threshold`: the highlight.
+fn above(image: &[f64], base: &[f64], threshold: f64) -> usize {
+    image.iter().zip(base).filter(|(a, b)| *a - *b > threshold).count()
+}
+
+/// The models that read `key`, checked against the list a test expects: a model that
+/// starts (or stops) reading a key must be tested (or its warning asserted).
+fn readers(key: &str, expected: &[&str]) -> Vec<&'static str> {
+    let got: Vec<&'static str> =
+        NAMES.iter().copied().filter(|m| used_by(m).contains(&key)).collect();
+    assert_eq!(got, expected, "models that read \"{key}\"");
+    got
+}
+
+const TS: [&str; 4] = [
+    "torrance-sparrow",
+    "torrance-sparrow-gaussian",
+    "torrance-sparrow-trowbridge-reitz",
+    "torrance-sparrow-multiscale",
+];
+
+#[test]
+fn higher_kd_brightens_every_model_that_reads_it() {
+    let expected = [
+        &["thesis", "bouknight", "phong", "blinn"][..],
+        &TS[..],
+        &["cook-torrance", "whitted", "hall"][..],
+    ]
+    .concat();
+    for model in readers("kd", &expected) {
+        let lo = total(&render_with(model, "kd = 0.2"));
+        let hi = total(&render_with(model, "kd = 0.9"));
+        eprintln!("{model}: kd 0.2 → {lo:.1}, kd 0.9 → {hi:.1}");
+        assert!(hi > lo * 1.05, "{model}: kd 0.9 gives {hi}, kd 0.2 gives {lo}");
+    }
+}
+
+#[test]
+fn higher_ks_brightens_the_specular_part_of_every_model_that_reads_it() {
+    // A type 2 surface: highlights (and, for thesis and whitted, a mirror of the sky).
+    let expected =
+        [&["thesis", "phong", "blinn"][..], &TS[..], &["cook-torrance", "whitted", "hall"][..]]
+            .concat();
+    for model in readers("ks", &expected) {
+        let lo = total(&render_with(model, "surface = \"highlight\"\nks = 0.1"));
+        let hi = total(&render_with(model, "surface = \"highlight\"\nks = 1.0"));
+        eprintln!("{model}: ks 0.1 → {lo:.1}, ks 1 → {hi:.1}");
+        assert!(hi > lo * 1.01, "{model}: ks 1 gives {hi}, ks 0.1 gives {lo}");
+    }
+}
+
+#[test]
+fn higher_shininess_narrows_the_highlight_of_every_model_that_reads_it() {
+    for model in readers("shininess", &["phong", "blinn", "whitted", "hall"]) {
+        // The same surface with a highlight too narrow to see: what the lobe adds is
+        // the difference (whitted's ks also weights the mirror ray, the same in both).
+        let base = render_with(model, "surface = \"highlight\"\nks = 1\nshininess = 100000");
+        let count = |n: u32| {
+            let img =
+                render_with(model, &format!("surface = \"highlight\"\nks = 1\nshininess = {n}"));
+            above(&img, &base, 0.05)
+        };
+        let (broad, narrow) = (count(5), count(60));
+        eprintln!("{model}: highlight pixels, shininess 5: {broad}, shininess 60: {narrow}");
+        if model == "phong" {
+            println!("phong highlight pixels (> 0.05 above the diffuse image, 64 × 48): shininess = 5: {broad}, shininess = 60: {narrow}");
+        }
+        assert!(narrow > 0 && narrow < broad, "{model}: shininess 5 → {broad}, 60 → {narrow}");
+    }
+}
+
+#[test]
+fn higher_roughness_dims_the_peak_of_every_microfacet_model() {
+    let expected = [&TS[..], &["cook-torrance", "pathtrace"][..]].concat();
+    for model in readers("roughness", &expected) {
+        if model == "pathtrace" {
+            // A type 1 surface is a perfect mirror of the grey sky unless rough: a rough
+            // conductor also shows the point lamp, which no perfect mirror can.
+            let smooth = peak(&render_with(model, "surface = \"mirror\""));
+            let rough = peak(&render_with(model, "surface = \"mirror\"\nroughness = 0.2"));
+            eprintln!("{model}: peak, mirror smooth {smooth:.3}, roughness 0.2 {rough:.3}");
+            assert!(rough > 2.0 * smooth, "{model}: rough {rough}, smooth {smooth}");
+            continue;
+        }
+        let material = |m: f64| format!("surface = \"highlight\"\nkd = 0\nroughness = {m}");
+        let (sharp, dull) =
+            (peak(&render_with(model, &material(0.1))), peak(&render_with(model, &material(0.5))));
+        eprintln!("{model}: peak, roughness 0.1: {sharp:.3}, 0.5: {dull:.3}");
+        assert!(dull < sharp * 0.8, "{model}: roughness 0.1 → {sharp}, 0.5 → {dull}");
+    }
+}
+
+#[test]
+fn trowbridge_reitz_spreads_a_highlight_further_than_beckmann_in_every_model_that_reads_distribution(
+) {
+    let expected = [&TS[..], &["cook-torrance", "pathtrace"][..]].concat();
+    for model in readers("distribution", &expected) {
+        if model == "pathtrace" {
+            // Its distributions are the physically based model's own work.
+            continue;
+        }
+        let dark = render_with(model, "surface = \"highlight\"\nkd = 0\nks = 0");
+        let lit = |d: &str| {
+            let img = render_with(
+                model,
+                &format!(
+                    "surface = \"highlight\"\nkd = 0\nroughness = 0.2\ndistribution = \"{d}\""
+                ),
+            );
+            above(&img, &dark, 0.002)
+        };
+        let (beckmann, ggx) = (lit("beckmann"), lit("trowbridge-reitz"));
+        eprintln!("{model}: lit pixels, beckmann {beckmann}, trowbridge-reitz {ggx}");
+        assert!(
+            ggx > beckmann && beckmann > 0,
+            "{model}: beckmann {beckmann}, trowbridge-reitz {ggx}"
+        );
+    }
+}
+
+#[test]
+fn higher_f0_brightens_the_reflection_of_every_model_that_reads_it() {
+    let expected = [&TS[..], &["cook-torrance", "hall", "pathtrace"][..]].concat();
+    for model in readers("f0", &expected) {
+        if model == "pathtrace" {
+            continue;
+        }
+        let material = |f: f64| format!("surface = \"highlight\"\nkd = 0\nf0 = [{f}, {f}, {f}]");
+        let (lo, hi) = (
+            total(&render_with(model, &material(0.02))),
+            total(&render_with(model, &material(0.5))),
+        );
+        eprintln!("{model}: f0 0.02 → {lo:.1}, f0 0.5 → {hi:.1}");
+        assert!(hi > lo * 1.05, "{model}: f0 0.5 → {hi}, 0.02 → {lo}");
+    }
+}
+
+#[test]
+fn a_higher_ior_of_an_opaque_surface_brightens_halls_highlights() {
+    for model in readers("ior", &["hall", "pathtrace"]) {
+        if model == "pathtrace" {
+            continue;
+        }
+        let material = |n: f64| format!("surface = \"highlight\"\nkd = 0\nior = {n}");
+        let (lo, hi) = (
+            total(&render_with(model, &material(1.2))),
+            total(&render_with(model, &material(2.5))),
+        );
+        eprintln!("{model}: ior 1.2 → {lo:.2}, ior 2.5 → {hi:.2}");
+        assert!(hi > lo * 1.05, "{model}: ior 2.5 → {hi}, 1.2 → {lo}");
+    }
+}
+
+#[test]
+fn absorption_darkens_what_is_seen_through_halls_glass() {
+    for model in readers("absorption", &["hall", "pathtrace"]) {
+        if model == "pathtrace" {
+            continue;
+        }
+        let glass = |a: f64| {
+            format!("colour = [1, 1, 1]\nsurface = \"transparent\"\nior = 1.5\nabsorption = [{a}, {a}, {a}]")
+        };
+        let (clear, dark) =
+            (total(&render_with(model, &glass(0.0))), total(&render_with(model, &glass(1.0))));
+        eprintln!("{model}: absorption 0 → {clear:.1}, absorption 1 → {dark:.1}");
+        assert!(dark < clear * 0.95, "{model}: absorption 1 → {dark}, 0 → {clear}");
+    }
+}
+
+#[test]
+fn a_key_equal_to_the_models_default_renders_the_same_image_as_no_key() {
+    // Phong's type 2 exponent is 20; Torrance–Sparrow's rough Beckmann slope 0.3.
+    assert_eq!(
+        render_with("phong", "surface = \"highlight\""),
+        render_with("phong", "surface = \"highlight\"\nshininess = 20")
+    );
+    assert_eq!(
+        render_with("torrance-sparrow", "surface = \"highlight\""),
+        render_with(
+            "torrance-sparrow",
+            "surface = \"highlight\"\nroughness = 0.3\ndistribution = \"beckmann\""
+        )
+    );
+    assert_eq!(
+        render_with("cook-torrance", "surface = \"mirror\""),
+        render_with("cook-torrance", "surface = \"mirror\"\nroughness = 0.05")
+    );
+}
+
+/// Every key at once, on a type 2 surface (line numbers: the `[material.m]` table
+/// starts on line 13 of [`scene_text`]).
+const ALL_KEYS: &str = r#"surface = "highlight"
+kd = 0.5
+ks = 0.5
+shininess = 30
+roughness = 0.2
+distribution = "gaussian"
+ior = 1.6
+f0 = [0.1, 0.1, 0.1]
+absorption = [0.1, 0.1, 0.1]
+emission = [0.2, 0.2, 0.2]"#;
+
+#[test]
+fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() {
+    let dir = scratch("material-params-warnings");
+    let path = write(&dir, "all.toml", &scene_text(ALL_KEYS));
+    let out = dir.join("out.exr");
+    let out = out.to_str().unwrap_or_default();
+    // The keys each model ignores, as a reader of the models' files expects them.
+    let ignored: [(&str, &[&str]); 12] = [
+        (
+            "thesis",
+            &["shininess", "roughness", "distribution", "ior", "f0", "absorption", "emission"],
+        ),
+        (
+            "bouknight",
+            &[
+                "ks",
+                "shininess",
+                "roughness",
+                "distribution",
+                "ior",
+                "f0",
+                "absorption",
+                "emission",
+            ],
+        ),
+        ("phong", &["roughness", "distribution", "ior", "f0", "absorption", "emission"]),
+        ("blinn", &["roughness", "distribution", "ior", "f0", "absorption", "emission"]),
+        ("torrance-sparrow", &["shininess", "ior", "absorption", "emission"]),
+        ("torrance-sparrow-gaussian", &["shininess", "ior", "absorption", "emission"]),
+        ("torrance-sparrow-trowbridge-reitz", &["shininess", "ior", "absorption", "emission"]),
+        ("torrance-sparrow-multiscale", &["shininess", "ior", "absorption", "emission"]),
+        ("cook-torrance", &["shininess", "ior", "absorption", "emission"]),
+        ("whitted", &["roughness", "distribution", "ior", "f0", "absorption", "emission"]),
+        ("hall", &["roughness", "distribution", "emission"]),
+        ("pathtrace", &["kd", "ks", "shininess"]),
+    ];
+    assert_eq!(ignored.map(|(m, _)| m), NAMES, "one row per model");
+    let line = |key: &str| {
+        13 + ALL_KEYS.lines().position(|l| l.starts_with(&format!("{key} ="))).unwrap_or(99)
+    };
+    for (model, keys) in ignored {
+        let o = rta(&[
+            "render",
+            &path,
+            "--model",
+            model,
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--display",
+            "none",
+            "-o",
+            out,
+        ]);
+        assert!(o.status.success(), "{model}: {}", stderr(&o));
+        let want: String = keys
+            .iter()
+            .map(|k| format!("rta: warning: {path}:{}:1: object 1 (sphere): key \"{k}\" of material \"m\" is not used by model \"{model}\"\n", line(k)))
+            .collect();
+        assert_eq!(stderr(&o), want, "{model}");
+        // The keys not warned about are exactly those the model declares.
+        let used: Vec<&str> = KEYS.iter().copied().filter(|k| !keys.contains(k)).collect();
+        assert_eq!(used, used_by(model), "{model}");
+    }
+}
+
+#[test]
+fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once() {
+    let dir = scratch("material-params-strict");
+    let text = scene_text("surface = \"highlight\"\nshininess = 60\nemission = [1, 0, 0]")
+        + "\n[[object]]\nkind = \"sphere\"\ncentre = [3, 0, 0]\nradius = 0.5\nmaterial = \"m\"\n"
+        + "\n[[object]]\nkind = \"sphere\"\ncentre = [-3, 0, 0]\nradius = 0.5\nmaterial = \"m\"\n";
+    let path = write(&dir, "shared.toml", &text);
+    let out = dir.join("out.exr");
+    let out = out.to_str().unwrap_or_default();
+    let args = |extra: &[&'static str]| {
+        let mut a = vec![
+            "render",
+            path.as_str(),
+            "--width",
+            "8",
+            "--height",
+            "6",
+            "--display",
+            "none",
+            "-o",
+            out,
+        ];
+        a.extend_from_slice(extra);
+        a
+    };
+    let o = rta(&args(&[]));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o),
+        format!(
+            "rta: warning: {path}:14:1: object 1 (sphere): key \"shininess\" of material \"m\" is not used by model \"thesis\" (same for 2 more objects)\n\
+             rta: warning: {path}:15:1: object 1 (sphere): key \"emission\" of material \"m\" is not used by model \"thesis\" (same for 2 more objects)\n"
+        )
+    );
+    // Under phong shininess is read; the second object shaded by hall still ignores emission.
+    let o = rta(&args(&["--model", "phong", "--strict"]));
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o),
+        format!("rta: {path}:15:1: object 1 (sphere): key \"emission\" of material \"m\" is not used by model \"phong\" (same for 2 more objects)\n")
+    );
+    assert!(!dir.join("out.exr").exists(), "a refused scene writes no image");
+    let o = rta(&args(&["--model", "pathtrace", "--surface-model", "2=phong", "--strict"]));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("key \"emission\" of material \"m\" is not used by model \"phong\""),
+        "{}",
+        stderr(&o)
+    );
+    // pathtrace reads emission, not shininess.
+    let o = rta(&args(&["--model", "pathtrace", "--strict"]));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains(":14:1: object 1 (sphere): key \"shininess\""), "{}", stderr(&o));
+    // A material without explicit keys is quiet, strict or not.
+    let plain = write(&dir, "plain.toml", &scene_text("surface = \"highlight\""));
+    let o = rta(&[
+        "render",
+        &plain,
+        "--strict",
+        "--width",
+        "8",
+        "--height",
+        "6",
+        "--display",
+        "none",
+        "-o",
+        out,
+    ]);
+    assert!(o.status.success() && stderr(&o).is_empty(), "{}", stderr(&o));
+}
+
+#[test]
+fn rta_models_params_prints_the_table_of_scenes_readme() {
+    let o = rta(&["models", "--params"]);
+    assert!(o.status.success());
+    assert_eq!(stdout(&o), table());
+    let readme = std::fs::read_to_string(crate::support::root().join("scenes/README.md"))
+        .unwrap_or_default();
+    assert!(
+        readme.contains(&table()),
+        "scenes/README.md does not hold `rta models --params`:\n{}",
+        table()
+    );
+    assert_eq!(table().lines().count(), 2 + NAMES.len());
+    assert!(table().starts_with(&format!("| model | {} |\n", KEYS.join(" | "))));
+}
