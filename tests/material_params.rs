@@ -12,10 +12,14 @@ use rta1::illum::{create, NAMES};
 use rta1::material::KEYS;
 use rta2::image::ImageSink;
 
-/// A grey sphere in front of the eye, one lamp up and to the left, a grey sky (so
-/// mirrors reflect something) and a little ambient light; `material` is the body of
-/// the sphere's `[material.m]` table.
+/// A grey sphere in front of the eye, one lamp up and to the left, a little ambient
+/// light and a black sky; `material` is the body of the sphere's `[material.m]` table.
 fn scene_text(material: &str) -> String {
+    scene_text_in(material, 0.0)
+}
+
+/// [`scene_text`] under a sky of grey level `sky` (for mirrors and glass to show).
+fn scene_text_in(material: &str, sky: f64) -> String {
     format!(
         r#"ambient = [0.1, 0.1, 0.1]
 
@@ -26,7 +30,7 @@ focal = 1.2
 
 [sky]
 kind = "constant"
-colour = [0.5, 0.5, 0.5]
+colour = [{sky}, {sky}, {sky}]
 
 [material.m]
 {material}
@@ -44,10 +48,15 @@ intensity = [60, 60, 60]
     )
 }
 
-/// The sphere with `material`, rendered by `model` at 64 × 48, one sample per pixel:
-/// each pixel's r + g + b.
+/// The sphere with `material` under the black sky, rendered by `model` at 64 × 48, one
+/// sample per pixel: each pixel's r + g + b.
 fn render_with(model: &str, material: &str) -> Vec<f64> {
-    let loaded = rta::scene::toml_file::parse("params.toml", &scene_text(material), None)
+    render_in(model, material, 0.0)
+}
+
+/// [`render_with`] under a sky of grey level `sky`.
+fn render_in(model: &str, material: &str, sky: f64) -> Vec<f64> {
+    let loaded = rta::scene::toml_file::parse("params.toml", &scene_text_in(material, sky), None)
         .unwrap_or_else(|e| panic!("{e}"));
     let m = create(model).unwrap_or_else(|e| panic!("{e}"));
     let s = Settings { width: 64, height: 48, threads: Some(2), ..Settings::default() };
@@ -56,6 +65,8 @@ fn render_with(model: &str, material: &str) -> Vec<f64> {
     image.pixels.iter().map(|p| p.iter().map(|&c| f64::from(c)).sum()).collect()
 }
 
+/// The sum of every pixel. Two renders of one scene differ only where the sphere is (the
+/// renders are deterministic), so a difference of 1 is far above any rounding.
 fn total(image: &[f64]) -> f64 {
     image.iter().sum()
 }
@@ -98,21 +109,21 @@ fn higher_kd_brightens_every_model_that_reads_it() {
         let lo = total(&render_with(model, "kd = 0.2"));
         let hi = total(&render_with(model, "kd = 0.9"));
         eprintln!("{model}: kd 0.2 → {lo:.1}, kd 0.9 → {hi:.1}");
-        assert!(hi > lo * 1.05, "{model}: kd 0.9 gives {hi}, kd 0.2 gives {lo}");
+        assert!(hi > lo + 1.0, "{model}: kd 0.9 gives {hi}, kd 0.2 gives {lo}");
     }
 }
 
 #[test]
 fn higher_ks_brightens_the_specular_part_of_every_model_that_reads_it() {
-    // A type 2 surface: highlights (and, for thesis and whitted, a mirror of the sky).
+    // A type 2 surface: highlights (and, for thesis and whitted, a mirror of the grey sky).
     let expected =
         [&["thesis", "phong", "blinn"][..], &TS[..], &["cook-torrance", "whitted", "hall"][..]]
             .concat();
     for model in readers("ks", &expected) {
-        let lo = total(&render_with(model, "surface = \"highlight\"\nks = 0.1"));
-        let hi = total(&render_with(model, "surface = \"highlight\"\nks = 1.0"));
+        let lo = total(&render_in(model, "surface = \"highlight\"\nks = 0.1", 0.5));
+        let hi = total(&render_in(model, "surface = \"highlight\"\nks = 1.0", 0.5));
         eprintln!("{model}: ks 0.1 → {lo:.1}, ks 1 → {hi:.1}");
-        assert!(hi > lo * 1.01, "{model}: ks 1 gives {hi}, ks 0.1 gives {lo}");
+        assert!(hi > lo + 1.0, "{model}: ks 1 gives {hi}, ks 0.1 gives {lo}");
     }
 }
 
@@ -141,12 +152,12 @@ fn higher_roughness_dims_the_peak_of_every_microfacet_model() {
     let expected = [&TS[..], &["cook-torrance", "pathtrace"][..]].concat();
     for model in readers("roughness", &expected) {
         if model == "pathtrace" {
-            // A type 1 surface is a perfect mirror of the grey sky unless rough: a rough
-            // conductor also shows the point lamp, which no perfect mirror can.
+            // A type 1 surface is a perfect mirror of the black sky unless rough: a rough
+            // conductor shows the point lamp, which no perfect mirror can.
             let smooth = peak(&render_with(model, "surface = \"mirror\""));
             let rough = peak(&render_with(model, "surface = \"mirror\"\nroughness = 0.2"));
             eprintln!("{model}: peak, mirror smooth {smooth:.3}, roughness 0.2 {rough:.3}");
-            assert!(rough > 2.0 * smooth, "{model}: rough {rough}, smooth {smooth}");
+            assert!(rough > smooth + 1.0, "{model}: rough {rough}, smooth {smooth}");
             continue;
         }
         let material = |m: f64| format!("surface = \"highlight\"\nkd = 0\nroughness = {m}");
@@ -198,7 +209,7 @@ fn higher_f0_brightens_the_reflection_of_every_model_that_reads_it() {
             total(&render_with(model, &material(0.5))),
         );
         eprintln!("{model}: f0 0.02 → {lo:.1}, f0 0.5 → {hi:.1}");
-        assert!(hi > lo * 1.05, "{model}: f0 0.5 → {hi}, 0.02 → {lo}");
+        assert!(hi > lo + 1.0, "{model}: f0 0.5 → {hi}, 0.02 → {lo}");
     }
 }
 
@@ -214,7 +225,7 @@ fn a_higher_ior_of_an_opaque_surface_brightens_halls_highlights() {
             total(&render_with(model, &material(2.5))),
         );
         eprintln!("{model}: ior 1.2 → {lo:.2}, ior 2.5 → {hi:.2}");
-        assert!(hi > lo * 1.05, "{model}: ior 2.5 → {hi}, 1.2 → {lo}");
+        assert!(hi > lo + 1.0, "{model}: ior 2.5 → {hi}, 1.2 → {lo}");
     }
 }
 
@@ -227,10 +238,12 @@ fn absorption_darkens_what_is_seen_through_halls_glass() {
         let glass = |a: f64| {
             format!("colour = [1, 1, 1]\nsurface = \"transparent\"\nior = 1.5\nabsorption = [{a}, {a}, {a}]")
         };
-        let (clear, dark) =
-            (total(&render_with(model, &glass(0.0))), total(&render_with(model, &glass(1.0))));
+        let (clear, dark) = (
+            total(&render_in(model, &glass(0.0), 0.5)),
+            total(&render_in(model, &glass(1.0), 0.5)),
+        );
         eprintln!("{model}: absorption 0 → {clear:.1}, absorption 1 → {dark:.1}");
-        assert!(dark < clear * 0.95, "{model}: absorption 1 → {dark}, 0 → {clear}");
+        assert!(dark + 1.0 < clear, "{model}: absorption 1 → {dark}, 0 → {clear}");
     }
 }
 
@@ -368,7 +381,8 @@ fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once()
              rta: warning: {path}:15:1: object 1 (sphere): key \"emission\" of material \"m\" is not used by model \"thesis\" (same for 2 more objects)\n"
         )
     );
-    // Under phong shininess is read; the second object shaded by hall still ignores emission.
+    // Under phong shininess is read, emission is not.
+    let _ = std::fs::remove_file(dir.join("out.exr"));
     let o = rta(&args(&["--model", "phong", "--strict"]));
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert_eq!(

@@ -82,7 +82,7 @@ pub struct Params {
     pub ks: Option<f64>,
     /// Phong exponent `n` (shininess).
     pub shininess: Option<f64>,
-    /// Microfacet roughness `m` (RMS slope). The `pathtrace` model reads it as the
+    /// Microfacet roughness `m` (RMS slope) of the microfacet models' D. The `pathtrace` model reads it as the
     /// Trowbridge–Reitz (GGX) α of its physical interpretation: unset keeps the type's
     /// own default (smooth mirror and glass, α = 0.2 for the type 2 coat); > 0 makes a
     /// type 1 a rough conductor, a type 4 a rough (translucent) dielectric.

@@ -30,6 +30,10 @@
 //! | 2 highlights | 1 | 1 | `m` | `plastic_f0` | — |
 //! | 3 mixed | kd | ks | `m` | C | — |
 //! | 4 transparent | 0 | 1 | `m_polished` | from η: ((η−1)/(η+1))², exact F | mirror · F, refraction · (1 − F) C |
+//!
+//! A material's `kd` and `ks` replace the weights, its `roughness` the slope `m`, its
+//! `distribution` the shape of D (Beckmann in Cook and Torrance's own form, any other
+//! as `π/4` times the normalised D), its `f0` the F (colour shift from it).
 
 use super::microfacet::{
     beckmann_cook_torrance, f0_from_eta, g_torrance_sparrow, Distribution, Fresnel,
@@ -212,21 +216,27 @@ mod tests {
     }
 
     #[test]
-    fn rbd_equals_the_normalised_microfacet_brdf() {
-        // D_CT/π = D_Beckmann/4, so Cook and Torrance's Rbd is Torrance–Sparrow's BRDF.
-        let d = Microfacets::One(Distribution::Beckmann, 0.25);
+    fn rbd_equals_the_normalised_microfacet_brdf_for_every_distribution() {
+        // D_CT/π = D/4, so Cook and Torrance's Rbd is Torrance–Sparrow's BRDF: their own
+        // Beckmann formula, and any other shape a material names.
         let f = Fresnel::ColourShift { f0: Rgb::new(0.9, 0.6, 0.3) };
-        let ct =
-            CtLobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: Distribution::Beckmann, m: 0.25, f };
-        let ts = Lobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: &d, f };
-        let n = DVec3::Z;
-        for (l, v) in [
-            (DVec3::new(0.3, 0.1, 1.0), DVec3::new(-0.2, 0.0, 1.0)),
-            (DVec3::new(1.0, 0.0, 0.4), DVec3::new(-1.0, 0.2, 0.5)),
-        ] {
-            let (l, v) = (l.normalize(), v.normalize());
-            let (a, b) = (ct.brdf(n, l, v), ts.brdf(n, l, v));
-            assert!((a - b).abs().max_element() < 1e-12 * a.max_element(), "{a} {b}");
+        for shape in [Distribution::Beckmann, Distribution::Gaussian, Distribution::TrowbridgeReitz]
+        {
+            let d = Microfacets::One(shape, 0.25);
+            let ct = CtLobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: shape, m: 0.25, f };
+            let ts = Lobe { kd: 0.0, ks: 1.0, colour: Rgb::ONE, d: &d, f };
+            let n = DVec3::Z;
+            for (l, v) in [
+                (DVec3::new(0.3, 0.1, 1.0), DVec3::new(-0.2, 0.0, 1.0)),
+                (DVec3::new(1.0, 0.0, 0.4), DVec3::new(-1.0, 0.2, 0.5)),
+            ] {
+                let (l, v) = (l.normalize(), v.normalize());
+                let (a, b) = (ct.brdf(n, l, v), ts.brdf(n, l, v));
+                assert!(
+                    (a - b).abs().max_element() < 1e-12 * a.max_element(),
+                    "{shape:?}: {a} {b}"
+                );
+            }
         }
     }
 }

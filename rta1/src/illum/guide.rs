@@ -189,3 +189,33 @@
 //! altogether and be handed to the tracer directly, as `rta/examples/07_new_model.rs`
 //! does. (The `thesis` model in [`thesis`](super::thesis) is this chapter's
 //! `WithTransmission`, written as one procedure per term.)
+//!
+//! ## 5. Reading material parameters
+//!
+//! A scene file may give a material explicit model parameters (`kd`, `shininess`,
+//! `roughness`, … — [`crate::material::KEYS`]); every hit carries them in
+//! [`SurfaceHit::params`](crate::scene::SurfaceHit::params), `None` where the material
+//! says nothing. A model reads those it has and keeps its own default for the rest, and
+//! says which it reads with [`material_keys`](super::IlluminationModel::material_keys),
+//! so that `rta models --params` lists them and a scene giving another key to an
+//! object of this model gets a warning:
+//!
+//! ```
+//! # use rta1::illum::IlluminationModel;
+//! # use rta1::scene::SurfaceHit;
+//! # use rta1::trace::Context;
+//! # use rta1::Rgb;
+//! /// A flat colour, `kd` of it (default 1).
+//! struct Flat;
+//!
+//! impl IlluminationModel for Flat {
+//!     fn shade(&self, hit: &SurfaceHit, _ctx: &mut Context<'_>) -> Rgb {
+//!         hit.params.kd.unwrap_or(1.0) * hit.colour
+//!     }
+//!
+//!     fn material_keys(&self) -> &'static [&'static str] {
+//!         &["kd"]
+//!     }
+//! }
+//! # assert_eq!(Flat.material_keys(), ["kd"]);
+//! ```

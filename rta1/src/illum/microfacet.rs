@@ -510,6 +510,44 @@ mod tests {
     }
 
     #[test]
+    fn fresnel_from_inside_is_fresnel_of_the_inverse_index() {
+        for (c, eta) in [(0.9, 1.5), (0.5, 1.33), (0.1, 2.4)] {
+            assert_eq!(fresnel(-c, eta), fresnel(c, 1.0 / eta));
+        }
+        // Inside glass at 60° from the normal: beyond the critical angle.
+        assert_eq!(fresnel(-0.5, 1.5), 1.0);
+    }
+
+    #[test]
+    fn a_materials_shape_and_slope_replace_the_models_where_given() {
+        let b = Microfacets::One(Distribution::Beckmann, 0.3);
+        assert_eq!(b.with(None, None), b);
+        assert_eq!(b.with(None, Some(0.1)), Microfacets::One(Distribution::Beckmann, 0.1));
+        let tr = Some(Distribution::TrowbridgeReitz);
+        assert_eq!(b.with(tr, None), Microfacets::One(Distribution::TrowbridgeReitz, 0.3));
+        let sum = Microfacets::Sum(vec![
+            (0.7, Microfacets::One(Distribution::Gaussian, 0.15)),
+            (0.3, Microfacets::One(Distribution::Beckmann, 0.5)),
+        ]);
+        assert_eq!(sum.with(None, Some(0.2)), Microfacets::One(Distribution::Gaussian, 0.2));
+        assert_eq!(
+            sum.with(tr, None),
+            Microfacets::Sum(vec![
+                (0.7, Microfacets::One(Distribution::TrowbridgeReitz, 0.15)),
+                (0.3, Microfacets::One(Distribution::TrowbridgeReitz, 0.5)),
+            ])
+        );
+        // Phong's n = 2/m² − 2 and back.
+        assert_eq!(
+            Microfacets::Phong(2.0 / 0.25 - 2.0).with(tr, None),
+            Microfacets::One(Distribution::TrowbridgeReitz, 0.5)
+        );
+        for name in Distribution::NAMES {
+            assert_eq!(Distribution::from_name(name).map(|d| d.name()), Some(*name));
+        }
+    }
+
+    #[test]
     fn eta_from_f0_inverts_f0_from_eta() {
         assert!((eta_from_f0(0.04) - 1.5).abs() < 1e-14);
         for eta in [1.1, 1.33, 1.52, 3.0, 10.0] {

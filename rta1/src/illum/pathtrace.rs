@@ -73,7 +73,7 @@ impl Default for PathTrace {
 }
 
 /// The material keys the model reads.
-pub const PARAMS: &[&str] = &["roughness", "distribution", "f0", "absorption", "ior", "emission"];
+pub const PARAMS: &[&str] = &["roughness", "distribution", "ior", "f0", "absorption", "emission"];
 
 impl IlluminationModel for PathTrace {
     fn material_keys(&self) -> &'static [&'static str] {

@@ -31,6 +31,10 @@
 //! | 2 highlights | 1 | 1 | `distribution` | dielectric, η = `plastic_eta` | — |
 //! | 3 mixed | kd | ks | `distribution` | conductor, F0 = C | — |
 //! | 4 transparent | 0 | 1 | `polished` | dielectric, η = the surface's | mirror · F, refraction · (1 − F) C |
+//!
+//! A material's `kd` and `ks` replace the weights, its `roughness` and `distribution`
+//! the slope and shape of the type's D ([`Microfacets::with`]), its `f0` the F (exact
+//! from F0 per channel, or the colour shift, as for conductors).
 
 use super::microfacet::{g_torrance_sparrow, Distribution, Fresnel, Microfacets};
 use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
