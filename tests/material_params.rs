@@ -90,6 +90,21 @@ fn readers(key: &str, expected: &[&str]) -> Vec<&'static str> {
     got
 }
 
+/// Renders `model` with the materials `lo` and `hi` under a sky of grey level `sky` and
+/// asserts that `hi` makes the brighter image; returns both totals.
+fn brighter(model: &str, sky: f64, lo: &str, hi: &str) -> (f64, f64) {
+    let (a, b) = (total(&render_in(model, lo, sky)), total(&render_in(model, hi, sky)));
+    eprintln!("{model}: {lo:?} → {a:.1}, {hi:?} → {b:.1}");
+    assert!(b > a + 1.0, "{model}: {hi:?} gives {b}, {lo:?} gives {a}");
+    (a, b)
+}
+
+/// The models other than `pathtrace` among `models`: the physically based model's own
+/// parameters (all but `roughness`) are tested with it, by whoever implements them.
+fn local(models: Vec<&'static str>) -> impl Iterator<Item = &'static str> {
+    models.into_iter().filter(|m| *m != "pathtrace")
+}
+
 const TS: [&str; 4] = [
     "torrance-sparrow",
     "torrance-sparrow-gaussian",
@@ -106,10 +121,7 @@ fn higher_kd_brightens_every_model_that_reads_it() {
     ]
     .concat();
     for model in readers("kd", &expected) {
-        let lo = total(&render_with(model, "kd = 0.2"));
-        let hi = total(&render_with(model, "kd = 0.9"));
-        eprintln!("{model}: kd 0.2 → {lo:.1}, kd 0.9 → {hi:.1}");
-        assert!(hi > lo + 1.0, "{model}: kd 0.9 gives {hi}, kd 0.2 gives {lo}");
+        brighter(model, 0.0, "kd = 0.2", "kd = 0.9");
     }
 }
 
@@ -120,10 +132,8 @@ fn higher_ks_brightens_the_specular_part_of_every_model_that_reads_it() {
         [&["thesis", "phong", "blinn"][..], &TS[..], &["cook-torrance", "whitted", "hall"][..]]
             .concat();
     for model in readers("ks", &expected) {
-        let lo = total(&render_in(model, "surface = \"highlight\"\nks = 0.1", 0.5));
-        let hi = total(&render_in(model, "surface = \"highlight\"\nks = 1.0", 0.5));
-        eprintln!("{model}: ks 0.1 → {lo:.1}, ks 1 → {hi:.1}");
-        assert!(hi > lo + 1.0, "{model}: ks 1 gives {hi}, ks 0.1 gives {lo}");
+        let ks = |k: f64| format!("surface = \"highlight\"\nks = {k}");
+        brighter(model, 0.5, &ks(0.1), &ks(1.0));
     }
 }
 
@@ -172,11 +182,7 @@ fn higher_roughness_dims_the_peak_of_every_microfacet_model() {
 fn trowbridge_reitz_spreads_a_highlight_further_than_beckmann_in_every_model_that_reads_distribution(
 ) {
     let expected = [&TS[..], &["cook-torrance", "pathtrace"][..]].concat();
-    for model in readers("distribution", &expected) {
-        if model == "pathtrace" {
-            // Its distributions are the physically based model's own work.
-            continue;
-        }
+    for model in local(readers("distribution", &expected)) {
         let dark = render_with(model, "surface = \"highlight\"\nkd = 0\nks = 0");
         let lit = |d: &str| {
             let img = render_with(
@@ -199,51 +205,27 @@ fn trowbridge_reitz_spreads_a_highlight_further_than_beckmann_in_every_model_tha
 #[test]
 fn higher_f0_brightens_the_reflection_of_every_model_that_reads_it() {
     let expected = [&TS[..], &["cook-torrance", "hall", "pathtrace"][..]].concat();
-    for model in readers("f0", &expected) {
-        if model == "pathtrace" {
-            continue;
-        }
-        let material = |f: f64| format!("surface = \"highlight\"\nkd = 0\nf0 = [{f}, {f}, {f}]");
-        let (lo, hi) = (
-            total(&render_with(model, &material(0.02))),
-            total(&render_with(model, &material(0.5))),
-        );
-        eprintln!("{model}: f0 0.02 → {lo:.1}, f0 0.5 → {hi:.1}");
-        assert!(hi > lo + 1.0, "{model}: f0 0.5 → {hi}, 0.02 → {lo}");
+    for model in local(readers("f0", &expected)) {
+        let f0 = |f: f64| format!("surface = \"highlight\"\nkd = 0\nf0 = [{f}, {f}, {f}]");
+        brighter(model, 0.0, &f0(0.02), &f0(0.5));
     }
 }
 
 #[test]
 fn a_higher_ior_of_an_opaque_surface_brightens_halls_highlights() {
-    for model in readers("ior", &["hall", "pathtrace"]) {
-        if model == "pathtrace" {
-            continue;
-        }
-        let material = |n: f64| format!("surface = \"highlight\"\nkd = 0\nior = {n}");
-        let (lo, hi) = (
-            total(&render_with(model, &material(1.2))),
-            total(&render_with(model, &material(2.5))),
-        );
-        eprintln!("{model}: ior 1.2 → {lo:.2}, ior 2.5 → {hi:.2}");
-        assert!(hi > lo + 1.0, "{model}: ior 2.5 → {hi}, 1.2 → {lo}");
+    for model in local(readers("ior", &["hall", "pathtrace"])) {
+        let ior = |n: f64| format!("surface = \"highlight\"\nkd = 0\nior = {n}");
+        brighter(model, 0.0, &ior(1.2), &ior(2.5));
     }
 }
 
 #[test]
 fn absorption_darkens_what_is_seen_through_halls_glass() {
-    for model in readers("absorption", &["hall", "pathtrace"]) {
-        if model == "pathtrace" {
-            continue;
-        }
+    for model in local(readers("absorption", &["hall", "pathtrace"])) {
         let glass = |a: f64| {
             format!("colour = [1, 1, 1]\nsurface = \"transparent\"\nior = 1.5\nabsorption = [{a}, {a}, {a}]")
         };
-        let (clear, dark) = (
-            total(&render_in(model, &glass(0.0), 0.5)),
-            total(&render_in(model, &glass(1.0), 0.5)),
-        );
-        eprintln!("{model}: absorption 0 → {clear:.1}, absorption 1 → {dark:.1}");
-        assert!(dark + 1.0 < clear, "{model}: absorption 1 → {dark}, 0 → {clear}");
+        brighter(model, 0.5, &glass(1.0), &glass(0.0));
     }
 }
 
@@ -265,6 +247,12 @@ fn a_key_equal_to_the_models_default_renders_the_same_image_as_no_key() {
         render_with("cook-torrance", "surface = \"mirror\""),
         render_with("cook-torrance", "surface = \"mirror\"\nroughness = 0.05")
     );
+}
+
+/// `rta render SCENE` at 8 × 6 into `out`, with `extra` flags.
+fn render_cli(scene: &str, out: &str, extra: &[&str]) -> std::process::Output {
+    let size = ["--width", "8", "--height", "6", "--display", "none", "-o", out];
+    rta(&[&["render", scene][..], &size[..], extra].concat())
 }
 
 /// Every key at once, on a type 2 surface (line numbers: the `[material.m]` table
@@ -321,20 +309,7 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
         13 + ALL_KEYS.lines().position(|l| l.starts_with(&format!("{key} ="))).unwrap_or(99)
     };
     for (model, keys) in ignored {
-        let o = rta(&[
-            "render",
-            &path,
-            "--model",
-            model,
-            "--width",
-            "8",
-            "--height",
-            "6",
-            "--display",
-            "none",
-            "-o",
-            out,
-        ]);
+        let o = render_cli(&path, out, &["--model", model]);
         assert!(o.status.success(), "{model}: {}", stderr(&o));
         let want: String = keys
             .iter()
@@ -356,23 +331,7 @@ fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once()
     let path = write(&dir, "shared.toml", &text);
     let out = dir.join("out.exr");
     let out = out.to_str().unwrap_or_default();
-    let args = |extra: &[&'static str]| {
-        let mut a = vec![
-            "render",
-            path.as_str(),
-            "--width",
-            "8",
-            "--height",
-            "6",
-            "--display",
-            "none",
-            "-o",
-            out,
-        ];
-        a.extend_from_slice(extra);
-        a
-    };
-    let o = rta(&args(&[]));
+    let o = render_cli(&path, out, &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(
         stderr(&o),
@@ -383,14 +342,15 @@ fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once()
     );
     // Under phong shininess is read, emission is not.
     let _ = std::fs::remove_file(dir.join("out.exr"));
-    let o = rta(&args(&["--model", "phong", "--strict"]));
+    let o = render_cli(&path, out, &["--model", "phong", "--strict"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert_eq!(
         stderr(&o),
         format!("rta: {path}:15:1: object 1 (sphere): key \"emission\" of material \"m\" is not used by model \"phong\" (same for 2 more objects)\n")
     );
     assert!(!dir.join("out.exr").exists(), "a refused scene writes no image");
-    let o = rta(&args(&["--model", "pathtrace", "--surface-model", "2=phong", "--strict"]));
+    let o =
+        render_cli(&path, out, &["--model", "pathtrace", "--surface-model", "2=phong", "--strict"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("key \"emission\" of material \"m\" is not used by model \"phong\""),
@@ -398,24 +358,12 @@ fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once()
         stderr(&o)
     );
     // pathtrace reads emission, not shininess.
-    let o = rta(&args(&["--model", "pathtrace", "--strict"]));
+    let o = render_cli(&path, out, &["--model", "pathtrace", "--strict"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains(":14:1: object 1 (sphere): key \"shininess\""), "{}", stderr(&o));
     // A material without explicit keys is quiet, strict or not.
     let plain = write(&dir, "plain.toml", &scene_text("surface = \"highlight\""));
-    let o = rta(&[
-        "render",
-        &plain,
-        "--strict",
-        "--width",
-        "8",
-        "--height",
-        "6",
-        "--display",
-        "none",
-        "-o",
-        out,
-    ]);
+    let o = render_cli(&plain, out, &["--strict"]);
     assert!(o.status.success() && stderr(&o).is_empty(), "{}", stderr(&o));
 }
 
