@@ -65,8 +65,7 @@ pub fn per_object<'a>(
 /// models (`models`, by object; `None`: `main`) do not read, in file order: one per
 /// material, key and model, naming the first object.
 pub fn unused(keys: &[Option<MaterialKeys>], models: &[Option<&str>], main: &str) -> Vec<String> {
-    // (material, key, model) → (location, kind of the first object, the objects)
-    let mut found: Vec<((&str, &str, &str), (&str, &str, Vec<usize>))> = Vec::new();
+    let mut found: Vec<Unused> = Vec::new();
     for (n, given) in keys.iter().enumerate() {
         let Some(given) = given else { continue };
         let model = models.get(n).copied().flatten().unwrap_or(main);
@@ -75,29 +74,56 @@ pub fn unused(keys: &[Option<MaterialKeys>], models: &[Option<&str>], main: &str
             if used.contains(key) {
                 continue;
             }
-            let id = (given.material.as_str(), *key, model);
-            match found.iter_mut().find(|(k, _)| *k == id) {
-                Some((_, (_, _, objects))) => {
-                    if !objects.contains(&given.object) {
-                        objects.push(given.object);
+            let same =
+                |u: &&mut Unused| (u.material, u.key, u.model) == (&given.material, key, model);
+            match found.iter_mut().find(same) {
+                Some(u) => {
+                    if !u.objects.contains(&given.object) {
+                        u.objects.push(given.object);
                     }
                 }
-                None => found.push((id, (at.as_str(), given.kind.as_str(), vec![given.object]))),
+                None => found.push(Unused {
+                    material: &given.material,
+                    key,
+                    model,
+                    at,
+                    kind: &given.kind,
+                    objects: vec![given.object],
+                }),
             }
         }
     }
-    found
-        .into_iter()
-        .map(|((material, key, model), (at, kind, objects))| {
-            let same = match objects.len() {
-                1 => String::new(),
-                2 => " (same for 1 more object)".to_owned(),
-                k => format!(" (same for {} more objects)", k - 1),
-            };
-            format!(
-                "{at}: object {} ({kind}): key \"{key}\" of material \"{material}\" is not used by model \"{model}\"{same}",
-                objects[0]
-            )
-        })
-        .collect()
+    found.iter().map(Unused::message).collect()
+}
+
+/// One material key that one model ignores, with the objects it concerns.
+struct Unused<'a> {
+    material: &'a str,
+    key: &'a str,
+    model: &'a str,
+    /// Where the key is written, `path:line:col`.
+    at: &'a str,
+    /// The first object's kind.
+    kind: &'a str,
+    /// The objects' numbers, the first first.
+    objects: Vec<usize>,
+}
+
+impl Unused<'_> {
+    fn message(&self) -> String {
+        let same = match self.objects.len() {
+            0 | 1 => String::new(),
+            2 => " (same for 1 more object)".to_owned(),
+            k => format!(" (same for {} more objects)", k - 1),
+        };
+        format!(
+            "{}: object {} ({}): key \"{}\" of material \"{}\" is not used by model \"{}\"{same}",
+            self.at,
+            self.objects.first().copied().unwrap_or(0),
+            self.kind,
+            self.key,
+            self.material,
+            self.model
+        )
+    }
 }

@@ -343,6 +343,7 @@ pub struct Context<'t> {
 
 /// What a ray cast by [`Context::cast`] met first.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // a hit with its material's parameters, returned once per ray and matched at once: boxing would allocate per ray
 pub enum Cast {
     /// Nothing: the ray leaves the scene and sees the sky.
     Sky,
