@@ -8,8 +8,8 @@
 use crate::support::{rta, scratch, stderr, stdout, write};
 use rta::material_keys::{table, used_by};
 use rta::render::{render, Settings};
-use rta1::illum::{create, NAMES};
-use rta1::material::KEYS;
+use rta1::illum::{create, names};
+use rta1::scene::material::KEYS;
 use rta2::image::ImageSink;
 
 /// A grey sphere in front of the eye, one lamp up and to the left, a little ambient
@@ -85,7 +85,7 @@ fn above(image: &[f64], base: &[f64], threshold: f64) -> usize {
 /// starts (or stops) reading a key must be tested (or its warning asserted).
 fn readers(key: &str, expected: &[&str]) -> Vec<&'static str> {
     let got: Vec<&'static str> =
-        NAMES.iter().copied().filter(|m| used_by(m).contains(&key)).collect();
+        names().into_iter().filter(|m| used_by(m).contains(&key)).collect();
     assert_eq!(got, expected, "models that read \"{key}\"");
     got
 }
@@ -304,7 +304,7 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
         ("hall", &["roughness", "distribution", "emission"]),
         ("pathtrace", &["kd", "ks", "shininess"]),
     ];
-    assert_eq!(ignored.map(|(m, _)| m), NAMES, "one row per model");
+    assert_eq!(ignored.map(|(m, _)| m).to_vec(), names(), "one row per model");
     let line = |key: &str| {
         13 + ALL_KEYS.lines().position(|l| l.starts_with(&format!("{key} ="))).unwrap_or(99)
     };
@@ -379,6 +379,6 @@ fn rta_models_params_prints_the_table_of_scenes_readme() {
         "scenes/README.md does not hold `rta models --params`:\n{}",
         table()
     );
-    assert_eq!(table().lines().count(), 2 + NAMES.len());
+    assert_eq!(table().lines().count(), 2 + names().len());
     assert!(table().starts_with(&format!("| model | {} |\n", KEYS.join(" | "))));
 }

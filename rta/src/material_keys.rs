@@ -1,5 +1,5 @@
 //! Material keys against illumination models: which model reads which key of a
-//! material ([`rta1::material::KEYS`]), and the report of keys a scene gives to an
+//! material ([`rta1::scene::material::KEYS`]), and the report of keys a scene gives to an
 //! object whose model does not read them (as pbrt's `ReportUnused`).
 //!
 //! Each model declares the keys it reads beside its code
@@ -19,7 +19,7 @@
 //! `--strict` the first such key is an error (exit 2) instead.
 
 use crate::scene::toml_file::MaterialKeys;
-use rta1::material::KEYS;
+use rta1::scene::material::KEYS;
 use rta1::scene::Scene;
 use std::fmt::Write as _;
 
@@ -33,7 +33,7 @@ pub fn table() -> String {
     let mut out = String::new();
     let _ = writeln!(out, "| model | {} |", KEYS.join(" | "));
     let _ = writeln!(out, "|---|{}", "---|".repeat(KEYS.len()));
-    for name in rta1::illum::NAMES {
+    for name in rta1::illum::names() {
         let used = used_by(name);
         let cells: Vec<&str> =
             KEYS.iter().map(|k| if used.contains(k) { "used" } else { "ignored" }).collect();
