@@ -31,8 +31,11 @@
 //!
 //! The `.rta` format gives each surface a type (see [`Surface`](crate::scene::material::Surface)),
 //! not a model's parameters. Every model maps each type to its own parameters with one
-//! exhaustive `match`, so every model renders every `.rta` scene (until a scene format
-//! gives objects their own parameters, these are the per-surface-type defaults). The
+//! exhaustive `match`, so every model renders every `.rta` scene. These are the
+//! per-surface-type defaults: a material's explicit keys ([`crate::scene::material::Params`],
+//! which every [`SurfaceHit`] carries) replace them in the models that read them, each
+//! model declaring which in its file (a `PARAMS` list, returned by
+//! [`IlluminationModel::material_keys`]; `rta models --params` prints the table). The
 //! table of each model is in its file; in short:
 //!
 //! | type | thesis | bouknight | phong, blinn | whitted | torrance-sparrow, cook-torrance | hall |
@@ -84,6 +87,14 @@ pub trait IlluminationModel: Send + Sync {
     /// Defaults to nothing, so a model needs only [`shade`](Self::shade).
     fn parameters(&self) -> String {
         String::new()
+    }
+
+    /// The material keys ([`crate::scene::material::KEYS`]) this model reads from a hit's
+    /// [`params`](crate::scene::SurfaceHit::params); a scene that gives another one to an
+    /// object shaded by this model gets a warning naming it. Defaults to none, so a
+    /// model that reads no material parameters need not say so.
+    fn material_keys(&self) -> &'static [&'static str] {
+        &[]
     }
 }
 

@@ -11,7 +11,7 @@ use crate::primitives::mesh::{Mesh, Shading};
 use crate::primitives::quadric::Sphere;
 use crate::primitives::{Primitive, Shape, SurfacePoint};
 use crate::ray::Ray;
-use crate::scene::material::{Material, Surface};
+use crate::scene::material::{Material, Params, Surface};
 use crate::{Rgb, ZENITH};
 use glam::DVec3;
 use std::sync::Arc;
@@ -156,6 +156,9 @@ pub struct SurfaceHit {
     pub colour: Rgb,
     /// Surface type.
     pub surface: Surface,
+    /// The material's explicit model parameters (none for the floor and lamps, and
+    /// for `.rta` scenes): what a model reads instead of its own defaults.
+    pub params: Params,
 }
 
 impl SurfaceHit {
@@ -387,29 +390,31 @@ impl Scene {
         self.surface_hit_at(ray, t, id, 0.0)
     }
 
-    /// [`Scene::surface_hit`] for a hit found at the query time `time`.
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] at `time`.
     pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
         let p = ray.at(t);
-        let (sp, colour, surface) = match id {
+        let plain = Params::default();
+        let (sp, colour, surface, params) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
                 let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
                 let mut sp = o.shape.shape().surface_at(p - shift);
                 sp.point += shift;
-                (sp, o.material.colour, o.material.surface)
+                (sp, o.material.colour, o.material.surface, o.material.params)
             }
             HitId::Floor => match &self.floor {
-                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
+                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse, plain),
                 None => (
                     SurfacePoint { point: p, normal: -ray.dir, err: 0.0 },
                     Rgb::ZERO,
                     Surface::Diffuse,
+                    plain,
                 ),
             },
             HitId::Lamp(n) => {
                 let l = &self.lamps[n as usize];
                 let s = Sphere { centre: l.position, radius: l.radius };
-                (s.surface_at(p), l.glow(), Surface::Diffuse)
+                (s.surface_at(p), l.glow(), Surface::Diffuse, plain)
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
@@ -417,6 +422,7 @@ impl Scene {
                     self.triangle_point(ray, &o.shape, triangle, p),
                     o.material.colour,
                     o.material.surface,
+                    o.material.params,
                 )
             }
         };
@@ -429,6 +435,7 @@ impl Scene {
             incident: ray.dir,
             colour,
             surface,
+            params,
         }
     }
 
