@@ -111,6 +111,11 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
     pub encoding: EncodingArg,
 
+    /// Exposure in stops: every linear value is multiplied by 2^EV before it is
+    /// encoded or stored (EXR included); +1 doubles the light, -1 halves it.
+    #[arg(long, value_name = "EV", default_value_t = 0.0, allow_negative_numbers = true, value_parser = parse_exposure)]
+    pub exposure: f64,
+
     /// Print rays by kind, time per phase and rays per second to stderr (and, with a
     /// palette screen, the palette and its quantisation error).
     #[arg(long)]
@@ -284,6 +289,14 @@ impl LimitArgs {
     /// The scene-loading limits.
     pub fn scene(&self) -> crate::scene::Limits {
         crate::scene::Limits { max_bytes: self.max_scene_bytes, max_objects: self.max_objects }
+    }
+}
+
+/// An exposure in stops: a finite number within ±64 (beyond, every value saturates).
+fn parse_exposure(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v.abs() <= 64.0 => Ok(v),
+        _ => Err(format!("expected a number of stops from -64 to 64, found {s:?}")),
     }
 }
 

@@ -188,7 +188,8 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             .collect();
     }
     let built = t_build.elapsed();
-    let mut report = render::render_with(&tracer, &settings, &mut sink)?;
+    let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
+    let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
     if args.stats {

@@ -47,6 +47,7 @@ pub mod environment;
 pub mod floor;
 pub mod illum;
 pub mod light_buffer;
+pub mod lights;
 pub mod material;
 pub mod medium;
 pub mod mesh;

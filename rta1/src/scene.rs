@@ -26,6 +26,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Point lamps.
     pub lamps: Vec<Lamp>,
+    /// Area and spot lights ([`crate::lights`]).
+    pub lights: Vec<crate::lights::Light>,
     /// The checkerboard floor z = 0, if the scene has one.
     pub floor: Option<Floor>,
     /// Ambient light `IA`.
@@ -236,6 +238,8 @@ pub enum HitId {
     Floor,
     /// The visible sphere of lamp number `n`.
     Lamp(u32),
+    /// The surface of light number `n` of [`Scene::lights`] (a quad or a disc).
+    Light(u32),
     /// Triangle `triangle` of the mesh of object `object`.
     Triangle {
         /// Index in [`Scene::objects`].
@@ -300,7 +304,7 @@ pub struct Plan {
     pub refraction: bool,
     /// Some surface shows lamp highlights (types 2 and 4).
     pub highlights: bool,
-    /// Some lamp has a visible sphere (radius > 0).
+    /// Some lamp has a visible sphere (radius > 0), or some light a surface.
     pub visible_lamps: bool,
 }
 
@@ -312,7 +316,8 @@ impl Scene {
             reflection: any(Surface::reflects),
             refraction: any(Surface::is_transparent),
             highlights: any(|s| matches!(s, Surface::Highlight | Surface::Transparent { .. })),
-            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0),
+            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0)
+                || self.lights.iter().any(|l| !matches!(l, crate::lights::Light::Spot(_))),
         }
     }
 
@@ -414,8 +419,8 @@ impl Scene {
         self.floor_and_lamps(ray, best, t_best, see_lamps)
     }
 
-    /// The rest of every closest-hit search: the floor and the lamp spheres (when
-    /// `see_lamps`), tested after the objects against the nearest hit so far (`best` at
+    /// The rest of every closest-hit search: the floor, the lamp spheres and the
+    /// surfaces of [`Scene::lights`] (when `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
     pub fn floor_and_lamps(
         &self,
@@ -436,6 +441,12 @@ impl Scene {
                         t_best = t;
                         best = Some((t, HitId::Lamp(n as u32)));
                     }
+                }
+            }
+            for (n, l) in self.lights.iter().enumerate() {
+                if let Some(t) = l.emitter().intersect(ray, t_best) {
+                    t_best = t;
+                    best = Some((t, HitId::Light(n as u32)));
                 }
             }
         }
@@ -504,6 +515,11 @@ impl Scene {
                 let l = &self.lamps[n as usize];
                 let s = Sphere { centre: l.position, radius: l.radius };
                 (s.surface_at(p), l.glow(), Surface::Diffuse)
+            }
+            HitId::Light(n) => {
+                let normal = self.lights[n as usize].emitter().normal(p);
+                let err = crate::ray::point_error(p, 0.0);
+                (SurfacePoint { point: p, normal, err }, Rgb::ZERO, Surface::Diffuse)
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];

@@ -22,6 +22,7 @@ use crate::distributed::{concentric_disc, sphere_cone, uniform_cone, PathSampler
 use crate::illum::atmosphere::Atmosphere;
 use crate::illum::IlluminationModel;
 use crate::light_buffer::{LightBuffers, ShadowMemo};
+use crate::lights::Light;
 use crate::ray::Ray;
 use crate::sampling::{PixelSampler, Rng};
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
@@ -106,6 +107,9 @@ pub struct Tracer<'a> {
     pub atmosphere: Atmosphere,
     /// How the dimensions of distributed ray tracing are sampled.
     pub sampling: Sampling,
+    /// The lights sampled besides the lamps: the scene's, then its emissive spheres
+    /// ([`crate::lights::collect`]).
+    pub lights: Vec<Light>,
 }
 
 impl<'a> Tracer<'a> {
@@ -121,6 +125,7 @@ impl<'a> Tracer<'a> {
             object_models: Vec::new(),
             atmosphere: Atmosphere::None,
             sampling: Sampling::default(),
+            lights: crate::lights::collect(scene),
         }
     }
 
@@ -348,6 +353,8 @@ pub enum Cast {
     Sky,
     /// The sphere of lamp number `n` (of [`Scene::lamps`]) at distance `t`.
     Lamp(usize, f64),
+    /// The surface of light number `n` (of [`Scene::lights`]) at distance `t`.
+    Light(usize, f64),
     /// A surface.
     Surface(SurfaceHit),
 }
@@ -481,6 +488,7 @@ impl<'t> Context<'t> {
         match scene.closest_at(ray, f64::INFINITY, true, self.time) {
             None => Cast::Sky,
             Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
+            Some((t, HitId::Light(n))) => Cast::Light(n as usize, t),
             Some((t, id)) => Cast::Surface(scene.surface_hit_at(ray, t, id, self.time)),
         }
     }
@@ -529,6 +537,47 @@ impl<'t> Context<'t> {
                 f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
             }
         }
+        self.lights_on_side(hit, 1.0, true, f);
+    }
+
+    /// The lights of [`Tracer::lights`] as lamps (after the scene's lamps, whose
+    /// indices they continue): each one as a lamp at its centre, or at a point drawn on
+    /// it when `sampled` ([`crate::lights`] says what each kind gives).
+    fn lights_on_side(
+        &mut self,
+        hit: &SurfaceHit,
+        side: f64,
+        sampled: bool,
+        mut f: impl FnMut(LampLight),
+    ) {
+        let n = side * hit.facing_normal();
+        let first = self.tracer.scene.lamps.len();
+        for (k, light) in self.tracer.lights.iter().enumerate() {
+            let e = light.emitter();
+            let incident = if sampled {
+                e.sample(hit.point, self.sampler.next_2d())
+            } else {
+                e.at_centre(hit.point)
+            };
+            let Some(s) = incident else { continue };
+            if !(n.dot(s.dir) > 0.0) {
+                continue;
+            }
+            self.counts.shadow += 1;
+            let ray = hit.spawn(s.dir);
+            let t_max = s.dist - (ray.origin - hit.point).length();
+            let refraction = self.tracer.plan.refraction;
+            let shadow = self.tracer.scene.transmittance_at(&ray, t_max, refraction, self.time);
+            if shadow != Rgb::ZERO {
+                let (intensity, dist2) = s.as_lamp();
+                f(LampLight { index: first + k, dir: s.dir, dist2, intensity, shadow });
+            }
+        }
+    }
+
+    /// The lights sampled besides the lamps ([`Tracer::lights`]).
+    pub fn lights(&self) -> &[Light] {
+        &self.tracer.lights
     }
 
     /// The sky colour along a unit direction.
@@ -592,6 +641,9 @@ impl<'t> Context<'t> {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
         }
+        if !self.tracer.lights.is_empty() {
+            self.lights_on_side(hit, side, false, f);
+        }
     }
 
     /// The light arriving along `ray` at this context's depth.
@@ -615,6 +667,9 @@ impl<'t> Context<'t> {
         match found {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
+            Some((t, HitId::Light(n))) => {
+                scene.lights[n as usize].emitter().radiance(ray.at(t), ray.dir)
+            }
             Some((t, id)) => {
                 self.shading_object = match id {
                     HitId::Object(n) => n,
@@ -627,6 +682,7 @@ impl<'t> Context<'t> {
                     Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
                     None => model.shade(&hit, self),
                 };
+                let light = light + crate::lights::emission(scene, &hit);
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }

@@ -28,6 +28,7 @@
 
 pub mod display;
 pub mod dither;
+pub mod exposure;
 pub mod image;
 pub mod palette;
 pub mod palette_png;

@@ -19,6 +19,7 @@
 //! | type 4 | `dielectric` (`int_ior`, `specular_transmittance = C`); `roughdielectric` when rough |
 //! | lamp, radius r > 0 | `sphere` with an `area` emitter of radiance `I/r²` |
 //! | lamp, radius 0 | `point` emitter of intensity `π I` |
+//! | quad, disc and spot lights, emission | see [`super::lights`] |
 //! | sky | `constant` emitter when uniform, else `envmap` (lat-long EXR side file, rotated to z-up) |
 //!
 //! Not exported: velocities and the shutter (Mitsuba 3 has no motion blur), ambient
@@ -77,11 +78,13 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     );
     sensor(x, scene, o);
     for (n, obj) in scene.objects.iter().enumerate() {
-        let bsdf = bsdf(
+        let pure = bsdf(
             &obj.material.surface,
             obj.material.colour,
             obj.material.params.roughness.unwrap_or(0.0),
         );
+        let emitter = super::lights::mitsuba_emission(obj.material.params.emission);
+        let bsdf = format!("{pure}{emitter}");
         match obj.shape {
             Primitive::Sphere(s) => {
                 let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(s.centre), s.radius);
@@ -143,7 +146,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                 let two_sided = if matches!(obj.material.surface, Surface::Transparent { .. }) {
                     bsdf.clone()
                 } else {
-                    format!("<bsdf type=\"twosided\">{bsdf}</bsdf>")
+                    format!("<bsdf type=\"twosided\">{pure}</bsdf>{emitter}")
                 };
                 let n = p.normal.normalize_or(DVec3::Z);
                 let (u, v) = rta1::distributed::basis(n);
@@ -171,6 +174,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
             let _ = writeln!(x, "  <emitter type=\"point\"><point name=\"position\" value=\"{}\"/><rgb name=\"intensity\" value=\"{}\"/></emitter>", v3(l.position), v3(PI * l.colour));
         }
     }
+    super::lights::mitsuba(x, &scene.lights);
     let sky = scene.sky;
     if sky.horizon == sky.zenith {
         if sky.zenith != DVec3::ZERO {
@@ -210,7 +214,7 @@ fn cylinder(x: &mut String, centre: DVec3, radius: f64, z0: f64, z1: f64, bsdf: 
 
 /// A shape of Mitsuba's unit frame placed by the matrix whose columns are `axes` (the
 /// images of x, y, z) and `origin`.
-fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVec3, bsdf: &str) {
+pub(super) fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVec3, bsdf: &str) {
     let [a, b, c] = axes;
     let rows = [
         [a.x, b.x, c.x, origin.x],
@@ -283,7 +287,7 @@ fn bsdf(s: &Surface, c: DVec3, alpha: f64) -> String {
     }
 }
 
-fn v3(v: DVec3) -> String {
+pub(super) fn v3(v: DVec3) -> String {
     format!("{}, {}, {}", v.x, v.y, v.z)
 }
 

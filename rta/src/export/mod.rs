@@ -8,6 +8,7 @@
 //!
 //! The registry is [`run`]: one `match` over [`crate::cli::ExportFormat`].
 
+pub mod lights;
 pub mod mitsuba;
 pub mod povray;
 

@@ -106,6 +106,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
         }
         let _ = writeln!(out, " }}");
     }
+    super::lights::povray(&mut out, &scene.lights);
     if let Some(f) = &scene.floor {
         let _ = writeln!(
             out,
@@ -116,7 +117,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
     }
     for o in &scene.objects {
         let m = &o.material;
-        let look = material(m.colour, &m.surface);
+        let look = super::lights::povray_emission(material(m.colour, &m.surface), m.params.emission);
         let _ = match o.shape {
             Primitive::Sphere(s) => {
                 writeln!(out, "sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius))
@@ -217,17 +218,17 @@ fn material(c: Rgb, surface: &Surface) -> String {
 }
 
 /// An rta point or direction in POV-Ray's axes.
-fn vec(p: DVec3) -> String {
+pub(super) fn vec(p: DVec3) -> String {
     format!("<{}, {}, {}>", num(p.x), num(p.z), num(p.y))
 }
 
-fn rgb(c: Rgb) -> String {
+pub(super) fn rgb(c: Rgb) -> String {
     format!("rgb <{}, {}, {}>", num(c.x), num(c.y), num(c.z))
 }
 
 /// A number POV-Ray parses back to the same f64 (Rust's shortest round-trip form; POV-Ray
 /// reads exponents but not `inf`/`NaN`, which a loaded scene never holds).
-fn num(x: f64) -> String {
+pub(super) fn num(x: f64) -> String {
     let s = format!("{x:?}");
     if s.contains('e') {
         s

@@ -18,9 +18,11 @@
 //!   Textures are not read (colour factors only).
 //! - **Cameras**: perspective cameras become [`FileCamera`]s (looking along the node's
 //!   −z, `yfov`); orthographic ones are left out.
-//! - **Lights** (`KHR_lights_punctual`): point and spot lights become lamps of
-//!   intensity `colour × intensity` (candela; lamps fall off as 1/d², as glTF's do);
-//!   a spot's cone is ignored. A directional light becomes a lamp 10⁴ scene-sizes
+//! - **Lights** (`KHR_lights_punctual`): point lights become lamps of intensity
+//!   `colour × intensity` (candela; lamps fall off as 1/d², as glTF's do); spot lights
+//!   become spot lights ([`rta1::lights::Spot`]) of that intensity along the node's −z,
+//!   with the file's inner and outer cone angles (between them rta's falloff is a
+//!   smoothstep in the cosine, glTF's suggested one a squared ramp in it). A directional light becomes a lamp 10⁴ scene-sizes
 //!   away along its reverse direction, with intensity scaled by the squared distance
 //!   so that the scene receives `colour × intensity` (lux).
 //!
@@ -132,6 +134,33 @@ pub fn parse_limited(
             let colour =
                 DVec3::new(c[0].into(), c[1].into(), c[2].into()) * f64::from(light.intensity());
             let pos = world.transform_point3(DVec3::ZERO);
+            if let gltf::khr_lights_punctual::Kind::Spot { inner_cone_angle, outer_cone_angle } =
+                light.kind()
+            {
+                let (inner, outer) =
+                    (f64::from(inner_cone_angle).to_degrees(), f64::from(outer_cone_angle).to_degrees());
+                let axis = world.transform_vector3(-DVec3::Z).normalize_or(-DVec3::Z);
+                let usable = colour.is_finite()
+                    && colour.min_element() >= 0.0
+                    && (0.0..=outer).contains(&inner)
+                    && outer > 0.0
+                    && outer < 180.0;
+                if usable {
+                    objects += 1;
+                    if objects > max_objects {
+                        return Err(over(
+                            &format!("nodes[{}].extensions.KHR_lights_punctual", node.index()),
+                            objects,
+                        ));
+                    }
+                    let spot = rta1::lights::Spot { position: pos, axis, intensity: colour, inner, outer };
+                    out.lights.push(rta1::lights::Light::Spot(spot));
+                }
+                for child in node.children() {
+                    stack.push((child, world, depth + 1));
+                }
+                continue;
+            }
             let lamp = match light.kind() {
                 gltf::khr_lights_punctual::Kind::Directional => {
                     let d = world.transform_vector3(-DVec3::Z).normalize_or(-DVec3::Z);

@@ -66,6 +66,8 @@ pub struct Imported {
     pub cameras: Vec<FileCamera>,
     /// Lights, as thesis lamps.
     pub lamps: Vec<Lamp>,
+    /// Lights that are not lamps (glTF spot lights).
+    pub lights: Vec<rta1::lights::Light>,
 }
 
 /// The rotation that turns a y-up file into the z-up world (+90° about x).
@@ -102,6 +104,12 @@ impl Imported {
         for l in &mut self.lamps {
             l.position = m.transform_point3(l.position);
             l.radius *= scale;
+        }
+        for l in &mut self.lights {
+            if let rta1::lights::Light::Spot(s) = l {
+                s.position = m.transform_point3(s.position);
+                s.axis = m.transform_vector3(s.axis).normalize_or(s.axis);
+            }
         }
     }
 
@@ -164,7 +172,8 @@ pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
         }
     };
     let mut lamps = std::mem::take(&mut imported.lamps);
-    if lamps.is_empty() {
+    let lights = std::mem::take(&mut imported.lights);
+    if lamps.is_empty() && lights.is_empty() {
         let key = target + 3.0 * radius * DVec3::new(1.2, -1.5, 2.0);
         let fill = target + 3.0 * radius * DVec3::new(-2.0, -1.0, 1.0);
         let i = |p: DVec3, k: f64| DVec3::splat(k * (p - target).length_squared());
@@ -178,6 +187,7 @@ pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
     let mut scene = Scene {
         camera,
         lamps,
+        lights,
         floor: Some(Floor {
             colour1: DVec3::new(0.9, 0.9, 0.88),
             colour2: DVec3::new(0.15, 0.15, 0.2),

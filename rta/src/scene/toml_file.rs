@@ -31,6 +31,8 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
+mod lights;
+
 /// A scene as a TOML file describes it: the scene, and what the scene database does not
 /// hold (illumination model per object, render settings, lens).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -288,8 +290,16 @@ struct LightT {
     kind: Option<Spanned<String>>,
     position: Option<Spanned<Vec3>>,
     direction: Option<Spanned<Vec3>>,
-    intensity: NonNeg3,
+    intensity: Option<Spanned<NonNeg3>>,
     radius: Option<Spanned<NonNeg>>,
+    corner: Option<Spanned<Vec3>>,
+    edge1: Option<Spanned<Vec3>>,
+    edge2: Option<Spanned<Vec3>>,
+    centre: Option<Spanned<Vec3>>,
+    normal: Option<Spanned<Vec3>>,
+    radiance: Option<Spanned<NonNeg3>>,
+    inner_angle: Option<Spanned<NonNeg>>,
+    outer_angle: Option<Spanned<NonNeg>>,
 }
 
 /// The object kinds, and the keys each takes besides `kind`, `material` and `model`.
@@ -457,7 +467,10 @@ impl Builder<'_> {
             }
         }
         for l in &f.light {
-            scene.lamps.push(self.light(l)?);
+            match self.other_light(l)? {
+                Some(light) => scene.lights.push(light),
+                None => scene.lamps.push(self.light(l)?),
+            }
         }
         let mut settings = RenderSettings::default();
         if let Some(r) = &f.render {
@@ -896,6 +909,7 @@ impl Builder<'_> {
         }
         imported.cameras.clear();
         imported.lamps.clear();
+        imported.lights.clear();
         if imported.add_to(scene) == 0 {
             return Err(
                 self.err(file.span(), &format!("mesh \"{}\" has no triangles", file.get_ref()))
@@ -908,9 +922,9 @@ impl Builder<'_> {
         let span = l.span();
         let l = l.get_ref();
         let kind = l.kind.as_ref().map_or("point", |k| k.get_ref().as_str());
-        let colour = l.intensity.0;
         let need =
             |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
+        let colour = l.intensity.as_ref().ok_or_else(|| need("intensity"))?.get_ref().0;
         let refuse = |s: Option<Range<usize>>, w: &str| match s {
             Some(s) => Err(self.err(s, &format!("a {kind} light does not take the key \"{w}\""))),
             None => Ok(()),
@@ -958,7 +972,8 @@ impl Builder<'_> {
                 Err(self.err(
                     k,
                     &format!(
-                        "expected a light kind (point, sphere, directional), found \"{other}\""
+                        "expected a light kind ({}), found \"{other}\"",
+                        lights::KINDS.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
                     ),
                 ))
             }
@@ -1113,6 +1128,7 @@ pub fn write(scene: &Scene) -> Result<String, String> {
         }
         let _ = writeln!(out, "material = \"m{mi}\"\n");
     }
+    lights::write(&mut out, &scene.lights);
     for l in &scene.lamps {
         let kind = if l.radius > 0.0 { "sphere" } else { "point" };
         let _ = writeln!(

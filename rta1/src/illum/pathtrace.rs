@@ -41,6 +41,7 @@
 //! implemented (no Beckmann).
 
 use super::IlluminationModel;
+use crate::lights;
 use crate::distributed::{cone_pdf, cosine_hemisphere, sphere_cone, uniform_cone};
 use crate::material::Surface;
 use crate::optics::refract;
@@ -85,6 +86,7 @@ impl IlluminationModel for PathTrace {
             let bsdf = self.bsdf(&hit, ctx);
             if !bsdf.is_delta() {
                 l += beta * direct(&hit, &bsdf, wo, ctx);
+                l += beta * lights::direct(&hit, bsdf.n, |wi| bsdf.eval(wo, wi), ctx);
             }
             let (u_lobe, u) = (ctx.sample_1d(), ctx.sample_2d());
             let Some(s) = bsdf.sample(wo, u_lobe, u) else { break };
@@ -125,7 +127,14 @@ impl IlluminationModel for PathTrace {
                     l += beta * w * emitted(&lamp);
                     break;
                 }
-                Cast::Surface(h) => hit = h,
+                Cast::Light(n, t) => {
+                    l += beta * lights::reached(ctx, n, &ray, t, s.pdf, s.delta);
+                    break;
+                }
+                Cast::Surface(h) => {
+                    l += beta * lights::emitted(ctx, &h, hit.point, s.pdf, s.delta);
+                    hit = h;
+                }
             }
         }
         l
@@ -477,7 +486,7 @@ fn direct(hit: &SurfaceHit, bsdf: &Bsdf, wo: DVec3, ctx: &mut Context<'_>) -> Rg
 }
 
 /// Veach's power heuristic (β = 2) for the strategy of density `a` against `b`.
-fn power_heuristic(a: f64, b: f64) -> f64 {
+pub fn power_heuristic(a: f64, b: f64) -> f64 {
     let (a2, b2) = (a * a, b * b);
     if a2 + b2 > 0.0 {
         a2 / (a2 + b2)

@@ -1,0 +1,74 @@
+//! `--exposure EV`: a sink that scales every linear value by `2^EV` before passing the
+//! block on, as a camera's exposure does — before any encoding, palette or file (EXR
+//! included), so `+1` is one stop brighter everywhere.
+
+use crate::{Block, FrameInfo, PixelSink, SinkError};
+
+/// Scales the pixels by `scale` and hands them to `inner`.
+pub struct Exposure<S> {
+    /// The sink that receives the scaled pixels.
+    pub inner: S,
+    /// The factor `2^EV`.
+    pub scale: f32,
+}
+
+impl<S: PixelSink> Exposure<S> {
+    /// A sink that shows `inner` the image `ev` stops brighter.
+    pub fn new(inner: S, ev: f64) -> Exposure<S> {
+        Exposure { inner, scale: 2f64.powf(ev) as f32 }
+    }
+}
+
+impl<S: PixelSink> PixelSink for Exposure<S> {
+    fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
+        if self.scale == 1.0 {
+            return self.inner.put_block(block);
+        }
+        let k = self.scale;
+        // A product beyond f32's range saturates rather than becoming infinite.
+        let pixels: Vec<_> =
+            block.pixels.iter().map(|p| p.map(|v| (v * k).clamp(-f32::MAX, f32::MAX))).collect();
+        self.inner.put_block(&Block { pixels: &pixels, ..*block })
+    }
+
+    fn begin_frame(&mut self, info: &FrameInfo) -> Result<(), SinkError> {
+        self.inner.begin_frame(info)
+    }
+
+    fn finish_frame(&mut self) -> Result<(), SinkError> {
+        self.inner.finish_frame()
+    }
+
+    fn put_palette_image(&mut self, image: &crate::palette::IndexedImage) -> Result<(), SinkError> {
+        self.inner.put_palette_image(image)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Default)]
+    struct Keep(Vec<[f32; 3]>);
+    impl PixelSink for Keep {
+        fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
+            self.0.extend_from_slice(block.pixels);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn one_stop_doubles_and_minus_two_quarters() {
+        let px = [[0.25f32, 1.0, 3.0]];
+        let b = Block { x: 0, y: 0, width: 1, height: 1, pixels: &px };
+        let mut up = Exposure::new(Keep::default(), 1.0);
+        up.put_block(&b).expect("kept");
+        assert_eq!(up.inner.0, vec![[0.5, 2.0, 6.0]]);
+        let mut down = Exposure::new(Keep::default(), -2.0);
+        down.put_block(&b).expect("kept");
+        assert_eq!(down.inner.0, vec![[0.0625, 0.25, 0.75]]);
+        let mut huge = Exposure::new(Keep::default(), 200.0);
+        huge.put_block(&b).expect("kept");
+        assert!(huge.inner.0[0].iter().all(|v| v.is_finite()));
+    }
+}
