@@ -611,8 +611,9 @@ pub fn acne_count(scene: &Scene, nx: u32, ny: u32) -> (u32, u32) {
                     HitId::Floor => {
                         scene.floor.as_ref().and_then(|f| f.intersect(&s, f64::INFINITY)).is_some()
                     }
-                    // The scaled scene is quadrics and a floor: no lamp spheres, no meshes.
-                    HitId::Lamp(_) | HitId::Triangle { .. } => false,
+                    // The scaled scene is quadrics and a floor: no lamp spheres, no meshes,
+                    // no area lights.
+                    HitId::Lamp(_) | HitId::Light(_) | HitId::Triangle { .. } => false,
                 };
                 if again {
                     acne += 1;

@@ -12,6 +12,9 @@ mod support;
 // A diffuse sphere under one lamp: every pixel equals cos θ / d² · I · C (thesis §4.3.9).
 mod closed_form;
 
+// Area lights, spots and emissive surfaces against closed forms (irradiance, cone edge).
+mod lights;
+
 // The `.rta` format: every field, and the exact `path:line:col` message for a bad value.
 mod rta_format;
 
