@@ -1,15 +1,16 @@
 //! Lights beyond lamps against closed forms: an emissive sphere alone lights a plane
 //! with the irradiance `π L (r/d)² cos θ`; a spot light's cone edge lands at
-//! `h tan θouter`; a quad light's irradiance is its form factor's (`rta1::lights`).
+//! `h tan θouter`; a quad light's irradiance is its form factor's (`rta1::scene::lights`).
 
 use glam::DVec3;
 use rta1::camera::Camera;
 use rta1::illum::create;
-use rta1::lights::{Light, Quad, Spot};
-use rta1::material::{Material, Params, Surface};
-use rta1::plane::Plane;
-use rta1::quadric::Sphere;
-use rta1::scene::{Object, Primitive, Scene};
+use rta1::primitives::plane::Plane;
+use rta1::primitives::quadric::Sphere;
+use rta1::primitives::Primitive;
+use rta1::scene::lights::{Light, Quad, Spot};
+use rta1::scene::material::{Material, Params, Surface};
+use rta1::scene::{Object, Scene};
 use rta1::trace::{RayCounts, Tracer};
 
 const L: f64 = 4.0;
@@ -82,8 +83,16 @@ fn an_emissive_sphere_alone_lights_a_plane_with_the_closed_form_irradiance() {
             } else {
                 let pts: Option<Vec<f64>> = (0..64)
                     .map(|k| {
-                        let (dx, dy) = ((f64::from(k % 8) + 0.5) / 8.0, (f64::from(k / 8) + 0.5) / 8.0);
-                        plane_radiance(&scene, &sphere, f64::from(i) + dx, f64::from(j) + dy, nx, ny)
+                        let (dx, dy) =
+                            ((f64::from(k % 8) + 0.5) / 8.0, (f64::from(k / 8) + 0.5) / 8.0);
+                        plane_radiance(
+                            &scene,
+                            &sphere,
+                            f64::from(i) + dx,
+                            f64::from(j) + dy,
+                            nx,
+                            ny,
+                        )
                     })
                     .collect();
                 pts.map(|v| v.iter().sum::<f64>() / 64.0)

@@ -1,5 +1,5 @@
-//! The twins of the lights of [`rta1::lights`] and of emissive materials, for both
-//! exporters. Units follow [`rta1::lights`]: a lamp-unit intensity `I` is a radiant
+//! The twins of the lights of [`rta1::scene::lights`] and of emissive materials, for both
+//! exporters. Units follow [`rta1::scene::lights`]: a lamp-unit intensity `I` is a radiant
 //! intensity `π I`.
 //!
 //! | rta | Mitsuba 3 | POV-Ray 3.7 |
@@ -13,8 +13,8 @@
 //! their light is right on the quad's axis and too strong sideways by `1/cos θe`.
 
 use glam::DVec3;
-use rta1::distributed::basis;
-use rta1::lights::Light;
+use rta1::sampling::warps::basis;
+use rta1::scene::lights::Light;
 use rta1::Rgb;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -33,7 +33,10 @@ pub fn mitsuba(x: &mut String, lights: &[Light]) {
     let v3 = super::mitsuba::v3;
     let black = "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0\"/></bsdf>";
     let area = |l: Rgb| {
-        format!("{black}<emitter type=\"area\"><rgb name=\"radiance\" value=\"{}\"/></emitter>", v3(l))
+        format!(
+            "{black}<emitter type=\"area\"><rgb name=\"radiance\" value=\"{}\"/></emitter>",
+            v3(l)
+        )
     };
     for l in lights {
         match l {

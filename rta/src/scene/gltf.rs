@@ -20,7 +20,7 @@
 //!   −z, `yfov`); orthographic ones are left out.
 //! - **Lights** (`KHR_lights_punctual`): point lights become lamps of intensity
 //!   `colour × intensity` (candela; lamps fall off as 1/d², as glTF's do); spot lights
-//!   become spot lights ([`rta1::lights::Spot`]) of that intensity along the node's −z,
+//!   become spot lights ([`rta1::scene::lights::Spot`]) of that intensity along the node's −z,
 //!   with the file's inner and outer cone angles (between them rta's falloff is a
 //!   smoothstep in the cosine, glTF's suggested one a squared ramp in it). A directional light becomes a lamp 10⁴ scene-sizes
 //!   away along its reverse direction, with intensity scaled by the squared distance
@@ -33,7 +33,7 @@ use super::import::{FileCamera, Imported, Part};
 use crate::Error;
 use glam::{DMat4, DVec3};
 use gltf::mesh::Mode;
-use rta1::material::{Material, Params, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use rta1::scene::Lamp;
 use std::path::Path;
 
@@ -137,8 +137,10 @@ pub fn parse_limited(
             if let gltf::khr_lights_punctual::Kind::Spot { inner_cone_angle, outer_cone_angle } =
                 light.kind()
             {
-                let (inner, outer) =
-                    (f64::from(inner_cone_angle).to_degrees(), f64::from(outer_cone_angle).to_degrees());
+                let (inner, outer) = (
+                    f64::from(inner_cone_angle).to_degrees(),
+                    f64::from(outer_cone_angle).to_degrees(),
+                );
                 let axis = world.transform_vector3(-DVec3::Z).normalize_or(-DVec3::Z);
                 let usable = colour.is_finite()
                     && colour.min_element() >= 0.0
@@ -153,8 +155,14 @@ pub fn parse_limited(
                             objects,
                         ));
                     }
-                    let spot = rta1::lights::Spot { position: pos, axis, intensity: colour, inner, outer };
-                    out.lights.push(rta1::lights::Light::Spot(spot));
+                    let spot = rta1::scene::lights::Spot {
+                        position: pos,
+                        axis,
+                        intensity: colour,
+                        inner,
+                        outer,
+                    };
+                    out.lights.push(rta1::scene::lights::Light::Spot(spot));
                 }
                 for child in node.children() {
                     stack.push((child, world, depth + 1));

@@ -22,10 +22,11 @@
 
 use glam::{DMat3, DMat4, DVec3};
 use rta1::camera::Camera;
-use rta1::floor::Floor;
-use rta1::material::Material;
-use rta1::mesh::Mesh;
-use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
+use rta1::primitives::floor::Floor;
+use rta1::primitives::mesh::Mesh;
+use rta1::primitives::Primitive;
+use rta1::scene::material::Material;
+use rta1::scene::{Lamp, Object, Scene, Sky};
 use std::sync::Arc;
 
 /// The largest side of an automatically framed model, in floor squares.
@@ -67,7 +68,7 @@ pub struct Imported {
     /// Lights, as thesis lamps.
     pub lamps: Vec<Lamp>,
     /// Lights that are not lamps (glTF spot lights).
-    pub lights: Vec<rta1::lights::Light>,
+    pub lights: Vec<rta1::scene::lights::Light>,
 }
 
 /// The rotation that turns a y-up file into the z-up world (+90° about x).
@@ -106,7 +107,7 @@ impl Imported {
             l.radius *= scale;
         }
         for l in &mut self.lights {
-            if let rta1::lights::Light::Spot(s) = l {
+            if let rta1::scene::lights::Light::Spot(s) = l {
                 s.position = m.transform_point3(s.position);
                 s.axis = m.transform_vector3(s.axis).normalize_or(s.axis);
             }

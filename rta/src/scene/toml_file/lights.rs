@@ -1,11 +1,11 @@
 //! The `[[light]]` tables of a TOML scene: the keys each kind takes, and the kinds that
 //! are not lamps — `quad` and `disc` area lights and `spot` lights
-//! ([`rta1::lights`]) — read and written.
+//! ([`rta1::scene::lights`]) — read and written.
 
 use super::{Builder, LightT};
 use crate::Error;
 use glam::DVec3;
-use rta1::lights::{Disc, Light, Quad, Spot};
+use rta1::scene::lights::{Disc, Light, Quad, Spot};
 use std::fmt::Write as _;
 use std::ops::Range;
 use toml::Spanned;
@@ -63,15 +63,20 @@ impl Builder<'_> {
                 ),
             ));
         }
-        let need = |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
+        let need =
+            |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
         let vec = |v: &Option<Spanned<super::Vec3>>, w: &str| {
             v.as_ref().map(|v| v.get_ref().0).ok_or_else(|| need(w))
         };
         let unit = |v: &Option<Spanned<super::Vec3>>, w: &str| -> Result<DVec3, Error> {
             let s = v.as_ref().ok_or_else(|| need(w))?;
-            s.get_ref().0.try_normalize().ok_or_else(|| self.err(s.span(), "expected a non-zero direction"))
+            s.get_ref()
+                .0
+                .try_normalize()
+                .ok_or_else(|| self.err(s.span(), "expected a non-zero direction"))
         };
-        let radiance = || l.radiance.as_ref().map(|r| r.get_ref().0).ok_or_else(|| need("radiance"));
+        let radiance =
+            || l.radiance.as_ref().map(|r| r.get_ref().0).ok_or_else(|| need("radiance"));
         Ok(Some(match kind {
             "quad" => {
                 let q = Quad {
@@ -100,13 +105,24 @@ impl Builder<'_> {
             }
             "spot" => {
                 let outer = l.outer_angle.as_ref().ok_or_else(|| need("outer_angle"))?;
-                let (o, i) = (outer.get_ref().0, l.inner_angle.as_ref().map_or(0.0, |a| a.get_ref().0));
+                let (o, i) =
+                    (outer.get_ref().0, l.inner_angle.as_ref().map_or(0.0, |a| a.get_ref().0));
                 if !(o > 0.0 && o < 180.0) {
-                    return Err(self.err(outer.span(), &format!("expected an angle in degrees greater than 0 and below 180, found {o}")));
+                    return Err(self.err(
+                        outer.span(),
+                        &format!(
+                            "expected an angle in degrees greater than 0 and below 180, found {o}"
+                        ),
+                    ));
                 }
                 if i > o {
                     let s = l.inner_angle.as_ref().map_or(span, Spanned::span);
-                    return Err(self.err(s, &format!("expected an inner angle of at most the outer angle ({o}), found {i}")));
+                    return Err(self.err(
+                        s,
+                        &format!(
+                            "expected an inner angle of at most the outer angle ({o}), found {i}"
+                        ),
+                    ));
                 }
                 Light::Spot(Spot {
                     position: vec(&l.position, "position")?,

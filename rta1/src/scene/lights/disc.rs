@@ -7,8 +7,8 @@
 
 use super::quad::{area_pdf, area_sample};
 use super::{Emitter, Incident};
-use crate::distributed::{basis, concentric_disc};
 use crate::ray::Ray;
+use crate::sampling::warps::{basis, concentric_disc};
 use crate::Rgb;
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -76,7 +76,12 @@ mod tests {
     /// `π L r²/(r² + h²)` (cornell-box.md §8.4).
     #[test]
     fn the_mean_estimate_is_the_coaxial_form_factor() {
-        let d = Disc { centre: DVec3::new(0.0, 0.0, 2.0), normal: -DVec3::Z, radius: 1.5, radiance: Rgb::ONE };
+        let d = Disc {
+            centre: DVec3::new(0.0, 0.0, 2.0),
+            normal: -DVec3::Z,
+            radius: 1.5,
+            radiance: Rgb::ONE,
+        };
         let n = 300;
         let mut e = 0.0;
         for i in 0..n {

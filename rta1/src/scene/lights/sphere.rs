@@ -6,8 +6,8 @@
 //! ```
 
 use super::{Emitter, Incident, SHORTEN};
-use crate::distributed::{cone_pdf, sphere_cone, uniform_cone};
-use crate::quadric::Sphere;
+use crate::primitives::quadric::Sphere;
+use crate::sampling::warps::{cone_pdf, sphere_cone, uniform_cone};
 use crate::Rgb;
 use glam::DVec3;
 

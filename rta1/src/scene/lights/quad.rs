@@ -135,7 +135,10 @@ mod tests {
                 let u = ((f64::from(i) + 0.5) / f64::from(n), (f64::from(j) + 0.5) / f64::from(n));
                 let s = q.sample(DVec3::ZERO, u).expect("the front side is lit");
                 e += s.value.x * s.dir.z / f64::from(n * n);
-                assert!((s.pdf - q.pdf(DVec3::ZERO, DVec3::ZERO + s.dir * s.dist / SHORTEN)).abs() < 1e-9 * s.pdf);
+                assert!(
+                    (s.pdf - q.pdf(DVec3::ZERO, DVec3::ZERO + s.dir * s.dist / SHORTEN)).abs()
+                        < 1e-9 * s.pdf
+                );
             }
         }
         // F for a point under the centre of a 1 × 1 square at c = 1: four corner
