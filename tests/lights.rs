@@ -216,3 +216,98 @@ fn a_quad_light_gives_the_form_factor_irradiance() {
     let got = tracer.pixel(4, 4, nx, ny, 1, 11, &mut counts).x;
     assert!((got - lamp).abs() < 1e-9 * lamp, "thesis: {got} vs the centre lamp's {lamp}");
 }
+
+const LIGHTS_TOML: &str = r#"
+[camera]
+position = [0, -6, 3]
+look_at = [0, 0, 0]
+fov = 40
+
+[[object]]
+kind = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+
+[[light]]
+kind = "spot"
+position = [0, 0, 4]
+direction = [0, 0, -1]
+intensity = [9, 9, 9]
+inner_angle = 10
+outer_angle = 30.5
+
+[[light]]
+kind = "quad"
+corner = [-1, -1, 3]
+edge1 = [0, 2, 0]
+edge2 = [2, 0, 0]
+radiance = [2, 2, 2]
+
+[[light]]
+kind = "disc"
+centre = [2, 0, 3]
+normal = [0, 0, -1]
+radius = 0.5
+radiance = [3, 3, 3]
+"#;
+
+/// The TOML `[[light]]` kinds read into `Scene::lights`, write back to the same lights,
+/// and a key of another kind is refused by name with the keys the kind takes.
+#[test]
+fn toml_quad_disc_and_spot_lights_read_write_back_and_refuse_foreign_keys() {
+    let loaded = rta::scene::toml_file::parse("lights.toml", LIGHTS_TOML, None)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let lights = &loaded.scene.lights;
+    assert_eq!(lights.iter().map(Light::kind).collect::<Vec<_>>(), ["spot", "quad", "disc"]);
+    let Light::Spot(s) = lights[0] else { panic!("a spot first") };
+    assert_eq!((s.inner, s.outer, s.axis), (10.0, 30.5, -DVec3::Z));
+    let text = rta::scene::toml_file::write(&loaded.scene).unwrap_or_else(|e| panic!("{e}"));
+    let again =
+        rta::scene::toml_file::parse("again.toml", &text, None).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(&again.scene.lights, lights);
+
+    let bad = LIGHTS_TOML.replace("radiance = [2, 2, 2]", "intensity = [2, 2, 2]");
+    let e = rta::scene::toml_file::parse("bad.toml", &bad, None).map(|_| ()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "bad.toml:25:13: a quad light does not take the key \"intensity\"; it takes: corner, edge1, edge2, radiance"
+    );
+    let bad = LIGHTS_TOML.replace("outer_angle = 30.5", "outer_angle = 5");
+    let e = rta::scene::toml_file::parse("bad.toml", &bad, None).map(|_| ()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "bad.toml:17:15: expected an inner angle of at most the outer angle (5), found 10"
+    );
+}
+
+/// `--exposure 1` doubles every linear value of the EXR, `--exposure -2` quarters it.
+#[test]
+fn exposure_scales_the_linear_image_by_two_to_the_ev() {
+    let dir = crate::support::scratch("exposure");
+    let scene = crate::support::write(&dir, "lights.toml", LIGHTS_TOML);
+    let render = |ev: &str, name: &str| {
+        let out = dir.join(name);
+        let o = crate::support::rta(&[
+            "render",
+            &scene,
+            "--width",
+            "24",
+            "--height",
+            "16",
+            "--display",
+            "none",
+            "--exposure",
+            ev,
+            "-o",
+            out.to_str().unwrap_or_default(),
+        ]);
+        assert!(o.status.success(), "{}", crate::support::stderr(&o));
+        crate::support::read_exr(&out).2
+    };
+    let (base, up, down) = (render("0", "a.exr"), render("1", "b.exr"), render("-2", "c.exr"));
+    assert!(base.iter().any(|p| p[0] > 0.0), "the lights light the plane");
+    for ((b, u), d) in base.iter().zip(&up).zip(&down) {
+        assert_eq!(b.map(|v| 2.0 * v), *u);
+        assert_eq!(b.map(|v| 0.25 * v), *d);
+    }
+}

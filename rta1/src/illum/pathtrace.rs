@@ -34,6 +34,11 @@
 //! as radiance. The thesis's ambient light `IA` has no physical counterpart (the sky
 //! and the interreflections are its physical cause) and is ignored.
 //!
+//! **Area lights, spots and emissive surfaces** ([`crate::scene::lights`]) are sampled
+//! at each vertex too, with the power heuristic against BSDF sampling where both
+//! strategies can find the light; a path that meets an emitter adds its radiance so
+//! weighted.
+//!
 //! Notes: a camera ray that sees a lamp sphere directly shows the lamp's glow (the
 //! tracer's rule, before any model runs); lamp spheres do not block shadow rays to other
 //! lamps; light reaching a point through glass arrives only along sampled paths (no
