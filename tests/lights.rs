@@ -154,14 +154,18 @@ fn a_spot_lights_the_disc_of_its_cone_and_its_edge_lands_within_one_pixel() {
         let p = ray.at(-ray.origin.z / ray.dir.z);
         (p.x * p.x + p.y * p.y).sqrt()
     };
-    let want = (nx / 2..nx).find(|&i| distance_from_axis(i) >= radius).expect("edge in view");
+    let want = (nx / 2..nx)
+        .find(|&i| distance_from_axis(i) >= radius)
+        .unwrap_or_else(|| panic!("edge in view"));
     for name in ["phong", "pathtrace"] {
         let model = create(name).unwrap_or_else(|e| panic!("{e}"));
         let tracer = Tracer::new(&scene, model.as_ref(), 5);
         let mut counts = RayCounts::default();
         let lit = |i: u32, counts: &mut RayCounts| tracer.pixel(i, j, nx, ny, 1, 3, counts).x > 0.0;
         assert!(lit(nx / 2, &mut counts), "{name}: the centre is lit");
-        let got = (nx / 2..nx).find(|&i| !lit(i, &mut counts)).expect("an unlit column");
+        let got = (nx / 2..nx)
+            .find(|&i| !lit(i, &mut counts))
+            .unwrap_or_else(|| panic!("an unlit column"));
         assert!(got.abs_diff(want) <= 1, "{name}: edge at column {got}, closed form {want}");
         // Inside the inner cone the falloff is 1: the thesis term I cos θ / d² · C.
         let centre = tracer.pixel(nx / 2, j, nx, ny, 1, 3, &mut counts).x;

@@ -62,13 +62,13 @@ mod tests {
         let px = [[0.25f32, 1.0, 3.0]];
         let b = Block { x: 0, y: 0, width: 1, height: 1, pixels: &px };
         let mut up = Exposure::new(Keep::default(), 1.0);
-        up.put_block(&b).expect("kept");
+        up.put_block(&b).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(up.inner.0, vec![[0.5, 2.0, 6.0]]);
         let mut down = Exposure::new(Keep::default(), -2.0);
-        down.put_block(&b).expect("kept");
+        down.put_block(&b).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(down.inner.0, vec![[0.0625, 0.25, 0.75]]);
         let mut huge = Exposure::new(Keep::default(), 200.0);
-        huge.put_block(&b).expect("kept");
+        huge.put_block(&b).unwrap_or_else(|e| panic!("{e}"));
         assert!(huge.inner.0[0].iter().all(|v| v.is_finite()));
     }
 }

@@ -133,7 +133,7 @@ mod tests {
         for i in 0..n {
             for j in 0..n {
                 let u = ((f64::from(i) + 0.5) / f64::from(n), (f64::from(j) + 0.5) / f64::from(n));
-                let s = q.sample(DVec3::ZERO, u).expect("the front side is lit");
+                let s = q.sample(DVec3::ZERO, u).unwrap_or_else(|| panic!("the front side is lit"));
                 e += s.value.x * s.dir.z / f64::from(n * n);
                 assert!(
                     (s.pdf - q.pdf(DVec3::ZERO, DVec3::ZERO + s.dir * s.dist / SHORTEN)).abs()

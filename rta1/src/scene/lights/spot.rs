@@ -84,7 +84,9 @@ mod tests {
         assert_eq!(at(30.1), 0.0);
         assert!(at(25.0) > 0.3 && at(25.0) < 0.7);
         assert!(at(21.0) > at(25.0) && at(25.0) > at(29.0));
-        let lit = s.sample(DVec3::new(0.0, 0.0, -2.0), (0.0, 0.0)).expect("on the axis");
+        let lit = s
+            .sample(DVec3::new(0.0, 0.0, -2.0), (0.0, 0.0))
+            .unwrap_or_else(|| panic!("on the axis"));
         assert!((lit.value.x - PI / 4.0).abs() < 1e-15);
         assert!(s.sample(DVec3::new(0.0, 0.0, 2.0), (0.0, 0.0)).is_none());
     }
