@@ -11,7 +11,7 @@ use rta1::primitives::Primitive;
 use rta1::scene::lights::{Light, Quad, Spot};
 use rta1::scene::material::{Material, Params, Surface};
 use rta1::scene::{Object, Scene};
-use rta1::trace::{RayCounts, Tracer};
+use rta1::trace::{Frame, RayCounts, Tracer};
 
 const L: f64 = 4.0;
 const ALBEDO: f64 = 0.8;
@@ -99,7 +99,8 @@ fn an_emissive_sphere_alone_lights_a_plane_with_the_closed_form_irradiance() {
             };
             let Some(want) = want else { continue };
             checked += 1;
-            let got = tracer.pixel(i, j, nx, ny, spp, 7, &mut counts);
+            let got =
+                tracer.pixel(i, j, Frame { width: nx, height: ny, spp, seed: 7 }, &mut counts);
             for c in got.to_array() {
                 assert!(
                     (c - want).abs() <= tolerance * want,
@@ -111,7 +112,8 @@ fn an_emissive_sphere_alone_lights_a_plane_with_the_closed_form_irradiance() {
         // A pixel through the sphere's centre shows its emission (its own colour is black).
         let on = scene.camera.ray(24.5, 8.5, nx, ny);
         assert!(sphere_hit(&on, &sphere), "the probe pixel must see the sphere");
-        let glow = tracer.pixel(24, 8, nx, ny, 4, 7, &mut counts);
+        let glow =
+            tracer.pixel(24, 8, Frame { width: nx, height: ny, spp: 4, seed: 7 }, &mut counts);
         assert_eq!(glow, DVec3::splat(L), "{name}: the sphere seen directly");
     }
 }
@@ -161,14 +163,18 @@ fn a_spot_lights_the_disc_of_its_cone_and_its_edge_lands_within_one_pixel() {
         let model = create(name).unwrap_or_else(|e| panic!("{e}"));
         let tracer = Tracer::new(&scene, model.as_ref(), 5);
         let mut counts = RayCounts::default();
-        let lit = |i: u32, counts: &mut RayCounts| tracer.pixel(i, j, nx, ny, 1, 3, counts).x > 0.0;
+        let lit = |i: u32, counts: &mut RayCounts| {
+            tracer.pixel(i, j, Frame { width: nx, height: ny, spp: 1, seed: 3 }, counts).x > 0.0
+        };
         assert!(lit(nx / 2, &mut counts), "{name}: the centre is lit");
         let got = (nx / 2..nx)
             .find(|&i| !lit(i, &mut counts))
             .unwrap_or_else(|| panic!("an unlit column"));
         assert!(got.abs_diff(want) <= 1, "{name}: edge at column {got}, closed form {want}");
         // Inside the inner cone the falloff is 1: the thesis term I cos θ / d² · C.
-        let centre = tracer.pixel(nx / 2, j, nx, ny, 1, 3, &mut counts).x;
+        let centre = tracer
+            .pixel(nx / 2, j, Frame { width: nx, height: ny, spp: 1, seed: 3 }, &mut counts)
+            .x;
         let ray = scene.camera.ray(f64::from(nx / 2) + 0.5, f64::from(j) + 0.5, nx, ny);
         let p = ray.at(-ray.origin.z / ray.dir.z);
         let to = spot.position - p;
@@ -208,7 +214,8 @@ fn a_quad_light_gives_the_form_factor_irradiance() {
     let model = create("pathtrace").unwrap_or_else(|e| panic!("{e}"));
     let tracer = Tracer::new(&scene, model.as_ref(), 5);
     let mut counts = RayCounts::default();
-    let got = tracer.pixel(4, 4, nx, ny, 2048, 11, &mut counts).x;
+    let got =
+        tracer.pixel(4, 4, Frame { width: nx, height: ny, spp: 2048, seed: 11 }, &mut counts).x;
     assert!((got - want).abs() < 0.01 * want, "pathtrace: {got} vs the form factor's {want}");
     let thesis = create("thesis").unwrap_or_else(|e| panic!("{e}"));
     let tracer = Tracer::new(&scene, thesis.as_ref(), 5);
@@ -217,7 +224,7 @@ fn a_quad_light_gives_the_form_factor_irradiance() {
     let to = quad.centre() - p;
     let (d2, cos) = (to.length_squared(), to.z / to.length());
     let lamp = ALBEDO * (L / std::f64::consts::PI) * cos * cos / d2;
-    let got = tracer.pixel(4, 4, nx, ny, 1, 11, &mut counts).x;
+    let got = tracer.pixel(4, 4, Frame { width: nx, height: ny, spp: 1, seed: 11 }, &mut counts).x;
     assert!((got - lamp).abs() < 1e-9 * lamp, "thesis: {got} vs the centre lamp's {lamp}");
 }
 
