@@ -34,6 +34,11 @@
 //! as radiance. The thesis's ambient light `IA` has no physical counterpart (the sky
 //! and the interreflections are its physical cause) and is ignored.
 //!
+//! **Area lights, spots and emissive surfaces** ([`crate::scene::lights`]) are sampled
+//! at each vertex too, with the power heuristic against BSDF sampling where both
+//! strategies can find the light; a path that meets an emitter adds its radiance so
+//! weighted.
+//!
 //! Notes: a camera ray that sees a lamp sphere directly shows the lamp's glow (the
 //! tracer's rule, before any model runs); lamp spheres do not block shadow rays to other
 //! lamps; light reaching a point through glass arrives only along sampled paths (no
@@ -44,6 +49,7 @@ use super::microfacet::{fresnel, trowbridge_reitz};
 use super::{IlluminationModel, ModelEntry};
 use crate::optics::refract;
 use crate::sampling::warps::{cone_pdf, cosine_hemisphere, sphere_cone, uniform_cone};
+use crate::scene::lights;
 use crate::scene::material::Surface;
 use crate::scene::{Lamp, SurfaceHit};
 use crate::trace::{Cast, Context, RayKind};
@@ -101,6 +107,7 @@ impl IlluminationModel for PathTrace {
             let bsdf = self.bsdf(&hit, ctx);
             if !bsdf.is_delta() {
                 l += beta * direct(&hit, &bsdf, wo, ctx);
+                l += beta * lights::direct(&hit, bsdf.n, |wi| bsdf.eval(wo, wi), ctx);
             }
             let (u_lobe, u) = (ctx.sample_1d(), ctx.sample_2d());
             let Some(s) = bsdf.sample(wo, u_lobe, u) else { break };
@@ -141,7 +148,14 @@ impl IlluminationModel for PathTrace {
                     l += beta * w * emitted(&lamp);
                     break;
                 }
-                Cast::Surface(h) => hit = h,
+                Cast::Light(n, t) => {
+                    l += beta * lights::reached(ctx, n, &ray, t, s.pdf, s.delta);
+                    break;
+                }
+                Cast::Surface(h) => {
+                    l += beta * lights::emitted(ctx, &h, hit.point, s.pdf, s.delta);
+                    hit = h;
+                }
             }
         }
         l
@@ -460,7 +474,7 @@ fn direct(hit: &SurfaceHit, bsdf: &Bsdf, wo: DVec3, ctx: &mut Context<'_>) -> Rg
 }
 
 /// Veach's power heuristic (β = 2) for the strategy of density `a` against `b`.
-fn power_heuristic(a: f64, b: f64) -> f64 {
+pub fn power_heuristic(a: f64, b: f64) -> f64 {
     let (a2, b2) = (a * a, b * b);
     if a2 + b2 > 0.0 {
         a2 / (a2 + b2)

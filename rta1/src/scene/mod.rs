@@ -2,6 +2,7 @@
 //! flat surface"), and the [`Plan`] that says which machinery a scene needs.
 
 pub mod environment;
+pub mod lights;
 pub mod material;
 pub mod medium;
 
@@ -28,6 +29,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Point lamps.
     pub lamps: Vec<Lamp>,
+    /// Area and spot lights ([`crate::scene::lights`]).
+    pub lights: Vec<crate::scene::lights::Light>,
     /// The checkerboard floor z = 0, if the scene has one.
     pub floor: Option<Floor>,
     /// Ambient light `IA`.
@@ -127,6 +130,8 @@ pub enum HitId {
     Floor,
     /// The visible sphere of lamp number `n`.
     Lamp(u32),
+    /// The surface of light number `n` of [`Scene::lights`] (a quad or a disc).
+    Light(u32),
     /// Triangle `triangle` of the mesh of object `object`.
     Triangle {
         /// Index in [`Scene::objects`].
@@ -194,7 +199,7 @@ pub struct Plan {
     pub refraction: bool,
     /// Some surface shows lamp highlights (types 2 and 4).
     pub highlights: bool,
-    /// Some lamp has a visible sphere (radius > 0).
+    /// Some lamp has a visible sphere (radius > 0), or some light a surface.
     pub visible_lamps: bool,
 }
 
@@ -244,7 +249,8 @@ impl Scene {
             reflection: any(Surface::reflects),
             refraction: any(Surface::is_transparent),
             highlights: any(|s| matches!(s, Surface::Highlight | Surface::Transparent { .. })),
-            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0),
+            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0)
+                || self.lights.iter().any(|l| !matches!(l, crate::scene::lights::Light::Spot(_))),
         }
     }
 
@@ -327,8 +333,8 @@ impl Scene {
         self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
     }
 
-    /// The rest of every closest-hit search: the floor and the lamp spheres (when
-    /// `see_lamps`), tested after the objects against the nearest hit so far (`best` at
+    /// The rest of every closest-hit search: the floor, the lamp spheres and the
+    /// surfaces of [`Scene::lights`] (when `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
     pub fn floor_and_lamps(
         &self,
@@ -349,6 +355,12 @@ impl Scene {
                         t_best = t;
                         best = Some((t, HitId::Lamp(n as u32)));
                     }
+                }
+            }
+            for (n, l) in self.lights.iter().enumerate() {
+                if let Some(t) = l.emitter().intersect(ray, t_best) {
+                    t_best = t;
+                    best = Some((t, HitId::Light(n as u32)));
                 }
             }
         }
@@ -415,6 +427,11 @@ impl Scene {
                 let l = &self.lamps[n as usize];
                 let s = Sphere { centre: l.position, radius: l.radius };
                 (s.surface_at(p), l.glow(), Surface::Diffuse, plain)
+            }
+            HitId::Light(n) => {
+                let normal = self.lights[n as usize].emitter().normal(p);
+                let err = crate::ray::point_error(p, 0.0);
+                (SurfacePoint { point: p, normal, err }, Rgb::ZERO, Surface::Diffuse)
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];

@@ -32,6 +32,7 @@ use crate::ray::Ray;
 use crate::sampling::sobol::{PathSampler, Sampling};
 use crate::sampling::warps::{concentric_disc, sphere_cone, uniform_cone};
 use crate::sampling::{PixelSampler, Rng};
+use crate::scene::lights::Light;
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
 use crate::trace::atmosphere::Atmosphere;
 use crate::Rgb;
@@ -59,6 +60,9 @@ pub struct Tracer<'a> {
     pub atmosphere: Atmosphere,
     /// How the dimensions of distributed ray tracing are sampled.
     pub sampling: Sampling,
+    /// The lights sampled besides the lamps: the scene's, then its emissive spheres
+    /// ([`crate::scene::lights::collect`]).
+    pub lights: Vec<Light>,
 }
 
 impl<'a> Tracer<'a> {
@@ -73,6 +77,7 @@ impl<'a> Tracer<'a> {
             object_models: Vec::new(),
             atmosphere: Atmosphere::None,
             sampling: Sampling::default(),
+            lights: crate::scene::lights::collect(scene),
         }
     }
 
