@@ -180,9 +180,7 @@ fn terminal_output(colours: &str) -> (String, Vec<Rgb8>, u32, u32) {
         "rta",
         "render",
         "--display",
-        "terminal",
-        "--terminal-colors",
-        colours,
+        &format!("terminal:colors={colours}"),
         "--width",
         "7",
         "--height",
@@ -429,6 +427,7 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
         "render",
         "--display",
         "window",
+        "--wait",
         "--width",
         &ws,
         "--height",
@@ -481,7 +480,20 @@ fn the_window_shows_the_image_progressively_and_stays_until_closed() {
         differ == 0,
         "the window does not show the stored image: {differ} pixels differ, first {first:?}"
     );
-    assert_eq!(child.try_wait().unwrap(), None, "the window must stay open until closed");
+    assert_eq!(child.try_wait().unwrap(), None, "--wait: the window must stay open until closed");
+    // SIGTERM closes the waiting window: exit 143, the image already stored.
+    let _ = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
+    let status = wait_with_timeout(child, Duration::from_secs(20));
+    let mut err = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        let _ = std::io::Read::read_to_string(&mut e, &mut err);
+    }
+    assert_eq!(status.and_then(|s| s.code()), Some(143), "SIGTERM on a waiting window: {err}");
+    assert!(err.contains(&format!("{title}: done; Esc or Q closes the window\n")), "{err}");
+    assert!(
+        err.ends_with(&format!("rta: interrupted; the image was stored in {out_s}\n")),
+        "{err}"
+    );
     drop(running);
 
     // Progressive: some grab had finished tiles beside tiles still black.
@@ -518,12 +530,12 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     };
     let out = scratch("window-exit.png");
     let out_s = out.to_string_lossy().into_owned();
-    let args =
-        ["render", "--display", "window", "--exit-when-done", "--screen", "vga", "-o", &out_s];
+    // Without --wait the window closes when the image is stored.
+    let args = ["render", "--display", "window", "--screen", "vga", "-o", &out_s];
     let mut running = Running(spawn_rta(&x.display, &args));
     let status = wait_with_timeout(&mut running.0, Duration::from_secs(120));
     let Some(status) = status else {
-        panic!("--exit-when-done: rta still running after 2 minutes")
+        panic!("without --wait: rta still running after 2 minutes")
     };
     assert!(status.success());
     assert_eq!(read_indexed(&out).width, 320);
@@ -540,7 +552,7 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(result.status.success(), "{stderr}");
     assert!(stderr.contains("rta: cannot open a window (DISPLAY is \":7919\")"), "{stderr}");
-    assert!(stderr.contains("going on without a window"), "{stderr}");
+    assert!(stderr.contains("going on without the window display"), "{stderr}");
     assert!(out2.exists());
 
     // A palette screen: the held window ends showing the palette image that was stored.
@@ -551,6 +563,7 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
         "render",
         "--display",
         "window",
+        "--wait",
         "--screen",
         "vga",
         "--width",

@@ -3,7 +3,7 @@
 //! Everything a display needs is the `rta2::PixelSink` trait; this file, outside rta2,
 //! is a whole display. Run: `cargo run --example 08_new_display`.
 
-use rta2::{Block, FrameInfo, PixelSink, SinkError};
+use rta2::{Block, Flow, FrameInfo, PixelSink, SinkError};
 
 /// Characters from dark to bright: more ink for more light.
 pub const RAMP: &[u8] = b" .:-=+*#%@";
@@ -28,14 +28,14 @@ impl PixelSink for LinePrinter {
         Ok(())
     }
 
-    fn put_block(&mut self, b: &Block<'_>) -> Result<(), SinkError> {
+    fn put_block(&mut self, b: &Block<'_>) -> Result<Flow, SinkError> {
         for dy in 0..b.height {
             for dx in 0..b.width {
                 self.page[(b.y + dy) as usize * self.width + (b.x + dx) as usize] =
                     character(b.get(dx, dy));
             }
         }
-        Ok(())
+        Ok(Flow::Continue)
     }
 }
 

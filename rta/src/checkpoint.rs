@@ -1,6 +1,6 @@
 //! Nothing lost: a render's finished tiles saved to a checkpoint file, periodically and
-//! when the user interrupts (Ctrl-C, SIGTERM), so that `--resume` continues where it
-//! stopped.
+//! when the user interrupts (Ctrl-C, SIGTERM) or a display stops the render, so that
+//! `--resume` continues where it stopped.
 //!
 //! Pixels are deterministic (each has its own random stream, see
 //! [`rta1::sampling`]), and a checkpoint stores them as the exact `f32` bits the sink
@@ -22,7 +22,9 @@
 use crate::Error;
 use rta2::Linear;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 const MAGIC: &[u8; 8] = b"RTACKPT1";
@@ -160,19 +162,40 @@ impl<'a> Bytes<'a> {
     }
 }
 
-static INTERRUPTED: AtomicBool = AtomicBool::new(false);
-static HANDLER: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+/// The number of the last interrupting signal, 0 before any; shared with the handlers.
+static SIGNAL: std::sync::OnceLock<Arc<AtomicUsize>> = std::sync::OnceLock::new();
 
-/// Catches Ctrl-C, SIGTERM and SIGHUP from now on: they set a flag the render loop
-/// polls instead of killing the process. Safe to call more than once.
+/// Catches Ctrl-C (SIGINT), SIGTERM and SIGHUP from now on: they record their number,
+/// which the render loop polls, instead of killing the process. Safe to call more than
+/// once.
 pub fn catch_interrupts() {
-    HANDLER
-        .get_or_init(|| ctrlc::set_handler(|| INTERRUPTED.store(true, Ordering::SeqCst)).is_ok());
+    SIGNAL.get_or_init(|| {
+        let flag = Arc::new(AtomicUsize::new(0));
+        for sig in [SIGINT, SIGTERM, SIGHUP] {
+            // A signal that cannot be caught keeps its default action: it still ends
+            // the program, only without a checkpoint.
+            let _ = signal_hook::flag::register_usize(sig, Arc::clone(&flag), sig as usize);
+        }
+        flag
+    });
 }
 
 /// True once an interrupt has arrived.
 pub fn interrupted() -> bool {
-    INTERRUPTED.load(Ordering::Relaxed)
+    signal().is_some()
+}
+
+/// The interrupting signal's number, if one arrived.
+pub fn signal() -> Option<i32> {
+    let n = SIGNAL.get().map_or(0, |s| s.load(Ordering::Relaxed));
+    (n != 0).then_some(n as i32)
+}
+
+/// The exit code of an interrupted run: 128 + the signal's number, as a shell reports a
+/// process ended by it (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP); 130 when the
+/// run was stopped without a signal (its window was closed).
+pub fn exit_code() -> u8 {
+    signal().map_or(130, |n| (128 + n).clamp(0, 255) as u8)
 }
 
 #[cfg(test)]

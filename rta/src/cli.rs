@@ -29,6 +29,8 @@ pub enum Command {
     },
     /// List the illumination models.
     Models,
+    /// List the displays `rta render --display` can show the image on.
+    Displays,
     /// Convert a scene file to another format (`.rta` → `.toml`), losslessly.
     Convert {
         /// The scene to read (.rta or .toml).
@@ -134,12 +136,25 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub limits: LimitArgs,
 
-    /// Where to show the image while it renders: `window` (stays open until closed),
-    /// `terminal` (ANSI colour half blocks on stdout), `none` (the file only).
-    /// Default: `window` when a display server is set (DISPLAY) and rta runs in a
-    /// terminal, else `none`. The file is always written.
-    #[arg(long, value_enum)]
-    pub display: Option<DisplayArg>,
+    /// Where to show the image while it renders, NAME[:OPTIONS]: `none` (the file
+    /// only), or one of the displays `rta displays` lists with their options — among
+    /// them `window` (X11), `terminal`, `sixel` (Sixel graphics on stdout, block by
+    /// block) and `web:DIR` (a self-reloading page in DIR). A display that fails is
+    /// dropped with a warning; the file is always written.
+    #[arg(long, default_value = "none", value_parser = rta2::registry::parse)]
+    pub display: rta2::registry::Choice,
+
+    /// With `--display window`: when the image is done, keep the window open until Esc
+    /// or Q is pressed, it is closed, or Ctrl-C (POV-Ray's +P); without it the window
+    /// closes when the image is stored.
+    #[arg(long)]
+    pub wait: bool,
+
+    /// Render in passes over the whole image (1, 2, 4, … samples per pixel so far), so
+    /// a display shows all of it early and refines it; the final image is bit-identical
+    /// to a render tile by tile. Not with `--checkpoint`.
+    #[arg(long)]
+    pub progressive: bool,
 
     /// The screen of the thesis to show the image on (appendix A): its resolution is the
     /// default size and its palette limits the colours: vga (320×200, 256 colours of 64
@@ -160,36 +175,6 @@ pub struct RenderArgs {
     #[arg(long, default_value = "none", value_parser = clap::builder::PossibleValuesParser::new(rta2::dither::NAMES))]
     pub dither: String,
 
-    /// With `--display window`, close the window when the image is done instead of
-    /// waiting for it to be closed.
-    #[arg(long)]
-    pub exit_when_done: bool,
-
-    /// Colours of `--display terminal`: truecolor (24-bit) or 256 (xterm's palette).
-    /// Default: truecolor when COLORTERM is truecolor or 24bit, else 256.
-    #[arg(long, value_enum)]
-    pub terminal_colors: Option<TerminalColorsArg>,
-}
-
-/// `--display` values.
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum DisplayArg {
-    /// A window (X11) showing the image as it renders.
-    Window,
-    /// ANSI colour in the terminal.
-    Terminal,
-    /// No display: the file only.
-    None,
-}
-
-/// `--terminal-colors` values.
-#[derive(ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TerminalColorsArg {
-    /// 24-bit colour sequences.
-    Truecolor,
-    /// xterm's 256 colours.
-    #[value(name = "256")]
-    Xterm256,
 }
 
 impl RenderArgs {

@@ -1,23 +1,24 @@
-//! Choosing the display from the flags: `--display`, `--screen`, `--palette`,
-//! `--dither`. The render loop sees only the [`rta2::PixelSink`] this builds: an
-//! [`rta2::display::Display`] for the screen, feeding the file and the window or the
-//! terminal.
+//! Choosing the display from the flags: `--display NAME[:OPTIONS]`, `--screen`,
+//! `--palette`, `--dither`, `--wait`. The render loop sees only the [`rta2::PixelSink`]
+//! this builds: an [`rta2::display::Display`] for the screen, feeding the file and the
+//! display the registry ([`rta2::registry`]) opens by its name.
 
-use crate::cli::{DisplayArg, RenderArgs, TerminalColorsArg};
+use crate::cli::RenderArgs;
 use crate::Error;
 use rta2::display::Display;
 use rta2::dither::Dither;
 use rta2::image::Encoding;
 use rta2::palette::PaletteKind;
+use rta2::registry::{OpenError, Setup};
 use rta2::screen::Screen;
 use rta2::store::{FileSink, Format};
-use rta2::terminal::{Colours, TerminalSink};
-use rta2::window::WindowSink;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 
-/// The display for `args`: the screen, its palette, the file, and the window or the
-/// terminal (writing to `stdout`). A window that cannot be opened is reported on
-/// stderr and left out; the render goes on to the file.
+/// The display for `args`: the screen, its palette, the file, and the display named by
+/// `--display` (drawing in `stdout` if it draws in the terminal). A display that cannot
+/// run here (no display server) is reported on stderr and left out; one that fails
+/// while rendering is dropped with a warning; either way the render goes on to the
+/// file.
 pub fn build<'a>(
     args: &RenderArgs,
     format: Format,
@@ -35,33 +36,23 @@ pub fn build<'a>(
         .ok_or_else(|| unknown("dither", &args.dither, rta2::dither::NAMES))?;
     let (width, height) = args.size();
     let mut display = Display::new(screen, kind, dither, encoding);
+    display.on_warning(|w| eprintln!("rta: {w}"));
     // The file first: it is stored before a window waits to be closed.
     display.add(FileSink::new(&args.output, format, encoding));
-    match args.display.unwrap_or_else(default_display) {
-        DisplayArg::None => {}
-        DisplayArg::Terminal => {
-            let colours = match args.terminal_colors {
-                Some(TerminalColorsArg::Truecolor) => Colours::Truecolor,
-                Some(TerminalColorsArg::Xterm256) => Colours::Xterm256,
-                None => Colours::detect(),
-            };
-            display.add(TerminalSink::new(
-                stdout,
-                colours,
-                encoding,
-                rta2::terminal::columns_from_env(),
-            ));
-        }
-        DisplayArg::Window => {
-            let title = window_title(args);
-            match WindowSink::open(&title, width, height, encoding, !args.exit_when_done) {
-                Ok(window) => display.add(window),
-                Err(e) => eprintln!(
-                    "rta: {e}; going on without a window (the image still goes to {})",
-                    args.output.display()
-                ),
-            }
-        }
+    let choice = &args.display;
+    let mut setup = Setup::new(width, height, stdout);
+    setup.encoding = encoding;
+    setup.title = window_title(args);
+    setup.wait = args.wait;
+    setup.interrupted = crate::checkpoint::interrupted;
+    match choice.open(setup) {
+        Ok(sink) => display.add_live(choice.entry.name, sink),
+        Err(OpenError::Options(e)) => return Err(Error::Input(e)),
+        Err(OpenError::Unavailable(e)) => eprintln!(
+            "rta: {e}; going on without the {} display (the image still goes to {})",
+            choice.entry.name,
+            args.output.display()
+        ),
     }
     Ok(display)
 }
@@ -72,14 +63,4 @@ pub fn window_title(args: &RenderArgs) -> String {
     let file =
         args.output.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
     format!("rta — {file} ({} {width}×{height})", args.screen)
-}
-
-/// A window when there is a display server and a person at a terminal; otherwise none.
-fn default_display() -> DisplayArg {
-    let server = std::env::var_os("DISPLAY").is_some_and(|d| !d.is_empty());
-    if server && std::io::stdin().is_terminal() && std::io::stderr().is_terminal() {
-        DisplayArg::Window
-    } else {
-        DisplayArg::None
-    }
 }

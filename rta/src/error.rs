@@ -1,5 +1,5 @@
 //! Errors the program reports: bad input (exit code 2), a failure to write (1) or an
-//! interrupt (130).
+//! interrupt (130 for Ctrl-C, 143 for SIGTERM).
 
 use std::fmt;
 
@@ -11,8 +11,10 @@ pub enum Error {
     /// The input was fine but the work could not be done (an output could not be
     /// written). Exit 1.
     Runtime(String),
-    /// The user interrupted the render (Ctrl-C, SIGTERM); finished tiles may have been
-    /// saved to a checkpoint. Exit 130, as a shell reports a process stopped by SIGINT.
+    /// The user interrupted the render (Ctrl-C, SIGTERM) or a display stopped it (its
+    /// window was closed); finished tiles may have been saved to a checkpoint. Exit
+    /// 128 + the signal's number, as a shell reports a process ended by it: 130 for
+    /// SIGINT (and for a stop without a signal), 143 for SIGTERM.
     Interrupted(String),
 }
 
@@ -22,7 +24,7 @@ impl Error {
         match self {
             Error::Input(_) => 2,
             Error::Runtime(_) => 1,
-            Error::Interrupted(_) => 130,
+            Error::Interrupted(_) => crate::checkpoint::exit_code(),
         }
     }
 }

@@ -94,6 +94,10 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             print!("{}", models_text());
             Ok(())
         }
+        Command::Displays => {
+            print!("{}", rta2::registry::list_text());
+            Ok(())
+        }
     }
 }
 
@@ -149,6 +153,9 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         progress: std::io::stderr().is_terminal(),
         atmosphere,
         checkpoint: None,
+        progressive: args.progressive,
+        scene: args.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string()),
+        model: model_name.clone(),
     };
     let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
         path: path.clone(),
@@ -191,6 +198,14 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let mut report = render::render_with(&tracer, &settings, &mut sink)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
+    if checkpoint::interrupted() {
+        // Interrupted after the image was stored (a window waiting to be closed, say):
+        // the image is whole, and the exit code still says how the program ended.
+        return Err(Error::Interrupted(format!(
+            "interrupted; the image was stored in {}",
+            args.output.display()
+        )));
+    }
     if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
         eprint!("{}", sink.stats_text());

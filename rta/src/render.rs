@@ -6,20 +6,36 @@
 //! index, and ray counts are sums, so the image and the statistics are the same bits
 //! whatever the number of threads. Workers send finished tiles to the calling thread,
 //! which alone talks to the [`PixelSink`]; a display therefore needs no locking.
+//!
+//! The calling thread also assembles the frame (handed to
+//! [`PixelSink::finish_frame`]), calls [`PixelSink::tick`] every [`TICK`], and stops the
+//! render when a sink asks ([`Flow::Stop`]), fails, or the user interrupts: the workers
+//! look at one flag before each tile, so each finishes at most the tile it is tracing,
+//! and the sink gets [`PixelSink::abort_frame`] once, with the reason.
+//!
+//! With [`Settings::progressive`] the image is rendered in passes over the whole image,
+//! 1, 2, 4, … samples per pixel so far, each tile's block replacing the last; every pixel
+//! keeps its generators between passes ([`rta1::trace::PixelSamples`]), so the final
+//! image is the same bits as a render tile by tile.
 
 use crate::checkpoint::{self, SavedTile};
 use crate::Error;
 use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
-use rta1::trace::{RayCounts, ShadowCache, Tracer};
-use rta2::{Block, FrameInfo, Linear, PixelSink};
+use rta1::trace::{PixelSamples, RayCounts, ShadowCache, Tracer};
+use rta2::image::ImageSink;
+use rta2::{Abort, Block, Flow, Frame, FrameInfo, Linear, PixelSink, RenderReport, SinkError};
 use std::fmt::Write as _;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// Side of a square tile, in pixels.
 pub const TILE: u32 = 16;
+
+/// Time between two calls of [`PixelSink::tick`].
+pub const TICK: Duration = Duration::from_millis(50);
 
 /// Stack size of a worker thread: recursion to the deepest `--max-depth` fits.
 const WORKER_STACK: usize = 64 * 1024 * 1024;
@@ -45,6 +61,13 @@ pub struct Settings {
     pub atmosphere: Atmosphere,
     /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
     pub checkpoint: Option<checkpoint::Spec>,
+    /// Render in passes over the whole image, each adding samples to every pixel
+    /// (1, 2, 4, … so far), instead of tile by tile; the final image is the same bits.
+    pub progressive: bool,
+    /// The scene's name, told to the display ([`FrameInfo::scene`]).
+    pub scene: String,
+    /// The model's name, told to the display ([`FrameInfo::model`]).
+    pub model: String,
 }
 
 impl Default for Settings {
@@ -59,6 +82,9 @@ impl Default for Settings {
             progress: false,
             atmosphere: Atmosphere::None,
             checkpoint: None,
+            progressive: false,
+            scene: String::new(),
+            model: String::new(),
         }
     }
 }
@@ -99,6 +125,19 @@ pub fn render(
     Ok(report)
 }
 
+/// The samples per pixel reached after each pass: `[spp]` for a render tile by tile;
+/// 1, 2, 4, … up to `spp` for a progressive one.
+pub fn passes(spp: u32, progressive: bool) -> Vec<u32> {
+    let spp = spp.max(1);
+    if !progressive {
+        return vec![spp];
+    }
+    let mut out: Vec<u32> =
+        std::iter::successors(Some(1u32), |&n| n.checked_mul(2)).take_while(|&n| n < spp).collect();
+    out.push(spp);
+    out
+}
+
 /// Renders with a tracer prepared by the caller (say, with per-object models in
 /// [`Tracer::object_models`]); `s.max_depth` and `s.atmosphere` are the tracer's own.
 pub fn render_with(
@@ -106,6 +145,11 @@ pub fn render_with(
     s: &Settings,
     sink: &mut dyn PixelSink,
 ) -> Result<Report, Error> {
+    if s.progressive && s.checkpoint.is_some() {
+        return Err(Error::Input(
+            "--progressive and --checkpoint do not go together: a checkpoint keeps finished tiles, and a progressive render finishes none before its last pass".to_owned(),
+        ));
+    }
     let t0 = Instant::now();
     let mut builder = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK);
     if let Some(n) = s.threads {
@@ -114,23 +158,45 @@ pub fn render_with(
     let pool =
         builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
     let threads = pool.current_num_threads();
-    let mut tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
+    let all: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
         .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
         .collect();
-    let total_tiles = tiles.len();
-    let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
-    sink.begin_frame(&FrameInfo { width: s.width, height: s.height }).map_err(sink_err)?;
-    let bar = progress_bar(s.progress, tiles.len() as u64);
+    let total_tiles = all.len();
+    let passes = passes(s.spp, s.progressive);
+    let mut info = FrameInfo::new(s.width, s.height);
+    info.spp = s.spp.max(1);
+    info.passes = passes.len() as u32;
+    info.tile = TILE;
+    info.tiles = total_tiles as u32;
+    info.scene = s.scene.clone();
+    info.model = s.model.clone();
+    let sink_err = |e: SinkError| Error::Runtime(e.to_string());
+    sink.begin_frame(&info).map_err(sink_err)?;
+    let stop = AtomicBool::new(false);
+    let mut feed = Feed {
+        sink,
+        frame: ImageSink::new(),
+        report: RenderReport::default(),
+        stop: &stop,
+        stopped: None,
+        last_tick: Instant::now(),
+        start: Instant::now(),
+    };
+    feed.report.blocks_total = (total_tiles * passes.len()) as u64;
+    feed.report.threads = threads;
+    let _ = feed.frame.begin_frame(&info);
+    let bar = progress_bar(s.progress, feed.report.blocks_total);
     let build = t0.elapsed();
 
     // Nothing lost: tiles saved by an earlier, interrupted run go straight to the sink.
+    let mut tiles = all.clone();
     let mut saved: Vec<SavedTile> = Vec::new();
     if let Some(spec) = s.checkpoint.as_ref().filter(|c| c.resume) {
         saved = checkpoint::load(spec, s.width, s.height)?;
         for t in &saved {
-            let block =
-                Block { x: t.x, y: t.y, width: t.width, height: t.height, pixels: &t.pixels };
-            sink.put_block(&block).map_err(sink_err)?;
+            let mut block = Block::new(t.x, t.y, t.width, t.height, &t.pixels);
+            block.samples = info.spp;
+            feed.put(&block);
         }
         let done: std::collections::HashSet<(u32, u32)> =
             saved.iter().map(|t| (t.x, t.y)).collect();
@@ -144,82 +210,96 @@ pub fn render_with(
     let mut last_save = Instant::now();
     let mut save_failure = None;
 
-    let start = Instant::now();
-    let (tx, rx) = mpsc::channel::<Tile>();
+    // Per pixel, its generators between passes: only a progressive render needs them.
+    let mut states: Vec<Vec<PixelSamples>> =
+        if passes.len() > 1 { vec![Vec::new(); tiles.len()] } else { Vec::new() };
     let mut counts = RayCounts::default();
-    let mut failure = None;
-    std::thread::scope(|scope| {
-        let tiles = &tiles;
-        let tracer = &tracer;
-        scope.spawn(move || {
-            pool.install(|| {
-                use rayon::prelude::*;
-                tiles.par_iter().for_each_with(tx, |tx, &(x, y)| {
-                    if checkpoint::interrupted() {
-                        return;
+    feed.start = Instant::now();
+    for &until in &passes {
+        if feed.stopped.is_some() {
+            break;
+        }
+        let last = until == *passes.last().unwrap_or(&until);
+        let (tx, rx) = mpsc::channel::<Tile>();
+        std::thread::scope(|scope| {
+            let (tiles, stop, pool) = (&tiles, &stop, &pool);
+            let states = &mut states;
+            scope.spawn(move || {
+                pool.install(|| {
+                    use rayon::prelude::*;
+                    let go = |tx: &mut mpsc::Sender<Tile>, &(x, y), state| {
+                        if !stop.load(Ordering::Relaxed) && !checkpoint::interrupted() {
+                            let _ = tx.send(render_tile(tracer, s, x, y, until, state));
+                        }
+                    };
+                    if states.is_empty() {
+                        tiles.par_iter().for_each_with(tx, |tx, t| go(tx, t, None));
+                    } else {
+                        tiles
+                            .par_iter()
+                            .zip(states.par_iter_mut())
+                            .for_each_with(tx, |tx, (t, st)| go(tx, t, Some(st)));
                     }
-                    let _ = tx.send(render_tile(tracer, s, x, y));
                 });
             });
-        });
-        for tile in arrivals(&rx) {
-            received += 1;
-            counts += tile.counts;
-            if failure.is_none() {
-                let block = Block {
-                    x: tile.x,
-                    y: tile.y,
-                    width: tile.width,
-                    height: tile.height,
-                    pixels: &tile.pixels,
-                };
-                failure = sink.put_block(&block).err();
-            }
-            if let Some(b) = &bar {
-                b.inc(1);
-            }
-            if let Some(spec) = &s.checkpoint {
-                saved.push(SavedTile {
-                    x: tile.x,
-                    y: tile.y,
-                    width: tile.width,
-                    height: tile.height,
-                    pixels: tile.pixels,
-                });
-                if last_save.elapsed() >= spec.every && save_failure.is_none() {
-                    save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
-                    last_save = Instant::now();
+            feed.arrivals(&rx, |feed, tile| {
+                received += 1;
+                counts += tile.counts;
+                feed.report.tiles_traced += 1;
+                feed.report.rays = counts.total();
+                let mut block = Block::new(tile.x, tile.y, tile.width, tile.height, &tile.pixels);
+                block.samples = until;
+                feed.put(&block);
+                if let Some(b) = &bar {
+                    b.inc(1);
                 }
-            }
-        }
-    });
-    let render_time = start.elapsed();
+                if let (Some(spec), true) = (&s.checkpoint, last) {
+                    saved.push(SavedTile {
+                        x: tile.x,
+                        y: tile.y,
+                        width: tile.width,
+                        height: tile.height,
+                        pixels: tile.pixels,
+                    });
+                    if last_save.elapsed() >= spec.every && save_failure.is_none() {
+                        save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
+                        last_save = Instant::now();
+                    }
+                }
+            });
+        });
+    }
+    let render_time = feed.start.elapsed();
+    feed.report.elapsed = render_time;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    if let Some(e) = failure {
-        return Err(sink_err(e));
-    }
     if let Some(e) = save_failure {
+        feed.sink.abort_frame(&Abort::Failed(e.to_string()), &feed.report);
         return Err(e);
     }
-    let finished = loaded + received;
-    if checkpoint::interrupted() && finished < total_tiles {
-        return Err(match &s.checkpoint {
+    let finished = loaded + if s.progressive { 0 } else { received };
+    if let Some(reason) = feed.stopped.take() {
+        feed.sink.abort_frame(&reason, &feed.report);
+        let kept = match &s.checkpoint {
             Some(spec) => {
                 checkpoint::save(spec, s.width, s.height, &saved)?;
-                Error::Interrupted(format!(
-                    "interrupted; {finished} of {total_tiles} tiles saved in {} (continue with --resume)",
+                format!(
+                    "{finished} of {total_tiles} tiles saved in {} (continue with --resume)",
                     spec.path.display()
-                ))
+                )
             }
-            None => Error::Interrupted(
-                "interrupted (--checkpoint FILE keeps finished tiles)".to_owned(),
-            ),
+            _ => "(--checkpoint FILE keeps finished tiles)".to_owned(),
+        };
+        return Err(match reason {
+            Abort::Failed(e) => Error::Runtime(e),
+            Abort::Stopped(why) => Error::Interrupted(format!("stopped ({why}); {kept}")),
+            _ if s.checkpoint.is_some() => Error::Interrupted(format!("interrupted; {kept}")),
+            _ => Error::Interrupted(format!("interrupted {kept}")),
         });
     }
     let t1 = Instant::now();
-    sink.finish_frame().map_err(sink_err)?;
+    feed.sink.finish_frame(&Frame::new(&feed.frame, &feed.report)).map_err(sink_err)?;
     if let Some(spec) = &s.checkpoint {
         // The image is stored: the checkpoint has done its work.
         let _ = std::fs::remove_file(&spec.path);
@@ -236,6 +316,74 @@ pub fn render_with(
     })
 }
 
+/// The calling thread's side of the render: the sink, the frame it assembles, how far
+/// the render got, and whether (and why) it stopped.
+struct Feed<'s> {
+    sink: &'s mut dyn PixelSink,
+    frame: ImageSink,
+    report: RenderReport,
+    /// Read by the workers before each tile.
+    stop: &'s AtomicBool,
+    stopped: Option<Abort>,
+    last_tick: Instant,
+    start: Instant,
+}
+
+impl Feed<'_> {
+    /// Hands `block` to the sink and the frame, unless the render is stopping.
+    fn put(&mut self, block: &Block<'_>) {
+        if self.stopped.is_some() {
+            return;
+        }
+        let _ = self.frame.put_block(block);
+        self.report.blocks += 1;
+        let answer = self.sink.put_block(block);
+        self.answer(answer);
+    }
+
+    /// Stops the render when the sink asked or failed.
+    fn answer(&mut self, answer: Result<Flow, SinkError>) {
+        let reason = match answer {
+            Ok(Flow::Continue) => return,
+            Ok(Flow::Stop(why)) => Abort::Stopped(why),
+            Err(e) => Abort::Failed(e.to_string()),
+        };
+        self.halt(reason);
+    }
+
+    fn halt(&mut self, reason: Abort) {
+        if self.stopped.is_none() {
+            self.stopped = Some(reason);
+            self.stop.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// Takes the tiles as they arrive, without ever blocking in `recv`: a worker that
+    /// sends to a receiver asleep in `recv` must wake it with a system call (a futex
+    /// wake), once per tile — ~6 % of a one-thread render of `pcrt` in the profile, and a
+    /// context switch away from a worker each time. Looking every [`POLL`] costs the
+    /// calling thread nothing noticeable and leaves a worker's send as cheap as a push.
+    /// The same polling ticks the sink and notices an interrupt.
+    fn arrivals(&mut self, rx: &mpsc::Receiver<Tile>, mut each: impl FnMut(&mut Self, Tile)) {
+        loop {
+            match rx.try_recv() {
+                Ok(tile) => each(self, tile),
+                Err(mpsc::TryRecvError::Empty) => std::thread::sleep(POLL),
+                Err(mpsc::TryRecvError::Disconnected) => return,
+            }
+            if checkpoint::interrupted() {
+                self.halt(Abort::Interrupted);
+            }
+            if self.stopped.is_none() && self.last_tick.elapsed() >= TICK {
+                self.last_tick = Instant::now();
+                self.report.elapsed = self.start.elapsed();
+                let answer = self.sink.tick(&self.report);
+                self.answer(answer);
+            }
+        }
+    }
+}
+
 /// A finished tile.
 struct Tile {
     x: u32,
@@ -246,18 +394,43 @@ struct Tile {
     counts: RayCounts,
 }
 
-fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
+/// The tile at `(x, y)`, its pixels' samples taken up to `until`; a progressive render
+/// passes the pixels' `state` from the last pass.
+fn render_tile(
+    tracer: &Tracer<'_>,
+    s: &Settings,
+    x: u32,
+    y: u32,
+    until: u32,
+    state: Option<&mut Vec<PixelSamples>>,
+) -> Tile {
     let width = TILE.min(s.width - x);
     let height = TILE.min(s.height - y);
     let mut counts = RayCounts::default();
     let mut pixels = Vec::with_capacity((width * height) as usize);
     // One shadow cache for the tile: neighbouring pixels meet the same blockers.
     let mut cache = ShadowCache::default();
-    for j in y..y + height {
-        for i in x..x + width {
-            let c =
-                tracer.pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
-            pixels.push([to_f32(c.x), to_f32(c.y), to_f32(c.z)]);
+    match state {
+        None => {
+            for j in y..y + height {
+                for i in x..x + width {
+                    let c = tracer
+                        .pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
+                    pixels.push(c.to_array().map(to_f32));
+                }
+            }
+        }
+        Some(state) => {
+            if state.is_empty() {
+                *state = (y..y + height)
+                    .flat_map(|j| (x..x + width).map(move |i| (i, j)))
+                    .map(|(i, j)| PixelSamples::new(i, j, s.width, s.spp, s.seed))
+                    .collect();
+            }
+            for p in state.iter_mut() {
+                tracer.pixel_samples(p, s.height, until, &mut counts, &mut cache);
+                pixels.push(p.mean().to_array().map(to_f32));
+            }
         }
     }
     Tile { x, y, width, height, pixels, counts }
@@ -265,21 +438,6 @@ fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
 
 /// How long the calling thread sleeps when no tile is waiting.
 const POLL: Duration = Duration::from_millis(1);
-
-/// The tiles as they arrive, without ever blocking in `recv`: a worker that sends to a
-/// receiver asleep in `recv` must wake it with a system call (a futex wake), once per
-/// tile — ~6 % of a one-thread render of `pcrt` in the profile, and a context switch
-/// away from a worker each time. Looking every [`POLL`] costs the calling thread
-/// nothing noticeable and leaves a worker's send as cheap as a push.
-fn arrivals(rx: &mpsc::Receiver<Tile>) -> impl Iterator<Item = Tile> + '_ {
-    std::iter::from_fn(move || loop {
-        match rx.try_recv() {
-            Ok(tile) => return Some(tile),
-            Err(mpsc::TryRecvError::Empty) => std::thread::sleep(POLL),
-            Err(mpsc::TryRecvError::Disconnected) => return None,
-        }
-    })
-}
 
 /// A linear `f64` value as the `f32` a pixel holds. Values beyond `f32`'s range (a lamp
 /// of intensity 1e99 is legal in a scene) saturate at `±f32::MAX` instead of becoming

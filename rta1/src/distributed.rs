@@ -62,7 +62,7 @@ impl PathSampler {
     /// The sampler for pixel `pixel` of a render with `seed`.
     pub fn new(kind: Sampling, seed: u64, pixel: u64) -> PathSampler {
         // A different stream from the pixel-position generator of the same pixel.
-        let rng = Rng::for_pixel(seed ^ 0xD1B5_4A32_D192_ED03, pixel);
+        let rng = PathSampler::stream_for(seed, pixel);
         PathSampler {
             kind,
             seed: mix64(seed, pixel),
@@ -72,6 +72,23 @@ impl PathSampler {
             seeds: [[0; 3]; CACHED_PAIRS],
             cached: 0,
         }
+    }
+
+    /// The place of pixel `pixel`'s independent stream before its first sample.
+    pub(crate) fn stream_for(seed: u64, pixel: u64) -> Rng {
+        Rng::for_pixel(seed ^ 0xD1B5_4A32_D192_ED03, pixel)
+    }
+
+    /// The sampler of [`PathSampler::new`], its independent stream at `stream`: all it
+    /// carries from one sample to the next (the Sobol points depend on the sample's
+    /// number only), so a pixel's samples can be taken in several runs.
+    pub(crate) fn resume(kind: Sampling, seed: u64, pixel: u64, stream: Rng) -> PathSampler {
+        PathSampler { rng: stream, ..PathSampler::new(kind, seed, pixel) }
+    }
+
+    /// Where the independent stream stands, for [`PathSampler::resume`].
+    pub(crate) fn stream(&self) -> Rng {
+        self.rng.clone()
     }
 
     /// The kind of samples drawn.

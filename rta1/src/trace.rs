@@ -173,18 +173,35 @@ impl<'a> Tracer<'a> {
         counts: &mut RayCounts,
         shadow_cache: &mut ShadowCache,
     ) -> Rgb {
+        let mut p = PixelSamples::new(i, j, nx, spp, seed);
+        self.pixel_samples(&mut p, ny, spp.max(1), counts, shadow_cache);
+        p.mean()
+    }
+
+    /// Takes the samples of `p`'s pixel from the next one not yet taken up to `until`
+    /// (of `p`'s `spp`), adding them to its sum: a progressive render takes a few
+    /// samples of every pixel per pass. Samples taken in any number of calls give the
+    /// same bits as [`pixel_with`](Self::pixel_with) taking them all at once, since
+    /// each one draws from the same place of the pixel's generators and the sum adds
+    /// them in the same order.
+    pub fn pixel_samples(
+        &self,
+        p: &mut PixelSamples,
+        ny: u32,
+        until: u32,
+        counts: &mut RayCounts,
+        shadow_cache: &mut ShadowCache,
+    ) {
+        let (i, j, nx, seed) = (p.i, p.j, p.nx, p.seed);
+        let (n, from, until) = (p.spp, p.taken, until.min(p.spp));
+        if from >= until {
+            return;
+        }
         let index = u64::from(j) * u64::from(nx) + u64::from(i);
-        let mut rng = Rng::for_pixel(seed, index);
-        let sampler = PixelSampler::new(spp, &mut rng);
-        let mut path = PathSampler::new(self.sampling, seed, index);
+        let (rng, sampler, shuffle) = (&mut p.rng, p.sampler, p.shuffle);
+        let mut path = PathSampler::resume(self.sampling, seed, index, p.path.clone());
         let camera = &self.scene.camera;
-        let mut sum = Rgb::ZERO;
-        // The stratified pixel positions are indexed by k; the Sobol points by a
-        // per-pixel random permutation of k, so that the two are not correlated (the
-        // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
-        // index, which would pick the grid column).
-        let shuffle =
-            Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
+        let mut sum = p.sum;
         // Every sample of a pinhole camera leaves the eye through this pixel: the
         // primitives they can meet are looked up once.
         let candidates = self.light_buffers.camera_candidates(self.scene, i, j, nx, ny);
@@ -198,12 +215,11 @@ impl<'a> Tracer<'a> {
             // rays in a row (four independent computations the processor overlaps) —
             // and the samples are then shaded one by one, as below.
             const PACKET: u32 = 4;
-            let n = spp.max(1);
-            for first in (0..n).step_by(PACKET as usize) {
-                let m = PACKET.min(n - first);
+            for first in (from..until).step_by(PACKET as usize) {
+                let m = PACKET.min(until - first);
                 let mut rays = [Ray { origin: camera.eye, dir: DVec3::ZERO }; PACKET as usize];
                 for (l, ray) in rays.iter_mut().enumerate().take(m as usize) {
-                    let (dx, dy) = sampler.offset(first + l as u32, &mut rng);
+                    let (dx, dy) = sampler.offset(first + l as u32, rng);
                     *ray = camera.ray(f64::from(i) + dx, f64::from(j) + dy, nx, ny);
                 }
                 let mut found = [None; PACKET as usize];
@@ -231,36 +247,85 @@ impl<'a> Tracer<'a> {
                     sum += finite_or_counted(c, counts);
                 }
             }
-            return sum / f64::from(n);
+        } else {
+            for k in from..until {
+                path.start(crate::sampling::permute(k, n, shuffle));
+                let (dx, dy) = match self.sampling {
+                    Sampling::Independent => path.next_2d(),
+                    Sampling::Sobol => sampler.offset(k, rng),
+                };
+                let (px, py) = (f64::from(i) + dx, f64::from(j) + dy);
+                let ray = if camera.aperture > 0.0 {
+                    let lens = concentric_disc(path.next_2d());
+                    camera.ray_through_lens(px, py, nx, ny, lens)
+                } else {
+                    camera.ray(px, py, nx, ny)
+                };
+                let time = if close > open { open + (close - open) * path.next_1d() } else { open };
+                let mut dropped = 0.0;
+                let c = Context::camera(
+                    self,
+                    &mut dropped,
+                    counts,
+                    &mut path,
+                    time,
+                    shadow_cache,
+                    candidates,
+                )
+                .radiance(&ray);
+                sum += finite_or_counted(c, counts);
+            }
         }
-        for k in 0..spp.max(1) {
-            path.start(crate::sampling::permute(k, spp.max(1), shuffle));
-            let (dx, dy) = match self.sampling {
-                Sampling::Independent => path.next_2d(),
-                Sampling::Sobol => sampler.offset(k, &mut rng),
-            };
-            let (px, py) = (f64::from(i) + dx, f64::from(j) + dy);
-            let ray = if camera.aperture > 0.0 {
-                let lens = concentric_disc(path.next_2d());
-                camera.ray_through_lens(px, py, nx, ny, lens)
-            } else {
-                camera.ray(px, py, nx, ny)
-            };
-            let time = if close > open { open + (close - open) * path.next_1d() } else { open };
-            let mut dropped = 0.0;
-            let c = Context::camera(
-                self,
-                &mut dropped,
-                counts,
-                &mut path,
-                time,
-                shadow_cache,
-                candidates,
-            )
-            .radiance(&ray);
-            sum += finite_or_counted(c, counts);
-        }
-        sum / f64::from(spp.max(1))
+        p.sum = sum;
+        p.taken = until;
+        p.path = path.stream();
+    }
+}
+
+/// One pixel's samples taken a few at a time ([`Tracer::pixel_samples`]): what a pixel
+/// carries from one sample to the next — its two generators' places and the running
+/// sum — in under 100 bytes, so a progressive render can keep one per pixel.
+#[derive(Clone, Debug)]
+pub struct PixelSamples {
+    i: u32,
+    j: u32,
+    nx: u32,
+    spp: u32,
+    seed: u64,
+    rng: Rng,
+    sampler: PixelSampler,
+    shuffle: u32,
+    path: Rng,
+    sum: Rgb,
+    taken: u32,
+}
+
+impl PixelSamples {
+    /// Pixel `(i, j)` of an image `nx` wide, before the first of its `spp` samples.
+    pub fn new(i: u32, j: u32, nx: u32, spp: u32, seed: u64) -> PixelSamples {
+        let index = u64::from(j) * u64::from(nx) + u64::from(i);
+        let spp = spp.max(1);
+        let mut rng = Rng::for_pixel(seed, index);
+        let sampler = PixelSampler::new(spp, &mut rng);
+        // The stratified pixel positions are indexed by k; the Sobol points by a
+        // per-pixel random permutation of k, so that the two are not correlated (the
+        // leading bits of Owen-scrambled Sobol coordinates follow the low bits of the
+        // index, which would pick the grid column).
+        let shuffle =
+            Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
+        let path = PathSampler::stream_for(seed, index);
+        PixelSamples { i, j, nx, spp, seed, rng, sampler, shuffle, path, sum: Rgb::ZERO, taken: 0 }
+    }
+
+    /// Samples taken so far.
+    pub fn taken(&self) -> u32 {
+        self.taken
+    }
+
+    /// The mean of the samples taken so far (black before the first): after the last,
+    /// the pixel's colour.
+    pub fn mean(&self) -> Rgb {
+        self.sum / f64::from(self.taken.max(1))
     }
 }
 

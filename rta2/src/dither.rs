@@ -75,7 +75,25 @@ pub fn quantise(
     palette: &Palette,
     dither: Dither,
 ) -> IndexedImage {
+    let indices = quantise_at(pixels, 0, 0, width, height, palette, dither);
+    IndexedImage { width, height, palette: palette.clone(), indices }
+}
+
+/// The palette indices of a block of `pixels` (`width × height`, 8-bit codes) whose
+/// top-left corner is at `(x0, y0)` in the frame. Ordered dither goes by the position in
+/// the frame, so a block maps exactly as it does in the whole image; error diffusion
+/// stays inside the block (a preview of the whole image's).
+pub fn quantise_at(
+    pixels: &[Rgb8],
+    x0: u32,
+    y0: u32,
+    width: u32,
+    height: u32,
+    palette: &Palette,
+    dither: Dither,
+) -> Vec<u8> {
     let (w, h) = (width as usize, height as usize);
+    let (x0, y0) = (x0 as usize, y0 as usize);
     let mut work: Vec<[f32; 3]> = pixels
         .iter()
         .map(|&p| {
@@ -99,7 +117,7 @@ pub fn quantise(
             let step = crate::palette::spacing(palette);
             for y in 0..h {
                 for x in 0..w {
-                    let t = (f32::from(BAYER8[y % 8][x % 8]) + 0.5) / 64.0 - 0.5;
+                    let t = (f32::from(BAYER8[(y0 + y) % 8][(x0 + x) % 8]) + 0.5) / 64.0 - 0.5;
                     let c = work[y * w + x].map(|v| v + t * step);
                     indices[y * w + x] = nearest.index(c);
                 }
@@ -136,7 +154,7 @@ pub fn quantise(
             }
         }
     }
-    IndexedImage { width, height, palette: palette.clone(), indices }
+    indices
 }
 
 /// The quantisation error of a palette image against the true-colour image, in 8-bit

@@ -1,6 +1,6 @@
 //! A frame in memory, and how linear values become 8-bit values.
 
-use crate::{Block, FrameInfo, Linear, PixelSink, SinkError};
+use crate::{Block, Flow, FrameInfo, Linear, PixelSink, SinkError};
 
 /// How linear intensities become 8-bit code values.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -160,13 +160,13 @@ impl PixelSink for ImageSink {
         Ok(())
     }
 
-    fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
+    fn put_block(&mut self, block: &Block<'_>) -> Result<Flow, SinkError> {
         for dy in 0..block.height {
             let row = ((block.y + dy) * self.width + block.x) as usize;
             let src = &block.pixels[(dy * block.width) as usize..][..block.width as usize];
             self.pixels[row..row + block.width as usize].copy_from_slice(src);
         }
-        Ok(())
+        Ok(Flow::Continue)
     }
 }
 
@@ -221,9 +221,9 @@ mod tests {
     #[test]
     fn blocks_land_where_they_belong() {
         let mut s = ImageSink::new();
-        s.begin_frame(&FrameInfo { width: 3, height: 2 }).unwrap_or_default();
+        s.begin_frame(&FrameInfo::new(3, 2)).unwrap_or_default();
         let px = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
-        s.put_block(&Block { x: 1, y: 1, width: 2, height: 1, pixels: &px }).unwrap_or_default();
+        let _ = s.put_block(&Block::new(1, 1, 2, 1, &px));
         assert_eq!(s.get(1, 1), [1.0, 0.0, 0.0]);
         assert_eq!(s.get(2, 1), [0.0, 1.0, 0.0]);
         assert_eq!(s.get(0, 0), [0.0; 3]);

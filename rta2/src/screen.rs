@@ -35,6 +35,12 @@ pub struct Screen {
 /// The profile names, in the order `--help` lists them.
 pub const NAMES: &[&str] = &["vga", "pcrt", "sparc", "sparc-grey", "truecolor"];
 
+impl Default for Screen {
+    fn default() -> Screen {
+        Screen::truecolor()
+    }
+}
+
 impl Screen {
     /// The profile called `name`, or `None` (the known names are [`NAMES`]).
     pub fn by_name(name: &str) -> Option<Screen> {

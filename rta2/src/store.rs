@@ -4,7 +4,7 @@
 //! it only when complete, so an existing image is never left half-overwritten.
 
 use crate::image::{Encoding, ImageSink};
-use crate::{Block, FrameInfo, PixelSink, SinkError};
+use crate::{Block, Flow, Frame, PixelSink, SinkError};
 use std::fs;
 use std::io::{self, Cursor, Write};
 use std::path::{Path, PathBuf};
@@ -105,51 +105,39 @@ pub fn save(image: &ImageSink, path: &Path, format: Format, encoding: Encoding) 
     write_atomic(path, |w| w.write_all(&bytes))
 }
 
-/// A sink that stores the frame in a file when it is finished. Given a palette image
-/// ([`PixelSink::put_palette_image`]), a `.png` is stored indexed with that palette;
-/// `.ppm` and `.exr` keep the true colours.
+/// A sink that stores the frame in a file when it is finished: the frame the render
+/// loop assembled ([`Frame::image`]). With a palette image ([`Frame::palette_image`]), a
+/// `.png` is stored indexed with that palette; `.ppm` and `.exr` keep the true colours.
 pub struct FileSink {
     path: PathBuf,
     format: Format,
     encoding: Encoding,
-    image: ImageSink,
-    indexed: Option<crate::palette::IndexedImage>,
 }
 
 impl FileSink {
     /// A sink writing `path` in `format`.
     pub fn new(path: impl Into<PathBuf>, format: Format, encoding: Encoding) -> FileSink {
-        FileSink { path: path.into(), format, encoding, image: ImageSink::new(), indexed: None }
+        FileSink { path: path.into(), format, encoding }
     }
 
-    /// The frame received so far.
-    pub fn image(&self) -> &ImageSink {
-        &self.image
+    /// The file it writes.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
 }
 
 impl PixelSink for FileSink {
-    fn begin_frame(&mut self, info: &FrameInfo) -> Result<(), SinkError> {
-        self.indexed = None;
-        self.image.begin_frame(info)
+    fn put_block(&mut self, _block: &Block<'_>) -> Result<Flow, SinkError> {
+        Ok(Flow::Continue)
     }
 
-    fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
-        self.image.put_block(block)
-    }
-
-    fn finish_frame(&mut self) -> Result<(), SinkError> {
-        let result = match (&self.indexed, self.format) {
+    fn finish_frame(&mut self, frame: &Frame<'_>) -> Result<(), SinkError> {
+        let result = match (frame.palette_image, self.format) {
             (Some(indexed), Format::Png) => crate::palette_png::encode(indexed, self.encoding)
                 .and_then(|bytes| write_atomic(&self.path, |w| w.write_all(&bytes))),
-            _ => save(&self.image, &self.path, self.format, self.encoding),
+            _ => save(frame.image, &self.path, self.format, self.encoding),
         };
         result.map_err(|e| SinkError(format!("{}: cannot write image: {e}", self.path.display())))
-    }
-
-    fn put_palette_image(&mut self, image: &crate::palette::IndexedImage) -> Result<(), SinkError> {
-        self.indexed = Some(image.clone());
-        Ok(())
     }
 }
 

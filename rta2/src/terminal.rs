@@ -13,11 +13,35 @@
 //! An image wider than the terminal is shrunk by a whole factor (box average of the
 //! 8-bit colours) to fit. The image is drawn when the frame is finished, in the
 //! palette's colours when the screen has one.
+//!
+//! `--display terminal[:colors=truecolor|256][,columns=N]`: the colour mode defaults to
+//! what [`Colours::detect`] finds, the width to `COLUMNS` (else 80).
 
-use crate::image::{Encoding, ImageSink};
-use crate::palette::{IndexedImage, Rgb8};
-use crate::{Block, FrameInfo, PixelSink, SinkError};
+use crate::image::Encoding;
+use crate::palette::Rgb8;
+use crate::registry::DisplayEntry;
+use crate::{Block, Flow, Frame, PixelSink, SinkError};
 use std::io::Write;
+
+/// The registry's entry: `--display terminal`.
+pub const DISPLAY: DisplayEntry = DisplayEntry {
+    name: "terminal",
+    about: "ANSI colour half blocks on stdout, drawn when the image is done",
+    usage: "terminal[:colors=truecolor|256][,columns=N]",
+    open: |options, setup| {
+        options.only(&["colors", "columns"], 0)?;
+        let colours = match options.get("colors") {
+            None => Colours::detect(),
+            Some("truecolor") => Colours::Truecolor,
+            Some("256") => Colours::Xterm256,
+            Some(other) => {
+                return Err(options.error(&format!("colors={other}: expected truecolor or 256")))
+            }
+        };
+        let columns = options.number("columns", 1, 100_000, columns_from_env())?;
+        Ok(Box::new(TerminalSink::new(setup.stdout, colours, setup.encoding, columns)))
+    },
+};
 
 /// How colours are written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,21 +69,12 @@ pub struct TerminalSink<W: Write> {
     colours: Colours,
     encoding: Encoding,
     columns: u32,
-    frame: ImageSink,
-    shown: Option<Vec<Rgb8>>,
 }
 
 impl<W: Write> TerminalSink<W> {
     /// A terminal sink writing to `out`, at most `columns` cells wide.
     pub fn new(out: W, colours: Colours, encoding: Encoding, columns: u32) -> TerminalSink<W> {
-        TerminalSink {
-            out,
-            colours,
-            encoding,
-            columns: columns.max(1),
-            frame: ImageSink::new(),
-            shown: None,
-        }
+        TerminalSink { out, colours, encoding, columns: columns.max(1) }
     }
 
     /// The writer, given back.
@@ -137,27 +152,17 @@ pub fn render_text(
 }
 
 impl<W: Write> PixelSink for TerminalSink<W> {
-    fn begin_frame(&mut self, info: &FrameInfo) -> Result<(), SinkError> {
-        self.shown = None;
-        self.frame.begin_frame(info)
+    fn put_block(&mut self, _block: &Block<'_>) -> Result<Flow, SinkError> {
+        Ok(Flow::Continue)
     }
 
-    fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
-        self.frame.put_block(block)
-    }
-
-    fn put_palette_image(&mut self, image: &IndexedImage) -> Result<(), SinkError> {
-        self.shown = Some(image.to_rgb8());
-        Ok(())
-    }
-
-    fn finish_frame(&mut self) -> Result<(), SinkError> {
-        let pixels = match self.shown.take() {
-            Some(p) => p,
-            None => self.frame.pixels.iter().map(|p| p.map(|v| self.encoding.encode(v))).collect(),
+    fn finish_frame(&mut self, frame: &Frame<'_>) -> Result<(), SinkError> {
+        let image = frame.image;
+        let pixels = match frame.palette_image {
+            Some(p) => p.to_rgb8(),
+            None => image.pixels.iter().map(|p| p.map(|v| self.encoding.encode(v))).collect(),
         };
-        let text =
-            render_text(&pixels, self.frame.width, self.frame.height, self.colours, self.columns);
+        let text = render_text(&pixels, image.width, image.height, self.colours, self.columns);
         self.out.write_all(text.as_bytes())?;
         self.out.flush()?;
         Ok(())

@@ -1,16 +1,40 @@
 //! A display in a window (minifb, X11): the image appears tile by tile as the render
-//! finishes it, then in the palette's colours when the screen has a palette, and the
-//! window stays open until it is closed (Escape or Q close it too), unless it was
-//! asked to close when done.
+//! finishes it — in the palette's colours from the first tile when the palette is known
+//! before rendering, else in true colour and then in the palette's colours once the
+//! frame is done. When the image is done the window closes, unless it was asked to wait
+//! (`--wait`, POV-Ray's `+P`): then it stays until Escape or Q is pressed, it is closed,
+//! or the program is interrupted (Ctrl-C, SIGTERM). Closing the window (or Escape, Q)
+//! while the render runs stops the render.
 //!
 //! The window is opened with [`WindowSink::open`], which fails with a readable message
 //! when there is no display server, so the caller can go on without it.
 
 use crate::image::Encoding;
-use crate::palette::IndexedImage;
-use crate::{Block, FrameInfo, PixelSink, SinkError};
+use crate::palette::Palette;
+use crate::registry::{DisplayEntry, OpenError};
+use crate::{Block, Flow, Frame, FrameInfo, PixelSink, RenderReport, SinkError};
 use minifb::{Key, Window, WindowOptions};
 use std::time::{Duration, Instant};
+
+/// The registry's entry: `--display window`.
+pub const DISPLAY: DisplayEntry = DisplayEntry {
+    name: "window",
+    about: "a window (X11) showing the image as it renders; closes when done unless --wait",
+    usage: "window",
+    open: |options, setup| {
+        options.only(&[], 0)?;
+        let mut w = WindowSink::open(
+            &setup.title,
+            setup.width,
+            setup.height,
+            setup.encoding,
+            setup.wait,
+        )
+        .map_err(|e| OpenError::Unavailable(e.0))?;
+        w.interrupted = setup.interrupted;
+        Ok(Box::new(w))
+    },
+};
 
 /// Least time between two redraws while rendering: redrawing after every tile would
 /// cost more than the tiles.
@@ -19,11 +43,15 @@ const REDRAW_EVERY: Duration = Duration::from_millis(40);
 /// A window showing the frame.
 pub struct WindowSink {
     window: Window,
+    title: String,
     width: usize,
     height: usize,
     buffer: Vec<u32>,
     encoding: Encoding,
+    palette: Option<Palette>,
     hold: bool,
+    /// Whether the program was interrupted: ends the wait for the window to be closed.
+    pub interrupted: fn() -> bool,
     last_redraw: Instant,
 }
 
@@ -52,11 +80,14 @@ impl WindowSink {
         window.set_target_fps(0);
         let mut sink = WindowSink {
             window,
+            title: title.to_owned(),
             width: w,
             height: h,
             buffer: vec![0; w * h],
             encoding,
+            palette: None,
             hold,
+            interrupted: || false,
             last_redraw: Instant::now(),
         };
         sink.redraw()?;
@@ -66,11 +97,26 @@ impl WindowSink {
     fn redraw(&mut self) -> Result<(), SinkError> {
         self.last_redraw = Instant::now();
         if !self.window.is_open() {
-            return Ok(()); // closed during the render: the render (and its file) goes on
+            return Ok(());
         }
         self.window
             .update_with_buffer(&self.buffer, self.width, self.height)
             .map_err(|e| SinkError(format!("cannot draw in the window: {e}")))
+    }
+
+    /// Whether the user closed the window or pressed Escape or Q.
+    fn closed(&self) -> bool {
+        !self.window.is_open()
+            || self.window.is_key_down(Key::Escape)
+            || self.window.is_key_down(Key::Q)
+    }
+
+    fn flow(&self) -> Flow {
+        if self.closed() {
+            Flow::Stop("the window was closed".to_owned())
+        } else {
+            Flow::Continue
+        }
     }
 }
 
@@ -87,39 +133,49 @@ impl PixelSink for WindowSink {
                 self.width, self.height, info.width, info.height
             )));
         }
+        self.palette = info.palette.clone();
         self.buffer.fill(0);
         self.redraw()
     }
 
-    fn put_block(&mut self, block: &Block<'_>) -> Result<(), SinkError> {
+    fn put_block(&mut self, block: &Block<'_>) -> Result<Flow, SinkError> {
+        let palette = self.palette.as_ref().zip(block.indices);
         for dy in 0..block.height {
             let row = (block.y + dy) as usize * self.width + block.x as usize;
             for dx in 0..block.width {
-                self.buffer[row + dx as usize] =
-                    pack(block.get(dx, dy).map(|v| self.encoding.encode(v)));
+                let k = (dy * block.width + dx) as usize;
+                let c = match palette {
+                    Some((p, idx)) => p.colours[usize::from(idx[k])],
+                    None => block.get(dx, dy).map(|v| self.encoding.encode(v)),
+                };
+                self.buffer[row + dx as usize] = pack(c);
             }
         }
         if self.last_redraw.elapsed() >= REDRAW_EVERY {
             self.redraw()?;
         }
-        Ok(())
+        Ok(self.flow())
     }
 
-    fn put_palette_image(&mut self, image: &IndexedImage) -> Result<(), SinkError> {
-        for (i, px) in self.buffer.iter_mut().enumerate().take(image.indices.len()) {
-            *px = pack(image.colour(i));
+    fn tick(&mut self, _progress: &RenderReport) -> Result<Flow, SinkError> {
+        // Redrawing is what lets the window see its events (a close, a key).
+        if self.last_redraw.elapsed() >= REDRAW_EVERY {
+            self.redraw()?;
         }
-        Ok(())
+        Ok(self.flow())
     }
 
-    fn finish_frame(&mut self) -> Result<(), SinkError> {
+    fn finish_frame(&mut self, frame: &Frame<'_>) -> Result<(), SinkError> {
+        if let Some(image) = frame.palette_image {
+            for (i, px) in self.buffer.iter_mut().enumerate().take(image.indices.len()) {
+                *px = pack(image.colour(i));
+            }
+        }
         self.redraw()?;
         if self.hold {
+            eprintln!("{}: done; Esc or Q closes the window", self.title);
             self.window.set_target_fps(20);
-            while self.window.is_open()
-                && !self.window.is_key_down(Key::Escape)
-                && !self.window.is_key_down(Key::Q)
-            {
+            while !self.closed() && !(self.interrupted)() {
                 self.redraw()?;
             }
         }
