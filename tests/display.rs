@@ -534,9 +534,7 @@ fn the_window_closes_when_done_and_falls_back_without_a_display() {
     let args = ["render", "--display", "window", "--screen", "vga", "-o", &out_s];
     let mut running = Running(spawn_rta(&x.display, &args));
     let status = wait_with_timeout(&mut running.0, Duration::from_secs(120));
-    let Some(status) = status else {
-        panic!("without --wait: rta still running after 2 minutes")
-    };
+    let Some(status) = status else { panic!("without --wait: rta still running after 2 minutes") };
     assert!(status.success());
     assert_eq!(read_indexed(&out).width, 320);
 

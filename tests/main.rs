@@ -48,6 +48,10 @@ mod object_limits;
 // under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
 mod display;
 
+// The display boundary in motion: stop and abort, tick, a failing display dropped, the
+// palette from the first block, Sixel decoded back, the web page, --progressive.
+mod display_flow;
+
 // The illumination-model catalogue: every model renders, Hall's adaptive depth, example 07.
 mod models;
 

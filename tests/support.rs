@@ -109,3 +109,29 @@ pub fn on_path(program: &str) -> bool {
         })
     })
 }
+
+/// A child process killed when dropped, so a failing test leaves nothing running.
+pub struct Killed(pub std::process::Child);
+
+impl Killed {
+    /// Waits for the child to end and collects what it wrote to its piped streams.
+    pub fn wait(&mut self) -> std::io::Result<Output> {
+        use std::io::Read;
+        let (mut stdout, mut stderr) = (Vec::new(), Vec::new());
+        if let Some(mut e) = self.0.stderr.take() {
+            e.read_to_end(&mut stderr)?;
+        }
+        if let Some(mut o) = self.0.stdout.take() {
+            o.read_to_end(&mut stdout)?;
+        }
+        let status = self.0.wait()?;
+        Ok(Output { status, stdout, stderr })
+    }
+}
+
+impl Drop for Killed {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}

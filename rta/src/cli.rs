@@ -174,7 +174,6 @@ pub struct RenderArgs {
     /// 8×8), floyd-steinberg (error diffusion).
     #[arg(long, default_value = "none", value_parser = clap::builder::PossibleValuesParser::new(rta2::dither::NAMES))]
     pub dither: String,
-
 }
 
 impl RenderArgs {

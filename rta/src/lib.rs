@@ -154,7 +154,10 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         atmosphere,
         checkpoint: None,
         progressive: args.progressive,
-        scene: args.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string()),
+        scene: args
+            .scene
+            .as_ref()
+            .map_or("the default scene".to_owned(), |p| p.display().to_string()),
         model: model_name.clone(),
     };
     let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {

@@ -414,8 +414,16 @@ fn render_tile(
         None => {
             for j in y..y + height {
                 for i in x..x + width {
-                    let c = tracer
-                        .pixel_with(i, j, s.width, s.height, s.spp, s.seed, &mut counts, &mut cache);
+                    let c = tracer.pixel_with(
+                        i,
+                        j,
+                        s.width,
+                        s.height,
+                        s.spp,
+                        s.seed,
+                        &mut counts,
+                        &mut cache,
+                    );
                     pixels.push(c.to_array().map(to_f32));
                 }
             }
