@@ -83,8 +83,12 @@ fn big(threads: usize) -> rta::render::Settings {
 
 #[test]
 fn a_sink_that_stops_or_fails_at_block_1_stops_the_workers_within_a_tile_each() {
-    // 640 × 480 in 16 × 16 tiles: 1200 tiles of 64 samples. The render stops after at
-    // most the tile each worker was tracing, plus those already waiting in the channel.
+    // 640 × 480 in 16 × 16 tiles: 1200 tiles of 64 samples. After the stop no worker
+    // starts a tile, so the render traces the tiles already waiting in the channel and
+    // at most the one each worker is tracing: a handful, measured here in tiles (not in
+    // wall time). The bound asserted is the acceptance's 5 % of the full render (60
+    // tiles), which a loaded machine cannot break by delaying the calling thread; an
+    // idle one traces at most 1 + 2 per worker.
     let threads = 2;
     for fail in [false, true] {
         let mut s = Stopper { at: 1, fail, ..Stopper::default() };
@@ -95,7 +99,7 @@ fn a_sink_that_stops_or_fails_at_block_1_stops_the_workers_within_a_tile_each() 
         let (reason, progress) = &s.aborts[0];
         let traced = progress.tiles_traced;
         println!("fail {fail}: {reason}; {traced} of 1200 tiles traced with {threads} workers");
-        assert!(traced >= 1 && traced as usize <= 1 + 2 * threads, "{traced} tiles traced");
+        assert!(traced >= 1 && traced <= 1200 / 20, "{traced} tiles traced");
         assert_eq!(progress.blocks_total, 1200);
         let message = result.err().map(|e| (e.exit_code(), e.to_string()));
         if fail {

@@ -1,6 +1,7 @@
 //! Nothing lost: a render interrupted by SIGINT, resumed, interrupted again by SIGTERM
 //! and resumed once more stores the same bytes as one uninterrupted render; each
-//! interrupt exits with code 130 and says how many tiles it saved.
+//! interrupt says how many tiles it saved and exits as a shell reports the signal:
+//! 130 for SIGINT, 143 for SIGTERM.
 
 use crate::support::{rta_command, scratch};
 use std::path::Path;
@@ -90,7 +91,7 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
     let (code, msg) =
         interrupt_after_progress(spawn(render_args(&part, &ckpt, true)), &ckpt, size, "-TERM");
     println!("SIGTERM: exit {code:?}: {}", msg.trim_end());
-    assert_eq!(code, Some(130), "{msg}");
+    assert_eq!(code, Some(143), "{msg}");
     let second = saved_tiles(&msg).unwrap_or(0);
     assert!(
         second > first && second < 300,
