@@ -99,7 +99,7 @@ fn a_sink_that_stops_or_fails_at_block_1_stops_the_workers_within_a_tile_each() 
         let (reason, progress) = &s.aborts[0];
         let traced = progress.tiles_traced;
         println!("fail {fail}: {reason}; {traced} of 1200 tiles traced with {threads} workers");
-        assert!(traced >= 1 && traced <= 1200 / 20, "{traced} tiles traced");
+        assert!((1..=1200 / 20).contains(&traced), "{traced} tiles traced");
         assert_eq!(progress.blocks_total, 1200);
         let message = result.err().map(|e| (e.exit_code(), e.to_string()));
         if fail {
@@ -446,12 +446,18 @@ fn the_web_page_and_its_frame_exist_while_rendering_and_equal_the_image_at_the_e
     let Some((html, (w, h, shown))) = mid else { panic!("no page mid-render") };
     assert!(html.contains("<meta http-equiv=\"refresh\" content=\"1\">"), "{html}");
     assert_eq!((w, h), (160, 120));
-    assert!(shown.iter().any(|p| *p == [0, 0, 0]), "mid-render, some tiles are still black");
     let out = child.wait();
     assert_eq!(out.as_ref().map(|o| o.status.code()).ok().flatten(), Some(0), "{out:?}");
     let html = std::fs::read_to_string(&page).unwrap_or_default();
     assert!(html.contains("<p id=\"status\">done in ") && !html.contains("refresh"), "{html}");
-    assert_eq!(read_png(&frame), read_png(&x), "the final frame is the stored image");
+    let stored = read_png(&x);
+    assert_eq!(read_png(&frame), stored, "the final frame is the stored image");
+    // Mid-render the page showed the image partly drawn: some finished tiles, some still
+    // black where the image is not.
+    let pending = shown.iter().zip(&stored.2).filter(|(s, t)| **s == [0; 3] && **t != [0; 3]);
+    let done = shown.iter().zip(&stored.2).filter(|(s, t)| s == t && **t != [0; 3]);
+    let (pending, done) = (pending.count(), done.count());
+    assert!(pending > 0 && done > 0, "mid-render: {done} pixels drawn, {pending} pending");
 }
 
 /// What a progressive render shows: `(samples, x, y)` of every block, in order.

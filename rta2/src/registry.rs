@@ -19,6 +19,9 @@ use crate::{Block, Flow, PixelSink};
 use std::fmt;
 use std::io::Write;
 
+/// What an entry's `open` gives back: the display, ready for the frame.
+pub type Opened<'a> = Result<Box<dyn PixelSink + 'a>, OpenError>;
+
 /// One display that `--display` can name.
 pub struct DisplayEntry {
     /// The name before the colon: `window`, `web`.
@@ -29,7 +32,7 @@ pub struct DisplayEntry {
     pub usage: &'static str,
     /// Opens the display: parses its options (a bad one is
     /// [`OpenError::Options`]) and starts it.
-    pub open: for<'a> fn(&Options, Setup<'a>) -> Result<Box<dyn PixelSink + 'a>, OpenError>,
+    pub open: for<'a> fn(&Options, Setup<'a>) -> Opened<'a>,
 }
 
 impl fmt::Debug for DisplayEntry {
@@ -162,7 +165,7 @@ pub struct Choice {
 
 impl Choice {
     /// Opens it.
-    pub fn open<'a>(&self, setup: Setup<'a>) -> Result<Box<dyn PixelSink + 'a>, OpenError> {
+    pub fn open<'a>(&self, setup: Setup<'a>) -> Opened<'a> {
         (self.entry.open)(&self.options, setup)
     }
 }
