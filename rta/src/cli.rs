@@ -136,7 +136,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub limits: LimitArgs,
 
-    /// Where to show the image while it renders, NAME[:OPTIONS]: `none` (the file
+    /// Where to show the image while it renders, `NAME[:OPTIONS]`: `none` (the file
     /// only), or one of the displays `rta displays` lists with their options — among
     /// them `window` (X11), `terminal`, `sixel` (Sixel graphics on stdout, block by
     /// block) and `web:DIR` (a self-reloading page in DIR). A display that fails is

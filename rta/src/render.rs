@@ -20,9 +20,9 @@
 
 use crate::checkpoint::{self, SavedTile};
 use crate::Error;
-use rta1::illum::atmosphere::Atmosphere;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
+use rta1::trace::atmosphere::Atmosphere;
 use rta1::trace::{PixelSamples, RayCounts, ShadowCache, Tracer};
 use rta2::image::ImageSink;
 use rta2::{Abort, Block, Flow, Frame, FrameInfo, Linear, PixelSink, RenderReport, SinkError};

@@ -1,0 +1,368 @@
+//! What a model may ask while it shades a hit: the lamps that light the point (with their
+//! shadow rays), secondary rays, the sky, samples for distributed effects and the path's
+//! weight. The framework owns the loop; a model writes `shade` and gets recursion,
+//! shadows, the sky and the depth limit from here.
+
+use super::*;
+use crate::scene::Query;
+
+impl<'t> Context<'t> {
+    /// The context of a camera ray (depth 0, weight 1), counted.
+    pub(super) fn camera(
+        tracer: &'t Tracer<'t>,
+        dropped: &'t mut f64,
+        counts: &'t mut RayCounts,
+        sampler: &'t mut PathSampler,
+        time: f64,
+        shadow_cache: &'t mut ShadowCache,
+        camera_candidates: Option<&'t [u32]>,
+    ) -> Context<'t> {
+        counts.camera += 1;
+        Context {
+            tracer,
+            depth: 0,
+            weight: 1.0,
+            dropped,
+            counts,
+            sampler,
+            time,
+            shadow_cache,
+            camera_candidates,
+            from_object: u32::MAX,
+            shading_object: u32::MAX,
+        }
+    }
+}
+
+/// A lamp as seen from a surface point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LampLight {
+    /// Index of the lamp in [`Scene::lamps`].
+    pub index: usize,
+    /// Unit vector from the point towards the lamp (`LP̂`).
+    pub dir: DVec3,
+    /// Squared distance to the lamp (`|LP|²`).
+    pub dist2: f64,
+    /// The lamp's intensity `I_n`.
+    pub intensity: Rgb,
+    /// The shadow function `S_n`: 1 in full light, 0 in shadow, a colour when the light
+    /// passed through transparent objects.
+    pub shadow: Rgb,
+}
+
+/// What an illumination model may ask of the tracer while it shades one hit.
+pub struct Context<'t> {
+    tracer: &'t Tracer<'t>,
+    depth: u32,
+    weight: f64,
+    /// Sum of the path weights of the branches this sample dropped (adaptive depth).
+    dropped: &'t mut f64,
+    counts: &'t mut RayCounts,
+    sampler: &'t mut PathSampler,
+    time: f64,
+    shadow_cache: &'t mut ShadowCache,
+    /// For a camera ray from a pinhole camera: the primitives it can meet
+    /// ([`LightBuffers::camera_candidates`]); `None` for every other ray.
+    camera_candidates: Option<&'t [u32]>,
+    /// The object whose surface this context's ray was spawned on (`u32::MAX`: none,
+    /// or not an object), for [`LightBuffers::closest_from`].
+    from_object: u32,
+    /// The object this context is shading (`u32::MAX`: none): the `from_object` of the
+    /// rays it traces.
+    shading_object: u32,
+}
+
+/// What a ray cast by [`Context::cast`] met first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cast {
+    /// Nothing: the ray leaves the scene and sees the sky.
+    Sky,
+    /// The sphere of lamp number `n` (of [`Scene::lamps`]) at distance `t`.
+    Lamp(usize, f64),
+    /// A surface.
+    Surface(SurfaceHit),
+}
+
+/// What the shadow rays towards each lamp remember from one ray to the next
+/// ([`ShadowMemo`]: the last blocker, tried first — POV-Ray's shadow cache — and the
+/// last light-buffer cell): a pixel's samples land on nearly the same points, and so
+/// do their mirror rays, and a neighbouring pixel's nearly so. Camera-ray hits and
+/// deeper hits keep separate memos, so that the two do not evict each other. Only the
+/// first [`ShadowCache::LAMPS`] lamps are remembered. What it holds never changes a
+/// colour, only how fast it is found.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ShadowCache([[ShadowMemo; 2]; ShadowCache::LAMPS]);
+
+impl ShadowCache {
+    /// Lamps remembered.
+    pub const LAMPS: usize = 8;
+}
+
+impl<'t> Context<'t> {
+    /// The scene being rendered.
+    pub fn scene(&self) -> &Scene {
+        self.tracer.scene
+    }
+
+    /// What the scene needs.
+    pub fn plan(&self) -> Plan {
+        self.tracer.plan
+    }
+
+    /// Recursion depth of the ray being shaded (0 for a camera ray).
+    pub fn depth(&self) -> u32 {
+        self.depth
+    }
+
+    /// The weight of the path being shaded: the product of the branch weights passed to
+    /// [`trace_weighted`](Self::trace_weighted) on the way here (1 for a camera ray).
+    /// It bounds how much this hit can change the pixel, when light does not exceed 1.
+    pub fn weight(&self) -> f64 {
+        self.weight
+    }
+
+    /// Hall's adaptive depth (thesis §3.6.5): decides whether to drop a branch of
+    /// weight `weight` instead of tracing it, and counts it in
+    /// [`RayCounts::adaptive_saved`] if so.
+    ///
+    /// A branch is dropped when its path weight (this path's [`weight`](Self::weight)
+    /// times `weight`) is below `min_weight` — Hall's rule — *and* the path weights of
+    /// all branches this sample has dropped, this one included, still sum to less than
+    /// `min_weight`. Hall's rule alone bounds each branch, not their sum: in glass
+    /// every hit splits into a reflected and a transmitted branch (`Fr + Ft = 1`), and a
+    /// pixel can drop hundreds of branches each under the threshold. With the sum kept
+    /// below it, the light a pixel loses is under `min_weight` whenever light does not
+    /// exceed 1 — Hall's assumption of a normalised medium.
+    pub fn drop_branch(&mut self, weight: f64, min_weight: f64) -> bool {
+        let w = self.weight * weight;
+        if w < min_weight && *self.dropped + w < min_weight {
+            *self.dropped += w;
+            self.counts.adaptive_saved += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// The ray counters.
+    pub fn counts(&mut self) -> &mut RayCounts {
+        self.counts
+    }
+
+    /// Follows a secondary ray one level deeper and returns the light it brings back;
+    /// black once the depth limit is reached.
+    pub fn trace(&mut self, ray: Ray, kind: RayKind) -> Rgb {
+        self.trace_weighted(ray, kind, 1.0)
+    }
+
+    /// Like [`trace`](Self::trace), for a branch whose light will be scaled by `weight`
+    /// (say `ks·Fr`): the new path's [`weight`](Self::weight) is this one's times it.
+    pub fn trace_weighted(&mut self, ray: Ray, kind: RayKind, weight: f64) -> Rgb {
+        if self.depth >= self.tracer.max_depth {
+            self.counts.depth_limited += 1;
+            return Rgb::ZERO;
+        }
+        match kind {
+            RayKind::Reflection => self.counts.reflection += 1,
+            RayKind::Refraction => self.counts.refraction += 1,
+            RayKind::Scatter => self.counts.scattered += 1,
+        }
+        let weight = self.weight * weight;
+        Context {
+            tracer: self.tracer,
+            depth: self.depth + 1,
+            weight,
+            dropped: &mut *self.dropped,
+            counts: &mut *self.counts,
+            shadow_cache: &mut *self.shadow_cache,
+            sampler: &mut *self.sampler,
+            time: self.time,
+            camera_candidates: None,
+            from_object: self.shading_object,
+            shading_object: u32::MAX,
+        }
+        .radiance(&ray)
+    }
+
+    /// The next sample value in [0, 1) of this path (a new dimension each call).
+    pub fn sample_1d(&mut self) -> f64 {
+        self.sampler.next_1d()
+    }
+
+    /// The next sample point in [0, 1)² of this path (a new pair of dimensions each call).
+    pub fn sample_2d(&mut self) -> (f64, f64) {
+        self.sampler.next_2d()
+    }
+
+    /// The instant of the shutter interval this path sees (motion blur).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Finds what `ray` meets first, lamp spheres included, and counts it as a ray of
+    /// `kind`. For models that follow a whole path themselves (a path tracer) rather
+    /// than recursing through [`Context::trace`]; the depth limit does not apply.
+    pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast {
+        match kind {
+            RayKind::Reflection => self.counts.reflection += 1,
+            RayKind::Refraction => self.counts.refraction += 1,
+            RayKind::Scatter => self.counts.scattered += 1,
+        }
+        let scene = self.tracer.scene;
+        match self.tracer.index.closest(&Query::new(ray).seeing_lamps(true).at(self.time)) {
+            None => Cast::Sky,
+            Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
+            Some((t, id)) => Cast::Surface(scene.surface_hit_at(ray, t, id, self.time)),
+        }
+    }
+
+    /// True when nothing opaque or transparent lies on the segment from `hit` along
+    /// the unit direction `dir` for a distance `dist` (a shadow ray, counted). Lamp
+    /// spheres do not block.
+    pub fn unoccluded(&mut self, hit: &SurfaceHit, dir: DVec3, dist: f64) -> bool {
+        self.counts.shadow += 1;
+        let ray = hit.spawn(dir);
+        let t_max = dist - (ray.origin - hit.point).length();
+        let q = Query::new(&ray).within(t_max).at(self.time);
+        self.tracer.index.transmittance(&q, false) != Rgb::ZERO
+    }
+
+    /// [`Context::for_each_lamp`] with lamps of radius > 0 treated as spherical area
+    /// lights (distributed ray tracing, thesis fig. 3.5): the shadow ray goes to a point
+    /// drawn uniformly from the lamp's visible cone, so the mean over a pixel's
+    /// samples is the fraction of the lamp in view — a penumbra. `dir` points to the
+    /// drawn point; `dist2` stays the squared distance to the centre, so a model's
+    /// `1/|LP|²` falloff is unchanged. Point lamps behave as in `for_each_lamp`.
+    pub fn for_each_lamp_area(&mut self, hit: &SurfaceHit, mut f: impl FnMut(LampLight)) {
+        let n = hit.facing_normal();
+        let scene = self.tracer.scene;
+        for (index, lamp) in scene.lamps.iter().enumerate() {
+            let Some((axis, dist, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius)
+            else {
+                continue;
+            };
+            let dir = if lamp.radius > 0.0 {
+                uniform_cone(axis, cos_max, self.sampler.next_2d())
+            } else {
+                axis
+            };
+            if n.dot(dir).is_nan() || n.dot(dir) <= 0.0 {
+                continue;
+            }
+            self.counts.shadow += 1;
+            let ray = hit.spawn(dir);
+            // Up to the near side of the lamp's sphere along `dir`.
+            let b = dir.dot(lamp.position - ray.origin);
+            let c = (lamp.position - ray.origin).length_squared() - lamp.radius * lamp.radius;
+            let t_max = (b - (b * b - c).max(0.0).sqrt()).max(0.0);
+            let q = Query::new(&ray).within(t_max).at(self.time);
+            let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
+            if shadow != Rgb::ZERO {
+                f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
+            }
+        }
+    }
+
+    /// The sky colour along a unit direction.
+    pub fn sky(&self, dir: DVec3) -> Rgb {
+        match &self.tracer.scene.environment {
+            Some(env) => env.colour(dir),
+            None => self.tracer.scene.sky.colour(dir),
+        }
+    }
+
+    /// Calls `f` for every lamp that lights `hit`: lamps on the lit side of the surface
+    /// (behind it: no shadow ray is cast) whose shadow ray is not fully blocked.
+    pub fn for_each_lamp(&mut self, hit: &SurfaceHit, f: impl FnMut(LampLight)) {
+        self.lamps_on_side(hit, 1.0, f);
+    }
+
+    /// Calls `f` for every lamp *behind* `hit` as seen from the incoming ray, whose
+    /// light reaches the point through the surface (a transparent surface's
+    /// transmission highlights, Hall–Greenberg §3.6.4). The shadow ray starts on the
+    /// far side, so the object's own colour filters it like any transparent blocker.
+    pub fn for_each_lamp_behind(&mut self, hit: &SurfaceHit, f: impl FnMut(LampLight)) {
+        self.lamps_on_side(hit, -1.0, f);
+    }
+
+    // Inlined into each model's `shade`, with the model's closure: the call and the
+    // `LampLight` passed through memory cost more than the shadow test around them.
+    #[inline(always)]
+    fn lamps_on_side(&mut self, hit: &SurfaceHit, side: f64, mut f: impl FnMut(LampLight)) {
+        let n = side * hit.facing_normal();
+        let scene = self.tracer.scene;
+        for (index, lamp) in scene.lamps.iter().enumerate() {
+            let lp = lamp.position - hit.point;
+            let dist2 = lp.length_squared();
+            let dir = lp / dist2.sqrt();
+            if !(n.dot(dir) > 0.0) {
+                continue;
+            }
+            self.counts.shadow += 1;
+            let ray = hit.spawn(dir);
+            let t_max = (lamp.position - ray.origin).length();
+            let refraction = self.tracer.plan.refraction;
+            // The light buffers hold the objects at rest: an instant of a moving scene
+            // asks the scene itself.
+            let shadow = if self.time != 0.0 {
+                self.tracer
+                    .index
+                    .transmittance(&Query::new(&ray).within(t_max).at(self.time), refraction)
+            } else {
+                match self.shadow_cache.0.get_mut(index) {
+                    Some(memos) => {
+                        let memo = &mut memos[usize::from(self.depth > 0)];
+                        let ix = &self.tracer.index;
+                        ix.light_buffers.shadow(ix, index, -lp, &ray, t_max, refraction, memo)
+                    }
+                    None => {
+                        let ix = &self.tracer.index;
+                        ix.light_buffers.transmittance(ix, index, -lp, &ray, t_max, refraction)
+                    }
+                }
+            };
+            if shadow != Rgb::ZERO {
+                f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
+            }
+        }
+    }
+
+    /// The light arriving along `ray` at this context's depth.
+    pub(super) fn radiance(&mut self, ray: &Ray) -> Rgb {
+        let scene = self.tracer.scene;
+        let see_lamps = self.tracer.plan.visible_lamps;
+        let ix = &self.tracer.index;
+        let buffers = &ix.light_buffers;
+        let found = if self.time != 0.0 {
+            ix.closest(&Query::new(ray).seeing_lamps(see_lamps).at(self.time))
+        } else if let Some(candidates) = self.camera_candidates.take() {
+            buffers.closest_among(scene, candidates, ray, f64::INFINITY, see_lamps)
+        } else {
+            buffers.closest_from(ix, self.from_object, ray, f64::INFINITY, see_lamps)
+        };
+        self.light_from(ray, found)
+    }
+
+    /// The light arriving along `ray`, whose nearest hit is `found`.
+    pub(super) fn light_from(&mut self, ray: &Ray, found: Option<(f64, HitId)>) -> Rgb {
+        let scene = self.tracer.scene;
+        match found {
+            None => self.sky(ray.dir),
+            Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
+            Some((t, id)) => {
+                self.shading_object = match id {
+                    HitId::Object(n) => n,
+                    _ => u32::MAX,
+                };
+                let hit = scene.surface_hit_at(ray, t, id, self.time);
+                // Gouraud shading of a mesh: the model at the three vertices, blended.
+                let model = self.tracer.model_for(id);
+                let light = match scene.gouraud_corners(ray, &hit) {
+                    Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
+                    None => model.shade(&hit, self),
+                };
+                self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
+            }
+        }
+    }
+}
