@@ -410,20 +410,12 @@ fn render_tile(
     let mut pixels = Vec::with_capacity((width * height) as usize);
     // One shadow cache for the tile: neighbouring pixels meet the same blockers.
     let mut cache = ShadowCache::default();
+    let frame = rta1::trace::Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };
     match state {
         None => {
             for j in y..y + height {
                 for i in x..x + width {
-                    let c = tracer.pixel_with(
-                        i,
-                        j,
-                        s.width,
-                        s.height,
-                        s.spp,
-                        s.seed,
-                        &mut counts,
-                        &mut cache,
-                    );
+                    let c = tracer.pixel_with(i, j, frame, &mut counts, &mut cache);
                     pixels.push(c.to_array().map(to_f32));
                 }
             }
@@ -432,11 +424,11 @@ fn render_tile(
             if state.is_empty() {
                 *state = (y..y + height)
                     .flat_map(|j| (x..x + width).map(move |i| (i, j)))
-                    .map(|(i, j)| PixelSamples::new(i, j, s.width, s.spp, s.seed))
+                    .map(|(i, j)| PixelSamples::new(tracer, i, j, frame))
                     .collect();
             }
             for p in state.iter_mut() {
-                tracer.pixel_samples(p, s.height, until, &mut counts, &mut cache);
+                tracer.pixel_samples(p, until, &mut counts, &mut cache);
                 pixels.push(p.mean().to_array().map(to_f32));
             }
         }
