@@ -431,7 +431,7 @@ impl Scene {
             HitId::Light(n) => {
                 let normal = self.lights[n as usize].emitter().normal(p);
                 let err = crate::ray::point_error(p, 0.0);
-                (SurfacePoint { point: p, normal, err }, Rgb::ZERO, Surface::Diffuse)
+                (SurfacePoint { point: p, normal, err }, Rgb::ZERO, Surface::Diffuse, plain)
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
