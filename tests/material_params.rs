@@ -276,32 +276,17 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
     let out = out.to_str().unwrap_or_default();
     // The keys each model ignores, as a reader of the models' files expects them.
     let ignored: [(&str, &[&str]); 12] = [
-        (
-            "thesis",
-            &["shininess", "roughness", "distribution", "ior", "f0", "absorption", "emission"],
-        ),
-        (
-            "bouknight",
-            &[
-                "ks",
-                "shininess",
-                "roughness",
-                "distribution",
-                "ior",
-                "f0",
-                "absorption",
-                "emission",
-            ],
-        ),
-        ("phong", &["roughness", "distribution", "ior", "f0", "absorption", "emission"]),
-        ("blinn", &["roughness", "distribution", "ior", "f0", "absorption", "emission"]),
-        ("torrance-sparrow", &["shininess", "ior", "absorption", "emission"]),
-        ("torrance-sparrow-gaussian", &["shininess", "ior", "absorption", "emission"]),
-        ("torrance-sparrow-trowbridge-reitz", &["shininess", "ior", "absorption", "emission"]),
-        ("torrance-sparrow-multiscale", &["shininess", "ior", "absorption", "emission"]),
-        ("cook-torrance", &["shininess", "ior", "absorption", "emission"]),
-        ("whitted", &["roughness", "distribution", "ior", "f0", "absorption", "emission"]),
-        ("hall", &["roughness", "distribution", "emission"]),
+        ("thesis", &["shininess", "roughness", "distribution", "ior", "f0", "absorption"]),
+        ("bouknight", &["ks", "shininess", "roughness", "distribution", "ior", "f0", "absorption"]),
+        ("phong", &["roughness", "distribution", "ior", "f0", "absorption"]),
+        ("blinn", &["roughness", "distribution", "ior", "f0", "absorption"]),
+        ("torrance-sparrow", &["shininess", "ior", "absorption"]),
+        ("torrance-sparrow-gaussian", &["shininess", "ior", "absorption"]),
+        ("torrance-sparrow-trowbridge-reitz", &["shininess", "ior", "absorption"]),
+        ("torrance-sparrow-multiscale", &["shininess", "ior", "absorption"]),
+        ("cook-torrance", &["shininess", "ior", "absorption"]),
+        ("whitted", &["roughness", "distribution", "ior", "f0", "absorption"]),
+        ("hall", &["roughness", "distribution"]),
         ("pathtrace", &["kd", "ks", "shininess"]),
     ];
     assert_eq!(ignored.map(|(m, _)| m).to_vec(), names(), "one row per model");
@@ -325,7 +310,7 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
 #[test]
 fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once() {
     let dir = scratch("material-params-strict");
-    let text = scene_text("surface = \"highlight\"\nshininess = 60\nemission = [1, 0, 0]")
+    let text = scene_text("surface = \"highlight\"\nshininess = 60\nabsorption = [0.5, 0.5, 0.5]")
         + "\n[[object]]\nkind = \"sphere\"\ncentre = [3, 0, 0]\nradius = 0.5\nmaterial = \"m\"\n"
         + "\n[[object]]\nkind = \"sphere\"\ncentre = [-3, 0, 0]\nradius = 0.5\nmaterial = \"m\"\n";
     let path = write(&dir, "shared.toml", &text);
@@ -337,27 +322,27 @@ fn strict_refuses_the_first_ignored_key_and_shared_materials_are_reported_once()
         stderr(&o),
         format!(
             "rta: warning: {path}:14:1: object 1 (sphere): key \"shininess\" of material \"m\" is not used by model \"thesis\" (same for 2 more objects)\n\
-             rta: warning: {path}:15:1: object 1 (sphere): key \"emission\" of material \"m\" is not used by model \"thesis\" (same for 2 more objects)\n"
+             rta: warning: {path}:15:1: object 1 (sphere): key \"absorption\" of material \"m\" is not used by model \"thesis\" (same for 2 more objects)\n"
         )
     );
-    // Under phong shininess is read, emission is not.
+    // Under phong shininess is read, absorption is not.
     let _ = std::fs::remove_file(dir.join("out.exr"));
     let o = render_cli(&path, out, &["--model", "phong", "--strict"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert_eq!(
         stderr(&o),
-        format!("rta: {path}:15:1: object 1 (sphere): key \"emission\" of material \"m\" is not used by model \"phong\" (same for 2 more objects)\n")
+        format!("rta: {path}:15:1: object 1 (sphere): key \"absorption\" of material \"m\" is not used by model \"phong\" (same for 2 more objects)\n")
     );
     assert!(!dir.join("out.exr").exists(), "a refused scene writes no image");
     let o =
         render_cli(&path, out, &["--model", "pathtrace", "--surface-model", "2=phong", "--strict"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("key \"emission\" of material \"m\" is not used by model \"phong\""),
+        stderr(&o).contains("key \"absorption\" of material \"m\" is not used by model \"phong\""),
         "{}",
         stderr(&o)
     );
-    // pathtrace reads emission, not shininess.
+    // pathtrace reads absorption, not shininess.
     let o = render_cli(&path, out, &["--model", "pathtrace", "--strict"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains(":14:1: object 1 (sphere): key \"shininess\""), "{}", stderr(&o));

@@ -23,9 +23,16 @@ use rta1::scene::material::KEYS;
 use rta1::scene::Scene;
 use std::fmt::Write as _;
 
-/// The keys the model called `name` reads (none for a name that is not a model).
-pub fn used_by(name: &str) -> &'static [&'static str] {
-    rta1::illum::create(name).map_or(&[], |m| m.material_keys())
+/// Keys the tracer itself reads whatever the model: `emission` is light the tracer adds to
+/// every model's shading (`rta1::scene::lights::emission`).
+pub const TRACER_KEYS: &[&str] = &["emission"];
+
+/// The keys the model called `name` reads, with the tracer's own, in [`KEYS`] order (none
+/// for a name that is not a model).
+pub fn used_by(name: &str) -> Vec<&'static str> {
+    let Ok(model) = rta1::illum::create(name) else { return Vec::new() };
+    let own = model.material_keys();
+    KEYS.iter().copied().filter(|k| own.contains(k) || TRACER_KEYS.contains(k)).collect()
 }
 
 /// The table "model × key: used / ignored" of every model, in Markdown.
