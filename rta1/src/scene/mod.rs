@@ -6,6 +6,7 @@ pub mod lights;
 pub mod material;
 pub mod medium;
 
+use crate::accel::Prepared;
 use crate::camera::Camera;
 use crate::primitives::floor::Floor;
 use crate::primitives::mesh::{Mesh, Shading};
@@ -311,13 +312,7 @@ impl Scene {
         let mut through = Rgb::ONE;
         for o in &self.objects {
             let moved = o.ray_at(ray, time);
-            let blocks = match o.shape {
-                Primitive::Mesh(m) => {
-                    self.meshes.get(m as usize).is_some_and(|m| m.occludes(&moved, t_max))
-                }
-                _ => o.shape.shape().intersect(&moved, t_max).is_some(),
-            };
-            if blocks {
+            if crate::accel::object_blocks(o, &self.meshes, &Prepared::new(&moved), t_max) {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {
