@@ -1,14 +1,16 @@
 //! Nothing lost: a render interrupted by SIGINT, resumed, interrupted again by SIGTERM
 //! and resumed once more stores the same bytes as one uninterrupted render; each
-//! interrupt exits with code 130 and says how many tiles it saved.
+//! interrupt says how many tiles it saved and exits as a shell reports the signal:
+//! 130 for SIGINT, 143 for SIGTERM.
 
 use crate::support::{rta_command, scratch};
 use std::path::Path;
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
-/// The render: the default scene at 320 × 240 with 100 samples on one thread, a few
-/// seconds of work in 300 tiles, saved every 0.1 s.
+/// The render: the default scene at 320 × 240 with 400 samples on one thread, some six
+/// seconds of work in 300 tiles, saved every second (the shortest interval): each
+/// interrupted run must still be rendering after its first save.
 fn render_args(out: &Path, ckpt: &Path, resume: bool) -> Vec<String> {
     let mut a: Vec<String> = [
         "render",
@@ -17,7 +19,7 @@ fn render_args(out: &Path, ckpt: &Path, resume: bool) -> Vec<String> {
         "--height",
         "240",
         "--spp",
-        "100",
+        "400",
         "--threads",
         "1",
         "--checkpoint-every",
@@ -90,7 +92,7 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
     let (code, msg) =
         interrupt_after_progress(spawn(render_args(&part, &ckpt, true)), &ckpt, size, "-TERM");
     println!("SIGTERM: exit {code:?}: {}", msg.trim_end());
-    assert_eq!(code, Some(130), "{msg}");
+    assert_eq!(code, Some(143), "{msg}");
     let second = saved_tiles(&msg).unwrap_or(0);
     assert!(
         second > first && second < 300,
@@ -108,7 +110,7 @@ fn an_interrupted_and_resumed_render_is_bit_identical_to_an_uninterrupted_one() 
         "--height",
         "240",
         "--spp",
-        "100",
+        "400",
         "--threads",
         "2",
         "-o",

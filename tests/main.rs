@@ -12,6 +12,9 @@ mod support;
 // A diffuse sphere under one lamp: every pixel equals cos θ / d² · I · C (thesis §4.3.9).
 mod closed_form;
 
+// Area lights, spots and emissive surfaces against closed forms (irradiance, cone edge).
+mod lights;
+
 // The `.rta` format: every field, and the exact `path:line:col` message for a bad value.
 mod rta_format;
 
@@ -48,6 +51,10 @@ mod object_limits;
 // under Xvfb, the terminal's ANSI text, the example display outside rta2, rta2 ⊥ rta1.
 mod display;
 
+// The display boundary in motion: stop and abort, tick, a failing display dropped, the
+// palette from the first block, Sixel decoded back, the web page, --progressive.
+mod display_flow;
+
 // The illumination-model catalogue: every model renders, Hall's adaptive depth, example 07.
 mod models;
 
@@ -62,6 +69,10 @@ mod meshes;
 mod scene_files;
 // The TOML scene format: .rta twins, exact error messages, settings and flags.
 mod scene_formats;
+
+// Material parameters reach the models: each used key changes the image as it means,
+// each ignored one is warned about (`--strict`: refused); the key × model table.
+mod material_params;
 
 // The physically based reference and distributed ray tracing against closed forms.
 mod pathtrace;

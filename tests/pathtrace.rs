@@ -9,7 +9,8 @@
 
 use glam::DVec3;
 use rta1::camera::Camera;
-use rta1::illum::pathtrace::{fresnel, Bsdf, Lobe, PathTrace};
+use rta1::illum::microfacet::fresnel;
+use rta1::illum::pathtrace::{Bsdf, Lobe, PathTrace};
 use rta1::illum::IlluminationModel;
 use rta1::primitives::floor::Floor;
 use rta1::primitives::quadric::{Ellipsoid, Sphere};

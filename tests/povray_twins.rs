@@ -183,7 +183,10 @@ fn the_twin_sees_the_mesh_where_rta_sees_it() {
     // must put every triangle where rta does (a wrong axis swap, winding or vertex
     // order would move, mirror or tear the silhouette).
     let dir = scratch("povray-mesh");
-    let bunny = root().join("tests/data/bunny.obj");
+    // A scene reads only its own directory: the bunny sits beside it.
+    let bunny = dir.join("bunny.obj");
+    std::fs::copy(root().join("tests/data/bunny.obj"), &bunny)
+        .unwrap_or_else(|e| panic!("copying the bunny: {e}"));
     let scene = format!(
         "[camera]\nposition = [0.5, -9, 2.5]\nlook_at = [0, 0, 1.4]\nfov = 30\n\n[material.white]\ncolour = [1, 1, 1]\n\n\
          [[object]]\nmesh = {:?}\nscale = 0.3\nrotate = [0, 0, 20]\nmaterial = \"white\"\n\n\

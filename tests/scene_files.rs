@@ -107,6 +107,28 @@ fn included_materials_are_shared_and_defined_once() {
 }
 
 #[test]
+fn an_included_material_key_the_model_ignores_is_reported_in_the_included_file() {
+    let dir = scratch("include-keys");
+    write(&dir, "lib.toml", "[material.red]\ncolour = [1, 0, 0]\nshininess = 40\n");
+    let ball =
+        "[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nmaterial = \"red\"\n";
+    let s = write(&dir, "s.toml", &format!("include = [\"lib.toml\"]\n{CAMERA}{ball}"));
+    let out = dir.join("o.png").display().to_string();
+    let lib = dir.join("lib.toml").canonicalize().unwrap_or_else(|e| panic!("lib.toml: {e}"));
+    let line = format!(
+        "{}:3:1: object 1 (sphere): key \"shininess\" of material \"red\" is not used by model \"thesis\"\n",
+        lib.display()
+    );
+    let size = ["--width", "8", "--height", "6"];
+    let o = rta(&[&["render", s.as_str(), "-o", out.as_str()][..], &size[..]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(stderr(&o), format!("rta: warning: {line}"));
+    let o = rta(&[&["render", s.as_str(), "-o", out.as_str(), "--strict"][..], &size[..]].concat());
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o), format!("rta: {line}"));
+}
+
+#[test]
 fn quoted_tokens_are_cut_and_control_characters_escaped() {
     let dir = scratch("quote");
     let s =

@@ -16,13 +16,14 @@ use super::import::y_up_to_z_up;
 use crate::Error;
 use glam::{DMat4, DVec3, EulerRot};
 use rta1::camera::Camera;
+use rta1::illum::microfacet::Distribution;
 use rta1::primitives::capped::CappedCylinder;
 use rta1::primitives::floor::Floor;
 use rta1::primitives::mesh::Shading;
 use rta1::primitives::plane::Plane;
 use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
 use rta1::primitives::Primitive;
-use rta1::scene::material::{Distribution, Material, Params, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use rta1::scene::{Lamp, Object, Scene, Sky};
 use serde::de::{Deserializer, Error as _};
 use serde::Deserialize;
@@ -33,6 +34,7 @@ use std::path::Path;
 use toml::Spanned;
 
 mod include;
+mod lights;
 
 /// A scene as a TOML file describes it: the scene, and what the scene database does not
 /// hold (illumination model per object, render settings, lens).
@@ -49,7 +51,29 @@ pub struct Loaded {
     pub lens: Option<Lens>,
     /// The files read and the warnings (filled in by [`super::load_source`]).
     pub inputs: super::Inputs,
+    /// Where the model parameters of each object's material are written, by object
+    /// index (`None`: its material gives none in this file — the default material, or
+    /// a mesh file's own, which carry every key their format has).
+    pub material_keys: Vec<Option<MaterialKeys>>,
 }
+
+/// The model parameters an object's material gives in a TOML file, with their
+/// locations: what [`crate::material_keys`] checks against the object's model.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MaterialKeys {
+    /// The object's number among the file's `[[object]]` tables, from 1.
+    pub object: usize,
+    /// The object's kind (sphere, mesh, …).
+    pub kind: String,
+    /// The material's name.
+    pub material: String,
+    /// Each key of [`rta1::scene::material::KEYS`] the material gives, with where it is
+    /// written (`path:line:col`).
+    pub keys: KeyLocations,
+}
+
+/// Material keys with the places they are written, `path:line:col`.
+pub type KeyLocations = Vec<(&'static str, String)>;
 
 /// Render settings from a scene file; `None` where the file says nothing.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -294,13 +318,13 @@ struct MaterialT {
     surface: Option<Spanned<String>>,
     ks: Option<Spanned<Unit>>,
     kd: Option<Spanned<Unit>>,
-    ior: Option<Positive>,
-    shininess: Option<NonNeg>,
-    roughness: Option<Positive>,
+    ior: Option<Spanned<Positive>>,
+    shininess: Option<Spanned<NonNeg>>,
+    roughness: Option<Spanned<Positive>>,
     distribution: Option<Spanned<String>>,
-    f0: Option<Unit3>,
-    absorption: Option<NonNeg3>,
-    emission: Option<NonNeg3>,
+    f0: Option<Spanned<Unit3>>,
+    absorption: Option<Spanned<NonNeg3>>,
+    emission: Option<Spanned<NonNeg3>>,
 }
 
 /// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is
@@ -332,8 +356,16 @@ struct LightT {
     kind: Option<Spanned<String>>,
     position: Option<Spanned<Vec3>>,
     direction: Option<Spanned<Vec3>>,
-    intensity: NonNeg3,
+    intensity: Option<Spanned<NonNeg3>>,
     radius: Option<Spanned<NonNeg>>,
+    corner: Option<Spanned<Vec3>>,
+    edge1: Option<Spanned<Vec3>>,
+    edge2: Option<Spanned<Vec3>>,
+    centre: Option<Spanned<Vec3>>,
+    normal: Option<Spanned<Vec3>>,
+    radiance: Option<Spanned<NonNeg3>>,
+    inner_angle: Option<Spanned<NonNeg>>,
+    outer_angle: Option<Spanned<NonNeg>>,
 }
 
 /// The object kinds, and the keys each takes besides `kind`, `material` and `model`.
@@ -483,20 +515,32 @@ impl Builder<'_> {
             }
         }
         let mut object_models = Vec::new();
-        for o in &f.object {
-            let material = match &o.get_ref().material {
-                None => super::obj::default_material(),
-                Some(m) => *materials.get(m.get_ref()).ok_or_else(|| {
-                    let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                    self.err(
-                        m.span(),
-                        &format!(
-                            "unknown material \"{}\"; materials defined: {}",
-                            m.get_ref(),
-                            if known.is_empty() { "none".to_owned() } else { known.join(", ") }
-                        ),
-                    )
-                })?,
+        let mut material_keys = Vec::new();
+        for (number, o) in f.object.iter().enumerate() {
+            let (material, keys) = match &o.get_ref().material {
+                None => (super::obj::default_material(), None),
+                Some(m) => materials
+                    .get(m.get_ref())
+                    .map(|(mat, keys): &(Material, KeyLocations)| {
+                        let given = MaterialKeys {
+                            object: number + 1,
+                            kind: String::new(),
+                            material: m.get_ref().clone(),
+                            keys: keys.clone(),
+                        };
+                        (*mat, Some(given).filter(|g| !g.keys.is_empty()))
+                    })
+                    .ok_or_else(|| {
+                        let known: Vec<&str> = materials.keys().map(String::as_str).collect();
+                        self.err(
+                            m.span(),
+                            &format!(
+                                "unknown material \"{}\"; materials defined: {}",
+                                m.get_ref(),
+                                if known.is_empty() { "none".to_owned() } else { known.join(", ") }
+                            ),
+                        )
+                    })?,
             };
             let model = match &o.get_ref().model {
                 None => None,
@@ -504,12 +548,17 @@ impl Builder<'_> {
             };
             let before = scene.objects.len();
             self.object(o, material, &mut scene)?;
-            for _ in before..scene.objects.len() {
+            for n in before..scene.objects.len() {
                 object_models.push(model.clone());
+                let kind = scene.objects[n].shape.kind().to_owned();
+                material_keys.push(keys.clone().map(|k| MaterialKeys { kind, ..k }));
             }
         }
         for l in &f.light {
-            scene.lamps.push(self.light(l)?);
+            match self.other_light(l)? {
+                Some(light) => scene.lights.push(light),
+                None => scene.lamps.push(self.light(l)?),
+            }
         }
         let mut settings = RenderSettings::default();
         if let Some(r) = &f.render {
@@ -555,7 +604,7 @@ impl Builder<'_> {
         if let Some(s) = settings.shading {
             scene.shading = s;
         }
-        Ok(Loaded { scene, object_models, settings, lens, ..Loaded::default() })
+        Ok(Loaded { scene, object_models, settings, lens, material_keys, ..Loaded::default() })
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
@@ -730,7 +779,7 @@ impl Builder<'_> {
         }
     }
 
-    fn material(&self, m: &Spanned<MaterialT>) -> Result<Material, Error> {
+    fn material(&self, m: &Spanned<MaterialT>) -> Result<(Material, KeyLocations), Error> {
         let span = m.span();
         let m = m.get_ref();
         let colour = m.colour.map_or(DVec3::splat(0.8), |c| c.0);
@@ -754,9 +803,11 @@ impl Builder<'_> {
             "transparent" => Surface::Transparent {
                 ior: m
                     .ior
+                    .as_ref()
                     .ok_or_else(|| {
                         self.err(span.clone(), "a transparent surface needs the key \"ior\"")
                     })?
+                    .get_ref()
                     .0,
             },
             other => {
@@ -789,15 +840,41 @@ impl Builder<'_> {
         let params = Params {
             kd: m.kd.as_ref().filter(|_| !mixed).map(|k| k.get_ref().0),
             ks: m.ks.as_ref().filter(|_| !mixed).map(|k| k.get_ref().0),
-            shininess: m.shininess.map(|s| s.0),
-            roughness: m.roughness.map(|s| s.0),
+            shininess: m.shininess.as_ref().map(|s| s.get_ref().0),
+            roughness: m.roughness.as_ref().map(|s| s.get_ref().0),
             distribution,
-            ior: m.ior.filter(|_| !surface.is_transparent()).map(|s| s.0),
-            f0: m.f0.map(|s| s.0),
-            absorption: m.absorption.map(|s| s.0),
-            emission: m.emission.map(|s| s.0),
+            ior: m.ior.as_ref().filter(|_| !surface.is_transparent()).map(|s| s.get_ref().0),
+            f0: m.f0.as_ref().map(|s| s.get_ref().0),
+            absorption: m.absorption.as_ref().map(|s| s.get_ref().0),
+            emission: m.emission.as_ref().map(|s| s.get_ref().0),
         };
-        Ok(Material { colour, surface, params, ..Material::default() })
+        // Where each key the parameters hold is written, for the report of unused keys.
+        let spans = [
+            ("kd", m.kd.as_ref().map(Spanned::span)),
+            ("ks", m.ks.as_ref().map(Spanned::span)),
+            ("shininess", m.shininess.as_ref().map(Spanned::span)),
+            ("roughness", m.roughness.as_ref().map(Spanned::span)),
+            ("distribution", m.distribution.as_ref().map(Spanned::span)),
+            ("ior", m.ior.as_ref().map(Spanned::span)),
+            ("f0", m.f0.as_ref().map(Spanned::span)),
+            ("absorption", m.absorption.as_ref().map(Spanned::span)),
+            ("emission", m.emission.as_ref().map(Spanned::span)),
+        ];
+        let given = params.given();
+        let keys = spans
+            .into_iter()
+            .filter(|(k, _)| given.contains(k))
+            .filter_map(|(k, s)| s.map(|s| (k, self.key_location(k, s.start))))
+            .collect();
+        Ok((Material { colour, surface, params, ..Material::default() }, keys))
+    }
+
+    /// `path:line:col` of the key `key` whose value starts at byte `value`: the last
+    /// place the key's name is written before its value.
+    fn key_location(&self, key: &str, value: usize) -> String {
+        let before = self.text.get(..value).unwrap_or(self.text);
+        let (l, c) = location(self.text, before.rfind(key).unwrap_or(value));
+        format!("{}:{l}:{c}", self.name)
     }
 
     fn object(
@@ -941,6 +1018,7 @@ impl Builder<'_> {
         }
         imported.cameras.clear();
         imported.lamps.clear();
+        imported.lights.clear();
         if imported.add_to(scene) == 0 {
             return Err(
                 self.err(file.span(), &format!("mesh \"{}\" has no triangles", file.get_ref()))
@@ -953,9 +1031,9 @@ impl Builder<'_> {
         let span = l.span();
         let l = l.get_ref();
         let kind = l.kind.as_ref().map_or("point", |k| k.get_ref().as_str());
-        let colour = l.intensity.0;
         let need =
             |w: &str| self.err(span.clone(), &format!("a {kind} light needs the key \"{w}\""));
+        let colour = l.intensity.as_ref().ok_or_else(|| need("intensity"))?.get_ref().0;
         let refuse = |s: Option<Range<usize>>, w: &str| match s {
             Some(s) => Err(self.err(s, &format!("a {kind} light does not take the key \"{w}\""))),
             None => Ok(()),
@@ -1003,7 +1081,8 @@ impl Builder<'_> {
                 Err(self.err(
                     k,
                     &format!(
-                        "expected a light kind (point, sphere, directional), found \"{other}\""
+                        "expected a light kind ({}), found \"{other}\"",
+                        lights::KINDS.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
                     ),
                 ))
             }
@@ -1158,6 +1237,7 @@ pub fn write(scene: &Scene) -> Result<String, String> {
         }
         let _ = writeln!(out, "material = \"m{mi}\"\n");
     }
+    lights::write(&mut out, &scene.lights);
     for l in &scene.lamps {
         let kind = if l.radius > 0.0 { "sphere" } else { "point" };
         let _ = writeln!(

@@ -2,16 +2,18 @@
 //! flat surface"), and the [`Plan`] that says which machinery a scene needs.
 
 pub mod environment;
+pub mod lights;
 pub mod material;
 pub mod medium;
 
+use crate::accel::Prepared;
 use crate::camera::Camera;
 use crate::primitives::floor::Floor;
 use crate::primitives::mesh::{Mesh, Shading};
 use crate::primitives::quadric::Sphere;
 use crate::primitives::{Primitive, Shape, SurfacePoint};
 use crate::ray::Ray;
-use crate::scene::material::{Material, Surface};
+use crate::scene::material::{Material, Params, Surface};
 use crate::{Rgb, ZENITH};
 use glam::DVec3;
 use std::sync::Arc;
@@ -28,6 +30,8 @@ pub struct Scene {
     pub objects: Vec<Object>,
     /// Point lamps.
     pub lamps: Vec<Lamp>,
+    /// Area and spot lights ([`crate::scene::lights`]).
+    pub lights: Vec<crate::scene::lights::Light>,
     /// The checkerboard floor z = 0, if the scene has one.
     pub floor: Option<Floor>,
     /// Ambient light `IA`.
@@ -127,6 +131,8 @@ pub enum HitId {
     Floor,
     /// The visible sphere of lamp number `n`.
     Lamp(u32),
+    /// The surface of light number `n` of [`Scene::lights`] (a quad or a disc).
+    Light(u32),
     /// Triangle `triangle` of the mesh of object `object`.
     Triangle {
         /// Index in [`Scene::objects`].
@@ -156,6 +162,9 @@ pub struct SurfaceHit {
     pub colour: Rgb,
     /// Surface type.
     pub surface: Surface,
+    /// The material's explicit model parameters (none for the floor and lamps, and
+    /// for `.rta` scenes): what a model reads instead of its own defaults.
+    pub params: Params,
 }
 
 impl SurfaceHit {
@@ -191,7 +200,7 @@ pub struct Plan {
     pub refraction: bool,
     /// Some surface shows lamp highlights (types 2 and 4).
     pub highlights: bool,
-    /// Some lamp has a visible sphere (radius > 0).
+    /// Some lamp has a visible sphere (radius > 0), or some light a surface.
     pub visible_lamps: bool,
 }
 
@@ -241,7 +250,8 @@ impl Scene {
             reflection: any(Surface::reflects),
             refraction: any(Surface::is_transparent),
             highlights: any(|s| matches!(s, Surface::Highlight | Surface::Transparent { .. })),
-            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0),
+            visible_lamps: self.lamps.iter().any(|l| l.radius > 0.0)
+                || self.lights.iter().any(|l| !matches!(l, crate::scene::lights::Light::Spot(_))),
         }
     }
 
@@ -302,13 +312,7 @@ impl Scene {
         let mut through = Rgb::ONE;
         for o in &self.objects {
             let moved = o.ray_at(ray, time);
-            let blocks = match o.shape {
-                Primitive::Mesh(m) => {
-                    self.meshes.get(m as usize).is_some_and(|m| m.occludes(&moved, t_max))
-                }
-                _ => o.shape.shape().intersect(&moved, t_max).is_some(),
-            };
-            if blocks {
+            if crate::accel::object_blocks(o, &self.meshes, &Prepared::new(&moved), t_max) {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {
@@ -324,8 +328,8 @@ impl Scene {
         self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
     }
 
-    /// The rest of every closest-hit search: the floor and the lamp spheres (when
-    /// `see_lamps`), tested after the objects against the nearest hit so far (`best` at
+    /// The rest of every closest-hit search: the floor, the lamp spheres and the
+    /// surfaces of [`Scene::lights`] (when `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
     pub fn floor_and_lamps(
         &self,
@@ -346,6 +350,12 @@ impl Scene {
                         t_best = t;
                         best = Some((t, HitId::Lamp(n as u32)));
                     }
+                }
+            }
+            for (n, l) in self.lights.iter().enumerate() {
+                if let Some(t) = l.emitter().intersect(ray, t_best) {
+                    t_best = t;
+                    best = Some((t, HitId::Light(n as u32)));
                 }
             }
         }
@@ -387,29 +397,36 @@ impl Scene {
         self.surface_hit_at(ray, t, id, 0.0)
     }
 
-    /// [`Scene::surface_hit`] for a hit found at the query time `time`.
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] at `time`.
     pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
         let p = ray.at(t);
-        let (sp, colour, surface) = match id {
+        let plain = Params::default();
+        let (sp, colour, surface, params) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
                 let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
                 let mut sp = o.shape.shape().surface_at(p - shift);
                 sp.point += shift;
-                (sp, o.material.colour, o.material.surface)
+                (sp, o.material.colour, o.material.surface, o.material.params)
             }
             HitId::Floor => match &self.floor {
-                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse),
+                Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse, plain),
                 None => (
                     SurfacePoint { point: p, normal: -ray.dir, err: 0.0 },
                     Rgb::ZERO,
                     Surface::Diffuse,
+                    plain,
                 ),
             },
             HitId::Lamp(n) => {
                 let l = &self.lamps[n as usize];
                 let s = Sphere { centre: l.position, radius: l.radius };
-                (s.surface_at(p), l.glow(), Surface::Diffuse)
+                (s.surface_at(p), l.glow(), Surface::Diffuse, plain)
+            }
+            HitId::Light(n) => {
+                let normal = self.lights[n as usize].emitter().normal(p);
+                let err = crate::ray::point_error(p, 0.0);
+                (SurfacePoint { point: p, normal, err }, Rgb::ZERO, Surface::Diffuse, plain)
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
@@ -417,6 +434,7 @@ impl Scene {
                     self.triangle_point(ray, &o.shape, triangle, p),
                     o.material.colour,
                     o.material.surface,
+                    o.material.params,
                 )
             }
         };
@@ -429,6 +447,7 @@ impl Scene {
             incident: ray.dir,
             colour,
             surface,
+            params,
         }
     }
 

@@ -74,11 +74,14 @@ pub struct Context<'t> {
 
 /// What a ray cast by [`Context::cast`] met first.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // a hit with its material's parameters, returned once per ray and matched at once: boxing would allocate per ray
 pub enum Cast {
     /// Nothing: the ray leaves the scene and sees the sky.
     Sky,
     /// The sphere of lamp number `n` (of [`Scene::lamps`]) at distance `t`.
     Lamp(usize, f64),
+    /// The surface of light number `n` (of [`Scene::lights`]) at distance `t`.
+    Light(usize, f64),
     /// A surface.
     Surface(SurfaceHit),
 }
@@ -212,6 +215,7 @@ impl<'t> Context<'t> {
         match self.tracer.index.closest(&Query::new(ray).seeing_lamps(true).at(self.time)) {
             None => Cast::Sky,
             Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
+            Some((t, HitId::Light(n))) => Cast::Light(n as usize, t),
             Some((t, id)) => Cast::Surface(scene.surface_hit_at(ray, t, id, self.time)),
         }
     }
@@ -261,6 +265,47 @@ impl<'t> Context<'t> {
                 f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
             }
         }
+        self.lights_on_side(hit, 1.0, true, f);
+    }
+
+    /// The lights of [`Tracer::lights`] as lamps (after the scene's lamps, whose
+    /// indices they continue): each one as a lamp at its centre, or at a point drawn on
+    /// it when `sampled` ([`crate::scene::lights`] says what each kind gives).
+    fn lights_on_side(
+        &mut self,
+        hit: &SurfaceHit,
+        side: f64,
+        sampled: bool,
+        mut f: impl FnMut(LampLight),
+    ) {
+        let n = side * hit.facing_normal();
+        let first = self.tracer.scene.lamps.len();
+        for (k, light) in self.tracer.lights.iter().enumerate() {
+            let e = light.emitter();
+            let incident = if sampled {
+                e.sample(hit.point, self.sampler.next_2d())
+            } else {
+                e.at_centre(hit.point)
+            };
+            let Some(s) = incident else { continue };
+            if !(n.dot(s.dir) > 0.0) {
+                continue;
+            }
+            self.counts.shadow += 1;
+            let ray = hit.spawn(s.dir);
+            let t_max = s.dist - (ray.origin - hit.point).length();
+            let q = Query::new(&ray).within(t_max).at(self.time);
+            let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
+            if shadow != Rgb::ZERO {
+                let (intensity, dist2) = s.as_lamp();
+                f(LampLight { index: first + k, dir: s.dir, dist2, intensity, shadow });
+            }
+        }
+    }
+
+    /// The lights sampled besides the lamps ([`Tracer::lights`]).
+    pub fn lights(&self) -> &[crate::scene::lights::Light] {
+        &self.tracer.lights
     }
 
     /// The sky colour along a unit direction.
@@ -325,6 +370,9 @@ impl<'t> Context<'t> {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
         }
+        if !self.tracer.lights.is_empty() {
+            self.lights_on_side(hit, side, false, f);
+        }
     }
 
     /// The light arriving along `ray` at this context's depth.
@@ -349,6 +397,9 @@ impl<'t> Context<'t> {
         match found {
             None => self.sky(ray.dir),
             Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
+            Some((t, HitId::Light(n))) => {
+                scene.lights[n as usize].emitter().radiance(ray.at(t), ray.dir)
+            }
             Some((t, id)) => {
                 self.shading_object = match id {
                     HitId::Object(n) => Some(n),
@@ -361,6 +412,7 @@ impl<'t> Context<'t> {
                     Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
                     None => model.shade(&hit, self),
                 };
+                let light = light + crate::scene::lights::emission(scene, &hit);
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }

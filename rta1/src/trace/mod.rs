@@ -32,6 +32,7 @@ use crate::ray::Ray;
 use crate::sampling::sobol::{PathSampler, Sampling};
 use crate::sampling::warps::{concentric_disc, sphere_cone, uniform_cone};
 use crate::sampling::{PixelSampler, Rng};
+use crate::scene::lights::Light;
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
 use crate::trace::atmosphere::Atmosphere;
 use crate::Rgb;
@@ -59,6 +60,9 @@ pub struct Tracer<'a> {
     pub atmosphere: Atmosphere,
     /// How the dimensions of distributed ray tracing are sampled.
     pub sampling: Sampling,
+    /// The lights sampled besides the lamps: the scene's, then its emissive spheres
+    /// ([`crate::scene::lights::collect`]).
+    pub lights: Vec<Light>,
 }
 
 impl<'a> Tracer<'a> {
@@ -73,6 +77,7 @@ impl<'a> Tracer<'a> {
             object_models: Vec::new(),
             atmosphere: Atmosphere::None,
             sampling: Sampling::default(),
+            lights: crate::scene::lights::collect(scene),
         }
     }
 
@@ -112,6 +117,29 @@ impl<'a> Tracer<'a> {
         shadow_cache: &mut ShadowCache,
     ) -> Rgb {
         let mut px = PixelSamples::new(self, i, j, frame);
+        let n = px.n;
+        self.pixel_samples(&mut px, n, counts, shadow_cache);
+        px.mean()
+    }
+
+    /// Takes the samples of `px`'s pixel from the next one not yet taken up to `until`
+    /// (of its `spp`), adding them to its sum: a progressive render takes a few samples
+    /// of every pixel per pass. Samples taken in any number of calls give the same bits
+    /// as [`pixel_with`](Self::pixel_with) taking them all at once: each draws from the
+    /// same place of the pixel's generators, and the sum adds them in the same order.
+    pub fn pixel_samples(
+        &self,
+        px: &mut PixelSamples,
+        until: u32,
+        counts: &mut RayCounts,
+        shadow_cache: &mut ShadowCache,
+    ) {
+        let (i, j, frame) = (px.i, px.j, px.frame);
+        let (n, samples) = (px.n, px.taken..until.min(px.n));
+        if samples.is_empty() {
+            return;
+        }
+        px.taken = samples.end;
         let camera = &self.scene.camera;
         // Every sample of a pinhole camera leaves the eye through this pixel: the
         // primitives they can meet are looked up once.
@@ -121,11 +149,9 @@ impl<'a> Tracer<'a> {
         if let (Some(candidates), Sampling::Sobol, false, false) =
             (candidates, self.sampling, camera.aperture > 0.0, close > open || open != 0.0)
         {
-            return self.pinhole_packets(&mut px, candidates, counts, shadow_cache);
+            return self.pinhole_packets(px, samples, candidates, counts, shadow_cache);
         }
-        let n = px.n;
-        let mut sum = Rgb::ZERO;
-        for k in 0..n {
+        for k in samples {
             px.path.start(crate::sampling::permute(k, n, px.shuffle));
             let (dx, dy) = match self.sampling {
                 Sampling::Independent => px.path.next_2d(),
@@ -150,29 +176,28 @@ impl<'a> Tracer<'a> {
                 candidates,
             )
             .radiance(&ray);
-            sum += finite_or_counted(c, counts);
+            px.sum += finite_or_counted(c, counts);
         }
-        sum / f64::from(n)
     }
 
     /// The samples of a pinhole camera at the instant 0, with stratified pixel positions:
     /// the camera rays need nothing from the path sampler, so a packet of them is made and
     /// traced together — each primitive of the pixel's list meets four rays in a row (four
     /// independent computations the processor overlaps) — and the samples are then shaded
-    /// one by one, as [`pixel_with`](Self::pixel_with) shades them. The same colour.
+    /// one by one, as [`pixel_samples`](Self::pixel_samples) shades them. The same colour.
     fn pinhole_packets(
         &self,
         px: &mut PixelSamples,
+        samples: std::ops::Range<u32>,
         candidates: &[u32],
         counts: &mut RayCounts,
         shadow_cache: &mut ShadowCache,
-    ) -> Rgb {
+    ) {
         const PACKET: u32 = 4;
         let camera = &self.scene.camera;
         let n = px.n;
-        let mut sum = Rgb::ZERO;
-        for first in (0..n).step_by(PACKET as usize) {
-            let m = PACKET.min(n - first);
+        for first in samples.clone().step_by(PACKET as usize) {
+            let m = PACKET.min(samples.end - first);
             let mut rays = [Ray { origin: camera.eye, dir: DVec3::ZERO }; PACKET as usize];
             for (l, ray) in rays.iter_mut().enumerate().take(m as usize) {
                 let (dx, dy) = px.sampler.offset(first + l as u32, &mut px.rng);
@@ -201,10 +226,9 @@ impl<'a> Tracer<'a> {
                     None,
                 );
                 let c = ctx.light_from(&rays[l], found[l]);
-                sum += finite_or_counted(c, counts);
+                px.sum += finite_or_counted(c, counts);
             }
         }
-        sum / f64::from(n)
     }
 }
 
@@ -222,8 +246,11 @@ pub struct Frame {
 }
 
 /// The generators of one pixel, all seeded from the render seed and the pixel's index
-/// only, so a pixel is the same bits whichever thread renders it and whatever the split.
-struct PixelSamples {
+/// only, so a pixel is the same bits whichever thread renders it and whatever the split;
+/// and the sum of the samples taken so far, so a progressive render can take them a few
+/// at a time ([`Tracer::pixel_samples`]).
+#[derive(Clone, Debug)]
+pub struct PixelSamples {
     i: u32,
     j: u32,
     frame: Frame,
@@ -237,10 +264,13 @@ struct PixelSamples {
     /// leading bits of Owen-scrambled Sobol coordinates follow the low bits of the index,
     /// which would pick the grid column).
     shuffle: u32,
+    sum: Rgb,
+    taken: u32,
 }
 
 impl PixelSamples {
-    fn new(tracer: &Tracer<'_>, i: u32, j: u32, frame: Frame) -> PixelSamples {
+    /// Pixel `(i, j)` of `frame`, before its first sample, for `tracer`.
+    pub fn new(tracer: &Tracer<'_>, i: u32, j: u32, frame: Frame) -> PixelSamples {
         let Frame { width, spp, seed, .. } = frame;
         let index = u64::from(j) * u64::from(width) + u64::from(i);
         let mut rng = Rng::for_pixel(seed, index);
@@ -248,7 +278,19 @@ impl PixelSamples {
         let path = PathSampler::new(tracer.sampling, seed, index);
         let shuffle =
             Rng::for_pixel(seed.rotate_left(32) ^ 0x5851_F42D_4C95_7F2D, index).next_u32();
-        PixelSamples { i, j, frame, n: spp.max(1), rng, sampler, path, shuffle }
+        let n = spp.max(1);
+        PixelSamples { i, j, frame, n, rng, sampler, path, shuffle, sum: Rgb::ZERO, taken: 0 }
+    }
+
+    /// Samples taken so far.
+    pub fn taken(&self) -> u32 {
+        self.taken
+    }
+
+    /// The mean of the samples taken so far (black before the first): after the last,
+    /// the pixel's colour.
+    pub fn mean(&self) -> Rgb {
+        self.sum / f64::from(self.taken.max(1))
     }
 }
 

@@ -4,7 +4,7 @@
 //! into the included file), and a material may be defined once only, in the scene or
 //! in one included file.
 
-use super::{at, location, Builder, MaterialT};
+use super::{at, location, Builder, KeyLocations, MaterialT};
 use crate::error::quote;
 use crate::Error;
 use rta1::scene::material::Material;
@@ -20,13 +20,15 @@ struct Library {
     material: BTreeMap<String, Spanned<MaterialT>>,
 }
 
+/// Included materials by name: the material, where its keys are written, and the file
+/// that defines it.
+pub(super) type Included = BTreeMap<String, ((Material, KeyLocations), String)>;
+
 impl Builder<'_> {
-    /// The materials of the included files, each with the file that defines it.
-    pub(super) fn included(
-        &self,
-        list: &[Spanned<String>],
-    ) -> Result<BTreeMap<String, (Material, String)>, Error> {
-        let mut out: BTreeMap<String, (Material, String)> = BTreeMap::new();
+    /// The materials of the included files (with where their model parameters are
+    /// written, in the included file), each with the file that defines it.
+    pub(super) fn included(&self, list: &[Spanned<String>]) -> Result<Included, Error> {
+        let mut out = Included::new();
         for reference in list {
             let (l, c) = location(self.text, reference.span().start);
             let at_ref = format!("{}:{l}:{c}", self.name);
