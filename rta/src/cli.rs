@@ -39,6 +39,8 @@ pub enum Command {
     },
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),
+    /// Put the parts of a split frame (`rta render --crop`/`--tile`) back together.
+    Stitch(crate::split::stitch::StitchArgs),
     /// Write the scene for another renderer: POV-Ray (a twin for side-by-side
     /// benchmarks) or Mitsuba 3 (to cross-check against a physically based renderer).
     Export(ExportArgs),
@@ -129,6 +131,16 @@ pub struct RenderArgs {
     /// Seconds between checkpoint saves.
     #[arg(long, default_value_t = 30.0, value_parser = parse_seconds)]
     pub checkpoint_every: f64,
+
+    /// Render only the pixels x0 ≤ x < x1, y0 ≤ y < y1 of the frame (pbrt's pixel bounds,
+    /// half-open) into an .exr part for `rta stitch`; the pixels are the whole frame's.
+    #[arg(long, value_name = "x0,x1,y0,y1", conflicts_with = "tile")]
+    pub crop: Option<String>,
+
+    /// Render part K of N (counted from 0) into an .exr part for `rta stitch`: the frame
+    /// is cut into N bands of rows of near-equal estimated cost.
+    #[arg(long, value_name = "K/N")]
+    pub tile: Option<String>,
 
     /// Resource limits.
     #[command(flatten)]

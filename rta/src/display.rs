@@ -24,17 +24,8 @@ pub fn build<'a>(
     encoding: Encoding,
     stdout: &'a mut dyn Write,
 ) -> Result<Display<'a>, Error> {
-    let unknown = |what: &str, name: &str, known: &[&str]| {
-        Error::Input(format!("unknown {what} {name:?}; known: {}", known.join(", ")))
-    };
-    let screen = Screen::by_name(&args.screen)
-        .ok_or_else(|| unknown("screen", &args.screen, rta2::screen::NAMES))?;
-    let kind = PaletteKind::by_name(&args.palette)
-        .ok_or_else(|| unknown("palette", &args.palette, rta2::palette::NAMES))?;
-    let dither = Dither::by_name(&args.dither)
-        .ok_or_else(|| unknown("dither", &args.dither, rta2::dither::NAMES))?;
     let (width, height) = args.size();
-    let mut display = Display::new(screen, kind, dither, encoding);
+    let mut display = screen_display(&args.screen, &args.palette, &args.dither, encoding)?;
     // The file first: it is stored before a window waits to be closed.
     display.add(FileSink::new(&args.output, format, encoding));
     match args.display.unwrap_or_else(default_display) {
@@ -64,6 +55,26 @@ pub fn build<'a>(
         }
     }
     Ok(display)
+}
+
+/// The display of the screen named `screen`, making palettes by `palette` and mapping
+/// pixels with `dither` (names as the flags give them), without outputs yet.
+pub fn screen_display<'a>(
+    screen: &str,
+    palette: &str,
+    dither: &str,
+    encoding: Encoding,
+) -> Result<Display<'a>, Error> {
+    let unknown = |what: &str, name: &str, known: &[&str]| {
+        Error::Input(format!("unknown {what} {name:?}; known: {}", known.join(", ")))
+    };
+    let screen =
+        Screen::by_name(screen).ok_or_else(|| unknown("screen", screen, rta2::screen::NAMES))?;
+    let kind = PaletteKind::by_name(palette)
+        .ok_or_else(|| unknown("palette", palette, rta2::palette::NAMES))?;
+    let dither =
+        Dither::by_name(dither).ok_or_else(|| unknown("dither", dither, rta2::dither::NAMES))?;
+    Ok(Display::new(screen, kind, dither, encoding))
 }
 
 /// The window's title: `rta — FILE (SCREEN W×H)`.

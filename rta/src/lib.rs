@@ -34,6 +34,7 @@ pub mod export;
 pub mod fuzzing;
 pub mod render;
 pub mod scene;
+pub mod split;
 pub mod walkthrough;
 
 pub use error::Error;
@@ -90,6 +91,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
         Command::Convert { scene, output } => convert_command(scene, output),
         Command::Compare(args) => compare::run(args),
         Command::Export(args) => export::run(args),
+        Command::Stitch(args) => split::stitch::run(args),
         Command::Models => {
             print!("{}", models_text());
             Ok(())
@@ -149,28 +151,23 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         progress: std::io::stderr().is_terminal(),
         atmosphere,
         checkpoint: None,
+        region: None,
     };
-    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
-        path: path.clone(),
-        resume: args.resume,
-        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
-        // Everything that decides the pixels: scene, models, size, samples, depth, seed.
-        key: checkpoint::key(&format!(
-            "{scene:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
-            model_name,
-            args.surface_model,
-            file_models,
-            settings.atmosphere,
-            settings.width,
-            settings.height,
-            settings.spp,
-            settings.max_depth,
-            settings.seed
-        )),
-    });
-    let settings = render::Settings { checkpoint, ..settings };
+    // Everything that decides the pixels: scene, models, size, samples, depth, seed. It
+    // is taken before the tracer is built (building fills the scene's index).
+    let content = format!(
+        "{scene:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
+        model_name,
+        args.surface_model,
+        file_models,
+        settings.atmosphere,
+        settings.width,
+        settings.height,
+        settings.spp,
+        settings.max_depth,
+        settings.seed
+    );
     checkpoint::catch_interrupts();
-    let mut sink = display::build(args, format, encoding, stdout)?;
     let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
@@ -187,7 +184,26 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             })
             .collect();
     }
+    let part = split::requested(args, &tracer, &settings, checkpoint::key(&content))?;
+    let region = part.as_ref().map(|p| p.0);
+    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
+        path: path.clone(),
+        resume: args.resume,
+        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
+        key: checkpoint::key(&format!("{content}|{region:?}")),
+    });
+    let settings = render::Settings { checkpoint, region, ..settings };
     let built = t_build.elapsed();
+    if let Some((region, meta)) = part {
+        let mut sink = split::part::PartSink::new(&args.output, region, meta);
+        let mut report = render::render_with(&tracer, &settings, &mut sink)?;
+        report.build += built;
+        if args.stats {
+            eprint!("{}", render::stats_text(&report, parse_time));
+        }
+        return Ok(());
+    }
+    let mut sink = display::build(args, format, encoding, stdout)?;
     let mut report = render::render_with(&tracer, &settings, &mut sink)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;

@@ -45,6 +45,8 @@ pub struct Settings {
     pub atmosphere: Atmosphere,
     /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
     pub checkpoint: Option<checkpoint::Spec>,
+    /// Render only these pixels of the frame (a part, see [`crate::split`]); `None`: all.
+    pub region: Option<crate::split::Region>,
 }
 
 impl Default for Settings {
@@ -59,6 +61,7 @@ impl Default for Settings {
             progress: false,
             atmosphere: Atmosphere::None,
             checkpoint: None,
+            region: None,
         }
     }
 }
@@ -114,8 +117,15 @@ pub fn render_with(
     let pool =
         builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
     let threads = pool.current_num_threads();
-    let mut tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
-        .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+    // The frame's grid of tiles, clipped to the part when there is one.
+    let r = s.region.unwrap_or(crate::split::Region::full(s.width, s.height));
+    let mut tiles: Vec<(u32, u32, u32, u32)> = (r.y0 / TILE..r.y1.div_ceil(TILE))
+        .flat_map(|ty| {
+            (r.x0 / TILE..r.x1.div_ceil(TILE)).map(move |tx| {
+                let (x, y) = ((tx * TILE).max(r.x0), (ty * TILE).max(r.y0));
+                (x, y, ((tx + 1) * TILE).min(r.x1) - x, ((ty + 1) * TILE).min(r.y1) - y)
+            })
+        })
         .collect();
     let total_tiles = tiles.len();
     let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
@@ -134,7 +144,7 @@ pub fn render_with(
         }
         let done: std::collections::HashSet<(u32, u32)> =
             saved.iter().map(|t| (t.x, t.y)).collect();
-        tiles.retain(|t| !done.contains(t));
+        tiles.retain(|t| !done.contains(&(t.0, t.1)));
         if let Some(b) = &bar {
             b.inc(saved.len() as u64);
         }
@@ -154,11 +164,11 @@ pub fn render_with(
         scope.spawn(move || {
             pool.install(|| {
                 use rayon::prelude::*;
-                tiles.par_iter().for_each_with(tx, |tx, &(x, y)| {
+                tiles.par_iter().for_each_with(tx, |tx, &t| {
                     if checkpoint::interrupted() {
                         return;
                     }
-                    let _ = tx.send(render_tile(tracer, s, x, y));
+                    let _ = tx.send(render_tile(tracer, s, t));
                 });
             });
         });
@@ -224,7 +234,7 @@ pub fn render_with(
         // The image is stored: the checkpoint has done its work.
         let _ = std::fs::remove_file(&spec.path);
     }
-    let pixels = u64::from(s.width) * u64::from(s.height);
+    let pixels = u64::from(r.width()) * u64::from(r.height());
     Ok(Report {
         counts,
         build,
@@ -246,9 +256,8 @@ struct Tile {
     counts: RayCounts,
 }
 
-fn render_tile(tracer: &Tracer<'_>, s: &Settings, x: u32, y: u32) -> Tile {
-    let width = TILE.min(s.width - x);
-    let height = TILE.min(s.height - y);
+fn render_tile(tracer: &Tracer<'_>, s: &Settings, tile: (u32, u32, u32, u32)) -> Tile {
+    let (x, y, width, height) = tile;
     let mut counts = RayCounts::default();
     let mut pixels = Vec::with_capacity((width * height) as usize);
     // One shadow cache for the tile: neighbouring pixels meet the same blockers.
