@@ -75,3 +75,7 @@ mod mitsuba_twins;
 
 // The walkthrough (rta/src/book): its programs run, exercise solutions, en/es parity.
 mod book;
+
+// Beyond one machine: --tile/--crop parts stitched to the bits of one render, the
+// stitcher's refusals word for word, animation frames alone and in a sequence.
+mod split;

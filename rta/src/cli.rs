@@ -142,6 +142,16 @@ pub struct RenderArgs {
     #[arg(long, value_name = "K/N")]
     pub tile: Option<String>,
 
+    /// Render frame F of an animated scene (`[animation]`, scenes/README.md) [default: 0].
+    /// A `%04d` in `--output` becomes the frame number.
+    #[arg(long, value_name = "F", conflicts_with = "frames")]
+    pub frame: Option<u32>,
+
+    /// Render frames A to B − 1 of an animated scene, each to `--output` with its number
+    /// in place of `%04d` (or `_NNNN` before the extension): `-o out_%04d.png`.
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<String>,
+
     /// Resource limits.
     #[command(flatten)]
     pub limits: LimitArgs,

@@ -103,10 +103,55 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let t0 = Instant::now();
     let loaded = scene::load_full(args.scene.as_deref(), &args.limits.scene())?;
     let parse_time = t0.elapsed();
+    let (file, models) = (&loaded.settings, &loaded.object_models);
+    let Some(anim) = &loaded.animation else {
+        if args.frame.is_some() || args.frames.is_some() {
+            return Err(Error::Input(format!(
+                "{}: --frame and --frames need a scene with an [animation] (scenes/README.md)",
+                args.scene
+                    .as_deref()
+                    .map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| p.display().to_string())
+            )));
+        }
+        return render_scene(args, loaded.scene, file, models, parse_time, stdout);
+    };
+    // An animated scene renders one frame per `--frames` entry, else `--frame` (or 0).
+    let frames = match &args.frames {
+        Some(text) => scene::animation::parse_frames(text, anim.frames)?,
+        None => {
+            let f = args.frame.unwrap_or(0);
+            if f >= anim.frames {
+                return Err(Error::Input(format!(
+                    "--frame {f}: the animation has frames 0..{}",
+                    anim.frames
+                )));
+            }
+            f..f + 1
+        }
+    };
+    for f in frames {
+        let output = if args.frames.is_some() || args.output.to_string_lossy().contains('%') {
+            scene::animation::frame_path(&args.output, f)
+        } else {
+            args.output.clone()
+        };
+        let one = RenderArgs { frame: Some(f), frames: None, output, ..args.clone() };
+        let scene = anim.apply(&loaded.scene, f);
+        render_scene(&one, scene, file, models, parse_time, stdout)?;
+    }
+    Ok(())
+}
+
+/// Renders `scene` as `args` and the file's `[render]` settings `file` say.
+fn render_scene(
+    args: &RenderArgs,
+    mut scene: Scene,
+    file: &scene::RenderSettings,
+    file_models: &[Option<String>],
+    parse_time: std::time::Duration,
+    stdout: &mut dyn std::io::Write,
+) -> Result<(), Error> {
     // Flags override the scene file's [render] settings, which override the defaults.
-    let file = &loaded.settings;
-    let file_models = &loaded.object_models;
-    let mut scene = loaded.scene;
     if let Some(s) = args.shading {
         scene.shading = match s {
             ShadingArg::Flat => rta1::mesh::Shading::Flat,

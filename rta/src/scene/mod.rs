@@ -1,7 +1,8 @@
 //! The scene database: loading scene files into an [`rta1::scene::Scene`].
 //!
 //! - [`rta_file`] — the thesis's `.rta` text format (thesis §4.2).
-//! - [`toml_file`] — the TOML scene format (`scenes/README.md`).
+//! - [`toml_file`] — the TOML scene format (`scenes/README.md`); [`animation`] — its
+//!   keyframes, evaluated into the scene of one frame.
 //! - [`obj`] and [`gltf`] — mesh files; rendered on their own they are placed by
 //!   [`import::frame`] (automatic camera, lamps, floor and sky).
 //!
@@ -10,6 +11,7 @@
 //! what was expected there. [`load_bytes`] is the whole path from bytes to a scene, for
 //! callers that have no file (the fuzzers in `fuzz/`).
 
+pub mod animation;
 pub mod gltf;
 pub mod import;
 pub mod obj;

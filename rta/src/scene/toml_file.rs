@@ -44,6 +44,8 @@ pub struct Loaded {
     pub settings: RenderSettings,
     /// The camera's `aperture` and `focus_distance`, for depth of field.
     pub lens: Option<Lens>,
+    /// The `[animation]` keyframes ([`super::animation`]).
+    pub animation: Option<super::animation::Animation>,
 }
 
 /// Render settings from a scene file; `None` where the file says nothing.
@@ -129,13 +131,18 @@ pub fn location(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// The error `path:line:col: msg` for the bytes `span` of `text`.
+pub(super) fn error_at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
+    at(name, text, span, msg)
+}
+
 fn at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
     let (l, c) = location(text, span.start);
     Error::Input(format!("{name}:{l}:{c}: {msg}"))
 }
 
 /// serde's "unknown field `x`, expected one of `a`, `b`" in this program's words.
-fn rephrase(msg: &str) -> String {
+pub(super) fn rephrase(msg: &str) -> String {
     let msg = msg.trim_end();
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         if let Some((key, allowed)) = rest.split_once("`, expected one of ") {
@@ -199,6 +206,9 @@ struct File {
     object: Vec<Spanned<ObjectT>>,
     #[serde(default)]
     light: Vec<Spanned<LightT>>,
+    /// Read on its own by [`super::animation::parse`].
+    #[allow(dead_code)]
+    animation: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize)]
@@ -336,7 +346,7 @@ checked_number!(Unit, |x| (0.0..=1.0).contains(&x), "a number from 0 to 1");
 macro_rules! checked_vec3 {
     ($name:ident, $ok:expr, $phrase:literal) => {
         #[derive(Clone, Copy, Debug, PartialEq)]
-        struct $name(DVec3);
+        pub(super) struct $name(pub(super) DVec3);
         impl<'de> Deserialize<'de> for $name {
             fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
                 let v = <[f64; 3]>::deserialize(d).map_err(|e| {
@@ -503,7 +513,8 @@ impl Builder<'_> {
         if let Some(s) = settings.shading {
             scene.shading = s;
         }
-        Ok(Loaded { scene, object_models, settings, lens })
+        let animation = super::animation::parse(self.name, self.text, &scene)?;
+        Ok(Loaded { scene, object_models, settings, lens, animation })
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {

@@ -67,11 +67,10 @@ impl Region {
 /// refused naming it.
 pub fn parse_crop(text: &str, width: u32, height: u32) -> Result<Region, Error> {
     let bad = |why: &str| Error::Input(format!("--crop \"{text}\": {why}"));
-    let v: Vec<u32> = text
-        .split(',')
-        .map(|s| s.trim().parse::<u32>())
-        .collect::<Result<_, _>>()
-        .map_err(|_| bad("expected x0,x1,y0,y1 (four whole numbers, pixel bounds, half-open)"))?;
+    let v: Vec<u32> =
+        text.split(',').map(|s| s.trim().parse::<u32>()).collect::<Result<_, _>>().map_err(
+            |_| bad("expected x0,x1,y0,y1 (four whole numbers, pixel bounds, half-open)"),
+        )?;
     let [x0, x1, y0, y1] = v[..] else {
         return Err(bad("expected x0,x1,y0,y1 (four whole numbers, pixel bounds, half-open)"));
     };
@@ -251,7 +250,10 @@ mod tests {
         let msg = |t: &str| parse_crop(t, 4, 3).err().map(|e| e.to_string()).unwrap_or_default();
         assert_eq!(msg("3,1,0,3"), "--crop \"3,1,0,3\": the x range 3..1 is reversed");
         assert_eq!(msg("0,4,2,2"), "--crop \"0,4,2,2\": the y range 2..2 is empty");
-        assert_eq!(msg("0,5,0,3"), "--crop \"0,5,0,3\": the x range 0..5 goes past the frame's 4 pixels");
+        assert_eq!(
+            msg("0,5,0,3"),
+            "--crop \"0,5,0,3\": the x range 0..5 goes past the frame's 4 pixels"
+        );
         assert!(msg("0,1,2").contains("expected x0,x1,y0,y1"));
     }
 

@@ -134,12 +134,8 @@ pub fn encode(
     if !meta.cuts.is_empty() {
         put("rta.cuts", super::cuts_text(&meta.cuts));
     }
-    let layer = Layer::new(
-        (w, region.height() as usize),
-        attributes,
-        Encoding::SMALL_LOSSLESS,
-        channels,
-    );
+    let layer =
+        Layer::new((w, region.height() as usize), attributes, Encoding::SMALL_LOSSLESS, channels);
     let mut image = Image::from_layer(layer);
     image.attributes.display_window =
         IntegerBounds::new((0, 0), (frame.0 as usize, frame.1 as usize));
@@ -180,7 +176,8 @@ pub fn read(path: &Path) -> Result<Part, Error> {
     };
     let attrs = &image.layer_data.attributes.other;
     let hash = text(attrs, "rta.hash")?;
-    let hash = u64::from_str_radix(&hash, 16).map_err(|_| bad(format!("rta.hash \"{hash}\" is not 16 hex digits")))?;
+    let hash = u64::from_str_radix(&hash, 16)
+        .map_err(|_| bad(format!("rta.hash \"{hash}\" is not 16 hex digits")))?;
     let seed = text(attrs, "rta.seed")?;
     let seed = seed.parse().map_err(|_| bad(format!("rta.seed \"{seed}\" is not a number")))?;
     let cuts = match attrs.get(&Text::from("rta.cuts")) {

@@ -112,7 +112,8 @@ pub fn run(args: &StitchArgs) -> Result<(), Error> {
         .map_err(sink_err)?;
     for p in &parts {
         let r = p.region;
-        let block = Block { x: r.x0, y: r.y0, width: r.width(), height: r.height(), pixels: &p.pixels };
+        let block =
+            Block { x: r.x0, y: r.y0, width: r.width(), height: r.height(), pixels: &p.pixels };
         display.put_block(&block).map_err(sink_err)?;
     }
     display.finish_frame().map_err(sink_err)
