@@ -1,6 +1,8 @@
 //! A part of a frame as an OpenEXR file (the `exr` crate): the display window is the
 //! whole frame, the data window the part (both standard EXR), the pixels the linear
-//! `f32` values the tracer produced, and the header says what the part belongs to:
+//! `f32` values the tracer produced, and the header's attribute `rta` (a list of
+//! `key=value` texts, in this order, so that a part's bytes are reproducible) says what
+//! the part belongs to:
 //!
 //! ```text
 //! rta.version   the rta that rendered it              "0.1.0"
@@ -23,6 +25,9 @@ use exr::prelude::{
 use rta2::{Block, FrameInfo, Linear, PixelSink, SinkError};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+
+/// The header attribute (a list of texts `key=value`) that holds the `rta.*` keys.
+const ATTRIBUTE: &str = "rta";
 
 /// What a part belongs to (its EXR header's `rta.*` attributes).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -121,19 +126,19 @@ pub fn encode(
         let [r, g, b] = pixels[y * w + x];
         (r, g, b)
     });
-    // The rta.* keys go in the header's custom attributes (the layer's, as the exr crate
-    // reads them back).
-    let other = &mut attributes.other;
-    let mut put = |k: &str, v: String| {
-        other.insert(Text::from(k), AttributeValue::Text(Text::from(v.as_str())));
-    };
-    put("rta.version", meta.version.clone());
-    put("rta.hash", format!("{:016x}", meta.hash));
-    put("rta.seed", meta.seed.to_string());
-    put("rta.part", meta.part.clone());
+    // One attribute holding every key, so that the file's bytes do not depend on the
+    // order a map of attributes is written in.
+    let mut keys = vec![
+        format!("rta.version={}", meta.version),
+        format!("rta.hash={:016x}", meta.hash),
+        format!("rta.seed={}", meta.seed),
+        format!("rta.part={}", meta.part),
+    ];
     if !meta.cuts.is_empty() {
-        put("rta.cuts", super::cuts_text(&meta.cuts));
+        keys.push(format!("rta.cuts={}", super::cuts_text(&meta.cuts)));
     }
+    let keys = keys.iter().map(|k| Text::from(k.as_str())).collect();
+    attributes.other.insert(Text::from(ATTRIBUTE), AttributeValue::TextVector(keys));
     let layer =
         Layer::new((w, region.height() as usize), attributes, Encoding::SMALL_LOSSLESS, channels);
     let mut image = Image::from_layer(layer);
@@ -166,34 +171,42 @@ pub fn read(path: &Path) -> Result<Part, Error> {
         .all_attributes()
         .from_file(path)
         .map_err(|e| bad(format!("cannot read as an EXR part: {e}")))?;
-    let text = |attrs: &HashMap<Text, AttributeValue>, key: &str| -> Result<String, Error> {
-        match attrs.get(&Text::from(key)) {
-            Some(AttributeValue::Text(t)) => Ok(t.to_string()),
-            _ => Err(bad(format!(
+    let keys: HashMap<String, String> =
+        match image.layer_data.attributes.other.get(&Text::from(ATTRIBUTE)) {
+            Some(AttributeValue::TextVector(v)) => v
+                .iter()
+                .filter_map(|t| {
+                    let t = t.to_string();
+                    t.split_once('=').map(|(k, v)| (k.to_owned(), v.to_owned()))
+                })
+                .collect(),
+            _ => HashMap::new(),
+        };
+    let text = |key: &str| -> Result<String, Error> {
+        keys.get(key).cloned().ok_or_else(|| {
+            bad(format!(
                 "not a part of an rta render (its header has no {key}; parts come from `rta render --crop` or `--tile`)"
-            ))),
-        }
+            ))
+        })
     };
-    let attrs = &image.layer_data.attributes.other;
-    let hash = text(attrs, "rta.hash")?;
+    let hash = text("rta.hash")?;
     let hash = u64::from_str_radix(&hash, 16)
         .map_err(|_| bad(format!("rta.hash \"{hash}\" is not 16 hex digits")))?;
-    let seed = text(attrs, "rta.seed")?;
+    let seed = text("rta.seed")?;
     let seed = seed.parse().map_err(|_| bad(format!("rta.seed \"{seed}\" is not a number")))?;
-    let cuts = match attrs.get(&Text::from("rta.cuts")) {
-        Some(AttributeValue::Text(t)) => t
-            .to_string()
+    let cuts = match keys.get("rta.cuts") {
+        Some(t) => t
             .split(',')
             .map(|s| s.parse::<u32>())
             .collect::<Result<Vec<_>, _>>()
             .map_err(|_| bad(format!("rta.cuts \"{t}\" is not a list of rows")))?,
-        _ => Vec::new(),
+        None => Vec::new(),
     };
     let meta = Meta {
-        version: text(attrs, "rta.version")?,
+        version: text("rta.version")?,
         hash,
         seed,
-        part: text(attrs, "rta.part")?,
+        part: text("rta.part")?,
         cuts,
     };
     let display = image.attributes.display_window;
