@@ -140,7 +140,7 @@ pub fn encode(
     let keys = keys.iter().map(|k| Text::from(k.as_str())).collect();
     attributes.other.insert(Text::from(ATTRIBUTE), AttributeValue::TextVector(keys));
     let layer =
-        Layer::new((w, region.height() as usize), attributes, Encoding::SMALL_LOSSLESS, channels);
+        Layer::new((w, region.height() as usize), attributes, Encoding::FAST_LOSSLESS, channels);
     let mut image = Image::from_layer(layer);
     image.attributes.display_window =
         IntegerBounds::new((0, 0), (frame.0 as usize, frame.1 as usize));
@@ -202,13 +202,7 @@ pub fn read(path: &Path) -> Result<Part, Error> {
             .map_err(|_| bad(format!("rta.cuts \"{t}\" is not a list of rows")))?,
         None => Vec::new(),
     };
-    let meta = Meta {
-        version: text("rta.version")?,
-        hash,
-        seed,
-        part: text("rta.part")?,
-        cuts,
-    };
+    let meta = Meta { version: text("rta.version")?, hash, seed, part: text("rta.part")?, cuts };
     let display = image.attributes.display_window;
     let layer = &image.layer_data;
     let pos = layer.attributes.layer_position;
