@@ -15,6 +15,7 @@
 pub mod metrics;
 pub mod plot;
 pub mod sheet;
+pub mod sweep;
 
 use crate::render::{self, Settings};
 use crate::Error;
@@ -52,8 +53,19 @@ pub struct CompareArgs {
     pub reference_image: Option<PathBuf>,
 
     /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
+    #[arg(long, required_unless_present = "collect")]
+    pub out: Option<PathBuf>,
+
+    /// Render nothing: write FILE, one shell command line per render (the reference,
+    /// then each model, spp and run), for GNU parallel or a Slurm array to run; then
+    /// `rta compare --collect DIR` (DIR = `--out`) makes the tables and plots.
+    #[arg(long, value_name = "FILE")]
+    pub jobs_file: Option<PathBuf>,
+
+    /// Build results.csv, results.md, contact.png and the plots from the renders the
+    /// `--jobs-file` lines left in DIR, with the sweep's own flags (saved in DIR).
+    #[arg(long, value_name = "DIR", conflicts_with = "jobs_file")]
+    pub collect: Option<PathBuf>,
 
     /// Image width in pixels.
     #[arg(long, default_value_t = 160, value_parser = clap::value_parser!(u32).range(1..=8192))]
@@ -99,6 +111,15 @@ pub struct Row {
 
 /// Runs `rta compare`.
 pub fn run(a: &CompareArgs) -> Result<(), Error> {
+    if let Some(dir) = &a.collect {
+        return sweep::collect(dir);
+    }
+    let Some(out) = a.out.as_deref() else {
+        return Err(Error::Input("rta compare needs --out DIR".to_owned()));
+    };
+    if let Some(file) = &a.jobs_file {
+        return sweep::jobs_file(a, out, file);
+    }
     let scene = crate::scene::load(a.scene.as_deref())?;
     let mut models = Vec::new();
     for name in &a.models {
@@ -107,7 +128,7 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
             rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?,
         ));
     }
-    let images = a.out.join("images");
+    let images = out.join("images");
     std::fs::create_dir_all(&images).map_err(|e| {
         Error::Runtime(format!("{}: cannot create directory: {e}", images.display()))
     })?;
@@ -133,14 +154,14 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
                 eprintln!("rendering the reference: {name} at {spp} spp, {}×{}", a.width, a.height);
             }
             let mut sink = ImageSink::new();
-            let mut s = settings(spp, a.seed ^ 0x5EED_0F2E_F000_0000);
+            let mut s = settings(spp, a.seed ^ sweep::REFERENCE_SEED_MASK);
             s.progress = tty;
             let rep = render::render(&scene, model.as_ref(), &s, &mut sink)?;
             if tty {
                 eprintln!("reference done in {:.2} s", rep.render.as_secs_f64());
             }
-            save_linear(&sink, &a.out.join("reference.exr"), Format::Exr)?;
-            save_linear(&sink, &a.out.join("reference.png"), Format::Png)?;
+            save_linear(&sink, &out.join("reference.exr"), Format::Exr)?;
+            save_linear(&sink, &out.join("reference.png"), Format::Png)?;
             sink.pixels
         }
     };
@@ -194,8 +215,8 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
                 rows.push(row);
                 save_linear(&sink, &images.join(format!("{name}_{spp}_{run}.exr")), Format::Exr)?;
                 if spp == max_spp && run == 0 {
-                    save_linear(&sink, &a.out.join(format!("{name}_{spp}spp.exr")), Format::Exr)?;
-                    save_linear(&sink, &a.out.join(format!("{name}_{spp}spp.png")), Format::Png)?;
+                    save_linear(&sink, &out.join(format!("{name}_{spp}spp.exr")), Format::Exr)?;
+                    save_linear(&sink, &out.join(format!("{name}_{spp}spp.png")), Format::Png)?;
                     finals.push((name.clone(), sink));
                 }
                 if let Some(b) = &bar {
@@ -207,31 +228,44 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    report(a, out, &rows, &reference, &finals)
+}
 
-    write_file(&a.out.join("results.csv"), csv(&rows).as_bytes())?;
-    let table = markdown(&rows, &a.models, a, max_spp);
-    write_file(&a.out.join("results.md"), table.as_bytes())?;
+/// Writes the results of `rows` (measured against `reference`; `finals`: each model's
+/// image at the largest sample count) into `out`: the CSV, the table, the contact sheet
+/// and the plots.
+fn report(
+    a: &CompareArgs,
+    out: &Path,
+    rows: &[Row],
+    reference: &[Linear],
+    finals: &[(String, ImageSink)],
+) -> Result<(), Error> {
+    let max_spp = a.spp.iter().copied().max().unwrap_or(1);
+    write_file(&out.join("results.csv"), csv(rows).as_bytes())?;
+    let table = markdown(rows, &a.models, a, max_spp);
+    write_file(&out.join("results.md"), table.as_bytes())?;
     print!("{table}");
 
-    let mut columns = vec![sheet::Column { image: &reference, error: None }];
-    for (_, img) in &finals {
+    let mut columns = vec![sheet::Column { image: reference, error: None }];
+    for (_, img) in finals {
         columns.push(sheet::Column {
             image: &img.pixels,
-            error: Some(metrics::rel_error_map(&img.pixels, &reference)),
+            error: Some(metrics::rel_error_map(&img.pixels, reference)),
         });
     }
     let (buf, w, h) = sheet::contact_sheet(&columns, a.width, a.height);
-    save_rgb8(&buf, w, h, &a.out.join("contact.png"))?;
+    save_rgb8(&buf, w, h, &out.join("contact.png"))?;
 
     for (metric, file) in
         [(Metric::RelMse, "relmse_vs_time.png"), (Metric::Rmse, "rmse_vs_time.png")]
     {
-        let series = series(&rows, &a.models, &a.spp, metric);
+        let series = series(rows, &a.models, &a.spp, metric);
         let buf = plot::error_vs_time(&series, 800, 560)
             .map_err(|e| Error::Runtime(format!("cannot draw the plot: {e}")))?;
-        save_rgb8(&buf, 800, 560, &a.out.join(file))?;
+        save_rgb8(&buf, 800, 560, &out.join(file))?;
     }
-    eprintln!("wrote {}", a.out.display());
+    eprintln!("wrote {}", out.display());
     Ok(())
 }
 
@@ -355,7 +389,7 @@ fn parse_reference(s: &str) -> Result<(String, u32), Error> {
     Ok((m.to_owned(), spp))
 }
 
-fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
+pub(crate) fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
     let name = path.display();
     let img = image::open(path)
         .map_err(|e| Error::Input(format!("{name}: cannot read the reference image: {e}")))?;
