@@ -5,7 +5,7 @@
 //! cargo bench -p rta --bench parallel                 all of the below
 //! cargo bench -p rta --bench parallel -- speedup      2 tasks × 1 thread vs 1 × 1, pcrt 1024² 4 spp,
 //!                                                     5 runs alternated: median, min–max
-//! cargo bench -p rta --bench parallel -- balance      --tile K/4: max/mean part render time,
+//! cargo bench -p rta --bench parallel -- balance      --tile K/4: max/mean part CPU time,
 //!                                                     pcrt and the default scene
 //! cargo bench -p rta --bench parallel -- overhead     16 parts of pcrt: start, parse, build and
 //!                                                     cost estimate as a share of the part's time
@@ -65,8 +65,8 @@ fn children_cpu() -> f64 {
     let after = stat.rsplit_once(')').map_or("", |(_, r)| r);
     let f: Vec<f64> = after.split_whitespace().filter_map(|x| x.parse().ok()).collect();
     // After the command name: state is field 3, so cutime (16) and cstime (17) are
-    // the 14th and 15th numbers here (the state letter is not a number).
-    (f.get(13).copied().unwrap_or(0.0) + f.get(14).copied().unwrap_or(0.0)) / 100.0
+    // the 13th and 14th numbers here (the state letter is not a number).
+    (f.get(12).copied().unwrap_or(0.0) + f.get(13).copied().unwrap_or(0.0)) / 100.0
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -150,26 +150,37 @@ fn speedup() {
 
 fn balance() {
     let dir = scratch();
-    println!("## load balance: --tile K/4, each part alone on 1 thread, render time from --stats");
+    println!("## load balance: --tile K/4, each part alone on 1 thread: CPU seconds of its process (median of 3)");
     println!("load average before: {}", load());
     let default = root().join("scenes/default.rta").display().to_string();
     let scenes: Vec<(&str, Vec<String>)> = vec![
         ("pcrt.rta 1024² 4 spp", pcrt_flags()),
         (
-            "default.rta 640×480 4 spp",
-            [default.as_str(), "--width", "640", "--height", "480", "--spp", "4", "--threads", "1"]
-                .iter()
-                .map(|s| s.to_string())
-                .collect(),
+            "default.rta 1024×768 4 spp",
+            [
+                default.as_str(),
+                "--width",
+                "1024",
+                "--height",
+                "768",
+                "--spp",
+                "4",
+                "--threads",
+                "1",
+            ]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
         ),
     ];
-    println!("| scene | part render times s (median of 3) | max/mean |\n|---|---|---|");
+    println!("| scene | part CPU times s | max/mean |\n|---|---|---|");
     for (name, flags) in scenes {
         let mut times = Vec::new();
         for k in 0..4 {
             let mut runs: Vec<f64> = (0..3)
                 .map(|_| {
-                    let (_, err) = timed(
+                    let cpu = children_cpu();
+                    timed(
                         Command::new(RTA)
                             .arg("render")
                             .args(&flags)
@@ -183,7 +194,7 @@ fn balance() {
                             ])
                             .arg(dir.join("part.exr")),
                     );
-                    render_secs(&err)
+                    children_cpu() - cpu
                 })
                 .collect();
             times.push(median(&mut runs));
