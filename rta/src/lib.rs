@@ -261,7 +261,14 @@ fn render_scene(
 
 /// `rta convert`: reads a scene and writes it in the format of `output`'s extension.
 fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
-    let s = scene::load(Some(input))?;
+    let loaded = scene::load_full(Some(input), &scene::Limits::default())?;
+    if loaded.animation.is_some() {
+        return Err(Error::Input(format!(
+            "{}: cannot convert an [animation] (rta convert would drop its keyframes)",
+            input.display()
+        )));
+    }
+    let s = loaded.scene;
     let text = match output.extension().and_then(|e| e.to_str()) {
         Some("toml") => {
             let body = scene::toml_file::write(&s)
