@@ -380,19 +380,36 @@ fn bad_keyframes_point_at_themselves_and_convert_refuses_to_drop_them() {
     let lines = default.lines().count();
     let case = |name: &str, anim: &str| {
         let path = crate::support::write(&dir, name, &format!("{default}{anim}"));
-        let (code, _, err) = rta_out(&["render", &path, "-o", &dir.join("x.png").display().to_string()]);
+        let (code, _, err) =
+            rta_out(&["render", &path, "-o", &dir.join("x.png").display().to_string()]);
         assert_eq!(code, 2, "{err}");
         (path, err)
     };
-    let (p, err) = case("index.toml", "[animation]\n[[animation.object]]\nobject = 9\nframe = 0\ncentre = [0, 0, 1]\n");
-    assert_eq!(err, format!("rta: {p}:{}:10: expected the index of an [[object]] (0 to 5), found 9\n", lines + 3));
+    let (p, err) = case(
+        "index.toml",
+        "[animation]\n[[animation.object]]\nobject = 9\nframe = 0\ncentre = [0, 0, 1]\n",
+    );
+    assert_eq!(
+        err,
+        format!(
+            "rta: {p}:{}:10: expected the index of an [[object]] (0 to 5), found 9\n",
+            lines + 3
+        )
+    );
     let (p, err) = case("order.toml", "[animation]\n[[animation.camera]]\nframe = 4\nposition = [0, -9, 4]\n[[animation.camera]]\nframe = 2\nposition = [0, -8, 4]\n");
     assert_eq!(err, format!("rta: {p}:{}:9: expected keyframes in increasing frame order, found frame 2 after frame 4\n", lines + 6));
     let (p, err) = case("how.toml", "[animation]\ninterpolation = \"bezier\"\n[[animation.camera]]\nframe = 0\nposition = [0, -9, 4]\n");
-    assert_eq!(err, format!("rta: {p}:{}:17: expected an interpolation (linear, catmull-rom), found \"bezier\"\n", lines + 2));
+    assert_eq!(
+        err,
+        format!(
+            "rta: {p}:{}:17: expected an interpolation (linear, catmull-rom), found \"bezier\"\n",
+            lines + 2
+        )
+    );
     let (p, err) = case("key.toml", "[animation]\nspeed = 2\n");
     assert!(err.starts_with(&format!("rta: {p}:{}:1: unknown key \"speed\"", lines + 2)), "{err}");
     let orbit = root().join("scenes/orbit.toml").display().to_string();
-    let (code, _, err) = rta_out(&["convert", &orbit, "-o", &dir.join("o.toml").display().to_string()]);
+    let (code, _, err) =
+        rta_out(&["convert", &orbit, "-o", &dir.join("o.toml").display().to_string()]);
     assert_eq!((code, err), (2, format!("rta: {orbit}: cannot convert an [animation] (rta convert would drop its keyframes)\n")));
 }

@@ -22,7 +22,8 @@ use super::toml_file::{self, Vec3};
 use crate::Error;
 use glam::DVec3;
 use rta1::camera::Camera;
-use rta1::scene::{Primitive, Scene};
+use rta1::primitives::Primitive;
+use rta1::scene::Scene;
 use serde::Deserialize;
 use toml::Spanned;
 
