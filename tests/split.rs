@@ -5,7 +5,7 @@
 
 use crate::support::{root, rta, scratch, stderr, stdout};
 use clap::Parser;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Runs `rta ARGS…` in this process (the bulk of the renders: no process start-up).
 fn run(args: &[&str]) {
@@ -366,7 +366,7 @@ fn an_animation_frame_is_the_same_alone_or_in_a_sequence() {
     let frame = |f: u32| bytes(&rta::scene::animation::frame_path(Path::new(&seq), f));
     assert_eq!(frame(12), bytes(Path::new(&alone)));
     assert_ne!(frame(10), frame(11), "the camera moves");
-    assert!(!PathBuf::from(rta::scene::animation::frame_path(Path::new(&seq), 13)).exists());
+    assert!(!rta::scene::animation::frame_path(Path::new(&seq), 13).exists());
     let (code, _, err) = rta_out(&["render", &orbit, "--frame", "48", "-o", &alone]);
     assert_eq!((code, err.as_str()), (2, "rta: --frame 48: the animation has frames 0..48\n"));
     let (code, _, err) = rta_out(&["render", "--frame", "1", "-o", &alone]);

@@ -168,6 +168,9 @@ struct ObjectKeyT {
     centre: Vec3,
 }
 
+/// A track's keyframes as read: each frame with its place in the file, and the value.
+type Keys = Vec<(Spanned<f64>, DVec3)>;
+
 /// The `[animation]` of the TOML scene `text` (named `name`), checked against the
 /// built `scene`; `None` when the file has none.
 pub fn parse(name: &str, text: &str, scene: &Scene) -> Result<Option<Animation>, Error> {
@@ -203,7 +206,7 @@ pub fn parse(name: &str, text: &str, scene: &Scene) -> Result<Option<Animation>,
         }
     };
     // Keyframes of one track, frames strictly increasing in the file's order.
-    let track = |keys: Vec<(Spanned<f64>, DVec3)>| -> Result<Option<Track>, Error> {
+    let track = |keys: Keys| -> Result<Option<Track>, Error> {
         let mut out: Vec<(f64, DVec3)> = Vec::new();
         for (f, v) in keys {
             let t = *f.get_ref();
@@ -227,7 +230,7 @@ pub fn parse(name: &str, text: &str, scene: &Scene) -> Result<Option<Animation>,
             look.push((k.frame, l.0));
         }
     }
-    let mut by_object: Vec<(usize, Vec<(Spanned<f64>, DVec3)>)> = Vec::new();
+    let mut by_object: Vec<(usize, Keys)> = Vec::new();
     for k in a.object {
         let k = k.into_inner();
         let n = *k.object.get_ref() as usize;
