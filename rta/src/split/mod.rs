@@ -2,8 +2,8 @@
 //! each part rendered anywhere, and the parts stitched back (`rta stitch`).
 //!
 //! Why a split frame is the very bits of a one-machine render: the pixel `(i, j)` of a
-//! `W × H` frame is `Tracer::pixel_with(i, j, W, H, spp, seed, …)`, and that function
-//! draws every random number from generators seeded by `seed` and the pixel index
+//! `W × H` frame is `Tracer::pixel_with(i, j, Frame { W, H, spp, seed }, …)`, and that
+//! function draws every random number from generators seeded by `seed` and the pixel index
 //! `j·W + i` alone ([`rta1::sampling`]); nothing it reads depends on which other pixels
 //! are rendered, in what order, or on how many threads (the shadow cache only changes
 //! how fast a blocker is found, never the colour). So a part renders its pixels exactly
@@ -20,7 +20,7 @@ pub mod part;
 pub mod stitch;
 
 use crate::Error;
-use rta1::trace::{RayCounts, ShadowCache, Tracer};
+use rta1::trace::{Frame, RayCounts, ShadowCache, Tracer};
 
 /// A rectangle of pixels, half-open: columns `x0..x1`, rows `y0..y1`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -188,7 +188,8 @@ pub fn bands(tracer: &Tracer<'_>, width: u32, height: u32, seed: u64, n: u32) ->
         for i in (step / 2..width).step_by(step as usize) {
             let mut counts = RayCounts::default();
             let mut cache = ShadowCache::default();
-            tracer.pixel_with(i, j, width, height, 1, seed, &mut counts, &mut cache);
+            let frame = Frame { width, height, spp: 1, seed };
+            tracer.pixel_with(i, j, frame, &mut counts, &mut cache);
             // One for the pixel itself: a pixel that meets nothing still costs a ray.
             cost += 1.0 + counts.total() as f64;
         }
