@@ -14,7 +14,9 @@ fuzz_target!(|data: &[u8]| {
     ]);
     let width = u32::from_le_bytes([data[8], data[9], data[10], data[11]]) % 4096;
     let height = u32::from_le_bytes([data[12], data[13], data[14], data[15]]) % 4096;
-    if let Ok(tiles) = rta::checkpoint::parse("fuzz.ckpt", &data[16..], key, width, height) {
+    let frame = rta::split::Region::full(width, height);
+    if let Ok(tiles) = rta::checkpoint::parse("fuzz.ckpt", &data[16..], key, width, height, frame)
+    {
         for t in tiles {
             assert!(t.x + t.width <= width && t.y + t.height <= height, "a tile outside the image");
             assert_eq!(t.pixels.len(), (t.width * t.height) as usize);

@@ -37,6 +37,7 @@ pub mod material_keys;
 pub mod preflight;
 pub mod render;
 pub mod scene;
+pub mod split;
 pub mod walkthrough;
 
 pub use error::Error;
@@ -93,6 +94,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
         Command::Convert { scene, output } => convert_command(scene, output),
         Command::Compare(args) => compare::run(args),
         Command::Export(args) => export::run(args),
+        Command::Stitch(args) => split::stitch::run(args),
         Command::Models { params } => {
             if *params {
                 print!("{}", material_keys::table());
@@ -112,14 +114,84 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     let format = preflight::before_scene(args)?;
     let t0 = Instant::now();
     let source = args.scene.as_deref().map_or(scene::Source::Default, scene::Source::Path);
-    let loaded = scene::load_source(source, &args.limits.options())?;
+    let mut loaded = scene::load_source(source, &args.limits.options())?;
     let parse_time = t0.elapsed();
     warn(&loaded.inputs);
     preflight::after_scene(args, &loaded.inputs)?;
-    // Flags override the scene file's [render] settings, which override the defaults.
+    // Material keys an object's model ignores: warned about (or refused) once, whatever
+    // the frames (keyframes move objects, never change their materials).
+    let model_name = model_name(args, &loaded.settings);
+    let by_type = surface_models(&args.surface_model)?;
+    let per_object = material_keys::per_object(&loaded.scene, &by_type, &loaded.object_models);
+    let unused = material_keys::unused(&loaded.material_keys, &per_object, &model_name);
+    match unused.first() {
+        Some(first) if args.strict => return Err(Error::Input(first.clone())),
+        _ => unused.iter().for_each(|w| eprintln!("rta: warning: {w}")),
+    }
+    let Some(anim) = &loaded.animation else {
+        if args.frame.is_some() || args.frames.is_some() {
+            return Err(Error::Input(format!(
+                "{}: --frame and --frames need a scene with an [animation] (scenes/README.md)",
+                args.scene
+                    .as_deref()
+                    .map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| p.display().to_string())
+            )));
+        }
+        let scene = std::mem::take(&mut loaded.scene);
+        return render_scene(args, Frame { loaded: &loaded, scene, format, parse_time }, stdout);
+    };
+    // An animated scene renders one frame per `--frames` entry, else `--frame` (or 0).
+    let frames = match &args.frames {
+        Some(text) => scene::animation::parse_frames(text, anim.frames)?,
+        None => {
+            let f = args.frame.unwrap_or(0);
+            if f >= anim.frames {
+                return Err(Error::Input(format!(
+                    "--frame {f}: the animation has frames 0..{}",
+                    anim.frames
+                )));
+            }
+            f..f + 1
+        }
+    };
+    for f in frames {
+        let output = if args.frames.is_some() || args.output.to_string_lossy().contains('%') {
+            scene::animation::frame_path(&args.output, f)
+        } else {
+            args.output.clone()
+        };
+        let one = RenderArgs { frame: Some(f), frames: None, output, ..args.clone() };
+        let scene = anim.apply(&loaded.scene, f);
+        render_scene(&one, Frame { loaded: &loaded, scene, format, parse_time }, stdout)?;
+    }
+    Ok(())
+}
+
+/// The model the render uses where no object names its own: `--model`, else the scene
+/// file's, else the thesis's.
+fn model_name(args: &RenderArgs, file: &scene::RenderSettings) -> String {
+    args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned())
+}
+
+/// One frame to render: the scene as loaded (its files, settings, per-object models),
+/// the frame's scene (keyframes applied), the output format and the parse time.
+struct Frame<'a> {
+    loaded: &'a scene::Loaded,
+    scene: Scene,
+    format: rta2::store::Format,
+    parse_time: std::time::Duration,
+}
+
+/// Renders one frame as `args` and the file's `[render]` settings say.
+fn render_scene(
+    args: &RenderArgs,
+    frame: Frame<'_>,
+    stdout: &mut dyn std::io::Write,
+) -> Result<(), Error> {
+    let Frame { loaded, mut scene, format, parse_time } = frame;
     let file = &loaded.settings;
     let file_models = &loaded.object_models;
-    let mut scene = loaded.scene;
+    // Flags override the scene file's [render] settings, which override the defaults.
     if let Some(s) = args.shading {
         scene.shading = match s {
             ShadingArg::Flat => rta1::primitives::mesh::Shading::Flat,
@@ -127,19 +199,13 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             ShadingArg::Phong => rta1::primitives::mesh::Shading::Phong,
         };
     }
-    let model_name =
-        args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
+    let model_name = model_name(args, file);
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere =
         rta1::trace::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
     // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
     let per_object = material_keys::per_object(&scene, &by_type, file_models);
-    let unused = material_keys::unused(&loaded.material_keys, &per_object, &model_name);
-    match unused.first() {
-        Some(first) if args.strict => return Err(Error::Input(first.clone())),
-        _ => unused.iter().for_each(|w| eprintln!("rta: warning: {w}")),
-    }
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
@@ -165,34 +231,27 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             .as_ref()
             .map_or("the default scene".to_owned(), |p| p.display().to_string()),
         model: model_name.clone(),
+        region: None,
     };
-    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
-        path: path.clone(),
-        resume: args.resume,
-        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
-        // Everything that decides the pixels: the scene's files, models, size, samples,
-        // depth, seed, and the flags that change the scene.
-        key: checkpoint::key(
-            loaded.inputs.hash,
-            &format!(
-                "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}",
-                args.shading,
-                file,
-                model_name,
-                args.surface_model,
-                file_models,
-                settings.atmosphere,
-                settings.width,
-                settings.height,
-                settings.spp,
-                settings.max_depth,
-                settings.seed
-            ),
-        ),
-    });
-    let settings = render::Settings { checkpoint, ..settings };
+    // Everything that decides the pixels besides the scene's files (their content hash):
+    // models, size, samples, depth, seed, the frame, and the flags that change the scene.
+    let content = format!(
+        "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}",
+        args.shading,
+        file,
+        model_name,
+        args.surface_model,
+        file_models,
+        settings.atmosphere,
+        settings.width,
+        settings.height,
+        settings.spp,
+        settings.max_depth,
+        settings.seed,
+        args.frame
+    );
+    let hash = loaded.inputs.hash;
     checkpoint::catch_interrupts();
-    let mut sink = display::build(args, format, encoding, stdout)?;
     let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;
@@ -200,22 +259,51 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         tracer.object_models =
             per_object.iter().map(|name| name.and_then(|n| rta1::illum::create(n).ok())).collect();
     }
+    // A part's pixels are scaled by the exposure before it stores them: parts of other
+    // exposures are parts of another image.
+    let part_key = checkpoint::key(hash, &format!("{content}|exposure {}", args.exposure));
+    let part = split::requested(args, &tracer, &settings, part_key)?;
+    let region = part.as_ref().map(|p| p.0);
+    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
+        path: path.clone(),
+        resume: args.resume,
+        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
+        key: checkpoint::key(hash, &format!("{content}|{region:?}")),
+    });
+    let settings = render::Settings { checkpoint, region, ..settings };
     let built = t_build.elapsed();
+    if let Some((region, meta)) = part {
+        let mut sink = split::part::PartSink::new(&args.output, region, meta);
+        let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
+        let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
+        report.build += built;
+        stored_then_interrupted(args)?;
+        if args.stats {
+            eprint!("{}", render::stats_text(&report, parse_time));
+        }
+        return Ok(());
+    }
+    let mut sink = display::build(args, format, encoding, stdout)?;
     let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
     let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
+    stored_then_interrupted(args)?;
+    if args.stats {
+        eprint!("{}", render::stats_text(&report, parse_time));
+        eprint!("{}", sink.stats_text());
+    }
+    Ok(())
+}
+
+/// An interrupt that came after the image was stored (a window waiting to be closed,
+/// say): the image is whole, and the exit code still says how the program ended.
+fn stored_then_interrupted(args: &RenderArgs) -> Result<(), Error> {
     if checkpoint::interrupted() {
-        // Interrupted after the image was stored (a window waiting to be closed, say):
-        // the image is whole, and the exit code still says how the program ended.
         return Err(Error::Interrupted(format!(
             "interrupted; the image was stored in {}",
             args.output.display()
         )));
-    }
-    if args.stats {
-        eprint!("{}", render::stats_text(&report, parse_time));
-        eprint!("{}", sink.stats_text());
     }
     Ok(())
 }
@@ -229,7 +317,14 @@ fn warn(inputs: &scene::Inputs) {
 
 /// `rta convert`: reads a scene and writes it in the format of `output`'s extension.
 fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
-    let s = scene::load(Some(input))?;
+    let loaded = scene::load_source(scene::Source::Path(input), &scene::Options::default())?;
+    if loaded.animation.is_some() {
+        return Err(Error::Input(format!(
+            "{}: cannot convert an [animation] (rta convert would drop its keyframes)",
+            input.display()
+        )));
+    }
+    let s = loaded.scene;
     let text = match output.extension().and_then(|e| e.to_str()) {
         Some("toml") => {
             let body = scene::toml_file::write(&s)

@@ -55,6 +55,8 @@ pub struct Loaded {
     /// index (`None`: its material gives none in this file — the default material, or
     /// a mesh file's own, which carry every key their format has).
     pub material_keys: Vec<Option<MaterialKeys>>,
+    /// The `[animation]` keyframes ([`super::animation`]).
+    pub animation: Option<super::animation::Animation>,
 }
 
 /// The model parameters an object's material gives in a TOML file, with their
@@ -194,6 +196,11 @@ pub fn location(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// The error `path:line:col: msg` for the bytes `span` of `text`.
+pub(super) fn error_at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
+    at(name, text, span, msg)
+}
+
 fn at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
     let (l, c) = location(text, span.start);
     // Every message passes here: quoted input is cut and control characters escaped.
@@ -201,7 +208,7 @@ fn at(name: &str, text: &str, span: Range<usize>, msg: &str) -> Error {
 }
 
 /// serde's "unknown field `x`, expected one of `a`, `b`" in this program's words.
-fn rephrase(msg: &str) -> String {
+pub(super) fn rephrase(msg: &str) -> String {
     let msg = msg.trim_end();
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         if let Some((key, allowed)) = rest.split_once("`, expected one of ") {
@@ -267,6 +274,9 @@ struct File {
     object: Vec<Spanned<ObjectT>>,
     #[serde(default)]
     light: Vec<Spanned<LightT>>,
+    /// Read on its own by [`super::animation::parse`].
+    #[allow(dead_code)]
+    animation: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize)]
@@ -412,7 +422,7 @@ checked_number!(Unit, |x| (0.0..=1.0).contains(&x), "a number from 0 to 1");
 macro_rules! checked_vec3 {
     ($name:ident, $ok:expr, $phrase:literal) => {
         #[derive(Clone, Copy, Debug, PartialEq)]
-        struct $name(DVec3);
+        pub(super) struct $name(pub(super) DVec3);
         impl<'de> Deserialize<'de> for $name {
             fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
                 let v = <[f64; 3]>::deserialize(d).map_err(|e| {
@@ -604,7 +614,16 @@ impl Builder<'_> {
         if let Some(s) = settings.shading {
             scene.shading = s;
         }
-        Ok(Loaded { scene, object_models, settings, lens, material_keys, ..Loaded::default() })
+        let animation = super::animation::parse(self.name, self.text, &scene)?;
+        Ok(Loaded {
+            scene,
+            object_models,
+            settings,
+            lens,
+            material_keys,
+            animation,
+            ..Loaded::default()
+        })
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
