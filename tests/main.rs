@@ -18,6 +18,9 @@ mod rta_format;
 // `rta render` and `rta check` as a user runs them: outputs, determinism, stats, errors.
 mod render_cli;
 
+// `rta convert`: whole or refused with the list; mesh references rebased.
+mod convert;
+
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 

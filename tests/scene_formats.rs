@@ -87,11 +87,11 @@ fn an_unknown_key_is_reported_at_its_position_with_the_allowed_keys() {
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradus = 1.0\n")),
-        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale"
+        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale, velocity"
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nradii = [1, 2, 3]\n")),
-        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, centre, radius"
+        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, velocity, centre, radius"
     );
 }
 

@@ -29,13 +29,19 @@ pub enum Command {
     },
     /// List the illumination models.
     Models,
-    /// Convert a scene file to another format (`.rta` → `.toml`), losslessly.
+    /// Convert a scene to another format: everything, or a refusal listing what the
+    /// target cannot hold. Mesh files and sky images are referred to, not copied.
     Convert {
-        /// The scene to read (.rta or .toml).
+        /// The scene to read (.rta, .toml, or a mesh .obj/.gltf/.glb, which becomes a
+        /// TOML scene referring to the file).
         scene: PathBuf,
         /// The file to write; its extension chooses the format (.toml or .rta).
         #[arg(short, long)]
         output: PathBuf,
+        /// Write what the target format holds and warn about each thing left out,
+        /// instead of refusing.
+        #[arg(long)]
+        lossy: bool,
     },
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),

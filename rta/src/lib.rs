@@ -28,10 +28,12 @@ pub mod book;
 pub mod checkpoint;
 pub mod cli;
 pub mod compare;
+pub mod convert;
 pub mod display;
 pub mod error;
 pub mod export;
 pub mod fuzzing;
+pub mod output;
 pub mod render;
 pub mod scene;
 pub mod walkthrough;
@@ -87,7 +89,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             print!("{}", summary(&scene.display().to_string(), &s));
             Ok(())
         }
-        Command::Convert { scene, output } => convert_command(scene, output),
+        Command::Convert { scene, output, lossy } => convert::run(Some(scene), output, *lossy),
         Command::Compare(args) => compare::run(args),
         Command::Export(args) => export::run(args),
         Command::Models => {
@@ -196,29 +198,6 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         eprint!("{}", sink.stats_text());
     }
     Ok(())
-}
-
-/// `rta convert`: reads a scene and writes it in the format of `output`'s extension.
-fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
-    let s = scene::load(Some(input))?;
-    let text = match output.extension().and_then(|e| e.to_str()) {
-        Some("toml") => {
-            let body = scene::toml_file::write(&s)
-                .map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?;
-            let file =
-                input.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
-            format!("# {file}, converted by `rta convert`. Format: scenes/README.md.\n{body}")
-        }
-        Some("rta") => scene::rta_file::write(&s),
-        _ => {
-            return Err(Error::Input(format!(
-                "{}: unknown output format; known: .toml, .rta",
-                output.display()
-            )))
-        }
-    };
-    rta2::store::write_atomic(output, |w| w.write_all(text.as_bytes()))
-        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
 }
 
 /// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).

@@ -73,6 +73,22 @@ pub fn y_up_to_z_up() -> DMat4 {
     DMat4::from_rotation_x(std::f64::consts::FRAC_PI_2)
 }
 
+/// Where a mesh file's points go in the scene: `translate · rotate · scale · up`, the
+/// rotation in degrees about z, then y, then x (Euler Z·Y·X), `up` the y-up → z-up turn
+/// for a y-up file. The TOML format's object transform and [`frame`]'s are this one
+/// matrix, so a framed file written as a TOML reference reads back to the same bits.
+pub fn placement(translate: DVec3, rotate: DVec3, scale: DVec3, y_up: bool) -> DMat4 {
+    let r = rotate;
+    let rot = DMat4::from_euler(
+        glam::EulerRot::ZYX,
+        r.z.to_radians(),
+        r.y.to_radians(),
+        r.x.to_radians(),
+    );
+    let up = if y_up { y_up_to_z_up() } else { DMat4::IDENTITY };
+    DMat4::from_translation(translate) * rot * DMat4::from_scale(scale) * up
+}
+
 impl Imported {
     /// Applies the affine transform `m` to every part, camera and lamp (normals by the
     /// inverse transpose; a mirroring transform keeps faces counter-clockwise outside).
@@ -135,18 +151,30 @@ impl Imported {
     }
 }
 
-/// The scene that shows a mesh file on its own (see the module docs for the rules).
-pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
-    if y_up {
-        imported.transform(&y_up_to_z_up());
-    }
-    let (lo, hi) = imported.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
+/// The translation and uniform scale [`frame`] gives a mesh file (after turning it
+/// z-up when `y_up`): [`placement`]`(translate, 0, scale, y_up)` places it.
+pub fn frame_placement(imported: &Imported, y_up: bool) -> (DVec3, f64) {
+    let up = if y_up { y_up_to_z_up() } else { DMat4::IDENTITY };
+    let mut it = imported.parts.iter().flat_map(|p| {
+        p.triangles
+            .iter()
+            .flat_map(|t| t.iter().map(|&i| up.transform_point3(p.positions[i as usize])))
+    });
+    let (lo, hi) = match it.next() {
+        Some(first) => it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))),
+        None => (DVec3::ZERO, DVec3::ONE),
+    };
     let size = (hi - lo).max_element();
     let s = if size > 0.0 && size.is_finite() { FRAME_SIZE / size } else { 1.0 };
     let centre = 0.5 * (lo + hi);
-    let m = DMat4::from_scale(DVec3::splat(s))
-        * DMat4::from_translation(DVec3::new(-centre.x, -centre.y, -lo.z));
-    imported.transform(&m);
+    (-s * DVec3::new(centre.x, centre.y, lo.z), s)
+}
+
+/// The scene that shows a mesh file on its own (see the module docs for the rules).
+pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
+    let (t, s) = frame_placement(&imported, y_up);
+    // One transform, the one a TOML reference to the file applies.
+    imported.transform(&placement(t, DVec3::ZERO, DVec3::splat(s), y_up));
     let (lo, hi) = imported.bounds().unwrap_or((DVec3::ZERO, DVec3::ONE));
     let target = 0.5 * (lo + hi);
     let radius = (0.5 * (hi - lo).length()).max(1e-9);

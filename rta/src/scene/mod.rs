@@ -14,7 +14,9 @@ pub mod gltf;
 pub mod import;
 pub mod obj;
 pub mod rta_file;
+pub mod source;
 pub mod toml_file;
+pub mod toml_write;
 
 use crate::Error;
 use rta1::scene::Scene;
@@ -70,7 +72,7 @@ pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> 
     check_size(&name, path, limits)?;
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if let Some("obj" | "gltf" | "glb") = ext.as_deref() {
-        return framed(&name, load_mesh_file_with(path, limits.max_objects)?);
+        return framed(&name, load_mesh_file_with(path, limits.max_objects)?, Some(path));
     }
     if let Some(other) = ext.as_deref().filter(|e| !matches!(*e, "rta" | "toml")) {
         return Err(unknown_format(&name, other));
@@ -127,10 +129,11 @@ pub fn load_bytes_full(
             return framed(
                 name,
                 obj::parse_limited(name, bytes, obj::no_materials, limits.max_objects)?,
+                None,
             )
         }
         Some("gltf" | "glb") => {
-            return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?)
+            return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?, None)
         }
         _ => {}
     }
@@ -165,13 +168,26 @@ fn unknown_format(name: &str, ext: &str) -> Error {
     ))
 }
 
-/// A mesh file shown on its own: placed by [`import::frame`]; a file without triangles
-/// is an error.
-fn framed(name: &str, imported: import::Imported) -> Result<Loaded, Error> {
+/// A mesh file shown on its own: placed by [`import::frame`], and known by its `file`
+/// when there is one; a file without triangles is an error.
+fn framed(name: &str, imported: import::Imported, file: Option<&Path>) -> Result<Loaded, Error> {
     if imported.parts.iter().all(|p| p.triangles.is_empty()) {
         return Err(Error::Input(format!("{name}: expected a mesh with triangles, found none")));
     }
-    Ok(scene_only(import::frame(imported, true)))
+    let (translate, scale) = import::frame_placement(&imported, true);
+    let mut loaded = scene_only(import::frame(imported, true));
+    if let Some(file) = file {
+        loaded.source.meshes.push(source::MeshRef {
+            file: file.to_path_buf(),
+            y_up: true,
+            translate,
+            rotate: glam::DVec3::ZERO,
+            scale: glam::DVec3::splat(scale),
+            material: false,
+            objects: 0..loaded.scene.objects.len(),
+        });
+    }
+    Ok(loaded)
 }
 
 fn scene_only(scene: Scene) -> Loaded {

@@ -12,9 +12,8 @@
 //! a `radius`; a material named by an object must exist) are made afterwards, with the
 //! span of the value they are about.
 
-use super::import::y_up_to_z_up;
 use crate::Error;
-use glam::{DMat4, DVec3, EulerRot};
+use glam::DVec3;
 use rta1::camera::Camera;
 use rta1::capped::CappedCylinder;
 use rta1::floor::Floor;
@@ -26,7 +25,6 @@ use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
 use serde::de::{Deserializer, Error as _};
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
@@ -44,6 +42,9 @@ pub struct Loaded {
     pub settings: RenderSettings,
     /// The camera's `aperture` and `focus_distance`, for depth of field.
     pub lens: Option<Lens>,
+    /// What the file referred to (mesh files, the sky image, the camera's up), so that
+    /// a writer can refer to it again.
+    pub source: super::source::Source,
 }
 
 /// Render settings from a scene file; `None` where the file says nothing.
@@ -117,7 +118,7 @@ pub fn parse_limited(
         };
         return Err(at(name, text, span, &format!("{declared} objects and lights, over the limit of {max_objects} (raise it with --max-objects)")));
     }
-    Builder { name, text, dir, max_objects }.build(file)
+    Builder { name, text, dir, max_objects, source: Default::default() }.build(file)
 }
 
 /// The location `path:line:col` of byte `offset` in `text` (1-based; columns in characters).
@@ -210,6 +211,7 @@ struct RenderT {
     max_depth: Option<Spanned<u32>>,
     model: Option<Spanned<String>>,
     shading: Option<Spanned<String>>,
+    shutter: Option<Spanned<[f64; 2]>>,
 }
 
 #[derive(Deserialize)]
@@ -280,6 +282,7 @@ struct ObjectT {
     translate: Option<Spanned<Vec3>>,
     rotate: Option<Spanned<Vec3>>,
     scale: Option<Spanned<Scale>>,
+    velocity: Option<Spanned<Vec3>>,
 }
 
 #[derive(Deserialize)]
@@ -397,6 +400,7 @@ struct Builder<'a> {
     text: &'a str,
     dir: Option<&'a Path>,
     max_objects: u64,
+    source: std::cell::RefCell<super::source::Source>,
 }
 
 impl Builder<'_> {
@@ -452,7 +456,9 @@ impl Builder<'_> {
             };
             let before = scene.objects.len();
             self.object(o, material, &mut scene)?;
-            for _ in before..scene.objects.len() {
+            let velocity = o.get_ref().velocity.as_ref().map_or(DVec3::ZERO, |v| v.get_ref().0);
+            for object in &mut scene.objects[before..] {
+                object.velocity = velocity;
                 object_models.push(model.clone());
             }
         }
@@ -487,6 +493,13 @@ impl Builder<'_> {
             if let Some(m) = &r.model {
                 settings.model = Some(self.model_name(m)?);
             }
+            if let Some(s) = &r.shutter {
+                let [open, close] = *s.get_ref();
+                if !(open.is_finite() && close.is_finite() && open <= close) {
+                    return Err(self.err(s.span(), &format!("expected a shutter interval [open, close] with open ≤ close, found [{open}, {close}]")));
+                }
+                scene.camera.shutter = (open, close);
+            }
             if let Some(s) = &r.shading {
                 settings.shading = Some(Shading::from_name(s.get_ref()).ok_or_else(|| {
                     self.err(
@@ -503,7 +516,7 @@ impl Builder<'_> {
         if let Some(s) = settings.shading {
             scene.shading = s;
         }
-        Ok(Loaded { scene, object_models, settings, lens })
+        Ok(Loaded { scene, object_models, settings, lens, source: self.source.take() })
     }
 
     fn model_name(&self, m: &Spanned<String>) -> Result<String, Error> {
@@ -525,12 +538,12 @@ impl Builder<'_> {
         let span = c.span();
         let c = c.get_ref();
         let thesis = c.eye.is_some() || c.direction.is_some() || c.focal.is_some();
-        let modern =
-            c.position.is_some() || c.look_at.is_some() || c.up.is_some() || c.fov.is_some();
+        // `up` belongs to both forms.
+        let modern = c.position.is_some() || c.look_at.is_some() || c.fov.is_some();
         let camera = match (thesis, modern) {
             (true, true) => {
                 let s = c.position.as_ref().map_or(span.clone(), Spanned::span);
-                return Err(self.err(s, "expected either the thesis camera (eye, direction, focal) or position, look_at, up, fov, found keys of both"));
+                return Err(self.err(s, "expected either the thesis camera (eye, direction, focal) or position, look_at, fov, found keys of both"));
             }
             (true, false) => {
                 let need = |what: &str| {
@@ -544,7 +557,7 @@ impl Builder<'_> {
                         self.err(dir.span(), "expected a non-zero view direction, found [0, 0, 0]")
                     );
                 }
-                Camera::thesis(eye, dir.get_ref().0, focal)
+                self.oriented(eye, dir.get_ref().0, focal, c.up.as_ref())?
             }
             (false, _) => {
                 let need = |what: &str| {
@@ -563,29 +576,7 @@ impl Builder<'_> {
                         .err(look.span(), "expected a look_at point different from the position"));
                 }
                 let focal = 0.5 / (0.5 * f.to_radians()).tan();
-                match &c.up {
-                    None => Camera::thesis(eye, dir, focal),
-                    Some(up) => {
-                        let d = dir.normalize();
-                        let u = d.cross(up.get_ref().0);
-                        if !(u.length() > 1e-9) {
-                            return Err(self.err(
-                                up.span(),
-                                "expected an up vector not parallel to the view direction",
-                            ));
-                        }
-                        let u = u.normalize();
-                        Camera {
-                            eye,
-                            dir: d,
-                            look: dir,
-                            u,
-                            v: u.cross(d).normalize(),
-                            focal,
-                            ..Camera::default()
-                        }
-                    }
-                }
+                self.oriented(eye, dir, focal, c.up.as_ref())?
             }
         };
         let lens = match (c.aperture, c.focus_distance) {
@@ -596,6 +587,36 @@ impl Builder<'_> {
             }),
         };
         Ok((camera, lens))
+    }
+
+    /// The camera at `eye` looking along `dir`: the thesis's (up is the zenith) or, with
+    /// an `up` key, one whose image-plane `v` is `up` made perpendicular to `dir`.
+    fn oriented(
+        &self,
+        eye: DVec3,
+        dir: DVec3,
+        focal: f64,
+        up: Option<&Spanned<Vec3>>,
+    ) -> Result<Camera, Error> {
+        let Some(up) = up else { return Ok(Camera::thesis(eye, dir, focal)) };
+        let d = dir.normalize();
+        let u = d.cross(up.get_ref().0);
+        if !(u.length() > 1e-9) {
+            return Err(
+                self.err(up.span(), "expected an up vector not parallel to the view direction")
+            );
+        }
+        self.source.borrow_mut().camera_up = Some(up.get_ref().0);
+        let u = u.normalize();
+        Ok(Camera {
+            eye,
+            dir: d,
+            look: dir,
+            u,
+            v: u.cross(d).normalize(),
+            focal,
+            ..Camera::default()
+        })
     }
 
     /// `[sky] kind = "image"`: a lat-long EXR or HDR file (see [`rta1::environment`]).
@@ -616,6 +637,7 @@ impl Builder<'_> {
                 .err(file.span(), "image files cannot be read here (no directory for the scene)"));
         };
         let path = dir.join(file.get_ref());
+        self.source.borrow_mut().sky_file = Some(path.clone());
         let img = image::open(&path).map_err(|e| {
             self.err(file.span(), &format!("cannot read the sky image \"{}\": {e}", file.get_ref()))
         })?;
@@ -799,7 +821,7 @@ impl Builder<'_> {
                 if !allowed.contains(key) {
                     return Err(self.err(
                         s.clone(),
-                        &format!("the key \"{key}\" does not belong to a {kind}; allowed keys for a {kind}: kind, material, model, {}", allowed.join(", ")),
+                        &format!("the key \"{key}\" does not belong to a {kind}; allowed keys for a {kind}: kind, material, model, velocity, {}", allowed.join(", ")),
                     ));
                 }
             }
@@ -884,10 +906,7 @@ impl Builder<'_> {
         let t = o.translate.as_ref().map_or(DVec3::ZERO, |t| t.get_ref().0);
         let r = o.rotate.as_ref().map_or(DVec3::ZERO, |r| r.get_ref().0);
         let s = o.scale.as_ref().map_or(DVec3::ONE, |s| s.get_ref().0);
-        let rot =
-            DMat4::from_euler(EulerRot::ZYX, r.z.to_radians(), r.y.to_radians(), r.x.to_radians());
-        let up = if y_up { y_up_to_z_up() } else { DMat4::IDENTITY };
-        imported.transform(&(DMat4::from_translation(t) * rot * DMat4::from_scale(s) * up));
+        imported.transform(&super::import::placement(t, r, s, y_up));
         // An object's material replaces the file's own; without one the file's are kept.
         if o.material.is_some() {
             for p in &mut imported.parts {
@@ -896,11 +915,21 @@ impl Builder<'_> {
         }
         imported.cameras.clear();
         imported.lamps.clear();
+        let first = scene.objects.len();
         if imported.add_to(scene) == 0 {
             return Err(
                 self.err(file.span(), &format!("mesh \"{}\" has no triangles", file.get_ref()))
             );
         }
+        self.source.borrow_mut().meshes.push(super::source::MeshRef {
+            file: path,
+            y_up,
+            translate: t,
+            rotate: r,
+            scale: s,
+            material: o.material.is_some(),
+            objects: first..scene.objects.len(),
+        });
         Ok(())
     }
 
@@ -970,188 +999,6 @@ impl Builder<'_> {
 /// multiplied by the square of the distance: over a scene of size `s` its direction
 /// varies by `s/D` radians and its irradiance by `2s/D`, both below 1e-4 for `s ≤ 100`.
 pub const DIRECTIONAL_DISTANCE: f64 = 1e6;
-
-// ---------------------------------------------------------------------------------
-// Writing.
-
-/// Writes `scene` as TOML; [`parse`] reads it back to the same scene. Meshes cannot be
-/// written (they live in their own files): an error names the first mesh object.
-pub fn write(scene: &Scene) -> Result<String, String> {
-    if scene.environment.is_some() {
-        return Err(
-            "the scene's sky is an environment image, which a scene file refers to but cannot hold"
-                .to_owned(),
-        );
-    }
-    let v = |d: DVec3| format!("[{:?}, {:?}, {:?}]", d.x, d.y, d.z);
-    let mut out = String::new();
-    let c = &scene.camera;
-    let _ = writeln!(out, "ambient = {}\n", v(scene.ambient));
-    let _ = writeln!(
-        out,
-        "[camera]\neye = {}\ndirection = {}\nfocal = {:?}\n",
-        v(c.eye),
-        v(direction_for(c)),
-        c.focal
-    );
-    let _ = writeln!(
-        out,
-        "[sky]\nkind = \"gradient\"\nhorizon = {}\nzenith = {}\n",
-        v(scene.sky.horizon),
-        v(scene.sky.zenith)
-    );
-    if let Some(f) = &scene.floor {
-        let _ = writeln!(out, "[floor]\ncolour1 = {}\ncolour2 = {}\n", v(f.colour1), v(f.colour2));
-    }
-    // One named material per distinct material, in order of first use.
-    let mut mats: Vec<Material> = Vec::new();
-    for o in &scene.objects {
-        if !mats.contains(&o.material) {
-            mats.push(o.material);
-        }
-    }
-    for (i, m) in mats.iter().enumerate() {
-        let _ = writeln!(
-            out,
-            "[material.m{}]\ncolour = {}\nsurface = \"{}\"",
-            i + 1,
-            v(m.colour),
-            SURFACES[m.surface.type_number() as usize]
-        );
-        match m.surface {
-            Surface::Mixed { ks, kd } => {
-                let _ = writeln!(out, "ks = {ks:?}\nkd = {kd:?}");
-            }
-            Surface::Transparent { ior } => {
-                let _ = writeln!(out, "ior = {ior:?}");
-            }
-            _ => {}
-        }
-        let p = &m.params;
-        if *p != Params::default() {
-            if !matches!(m.surface, Surface::Mixed { .. }) {
-                if let Some(x) = p.kd {
-                    let _ = writeln!(out, "kd = {x:?}");
-                }
-                if let Some(x) = p.ks {
-                    let _ = writeln!(out, "ks = {x:?}");
-                }
-            }
-            if !matches!(m.surface, Surface::Transparent { .. }) {
-                if let Some(x) = p.ior {
-                    let _ = writeln!(out, "ior = {x:?}");
-                }
-            }
-            for (k, x) in [("shininess", p.shininess), ("roughness", p.roughness)] {
-                if let Some(x) = x {
-                    let _ = writeln!(out, "{k} = {x:?}");
-                }
-            }
-            if let Some(d) = p.distribution {
-                let _ = writeln!(out, "distribution = \"{}\"", d.name());
-            }
-            for (k, x) in [("f0", p.f0), ("absorption", p.absorption), ("emission", p.emission)] {
-                if let Some(x) = x {
-                    let _ = writeln!(out, "{k} = {}", v(x));
-                }
-            }
-        }
-        out.push('\n');
-    }
-    for (n, o) in scene.objects.iter().enumerate() {
-        let mi = mats.iter().position(|m| *m == o.material).map_or(0, |i| i + 1);
-        let _ = writeln!(out, "[[object]]");
-        match o.shape {
-            Primitive::Sphere(s) => {
-                let _ = writeln!(
-                    out,
-                    "kind = \"sphere\"\ncentre = {}\nradius = {:?}",
-                    v(s.centre),
-                    s.radius
-                );
-            }
-            Primitive::Ellipsoid(e) => {
-                let _ = writeln!(
-                    out,
-                    "kind = \"ellipsoid\"\ncentre = {}\nradii = {}",
-                    v(e.centre),
-                    v(e.radii)
-                );
-            }
-            Primitive::Cylinder(c) => {
-                let _ = writeln!(
-                    out,
-                    "kind = \"cylinder\"\ncentre = {}\nradius = {:?}",
-                    v(c.centre),
-                    c.radius
-                );
-            }
-            Primitive::CappedCylinder(c) => {
-                let _ = writeln!(
-                    out,
-                    "kind = \"cylinder\"\ncentre = {}\nradius = {:?}\nz_min = {:?}\nz_max = {:?}\ncaps = {}",
-                    v(c.centre),
-                    c.radius,
-                    c.z0,
-                    c.z1,
-                    c.caps
-                );
-            }
-            Primitive::Plane(p) => {
-                let _ = writeln!(
-                    out,
-                    "kind = \"plane\"\npoint = {}\nnormal = {}",
-                    v(p.point),
-                    v(p.normal)
-                );
-            }
-            Primitive::Mesh(_) => {
-                return Err(format!(
-                    "object {n} is a mesh, which a scene file refers to but cannot hold"
-                ))
-            }
-        }
-        let _ = writeln!(out, "material = \"m{mi}\"\n");
-    }
-    for l in &scene.lamps {
-        let kind = if l.radius > 0.0 { "sphere" } else { "point" };
-        let _ = writeln!(
-            out,
-            "[[light]]\nkind = \"{kind}\"\nposition = {}\nintensity = {}",
-            v(l.position),
-            v(l.colour)
-        );
-        if l.radius > 0.0 {
-            let _ = writeln!(out, "radius = {:?}", l.radius);
-        }
-        out.push('\n');
-    }
-    Ok(out.trim_end().to_owned() + "\n")
-}
-
-/// A view direction that gives back exactly `c` through [`Camera::thesis`]: the camera
-/// keeps its direction normalized, and normalizing again may move it by an ULP, so
-/// nearby scalings are tried (the stored one first).
-fn direction_for(c: &Camera) -> DVec3 {
-    if Camera::thesis(c.eye, c.look, c.focal) == *c {
-        return c.look;
-    }
-    let mut k = 1.0f64;
-    for _ in 0..64 {
-        for w in [c.dir * k, c.dir / k] {
-            if Camera::thesis(c.eye, w, c.focal) == *c {
-                return w;
-            }
-        }
-        k = f64::from_bits(k.to_bits() + 1);
-    }
-    for m in [2.0, 3.0, 5.0, 7.0, 10.0, 0.3, 0.7] {
-        if Camera::thesis(c.eye, c.dir * m, c.focal) == *c {
-            return c.dir * m;
-        }
-    }
-    c.dir
-}
 
 #[cfg(test)]
 mod tests {

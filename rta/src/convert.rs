@@ -1,0 +1,229 @@
+//! `rta convert IN -o OUT`: a scene in another format, everything or nothing.
+//!
+//! The target format's writer lists what it cannot hold ([`toml_write::losses`],
+//! [`rta_losses`]); a conversion that would drop anything is refused with that list,
+//! unless `--lossy` asks to go on (one warning per dropped thing). A faithful
+//! conversion is also checked: the text written is read back and compared with the
+//! scene it came from, and any difference refuses it, so a feature a writer does not
+//! know yet is reported instead of lost.
+
+use crate::scene::{self, rta_file, toml_file, toml_write, Loaded};
+use crate::Error;
+use rta1::camera::Camera;
+use rta1::material::Params;
+use rta1::scene::Primitive;
+use std::path::Path;
+
+/// The formats `rta convert` writes, by extension.
+pub const TARGETS: &[&str] = &["toml", "rta"];
+
+/// Converts the scene `input` (`None`: the default scene) to `output`, whose extension
+/// chooses the format; `lossy` writes what the format holds when it cannot hold all.
+pub fn run(input: Option<&Path>, output: &Path, lossy: bool) -> Result<(), Error> {
+    let out = output.display();
+    let ext = output.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let Some(ext) = ext.filter(|e| TARGETS.contains(&e.as_str())) else {
+        return Err(Error::Input(format!("{out}: unknown output format; known: .toml, .rta")));
+    };
+    let base = match output.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    crate::output::probe_dir(output)?;
+    let loaded = scene::load_full(input, &scene::Limits::default())?;
+    let name = input.map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| p.display().to_string());
+    let (text, lost) = if ext == "toml" {
+        let file = input
+            .and_then(|p| p.file_name())
+            .map_or(name.clone(), |f| f.to_string_lossy().into_owned());
+        let body = toml_write::write(&loaded, base);
+        (
+            format!("# {file}, converted by `rta convert`. Format: scenes/README.md.\n{body}"),
+            toml_write::losses(&loaded),
+        )
+    } else {
+        (rta_file::write(&loaded.scene), rta_losses(&loaded))
+    };
+    if !lost.is_empty() {
+        if !lossy {
+            return Err(Error::Input(format!(
+                "{name} → {out}: a .{ext} file cannot hold:\n  {}\nnothing written (--lossy writes the rest)",
+                lost.join("\n  ")
+            )));
+        }
+        for l in &lost {
+            eprintln!("rta: warning: {out}: left out {l}");
+        }
+    } else {
+        let back = if ext == "toml" {
+            toml_file::parse(&out.to_string(), &text, Some(base))
+        } else {
+            rta_file::parse(&out.to_string(), &text).map(|scene| {
+                let n = scene.objects.len();
+                Loaded { scene, object_models: vec![None; n], ..Loaded::default() }
+            })
+        };
+        let expected = if ext == "toml" { loaded.clone() } else { as_rta(&loaded) };
+        let diff = match &back {
+            Ok(back) => differences(&expected, back),
+            Err(e) => vec![format!("the text written does not read back ({e})")],
+        };
+        if !diff.is_empty() {
+            return Err(Error::Input(format!(
+                "{name} → {out}: the .{ext} writer would change:\n  {}\nnothing written",
+                diff.join("\n  ")
+            )));
+        }
+    }
+    rta2::store::write_atomic(output, |w| w.write_all(text.as_bytes()))
+        .map_err(|e| Error::Runtime(format!("{out}: cannot write: {e}")))
+}
+
+/// What a `.rta` file cannot hold of `l`, one phrase per thing: the format has a
+/// thesis camera, cylinders, ellipsoids and spheres with the five surface types, lamps,
+/// the floor, ambient light and a gradient sky, and nothing else.
+pub fn rta_losses(l: &Loaded) -> Vec<String> {
+    let s = &l.scene;
+    let mut out = Vec::new();
+    let c = &s.camera;
+    let thesis = Camera::thesis(c.eye, c.look, c.focal);
+    if (thesis.dir, thesis.u, thesis.v) != (c.dir, c.u, c.v) {
+        out.push("the camera's up vector".to_owned());
+    }
+    if l.lens.is_some() || c.aperture > 0.0 {
+        out.push("the camera's lens (aperture, focus_distance)".to_owned());
+    }
+    if c.shutter != (0.0, 0.0) {
+        out.push("the shutter interval".to_owned());
+    }
+    if l.settings != scene::RenderSettings::default() {
+        out.push("the [render] settings".to_owned());
+    }
+    if s.environment.is_some() {
+        out.push("the sky image".to_owned());
+    }
+    if s.floor.is_none() {
+        out.push("the absence of a floor (a .rta scene always has one: it would be black)".into());
+    }
+    for (n, o) in s.objects.iter().enumerate() {
+        match (&o.shape, l.source.mesh_of(n)) {
+            (Primitive::Cylinder(_) | Primitive::Ellipsoid(_) | Primitive::Sphere(_), _) => {}
+            (Primitive::Mesh(_), Some(m)) => {
+                if m.objects.start == n {
+                    let which = match m.objects.len() {
+                        1 => format!("object {n}"),
+                        k => format!("objects {n}–{}", n + k - 1),
+                    };
+                    out.push(format!("{which}: the mesh {}", m.file.display()));
+                }
+                continue;
+            }
+            (shape, _) => {
+                out.push(format!("object {n}: a {}", shape.kind()));
+                continue;
+            }
+        }
+        let params = set_params(&o.material.params);
+        if !params.is_empty() {
+            out.push(format!("object {n}: its material's {}", params.join(", ")));
+        }
+        if let Some(Some(m)) = l.object_models.get(n) {
+            out.push(format!("object {n}: its model \"{m}\""));
+        }
+        if o.velocity != glam::DVec3::ZERO {
+            out.push(format!("object {n}: its velocity"));
+        }
+    }
+    out
+}
+
+/// The names of the parameters a material sets beyond its surface type.
+fn set_params(p: &Params) -> Vec<&'static str> {
+    let named = [
+        ("kd", p.kd.is_some()),
+        ("ks", p.ks.is_some()),
+        ("shininess", p.shininess.is_some()),
+        ("roughness", p.roughness.is_some()),
+        ("distribution", p.distribution.is_some()),
+        ("ior", p.ior.is_some()),
+        ("f0", p.f0.is_some()),
+        ("absorption", p.absorption.is_some()),
+        ("emission", p.emission.is_some()),
+    ];
+    let listed: Vec<&str> = named.iter().filter(|(_, set)| *set).map(|(k, _)| *k).collect();
+    if listed.is_empty() && *p != Params::default() {
+        // A parameter added after this list was written.
+        return vec!["parameters"];
+    }
+    listed
+}
+
+/// `l` as a `.rta` file holds it (when [`rta_losses`] is empty): the objects grouped
+/// by kind, cylinders first, then ellipsoids, then spheres, as the format stores them.
+fn as_rta(l: &Loaded) -> Loaded {
+    let mut scene = l.scene.clone();
+    let rank = |p: &Primitive| match p {
+        Primitive::Cylinder(_) => 0,
+        Primitive::Ellipsoid(_) => 1,
+        _ => 2,
+    };
+    scene.objects.sort_by_key(|o| rank(&o.shape));
+    let n = scene.objects.len();
+    Loaded { scene, object_models: vec![None; n], ..Loaded::default() }
+}
+
+/// Where `b` differs from `a`, one phrase per part (the file references aside: they
+/// are rebased, so they are compared through what they load).
+fn differences(a: &Loaded, b: &Loaded) -> Vec<String> {
+    let (sa, sb) = (&a.scene, &b.scene);
+    let mut out = Vec::new();
+    let mut part = |what: String, same: bool| {
+        if !same {
+            out.push(what);
+        }
+    };
+    part("the camera".into(), sa.camera == sb.camera);
+    part("the ambient light".into(), sa.ambient == sb.ambient);
+    part("the sky".into(), sa.sky == sb.sky && sa.environment == sb.environment);
+    part("the floor".into(), sa.floor == sb.floor);
+    part("the mesh shading".into(), sa.shading == sb.shading);
+    part("the [render] settings".into(), a.settings == b.settings);
+    part("the lens".into(), a.lens == b.lens);
+    part(
+        format!("the number of objects ({} → {})", sa.objects.len(), sb.objects.len()),
+        sa.objects.len() == sb.objects.len(),
+    );
+    part(
+        format!("the number of lights ({} → {})", sa.lamps.len(), sb.lamps.len()),
+        sa.lamps.len() == sb.lamps.len(),
+    );
+    for (n, (x, y)) in sa.objects.iter().zip(&sb.objects).enumerate() {
+        let same_mesh = match (x.shape, y.shape) {
+            (Primitive::Mesh(i), Primitive::Mesh(j)) => {
+                sa.meshes.get(i as usize) == sb.meshes.get(j as usize)
+            }
+            _ => true,
+        };
+        part(format!("object {n} ({})", x.shape.kind()), x == y && same_mesh);
+        part(format!("object {n}'s model"), a.object_models.get(n) == b.object_models.get(n));
+    }
+    for (n, (x, y)) in sa.lamps.iter().zip(&sb.lamps).enumerate() {
+        part(format!("light {n}"), x == y);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scene_differs_from_itself_in_nothing() {
+        let l = scene::load_full(None, &scene::Limits::default()).map_err(|e| e.to_string());
+        let l = l.unwrap_or_default();
+        assert!(differences(&l, &l).is_empty());
+        let mut m = l.clone();
+        m.scene.lamps.pop();
+        assert_eq!(differences(&l, &m), ["the number of lights (2 → 1)"]);
+    }
+}
