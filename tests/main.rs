@@ -18,6 +18,9 @@ mod rta_format;
 // `rta render` and `rta check` as a user runs them: outputs, determinism, stats, errors.
 mod render_cli;
 
+// `rta render`'s output: checked first, `-` for stdin/stdout, 16-bit, alpha, EXR attributes, HDR.
+mod output;
+
 // `rta convert`: whole or refused with the list; mesh references rebased.
 mod convert;
 

@@ -54,14 +54,32 @@ pub enum Command {
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
     /// The scene file (.rta or .toml), or a mesh file (.obj, .gltf, .glb) shown with an
-    /// automatic camera, lamps, floor and sky. Without one, the embedded default scene
-    /// is rendered. Flags override a TOML scene's `[render]` settings.
+    /// automatic camera, lamps, floor and sky; `-` reads it from standard input, and a
+    /// file without an extension is recognised by its content. Without one, the
+    /// embedded default scene is rendered. Flags override a TOML scene's `[render]`
+    /// settings.
     pub scene: Option<PathBuf>,
 
-    /// Output image; the format follows the extension: .png (8-bit), .exr (linear
-    /// float, unclamped), .ppm (8-bit).
+    /// Output image; the format follows the extension: .png (8-bit, or 16 with
+    /// --bit-depth 16), .exr (linear float, unclamped, the render settings as header
+    /// attributes), .ppm (8-bit), .hdr (Radiance RGBE, linear). `-` writes to standard
+    /// output (give --format). The path is checked before the scene is read.
     #[arg(short, long, default_value = "rta.png")]
     pub output: PathBuf,
+
+    /// The image format, instead of the output's extension (needed with `-o -`).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(rta2::store::Format::EXTENSIONS))]
+    pub format: Option<String>,
+
+    /// Bits per channel of a .png: 8 or 16.
+    #[arg(long, default_value_t = 8, value_parser = parse_bit_depth)]
+    pub bit_depth: u8,
+
+    /// Store an alpha channel (.png, .exr): 0 where the sky shows, 1 where the floor,
+    /// an object or a lamp does, the covered fraction at edges. The colour is kept as
+    /// rendered (straight alpha).
+    #[arg(long)]
+    pub alpha: bool,
 
     /// Image width in pixels [default: the screen's, 640 for truecolor].
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
@@ -290,6 +308,14 @@ impl LimitArgs {
     /// The scene-loading limits.
     pub fn scene(&self) -> crate::scene::Limits {
         crate::scene::Limits { max_bytes: self.max_scene_bytes, max_objects: self.max_objects }
+    }
+}
+
+fn parse_bit_depth(s: &str) -> Result<u8, String> {
+    match s {
+        "8" => Ok(8),
+        "16" => Ok(16),
+        _ => Err(format!("expected 8 or 16, found \"{s}\"")),
     }
 }
 

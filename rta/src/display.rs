@@ -22,6 +22,7 @@ pub fn build<'a>(
     args: &RenderArgs,
     format: Format,
     encoding: Encoding,
+    options: rta2::store::Options,
     stdout: &'a mut dyn Write,
 ) -> Result<Display<'a>, Error> {
     let unknown = |what: &str, name: &str, known: &[&str]| {
@@ -36,7 +37,7 @@ pub fn build<'a>(
     let (width, height) = args.size();
     let mut display = Display::new(screen, kind, dither, encoding);
     // The file first: it is stored before a window waits to be closed.
-    display.add(FileSink::new(&args.output, format, encoding));
+    display.add(FileSink::with_options(&args.output, format, encoding, options));
     match args.display.unwrap_or_else(default_display) {
         DisplayArg::None => {}
         DisplayArg::Terminal => {

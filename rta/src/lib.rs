@@ -100,6 +100,8 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
 }
 
 fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
+    // The output first: a bad path is reported before any work.
+    let format = output::image_format(args)?;
     let t0 = Instant::now();
     let loaded = scene::load_full(args.scene.as_deref(), &args.limits.scene())?;
     let parse_time = t0.elapsed();
@@ -116,13 +118,6 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     }
     let model_name =
         args.model.clone().or_else(|| file.model.clone()).unwrap_or_else(|| "thesis".to_owned());
-    let format = Format::from_path(&args.output).ok_or_else(|| {
-        Error::Input(format!(
-            "{}: unknown image format; known extensions: {}",
-            args.output.display(),
-            Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
-        ))
-    })?;
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere =
         rta1::illum::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
@@ -172,7 +167,35 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     });
     let settings = render::Settings { checkpoint, ..settings };
     checkpoint::catch_interrupts();
-    let mut sink = display::build(args, format, encoding, stdout)?;
+    let mut options = rta2::store::Options {
+        sixteen_bit: args.bit_depth == 16,
+        alpha: args
+            .alpha
+            .then(|| output::coverage(&scene, settings.width, settings.height, settings.spp)),
+        metadata: Vec::new(),
+    };
+    if format == Format::Exr {
+        let name = args.scene.as_ref().map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| {
+            if p.as_os_str() == "-" {
+                scene::STDIN_NAME.to_owned()
+            } else {
+                p.display().to_string()
+            }
+        });
+        options.metadata = output::metadata(&[
+            ("scene", name),
+            ("model", model_name.clone()),
+            ("width", settings.width.to_string()),
+            ("height", settings.height.to_string()),
+            ("spp", settings.spp.to_string()),
+            ("max_depth", settings.max_depth.to_string()),
+            ("seed", settings.seed.to_string()),
+            ("shading", rta1::mesh::Shading::NAMES[scene.shading as usize].to_owned()),
+            ("atmosphere", args.atmosphere.clone()),
+            ("surface_models", args.surface_model.join(" ")),
+        ]);
+    }
+    let mut sink = display::build(args, format, encoding, options, stdout)?;
     let t_build = Instant::now();
     let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
     tracer.atmosphere = settings.atmosphere;

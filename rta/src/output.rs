@@ -2,8 +2,12 @@
 //! find at the end that its file cannot be written. [`probe_dir`] makes sure the file
 //! can be created (its directory exists, is a directory and takes a new file) and that
 //! the path is not a directory; `-` is the standard output and always passes.
+//! [`image_format`] checks the other output flags of `rta render` with it; [`coverage`]
+//! and [`metadata`] make what `--alpha` and an EXR's header store.
 
 use crate::Error;
+use rta1::scene::Scene;
+use rta2::store::Format;
 use std::path::Path;
 
 /// Whether `path` means the standard output.
@@ -62,4 +66,97 @@ pub fn io_reason(e: &std::io::Error) -> String {
         Some(i) => s[..i].to_owned(),
         None => s,
     }
+}
+
+/// The image format of `rta render`'s output: `--format`, else the extension; checked
+/// with the other output flags and the path ([`probe_dir`]) before any work.
+pub fn image_format(args: &crate::cli::RenderArgs) -> Result<Format, Error> {
+    let out = &args.output;
+    probe_dir(out)?;
+    let known =
+        || Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ");
+    let format = match &args.format {
+        Some(f) => Format::from_name(f),
+        None if is_stdout(out) => {
+            return Err(Error::Input(format!(
+                "-o -: standard output has no extension; give the format with --format ({})",
+                Format::EXTENSIONS.join(", ")
+            )))
+        }
+        None => Format::from_path(out),
+    };
+    let format = format.ok_or_else(|| {
+        Error::Input(format!(
+            "{}: unknown image format; known extensions: {}",
+            out.display(),
+            known()
+        ))
+    })?;
+    if args.bit_depth == 16 && format != Format::Png {
+        return Err(Error::Input(format!(
+            "--bit-depth 16: only .png has 16-bit channels ({} is {})",
+            out.display(),
+            name(format)
+        )));
+    }
+    if args.alpha && !format.has_alpha() {
+        return Err(Error::Input(format!(
+            "--alpha: {} has no alpha channel (use .png or .exr)",
+            name(format)
+        )));
+    }
+    if args.alpha && args.screen != "truecolor" {
+        return Err(Error::Input(format!(
+            "--alpha: the {} screen stores an indexed image, which has no alpha (use --screen truecolor)",
+            args.screen
+        )));
+    }
+    if is_stdout(out) && args.display == Some(crate::cli::DisplayArg::Terminal) {
+        return Err(Error::Input(
+            "-o - and --display terminal both write to standard output; choose one".to_owned(),
+        ));
+    }
+    Ok(format)
+}
+
+fn name(f: Format) -> &'static str {
+    match f {
+        Format::Png => ".png",
+        Format::Exr => ".exr",
+        Format::Ppm => ".ppm",
+        Format::Hdr => ".hdr",
+    }
+}
+
+/// The alpha of every pixel (`--alpha`): the fraction of an `n × n` grid of rays through
+/// the pixel (`n = ⌈√spp⌉`, at most 4) that meet the floor, an object or a lamp's
+/// sphere — 0 where only the sky shows.
+pub fn coverage(scene: &Scene, width: u32, height: u32, spp: u32) -> Vec<f32> {
+    use rayon::prelude::*;
+    let n = (f64::from(spp).sqrt().ceil() as u32).clamp(1, 4);
+    let c = &scene.camera;
+    (0..height)
+        .into_par_iter()
+        .flat_map_iter(|j| {
+            (0..width).map(move |i| {
+                let mut hits = 0u32;
+                for k in 0..n * n {
+                    let dx = (f64::from(k % n) + 0.5) / f64::from(n);
+                    let dy = (f64::from(k / n) + 0.5) / f64::from(n);
+                    let ray = c.ray(f64::from(i) + dx, f64::from(j) + dy, width, height);
+                    if scene.closest(&ray, f64::INFINITY, true).is_some() {
+                        hits += 1;
+                    }
+                }
+                hits as f32 / (n * n) as f32
+            })
+        })
+        .collect()
+}
+
+/// The render settings an EXR stores as header attributes, `rta:KEY`.
+pub fn metadata(pairs: &[(&str, String)]) -> Vec<(String, String)> {
+    let mut out = vec![("rta:version".to_owned(), env!("CARGO_PKG_VERSION").to_owned())];
+    out.extend(pairs.iter().map(|(k, v)| (format!("rta:{k}"), v.clone())));
+    out
 }

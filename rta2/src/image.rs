@@ -27,6 +27,18 @@ impl Encoding {
         }
     }
 
+    /// The 16-bit code for a linear value: `round(65535 · e)` with `e` the transfer
+    /// curve of the clamped value (NaN encodes as 0), for 16-bit PNG.
+    pub fn encode16(self, v: f32) -> u16 {
+        let v = if v.is_nan() { 0.0 } else { f64::from(v.clamp(0.0, 1.0)) };
+        let e = match self {
+            Encoding::Direct => v,
+            Encoding::Srgb if v <= 0.003_130_8 => 12.92 * v,
+            Encoding::Srgb => 1.055 * v.powf(1.0 / 2.4) - 0.055,
+        };
+        (65535.0 * e).round() as u16
+    }
+
     /// The 8-bit code for a linear value from the formula: `round(255 · e)` with `e`
     /// the transfer curve of the clamped value (NaN encodes as 0).
     pub fn encode_exact(self, v: f32) -> u8 {

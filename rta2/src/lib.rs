@@ -11,7 +11,8 @@
 //!
 //! - [`image`] — [`ImageSink`](image::ImageSink), a sink that keeps the whole frame in
 //!   memory, and the linear → 8-bit [`Encoding`](image::Encoding).
-//! - [`store`] — writing PNG, EXR and PPM files atomically (temporary file + rename).
+//! - [`store`] — writing PNG, EXR, PPM and HDR files atomically (temporary file + rename).
+//! - [`hdr`] — the Radiance RGBE encoding of `.hdr` files.
 //! - [`screen`] — the thesis's screens as profiles (`vga`, `pcrt`, `sparc`, …).
 //! - [`palette`] — making the palette for an image and a screen (median cut, colour
 //!   cube, grey ramp); [`dither`] — mapping pixels to it (none, Bayer, Floyd–Steinberg)
@@ -28,6 +29,7 @@
 
 pub mod display;
 pub mod dither;
+pub mod hdr;
 pub mod image;
 pub mod palette;
 pub mod palette_png;

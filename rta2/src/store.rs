@@ -1,7 +1,10 @@
-//! Storing a frame on disk: PNG (8-bit), EXR (linear float, unclamped) and PPM (8-bit).
+//! Storing a frame on disk: PNG (8 or 16 bits), EXR (linear float, unclamped), PPM
+//! (8-bit) and Radiance HDR (linear RGBE, [`crate::hdr`]); PNG and EXR can carry an
+//! alpha channel and text attributes ([`Options`]).
 //!
 //! Every file is written to a temporary file beside its destination and renamed over
-//! it only when complete, so an existing image is never left half-overwritten.
+//! it only when complete, so an existing image is never left half-overwritten. The path
+//! `-` is the standard output.
 
 use crate::image::{Encoding, ImageSink};
 use crate::{Block, FrameInfo, PixelSink, SinkError};
@@ -18,32 +21,60 @@ pub enum Format {
     Exr,
     /// `.ppm`: binary portable pixmap (P6), 8-bit with the chosen [`Encoding`].
     Ppm,
+    /// `.hdr`: Radiance RGBE, linear, unclamped (8 bits of mantissa per channel).
+    Hdr,
 }
 
 impl Format {
     /// The extensions this crate writes.
-    pub const EXTENSIONS: &'static [&'static str] = &["png", "exr", "ppm"];
+    pub const EXTENSIONS: &'static [&'static str] = &["png", "exr", "ppm", "hdr"];
 
     /// The format for a path's extension (case-insensitive), if it is one of
     /// [`EXTENSIONS`](Self::EXTENSIONS).
     pub fn from_path(path: &Path) -> Option<Format> {
-        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        match ext.as_str() {
+        Format::from_name(path.extension()?.to_str()?)
+    }
+
+    /// The format called `name`, an extension without the dot (case-insensitive).
+    pub fn from_name(name: &str) -> Option<Format> {
+        match name.to_ascii_lowercase().as_str() {
             "png" => Some(Format::Png),
             "exr" => Some(Format::Exr),
             "ppm" => Some(Format::Ppm),
+            "hdr" => Some(Format::Hdr),
             _ => None,
         }
     }
+
+    /// Whether the format has an alpha channel ([`Options::alpha`]).
+    pub fn has_alpha(self) -> bool {
+        matches!(self, Format::Png | Format::Exr)
+    }
+}
+
+/// How a file is stored, beyond its format and encoding.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Options {
+    /// 16 bits per channel (PNG only; the others ignore it).
+    pub sixteen_bit: bool,
+    /// The alpha of every pixel, row by row (PNG and EXR): straight, not premultiplied.
+    pub alpha: Option<Vec<f32>>,
+    /// Text attributes: EXR header attributes, PNG `tEXt` chunks.
+    pub metadata: Vec<(String, String)>,
 }
 
 /// Writes `bytes` produced by `fill` to `path` atomically: a temporary file in the same
 /// directory, flushed and synced, then renamed over `path`. On any error the temporary
-/// file is removed and `path` is untouched.
+/// file is removed and `path` is untouched. The path `-` writes to the standard output.
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> io::Result<()> {
+    if path.as_os_str() == "-" {
+        let mut out = io::stdout().lock();
+        fill(&mut out)?;
+        return out.flush();
+    }
     let tmp = temporary_path(path);
     let result = (|| {
         let mut file = io::BufWriter::new(fs::File::create(&tmp)?);
@@ -65,38 +96,123 @@ fn temporary_path(path: &Path) -> PathBuf {
 
 /// Encodes `image` as `format` into bytes.
 pub fn encode(image: &ImageSink, format: Format, encoding: Encoding) -> io::Result<Vec<u8>> {
+    encode_with(image, format, encoding, &Options::default())
+}
+
+/// [`encode`] with `options`: the bit depth, an alpha channel, text attributes.
+pub fn encode_with(
+    image: &ImageSink,
+    format: Format,
+    encoding: Encoding,
+    options: &Options,
+) -> io::Result<Vec<u8>> {
     let mut out = Vec::new();
+    let alpha = options.alpha.as_deref().filter(|a| a.len() == image.pixels.len());
     match format {
         Format::Png => {
             let mut enc = png::Encoder::new(&mut out, image.width, image.height);
-            enc.set_color(png::ColorType::Rgb);
-            enc.set_depth(png::BitDepth::Eight);
+            enc.set_color(if alpha.is_some() { png::ColorType::Rgba } else { png::ColorType::Rgb });
+            enc.set_depth(if options.sixteen_bit {
+                png::BitDepth::Sixteen
+            } else {
+                png::BitDepth::Eight
+            });
             // fdeflate's PNG-tuned level: several times faster than the default for a
             // slightly larger file; the pixels are the same.
             enc.set_compression(png::Compression::Fast);
             if encoding == Encoding::Srgb {
                 enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
             }
+            for (k, v) in &options.metadata {
+                enc.add_text_chunk(k.clone(), v.clone()).map_err(io::Error::other)?;
+            }
             let mut w = enc.write_header().map_err(io::Error::other)?;
-            w.write_image_data(&image.to_rgb8(encoding)).map_err(io::Error::other)?;
+            let data = png_samples(image, encoding, options.sixteen_bit, alpha);
+            w.write_image_data(&data).map_err(io::Error::other)?;
             w.finish().map_err(io::Error::other)?;
         }
         Format::Ppm => {
             write!(out, "P6\n{} {}\n255\n", image.width, image.height)?;
             out.extend_from_slice(&image.to_rgb8(encoding));
         }
-        Format::Exr => {
-            let data: Vec<f32> = image.pixels.iter().flatten().copied().collect();
-            let buf = ::image::Rgb32FImage::from_raw(image.width, image.height, data)
-                .ok_or_else(|| io::Error::other("image buffer has the wrong size"))?;
-            let mut cursor = Cursor::new(Vec::new());
-            ::image::DynamicImage::ImageRgb32F(buf)
-                .write_to(&mut cursor, ::image::ImageFormat::OpenExr)
-                .map_err(io::Error::other)?;
-            out = cursor.into_inner();
-        }
+        Format::Hdr => out = crate::hdr::encode(image.width, image.height, &image.pixels),
+        Format::Exr => out = exr_bytes(image, alpha, &options.metadata)?,
     }
     Ok(out)
+}
+
+/// PNG samples, channel after channel, pixel after pixel: 8 bits, or 16 bits big-endian
+/// (`round(65535 · e)` of the encoded value), with alpha when given (linear, not encoded).
+fn png_samples(
+    image: &ImageSink,
+    encoding: Encoding,
+    sixteen: bool,
+    alpha: Option<&[f32]>,
+) -> Vec<u8> {
+    let mut out = Vec::new();
+    let unit = |v: f32| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    for (n, p) in image.pixels.iter().enumerate() {
+        let a = alpha.map(|a| unit(a[n]));
+        if sixteen {
+            for v in p {
+                out.extend_from_slice(&encoding.encode16(*v).to_be_bytes());
+            }
+            if let Some(a) = a {
+                out.extend_from_slice(&((a * 65535.0).round() as u16).to_be_bytes());
+            }
+        } else {
+            out.extend(p.iter().map(|v| encoding.encode(*v)));
+            if let Some(a) = a {
+                out.push((a * 255.0).round() as u8);
+            }
+        }
+    }
+    out
+}
+
+/// An OpenEXR file: linear RGB (and A) in 32-bit floats, zip-compressed, with `metadata`
+/// as text attributes of the header.
+fn exr_bytes(
+    image: &ImageSink,
+    alpha: Option<&[f32]>,
+    metadata: &[(String, String)],
+) -> io::Result<Vec<u8>> {
+    use exr::prelude::*;
+    let (w, h) = (image.width as usize, image.height as usize);
+    let mut attributes = LayerAttributes::default();
+    for (k, v) in metadata {
+        attributes
+            .other
+            .insert(Text::from(k.as_str()), AttributeValue::Text(Text::from(v.as_str())));
+    }
+    let at = |p: Vec2<usize>| p.y() * w + p.x();
+    let mut cursor = Cursor::new(Vec::new());
+    let written = match alpha {
+        Some(a) => Image::from_layer(Layer::new(
+            (w, h),
+            attributes,
+            exr::prelude::Encoding::SMALL_LOSSLESS,
+            SpecificChannels::rgba(|p: Vec2<usize>| {
+                let c = image.pixels[at(p)];
+                (c[0], c[1], c[2], a[at(p)])
+            }),
+        ))
+        .write()
+        .to_buffered(&mut cursor),
+        None => Image::from_layer(Layer::new(
+            (w, h),
+            attributes,
+            exr::prelude::Encoding::SMALL_LOSSLESS,
+            SpecificChannels::rgb(|p: Vec2<usize>| {
+                let c = image.pixels[at(p)];
+                (c[0], c[1], c[2])
+            }),
+        ))
+        .write()
+        .to_buffered(&mut cursor),
+    };
+    written.map_err(io::Error::other)?;
+    Ok(cursor.into_inner())
 }
 
 /// Writes `image` to `path` atomically in `format`.
@@ -114,12 +230,30 @@ pub struct FileSink {
     encoding: Encoding,
     image: ImageSink,
     indexed: Option<crate::palette::IndexedImage>,
+    options: Options,
 }
 
 impl FileSink {
     /// A sink writing `path` in `format`.
     pub fn new(path: impl Into<PathBuf>, format: Format, encoding: Encoding) -> FileSink {
-        FileSink { path: path.into(), format, encoding, image: ImageSink::new(), indexed: None }
+        FileSink::with_options(path, format, encoding, Options::default())
+    }
+
+    /// A sink writing `path` in `format` with `options` (a palette image ignores them).
+    pub fn with_options(
+        path: impl Into<PathBuf>,
+        format: Format,
+        encoding: Encoding,
+        options: Options,
+    ) -> FileSink {
+        FileSink {
+            path: path.into(),
+            format,
+            encoding,
+            image: ImageSink::new(),
+            indexed: None,
+            options,
+        }
     }
 
     /// The frame received so far.
@@ -142,7 +276,8 @@ impl PixelSink for FileSink {
         let result = match (&self.indexed, self.format) {
             (Some(indexed), Format::Png) => crate::palette_png::encode(indexed, self.encoding)
                 .and_then(|bytes| write_atomic(&self.path, |w| w.write_all(&bytes))),
-            _ => save(&self.image, &self.path, self.format, self.encoding),
+            _ => encode_with(&self.image, self.format, self.encoding, &self.options)
+                .and_then(|bytes| write_atomic(&self.path, |w| w.write_all(&bytes))),
         };
         result.map_err(|e| SinkError(format!("{}: cannot write image: {e}", self.path.display())))
     }

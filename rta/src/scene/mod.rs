@@ -62,24 +62,105 @@ pub fn load_with(path: Option<&Path>, limits: &Limits) -> Result<Scene, Error> {
     load_full(path, limits).map(|l| l.scene)
 }
 
+/// The name standard input goes by in messages (`-` as the scene).
+pub const STDIN_NAME: &str = "<stdin>";
+
 /// Loads a scene file of any known format (`.rta`, `.toml`, or a mesh file `.obj`,
 /// `.gltf`, `.glb` framed automatically), with what the file says beyond the scene.
+/// `-` reads standard input; a file without an extension (or standard input) is
+/// recognised by its content ([`sniff`]).
 pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> {
     let Some(path) = path else {
         return rta_file::parse(DEFAULT_SCENE_NAME, DEFAULT_SCENE).map(scene_only);
     };
+    if path.as_os_str() == "-" {
+        let bytes = read_stdin(limits)?;
+        return load_kind(STDIN_NAME, &bytes, sniff(&bytes), limits, Some(Path::new(".")));
+    }
     let name = path.display().to_string();
     check_size(&name, path, limits)?;
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    if let Some("obj" | "gltf" | "glb") = ext.as_deref() {
-        return framed(&name, load_mesh_file_with(path, limits.max_objects)?, Some(path));
-    }
-    if let Some(other) = ext.as_deref().filter(|e| !matches!(*e, "rta" | "toml")) {
-        return Err(unknown_format(&name, other));
+    let kind = match path.extension() {
+        Some(_) => kind_of_name(&name)?,
+        None => sniff(&read_head(&name, path)?),
+    };
+    if let "obj" | "gltf" | "glb" = kind {
+        let imported = match kind {
+            "obj" => obj::load_limited(path, limits.max_objects)?,
+            _ => gltf::load_limited(path, limits.max_objects)?,
+        };
+        return framed(&name, imported, Some(path));
     }
     let bytes =
         std::fs::read(path).map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
-    load_bytes_full(&name, &bytes, limits, Some(path.parent().unwrap_or(Path::new("."))))
+    load_kind(&name, &bytes, kind, limits, Some(path.parent().unwrap_or(Path::new("."))))
+}
+
+/// The format of a scene from its content, for a file without an extension: `glb` (the
+/// binary glTF magic), `gltf` (a JSON object), `toml` (a `[table]` or `key = value`
+/// line first), `obj` (a `v`, `f`, `o`, `g`, `vn`, `vt`, `mtllib` or `usemtl`
+/// statement first), else `rta` (the thesis's numbers). Comments (`#`) and blank
+/// lines are skipped.
+pub fn sniff(bytes: &[u8]) -> &'static str {
+    if bytes.starts_with(b"glTF") {
+        return "glb";
+    }
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(4096)]);
+    let first =
+        text.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#')).unwrap_or("");
+    let word = first.split_whitespace().next().unwrap_or("");
+    if first.starts_with('{') {
+        "gltf"
+    } else if first.starts_with('[') || first.split_once('=').is_some_and(|(k, _)| is_key(k)) {
+        "toml"
+    } else if ["v", "vn", "vt", "f", "o", "g", "s", "mtllib", "usemtl"].contains(&word) {
+        "obj"
+    } else {
+        "rta"
+    }
+}
+
+/// A TOML bare key: letters, digits, `_` and `-` (dotted keys too).
+fn is_key(k: &str) -> bool {
+    let k = k.trim();
+    !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
+/// The format named by `name`'s extension; an unknown one is an error, none is `rta`.
+fn kind_of_name(name: &str) -> Result<&'static str, Error> {
+    let ext = Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        None | Some("rta") => Ok("rta"),
+        Some("toml") => Ok("toml"),
+        Some("obj") => Ok("obj"),
+        Some("gltf") => Ok("gltf"),
+        Some("glb") => Ok("glb"),
+        Some(other) => Err(unknown_format(name, other)),
+    }
+}
+
+/// The first bytes of a file, enough to [`sniff`] it.
+fn read_head(name: &str, path: &Path) -> Result<Vec<u8>, Error> {
+    use std::io::Read;
+    let mut head = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(4096).read_to_end(&mut head))
+        .map_err(|e| Error::Input(format!("{name}: cannot read scene: {e}")))?;
+    Ok(head)
+}
+
+/// Standard input, refused beyond `--max-scene-bytes`.
+fn read_stdin(limits: &Limits) -> Result<Vec<u8>, Error> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(limits.max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::Input(format!("{STDIN_NAME}: cannot read scene: {e}")))?;
+    if bytes.len() as u64 > limits.max_bytes {
+        return Err(too_big(STDIN_NAME, bytes.len() as u64, limits));
+    }
+    Ok(bytes)
 }
 
 /// Reads a mesh file (`.obj`, `.gltf`, `.glb`) without placing it.
@@ -118,21 +199,31 @@ pub fn load_bytes_full(
     if bytes.len() as u64 > limits.max_bytes {
         return Err(too_big(name, bytes.len() as u64, limits));
     }
+    let kind = match Path::new(name).extension() {
+        Some(_) => kind_of_name(name)?,
+        None => sniff(bytes),
+    };
+    load_kind(name, bytes, kind, limits, dir)
+}
+
+/// Parses `bytes` as a scene of format `kind` (see [`sniff`]).
+fn load_kind(
+    name: &str,
+    bytes: &[u8],
+    kind: &str,
+    limits: &Limits,
+    dir: Option<&Path>,
+) -> Result<Loaded, Error> {
     // Mesh files, framed on their own (a `.glb` is binary: no UTF-8 check).
-    match Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("obj") => {
+    match kind {
+        "obj" => {
             return framed(
                 name,
                 obj::parse_limited(name, bytes, obj::no_materials, limits.max_objects)?,
                 None,
             )
         }
-        Some("gltf" | "glb") => {
+        "gltf" | "glb" => {
             return framed(name, gltf::parse_limited(name, bytes, dir, limits.max_objects)?, None)
         }
         _ => {}
@@ -148,17 +239,10 @@ pub fn load_bytes_full(
             "{name}:{line}:{col}: expected UTF-8 text, found the byte 0x{bad:02X}"
         ))
     })?;
-    match Path::new(name)
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("rta") | None => {
-            rta_file::parse_limited(name, text, limits.max_objects).map(scene_only)
-        }
-        Some("toml") => toml_file::parse_limited(name, text, dir, limits.max_objects),
-        Some(other) => Err(unknown_format(name, other)),
+    if kind == "toml" {
+        toml_file::parse_limited(name, text, dir, limits.max_objects)
+    } else {
+        rta_file::parse_limited(name, text, limits.max_objects).map(scene_only)
     }
 }
 
