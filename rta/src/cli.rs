@@ -21,11 +21,14 @@ pub enum Command {
     Render(RenderArgs),
     /// Parse and validate a scene, and print a summary of it.
     Check {
-        /// The scene file (.rta, .toml, or a mesh .obj/.gltf/.glb).
+        /// The scene file (.rta, .toml, or a mesh .obj/.gltf/.glb; `-`: standard input).
         scene: PathBuf,
         /// Resource limits.
         #[command(flatten)]
         limits: LimitArgs,
+        /// Print the summary as one JSON object (for scripts).
+        #[arg(long)]
+        json: bool,
     },
     /// List the illumination models.
     Models,
@@ -82,17 +85,17 @@ pub struct RenderArgs {
     pub alpha: bool,
 
     /// Image width in pixels [default: the screen's, 640 for truecolor].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    #[arg(short = 'W', long, value_parser = clap::value_parser!(u32).range(1..=32768))]
     pub width: Option<u32>,
 
     /// Image height in pixels [default: the screen's, 480 for truecolor]. The image
     /// plane is one unit tall, so a wider image sees more at the sides.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    #[arg(short = 'H', long, value_parser = clap::value_parser!(u32).range(1..=32768))]
     pub height: Option<u32>,
 
     /// Samples per pixel: 1 traces the thesis's single ray through the pixel centre;
     /// more are stratified and jittered (deterministic for a seed) [default: 1].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    #[arg(short, long, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp: Option<u32>,
 
     /// Maximum recursion depth of mirror and refracted rays [default: 5].
@@ -100,7 +103,7 @@ pub struct RenderArgs {
     pub max_depth: Option<u32>,
 
     /// Worker threads (default: one per core). The image does not depend on it.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(short = 'j', long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
 
     /// Seed for the sample positions.
@@ -139,6 +142,19 @@ pub struct RenderArgs {
     /// palette screen, the palette and its quantisation error).
     #[arg(long)]
     pub stats: bool,
+
+    /// With --stats: print the statistics as one JSON object instead (for scripts).
+    #[arg(long, requires = "stats")]
+    pub json: bool,
+
+    /// Print nothing but errors: no progress bar, no notes.
+    #[arg(short, long, conflicts_with = "verbose")]
+    pub quiet: bool,
+
+    /// Print what the render will do (size, samples, model, the scene's plan) and the
+    /// time of each phase.
+    #[arg(short, long)]
+    pub verbose: bool,
 
     /// Save finished tiles to FILE every `--checkpoint-every` seconds and when
     /// interrupted (Ctrl-C, SIGTERM: exit code 130); removed once the image is stored.

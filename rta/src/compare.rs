@@ -52,7 +52,7 @@ pub struct CompareArgs {
     pub reference_image: Option<PathBuf>,
 
     /// Output directory (created if missing).
-    #[arg(long)]
+    #[arg(short = 'o', long = "output", alias = "out")]
     pub out: PathBuf,
 
     /// Image width in pixels.

@@ -57,6 +57,7 @@ pub fn build<'a>(
             let title = window_title(args);
             match WindowSink::open(&title, width, height, encoding, !args.exit_when_done) {
                 Ok(window) => display.add(window),
+                Err(_) if args.quiet => {}
                 Err(e) => eprintln!(
                     "rta: {e}; going on without a window (the image still goes to {})",
                     args.output.display()

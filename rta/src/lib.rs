@@ -35,6 +35,7 @@ pub mod export;
 pub mod fuzzing;
 pub mod output;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod walkthrough;
 
@@ -84,9 +85,13 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
 pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
         Command::Render(args) => render_command(args, stdout),
-        Command::Check { scene, limits } => {
+        Command::Check { scene, limits, json } => {
             let s = scene::load_with(Some(scene), &limits.scene())?;
-            print!("{}", summary(&scene.display().to_string(), &s));
+            if *json {
+                print!("{}", report::check_json(&scene.display().to_string(), &s));
+            } else {
+                print!("{}", summary(&scene.display().to_string(), &s));
+            }
             Ok(())
         }
         Command::Convert { scene, output, lossy } => convert::run(Some(scene), output, *lossy),
@@ -143,7 +148,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         max_depth: args.max_depth.or(file.max_depth).unwrap_or(5),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
-        progress: std::io::stderr().is_terminal(),
+        progress: !args.quiet && std::io::stderr().is_terminal(),
         atmosphere,
         checkpoint: None,
     };
@@ -213,12 +218,42 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
             .collect();
     }
     let built = t_build.elapsed();
+    if args.verbose {
+        let p = tracer.plan;
+        let yn = |b: bool| if b { "yes" } else { "skipped" };
+        eprintln!(
+            "rta: rendering {}×{} at {} spp, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
+            settings.width,
+            settings.height,
+            settings.spp,
+            settings.max_depth,
+            settings.seed,
+            args.output.display(),
+            parse_time.as_secs_f64(),
+            yn(p.reflection),
+            yn(p.refraction),
+            yn(p.highlights),
+            yn(p.visible_lamps)
+        );
+    }
     let mut report = render::render_with(&tracer, &settings, &mut sink)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
-    if args.stats {
+    if args.stats && args.json {
+        eprint!("{}", report::stats_json(&report, parse_time));
+    } else if args.stats {
         eprint!("{}", render::stats_text(&report, parse_time));
         eprint!("{}", sink.stats_text());
+    } else if args.verbose {
+        eprint!(
+            "rta: {}",
+            render::stats_text(&report, parse_time)
+                .lines()
+                .find(|l| l.starts_with("time"))
+                .unwrap_or("")
+                .to_owned()
+                + "\n"
+        );
     }
     Ok(())
 }
@@ -308,6 +343,16 @@ pub fn summary(name: &str, s: &Scene) -> String {
             l.radius
         );
     }
+    for (n, (lo, hi)) in report::mesh_bounds(s) {
+        let b = |d: glam::DVec3| format!("({:.3}, {:.3}, {:.3})", d.x, d.y, d.z);
+        let _ = writeln!(
+            out,
+            "mesh      object {n}: bounds {} to {}  (size {})",
+            b(lo),
+            b(hi),
+            b(hi - lo)
+        );
+    }
     let p = s.plan();
     let yn = |b: bool| if b { "yes" } else { "no" };
     let _ = writeln!(
@@ -318,5 +363,8 @@ pub fn summary(name: &str, s: &Scene) -> String {
         yn(p.highlights),
         yn(p.visible_lamps)
     );
+    for w in report::warnings(s) {
+        let _ = writeln!(out, "warning   {w}");
+    }
     out
 }

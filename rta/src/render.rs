@@ -117,6 +117,7 @@ pub fn render_with(
     let mut tiles: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
         .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
         .collect();
+    shuffle(&mut tiles);
     let total_tiles = tiles.len();
     let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
     sink.begin_frame(&FrameInfo { width: s.width, height: s.height }).map_err(sink_err)?;
@@ -234,6 +235,22 @@ pub fn render_with(
         pixels,
         plan: tracer.plan,
     })
+}
+
+/// Puts the tiles in a fixed pseudo-random order (Fisher–Yates with a xorshift
+/// generator of constant seed). Tiles cost very different times (sky tiles next to
+/// nothing, a mesh's tiles much more), so in reading order the progress bar's rate —
+/// and its ETA — would follow the image's rows: 2–3× low while the sky is traced. In a
+/// shuffled order every stretch of tiles is a sample of the whole image, and the
+/// rate so far predicts the rest. The pixels do not depend on the order.
+fn shuffle(tiles: &mut [(u32, u32)]) {
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    for i in (1..tiles.len()).rev() {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        tiles.swap(i, (x % (i as u64 + 1)) as usize);
+    }
 }
 
 /// A finished tile.
