@@ -21,6 +21,9 @@ mod render_cli;
 // `rta render`'s output: checked first, `-` for stdin/stdout, 16-bit, alpha, EXR attributes, HDR.
 mod output;
 
+// rta diff against rta compare, check's warnings and --json, -q, -v, short flags.
+mod conventions;
+
 // `rta convert`: whole or refused with the list; mesh references rebased.
 mod convert;
 

@@ -129,12 +129,11 @@ fn sixteen_bit_png_alpha_exr_attributes_and_hdr() {
     );
 
     let exr = std::fs::read(out("a.exr")).unwrap();
-    for attribute in ["rta:spp", "rta:seed", "rta:model", "rta:scene", "rta:version"] {
-        let key = format!("{attribute}\0string\0");
-        assert!(exr.windows(key.len()).any(|w| w == key.as_bytes()), "{attribute} missing");
-    }
-    for value in [&b"thesis"[..], b"scenes/default.rta"] {
-        assert!(exr.windows(value.len()).any(|w| w == value));
+    let has = |b: &[u8]| exr.windows(b.len()).any(|w| w == b);
+    assert!(has(b"rta:settings\0string\0"), "the settings attribute");
+    for line in ["version=", "scene=scenes/default.rta\n", "model=thesis\n", "spp=4\n", "seed=7\n"]
+    {
+        assert!(has(line.as_bytes()), "{line} missing");
     }
 
     let (_, _, linear) = read_exr(&dir.join("b.exr"));

@@ -135,7 +135,7 @@ fn an_unknown_output_format_or_model_is_an_input_error() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         stderr(&o),
-        "rta: x.jpg: unknown image format; known extensions: .png, .exr, .ppm\n"
+        "rta: x.jpg: unknown image format; known extensions: .png, .exr, .ppm, .hdr\n"
     );
     let o = rta(&["render", "-o", "x.png", "--model", "nonesuch"]);
     assert_eq!(o.status.code(), Some(2));
@@ -161,12 +161,13 @@ fn a_bad_flag_exits_2() {
 }
 
 #[test]
-fn an_unwritable_output_exits_1_without_a_panic() {
+fn an_unwritable_output_exits_2_before_any_work_without_a_panic() {
     let o = rta(&["render", "-o", "/nonexistent-dir/x.png", "--width", "8", "--height", "8"]);
-    assert_eq!(o.status.code(), Some(1));
-    let e = stderr(&o);
-    assert!(e.starts_with("rta: /nonexistent-dir/x.png: cannot write image: "), "{e}");
-    assert!(!e.contains("panicked"), "{e}");
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        stderr(&o),
+        "rta: /nonexistent-dir/x.png: cannot write the output: the directory /nonexistent-dir does not exist\n"
+    );
 }
 
 #[test]

@@ -15,13 +15,19 @@ import csv
 import os
 import sys
 
-import numpy as np
-import flip_evaluator as flip
+try:
+    import numpy as np
+    import flip_evaluator as flip
+except ImportError as e:
+    sys.exit(f"flip.py: {e.name} is not installed; install it with: pip install flip-evaluator numpy mitsuba")
 
 
 def read_exr(path):
     # flip_evaluator.load crashes on some EXR layouts; Mitsuba's reader does not.
-    import mitsuba as mi
+    try:
+        import mitsuba as mi
+    except ImportError:
+        sys.exit("flip.py: mitsuba is not installed (it reads the EXR files); install it with: pip install mitsuba")
     mi.set_variant("scalar_rgb")
     return np.array(mi.Bitmap(path), dtype=np.float64)[..., :3]
 

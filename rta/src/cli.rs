@@ -4,9 +4,12 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-/// rta — a ray tracer after RTA, the 1990 UNAM thesis system on illumination models.
+/// rta renders scenes (its own .rta and TOML formats, OBJ and glTF meshes) with the
+/// illumination models of RTA, a 1990 UNAM thesis on illumination models, up to a path
+/// tracer; converts scenes, compares models and images, and writes twins of a scene for
+/// POV-Ray and Mitsuba.
 #[derive(Parser, Debug)]
-#[command(name = "rta", version, about, long_about = None)]
+#[command(name = "rta", version)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -48,6 +51,9 @@ pub enum Command {
     },
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),
+    /// Compare two images: RMSE, relMSE, PSNR and FLIP (when the python module
+    /// flip_evaluator is importable); exit code 1 above --threshold.
+    Diff(crate::diff::DiffArgs),
     /// Write the scene for another renderer: POV-Ray (a twin for side-by-side
     /// benchmarks) or Mitsuba 3 (to cross-check against a physically based renderer).
     Export(ExportArgs),
@@ -268,7 +274,8 @@ pub struct ExportArgs {
     #[arg(long = "to", value_enum)]
     pub to: ExportFormat,
 
-    /// The scene file (.rta). Without one, the embedded default scene is exported.
+    /// The scene file (.rta, .toml or a mesh file). Without one, the embedded default
+    /// scene is exported.
     pub scene: Option<PathBuf>,
 
     /// Output scene file.

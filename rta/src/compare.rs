@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 /// Flags of `rta compare`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CompareArgs {
-    /// The scene file (.rta). Without one, the embedded default scene.
+    /// The scene file (.rta, .toml or a mesh file). Without one, the embedded default scene.
     pub scene: Option<PathBuf>,
 
     /// Models to compare, comma-separated (see `rta models`).
@@ -97,8 +97,18 @@ pub struct Row {
     pub rel_mse: f64,
 }
 
-/// Runs `rta compare`.
+/// Runs `rta compare`. A run that fails removes the output directory if it created
+/// it, so a failed start leaves nothing behind.
 pub fn run(a: &CompareArgs) -> Result<(), Error> {
+    let created = !a.out.exists();
+    let result = run_in(a);
+    if result.is_err() && created {
+        let _ = std::fs::remove_dir_all(&a.out);
+    }
+    result
+}
+
+fn run_in(a: &CompareArgs) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
     let mut models = Vec::new();
     for name in &a.models {
@@ -356,23 +366,14 @@ fn parse_reference(s: &str) -> Result<(String, u32), Error> {
 }
 
 fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
-    let name = path.display();
-    let img = image::open(path)
-        .map_err(|e| Error::Input(format!("{name}: cannot read the reference image: {e}")))?;
-    if img.width() != w || img.height() != h {
+    let (iw, ih, pixels) = crate::diff::read_linear(path)?;
+    if (iw, ih) != (w, h) {
         return Err(Error::Input(format!(
-            "{name}: expected a {w}×{h} reference image, found {}×{}",
-            img.width(),
-            img.height()
+            "{}: expected a {w}×{h} reference image, found {iw}×{ih}",
+            path.display()
         )));
     }
-    let exr =
-        path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-    Ok(if exr {
-        img.to_rgb32f().pixels().map(|p| p.0).collect()
-    } else {
-        img.to_rgb8().pixels().map(|p| p.0.map(|c| Encoding::Srgb.decode(c))).collect()
-    })
+    Ok(pixels)
 }
 
 fn save_linear(img: &ImageSink, path: &Path, format: Format) -> Result<(), Error> {

@@ -29,6 +29,7 @@ pub mod checkpoint;
 pub mod cli;
 pub mod compare;
 pub mod convert;
+pub mod diff;
 pub mod display;
 pub mod error;
 pub mod export;
@@ -96,6 +97,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
         }
         Command::Convert { scene, output, lossy } => convert::run(Some(scene), output, *lossy),
         Command::Compare(args) => compare::run(args),
+        Command::Diff(args) => diff::run(args, stdout),
         Command::Export(args) => export::run(args),
         Command::Models => {
             print!("{}", models_text());

@@ -154,9 +154,9 @@ pub fn coverage(scene: &Scene, width: u32, height: u32, spp: u32) -> Vec<f32> {
         .collect()
 }
 
-/// The render settings an EXR stores as header attributes, `rta:KEY`.
+/// The render settings an EXR stores in its header (the attribute `rta:settings`).
 pub fn metadata(pairs: &[(&str, String)]) -> Vec<(String, String)> {
-    let mut out = vec![("rta:version".to_owned(), env!("CARGO_PKG_VERSION").to_owned())];
-    out.extend(pairs.iter().map(|(k, v)| (format!("rta:{k}"), v.clone())));
+    let mut out = vec![("version".to_owned(), env!("CARGO_PKG_VERSION").to_owned())];
+    out.extend(pairs.iter().map(|(k, v)| ((*k).to_owned(), v.clone())));
     out
 }

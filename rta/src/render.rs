@@ -310,15 +310,30 @@ fn to_f32(v: f64) -> f32 {
     }
 }
 
+/// The bar's ETA: the time so far times the tiles left over the tiles done — the mean
+/// rate of the whole render, which the shuffled tile order makes an estimate of the
+/// rest (indicatif's own ETA follows the recent rate, which wanders with the tiles
+/// that happen to finish together).
+fn remaining(state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write) {
+    let (done, len) = (state.pos(), state.len().unwrap_or(0));
+    if done == 0 || len == 0 {
+        let _ = w.write_str("--:--:--");
+        return;
+    }
+    let s = (state.elapsed().as_secs_f64() * (len - done.min(len)) as f64 / done as f64) as u64;
+    let _ = write!(w, "{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
+}
+
 fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
     if !show {
         return None;
     }
     let bar = indicatif::ProgressBar::new(len);
     let style = indicatif::ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {eta}",
+        "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {remaining}",
     )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .with_key("remaining", remaining);
     bar.set_style(style);
     Some(bar)
 }

@@ -59,7 +59,8 @@ pub struct Options {
     pub sixteen_bit: bool,
     /// The alpha of every pixel, row by row (PNG and EXR): straight, not premultiplied.
     pub alpha: Option<Vec<f32>>,
-    /// Text attributes: EXR header attributes, PNG `tEXt` chunks.
+    /// Text attributes: in an EXR, `key=value` lines of one header attribute
+    /// `rta:settings`; in a PNG, `tEXt` chunks.
     pub metadata: Vec<(String, String)>,
 }
 
@@ -179,11 +180,16 @@ fn exr_bytes(
 ) -> io::Result<Vec<u8>> {
     use exr::prelude::*;
     let (w, h) = (image.width as usize, image.height as usize);
+    // One text attribute, `rta:settings`, holding `key=value` lines: the header's
+    // attributes are a hash map written in hash order, and several would make the file's
+    // bytes differ from run to run. The text is UTF-8 (EXR's text is bytes).
     let mut attributes = LayerAttributes::default();
-    for (k, v) in metadata {
-        attributes
-            .other
-            .insert(Text::from(k.as_str()), AttributeValue::Text(Text::from(v.as_str())));
+    if !metadata.is_empty() {
+        let text: String = metadata.iter().map(|(k, v)| format!("{k}={v}\n")).collect();
+        attributes.other.insert(
+            Text::from("rta:settings"),
+            AttributeValue::Text(Text::from_slice_unchecked(text.as_bytes())),
+        );
     }
     let at = |p: Vec2<usize>| p.y() * w + p.x();
     let mut cursor = Cursor::new(Vec::new());

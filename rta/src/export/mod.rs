@@ -20,7 +20,7 @@ use std::path::Path;
 
 /// What an exported scene must reproduce beyond the scene itself: the render settings
 /// that fix the amount of work.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Work {
     /// Image width the twin is meant to be rendered at.
     pub width: u32,
@@ -30,6 +30,8 @@ pub struct Work {
     pub spp: u32,
     /// Maximum recursion depth of mirror and refracted rays.
     pub max_depth: u32,
+    /// The twin's file name, for the render command its header gives.
+    pub file: String,
 }
 
 /// The vertex normals a twin gives `mesh` under `scene`'s shading: `None` for flat
@@ -65,7 +67,8 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
 /// Runs `rta export`: writes the twin (atomically) and, for Mitsuba, its side files.
 pub fn run(a: &ExportArgs) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
-    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth: a.max_depth };
+    let file = a.output.file_name().map_or("twin.pov".into(), |f| f.to_string_lossy().into_owned());
+    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth: a.max_depth, file };
     match a.to {
         ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
         ExportFormat::Mitsuba => {
@@ -119,7 +122,7 @@ mod tests {
 
     #[test]
     fn both_twins_carry_the_normals_only_when_every_vertex_has_one() {
-        let work = Work { width: 8, height: 8, spp: 1, max_depth: 1 };
+        let work = Work { width: 8, height: 8, spp: 1, max_depth: 1, file: "tw.pov".into() };
         let options = mitsuba::Options { width: 8, height: 8, spp: 1, stem: "tw".into() };
         for (shading, stray, smooth) in [
             (Shading::Phong, false, true),

@@ -49,10 +49,14 @@ pub fn write(scene: &Scene, work: &Work) -> String {
     let aa = if work.spp > 1 { format!(" +AM1 +A0.0 +R{n} -J") } else { " -A".to_owned() };
     let _ =
         writeln!(out, "// POV-Ray 3.7 twin of an rta scene, written by `rta export --to povray`.");
+    let image = std::path::Path::new(&work.file).with_extension("png");
     let _ = writeln!(
         out,
-        "// Render: povray +Itwin.pov +Otwin.png +W{} +H{}{aa} -D",
-        work.width, work.height
+        "// Render: povray +I{} +O{} +W{} +H{}{aa} -D   (the size `rta export` was given with --width/--height)",
+        work.file,
+        image.display(),
+        work.width,
+        work.height
     );
     if work.spp > 1 && n * n != work.spp {
         let _ = writeln!(
@@ -99,7 +103,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
         if l.radius > 0.0 {
             let _ = write!(
                 out,
-                " looks_like {{ sphere {{ 0, {} pigment {{ {} }} finish {{ ambient 1 diffuse 0 }} no_shadow }} }}",
+                " looks_like {{ sphere {{ 0, {} pigment {{ {} }} finish {{ ambient 0 emission 1 diffuse 0 }} no_shadow }} }}",
                 num(l.radius),
                 rgb(l.glow())
             );
