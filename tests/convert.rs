@@ -7,7 +7,7 @@
 
 use crate::support::{root, rta, scratch, stderr, write};
 use rta::scene::{load_full, Limits, Loaded};
-use rta1::scene::Primitive;
+use rta1::primitives::Primitive;
 use std::path::Path;
 
 fn load(p: &Path) -> Loaded {

@@ -10,8 +10,8 @@
 use crate::scene::{self, rta_file, toml_file, toml_write, Loaded};
 use crate::Error;
 use rta1::camera::Camera;
-use rta1::material::Params;
-use rta1::scene::Primitive;
+use rta1::primitives::Primitive;
+use rta1::scene::material::Params;
 use std::path::Path;
 
 /// The formats `rta convert` writes, by extension.

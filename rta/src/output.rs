@@ -144,7 +144,8 @@ pub fn coverage(scene: &Scene, width: u32, height: u32, spp: u32) -> Vec<f32> {
                     let dx = (f64::from(k % n) + 0.5) / f64::from(n);
                     let dy = (f64::from(k / n) + 0.5) / f64::from(n);
                     let ray = c.ray(f64::from(i) + dx, f64::from(j) + dy, width, height);
-                    if scene.closest(&ray, f64::INFINITY, true).is_some() {
+                    let q = rta1::scene::Query { see_lamps: true, ..rta1::scene::Query::new(&ray) };
+                    if scene.closest(&q).is_some() {
                         hits += 1;
                     }
                 }

@@ -5,7 +5,8 @@
 
 use crate::render::Report;
 use glam::DVec3;
-use rta1::scene::{Primitive, Scene};
+use rta1::primitives::Primitive;
+use rta1::scene::Scene;
 use std::fmt::Write as _;
 use std::time::Duration;
 

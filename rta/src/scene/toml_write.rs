@@ -10,9 +10,9 @@ use super::toml_file::SURFACES;
 use super::Loaded;
 use glam::DVec3;
 use rta1::camera::Camera;
-use rta1::material::{Material, Params, Surface};
-use rta1::mesh::Shading;
-use rta1::scene::Primitive;
+use rta1::primitives::mesh::Shading;
+use rta1::primitives::Primitive;
+use rta1::scene::material::{Material, Params, Surface};
 use std::fmt::Write as _;
 use std::path::Path;
 

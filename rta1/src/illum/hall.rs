@@ -43,12 +43,20 @@
 
 use super::microfacet::{fresnel, Fresnel};
 use super::terms::{lamp_light, relative_eta, seen_from_inside, smooth_branches, view};
-use super::IlluminationModel;
-use crate::material::Surface;
+use super::{IlluminationModel, ModelEntry};
+use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
 use crate::trace::Context;
 use crate::Rgb;
 use glam::DVec3;
+
+/// The registry's entry: `rta models` lists it, `--model hall` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "hall",
+    section: "§3.6.4–3.6.5",
+    description: "Hall–Greenberg: Fresnel-weighted reflection/transmission, transmission highlights, absorption, adaptive depth",
+    create: || Box::new(Hall::default()),
+};
 
 /// Parameters of the Hall–Greenberg model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -200,9 +208,10 @@ mod tests {
     use super::*;
     use crate::camera::Camera;
     use crate::optics::refract;
-    use crate::quadric::Sphere;
-    use crate::scene::{Object, Primitive, Scene};
-    use crate::trace::{RayCounts, RayKind, Tracer};
+    use crate::primitives::quadric::Sphere;
+    use crate::primitives::Primitive;
+    use crate::scene::{Object, Scene};
+    use crate::trace::{Frame, RayCounts, RayKind, Tracer};
     use std::sync::Mutex;
 
     /// Records, at each hit, the depth, the path weight, and at depth 0 the answers of
@@ -240,7 +249,12 @@ mod tests {
         };
         let probe = Probe::default();
         let mut counts = RayCounts::default();
-        Tracer::new(&scene, &probe, 5).pixel(0, 0, 1, 1, 1, 0, &mut counts);
+        Tracer::new(&scene, &probe, 5).pixel(
+            0,
+            0,
+            Frame { width: 1, height: 1, spp: 1, seed: 0 },
+            &mut counts,
+        );
         let log = probe.0.lock().map(|l| l.clone()).unwrap_or_default();
         // 0.001, 0.002, 0.003 stay below 1/256 = 0.0039; a fourth would reach 0.004.
         assert_eq!(log[0], (0, 1.0, vec![true, true, true, false, false]));

@@ -2,10 +2,10 @@
 //! BVH over the triangles.
 //!
 //! The acceleration structure (an 8-wide BVH over blocks of four `f32` triangles, and the
-//! watertight test over a block) is [`crate::mesh_bvh`].
+//! watertight test over a block) is [`crate::accel::mesh_bvh`].
 //!
 //! A mesh is stored once in [`Scene::meshes`](crate::scene::Scene::meshes) and placed in
-//! the scene by an object whose primitive is [`Primitive::Mesh`](crate::scene::Primitive::Mesh).
+//! the scene by an object whose primitive is [`Primitive::Mesh`](crate::primitives::Primitive::Mesh).
 //! Vertices are in world space (loaders apply node and object transforms), so the
 //! tracer needs no instancing.
 //!
@@ -15,10 +15,10 @@
 //! colours interpolated) and Phong (the normals interpolated, the model evaluated at
 //! every point).
 
-use crate::bvh::Aabb;
-use crate::mesh_bvh::{self, Wide, WideRay};
+use crate::accel::bvh::Aabb;
+use crate::accel::mesh_bvh::{self, MeshBvh, WideRay};
+use crate::primitives::triangle::{self, RayShear, TriangleHit};
 use crate::ray::Ray;
-use crate::triangle::{self, RayShear, TriangleHit};
 use glam::{DVec3, Vec3};
 
 /// How a mesh's surface is shaded.
@@ -54,7 +54,7 @@ impl Shading {
 ///
 /// Positions are kept in `f32` relative to the mesh's centre (itself an `f32`-rounded
 /// point), the precision of the `f32` files meshes come from, and exactly the numbers the
-/// triangle blocks of [`crate::mesh_bvh`] test: [`Mesh::positions`] returns them in `f64`.
+/// triangle blocks of [`crate::accel::mesh_bvh`] test: [`Mesh::positions`] returns them in `f64`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     centre: DVec3,
@@ -62,7 +62,7 @@ pub struct Mesh {
     triangles: Vec<[u32; 3]>,
     normals: Vec<[f32; 3]>,
     bounds: Aabb,
-    wide: Wide,
+    wide: MeshBvh,
 }
 
 impl Mesh {
@@ -102,7 +102,7 @@ impl Mesh {
             _ => smooth_normals(&canonical, &triangles),
         };
         let normals = normals.into_iter().map(|v| v.as_vec3().to_array()).collect();
-        let wide = Wide::build(&local, &triangles);
+        let wide = MeshBvh::build(&local, &triangles);
         let bounds =
             triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(canonical[i as usize]));
         Mesh { centre, local, triangles, normals, bounds, wide }
@@ -157,7 +157,7 @@ impl Mesh {
     }
 
     /// The mesh's 8-wide BVH.
-    pub fn bvh(&self) -> &Wide {
+    pub fn bvh(&self) -> &MeshBvh {
         &self.wide
     }
 
@@ -173,7 +173,7 @@ impl Mesh {
     /// [`Mesh::closest`] for a packet of `N` coherent rays (a camera's rays through a
     /// tile of neighbouring pixels), with the same results: the packet is culled against
     /// the mesh's tree as a whole before each ray's own traversal (see
-    /// [`Wide::closest_packet`]).
+    /// [`MeshBvh::closest_packet`]).
     pub fn closest_packet<const N: usize>(
         &self,
         rays: &[Ray; N],
