@@ -2,7 +2,7 @@
 //! says and more (meshes, planes, finite cylinders, named materials with explicit
 //! model parameters, directional lights, render settings). `scenes/README.md` documents
 //! it with a complete example; `rta convert scene.rta -o scene.toml` writes any `.rta`
-//! scene in it ([`write()`]), losslessly.
+//! scene in it ([`super::toml_write::write()`]), losslessly.
 //!
 //! The file is read with serde into plain structs that deny unknown keys; values with a
 //! range (a radius > 0, a colour in [0, 1]) are newtypes that check themselves while

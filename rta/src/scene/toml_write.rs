@@ -16,7 +16,7 @@ use rta1::scene::material::{Material, Params, Surface};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// What [`write`] cannot put in a TOML file, one phrase per thing.
+/// What [`write()`] cannot put in a TOML file, one phrase per thing.
 pub fn losses(l: &Loaded) -> Vec<String> {
     let mut out = Vec::new();
     for (n, o) in l.scene.objects.iter().enumerate() {
