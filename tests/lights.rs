@@ -272,7 +272,7 @@ fn toml_quad_disc_and_spot_lights_read_write_back_and_refuse_foreign_keys() {
     assert_eq!(lights.iter().map(Light::kind).collect::<Vec<_>>(), ["spot", "quad", "disc"]);
     let Light::Spot(s) = lights[0] else { panic!("a spot first") };
     assert_eq!((s.inner, s.outer, s.axis), (10.0, 30.5, -DVec3::Z));
-    let text = rta::scene::toml_file::write(&loaded.scene).unwrap_or_else(|e| panic!("{e}"));
+    let text = rta::scene::toml_write::write(&loaded, std::path::Path::new("."));
     let again =
         rta::scene::toml_file::parse("again.toml", &text, None).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(&again.scene.lights, lights);

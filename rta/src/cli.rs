@@ -4,9 +4,12 @@
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
-/// rta — a ray tracer after RTA, the 1990 UNAM thesis system on illumination models.
+/// rta renders scenes (its own .rta and TOML formats, OBJ and glTF meshes) with the
+/// illumination models of RTA, a 1990 UNAM thesis on illumination models, up to a path
+/// tracer; converts scenes, compares models and images, and writes twins of a scene for
+/// POV-Ray and Mitsuba.
 #[derive(Parser, Debug)]
-#[command(name = "rta", version, about, long_about = None)]
+#[command(name = "rta", version)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -21,11 +24,14 @@ pub enum Command {
     Render(RenderArgs),
     /// Parse and validate a scene, and print a summary of it.
     Check {
-        /// The scene file (.rta, .toml, or a mesh .obj/.gltf/.glb).
+        /// The scene file (.rta, .toml, or a mesh .obj/.gltf/.glb; `-`: standard input).
         scene: PathBuf,
         /// Resource limits.
         #[command(flatten)]
         limits: LimitArgs,
+        /// Print the summary as one JSON object (for scripts).
+        #[arg(long)]
+        json: bool,
     },
     /// List the illumination models.
     Models {
@@ -36,18 +42,27 @@ pub enum Command {
     },
     /// List the displays `rta render --display` can show the image on.
     Displays,
-    /// Convert a scene file to another format (`.rta` → `.toml`), losslessly.
+    /// Convert a scene to another format: everything, or a refusal listing what the
+    /// target cannot hold. Mesh files and sky images are referred to, not copied.
     Convert {
-        /// The scene to read (.rta or .toml).
+        /// The scene to read (.rta, .toml, or a mesh .obj/.gltf/.glb, which becomes a
+        /// TOML scene referring to the file).
         scene: PathBuf,
         /// The file to write; its extension chooses the format (.toml or .rta).
         #[arg(short, long)]
         output: PathBuf,
+        /// Write what the target format holds and warn about each thing left out,
+        /// instead of refusing.
+        #[arg(long)]
+        lossy: bool,
     },
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),
     /// Put the parts of a split frame (`rta render --crop`/`--tile`) back together.
     Stitch(crate::split::stitch::StitchArgs),
+    /// Compare two images: RMSE, relMSE, PSNR and FLIP (when the python module
+    /// flip_evaluator is importable); exit code 1 above --threshold.
+    Diff(crate::diff::DiffArgs),
     /// Write the scene for another renderer: POV-Ray (a twin for side-by-side
     /// benchmarks) or Mitsuba 3 (to cross-check against a physically based renderer).
     Export(ExportArgs),
@@ -57,27 +72,45 @@ pub enum Command {
 #[derive(clap::Args, Debug, Clone)]
 pub struct RenderArgs {
     /// The scene file (.rta or .toml), or a mesh file (.obj, .gltf, .glb) shown with an
-    /// automatic camera, lamps, floor and sky. Without one, the embedded default scene
-    /// is rendered. Flags override a TOML scene's `[render]` settings.
+    /// automatic camera, lamps, floor and sky; `-` reads it from standard input, and a
+    /// file without an extension is recognised by its content. Without one, the
+    /// embedded default scene is rendered. Flags override a TOML scene's `[render]`
+    /// settings.
     pub scene: Option<PathBuf>,
 
-    /// Output image; the format follows the extension: .png (8-bit), .exr (linear
-    /// float, unclamped), .ppm (8-bit).
+    /// Output image; the format follows the extension: .png (8-bit, or 16 with
+    /// --bit-depth 16), .exr (linear float, unclamped, the render settings as header
+    /// attributes), .ppm (8-bit), .hdr (Radiance RGBE, linear). `-` writes to standard
+    /// output (give --format). The path is checked before the scene is read.
     #[arg(short, long, default_value = "rta.png")]
     pub output: PathBuf,
 
+    /// The image format, instead of the output's extension (needed with `-o -`).
+    #[arg(long, value_parser = clap::builder::PossibleValuesParser::new(rta2::store::Format::EXTENSIONS))]
+    pub format: Option<String>,
+
+    /// Bits per channel of a .png: 8 or 16.
+    #[arg(long, default_value_t = 8, value_parser = parse_bit_depth)]
+    pub bit_depth: u8,
+
+    /// Store an alpha channel (.png, .exr): 0 where the sky shows, 1 where the floor,
+    /// an object or a lamp does, the covered fraction at edges. The colour is kept as
+    /// rendered (straight alpha).
+    #[arg(long)]
+    pub alpha: bool,
+
     /// Image width in pixels [default: the screen's, 640 for truecolor].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    #[arg(short = 'W', long, value_parser = clap::value_parser!(u32).range(1..=32768))]
     pub width: Option<u32>,
 
     /// Image height in pixels [default: the screen's, 480 for truecolor]. The image
     /// plane is one unit tall, so a wider image sees more at the sides.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=32768))]
+    #[arg(short = 'H', long, value_parser = clap::value_parser!(u32).range(1..=32768))]
     pub height: Option<u32>,
 
     /// Samples per pixel: 1 traces the thesis's single ray through the pixel centre;
     /// more are stratified and jittered (deterministic for a seed) [default: 1].
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=65536))]
+    #[arg(short, long, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp: Option<u32>,
 
     /// Maximum recursion depth of mirror and refracted rays [default: 5].
@@ -85,7 +118,7 @@ pub struct RenderArgs {
     pub max_depth: Option<u32>,
 
     /// Worker threads (default: one per core). The image does not depend on it.
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=1024))]
+    #[arg(short = 'j', long, value_parser = clap::value_parser!(u32).range(1..=1024))]
     pub threads: Option<u32>,
 
     /// Seed for the sample positions.
@@ -134,6 +167,19 @@ pub struct RenderArgs {
     /// read (see `rta models --params`), instead of warning about it.
     #[arg(long)]
     pub strict: bool,
+
+    /// With --stats: print the statistics as one JSON object instead (for scripts).
+    #[arg(long, requires = "stats")]
+    pub json: bool,
+
+    /// Print nothing but errors: no progress bar, no notes.
+    #[arg(short, long, conflicts_with = "verbose")]
+    pub quiet: bool,
+
+    /// Print what the render will do (size, samples, model, the scene's plan) and the
+    /// time of each phase.
+    #[arg(short, long)]
+    pub verbose: bool,
 
     /// Save finished tiles to FILE every `--checkpoint-every` seconds and when
     /// interrupted (Ctrl-C, SIGTERM: exit code 130); removed once the image is stored.
@@ -255,7 +301,8 @@ pub struct ExportArgs {
     #[arg(long = "to", value_enum)]
     pub to: ExportFormat,
 
-    /// The scene file (.rta). Without one, the embedded default scene is exported.
+    /// The scene file (.rta, .toml or a mesh file). Without one, the embedded default
+    /// scene is exported.
     pub scene: Option<PathBuf>,
 
     /// Output scene file.
@@ -338,6 +385,14 @@ fn parse_exposure(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v.abs() <= 64.0 => Ok(v),
         _ => Err(format!("expected a number of stops from -64 to 64, found {s:?}")),
+    }
+}
+
+fn parse_bit_depth(s: &str) -> Result<u8, String> {
+    match s {
+        "8" => Ok(8),
+        "16" => Ok(16),
+        _ => Err(format!("expected 8 or 16, found \"{s}\"")),
     }
 }
 

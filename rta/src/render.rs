@@ -167,7 +167,8 @@ pub fn render_with(
     let threads = pool.current_num_threads();
     // The frame's grid of tiles, clipped to the part when there is one.
     let region = s.region.unwrap_or(crate::split::Region::full(s.width, s.height));
-    let all: Vec<(u32, u32, u32, u32)> = region.tiles(TILE).collect();
+    let mut all: Vec<(u32, u32, u32, u32)> = region.tiles(TILE).collect();
+    shuffle(&mut all);
     let total_tiles = all.len();
     let passes = passes(s.spp, s.progressive);
     let mut info = FrameInfo::new(s.width, s.height);
@@ -398,6 +399,22 @@ impl Feed<'_> {
     }
 }
 
+/// Puts the tiles in a fixed pseudo-random order (Fisher–Yates with a xorshift
+/// generator of constant seed). Tiles cost very different times (sky tiles next to
+/// nothing, a mesh's tiles much more), so in reading order the progress bar's rate —
+/// and its ETA — would follow the image's rows: 2–3× low while the sky is traced. In a
+/// shuffled order every stretch of tiles is a sample of the whole image, and the
+/// rate so far predicts the rest. The pixels do not depend on the order.
+fn shuffle<T>(tiles: &mut [T]) {
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    for i in (1..tiles.len()).rev() {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        tiles.swap(i, (x % (i as u64 + 1)) as usize);
+    }
+}
+
 /// A finished tile.
 struct Tile {
     x: u32,
@@ -463,15 +480,30 @@ fn to_f32(v: f64) -> f32 {
     }
 }
 
+/// The bar's ETA: the time so far times the tiles left over the tiles done — the mean
+/// rate of the whole render, which the shuffled tile order makes an estimate of the
+/// rest (indicatif's own ETA follows the recent rate, which wanders with the tiles
+/// that happen to finish together).
+fn remaining(state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write) {
+    let (done, len) = (state.pos(), state.len().unwrap_or(0));
+    if done == 0 || len == 0 {
+        let _ = w.write_str("--:--:--");
+        return;
+    }
+    let s = (state.elapsed().as_secs_f64() * (len - done.min(len)) as f64 / done as f64) as u64;
+    let _ = write!(w, "{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
+}
+
 fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
     if !show {
         return None;
     }
     let bar = indicatif::ProgressBar::new(len);
     let style = indicatif::ProgressStyle::with_template(
-        "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {eta}",
+        "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% ETA {remaining}",
     )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .with_key("remaining", remaining);
     bar.set_style(style);
     Some(bar)
 }

@@ -169,6 +169,11 @@ pub fn requested(
             args.output.display()
         )));
     }
+    if args.alpha {
+        return Err(Error::Input(format!(
+            "--alpha: a part ({flag}) stores no alpha channel, so the stitched frame would have none"
+        )));
+    }
     if args.screen != "truecolor" || args.dither != "none" || args.palette != "adaptive" {
         eprintln!(
             "rta: a part keeps the true colours; --screen, --palette and --dither are applied to the whole frame by `rta stitch`"

@@ -47,7 +47,13 @@ impl Builder<'_> {
                     None => Error::Input(format!("{name}: {}", crate::error::clean(&msg))),
                 }
             })?;
-            let inner = Builder { name: &name, text: &text, dir: path.parent(), files: self.files };
+            let inner = Builder {
+                name: &name,
+                text: &text,
+                dir: path.parent(),
+                files: self.files,
+                source: Default::default(),
+            };
             for (m, def) in &lib.material {
                 if let Some((_, first)) = out.get(m) {
                     return Err(inner.err(

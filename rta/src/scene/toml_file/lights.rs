@@ -139,7 +139,7 @@ impl Builder<'_> {
 
 /// Writes the lights as `[[light]]` tables that [`Builder::other_light`] reads back to
 /// the same lights (emissive spheres are objects, written with them).
-pub(super) fn write(out: &mut String, lights: &[Light]) {
+pub(in crate::scene) fn write(out: &mut String, lights: &[Light]) {
     let v = |d: DVec3| format!("[{:?}, {:?}, {:?}]", d.x, d.y, d.z);
     for l in lights {
         let _ = match l {
