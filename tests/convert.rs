@@ -196,7 +196,7 @@ fn a_mesh_reference_is_rebased_on_the_directory_of_the_new_file() {
     assert_eq!(stderr(&o), note);
     let text = std::fs::read_to_string(&out).unwrap();
     let bunny = root().join("scenes/bunny.obj");
-    let expected = rta::scene::source::relative_to(&bunny, &sub);
+    let expected = rta::scene::references::relative_to(&bunny, &sub);
     assert!(text.contains(&format!("mesh = \"{}\"", expected.display())), "{text}");
     assert_eq!(load(&out).scene, load(&input).scene);
 }

@@ -102,8 +102,12 @@ pub fn run(input: Option<&Path>, output: &Path, lossy: bool) -> Result<(), Error
 fn outside_dirs(l: &Loaded, base: &Path) -> Vec<PathBuf> {
     let canonical = |p: &Path| p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
     let base = canonical(base);
-    let files =
-        l.source.meshes.iter().map(|m| m.file.as_path()).chain(l.source.sky_file.as_deref());
+    let files = l
+        .references
+        .meshes
+        .iter()
+        .map(|m| m.file.as_path())
+        .chain(l.references.sky_file.as_deref());
     let mut out: Vec<PathBuf> = Vec::new();
     for f in files {
         let dir = canonical(f.parent().unwrap_or(Path::new(".")));
@@ -150,7 +154,7 @@ pub fn rta_losses(l: &Loaded) -> Vec<String> {
         out.push(format!("light {n}: a {kind} light"));
     }
     for (n, o) in s.objects.iter().enumerate() {
-        match (&o.shape, l.source.mesh_of(n)) {
+        match (&o.shape, l.references.mesh_of(n)) {
             (Primitive::Cylinder(_) | Primitive::Ellipsoid(_) | Primitive::Sphere(_), _) => {}
             (Primitive::Mesh(_), Some(m)) => {
                 if m.objects.start == n {

@@ -23,8 +23,8 @@ mod image_file;
 pub mod import;
 pub mod mtl;
 pub mod obj;
+pub mod references;
 pub mod rta_file;
-pub mod source;
 pub mod toml_file;
 pub mod toml_write;
 
@@ -335,7 +335,7 @@ fn framed(name: &str, imported: import::Imported, file: Option<&Path>) -> Result
     let (translate, scale) = import::frame_placement(&imported, true);
     let mut loaded = scene_only(import::frame(imported, true));
     if let Some(file) = file {
-        loaded.source.meshes.push(source::MeshRef {
+        loaded.references.meshes.push(references::MeshRef {
             file: file.to_path_buf(),
             y_up: true,
             translate,

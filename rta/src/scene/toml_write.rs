@@ -1,11 +1,11 @@
 //! Writing a scene as TOML (`rta convert … -o scene.toml`): everything the TOML format
 //! holds, read back by [`super::toml_file::parse`] to the same scene. Mesh objects and
-//! an image sky are written as references to their files ([`super::source`]), rebased
+//! an image sky are written as references to their files ([`super::references`]), rebased
 //! on the directory the new file goes to. [`losses`] lists what a scene has that the
 //! format cannot hold (a mesh known only by its triangles, a sky image known only by
 //! its pixels); the writer leaves those out.
 
-use super::source::relative_to;
+use super::references::relative_to;
 use super::toml_file::SURFACES;
 use super::Loaded;
 use glam::DVec3;
@@ -20,11 +20,11 @@ use std::path::Path;
 pub fn losses(l: &Loaded) -> Vec<String> {
     let mut out = Vec::new();
     for (n, o) in l.scene.objects.iter().enumerate() {
-        if matches!(o.shape, Primitive::Mesh(_)) && l.source.mesh_of(n).is_none() {
+        if matches!(o.shape, Primitive::Mesh(_)) && l.references.mesh_of(n).is_none() {
             out.push(format!("object {n}: a mesh known only by its triangles (no file)"));
         }
     }
-    if l.scene.environment.is_some() && l.source.sky_file.is_none() {
+    if l.scene.environment.is_some() && l.references.sky_file.is_none() {
         out.push("the sky image, known only by its pixels (no file)".to_owned());
     }
     out
@@ -79,7 +79,7 @@ pub fn write(l: &Loaded, base: &Path) -> String {
         out.push('\n');
     }
     let _ = writeln!(out, "[camera]\neye = {}", v(c.eye));
-    match l.source.camera_up {
+    match l.references.camera_up {
         Some(up) => {
             let _ =
                 writeln!(out, "direction = {}\nfocal = {:?}\nup = {}", v(c.look), c.focal, v(up));
@@ -96,7 +96,7 @@ pub fn write(l: &Loaded, base: &Path) -> String {
         );
     }
     out.push('\n');
-    match (&scene.environment, &l.source.sky_file) {
+    match (&scene.environment, &l.references.sky_file) {
         (Some(_), Some(file)) => {
             let _ = writeln!(out, "[sky]\nkind = \"image\"\nfile = {}\n", path(file));
         }
@@ -114,12 +114,12 @@ pub fn write(l: &Loaded, base: &Path) -> String {
     }
     // The objects as written: one per primitive, one per mesh file (its first part).
     let written: Vec<usize> = (0..scene.objects.len())
-        .filter(|&n| match l.source.mesh_of(n) {
+        .filter(|&n| match l.references.mesh_of(n) {
             Some(m) => m.objects.start == n,
             None => !matches!(scene.objects[n].shape, Primitive::Mesh(_)),
         })
         .collect();
-    let named = |n: usize| l.source.mesh_of(n).is_none_or(|m| m.material);
+    let named = |n: usize| l.references.mesh_of(n).is_none_or(|m| m.material);
     // One named material per distinct material, in order of first use.
     let mut mats: Vec<Material> = Vec::new();
     for &n in &written {
@@ -180,7 +180,7 @@ pub fn write(l: &Loaded, base: &Path) -> String {
             }
             Primitive::Mesh(_) => {
                 // `written` holds only meshes with a file.
-                if let Some(m) = l.source.mesh_of(n) {
+                if let Some(m) = l.references.mesh_of(n) {
                     let _ = writeln!(
                         out,
                         "kind = \"mesh\"\nmesh = {}\nup = \"{}\"\ntranslate = {}\nrotate = {}\nscale = {}",

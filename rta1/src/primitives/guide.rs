@@ -79,9 +79,9 @@
 //!    method of `impl Shape for Primitive` — the compiler lists every `match` that misses
 //!    it. The BVH, shadows, the light buffers, nested glass and every illumination model
 //!    then use it with no further change.
-//! 3. **Its loader keys**: the TOML reader (`rta/src/scene/toml_file.rs`) gets the table's
-//!    keys and their `path:line:col` errors; the exporters (`rta/src/export/`) write its
-//!    twin or refuse the scene by name; `rta convert` to `.rta` refuses it (the thesis's
-//!    format has no disc).
+//! 3. **Its loader keys**: the TOML reader (`rta/src/scene/toml_file/objects.rs`) gets
+//!    the table's keys and their `path:line:col` errors; the exporters
+//!    (`rta/src/export/`) write its twin or refuse the scene by name; `rta convert` to
+//!    `.rta` refuses it (the thesis's format has no disc).
 //! 4. **Its hard cases**: a row in `tests/HARD_CASES.md` and its test (grazing rays, a far
 //!    origin, a tiny radius), as every primitive has.

@@ -52,7 +52,7 @@ impl Builder<'_> {
                 text: &text,
                 dir: path.parent(),
                 files: self.files,
-                source: Default::default(),
+                references: Default::default(),
             };
             for (m, def) in &lib.material {
                 if let Some((_, first)) = out.get(m) {

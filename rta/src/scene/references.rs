@@ -9,7 +9,7 @@ use std::path::{Component, Path, PathBuf};
 
 /// A scene file's references, filled by the loader of a format that has them.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Source {
+pub struct References {
     /// The `up` the camera was given, when it was (else the thesis's zenith rule).
     pub camera_up: Option<DVec3>,
     /// The sky image file, as it was read (the scene's directory joined).
@@ -38,7 +38,7 @@ pub struct MeshRef {
     pub objects: Range<usize>,
 }
 
-impl Source {
+impl References {
     /// The mesh reference whose objects include object `n`.
     pub fn mesh_of(&self, n: usize) -> Option<&MeshRef> {
         self.meshes.iter().find(|m| m.objects.contains(&n))
