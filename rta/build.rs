@@ -1,5 +1,6 @@
 //! Prepares the walkthrough (`rta/src/book`) for rustdoc: every image link
-//! `](figures/NAME.png)` in a chapter becomes a `data:` URI holding the PNG, so the
+//! `](figures/NAME.png)` or `](figures/NAME.svg)` in a chapter becomes a `data:` URI
+//! holding the image, so the
 //! figures show in `cargo doc` output without copying files next to the HTML.
 //! The chapters' text and code are otherwise passed through unchanged, so the code
 //! blocks rustdoc tests are exactly the ones in the Markdown sources.
@@ -30,7 +31,8 @@ fn main() {
     }
 }
 
-/// Replaces `](figures/NAME.png)` by `](data:image/png;base64,…)`; a missing file
+/// Replaces `](figures/NAME.png)` by `](data:image/png;base64,…)` (and an `.svg` by
+/// `data:image/svg+xml;base64,…`); a missing file
 /// leaves the link as it is (rustdoc then shows a broken image, the test of the book
 /// reports the missing file).
 fn embed_figures(text: &str, figures: &Path) -> String {
@@ -44,7 +46,10 @@ fn embed_figures(text: &str, figures: &Path) -> String {
         let name = &after[..end];
         match fs::read(figures.join(name)) {
             Ok(bytes) => {
-                out.push_str("](data:image/png;base64,");
+                let mime = if name.ends_with(".svg") { "image/svg+xml" } else { "image/png" };
+                out.push_str("](data:");
+                out.push_str(mime);
+                out.push_str(";base64,");
                 out.push_str(&base64(&bytes));
                 out.push(')');
             }

@@ -2,7 +2,7 @@
 //! (§4.2, appendix A): "the characteristics of the screen are defined, from them the
 //! colour palette is made, the image is displayed and stored on disk with it".
 //!
-//! `cargo run --release --example 06_palette_vga -- [OUTDIR]`
+//! `cargo run --release --example 06_palette_vga -- [OUTDIR]` (default `target/book/`)
 //!
 //! Renders the default scene at the IBM PS/2's 320 × 200, then makes three palettes for
 //! that screen (256 entries of 64 levels per channel): the image's own colours by median
@@ -75,8 +75,9 @@ pub fn run(
 }
 
 fn main() -> std::process::ExitCode {
-    let outdir = std::env::args().nth(1).unwrap_or_else(|| ".".into());
-    match run(Some(Path::new(&outdir)), 320, 200) {
+    let outdir =
+        std::env::args().nth(1).map_or_else(rta::walkthrough::book_dir, std::path::PathBuf::from);
+    match run(Some(&outdir), 320, 200) {
         Ok((_, shown)) => {
             println!(
                 "{:<9} {:<16} {:>7} {:>8} {:>10} {:>14}",

@@ -9,7 +9,8 @@
 //! tracer's [`Context`] offers (the lamps that light the point, the scene's ambient
 //! light). It is handed to the render loop directly; nothing in `rta1` changes.
 //!
-//! Run it with `cargo run --release --example 07_new_model [OUTPUT.png]`; `cargo test`
+//! Run it with `cargo run --release --example 07_new_model [OUTPUT.png]` (default
+//! `target/book/07_new_model.png`); `cargo test`
 //! builds it and runs [`render_cel`] (tests/models.rs).
 
 use rta::render::{render, Report, Settings};
@@ -61,10 +62,13 @@ pub fn render_cel(width: u32, height: u32) -> Result<(ImageSink, Report), rta::E
 }
 
 /// Renders the default scene with the cel model to the file named by the first
-/// argument (default `cel.png`).
+/// argument (default `target/book/07_new_model.png`).
 #[allow(dead_code)] // tests/models.rs includes this file and calls `render_cel` only.
 fn main() -> Result<(), rta::Error> {
-    let out = std::env::args().nth(1).unwrap_or_else(|| "cel.png".to_owned());
+    let out = std::env::args()
+        .nth(1)
+        .map_or_else(|| rta::walkthrough::book_dir().join("07_new_model.png"), Into::into);
+    rta::walkthrough::make_parent(&out)?;
     let scene = rta::scene::load(None)?;
     let settings = Settings { width: 640, height: 480, ..Settings::default() };
     let mut sink = rta2::store::FileSink::new(
@@ -73,6 +77,6 @@ fn main() -> Result<(), rta::Error> {
         rta2::image::Encoding::Srgb,
     );
     let report = render(&scene, &Cel::default(), &settings, &mut sink)?;
-    println!("{out}: {} rays", report.counts.total());
+    println!("{}: {} rays", out.display(), report.counts.total());
     Ok(())
 }

@@ -5,8 +5,9 @@
 
 use rta2::{Block, FrameInfo, PixelSink, SinkError};
 
-/// Characters from dark to bright: more ink for more light.
-pub const RAMP: &[u8] = b" .:-=+*#%@";
+/// Characters from dark to bright. On paper light is the absence of ink, so a dark
+/// pixel takes the most ink (`@`) and a white one none (a space).
+pub const RAMP: &[u8] = b"@%#*+=-:. ";
 
 /// A line printer's page: one character per pixel.
 #[derive(Default)]

@@ -2,28 +2,54 @@
 //!
 //! `cargo run --release --example figures -- OUTDIR [--quick]`
 //!
-//! Writes one PNG per figure into OUTDIR (the walkthrough shows the copies committed in
-//! `rta/src/book/figures/`, made with `OUTDIR = rta/src/book/figures`). `--quick` uses
-//! fewer samples and smaller images; `cargo test` runs it that way.
+//! Writes one PNG or SVG per figure into OUTDIR (the walkthrough shows the copies
+//! committed in `rta/src/book/figures/`, made with `OUTDIR = rta/src/book/figures`).
+//! `--quick` uses fewer samples and smaller images; `cargo test` runs it that way.
 //!
 //! | file | thesis figure |
 //! |---|---|
+//! | `ch2_*.png`, `ch3_*.png`, `ch3_08_new_display.txt` | the outputs of programs `02`–`08`, shown after each step of chapters 2 and 3 |
+//! | `ch2_camera.svg` | §4.3.1–4.3.3: the observer, labelled |
 //! | `fig1_2_aliasing.png` | fig. 1.2: stair steps at 320×200, and what jittered samples do |
-//! | `fig2_3_2_4_optics.png` | figs. 2.3 and 2.4: reflection and refraction geometry, and total internal reflection |
+//! | `fig2_3_2_4_optics.svg` | figs. 2.3 and 2.4: reflection and refraction geometry, and total internal reflection, labelled |
 //! | `fig_pcrt_banding.png` | appendix A: the IBM PC RT's 16 levels per channel, and its banding |
-//! | `fig2_8_microfacets.png` | fig. 2.8: microfacet distributions D side by side |
+//! | `fig2_8_microfacets.svg`, `fig2_8_spheres.png` | fig. 2.8: microfacet distributions D side by side, and a sphere with each |
 //! | `fig3_5_penumbra.png` | fig. 3.5: a penumbra from a lamp with a radius (area light) |
 //! | `fig3_6_depth_of_field.png` | fig. 3.6: depth of field through a thin lens |
 
-use glam::DVec3;
 use rta::render::Settings;
-use rta1::optics::{critical_angle, reflect, refract};
 use rta1::scene::Scene;
 use rta2::image::{Encoding, ImageSink};
 use rta2::store::{save, Format};
 use rta2::Linear;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
+
+#[path = "02_first_sphere.rs"]
+#[allow(dead_code)]
+mod ex02;
+#[path = "03_shadows.rs"]
+#[allow(dead_code)]
+mod ex03;
+#[path = "04_mirror.rs"]
+#[allow(dead_code)]
+mod ex04;
+#[path = "05_glass.rs"]
+#[allow(dead_code)]
+mod ex05;
+#[path = "06_palette_vga.rs"]
+#[allow(dead_code)]
+mod ex06;
+#[path = "07_new_model.rs"]
+#[allow(dead_code)]
+mod ex07;
+#[path = "08_new_display.rs"]
+#[allow(dead_code)]
+pub mod ex08;
+#[path = "figures/steps.rs"]
+pub mod steps;
+#[path = "figures/svg.rs"]
+pub mod svg;
 
 /// A figure the program wrote, with the measurements its caption quotes.
 #[derive(Clone, Debug, PartialEq)]
@@ -42,9 +68,20 @@ pub fn run(outdir: &Path, quick: bool) -> Result<Vec<Figure>, rta::Error> {
         .map_err(|e| rta::Error::Runtime(format!("{}: {e}", outdir.display())))?;
     let scene = rta::scene::load(None)?;
     Ok(vec![
+        svg::camera(outdir)?,
+        steps::first_sphere(outdir, quick)?,
+        steps::shadows(outdir, quick)?,
+        steps::mirror(outdir, quick)?,
+        steps::models(outdir, quick)?,
+        steps::cel(outdir, quick)?,
+        steps::glass(outdir, quick)?,
+        steps::encodings(outdir, quick)?,
+        steps::palettes(outdir, quick)?,
+        steps::line_printer(outdir)?,
         aliasing(&scene, outdir, quick)?,
-        optics(outdir)?,
+        svg::optics(outdir)?,
         pcrt_banding(outdir, quick)?,
+        svg::microfacet_curves(outdir)?,
         microfacets(outdir, quick)?,
         penumbra(outdir, quick)?,
         depth_of_field(outdir, quick)?,
@@ -94,77 +131,6 @@ fn aliasing(scene: &Scene, outdir: &Path, quick: bool) -> Result<Figure, rta::Er
     fig.save(outdir, "fig1_2_aliasing.png", Encoding::Srgb, notes)
 }
 
-/// Figs. 2.3 and 2.4 — the geometry of reflection and refraction, drawn from
-/// `rta1::optics`: three panels, each with the surface (black), the normal (grey) and
-/// incident rays (black) at several angles. Left: reflected rays `R = I − 2(N·I)N`
-/// (blue). Middle: air to glass (η = 1/1.5), transmitted rays bend towards the normal
-/// (green). Right: glass to air (η = 1.5): below the critical angle the ray leaves
-/// (green), beyond it `refract` returns `None` and the thesis takes the mirror
-/// direction (red). Notes: the critical angle, degrees; rays totally reflected.
-fn optics(outdir: &Path) -> Result<Figure, rta::Error> {
-    let panel = 240;
-    let mut fig = Canvas::new(3 * panel + 8, panel, [1.0; 3]);
-    let black = [0.0; 3];
-    let grey = [0.45; 3];
-    let blue = [0.05, 0.2, 0.9];
-    let green = [0.0, 0.55, 0.1];
-    let red = [0.9, 0.05, 0.05];
-    let n = DVec3::Y;
-    let angles = [20.0f64, 45.0, 70.0];
-    let mut tir_rays = 0.0;
-    for p in 0..3 {
-        let x0 = f64::from(p * (panel + 4));
-        let origin = (x0 + f64::from(panel) / 2.0, f64::from(panel) / 2.0);
-        // World (x, y) → pixel: 95 pixels per unit, y up.
-        let at = |v: DVec3| (origin.0 + 95.0 * v.x, origin.1 - 95.0 * v.y);
-        // Below the surface: a mirror (grey) on the left, glass (pale blue) otherwise.
-        let below = if p == 0 { [0.82, 0.82, 0.82] } else { [0.8, 0.9, 1.0] };
-        for y in (origin.1 as u32 + 1)..panel {
-            for x in 0..panel {
-                fig.set(x0 as u32 + x, y, below);
-            }
-        }
-        fig.line(at(DVec3::new(-1.2, 0.0, 0.0)), at(DVec3::new(1.2, 0.0, 0.0)), black, 1.5);
-        fig.line(at(-n * 1.1), at(n * 1.1), grey, 1.0);
-        let list: Vec<f64> = if p == 2 {
-            vec![20.0, 35.0, critical_angle(1.5, 1.0).to_degrees() - 0.5, 50.0, 65.0]
-        } else {
-            angles.to_vec()
-        };
-        for deg in list {
-            let th = deg.to_radians();
-            // Incident unit direction towards the origin: from above (p = 0, 1) or from
-            // below, inside the glass (p = 2).
-            let (i, facing) = if p == 2 {
-                (DVec3::new(th.sin(), th.cos(), 0.0), -n)
-            } else {
-                (DVec3::new(th.sin(), -th.cos(), 0.0), n)
-            };
-            fig.arrow(at(-i), at(DVec3::ZERO), black);
-            match p {
-                0 => fig.arrow(at(DVec3::ZERO), at(reflect(i, facing)), blue),
-                1 => {
-                    if let Some(t) = refract(i, facing, 1.0 / 1.5) {
-                        fig.arrow(at(DVec3::ZERO), at(t), green);
-                    }
-                }
-                _ => match refract(i, facing, 1.5) {
-                    Some(t) => fig.arrow(at(DVec3::ZERO), at(t), green),
-                    None => {
-                        tir_rays += 1.0;
-                        fig.arrow(at(DVec3::ZERO), at(reflect(i, facing)), red);
-                    }
-                },
-            }
-        }
-    }
-    let notes = vec![
-        ("critical angle of glass (1.5) to air, degrees", critical_angle(1.5, 1.0).to_degrees()),
-        ("rays totally reflected in the right panel", tir_rays),
-    ];
-    fig.save(outdir, "fig2_3_2_4_optics.png", Encoding::Srgb, notes)
-}
-
 /// Appendix A — the IBM PC RT model 25 showed 128 colours of 16 levels per channel, and
 /// its images banded. The thesis's PC RT scene (`scenes/pcrt.rta`) as `rta2` shows it on
 /// each screen: left in true colour (8 bits per channel), middle on the `pcrt` screen
@@ -186,16 +152,23 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let banded = quantise(&truth, w, h, &palette, Dither::None).to_rgb8();
     let dithered = quantise(&truth, w, h, &palette, Dither::FloydSteinberg).to_rgb8();
     // The canvas holds the 8-bit codes as code/255 and is stored with the direct
-    // encoding, so every code reaches the file unchanged.
-    let mut fig = Canvas::new(3 * w + 12, h, [1.0; 3]);
+    // encoding, so every code reaches the file unchanged. Below each panel, its lower
+    // middle (the yellow sphere and the floor around it) enlarged three times, where
+    // the bands show.
+    let zoom = 3;
+    let (cx, cy, cw) = (w * 2 / 5, h * 3 / 5, w / 3);
+    let mut fig = Canvas::new(3 * w + 12, h + 6 + cw * zoom, [1.0; 3]);
     for (k, codes) in [&truth, &banded, &dithered].into_iter().enumerate() {
+        let code = |x: u32, y: u32| codes[(y * w + x) as usize].map(|c| f32::from(c) / 255.0);
         for y in 0..h {
             for x in 0..w {
-                fig.set(
-                    k as u32 * (w + 6) + x,
-                    y,
-                    codes[(y * w + x) as usize].map(|c| f32::from(c) / 255.0),
-                );
+                fig.set(k as u32 * (w + 6) + x, y, code(x, y));
+            }
+        }
+        for y in 0..cw * zoom {
+            for x in 0..cw * zoom {
+                let (sx, sy) = ((cx + x / zoom).min(w - 1), (cy + y / zoom).min(h - 1));
+                fig.set(k as u32 * (w + 6) + x, h + 6 + y, code(sx, sy));
             }
         }
     }
@@ -213,49 +186,17 @@ fn pcrt_banding(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     fig.save(outdir, "fig_pcrt_banding.png", Encoding::Direct, notes)
 }
 
-/// Fig. 2.8 — microfacet distributions side by side, from `rta1::illum::microfacet`:
-/// left, `D(α) cos α` against α from −90° to 90° for one mean slope m = 0.5, each curve
-/// scaled to its peak — Beckmann (blue), Torrance–Sparrow's Gaussian (green),
-/// Trowbridge–Reitz (red) and Phong's cosⁿ with the matching n = 2/m² − 2 (orange);
-/// right, a rough metal sphere (type 3) shaded by `torrance-sparrow` with Beckmann,
-/// Gaussian, Trowbridge–Reitz and the two-scale sum. Notes: each D at 45° relative to
-/// its peak.
+/// Fig. 2.8, the spheres — a rough metal sphere (type 3, mostly specular, dark) shaded
+/// by `torrance-sparrow` with Beckmann, Gaussian, Trowbridge–Reitz and the two-scale
+/// sum, under one lamp; each image is cropped to the highlight and enlarged twice, so
+/// the shapes of the distributions show. Notes: the share of the image within 80 % of
+/// each highlight's peak (Trowbridge–Reitz's core is smaller than Beckmann's).
 fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
-    use rta1::illum::microfacet::Distribution;
-    let m = 0.5;
-    let curves = [
-        (Distribution::Beckmann { m }, [0.05, 0.2, 0.9]),
-        (Distribution::gaussian(m), [0.0, 0.55, 0.1]),
-        (Distribution::TrowbridgeReitz { m }, [0.9, 0.05, 0.05]),
-        (Distribution::Phong { n: 2.0 / (m * m) - 2.0 }, [0.95, 0.55, 0.0]),
-    ];
-    let (pw, ph) = (300u32, 200u32);
-    let ball = if quick { 64 } else { 150 };
-    let mut fig = Canvas::new(pw + 6 + 4 * (ball + 4), ph.max(ball), [1.0; 3]);
-    // Axes: α on x (−90° … 90°), relative D on y (0 … 1).
-    let at = |deg: f64, y: f64| {
-        (
-            10.0 + (deg + 90.0) / 180.0 * f64::from(pw - 20),
-            f64::from(ph) - 10.0 - y * f64::from(ph - 30),
-        )
-    };
-    fig.line(at(-90.0, 0.0), at(90.0, 0.0), [0.0; 3], 1.0);
-    fig.line(at(0.0, 0.0), at(0.0, 1.05), [0.45; 3], 0.8);
-    let mut notes = Vec::new();
-    for (d, colour) in &curves {
-        let rel = |deg: f64| {
-            let c = deg.to_radians().cos();
-            d.eval(c) * c / d.eval(1.0)
-        };
-        let mut prev = at(-90.0, rel(-90.0));
-        for k in 1..=360 {
-            let deg = -90.0 + f64::from(k) * 0.5;
-            let p = at(deg, rel(deg));
-            fig.line(prev, p, *colour, 1.1);
-            prev = p;
-        }
-        notes.push(rel(45.0));
-    }
+    let ball = if quick { 64 } else { 200 };
+    let crop = ball / 2;
+    let zoom = 2;
+    let mut fig = Canvas::new(4 * (crop * zoom) + 18, crop * zoom, [1.0; 3]);
+    let mut glow = Vec::new();
     // The spheres: one highlight sphere (type 2) under one lamp, one model per D.
     let scene = Scene {
         camera: rta1::camera::Camera::thesis(glam::DVec3::new(0.0, -4.0, 0.0), glam::DVec3::Y, 1.2),
@@ -266,14 +207,14 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
             }),
             material: rta1::material::Material {
                 colour: glam::DVec3::new(0.9, 0.6, 0.25),
-                surface: rta1::material::Surface::Mixed { ks: 0.7, kd: 0.3 },
+                surface: rta1::material::Surface::Mixed { ks: 0.95, kd: 0.05 },
                 ..Default::default()
             },
             ..Default::default()
         }],
         lamps: vec![rta1::scene::Lamp {
             position: glam::DVec3::new(-3.0, -4.0, 3.0),
-            colour: glam::DVec3::splat(60.0),
+            colour: glam::DVec3::splat(25.0),
             ..Default::default()
         }],
         ambient: glam::DVec3::splat(0.1),
@@ -294,20 +235,37 @@ fn microfacets(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     {
         let model = rta1::illum::create(name).map_err(|e| rta::Error::Input(e.to_string()))?;
         let img = render_with(&scene, model.as_ref(), ball, ball, if quick { 1 } else { 4 })?;
-        let x0 = pw + 6 + k as u32 * (ball + 4);
+        // The highlight is where the sphere is brightest; crop around it.
+        let (mut bx, mut by, mut best) = (0, 0, -1.0);
         for y in 0..ball {
             for x in 0..ball {
-                fig.set(x0 + x, y, img.get(x, y));
+                let l = luma(img.get(x, y));
+                if l > best {
+                    (bx, by, best) = (x, y, l);
+                }
             }
         }
+        let (x0, y0) = (
+            bx.saturating_sub(crop / 2).min(ball - crop),
+            by.saturating_sub(crop / 2).min(ball - crop),
+        );
+        let left = k as u32 * (crop * zoom + 6);
+        for y in 0..crop * zoom {
+            for x in 0..crop * zoom {
+                fig.set(left + x, y, img.get(x0 + x / zoom, y0 + y / zoom));
+            }
+        }
+        // The core: the share of the image within 80 % of the peak's luma.
+        let core = img.pixels.iter().filter(|&&p| luma(p) >= 0.8 * best).count();
+        glow.push(core as f64 / f64::from(ball * ball));
     }
     let notes = vec![
-        ("Beckmann D(45°) cos 45° / D(0)", notes[0]),
-        ("Gaussian D(45°) cos 45° / D(0)", notes[1]),
-        ("Trowbridge-Reitz D(45°) cos 45° / D(0)", notes[2]),
-        ("Phong D(45°) cos 45° / D(0)", notes[3]),
+        ("Beckmann: share of the image in the highlight's core", glow[0]),
+        ("Gaussian: share of the image in the highlight's core", glow[1]),
+        ("Trowbridge-Reitz: share of the image in the highlight's core", glow[2]),
+        ("two-scale: share of the image in the highlight's core", glow[3]),
     ];
-    fig.save(outdir, "fig2_8_microfacets.png", Encoding::Srgb, notes)
+    fig.save(outdir, "fig2_8_spheres.png", Encoding::Srgb, notes)
 }
 
 /// Fig. 3.5 — penumbra. A sphere over the floor under a lamp straight above it, shaded
@@ -512,7 +470,7 @@ fn render_image(scene: &Scene, width: u32, height: u32, spp: u32) -> Result<Imag
 }
 
 /// Renders `scene` into memory with `model`.
-fn render_with(
+pub fn render_with(
     scene: &Scene,
     model: &dyn rta1::illum::IlluminationModel,
     width: u32,
@@ -524,56 +482,25 @@ fn render_with(
 }
 
 /// A figure being drawn: linear RGB pixels.
-struct Canvas {
+pub struct Canvas {
     image: ImageSink,
 }
 
 impl Canvas {
-    fn new(width: u32, height: u32, fill: Linear) -> Canvas {
+    /// A canvas of `width × height` pixels, all `fill`.
+    pub fn new(width: u32, height: u32, fill: Linear) -> Canvas {
         Canvas { image: ImageSink { width, height, pixels: vec![fill; (width * height) as usize] } }
     }
 
-    fn set(&mut self, x: u32, y: u32, c: Linear) {
+    /// Sets one pixel; outside the canvas, nothing.
+    pub fn set(&mut self, x: u32, y: u32, c: Linear) {
         if x < self.image.width && y < self.image.height {
             self.image.pixels[(y * self.image.width + x) as usize] = c;
         }
     }
 
-    /// An antialiased segment of half-width `hw` pixels: each pixel is blended by its
-    /// distance to the segment.
-    fn line(&mut self, a: (f64, f64), b: (f64, f64), c: Linear, hw: f64) {
-        let (minx, maxx) = (a.0.min(b.0) - hw - 1.0, a.0.max(b.0) + hw + 1.0);
-        let (miny, maxy) = (a.1.min(b.1) - hw - 1.0, a.1.max(b.1) + hw + 1.0);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let len2 = (dx * dx + dy * dy).max(1e-12);
-        for y in miny.max(0.0) as u32..=maxy.max(0.0) as u32 {
-            for x in minx.max(0.0) as u32..=maxx.max(0.0) as u32 {
-                let (px, py) = (f64::from(x) + 0.5, f64::from(y) + 0.5);
-                let s = (((px - a.0) * dx + (py - a.1) * dy) / len2).clamp(0.0, 1.0);
-                let d = ((px - a.0 - s * dx).powi(2) + (py - a.1 - s * dy).powi(2)).sqrt();
-                let cover = (hw + 0.5 - d).clamp(0.0, 1.0) as f32;
-                if cover > 0.0 && x < self.image.width && y < self.image.height {
-                    let i = (y * self.image.width + x) as usize;
-                    let old = self.image.pixels[i];
-                    self.image.pixels[i] = [0, 1, 2].map(|k| old[k] + (c[k] - old[k]) * cover);
-                }
-            }
-        }
-    }
-
-    /// A segment with an arrow head at `b`.
-    fn arrow(&mut self, a: (f64, f64), b: (f64, f64), c: Linear) {
-        self.line(a, b, c, 1.2);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let l = (dx * dx + dy * dy).sqrt().max(1e-9);
-        let (ux, uy) = (dx / l, dy / l);
-        for s in [1.0, -1.0] {
-            let tip = (b.0 - 11.0 * ux + s * 5.0 * uy, b.1 - 11.0 * uy - s * 5.0 * ux);
-            self.line(b, tip, c, 1.2);
-        }
-    }
-
-    fn save(
+    /// Stores the canvas as the PNG `outdir/name` with `encoding`.
+    pub fn save(
         self,
         outdir: &Path,
         name: &str,

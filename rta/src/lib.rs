@@ -21,9 +21,9 @@
 //! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
-//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish.
+//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish,
+//!   and its exercises' solutions ([`book::solutions`], compiled always so tests can run them).
 
-#[cfg(any(doc, doctest))]
 pub mod book;
 pub mod checkpoint;
 pub mod cli;

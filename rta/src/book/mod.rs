@@ -12,15 +12,21 @@
 //! | | English | Español |
 //! |---|---|---|
 //! | 0 | [Preface](en::ch0_preface) | [Prólogo](es::cap0_prologo) |
+//! | — | [Glossary and map](en::glossary) | [Glosario y mapa](es::glosario) |
 //! | 1 | [RTA: the main program](en::ch1_rta) | [RTA: el programa principal](es::cap1_rta) |
 //! | 2 | [RTA1: rays and illumination](en::ch2_rta1) | [RTA1: rayos e iluminación](es::cap2_rta1) |
 //! | 3 | [RTA2: display and storage](en::ch3_rta2) | [RTA2: despliegue y almacenamiento](es::cap3_rta2) |
 //! | 4 | [The thesis's figures](en::ch4_figures) | [Las figuras de la tesis](es::cap4_figuras) |
+//! | — | [Solutions to the exercises](solutions) | [Soluciones](solutions) |
+
+pub mod solutions;
 
 /// The walkthrough in English.
 pub mod en {
     #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/en/00_preface.md"))]
     pub mod ch0_preface {}
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/en/00_glossary.md"))]
+    pub mod glossary {}
     #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/en/01_rta.md"))]
     pub mod ch1_rta {}
     #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/en/02_rta1.md"))]
@@ -35,6 +41,8 @@ pub mod en {
 pub mod es {
     #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/es/00_preface.md"))]
     pub mod cap0_prologo {}
+    #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/es/00_glossary.md"))]
+    pub mod glosario {}
     #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/es/01_rta.md"))]
     pub mod cap1_rta {}
     #[doc = include_str!(concat!(env!("OUT_DIR"), "/book/es/02_rta1.md"))]

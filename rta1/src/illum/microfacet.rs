@@ -152,6 +152,10 @@ pub fn g_torrance_sparrow(n_h: f64, n_v: f64, n_l: f64, v_h: f64) -> f64 {
 /// `F = ½ (g−c)²/(g+c)² (1 + [c(g+c)−1]²/[c(g−c)+1]²)`, `g² = η² + c² − 1`.
 /// Beyond the critical angle (`g² < 0`, light inside a denser medium) all light is
 /// reflected: 1.
+///
+/// Note the convention: this `eta` (Cook and Torrance's) is the inverse of the one
+/// [`crate::optics::refract`] and the thesis's §4.4 take (`n_i / n_t`): into glass of
+/// index 1.5 it is 1.5 here and 1/1.5 there.
 pub fn fresnel(c: f64, eta: f64) -> f64 {
     let c = c.clamp(0.0, 1.0);
     let g2 = eta * eta + c * c - 1.0;

@@ -73,7 +73,8 @@ pub fn seen_from_inside(hit: &SurfaceHit) -> bool {
 }
 
 /// The relative index `η = n_t / n_i` for light arriving at a transparent surface of
-/// index `ior` along the hit's incoming ray (the outside is air).
+/// index `ior` along the hit's incoming ray (the outside is air): the `eta` of
+/// [`super::microfacet::fresnel`], the inverse of [`crate::optics::refract`]'s.
 pub fn relative_eta(hit: &SurfaceHit, ior: f64) -> f64 {
     if hit.normal.dot(hit.incident) < 0.0 {
         ior
