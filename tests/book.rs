@@ -4,6 +4,7 @@
 
 #![allow(clippy::unwrap_used)]
 
+use rta1::scene::Query;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -82,7 +83,7 @@ fn program_03_casts_the_shadow_of_a_sphere_where_the_lamp_ray_through_its_centre
     assert!(report.counts.shadow > 0);
     let s = ex03::scene();
     let lamp = s.lamps[0].position;
-    let rta1::scene::Primitive::Sphere(ball) = s.objects[0].shape else {
+    let rta1::primitives::Primitive::Sphere(ball) = s.objects[0].shape else {
         panic!("object 0 is a sphere")
     };
     let d = ball.centre - lamp;
@@ -120,7 +121,7 @@ fn program_04_follows_mirror_rays_until_the_depth_limit() {
     // The mirror's front reflects the scene: it must differ from a diffuse render.
     let diffuse = {
         let mut d = s.clone();
-        d.objects[0].material.surface = rta1::material::Surface::Diffuse;
+        d.objects[0].material.surface = rta1::scene::material::Surface::Diffuse;
         let mut sink = rta2::image::ImageSink::new();
         let settings =
             rta::render::Settings { width: 64, height: 48, threads: Some(1), ..Default::default() };
@@ -146,15 +147,18 @@ fn program_05_refracts_through_glass_and_lets_light_through_its_shadow() {
     let s = ex05::scene();
     let lamp = s.lamps[0].position;
     let centre = s.objects[0].shape;
-    let rta1::scene::Primitive::Sphere(glass) = centre else {
+    let rta1::primitives::Primitive::Sphere(glass) = centre else {
         panic!("object 0 is the glass sphere")
     };
     let d = glass.centre - lamp;
     let below = glass.centre + d * (glass.centre.z / -d.z);
     let ray = rta1::ray::Ray::new(below + glam::DVec3::Z * 1e-9, lamp - below);
-    let through = s.transmittance(&ray, (lamp - below).length(), true);
+    let through = s.transmittance(&Query::new(&ray).within((lamp - below).length()), true);
     assert!(through.min_element() > 0.9, "{through}");
-    assert_eq!(s.transmittance(&ray, (lamp - below).length(), false), glam::DVec3::ZERO);
+    assert_eq!(
+        s.transmittance(&Query::new(&ray).within((lamp - below).length()), false),
+        glam::DVec3::ZERO
+    );
 }
 
 #[test]
@@ -659,7 +663,10 @@ fn solution_2_romney_attenuation() {
             colour: DVec3::splat(lamp),
             ..Default::default()
         }],
-        floor: Some(rta1::floor::Floor { colour1: DVec3::splat(c), colour2: DVec3::splat(c) }),
+        floor: Some(rta1::primitives::floor::Floor {
+            colour1: DVec3::splat(c),
+            colour2: DVec3::splat(c),
+        }),
         ambient: DVec3::splat(ia),
         ..Default::default()
     };
@@ -704,14 +711,15 @@ fn solution_2_romney_attenuation() {
 fn solution_2_soft_shadows_give_the_thesis_model_a_penumbra() {
     use glam::DVec3;
     use rta::book::solutions::soft_shadows::SoftThesis;
-    use rta1::scene::{Lamp, Object, Primitive};
+    use rta1::primitives::Primitive;
+    use rta1::scene::{Lamp, Object};
     // A ball of radius 0.8 at height 1.2 under a lamp at height 5, straight above it.
     let (lamp_h, centre_h, r) = (5.0f64, 1.2f64, 0.8f64);
     let shadow_r = lamp_h * r / ((lamp_h - centre_h).powi(2) - r * r).sqrt();
     let scene = |radius: f64, with_ball: bool| rta1::scene::Scene {
         objects: if with_ball {
             vec![Object {
-                shape: Primitive::Sphere(rta1::quadric::Sphere {
+                shape: Primitive::Sphere(rta1::primitives::quadric::Sphere {
                     centre: DVec3::new(0.0, 0.0, centre_h),
                     radius: r,
                 }),
@@ -726,7 +734,10 @@ fn solution_2_soft_shadows_give_the_thesis_model_a_penumbra() {
             radius,
             ..Default::default()
         }],
-        floor: Some(rta1::floor::Floor { colour1: DVec3::splat(0.7), colour2: DVec3::splat(0.7) }),
+        floor: Some(rta1::primitives::floor::Floor {
+            colour1: DVec3::splat(0.7),
+            colour2: DVec3::splat(0.7),
+        }),
         ambient: DVec3::ZERO, // only the lamp's light counts
         ..Default::default()
     };
@@ -751,7 +762,7 @@ fn solution_2_soft_shadows_give_the_thesis_model_a_penumbra() {
 fn solution_2_the_cone_is_a_quadric_with_stable_roots() {
     use glam::DVec3;
     use rta::book::solutions::cone::Cone;
-    use rta1::quadric::Shape;
+    use rta1::primitives::Shape;
     use rta1::ray::Ray;
     let cone = Cone { apex: DVec3::new(1.0, 2.0, 3.0), k: 0.5 };
     // A ray across the axis at height z meets the cone at ±k(z − z0) from the axis.
@@ -827,7 +838,7 @@ fn solution_4_snells_window() {
 #[test]
 fn solution_4_the_path_of_one_ray_through_a_mirror() {
     use rta::book::solutions::ray_path::Recorder;
-    use rta1::material::Surface;
+    use rta1::scene::material::Surface;
     let scene = ex04::scene();
     // Look for a pixel whose camera ray meets a mirror whose reflected ray meets something.
     let mut checked = 0;

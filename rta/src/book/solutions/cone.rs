@@ -9,14 +9,15 @@
 //!
 //! and take the roots the stable way, `q = −(b + sign(b)·√(b² − ac))`, `t = q/a` and
 //! `c/q`; the normal is the normalised gradient `(fx, fy, −k² fz)`. In `rta1` a
-//! primitive is one file of the primitives' folder implementing [`Shape`] — two required
-//! methods, `roots` and `surface_at` — plus one variant of [`Primitive`] and one line in
-//! each arm of its dispatch; this solution implements the trait outside `rta1`, where it
-//! can be tested and traced directly.
+//! primitive is one file of `rta1/src/primitives/` implementing [`Shape`] — two required
+//! methods, `roots` and `surface_at`, and `bounds` for a bounded shape — plus one variant
+//! of [`Primitive`] and its arm in the dispatch: the steps are
+//! [`rta1::primitives::guide`]. This solution implements the trait outside `rta1`, where
+//! it can be tested and traced directly.
 //!
-//! [`Primitive`]: rta1::scene::Primitive
+//! [`Primitive`]: rta1::primitives::Primitive
 
-use rta1::quadric::{Shape, SurfacePoint};
+use rta1::primitives::{Shape, SurfacePoint};
 use rta1::ray::Ray;
 use rta1::DVec3;
 

@@ -9,7 +9,7 @@
 use rta1::illum::terms::{ambient, lambert};
 use rta1::illum::thesis::Thesis;
 use rta1::illum::IlluminationModel;
-use rta1::material::Surface;
+use rta1::scene::material::Surface;
 use rta1::scene::SurfaceHit;
 use rta1::trace::Context;
 use rta1::Rgb;
