@@ -387,7 +387,7 @@ impl Scene {
         self.surface_hit_at(ray, t, id, 0.0)
     }
 
-    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest_at`] at `time`.
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] with a query at `time`.
     pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
         let p = ray.at(t);
         let (sp, colour, surface) = match id {

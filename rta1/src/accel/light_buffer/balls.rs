@@ -59,7 +59,7 @@ impl Balls {
     }
 
     /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
-    /// answer (the loop of [`Scene::closest_brute_force`], which the BVH is tested to
+    /// answer (the loop over every object, which the BVH is tested to
     /// equal).
     pub fn closest(
         &self,
