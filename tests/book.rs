@@ -8,25 +8,25 @@ use rta1::scene::Query;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/01_ray_through_a_pixel.rs"]
 mod ex01;
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/02_first_sphere.rs"]
 mod ex02;
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/03_shadows.rs"]
 mod ex03;
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/04_mirror.rs"]
 mod ex04;
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/05_glass.rs"]
 mod ex05;
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/06_palette_vga.rs"]
 mod ex06;
-#[allow(dead_code, clippy::needless_update)] // main is not called here; struct updates keep examples future-proof
+#[allow(dead_code, clippy::needless_update, clippy::duplicate_mod)] // main is not called here; struct updates keep examples future-proof
 #[path = "../rta/examples/figures.rs"]
 mod figures;
 
@@ -732,7 +732,6 @@ fn solution_2_soft_shadows_give_the_thesis_model_a_penumbra() {
             position: DVec3::new(0.0, 0.0, lamp_h),
             colour: DVec3::splat(40.0),
             radius,
-            ..Default::default()
         }],
         floor: Some(rta1::primitives::floor::Floor {
             colour1: DVec3::splat(0.7),

@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitCode, Stdio};
 use std::time::{Duration, Instant};
 
-#[allow(dead_code)] // its `main` is for `cargo run --example`; the tests call its functions
+#[allow(dead_code, clippy::duplicate_mod)] // its `main` is for `cargo run --example`; the tests call its functions
 #[path = "../rta/examples/08_new_display.rs"]
 mod example_08;
 

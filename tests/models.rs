@@ -21,7 +21,7 @@ use rta2::image::ImageSink;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 #[path = "../rta/examples/07_new_model.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod example_07;
 
 fn settings(width: u32, height: u32, max_depth: u32) -> Settings {

@@ -26,25 +26,25 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 #[path = "02_first_sphere.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod ex02;
 #[path = "03_shadows.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod ex03;
 #[path = "04_mirror.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod ex04;
 #[path = "05_glass.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod ex05;
 #[path = "06_palette_vga.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod ex06;
 #[path = "07_new_model.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 mod ex07;
 #[path = "08_new_display.rs"]
-#[allow(dead_code)]
+#[allow(dead_code, clippy::duplicate_mod)]
 pub mod ex08;
 #[path = "figures/steps.rs"]
 pub mod steps;

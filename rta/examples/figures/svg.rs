@@ -253,13 +253,7 @@ pub fn optics(outdir: &Path) -> Result<Figure, rta::Error> {
         let title =
             ["reflection (fig. 2.3)", "refraction into glass (fig. 2.4)", "leaving the glass: TIR"];
         svg.text((origin.0, 18.0), title[p as usize], 13.0, "middle", INK);
-        let medium = if p == 0 {
-            ["air", "mirror"]
-        } else if p == 1 {
-            ["air, n = 1", "glass, n = 1.5"]
-        } else {
-            ["air, n = 1", "glass, n = 1.5"]
-        };
+        let medium = if p == 0 { ["air", "mirror"] } else { ["air, n = 1", "glass, n = 1.5"] };
         svg.text((x0 + 8.0, origin.1 - 8.0), medium[0], 12.0, "start", "#555");
         svg.text((x0 + 8.0, 252.0), medium[1], 12.0, "start", "#555");
         if p < 2 {
