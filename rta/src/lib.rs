@@ -22,9 +22,9 @@
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
 //! - [`material_keys`] — which model reads which material key; warnings for the rest.
-//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish.
+//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish,
+//!   and its exercises' solutions ([`book::solutions`], compiled always so tests can run them).
 
-#[cfg(any(doc, doctest))]
 pub mod book;
 pub mod checkpoint;
 pub mod cli;
