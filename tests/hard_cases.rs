@@ -13,6 +13,7 @@
 #![allow(clippy::needless_update)]
 
 pub mod dd;
+pub mod rough;
 
 use dd::{Dd, V3};
 use glam::DVec3;
@@ -1093,6 +1094,8 @@ fn catalogue() {
         r1_critical_angle,
         r2_nested_dielectrics,
         r3_hall_of_mirrors,
+        rough::m1_rough_refraction_at_grazing_angles,
+        rough::inside_the_sphere,
         k1_up_parallel_to_view,
         k2_fov_extremes,
         n1_nan_and_inf_inputs,

@@ -11,9 +11,10 @@ use glam::DVec3;
 use rta1::camera::Camera;
 use rta1::distributed::Sampling;
 use rta1::floor::Floor;
+use rta1::illum::pathtrace::vndf::{Kind, Microfacet};
 use rta1::illum::pathtrace::{fresnel, Bsdf, Lobe, PathTrace};
 use rta1::illum::IlluminationModel;
-use rta1::material::{Material, Surface};
+use rta1::material::{Material, Params, Surface};
 use rta1::quadric::{Ellipsoid, Sphere};
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
 use rta1::trace::{RayCounts, Tracer};
@@ -30,7 +31,7 @@ fn render(
     seed: u64,
     sampling: Sampling,
 ) -> Vec<Rgb> {
-    let mut tracer = Tracer::new(scene, model, 5);
+    let mut tracer = Tracer::new(scene, model, model.default_max_depth());
     tracer.sampling = sampling;
     let tracer = &tracer;
     let mut rows: Vec<(u32, Vec<Rgb>)> = std::thread::scope(|s| {
@@ -116,6 +117,11 @@ fn worst_in_row_1(img: &[Rgb], size: (u32, u32), f: impl Fn(f64, f64) -> f64) ->
     (0..size.0)
         .map(|i| (img[(size.0 + i) as usize].x - pixel_mean(i, 1, 256, &f)).abs())
         .fold(0.0, f64::max)
+}
+
+/// Material parameters with roughness `alpha` (GGX) and nothing else.
+fn rough(alpha: f64) -> Params {
+    Params { roughness: (alpha > 0.0).then_some(alpha), ..Params::default() }
 }
 
 fn furnace_scene(surface: Surface, colour: Rgb) -> Scene {
@@ -418,7 +424,13 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
     for face in [1.0, -1.0] {
         // face −1: light arriving from inside the glass (the normal points away from ωo).
         let outward = DVec3::Z * face;
-        let bsdf = pt.bsdf_for(Surface::Transparent { ior: 1.5 }, Rgb::ONE, 0.3, DVec3::Z, outward);
+        let bsdf = pt.bsdf_for(
+            Surface::Transparent { ior: 1.5 },
+            Rgb::ONE,
+            &rough(0.3),
+            DVec3::Z,
+            outward,
+        );
         let (_, _, mc, _) = estimate(&bsdf, 400_000, &mut rng);
         let (nt, np) = (800, 400);
         let mut q = 0.0;
@@ -434,8 +446,14 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
         eprintln!("translucency (side {face}): sampled {mc:.5}, quadrature {q:.5}");
         assert!((mc - q).abs() <= 0.01 * q, "side {face}: sampled {mc}, quadrature {q}");
     }
-    let smooth =
-        Bsdf { lobe: Lobe::Dielectric { tint: Rgb::ONE, ior: 1.5, alpha: 0.002 }, n: DVec3::Z };
+    let smooth = Bsdf {
+        lobe: Lobe::Dielectric {
+            tint: Rgb::ONE,
+            ior: 1.5,
+            facet: Microfacet::new(Kind::Ggx, 0.002),
+        },
+        n: DVec3::Z,
+    };
     let (refl, trans, _, dir) = estimate(&smooth, 200_000, &mut rng);
     let f = fresnel(th_o.cos(), 1.5);
     let snell = rta1::optics::refract(-wo, DVec3::Z, 1.0 / 1.5).unwrap();
@@ -460,7 +478,7 @@ fn glass_samples_report_the_radiance_scaling_of_their_crossing() {
             let bsdf = pt.bsdf_for(
                 Surface::Transparent { ior: 1.5 },
                 tint,
-                alpha,
+                &rough(alpha),
                 DVec3::Z,
                 DVec3::Z * face,
             );
@@ -569,7 +587,7 @@ fn pathtrace_images_do_not_depend_on_the_thread_count() {
     let scene = rta::scene::load(None).unwrap();
     let pt = PathTrace::default();
     let a = render(&scene, &pt, (20, 12), 8, 3, Sampling::Sobol);
-    let mut tracer = Tracer::new(&scene, &pt, 5);
+    let mut tracer = Tracer::new(&scene, &pt, pt.default_max_depth());
     tracer.sampling = Sampling::Sobol;
     let mut counts = RayCounts::default();
     let b: Vec<Rgb> = (0..12)

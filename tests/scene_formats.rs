@@ -158,6 +158,30 @@ fn out_of_range_values_and_unknown_names_are_reported_at_the_value() {
         "s.toml:8:6: expected kd with ks + kd = 1 for a mixed surface (ks is 0.3), found 0.6"
     );
     assert_eq!(error("[camera\neye = 1"), "s.toml:1:8: unclosed table, expected `]`");
+    assert_eq!(
+        error(&format!("{CAMERA}[material.a]\nsurface = \"mirror\"\nmetal = \"Pt\"\n")),
+        "s.toml:7:9: expected a metal (Al, Au, Ag, Cu), found \"Pt\""
+    );
+    assert_eq!(
+        error(&format!("{CAMERA}[material.a]\nmetal = \"Au\"\nk = [1, 1, 1]\n")),
+        "s.toml:6:9: expected either metal or eta and k, found both"
+    );
+}
+
+/// A named metal is its complex index from the table, and `rta convert` writes it back
+/// as `eta` and `k`, which load to the same material.
+#[test]
+fn a_named_metal_is_its_complex_index_and_converts_losslessly() {
+    let text = format!("{CAMERA}[material.gold]\nsurface = \"mirror\"\nmetal = \"Au\"\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nmaterial = \"gold\"\n");
+    let l: Loaded = toml_file::parse("s.toml", &text, None).unwrap();
+    let p = l.scene.objects[0].material.params;
+    let (eta, k) = rta1::illum::pathtrace::conductor::metal("Au").unwrap();
+    assert_eq!((p.eta, p.k), (Some(eta), Some(k)));
+    assert_eq!(eta, glam::DVec3::new(0.18299, 0.42108, 1.3734));
+    let written = toml_file::write(&l.scene).unwrap();
+    assert!(written.contains("eta = [0.18299, 0.42108, 1.3734]"), "{written}");
+    let again: Loaded = toml_file::parse("w.toml", &written, None).unwrap();
+    assert_eq!(again.scene.objects[0].material, l.scene.objects[0].material);
 }
 
 #[test]

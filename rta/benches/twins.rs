@@ -24,7 +24,7 @@ use rta::render::{render, Settings};
 use rta1::camera::Camera;
 use rta1::capped::CappedCylinder;
 use rta1::floor::Floor;
-use rta1::material::{Material, Params, Surface};
+use rta1::material::{Distribution, Material, Params, Surface};
 use rta1::plane::Plane;
 use rta1::quadric::{Cylinder, Ellipsoid, Sphere};
 use rta1::scene::{Lamp, Object, Primitive, Scene, Sky};
@@ -44,6 +44,132 @@ fn object(shape: Primitive, colour: DVec3, surface: Surface, roughness: f64) -> 
         },
         ..Object::default()
     }
+}
+
+/// An object with explicit material parameters.
+fn with(shape: Primitive, colour: DVec3, surface: Surface, params: Params) -> Object {
+    Object { shape, material: Material { colour, surface, params }, ..Object::default() }
+}
+
+/// Roughness `alpha` of `distribution` (GGX when `None`).
+fn rough(alpha: f64, distribution: Option<Distribution>) -> Params {
+    Params { roughness: Some(alpha), distribution, ..Params::default() }
+}
+
+/// A sphere of radius 1 before the camera in a uniform furnace of radiance 1, nothing
+/// else: the whole sphere in view (silhouette included) when `whole`, else filling the
+/// image (so that the image mean is the sphere's).
+fn furnace(material: Object, whole: bool) -> Scene {
+    let (eye, focal) = if whole { (-4.0, 1.0) } else { (-2.2, 1.6) };
+    Scene {
+        camera: Camera::thesis(DVec3::new(0.0, eye, 0.0), DVec3::Y, focal),
+        objects: vec![Object { shape: sphere([0.0, 0.0, 0.0], 1.0), ..material }],
+        sky: Sky { horizon: DVec3::ONE, zenith: DVec3::ONE },
+        ..Scene::default()
+    }
+}
+
+fn lamp(position: [f64; 3], colour: [f64; 3], radius: f64) -> Lamp {
+    Lamp { position: DVec3::from_array(position), colour: DVec3::from_array(colour), radius }
+}
+
+/// The scenes of the second round of the cross-check: rough glass (furnace and on the
+/// floor), white furnaces of rough glass and a rough conductor of F = 1, Beckmann and
+/// complex-index conductors, absorbing glass, two lamps (one shadowing the other's
+/// light), a lamp in view.
+fn more_scenes() -> Vec<(&'static str, Scene)> {
+    let glass = |alpha: f64| {
+        with(
+            sphere([0.0; 3], 1.0),
+            DVec3::ONE,
+            Surface::Transparent { ior: 1.5 },
+            rough(alpha, None),
+        )
+    };
+    let (au_eta, au_k) = rta1::illum::pathtrace::conductor::metal("Au").unwrap_or_default();
+    let mut two_lamps = base(vec![
+        object(sphere([-0.8, 0.3, 0.7], 0.7), DVec3::new(0.8, 0.8, 0.75), Surface::Diffuse, 0.0),
+        object(sphere([1.2, 0.8, 0.6], 0.6), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.25),
+    ]);
+    // The second lamp sits between the first and the floor: its ball casts a shadow of
+    // the first lamp's light, and lights the scene itself.
+    two_lamps.lamps.push(lamp([2.2, -1.4, 4.2], [3.0, 2.0, 1.0], 0.5));
+    let mut visible = base(vec![
+        object(sphere([0.9, 0.6, 0.8], 0.8), DVec3::new(0.9, 0.9, 0.9), Surface::Mirror, 0.0),
+        object(sphere([-1.2, 0.2, 0.6], 0.6), DVec3::new(0.3, 0.6, 0.8), Surface::Diffuse, 0.0),
+    ]);
+    visible.lamps.push(lamp([-0.6, 2.4, 1.0], [0.3, 0.2, 0.1], 0.35));
+    vec![
+        ("furnace-glass-0.1", furnace(glass(0.1), true)),
+        ("furnace-glass-0.3", furnace(glass(0.3), true)),
+        ("furnace-glass-0.6", furnace(glass(0.6), true)),
+        ("fill-glass-0.3", furnace(glass(0.3), false)),
+        (
+            "furnace-conductor",
+            furnace(
+                with(sphere([0.0; 3], 1.0), DVec3::ONE, Surface::Mirror, rough(0.3, None)),
+                true,
+            ),
+        ),
+        (
+            "plane-glass",
+            base(vec![
+                Object { shape: sphere([0.0, 0.0, 1.0], 1.0), ..glass(0.3) },
+                object(
+                    sphere([1.6, 2.0, 0.7], 0.7),
+                    DVec3::new(0.8, 0.25, 0.2),
+                    Surface::Diffuse,
+                    0.0,
+                ),
+            ]),
+        ),
+        (
+            "beckmann",
+            base(vec![
+                with(
+                    sphere([-1.1, 0.0, 1.0], 1.0),
+                    DVec3::ONE,
+                    Surface::Mirror,
+                    Params {
+                        eta: Some(au_eta),
+                        k: Some(au_k),
+                        ..rough(0.2, Some(Distribution::Beckmann))
+                    },
+                ),
+                with(
+                    sphere([1.3, 0.6, 0.8], 0.8),
+                    DVec3::new(0.9, 0.9, 0.95),
+                    Surface::Mirror,
+                    rough(0.45, Some(Distribution::Beckmann)),
+                ),
+                with(
+                    sphere([0.2, 2.5, 0.6], 0.6),
+                    DVec3::ONE,
+                    Surface::Transparent { ior: 1.5 },
+                    rough(0.25, Some(Distribution::Beckmann)),
+                ),
+            ]),
+        ),
+        (
+            "absorbing",
+            base(vec![
+                with(
+                    sphere([0.0, 0.0, 1.0], 1.0),
+                    DVec3::ONE,
+                    Surface::Transparent { ior: 1.5 },
+                    Params { absorption: Some(DVec3::new(0.1, 0.6, 1.5)), ..Params::default() },
+                ),
+                object(
+                    sphere([1.6, 2.0, 0.7], 0.7),
+                    DVec3::new(0.8, 0.25, 0.2),
+                    Surface::Diffuse,
+                    0.0,
+                ),
+            ]),
+        ),
+        ("two-lamps", two_lamps),
+        ("visible-lamp", visible),
+    ]
 }
 
 fn sphere(c: [f64; 3], r: f64) -> Primitive {
@@ -214,6 +340,9 @@ fn scenes() -> Vec<(&'static str, Scene)> {
             ]),
         ),
     ]
+    .into_iter()
+    .chain(more_scenes())
+    .collect()
 }
 
 fn main() {
@@ -233,6 +362,7 @@ fn main() {
                         height: h as u32,
                         spp: 64,
                         stem: "twin".into(),
+                        max_depth: None,
                     },
                 );
                 let ok = std::fs::create_dir_all(&d).is_ok()
@@ -255,7 +385,7 @@ fn main() {
                 width: w as u32,
                 height: h as u32,
                 spp: spp as u32,
-                max_depth: 5,
+                max_depth: rta1::illum::pathtrace::DEFAULT_MAX_DEPTH,
                 threads: None,
                 seed,
                 progress: false,

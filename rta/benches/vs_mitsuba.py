@@ -22,6 +22,17 @@ Per scene:
    p = erfc(|z|/sqrt 2). With the Sidak-corrected level alpha' = 1 - (1 - 0.01)^(1/M)
    (M = pixels x 3) a pixel passes when all three channels have p >= alpha'. The scene
    passes when >= 99.75 % of the pixels pass.
+1b. Image mean — the same two-sample test on the per-run means of the whole image (per
+   channel, Sidak-corrected over the 3 channels): it sees a bias far smaller than any
+   pixel can (a 0.3 % bias fails it on the rough-glass furnace at the default budget).
+   Printed as the relative difference rta - Mitsuba of the mean over channels.
+1c. Block means — the test on the per-run means of BLOCK x BLOCK pixel blocks (8 x 8),
+   Sidak-corrected over blocks x channels: a bias confined to a region (a silhouette,
+   a shadow). The scene passes when no block fails. A scene passes the cross-check when
+   it passes 1, 1b and 1c.
+1d. For the furnace scenes (names starting "furnace" or "fill"; radiance 1 everywhere
+   outside the object), the energy lost = 1 - the mean over the pixels that see the
+   object (where either mean image differs from 1), for both renderers.
 2. Speed at equal error, from the same runs — an unbiased renderer's image of N samples
    has expected relMSE V/N against the true image, V/SPP = mean over pixels and
    channels of var_run / (ref + 0.01)^2 (the per-run sample variance, ref the mean of
@@ -99,6 +110,19 @@ def check_loading(mi, scene, d):
     return want
 
 
+def two_sample(ra, ma, level=0.01):
+    """Per-statistic two-sample Z-test of per-run statistics ra, ma (runs x ...): the
+    p-values, the Sidak-corrected level over all of them, and the mean difference."""
+    from math import erfc, sqrt
+    n_r, n_m = len(ra), len(ma)
+    mr, mm = ra.mean(0), ma.mean(0)
+    se = np.sqrt(ra.var(0, ddof=1) / n_r + ma.var(0, ddof=1) / n_m)
+    diff = np.abs(mr - mm)
+    z = np.where(se > 0, diff / np.where(se > 0, se, 1), np.where(diff > 1e-6, np.inf, 0.0))
+    p = np.vectorize(lambda x: erfc(x / sqrt(2)))(z)
+    return p, 1 - (1 - level) ** (1 / p.size), mr, mm
+
+
 def median_spread(xs):
     return float(np.median(xs)), float(np.min(xs)), float(np.max(xs))
 
@@ -110,12 +134,13 @@ def main():
     ap.add_argument("--runs", type=int, default=16)
     ap.add_argument("--spp", type=int, default=64)
     ap.add_argument("--series", default="16,64,256", help="sample counts of the convergence check ('' for none)")
-    ap.add_argument("--scenes", default="glass,rough,mesh,ellipsoid,capped")
+    ap.add_argument("--scenes", default="glass,rough,mesh,ellipsoid,capped,furnace-glass-0.3,plane-glass,beckmann,absorbing,two-lamps,visible-lamp")
     ap.add_argument("--mitsuba-sampler", default="independent", help="Mitsuba's sampler instead of the twin's independent one (say ldsampler, multijitter)")
     ap.add_argument("--seed", type=int, default=1000, help="seed of the first Z-test run (runs use SEED, SEED + 1, ...)")
     ap.add_argument("--exe", default=None, help="the twins bench binary (default: build it with cargo)")
     ap.add_argument("--out", default="target/vs_mitsuba")
     ap.add_argument("--bias", type=float, default=1.0, help="scale Mitsuba's images (checks that the Z-test detects a bias)")
+    ap.add_argument("--block", type=int, default=8, help="block size of the block-mean test")
     a = ap.parse_args()
     w, h = (int(x) for x in a.size.split("x"))
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -145,7 +170,7 @@ def main():
             cpu["rta"].append(c1.ru_utime + c1.ru_stime - c0.ru_utime - c0.ru_stime)
         return read_exr(os.path.join(out, name, f"rta_{spp}_{seed}.exr")), float(r.stdout.strip())
 
-    rows = []
+    rows, checks = [], []
     for name in a.scenes.split(","):
         load0 = os.getloadavg()[0]
         d = os.path.join(out, name)
@@ -194,8 +219,29 @@ def main():
             i, j = rng.integers(0, a.runs, a.runs), rng.integers(0, a.runs, a.runs)
             boot.append(float(np.mean(ra[i].var(0, ddof=1) * wgt)) / max(float(np.mean(ma[j].var(0, ddof=1) * wgt)), 1e-30))
         ratio_lo, ratio_hi = (float(q) * t_r[0] / t_m[0] for q in np.percentile(boot, [5, 95]))
-        print(f"{name}: Z-test pass rate {100 * rate:.2f} % ({'pass' if rate >= 0.9975 else 'FAIL'}); relMSE(mean rta vs mean mitsuba) {rel_mse(mr, mm):.2e}; "
-              f"meshes {meshes or 'none'}", flush=True)
+        # 1b: the image means per run and channel.
+        p_img, a_img, im_r, im_m = two_sample(ra.mean(axis=(1, 2)), ma.mean(axis=(1, 2)))
+        img_pass = bool(np.all(p_img >= a_img))
+        img_diff = float(im_r.mean() / im_m.mean() - 1)
+        img_se = float(np.sqrt(ra.mean(axis=(1, 2, 3)).var(ddof=1) / a.runs + ma.mean(axis=(1, 2, 3)).var(ddof=1) / a.runs) / im_m.mean())
+        # 1c: the block means.
+        b = a.block
+        hb, wb = h // b, w // b
+        blocks = lambda x: x[:, : hb * b, : wb * b].reshape(len(x), hb, b, wb, b, 3).mean(axis=(2, 4))
+        p_blk, a_blk, _, _ = two_sample(blocks(ra), blocks(ma))
+        bad_blocks = int(np.sum(np.any(p_blk < a_blk, axis=-1)))
+        all_pass = rate >= 0.9975 and img_pass and bad_blocks == 0
+        energy = ""
+        if name.startswith(("furnace", "fill")):
+            seen = np.any((np.abs(mr - 1) > 1e-6) | (np.abs(mm - 1) > 1e-6), axis=-1)
+            e_r = 1 - ra[:, seen].mean(axis=(1, 2))
+            e_m = 1 - ma[:, seen].mean(axis=(1, 2))
+            energy = (f"{e_r.mean():.5f} ± {e_r.std(ddof=1) / math.sqrt(a.runs):.5f} / {e_m.mean():.5f} ± {e_m.std(ddof=1) / math.sqrt(a.runs):.5f} "
+                      f"(Δ {e_r.mean() - e_m.mean():+.5f}; {int(seen.sum())} px)")
+        print(f"{name}: {'PASS' if all_pass else 'FAIL'} — per-pixel Z-test pass rate {100 * rate:.2f} % ({'pass' if rate >= 0.9975 else 'FAIL'}); "
+              f"image mean rta/mitsuba - 1 = {100 * img_diff:+.3f} % ± {100 * img_se:.3f} % (min p {p_img.min():.2e} vs level {a_img:.2e}: {'pass' if img_pass else 'FAIL'}); "
+              f"{bad_blocks} of {hb * wb} {b}x{b} blocks fail; relMSE(mean rta vs mean mitsuba) {rel_mse(mr, mm):.2e}; "
+              f"meshes {meshes or 'none'}" + (f"; energy lost rta / mitsuba {energy}" if energy else ""), flush=True)
         print(f"   {a.spp} spp: rta {t_r[0]:.3f} s [{t_r[1]:.3f}-{t_r[2]:.3f}], relMSE {v_r:.2e}; mitsuba {a.variant} {t_m[0]:.3f} s [{t_m[1]:.3f}-{t_m[2]:.3f}], relMSE {v_m:.2e}")
         c_r, c_m = float(np.median(cpu["rta"])), float(np.median(cpu["mitsuba"]))
         print(f"   time to relMSE 1e-3: rta {tr:.3f} s, mitsuba {tm:.3f} s, ratio {tr / tm:.2f} [bootstrap 5-95 %: {ratio_lo:.2f}-{ratio_hi:.2f}] (per-sample cost {t_r[0] / t_m[0]:.2f} x variance {v_r / v_m:.2f}); "
@@ -217,8 +263,15 @@ def main():
             print("     mitsuba  " + "  ".join(f"{s}spp {t:.3f}s {e:.2e}" for s, (t, e) in zip(series, m_err)))
         load1 = os.getloadavg()[0]
         rows.append((name, rate, t_r, v_r, tr, t_m, v_m, tm, sr, load0, load1, c_r, c_m, ratio_lo, ratio_hi))
+        checks.append((name, rate, img_diff, img_se, float(p_img.min()), bad_blocks, hb * wb, all_pass, v_r / v_m, energy))
 
-    print(f"\nMitsuba {a.variant} ({a.mitsuba_sampler} sampler; rta: Owen-scrambled Sobol), {w}x{h} pixels, {a.runs} runs x {a.spp} spp per renderer; {os.cpu_count()} CPUs, rta threads = Mitsuba threads = all.\n")
+    print(f"\nMitsuba {a.variant} ({a.mitsuba_sampler} sampler; rta: Owen-scrambled Sobol), {w}x{h} pixels, {a.runs} runs x {a.spp} spp per renderer; {os.cpu_count()} CPUs, rta threads = Mitsuba threads = all"
+          + (f"; Mitsuba's images scaled by {a.bias}" if a.bias != 1 else "") + ".\n")
+    print(f"| scene | per-pixel pass (≥ 99.75 %) | image mean rta / Mitsuba − 1 (± s.e.) | min p (level {1 - 0.99 ** (1 / 3):.1e}) | failing {a.block}×{a.block} blocks | all three | variance per sample rta / Mitsuba | energy lost rta / Mitsuba |")
+    print("|---|---:|---:|---:|---:|---|---:|---|")
+    for name, rate, d, se_, pmin, bad, nb, ok, vr, energy in checks:
+        print(f"| {name} | {100 * rate:.2f} % | {100 * d:+.3f} % (± {100 * se_:.3f} %) | {pmin:.1e} | {bad} of {nb} | {'**pass**' if ok else '**FAIL**'} | {vr:.2f} | {energy} |")
+    print()
     print(f"| scene | Z-test pass (≥ 99.75 %) | rta s/{a.spp} spp median [min–max] | Mitsuba s/{a.spp} spp | rta relMSE@{a.spp} | Mitsuba relMSE@{a.spp} "
           f"| rta s to 1e-3 | Mitsuba s to 1e-3 | rta / Mitsuba [bootstrap 5–95 %] | CPU s/run rta / Mitsuba | series check rta / Mitsuba s | load 1 min (start, end) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")

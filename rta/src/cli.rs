@@ -247,9 +247,10 @@ pub struct ExportArgs {
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp: u32,
 
-    /// Maximum recursion depth written into the twin.
-    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=256))]
-    pub max_depth: u32,
+    /// Maximum recursion depth written into the twin [default: POV-Ray 5; Mitsuba
+    /// unlimited, as `pathtrace`'s default; D is Mitsuba's max_depth D + 2].
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=256))]
+    pub max_depth: Option<u32>,
 }
 
 /// `--to` values: the renderers `rta export` writes for.

@@ -143,7 +143,7 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
         width,
         height,
         spp: args.spp.or(file.spp).unwrap_or(1),
-        max_depth: args.max_depth.or(file.max_depth).unwrap_or(5),
+        max_depth: args.max_depth.or(file.max_depth).unwrap_or(model.default_max_depth()),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: std::io::stderr().is_terminal(),

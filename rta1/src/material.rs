@@ -115,10 +115,11 @@ pub struct Params {
     pub ks: Option<f64>,
     /// Phong exponent `n` (shininess).
     pub shininess: Option<f64>,
-    /// Microfacet roughness `m` (RMS slope). The `pathtrace` model reads it as the
-    /// Trowbridge–Reitz (GGX) α of its physical interpretation: unset keeps the type's
-    /// own default (smooth mirror and glass, α = 0.2 for the type 2 coat); > 0 makes a
-    /// type 1 a rough conductor, a type 4 a rough (translucent) dielectric.
+    /// Microfacet roughness `m` (RMS slope). The `pathtrace` model reads it as the α of
+    /// its physical interpretation, of the distribution `distribution` (GGX when none):
+    /// unset keeps the type's own default (smooth mirror and glass, α = 0.2 for the type
+    /// 2 coat); > 0 makes a type 1 a rough conductor, a type 4 a rough (translucent)
+    /// dielectric.
     pub roughness: Option<f64>,
     /// Microfacet distribution `D`.
     pub distribution: Option<Distribution>,
@@ -128,6 +129,10 @@ pub struct Params {
     pub f0: Option<Rgb>,
     /// Absorption per unit length inside the material, per channel.
     pub absorption: Option<Rgb>,
+    /// Real part η of a conductor's complex refractive index, per channel.
+    pub eta: Option<Rgb>,
+    /// Extinction coefficient k of a conductor's complex refractive index, per channel.
+    pub k: Option<Rgb>,
     /// Emitted light, per channel.
     pub emission: Option<Rgb>,
 }

@@ -383,6 +383,11 @@ impl<'t> Context<'t> {
         self.depth
     }
 
+    /// The render's depth limit (`--max-depth`).
+    pub fn max_depth(&self) -> u32 {
+        self.tracer.max_depth
+    }
+
     /// The weight of the path being shaded: the product of the branch weights passed to
     /// [`trace_weighted`](Self::trace_weighted) on the way here (1 for a camera ray).
     /// It bounds how much this hit can change the pixel, when light does not exceed 1.
@@ -614,7 +619,7 @@ impl<'t> Context<'t> {
         let scene = self.tracer.scene;
         match found {
             None => self.sky(ray.dir),
-            Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
+            Some((_, HitId::Lamp(n))) => self.tracer.model.lamp_seen(&scene.lamps[n as usize]),
             Some((t, id)) => {
                 self.shading_object = match id {
                     HitId::Object(n) => n,

@@ -13,21 +13,23 @@
 //! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
-//! | type 1 | `conductor` (`material = none`, `specular_reflectance = C`); `roughconductor` (GGX, `alpha`) when rough |
-//! | type 2 | `roughplastic` (GGX, α, index 1.5) — close to, not the same as, rta's coat (Mitsuba adds internal reflections) |
-//! | type 3 | `blendbsdf` of `diffuse` and `conductor` with weight ks/(ks+kd) — equal when ks + kd = 1 |
-//! | type 4 | `dielectric` (`int_ior`, `specular_transmittance = C`); `roughdielectric` when rough |
-//! | lamp, radius r > 0 | `sphere` with an `area` emitter of radiance `I/r²` |
+//! | type 1 | `conductor` (`specular_reflectance = C`; `material = none` without optical constants, else `eta`, `k` — from `eta`/`k`/`metal`, or `f0`'s real index); `roughconductor` (`distribution` ggx or beckmann, `alpha`) when rough |
+//! | type 2 | `roughplastic` (α or 0.2, `int_ior` = `ior` or 1.5) — close to, not the same as, rta's coat (Mitsuba adds internal reflections) |
+//! | type 3 | `blendbsdf` of `diffuse` and the type 1 conductor with weight ks/(ks+kd) — equal when ks + kd = 1 |
+//! | type 4 | `dielectric` (`int_ior`, `specular_transmittance = C`); `roughdielectric` when rough; with `absorption` σ an interior `homogeneous` medium (`sigma_t = σ`, `albedo = 0`) and the `volpath` integrator |
+//! | lamp, radius r > 0 | `sphere` with an `area` emitter of radiance `I/r²` and a black `diffuse` BSDF (rta's lamp ball reflects nothing) |
 //! | lamp, radius 0 | `point` emitter of intensity `π I` |
 //! | sky | `constant` emitter when uniform, else `envmap` (lat-long EXR side file, rotated to z-up) |
+//! | depth limit D | `max_depth = D + 2`; `-1` (unlimited) when none is given, as `pathtrace`'s default |
 //!
 //! Not exported: velocities and the shutter (Mitsuba 3 has no motion blur), ambient
-//! light (no physical counterpart). A camera ray that sees a lamp sphere shows its
-//! radiance in Mitsuba but the lamp's glow in rta; twin scenes for the cross-check keep
-//! lamps out of view.
+//! light (no physical counterpart). A camera ray that meets a lamp sphere shows its
+//! radiance in both renderers under `pathtrace`.
 
 use glam::DVec3;
-use rta1::material::Surface;
+use rta1::illum::pathtrace::conductor::eta_from_f0;
+use rta1::illum::pathtrace::vndf::Microfacet;
+use rta1::material::{Distribution, Material, Surface};
 use rta1::mesh::Shading;
 use rta1::scene::{Primitive, Scene};
 use rta2::image::{Encoding, ImageSink};
@@ -45,6 +47,9 @@ pub struct Options {
     pub spp: u32,
     /// Name stem of the side files.
     pub stem: String,
+    /// The depth limit D of `pathtrace` (`--max-depth`), written as Mitsuba's
+    /// `max_depth = D + 2`; none: unlimited (`-1`), as `pathtrace`'s own 256.
+    pub max_depth: Option<u32>,
 }
 
 /// The twin: the XML text, its side files (name, bytes) and what could not be carried.
@@ -71,17 +76,21 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"utf-8\"?>");
     let _ = writeln!(x, "<!-- Written by rta export --to mitsuba: the physical interpretation of the pathtrace model. -->");
     let _ = writeln!(x, "<scene version=\"3.0.0\">");
+    // Beer–Lambert absorption needs Mitsuba's volumetric path tracer (its media); a
+    // depth limit D of rta is Mitsuba's D + 2 (see the pathtrace module documentation).
+    let media = scene.objects.iter().any(|o| {
+        o.material.params.absorption.is_some()
+            && matches!(o.material.surface, Surface::Transparent { .. })
+    });
+    let depth = o.max_depth.map_or(-1, |d| i64::from(d) + 2);
     let _ = writeln!(
         x,
-        "  <integrator type=\"path\"><integer name=\"max_depth\" value=\"-1\"/></integrator>"
+        "  <integrator type=\"{}\"><integer name=\"max_depth\" value=\"{depth}\"/></integrator>",
+        if media { "volpath" } else { "path" }
     );
     sensor(x, scene, o);
     for (n, obj) in scene.objects.iter().enumerate() {
-        let bsdf = bsdf(
-            &obj.material.surface,
-            obj.material.colour,
-            obj.material.params.roughness.unwrap_or(0.0),
-        );
+        let bsdf = bsdf(&obj.material);
         match obj.shape {
             Primitive::Sphere(s) => {
                 let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(s.centre), s.radius);
@@ -166,7 +175,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     }
     for l in &scene.lamps {
         if l.radius > 0.0 {
-            let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/><emitter type=\"area\"><rgb name=\"radiance\" value=\"{}\"/></emitter></shape>", v3(l.position), l.radius, v3(l.colour / (l.radius * l.radius)));
+            let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0\"/></bsdf><emitter type=\"area\"><rgb name=\"radiance\" value=\"{}\"/></emitter></shape>", v3(l.position), l.radius, v3(l.colour / (l.radius * l.radius)));
         } else {
             let _ = writeln!(x, "  <emitter type=\"point\"><point name=\"position\" value=\"{}\"/><rgb name=\"intensity\" value=\"{}\"/></emitter>", v3(l.position), v3(PI * l.colour));
         }
@@ -249,24 +258,46 @@ fn sensor(x: &mut String, scene: &Scene, o: &Options) {
     let _ = writeln!(x, "  </sensor>");
 }
 
-fn bsdf(s: &Surface, c: DVec3, alpha: f64) -> String {
-    let rough = alpha >= 1e-3;
+/// The Mitsuba BSDF of a material, as `pathtrace` reads it (see the module table).
+fn bsdf(m: &Material) -> String {
+    let (c, p) = (m.colour, &m.params);
+    let alpha = p.roughness.unwrap_or(0.0);
+    let rough = alpha >= Microfacet::SMOOTH_BELOW;
+    let distribution = match p.distribution {
+        None | Some(Distribution::TrowbridgeReitz) => "ggx",
+        Some(Distribution::Beckmann | Distribution::Gaussian) => "beckmann",
+    };
+    let facets = |alpha: f64| {
+        format!("<string name=\"distribution\" value=\"{distribution}\"/><float name=\"alpha\" value=\"{alpha}\"/>")
+    };
+    let optics = match (p.eta, p.k, p.f0) {
+        (None, None, None) => "<string name=\"material\" value=\"none\"/>".to_owned(),
+        (eta, k, f0) => {
+            let eta = eta.or(f0.filter(|_| k.is_none()).map(eta_from_f0)).unwrap_or(DVec3::ONE);
+            format!(
+                "<rgb name=\"eta\" value=\"{}\"/><rgb name=\"k\" value=\"{}\"/>",
+                v3(eta),
+                v3(k.unwrap_or(DVec3::ZERO))
+            )
+        }
+    };
     let conductor = |c: DVec3| {
         if rough {
-            format!("<bsdf type=\"roughconductor\"><string name=\"material\" value=\"none\"/><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"{alpha}\"/><rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
+            format!("<bsdf type=\"roughconductor\">{optics}{}<rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", facets(alpha), v3(c))
         } else {
-            format!("<bsdf type=\"conductor\"><string name=\"material\" value=\"none\"/><rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
+            format!("<bsdf type=\"conductor\">{optics}<rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
         }
     };
     let diffuse = |c: DVec3| {
         format!("<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"{}\"/></bsdf>", v3(c))
     };
-    match *s {
+    match m.surface {
         Surface::Diffuse => diffuse(c),
         Surface::Mirror => conductor(c),
         Surface::Highlight => format!(
-            "<bsdf type=\"roughplastic\"><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"{}\"/><float name=\"int_ior\" value=\"1.5\"/><rgb name=\"diffuse_reflectance\" value=\"{}\"/></bsdf>",
-            if rough { alpha } else { 0.2 },
+            "<bsdf type=\"roughplastic\">{}<float name=\"int_ior\" value=\"{}\"/><rgb name=\"diffuse_reflectance\" value=\"{}\"/></bsdf>",
+            facets(if rough { alpha } else { 0.2 }),
+            p.ior.unwrap_or(1.5),
             v3(c)
         ),
         Surface::Mixed { ks, kd } => {
@@ -274,11 +305,13 @@ fn bsdf(s: &Surface, c: DVec3, alpha: f64) -> String {
             format!("<bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"{w}\"/>{}{}</bsdf>", diffuse(c * (ks + kd)), conductor(c * (ks + kd)))
         }
         Surface::Transparent { ior } => {
-            if rough {
-                format!("<bsdf type=\"roughdielectric\"><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"{alpha}\"/><float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>", v3(c))
-            } else {
-                format!("<bsdf type=\"dielectric\"><float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>", v3(c))
-            }
+            let kind = if rough { "roughdielectric" } else { "dielectric" };
+            let facets = if rough { facets(alpha) } else { String::new() };
+            let inside = match p.absorption {
+                Some(sigma) => format!("<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"{}\"/><rgb name=\"albedo\" value=\"0, 0, 0\"/></medium>", v3(sigma)),
+                None => String::new(),
+            };
+            format!("<bsdf type=\"{kind}\">{facets}<float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>{inside}", v3(c))
         }
     }
 }
@@ -397,7 +430,10 @@ mod tests {
     #[test]
     fn the_default_scene_exports_every_kind_of_thing() {
         let scene = crate::scene::load(None).unwrap_or_default();
-        let t = write(&scene, &Options { width: 64, height: 48, spp: 16, stem: "twin".into() });
+        let t = write(
+            &scene,
+            &Options { width: 64, height: 48, spp: 16, stem: "twin".into(), max_depth: None },
+        );
         for want in [
             "type=\"perspective\"",
             "type=\"sphere\"",
@@ -415,6 +451,64 @@ mod tests {
         }
         assert_eq!(t.files.len(), 2, "an ellipsoid mesh and the sky map");
         assert!(t.files.iter().all(|(_, b)| !b.is_empty()));
+    }
+
+    /// Every physical parameter `pathtrace` reads reaches the twin: the distribution,
+    /// a conductor's complex index (and an `f0`'s real one), absorption as a medium with
+    /// the volumetric integrator, the lamp ball's black BSDF and the depth limit D + 2.
+    #[test]
+    fn physical_parameters_reach_the_twin() {
+        use rta1::material::Params;
+        use rta1::scene::{Lamp, Object};
+        let sphere = |x: f64| {
+            Primitive::Sphere(rta1::quadric::Sphere {
+                centre: DVec3::new(x, 0.0, 1.0),
+                radius: 1.0,
+            })
+        };
+        let object = |x: f64, surface: Surface, params: Params| Object {
+            shape: sphere(x),
+            material: Material { colour: DVec3::ONE, surface, params },
+            ..Object::default()
+        };
+        let gold = Params {
+            roughness: Some(0.2),
+            distribution: Some(Distribution::Beckmann),
+            eta: Some(DVec3::new(0.18299, 0.42108, 1.3734)),
+            k: Some(DVec3::new(3.4242, 2.3459, 1.7704)),
+            ..Params::default()
+        };
+        let f0 = Params { f0: Some(DVec3::splat(0.04)), ..Params::default() };
+        let absorbing = Params { absorption: Some(DVec3::new(0.1, 0.2, 0.3)), ..Params::default() };
+        let scene = Scene {
+            objects: vec![
+                object(0.0, Surface::Mirror, gold),
+                object(3.0, Surface::Mirror, f0),
+                object(6.0, Surface::Transparent { ior: 1.5 }, absorbing),
+            ],
+            lamps: vec![Lamp {
+                position: DVec3::new(0.0, 0.0, 9.0),
+                colour: DVec3::ONE,
+                radius: 0.5,
+            }],
+            ..Scene::default()
+        };
+        let o = Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: Some(5) };
+        let xml = write(&scene, &o).xml;
+        for want in [
+            "<integrator type=\"volpath\"><integer name=\"max_depth\" value=\"7\"/>",
+            "<bsdf type=\"roughconductor\"><rgb name=\"eta\" value=\"0.18299, 0.42108, 1.3734\"/><rgb name=\"k\" value=\"3.4242, 2.3459, 1.7704\"/><string name=\"distribution\" value=\"beckmann\"/><float name=\"alpha\" value=\"0.2\"/>",
+            // (1 + √0.04) / (1 − √0.04) = 1.5, k = 0
+            "<bsdf type=\"conductor\"><rgb name=\"eta\" value=\"1.5",
+            "<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"0.1, 0.2, 0.3\"/><rgb name=\"albedo\" value=\"0, 0, 0\"/></medium>",
+            "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0\"/></bsdf><emitter type=\"area\"><rgb name=\"radiance\" value=\"4, 4, 4\"/>",
+        ] {
+            assert!(xml.contains(want), "missing {want} in\n{xml}");
+        }
+        let plain = write(&Scene::default(), &Options { max_depth: None, ..o }).xml;
+        assert!(
+            plain.contains("<integrator type=\"path\"><integer name=\"max_depth\" value=\"-1\"/>")
+        );
     }
 
     /// Reads back a PLY written by [`ply`]: the header lines and the vertex and face
@@ -483,7 +577,10 @@ mod tests {
     #[test]
     fn a_mesh_is_written_as_a_ply_side_file_with_its_world_positions_indices_and_normals() {
         let scene = tetrahedron_scene(Shading::Phong);
-        let t = write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        let t = write(
+            &scene,
+            &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None },
+        );
         assert!(t.warnings.is_empty(), "{:?}", t.warnings);
         let shape = "<shape type=\"ply\"><string name=\"filename\" value=\"tw_mesh0.ply\"/><bsdf type=\"roughconductor\">";
         assert!(t.xml.contains(shape), "{}", t.xml);
@@ -514,7 +611,7 @@ mod tests {
     fn a_flat_shaded_mesh_has_no_normals_and_asks_mitsuba_for_face_normals() {
         let t = write(
             &tetrahedron_scene(Shading::Flat),
-            &Options { width: 8, height: 8, spp: 1, stem: "tw".into() },
+            &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None },
         );
         assert!(
             t.xml.contains(
@@ -528,7 +625,7 @@ mod tests {
         assert_eq!((v.len(), f.len()), (12, 4));
         let g = write(
             &tetrahedron_scene(Shading::Gouraud),
-            &Options { width: 8, height: 8, spp: 1, stem: "tw".into() },
+            &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None },
         );
         assert_eq!(g.warnings, ["Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)"]);
     }
@@ -583,7 +680,10 @@ mod tests {
             ],
             ..Scene::default()
         };
-        let t = write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
+        let t = write(
+            &scene,
+            &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None },
+        );
         assert!(t.warnings.is_empty(), "{:?}", t.warnings);
         let [plane] = matrices(&t.xml, "rectangle")[..] else { panic!("one rectangle: {}", t.xml) };
         // The rectangle's centre is the plane's point, its normal the plane's, and it

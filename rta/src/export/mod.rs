@@ -55,6 +55,7 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
                     height: work.height,
                     spp: work.spp,
                     stem: "twin".into(),
+                    max_depth: None,
                 },
             );
             twin.xml
@@ -65,14 +66,21 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
 /// Runs `rta export`: writes the twin (atomically) and, for Mitsuba, its side files.
 pub fn run(a: &ExportArgs) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
-    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth: a.max_depth };
+    let work =
+        Work { width: a.width, height: a.height, spp: a.spp, max_depth: a.max_depth.unwrap_or(5) };
     match a.to {
         ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
         ExportFormat::Mitsuba => {
             let stem = a.output.file_stem().and_then(|s| s.to_str()).unwrap_or("twin").to_owned();
             let twin = mitsuba::write(
                 &scene,
-                &mitsuba::Options { width: a.width, height: a.height, spp: a.spp, stem },
+                &mitsuba::Options {
+                    width: a.width,
+                    height: a.height,
+                    spp: a.spp,
+                    stem,
+                    max_depth: a.max_depth,
+                },
             );
             write(&a.output, twin.xml.as_bytes())?;
             let dir = a.output.parent().unwrap_or(Path::new("."));
@@ -120,7 +128,8 @@ mod tests {
     #[test]
     fn both_twins_carry_the_normals_only_when_every_vertex_has_one() {
         let work = Work { width: 8, height: 8, spp: 1, max_depth: 1 };
-        let options = mitsuba::Options { width: 8, height: 8, spp: 1, stem: "tw".into() };
+        let options =
+            mitsuba::Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None };
         for (shading, stray, smooth) in [
             (Shading::Phong, false, true),
             (Shading::Gouraud, false, true),

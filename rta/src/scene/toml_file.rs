@@ -257,6 +257,9 @@ struct MaterialT {
     f0: Option<Unit3>,
     absorption: Option<NonNeg3>,
     emission: Option<NonNeg3>,
+    eta: Option<Pos3>,
+    k: Option<NonNeg3>,
+    metal: Option<Spanned<String>>,
 }
 
 /// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is
@@ -735,6 +738,31 @@ impl Builder<'_> {
                 )
             })?),
         };
+        // A named metal is its complex index, which `eta` and `k` would give again.
+        let (eta, k) = match &m.metal {
+            None => (m.eta.map(|s| s.0), m.k.map(|s| s.0)),
+            Some(name) => {
+                let metals = rta1::illum::pathtrace::conductor::METALS;
+                let names: Vec<&str> = metals.iter().map(|m| m.0).collect();
+                let Some((eta, k)) = rta1::illum::pathtrace::conductor::metal(name.get_ref())
+                else {
+                    return Err(self.err(
+                        name.span(),
+                        &format!(
+                            "expected a metal ({}), found \"{}\"",
+                            names.join(", "),
+                            name.get_ref()
+                        ),
+                    ));
+                };
+                if m.eta.is_some() || m.k.is_some() {
+                    return Err(
+                        self.err(name.span(), "expected either metal or eta and k, found both")
+                    );
+                }
+                (Some(eta), Some(k))
+            }
+        };
         // What the surface type holds (ks, kd of a mixed surface; η of a transparent one)
         // is not repeated in the parameters.
         let mixed = matches!(surface, Surface::Mixed { .. });
@@ -748,6 +776,8 @@ impl Builder<'_> {
             f0: m.f0.map(|s| s.0),
             absorption: m.absorption.map(|s| s.0),
             emission: m.emission.map(|s| s.0),
+            eta,
+            k,
         };
         Ok(Material { colour, surface, params, ..Material::default() })
     }
@@ -1050,7 +1080,13 @@ pub fn write(scene: &Scene) -> Result<String, String> {
             if let Some(d) = p.distribution {
                 let _ = writeln!(out, "distribution = \"{}\"", d.name());
             }
-            for (k, x) in [("f0", p.f0), ("absorption", p.absorption), ("emission", p.emission)] {
+            for (k, x) in [
+                ("f0", p.f0),
+                ("absorption", p.absorption),
+                ("emission", p.emission),
+                ("eta", p.eta),
+                ("k", p.k),
+            ] {
                 if let Some(x) = x {
                     let _ = writeln!(out, "{k} = {}", v(x));
                 }

@@ -86,6 +86,18 @@ pub trait IlluminationModel: Send + Sync {
     fn parameters(&self) -> String {
         String::new()
     }
+
+    /// What a camera ray that meets a lamp's sphere shows. Defaults to the lamp's glow
+    /// (its colour scaled to a largest channel of 1); a physical model shows radiance.
+    fn lamp_seen(&self, lamp: &crate::scene::Lamp) -> Rgb {
+        lamp.glow()
+    }
+
+    /// The depth limit when the user gives none: 5 (recursion of mirror and refracted
+    /// rays); a path tracer asks for more.
+    fn default_max_depth(&self) -> u32 {
+        5
+    }
 }
 
 /// The names [`create`] knows, in the order `rta models` lists them.

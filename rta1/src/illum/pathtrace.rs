@@ -10,56 +10,86 @@
 //!              ωi ~ p_bsdf;  β ← β · f |cos θi| / p_bsdf                 (continue)
 //!              ray hits a lamp:  L += β · w_bsdf · Le;   escapes: L += β · sky(ωi)
 //!              w = p² / (p_lamp² + p_bsdf²)                              (power heuristic)
+//!              inside absorbing glass: β ← β · exp(−σ t) over the segment's length t
 //!              after RR_START bounces: survive with q = min(max β / s, 0.95), β ← β / q
 //!              (s the product of the glass crossings' radiance scalings (ηi/ηt)²: 1/η²
 //!              inside glass of index η, so q looks at β · η² there, as Mitsuba's)
 //! ```
 //!
-//! ## How `.rta` surfaces become physical materials
+//! ## How a scene becomes physical materials
 //!
-//! | t | material | BSDF |
+//! `C` is the surface colour; the parameters are the material's (`[[material]]` keys of
+//! a TOML scene, glTF and MTL values as their loaders map them; a `.rta` file has none).
+//! `roughness` α with `distribution` gives the microfacets: `trowbridge-reitz` (GGX, the
+//! default when none is named) or `beckmann` (α = RMS slope, Mitsuba's `alpha`);
+//! `gaussian` is read as Beckmann (the Gaussian of slopes, equal to Torrance–Sparrow's
+//! Gaussian of angles for small m). α < 10⁻³ is smooth. The conductor Fresnel `F` is
+//! `eta` + i `k` (per channel, or a named metal `Al`, `Au`, `Ag`, `Cu` of
+//! [`conductor::METALS`]), else the real index `η = (1 + √f0)/(1 − √f0)` of an `f0`,
+//! else 1 at every angle; it multiplies `C`.
+//!
+//! | t | material | BSDF ([`bsdf`]) |
 //! |---|---|---|
 //! | 0 | diffuse | Lambertian, albedo ρ = C: `f = C/π` |
-//! | 1 | conductor | perfect mirror of reflectance C (`F = C` at all angles); with `roughness` α > 0 a rough conductor, Trowbridge–Reitz (GGX) `D`, separable Smith `G`, `f = C·D·G / (4 cos θo cos θi)` |
-//! | 2 | coated diffuse | a GGX dielectric coat (index 1.5, α = `roughness` or 0.2 — about the thesis's 13° highlight cone) over a Lambertian base: `f = F·D·G/(4 cos θo cos θi) + (1 − F(θi))(1 − F(θo)) C/π` |
-//! | 3 | mix | `ks` · perfect mirror of reflectance C + `kd` · Lambertian C |
-//! | 4 | dielectric | smooth glass of index `ior`, exact unpolarized Fresnel, total internal reflection; transmission tinted by C at each crossing and scaled by `(ηi/ηt)²` (radiance); with `roughness` α > 0 a rough dielectric (Walter et al. 2007) — translucency |
+//! | 1 | conductor | `C·F(θ)` — a mirror; with α > 0 `f = C·F(ωo·h)·D·G / (4 cos θo cos θi)` |
+//! | 2 | coated diffuse | a dielectric coat (index `ior` or 1.5, α = `roughness` or 0.2 — about the thesis's 13° highlight cone) over a Lambertian base: `f = F·D·G/(4 cos θo cos θi) + (1 − F(θi))(1 − F(θo)) C/π` |
+//! | 3 | mix | `ks` · the type 1 conductor + `kd` · Lambertian C |
+//! | 4 | dielectric | glass of index `ior` inside, 1 (air) outside; exact unpolarized Fresnel, total internal reflection; transmission tinted by C at each crossing and scaled by `(ηi/ηt)²` (radiance); with α > 0 a rough dielectric (Walter et al. 2007) — translucency; `absorption` σ (per unit length, per channel) attenuates light inside by `exp(−σ t)` (Beer–Lambert) |
 //!
-//! The floor is diffuse with its checker colour. **Lamps** are spherical area lights of
-//! uniform radiance `Le = I/r²` (radius r > 0), or point lights of radiant intensity
-//! `π I` (r = 0): both give a white Lambertian surface facing the lamp at distance d the
-//! radiance `I/d²`, the thesis's `(LP·N)/|LP|² · I` term, so the thesis model and this
-//! one agree on direct diffuse light and `rta compare` compares like with like. **The
-//! sky** is an environment light: a ray that leaves the scene brings back the sky colour
-//! as radiance. The thesis's ambient light `IA` has no physical counterpart (the sky
-//! and the interreflections are its physical cause) and is ignored.
+//! `kd`, `ks` and `shininess` outside type 3, `f0`/`eta`/`k` outside types 1 and 3 and
+//! `ior` on types 0, 1 and 3 are not physical parameters of those materials and are not
+//! read; `emission` is the emissive-surface work's. The floor is diffuse with its checker
+//! colour. The thesis's ambient light `IA` has no physical counterpart (the sky and the
+//! interreflections are its physical cause) and is ignored.
 //!
-//! Notes: a camera ray that sees a lamp sphere directly shows the lamp's glow (the
-//! tracer's rule, before any model runs); lamp spheres do not block shadow rays to other
-//! lamps; light reaching a point through glass arrives only along sampled paths (no
-//! caustics from point lamps, which no path can hit). Only Trowbridge–Reitz is
-//! implemented (no Beckmann).
+//! ## Conventions a twin needs
+//!
+//! - **Pixels**: box filter — each sample a uniform position in its pixel, the pixel the
+//!   plain mean of its samples (Mitsuba: `<rfilter type="box"/>`).
+//! - **Lamps**: a lamp of radius r > 0 is a sphere that emits the uniform radiance
+//!   `Le = I/r²` from its outside and reflects nothing (a black area light): it is seen
+//!   with that radiance by camera and path rays, it blocks path rays, and it blocks the
+//!   shadow rays towards the other lamps. A lamp of radius 0 is a point light of radiant
+//!   intensity `π I` (W/sr per unit of I), invisible. Both give a white Lambertian surface
+//!   facing the lamp at distance d the radiance `I/d²`, the thesis's `(LP·N)/|LP|² · I`,
+//!   so the thesis model and this one agree on direct diffuse light.
+//! - **Sky**: an environment light at infinity: a ray that leaves the scene brings back
+//!   the sky colour as radiance; below the horizon it is the horizon colour (or the
+//!   environment map's value there).
+//! - **Depth**: `--max-depth D` limits a path to D bounces after the camera's hit: the
+//!   vertices 0…D (0 the camera's hit) gather lamp light, and the rays they scatter are
+//!   followed only to the lamp or sky they see. It is Mitsuba's `max_depth = D + 2`
+//!   (D = 0: direct light only). Without the flag `pathtrace` uses D = 256, and Russian
+//!   roulette ends the paths long before (Mitsuba: `max_depth = -1`).
+//!
+//! Light reaching a point through glass arrives only along sampled paths (no caustics
+//! from point lamps, which no path can hit).
+
+mod bsdf;
+pub mod conductor;
+pub mod vndf;
+
+pub use bsdf::{fresnel, reflect_out, Bsdf, BsdfSample, Conductor, Lobe};
 
 use super::IlluminationModel;
-use crate::distributed::{cone_pdf, cosine_hemisphere, sphere_cone, uniform_cone};
-use crate::material::Surface;
-use crate::optics::refract;
+use crate::distributed::{cone_pdf, sphere_cone, uniform_cone};
+use crate::material::{Distribution, Params, Surface};
 use crate::scene::{HitId, Lamp, SurfaceHit};
 use crate::trace::{Cast, Context, RayKind};
 use crate::Rgb;
+use conductor::Fresnel;
 use glam::DVec3;
 use std::f64::consts::PI;
+use vndf::{Kind, Microfacet};
 
 /// Parameters of the path tracer.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathTrace {
-    /// Hard limit on the bounces of a path (Russian roulette ends nearly all before).
-    pub max_bounces: u32,
     /// Bounces before Russian roulette starts: 5, Mitsuba's `rr_depth`. Starting
     /// after 3 saved little work on the Mitsuba cross-check scenes and cost more in
     /// variance (time to equal error: glass and rough conductors about 20 % longer).
     pub rr_start: u32,
-    /// Refractive index of the type 2 coat.
+    /// Refractive index of the type 2 coat when the material gives none.
     pub coat_ior: f64,
     /// Roughness α of the type 2 coat when the material gives none.
     pub coat_roughness: f64,
@@ -67,9 +97,12 @@ pub struct PathTrace {
 
 impl Default for PathTrace {
     fn default() -> PathTrace {
-        PathTrace { max_bounces: 256, rr_start: 5, coat_ior: 1.5, coat_roughness: 0.2 }
+        PathTrace { rr_start: 5, coat_ior: 1.5, coat_roughness: 0.2 }
     }
 }
+
+/// The depth limit `pathtrace` takes when none is given: the largest `--max-depth`.
+pub const DEFAULT_MAX_DEPTH: u32 = 256;
 
 impl IlluminationModel for PathTrace {
     fn shade(&self, first: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
@@ -79,10 +112,13 @@ impl IlluminationModel for PathTrace {
         // roulette looks at β without them, so that a path inside glass (β shrunk by
         // 1/η², restored on leaving) is not ended for a weight it will get back.
         let mut crossings = 1.0;
+        let limit = ctx.max_depth().saturating_sub(ctx.depth());
         let mut hit = *first;
-        for bounce in 0..self.max_bounces {
+        for bounce in 0..=limit {
             let wo = -hit.incident;
-            let bsdf = self.bsdf(&hit, ctx);
+            let params = params_at(&hit, ctx);
+            let bsdf =
+                self.bsdf_for(hit.surface, hit.colour, &params, hit.facing_normal(), hit.normal);
             if !bsdf.is_delta() {
                 l += beta * direct(&hit, &bsdf, wo, ctx);
             }
@@ -106,8 +142,23 @@ impl IlluminationModel for PathTrace {
                 (true, true) => RayKind::Refraction,
                 (true, false) => RayKind::Reflection,
             };
+            // The new segment runs inside the glass when it leaves against the outward
+            // normal (refracted in, or reflected inside).
+            let sigma = match (bsdf.lobe, params.absorption) {
+                (Lobe::Dielectric { .. }, Some(a)) if s.wi.dot(hit.normal) < 0.0 => Some(a),
+                _ => None,
+            };
             let ray = hit.spawn(s.wi);
-            match ctx.cast(&ray, kind) {
+            let cast = ctx.cast(&ray, kind);
+            if let Some(sigma) = sigma {
+                let t = match cast {
+                    Cast::Sky => f64::INFINITY,
+                    Cast::Lamp(_, t) => t,
+                    Cast::Surface(h) => h.t,
+                };
+                beta *= beer_lambert(sigma, t);
+            }
+            match cast {
                 Cast::Sky => {
                     l += beta * ctx.sky(s.wi);
                     break;
@@ -125,6 +176,8 @@ impl IlluminationModel for PathTrace {
                     l += beta * w * emitted(&lamp);
                     break;
                 }
+                // A ray scattered at the last vertex brings only lamp and sky light.
+                Cast::Surface(_) if bounce == limit => break,
                 Cast::Surface(h) => hit = h,
             }
         }
@@ -133,297 +186,86 @@ impl IlluminationModel for PathTrace {
 
     fn parameters(&self) -> String {
         format!(
-            "max_bounces = {}, rr_start = {}, coat_ior = {}, coat_roughness = {} (NEE + MIS, Russian roulette)",
-            self.max_bounces, self.rr_start, self.coat_ior, self.coat_roughness
+            "max_depth = {DEFAULT_MAX_DEPTH} unless given, rr_start = {}, coat_ior = {}, coat_roughness = {} (NEE + MIS, Russian roulette)",
+            self.rr_start, self.coat_ior, self.coat_roughness
         )
+    }
+
+    fn lamp_seen(&self, lamp: &Lamp) -> Rgb {
+        emitted(lamp)
+    }
+
+    fn default_max_depth(&self) -> u32 {
+        DEFAULT_MAX_DEPTH
     }
 }
 
 impl PathTrace {
     /// The physical material at `hit` (see the table in the module documentation).
     pub fn bsdf(&self, hit: &SurfaceHit, ctx: &Context<'_>) -> Bsdf {
-        let roughness = match hit.id {
-            HitId::Object(n) => ctx
-                .scene()
-                .objects
-                .get(n as usize)
-                .map_or(0.0, |o| o.material.params.roughness.unwrap_or(0.0)),
-            _ => 0.0,
-        };
-        self.bsdf_for(hit.surface, hit.colour, roughness, hit.facing_normal(), hit.normal)
+        let params = params_at(hit, ctx);
+        self.bsdf_for(hit.surface, hit.colour, &params, hit.facing_normal(), hit.normal)
     }
 
-    /// The material of surface type `surface` with colour `c` and roughness `alpha`;
+    /// The material of surface type `surface` with colour `c` and parameters `p`;
     /// `facing` is the normal on the side of the incoming ray, `outward` the normal
     /// pointing out of the solid.
     pub fn bsdf_for(
         &self,
         surface: Surface,
         c: Rgb,
-        alpha: f64,
+        p: &Params,
         facing: DVec3,
         outward: DVec3,
     ) -> Bsdf {
+        let kind = match p.distribution {
+            None | Some(Distribution::TrowbridgeReitz) => Kind::Ggx,
+            Some(Distribution::Beckmann | Distribution::Gaussian) => Kind::Beckmann,
+        };
+        let facet = Microfacet::new(kind, p.roughness.unwrap_or(0.0));
+        let conductor = Conductor { colour: c, fresnel: conductor_fresnel(p), facet };
         let lobe = match surface {
             Surface::Diffuse => Lobe::Diffuse { albedo: c },
-            Surface::Mirror => Lobe::Conductor { reflectance: c, alpha: smooth_below(alpha) },
+            Surface::Mirror => Lobe::Conductor(conductor),
             Surface::Highlight => Lobe::Coated {
                 albedo: c,
-                alpha: if alpha > 0.0 { alpha } else { self.coat_roughness },
-                ior: self.coat_ior,
+                facet: Microfacet::new(kind, p.roughness.unwrap_or(self.coat_roughness)),
+                ior: p.ior.unwrap_or(self.coat_ior),
             },
-            Surface::Mixed { ks, kd } => Lobe::Mix { colour: c, ks: ks.max(0.0), kd: kd.max(0.0) },
-            Surface::Transparent { ior } => {
-                Lobe::Dielectric { tint: c, ior, alpha: smooth_below(alpha) }
-            }
+            Surface::Mixed { ks, kd } => Lobe::Mix { conductor, ks: ks.max(0.0), kd: kd.max(0.0) },
+            Surface::Transparent { ior } => Lobe::Dielectric { tint: c, ior, facet },
         };
         let n = if matches!(lobe, Lobe::Dielectric { .. }) { outward } else { facing };
         Bsdf { lobe, n }
     }
 }
 
-/// A BSDF at one point: a lobe in the frame of the normal `n`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Bsdf {
-    /// The scattering lobe.
-    pub lobe: Lobe,
-    /// The frame's normal: facing the incoming ray for reflectors, out of the solid for
-    /// dielectrics.
-    pub n: DVec3,
-}
-
-/// The physical lobes.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Lobe {
-    /// Lambertian.
-    Diffuse {
-        /// Albedo ρ.
-        albedo: Rgb,
-    },
-    /// A conductor: perfect mirror (α = 0) or GGX.
-    Conductor {
-        /// Reflectance `F`, constant over angles.
-        reflectance: Rgb,
-        /// GGX roughness α (0: smooth).
-        alpha: f64,
-    },
-    /// A GGX dielectric coat over a Lambertian base.
-    Coated {
-        /// Albedo of the base.
-        albedo: Rgb,
-        /// Roughness of the coat.
-        alpha: f64,
-        /// Refractive index of the coat.
-        ior: f64,
-    },
-    /// `ks` · mirror + `kd` · Lambertian, both coloured.
-    Mix {
-        /// Colour of both parts.
-        colour: Rgb,
-        /// Mirror weight.
-        ks: f64,
-        /// Diffuse weight.
-        kd: f64,
-    },
-    /// A dielectric: smooth (α = 0) or rough.
-    Dielectric {
-        /// Transmission tint.
-        tint: Rgb,
-        /// Refractive index inside (outside: 1).
-        ior: f64,
-        /// GGX roughness α (0: smooth).
-        alpha: f64,
-    },
-}
-
-/// A sampled direction.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BsdfSample {
-    /// The new direction, unit, away from the surface.
-    pub wi: DVec3,
-    /// `f · |cos θi| / pdf` (for a delta lobe: its weight over its selection probability).
-    pub weight: Rgb,
-    /// Density per unit solid angle (meaningless for a delta lobe).
-    pub pdf: f64,
-    /// True when the direction came from a delta (mirror or smooth glass) lobe.
-    pub delta: bool,
-    /// The factor `(ηi/ηt)²` by which `weight` scales radiance on crossing into a
-    /// medium of another index (1 for a reflection).
-    pub radiance_scale: f64,
-}
-
-impl Bsdf {
-    /// True when the BSDF has only delta lobes (no light sampling can find them).
-    pub fn is_delta(&self) -> bool {
-        match self.lobe {
-            Lobe::Conductor { alpha, .. } | Lobe::Dielectric { alpha, .. } => alpha == 0.0,
-            Lobe::Mix { kd, .. } => kd == 0.0,
-            _ => false,
+/// The conductor Fresnel term the parameters ask for: `eta`/`k`, else an `f0`'s real
+/// index, else none (the colour alone).
+fn conductor_fresnel(p: &Params) -> Fresnel {
+    match (p.eta, p.k, p.f0) {
+        (None, None, None) => Fresnel::Constant,
+        (None, None, Some(f0)) => {
+            Fresnel::Complex { eta: conductor::eta_from_f0(f0), k: Rgb::ZERO }
         }
-    }
-
-    /// The non-delta part of `f(ωo, ωi)` and the density with which [`Bsdf::sample`]
-    /// draws `ωi` (unit vectors pointing away from the surface).
-    pub fn eval(&self, wo: DVec3, wi: DVec3) -> (Rgb, f64) {
-        let (co, ci) = (wo.dot(self.n), wi.dot(self.n));
-        match self.lobe {
-            Lobe::Diffuse { albedo } => {
-                if co <= 0.0 || ci <= 0.0 {
-                    return (Rgb::ZERO, 0.0);
-                }
-                (albedo / PI, ci / PI)
-            }
-            Lobe::Conductor { reflectance, alpha } => {
-                if alpha == 0.0 || co <= 0.0 || ci <= 0.0 {
-                    return (Rgb::ZERO, 0.0);
-                }
-                let (f, pdf) = ggx_reflection(self.n, wo, wi, alpha);
-                (reflectance * f, pdf)
-            }
-            Lobe::Coated { albedo, alpha, ior } => {
-                if co <= 0.0 || ci <= 0.0 {
-                    return (Rgb::ZERO, 0.0);
-                }
-                let h = (wo + wi).normalize();
-                let (g, pdf_s) = ggx_reflection(self.n, wo, wi, alpha);
-                let spec = fresnel(wo.dot(h), ior) * g;
-                let diff = (1.0 - fresnel(ci, ior)) * (1.0 - fresnel(co, ior)) / PI;
-                let ps = coat_specular_probability(co, ior, albedo);
-                (Rgb::splat(spec) + diff * albedo, ps * pdf_s + (1.0 - ps) * ci / PI)
-            }
-            Lobe::Mix { colour, ks, kd } => {
-                if co <= 0.0 || ci <= 0.0 || kd == 0.0 {
-                    return (Rgb::ZERO, 0.0);
-                }
-                (kd * colour / PI, kd / (ks + kd) * ci / PI)
-            }
-            Lobe::Dielectric { tint, ior, alpha } => {
-                if alpha == 0.0 || co == 0.0 || ci == 0.0 {
-                    return (Rgb::ZERO, 0.0);
-                }
-                let (f, pdf, through) = rough_dielectric(self.n, wo, wi, ior, alpha);
-                (if through { f * tint } else { Rgb::splat(f) }, pdf)
-            }
-        }
-    }
-
-    /// Draws a direction for `ωo` from the numbers `u_lobe` (which lobe) and `u` (where
-    /// in it); `None` when the path ends here (absorbed, or a direction below the
-    /// surface).
-    pub fn sample(&self, wo: DVec3, u_lobe: f64, u: (f64, f64)) -> Option<BsdfSample> {
-        let n = self.n;
-        let co = wo.dot(n);
-        let mirror = |weight: Rgb| BsdfSample {
-            wi: reflect_out(wo, n),
-            weight,
-            pdf: 0.0,
-            delta: true,
-            radiance_scale: 1.0,
-        };
-        let wi = match self.lobe {
-            Lobe::Diffuse { .. } => cosine_hemisphere(n, u),
-            Lobe::Conductor { reflectance, alpha } => {
-                if alpha == 0.0 {
-                    return Some(mirror(reflectance));
-                }
-                reflect_out(wo, local_to_world(n, sample_ggx(alpha, u)))
-            }
-            Lobe::Coated { albedo, alpha, ior } => {
-                if u_lobe < coat_specular_probability(co, ior, albedo) {
-                    reflect_out(wo, local_to_world(n, sample_ggx(alpha, u)))
-                } else {
-                    cosine_hemisphere(n, u)
-                }
-            }
-            Lobe::Mix { colour, ks, kd } => {
-                let pm = if ks + kd > 0.0 { ks / (ks + kd) } else { return None };
-                if u_lobe < pm {
-                    return Some(mirror(colour * ks / pm));
-                }
-                cosine_hemisphere(n, u)
-            }
-            Lobe::Dielectric { tint, ior, alpha } => {
-                if alpha == 0.0 {
-                    return smooth_dielectric(n, wo, ior, tint, u_lobe);
-                }
-                let m = local_to_world(n, sample_ggx(alpha, u));
-                let r = fresnel(wo.dot(m), ior);
-                // A direction on the wrong side for its event has no density here: the
-                // path ends (eval would read it as the other event).
-                let wi = if u_lobe < r {
-                    reflect_out(wo, m)
-                } else {
-                    let entering = wo.dot(m) > 0.0;
-                    let (mm, eta) = if entering { (m, 1.0 / ior) } else { (-m, ior) };
-                    refract(-wo, mm, eta)?
-                };
-                if (wi.dot(n) * co > 0.0) != (u_lobe < r) {
-                    return None;
-                }
-                wi
-            }
-        };
-        let (f, pdf) = self.eval(wo, wi);
-        if pdf.is_nan() || pdf <= 0.0 || f == Rgb::ZERO {
-            return None;
-        }
-        // Rough glass scales transmitted radiance by 1/η'² inside `f` (η' = ηt/ηi).
-        let radiance_scale = match self.lobe {
-            Lobe::Dielectric { ior, .. } if wi.dot(n) * co < 0.0 => {
-                if co > 0.0 {
-                    1.0 / (ior * ior)
-                } else {
-                    ior * ior
-                }
-            }
-            _ => 1.0,
-        };
-        Some(BsdfSample {
-            wi,
-            weight: f * wi.dot(n).abs() / pdf,
-            pdf,
-            delta: false,
-            radiance_scale,
-        })
+        (eta, k, _) => Fresnel::Complex { eta: eta.unwrap_or(Rgb::ONE), k: k.unwrap_or(Rgb::ZERO) },
     }
 }
 
-/// Fresnel reflectance of a dielectric interface for unpolarized light (exact):
-/// `cos_i` is measured on the side the light arrives from when positive, from inside
-/// when negative; `eta = ηt/ηi` for light arriving from outside.
-pub fn fresnel(cos_i: f64, eta: f64) -> f64 {
-    let (c, eta) = if cos_i < 0.0 { (-cos_i, 1.0 / eta) } else { (cos_i, eta) };
-    let c = c.min(1.0);
-    let sin2_t = (1.0 - c * c) / (eta * eta);
-    if sin2_t >= 1.0 {
-        return 1.0;
-    }
-    let ct = (1.0 - sin2_t).sqrt();
-    let r_par = (eta * c - ct) / (eta * c + ct);
-    let r_perp = (c - eta * ct) / (c + eta * ct);
-    0.5 * (r_par * r_par + r_perp * r_perp)
+/// The material parameters of what `hit` is on (none for the floor and lamps).
+fn params_at(hit: &SurfaceHit, ctx: &Context<'_>) -> Params {
+    let object = match hit.id {
+        HitId::Object(n) | HitId::Triangle { object: n, .. } => n,
+        _ => return Params::default(),
+    };
+    ctx.scene().objects.get(object as usize).map_or(Params::default(), |o| o.material.params)
 }
 
-/// The Trowbridge–Reitz (GGX) normal distribution `D(m) = α² / (π ((m·n)²(α² − 1) + 1)²)`.
-pub fn ggx_d(cos_m: f64, alpha: f64) -> f64 {
-    if cos_m <= 0.0 {
-        return 0.0;
-    }
-    let a2 = alpha * alpha;
-    let t = cos_m * cos_m * (a2 - 1.0) + 1.0;
-    a2 / (PI * t * t)
-}
-
-/// Smith's masking for GGX, `G1(v) = 2 / (1 + √(1 + α² tan²θv))`, zero when `v` sees
-/// the back of the microfacet `m`.
-pub fn ggx_g1(v: DVec3, m: DVec3, n: DVec3, alpha: f64) -> f64 {
-    let cv = v.dot(n);
-    if v.dot(m) * cv <= 0.0 {
-        return 0.0;
-    }
-    let c2 = cv * cv;
-    let tan2 = (1.0 - c2).max(0.0) / c2;
-    2.0 / (1.0 + (1.0 + alpha * alpha * tan2).sqrt())
+/// `exp(−σ t)` per channel; a channel that does not absorb passes everything, even
+/// along an infinite segment.
+fn beer_lambert(sigma: Rgb, t: f64) -> Rgb {
+    let a = |s: f64| if s > 0.0 { (-s * t).exp() } else { 1.0 };
+    Rgb::new(a(sigma.x), a(sigma.y), a(sigma.z))
 }
 
 /// The radiance of a lamp's sphere, `Le = I/r²` (zero for a point lamp, which no ray hits).
@@ -435,6 +277,33 @@ fn emitted(lamp: &Lamp) -> Rgb {
     }
 }
 
+/// True when the sphere of a lamp other than number `except` lies across the segment
+/// from `origin` along the unit `dir` for `dist`: lamp spheres are opaque to the light
+/// of the other lamps.
+fn another_lamp_blocks(
+    lamps: &[Lamp],
+    except: usize,
+    origin: DVec3,
+    dir: DVec3,
+    dist: f64,
+) -> bool {
+    lamps.iter().enumerate().any(|(j, l)| {
+        if j == except || l.radius <= 0.0 {
+            return false;
+        }
+        let oc = l.position - origin;
+        let b = dir.dot(oc);
+        // The squared distance of the centre from the line, in the stable form.
+        let perp = (oc - b * dir).length_squared();
+        let r2 = l.radius * l.radius;
+        if perp > r2 {
+            return false;
+        }
+        let h = (r2 - perp).sqrt();
+        b + h > 0.0 && b - h < dist
+    })
+}
+
 /// Next-event estimation: light from every lamp reaching `hit`.
 fn direct(hit: &SurfaceHit, bsdf: &Bsdf, wo: DVec3, ctx: &mut Context<'_>) -> Rgb {
     let mut l = Rgb::ZERO;
@@ -442,36 +311,37 @@ fn direct(hit: &SurfaceHit, bsdf: &Bsdf, wo: DVec3, ctx: &mut Context<'_>) -> Rg
     for k in 0..lamps {
         let lamp = ctx.scene().lamps[k];
         let u = ctx.sample_2d();
-        if lamp.radius > 0.0 {
+        let (wi, dist, le) = if lamp.radius > 0.0 {
             let Some((axis, _, cos_max)) = sphere_cone(hit.point, lamp.position, lamp.radius)
             else {
                 continue;
             };
             let wi = uniform_cone(axis, cos_max, u);
-            let (f, pdf_b) = bsdf.eval(wo, wi);
-            if f == Rgb::ZERO {
-                continue;
-            }
             let to = lamp.position - hit.point;
             let b = wi.dot(to);
             let dist =
                 b - (b * b - to.length_squared() + lamp.radius * lamp.radius).max(0.0).sqrt();
-            if !ctx.unoccluded(hit, wi, dist) {
-                continue;
-            }
-            let pdf_l = cone_pdf(cos_max);
-            l +=
-                f * wi.dot(bsdf.n).abs() * emitted(&lamp) * (power_heuristic(pdf_l, pdf_b) / pdf_l);
+            (wi, dist, Some(cos_max))
         } else {
             let to = lamp.position - hit.point;
-            let d2 = to.length_squared();
-            let wi = to / d2.sqrt();
-            let (f, _) = bsdf.eval(wo, wi);
-            if f == Rgb::ZERO || !ctx.unoccluded(hit, wi, d2.sqrt()) {
-                continue;
-            }
-            l += f * wi.dot(bsdf.n).abs() * (PI * lamp.colour / d2);
+            let d = to.length();
+            (to / d, d, None)
+        };
+        let (f, pdf_b) = bsdf.eval(wo, wi);
+        if f == Rgb::ZERO
+            || another_lamp_blocks(&ctx.scene().lamps, k, hit.point, wi, dist)
+            || !ctx.unoccluded(hit, wi, dist)
+        {
+            continue;
         }
+        let cos = wi.dot(bsdf.n).abs();
+        l += match le {
+            Some(cos_max) => {
+                let pdf_l = cone_pdf(cos_max);
+                f * cos * emitted(&lamp) * (power_heuristic(pdf_l, pdf_b) / pdf_l)
+            }
+            None => f * cos * (PI * lamp.colour / (dist * dist)),
+        };
     }
     l
 }
@@ -484,118 +354,4 @@ fn power_heuristic(a: f64, b: f64) -> f64 {
     } else {
         0.0
     }
-}
-
-/// Roughness below which a microfacet surface is treated as smooth (the GGX density
-/// would exceed what `f64` sampling resolves).
-fn smooth_below(alpha: f64) -> f64 {
-    if alpha < 1e-3 {
-        0.0
-    } else {
-        alpha
-    }
-}
-
-/// The probability of sampling the coat rather than the base: the coat's Fresnel
-/// reflectance towards `ωo` against the light the base can return, kept in [0.1, 0.9].
-fn coat_specular_probability(co: f64, ior: f64, albedo: Rgb) -> f64 {
-    let fo = fresnel(co, ior);
-    let base = (1.0 - fo) * albedo.max_element();
-    (fo / (fo + base).max(1e-12)).clamp(0.1, 0.9)
-}
-
-/// `ωo` mirrored about the unit vector `m`: `2(ωo·m)m − ωo`.
-fn reflect_out(wo: DVec3, m: DVec3) -> DVec3 {
-    2.0 * wo.dot(m) * m - wo
-}
-
-/// A GGX microfacet normal in the local frame (z = normal), distributed as
-/// `D(m) cos θm`: `tan²θm = α² u / (1 − u)`.
-fn sample_ggx(alpha: f64, u: (f64, f64)) -> DVec3 {
-    let tan2 = alpha * alpha * u.0 / (1.0 - u.0).max(1e-300);
-    let cos_t = 1.0 / (1.0 + tan2).sqrt();
-    let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-    let phi = 2.0 * PI * u.1;
-    DVec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t)
-}
-
-fn local_to_world(n: DVec3, v: DVec3) -> DVec3 {
-    let (t, b) = crate::distributed::basis(n);
-    (v.x * t + v.y * b + v.z * n).normalize()
-}
-
-/// GGX reflection without the Fresnel factor: `D G / (4 cos θo cos θi)` and the density
-/// of drawing `ωi` by reflecting `ωo` about a normal drawn from `D(m) cos θm`,
-/// `D(m) cos θm / (4 |ωo·m|)`. Both directions are above the surface.
-fn ggx_reflection(n: DVec3, wo: DVec3, wi: DVec3, alpha: f64) -> (f64, f64) {
-    let h = (wo + wi).normalize_or_zero();
-    let (co, ci, ch) = (wo.dot(n), wi.dot(n), h.dot(n));
-    if h == DVec3::ZERO || ch <= 0.0 {
-        return (0.0, 0.0);
-    }
-    let d = ggx_d(ch, alpha);
-    let g = ggx_g1(wo, h, n, alpha) * ggx_g1(wi, h, n, alpha);
-    (d * g / (4.0 * co * ci), d * ch / (4.0 * wo.dot(h).abs()))
-}
-
-/// A rough dielectric (Walter et al. 2007, as pbrt-v4's `DielectricBxDF`): `f`, the
-/// density with which [`Bsdf::sample`] draws `ωi`, and whether `ωi` is on the other side.
-fn rough_dielectric(n: DVec3, wo: DVec3, wi: DVec3, ior: f64, alpha: f64) -> (f64, f64, bool) {
-    let (co, ci) = (wo.dot(n), wi.dot(n));
-    let reflect = co * ci > 0.0;
-    // The generalized half vector ηi ωo + ηt ωi, with etap = ηt/ηi for ωo's side.
-    let etap = if reflect {
-        1.0
-    } else if co > 0.0 {
-        ior
-    } else {
-        1.0 / ior
-    };
-    let m = wi * etap + wo;
-    if m.length_squared() == 0.0 {
-        return (0.0, 0.0, !reflect);
-    }
-    let mut m = m.normalize();
-    if m.dot(n) < 0.0 {
-        m = -m;
-    }
-    let (om, im) = (wo.dot(m), wi.dot(m));
-    if im * ci < 0.0 || om * co < 0.0 {
-        return (0.0, 0.0, !reflect);
-    }
-    let f_r = fresnel(om, ior);
-    let d = ggx_d(m.dot(n), alpha);
-    let g = ggx_g1(wo, m, n, alpha) * ggx_g1(wi, m, n, alpha);
-    let pdf_m = d * m.dot(n);
-    if reflect {
-        let f = d * g * f_r / (4.0 * co * ci).abs();
-        let pdf = pdf_m / (4.0 * om.abs()) * f_r;
-        (f, pdf, false)
-    } else {
-        let denom = (im + om / etap) * (im + om / etap);
-        let f = d * (1.0 - f_r) * g * (im * om / (denom * ci * co)).abs() / (etap * etap);
-        let pdf = pdf_m * im.abs() / denom * (1.0 - f_r);
-        (f, pdf, true)
-    }
-}
-
-/// Smooth glass: reflect with the Fresnel probability, else refract (TIR has F = 1).
-fn smooth_dielectric(n: DVec3, wo: DVec3, ior: f64, tint: Rgb, u: f64) -> Option<BsdfSample> {
-    let co = wo.dot(n);
-    let (nn, eta_it) = if co > 0.0 { (n, 1.0 / ior) } else { (-n, ior) };
-    let f = fresnel(co, ior);
-    if u < f {
-        return Some(BsdfSample {
-            wi: reflect_out(wo, nn),
-            weight: Rgb::ONE,
-            pdf: 0.0,
-            delta: true,
-            radiance_scale: 1.0,
-        });
-    }
-    let wi = refract(-wo, nn, eta_it)?;
-    // Radiance is scaled by (ηo/ηi)² on crossing, ηo the index on ωo's side: a camera
-    // outside glass of index 1.5 sees the radiance inside divided by 1.5².
-    let scale = eta_it * eta_it;
-    Some(BsdfSample { wi, weight: tint * scale, pdf: 0.0, delta: true, radiance_scale: scale })
 }
