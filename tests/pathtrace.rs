@@ -657,3 +657,77 @@ fn area_lamps_give_any_model_a_penumbra() {
     // One shadow ray per sample, 1024 samples: about 0.5 % standard deviation; 2 % is 4σ.
     assert!(worst <= 0.02 && penumbra >= 16, "worst {worst}, penumbra pixels {penumbra}");
 }
+
+/// The pixel `(i, j)` of an `nx × ny` render of `scene` by `model` with the depth limit
+/// `depth`, on this thread.
+fn pixel_at(
+    scene: &Scene,
+    model: &dyn IlluminationModel,
+    depth: u32,
+    (nx, ny): (u32, u32),
+    (i, j): (u32, u32),
+    spp: u32,
+) -> Rgb {
+    let tracer = Tracer::new(scene, model, depth);
+    tracer.pixel(i, j, nx, ny, spp, 1, &mut RayCounts::default())
+}
+
+/// A lamp ball seen by the camera shows its radiance `I/r²` under `pathtrace` (the
+/// thesis models show its glow, the colour scaled to a largest channel of 1).
+#[test]
+fn a_lamp_seen_by_the_camera_shows_its_radiance_under_pathtrace() {
+    let scene = Scene {
+        camera: Camera::thesis(DVec3::ZERO, DVec3::Y, 1.0),
+        lamps: vec![Lamp {
+            position: DVec3::new(0.0, 5.0, 0.0),
+            colour: Rgb::new(3.0, 2.0, 1.0),
+            radius: 2.0,
+        }],
+        ..Scene::default()
+    };
+    let pt = PathTrace::default();
+    let seen = pixel_at(&scene, &pt, pt.default_max_depth(), (8, 8), (4, 4), 4);
+    assert_eq!(seen, Rgb::new(3.0, 2.0, 1.0) / 4.0);
+    let thesis = rta1::illum::create("thesis").unwrap();
+    let glow = pixel_at(&scene, thesis.as_ref(), 5, (8, 8), (4, 4), 4);
+    assert_eq!(glow, Rgb::new(1.0, 2.0 / 3.0, 1.0 / 3.0));
+}
+
+/// Under `pathtrace` a lamp ball is opaque to the other lamps' light: a black ball
+/// (I = 0, r = 1) halfway between a point lamp and the floor leaves the floor below it
+/// in its shadow (black, with a black sky), which is lit as `ρ I cos θ / d²` without it.
+#[test]
+fn a_lamp_ball_casts_a_shadow_of_the_other_lamps_light() {
+    let point =
+        Lamp { position: DVec3::new(0.0, 0.0, 10.0), colour: Rgb::splat(100.0), radius: 0.0 };
+    let ball = Lamp { position: DVec3::new(0.0, 0.0, 5.0), colour: Rgb::ZERO, radius: 1.0 };
+    let scene = |lamps: Vec<Lamp>| Scene {
+        camera: Camera::thesis(DVec3::new(0.0, -3.0, 2.0), DVec3::new(0.0, 3.0, -2.0), 1.0),
+        lamps,
+        floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ONE }),
+        ..Scene::default()
+    };
+    let pt = PathTrace::default();
+    let at = |lamps| pixel_at(&scene(lamps), &pt, pt.default_max_depth(), (9, 9), (4, 4), 16);
+    let shadowed = at(vec![point, ball]);
+    let lit = at(vec![point]);
+    // The centre pixel sees the floor around the origin: 100 · cos / d² ≈ 1.
+    eprintln!("floor under a lamp ball: {shadowed:?}; without the ball: {lit:?}");
+    assert_eq!(shadowed, Rgb::ZERO);
+    assert!((lit.x - 1.0).abs() < 0.02, "{lit:?}");
+}
+
+/// `--max-depth D` counts bounces after the camera's hit: smooth glass (index 1.5) in a
+/// furnace of radiance 1 shows at D = 0 only its reflection, the Fresnel factor (0.04 at
+/// the sphere's centre), and more with every bounce allowed, up to 1.
+#[test]
+fn max_depth_counts_the_bounces_after_the_camera_hit() {
+    let scene = furnace_scene(Surface::Transparent { ior: 1.5 }, Rgb::ONE);
+    let pt = PathTrace::default();
+    let centre = |d| pixel_at(&scene, &pt, d, (15, 15), (7, 7), 1024).x;
+    let by_depth: Vec<f64> = [0, 1, 2, 3, 256].iter().map(|&d| centre(d)).collect();
+    eprintln!("glass furnace, centre pixel by depth 0, 1, 2, 3, 256: {by_depth:?}");
+    assert!((by_depth[0] - fresnel(1.0, 1.5)).abs() < 5e-3, "{by_depth:?}");
+    assert!(by_depth.windows(2).all(|w| w[0] < w[1]), "{by_depth:?}");
+    assert!((by_depth[4] - 1.0).abs() < 2e-3, "{by_depth:?}");
+}
