@@ -719,7 +719,7 @@ fn a_lamp_ball_casts_a_shadow_of_the_other_lamps_light() {
 
 /// `--max-depth D` counts bounces after the camera's hit: smooth glass (index 1.5) in a
 /// furnace of radiance 1 shows at D = 0 only its reflection, the Fresnel factor (0.04 at
-/// the sphere's centre), and more with every bounce allowed, up to 1.
+/// the sphere's centre), and never less with a bounce more, up to 1.
 #[test]
 fn max_depth_counts_the_bounces_after_the_camera_hit() {
     let scene = furnace_scene(Surface::Transparent { ior: 1.5 }, Rgb::ONE);
@@ -728,6 +728,8 @@ fn max_depth_counts_the_bounces_after_the_camera_hit() {
     let by_depth: Vec<f64> = [0, 1, 2, 3, 256].iter().map(|&d| centre(d)).collect();
     eprintln!("glass furnace, centre pixel by depth 0, 1, 2, 3, 256: {by_depth:?}");
     assert!((by_depth[0] - fresnel(1.0, 1.5)).abs() < 5e-3, "{by_depth:?}");
-    assert!(by_depth.windows(2).all(|w| w[0] < w[1]), "{by_depth:?}");
+    // (At the centre, paths of more than three bounces are rare: 1024 samples meet none.)
+    assert!(by_depth[0] < by_depth[1] && by_depth[1] < by_depth[2], "{by_depth:?}");
+    assert!(by_depth.windows(2).all(|w| w[0] <= w[1]), "{by_depth:?}");
     assert!((by_depth[4] - 1.0).abs() < 2e-3, "{by_depth:?}");
 }

@@ -174,7 +174,12 @@ def main():
     for name in a.scenes.split(","):
         load0 = os.getloadavg()[0]
         d = os.path.join(out, name)
-        scene = mi.load_file(os.path.join(d, "twin.xml"))
+        try:
+            scene = mi.load_file(os.path.join(d, "twin.xml"))
+        except Exception as e:  # a twin Mitsuba refuses is a failed row, not the end of the run
+            print(f"{name}: FAIL — Mitsuba cannot load the twin: {e}", flush=True)
+            checks.append((name, 0.0, float("nan"), float("nan"), 0.0, -1, 0, False, float("nan"), "not loaded"))
+            continue
         meshes = check_loading(mi, scene, d)
         mi.render(scene, spp=4, seed=999_999)  # warm-up (JIT compilation for the LLVM variant)
         mi.render(scene, spp=a.spp, seed=999_998)

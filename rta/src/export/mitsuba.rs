@@ -308,7 +308,12 @@ fn bsdf(m: &Material) -> String {
             let kind = if rough { "roughdielectric" } else { "dielectric" };
             let facets = if rough { facets(alpha) } else { String::new() };
             let inside = match p.absorption {
-                Some(sigma) => format!("<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"{}\"/><rgb name=\"albedo\" value=\"0, 0, 0\"/></medium>", v3(sigma)),
+                // Mitsuba reads an RGB `sigma_t` as a reflectance (each channel ≤ 1): the
+                // largest channel goes into `scale`.
+                Some(sigma) => {
+                    let top = sigma.max_element().max(f64::MIN_POSITIVE);
+                    format!("<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"{}\"/><float name=\"scale\" value=\"{top}\"/><rgb name=\"albedo\" value=\"0, 0, 0\"/></medium>", v3(sigma / top))
+                }
                 None => String::new(),
             };
             format!("<bsdf type=\"{kind}\">{facets}<float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>{inside}", v3(c))
@@ -479,7 +484,7 @@ mod tests {
             ..Params::default()
         };
         let f0 = Params { f0: Some(DVec3::splat(0.04)), ..Params::default() };
-        let absorbing = Params { absorption: Some(DVec3::new(0.1, 0.2, 0.3)), ..Params::default() };
+        let absorbing = Params { absorption: Some(DVec3::new(0.5, 1.0, 2.0)), ..Params::default() };
         let scene = Scene {
             objects: vec![
                 object(0.0, Surface::Mirror, gold),
@@ -498,9 +503,9 @@ mod tests {
         for want in [
             "<integrator type=\"volpath\"><integer name=\"max_depth\" value=\"7\"/>",
             "<bsdf type=\"roughconductor\"><rgb name=\"eta\" value=\"0.18299, 0.42108, 1.3734\"/><rgb name=\"k\" value=\"3.4242, 2.3459, 1.7704\"/><string name=\"distribution\" value=\"beckmann\"/><float name=\"alpha\" value=\"0.2\"/>",
-            // (1 + √0.04) / (1 − √0.04) = 1.5, k = 0
-            "<bsdf type=\"conductor\"><rgb name=\"eta\" value=\"1.5",
-            "<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"0.1, 0.2, 0.3\"/><rgb name=\"albedo\" value=\"0, 0, 0\"/></medium>",
+            // (1 + √0.04) / (1 − √0.04) = 1.5 (to rounding), k = 0
+            "<bsdf type=\"conductor\"><rgb name=\"eta\" value=\"1.49999",
+            "<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"0.25, 0.5, 1\"/><float name=\"scale\" value=\"2\"/>",
             "<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0\"/></bsdf><emitter type=\"area\"><rgb name=\"radiance\" value=\"4, 4, 4\"/>",
         ] {
             assert!(xml.contains(want), "missing {want} in\n{xml}");
