@@ -22,11 +22,11 @@ Per scene:
    p = erfc(|z|/sqrt 2). With the Sidak-corrected level alpha' = 1 - (1 - 0.01)^(1/M)
    (M = pixels x 3) a pixel passes when all three channels have p >= alpha'. The scene
    passes when >= 99.75 % of the pixels pass.
-1b. Image mean — the same two-sample test on the per-run means of the whole image (per
-   channel, Sidak-corrected over the 3 channels): it sees a bias far smaller than any
+1b. Image mean — Welch's two-sample t-test (Welch-Satterthwaite degrees of freedom) on
+   the per-run means of the whole image (per channel, Sidak-corrected over the 3 channels): it sees a bias far smaller than any
    pixel can (a 0.3 % bias fails it on the rough-glass furnace at the default budget).
    Printed as the relative difference rta - Mitsuba of the mean over channels.
-1c. Block means — the test on the per-run means of BLOCK x BLOCK pixel blocks (8 x 8),
+1c. Block means — the same t-test on the per-run means of BLOCK x BLOCK pixel blocks (8 x 8),
    Sidak-corrected over blocks x channels: a bias confined to a region (a silhouette,
    a shadow). The scene passes when no block fails. A scene passes the cross-check when
    it passes 1, 1b and 1c.
@@ -110,16 +110,53 @@ def check_loading(mi, scene, d):
     return want
 
 
+def t_sf2(t, nu):
+    """Two-sided tail probability of Student's t with nu degrees of freedom:
+    I_{nu/(nu+t^2)}(nu/2, 1/2), the regularized incomplete beta by its continued
+    fraction (Lentz; Numerical Recipes' betacf)."""
+    if not math.isfinite(t):
+        return 0.0
+    x, a, b = nu / (nu + t * t), nu / 2, 0.5
+    if x <= 0:
+        return 0.0
+    if x >= 1:
+        return 1.0
+
+    def cf(a, b, x):
+        tiny = 1e-300
+        c, d = 1.0, 1 - (a + b) * x / (a + 1)
+        d = 1 / (d if abs(d) > tiny else tiny)
+        h = d
+        for m in range(1, 500):
+            for aa in (m * (b - m) * x / ((a - 1 + 2 * m) * (a + 2 * m)), -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 1 + 2 * m))):
+                d = 1 + aa * d
+                d = 1 / (d if abs(d) > tiny else tiny)
+                c = 1 + aa / c
+                c = c if abs(c) > tiny else tiny
+                h *= d * c
+            if abs(d * c - 1) < 1e-15:
+                break
+        return h
+
+    front = math.exp(math.lgamma(a + b) - math.lgamma(a) - math.lgamma(b) + a * math.log(x) + b * math.log(1 - x))
+    if x < (a + 1) / (a + b + 2):
+        return front * cf(a, b, x) / a
+    return 1 - front * cf(b, a, 1 - x) / b
+
+
 def two_sample(ra, ma, level=0.01):
-    """Per-statistic two-sample Z-test of per-run statistics ra, ma (runs x ...): the
-    p-values, the Sidak-corrected level over all of them, and the mean difference."""
-    from math import erfc, sqrt
+    """Per-statistic Welch t-test of per-run statistics ra, ma (runs x ...), with the
+    Welch-Satterthwaite degrees of freedom (16 runs a side: about 30, whose tails at a
+    Sidak-corrected level are far heavier than the normal's): the p-values, the
+    Sidak-corrected level over all of them, and the two means."""
     n_r, n_m = len(ra), len(ma)
     mr, mm = ra.mean(0), ma.mean(0)
-    se = np.sqrt(ra.var(0, ddof=1) / n_r + ma.var(0, ddof=1) / n_m)
+    vr, vm = ra.var(0, ddof=1) / n_r, ma.var(0, ddof=1) / n_m
+    se = np.sqrt(vr + vm)
     diff = np.abs(mr - mm)
     z = np.where(se > 0, diff / np.where(se > 0, se, 1), np.where(diff > 1e-6, np.inf, 0.0))
-    p = np.vectorize(lambda x: erfc(x / sqrt(2)))(z)
+    nu = np.where(se > 0, (vr + vm) ** 2 / np.maximum(vr**2 / (n_r - 1) + vm**2 / (n_m - 1), 1e-300), 1.0)
+    p = np.vectorize(t_sf2)(z, nu)
     return p, 1 - (1 - level) ** (1 / p.size), mr, mm
 
 

@@ -28,7 +28,7 @@
 //! [`conductor::METALS`]), else the real index `η = (1 + √f0)/(1 − √f0)` of an `f0`,
 //! else 1 at every angle; it multiplies `C`.
 //!
-//! | t | material | BSDF ([`bsdf`]) |
+//! | t | material | BSDF (`pathtrace/bsdf.rs`) |
 //! |---|---|---|
 //! | 0 | diffuse | Lambertian, albedo ρ = C: `f = C/π` |
 //! | 1 | conductor | `C·F(θ)` — a mirror; with α > 0 `f = C·F(ωo·h)·D·G / (4 cos θo cos θi)` |
