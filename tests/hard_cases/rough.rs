@@ -4,13 +4,14 @@
 
 use super::Row;
 use glam::DVec3;
-use rta1::distributed::Sampling;
 use rta1::illum::pathtrace::vndf::{Kind, Microfacet};
 use rta1::illum::pathtrace::{fresnel, Bsdf, Lobe};
-use rta1::material::{Material, Params, Surface};
 use rta1::optics::refract;
-use rta1::quadric::Sphere;
-use rta1::scene::{Object, Primitive, Scene, Sky};
+use rta1::primitives::quadric::Sphere;
+use rta1::primitives::Primitive;
+use rta1::sampling::sobol::{PathSampler, Sampling};
+use rta1::scene::material::{Material, Params, Surface};
+use rta1::scene::{Object, Scene, Sky};
 use std::f64::consts::PI;
 
 const IOR: f64 = 1.5;
@@ -76,7 +77,7 @@ pub(super) fn m1_rough_refraction_at_grazing_angles(rows: &mut Vec<Row>) {
                 for side in [1.0, -1.0] {
                     let th = f64::to_radians(deg);
                     let wo = DVec3::new(th.sin(), 0.0, side * th.cos());
-                    let mut points = rta1::distributed::PathSampler::new(Sampling::Sobol, 7, 7);
+                    let mut points = PathSampler::new(Sampling::Sobol, 7, 7);
                     let k = 1u32 << 19;
                     let mut sum = 0.0;
                     for i in 0..k {

@@ -71,9 +71,9 @@ pub mod vndf;
 
 pub use bsdf::{fresnel, reflect_out, Bsdf, BsdfSample, Conductor, Lobe};
 
-use super::IlluminationModel;
-use crate::distributed::{cone_pdf, sphere_cone, uniform_cone};
-use crate::material::{Distribution, Params, Surface};
+use super::{IlluminationModel, ModelEntry};
+use crate::sampling::warps::{cone_pdf, sphere_cone, uniform_cone};
+use crate::scene::material::{Distribution, Params, Surface};
 use crate::scene::{HitId, Lamp, SurfaceHit};
 use crate::trace::{Cast, Context, RayKind};
 use crate::Rgb;
@@ -81,6 +81,14 @@ use conductor::Fresnel;
 use glam::DVec3;
 use std::f64::consts::PI;
 use vndf::{Kind, Microfacet};
+
+/// The registry's entry: `rta models` lists it, `--model pathtrace` picks it.
+pub const ENTRY: ModelEntry = ModelEntry {
+    name: "pathtrace",
+    section: "§3.7",
+    description: "physically based reference: unbiased path tracing, NEE + MIS, Russian roulette; GGX and Beckmann by visible normals",
+    create: || Box::new(PathTrace::default()),
+};
 
 /// Parameters of the path tracer.
 #[derive(Clone, Copy, Debug, PartialEq)]

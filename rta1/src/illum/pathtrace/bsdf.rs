@@ -17,8 +17,8 @@
 
 use super::conductor::Fresnel;
 use super::vndf::Microfacet;
-use crate::distributed::cosine_hemisphere;
 use crate::optics::refract;
+use crate::sampling::warps::cosine_hemisphere;
 use crate::Rgb;
 use glam::DVec3;
 use std::f64::consts::PI;

@@ -107,7 +107,7 @@ impl Microfacet {
     /// (back-facing) Beckmann normal. The result faces `wo`'s side of the surface.
     pub fn sample(&self, n: DVec3, wo: DVec3, u: (f64, f64)) -> Option<DVec3> {
         let n = if wo.dot(n) < 0.0 { -n } else { n };
-        let (t, b) = crate::distributed::basis(n);
+        let (t, b) = crate::sampling::warps::basis(n);
         let local = DVec3::new(wo.dot(t), wo.dot(b), wo.dot(n));
         let m = match self.kind {
             Kind::Ggx => ggx_visible(local, self.alpha, u),
