@@ -266,6 +266,8 @@ distribution = "gaussian"
 ior = 1.6
 f0 = [0.1, 0.1, 0.1]
 absorption = [0.1, 0.1, 0.1]
+eta = [0.2, 0.9, 1.1]
+k = [3.6, 2.5, 2.3]
 emission = [0.2, 0.2, 0.2]"#;
 
 #[test]
@@ -276,17 +278,33 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
     let out = out.to_str().unwrap_or_default();
     // The keys each model ignores, as a reader of the models' files expects them.
     let ignored: [(&str, &[&str]); 12] = [
-        ("thesis", &["shininess", "roughness", "distribution", "ior", "f0", "absorption"]),
-        ("bouknight", &["ks", "shininess", "roughness", "distribution", "ior", "f0", "absorption"]),
-        ("phong", &["roughness", "distribution", "ior", "f0", "absorption"]),
-        ("blinn", &["roughness", "distribution", "ior", "f0", "absorption"]),
-        ("torrance-sparrow", &["shininess", "ior", "absorption"]),
-        ("torrance-sparrow-gaussian", &["shininess", "ior", "absorption"]),
-        ("torrance-sparrow-trowbridge-reitz", &["shininess", "ior", "absorption"]),
-        ("torrance-sparrow-multiscale", &["shininess", "ior", "absorption"]),
-        ("cook-torrance", &["shininess", "ior", "absorption"]),
-        ("whitted", &["roughness", "distribution", "ior", "f0", "absorption"]),
-        ("hall", &["roughness", "distribution"]),
+        (
+            "thesis",
+            &["shininess", "roughness", "distribution", "ior", "f0", "absorption", "eta", "k"],
+        ),
+        (
+            "bouknight",
+            &[
+                "ks",
+                "shininess",
+                "roughness",
+                "distribution",
+                "ior",
+                "f0",
+                "absorption",
+                "eta",
+                "k",
+            ],
+        ),
+        ("phong", &["roughness", "distribution", "ior", "f0", "absorption", "eta", "k"]),
+        ("blinn", &["roughness", "distribution", "ior", "f0", "absorption", "eta", "k"]),
+        ("torrance-sparrow", &["shininess", "ior", "absorption", "eta", "k"]),
+        ("torrance-sparrow-gaussian", &["shininess", "ior", "absorption", "eta", "k"]),
+        ("torrance-sparrow-trowbridge-reitz", &["shininess", "ior", "absorption", "eta", "k"]),
+        ("torrance-sparrow-multiscale", &["shininess", "ior", "absorption", "eta", "k"]),
+        ("cook-torrance", &["shininess", "ior", "absorption", "eta", "k"]),
+        ("whitted", &["roughness", "distribution", "ior", "f0", "absorption", "eta", "k"]),
+        ("hall", &["roughness", "distribution", "eta", "k"]),
         ("pathtrace", &["kd", "ks", "shininess"]),
     ];
     assert_eq!(ignored.map(|(m, _)| m).to_vec(), names(), "one row per model");
@@ -366,4 +384,21 @@ fn rta_models_params_prints_the_table_of_scenes_readme() {
     );
     assert_eq!(table().lines().count(), 2 + names().len());
     assert!(table().starts_with(&format!("| model | {} |\n", KEYS.join(" | "))));
+}
+
+#[test]
+fn a_named_metal_is_reported_as_written_and_read_by_pathtrace_only() {
+    let dir = scratch("material-params-metal");
+    let path = write(&dir, "metal.toml", &scene_text("surface = \"mirror\"\nmetal = \"Au\""));
+    let out = dir.join("out.exr");
+    let out = out.to_str().unwrap_or_default();
+    // The metal line is line 14 of the scene (the material's second key).
+    let o = render_cli(&path, out, &["--model", "whitted"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        stderr(&o),
+        format!("rta: warning: {path}:14:1: object 1 (sphere): key \"metal\" of material \"m\" is not used by model \"whitted\"\n")
+    );
+    let o = render_cli(&path, out, &["--model", "pathtrace", "--strict"]);
+    assert!(o.status.success() && stderr(&o).is_empty(), "{}", stderr(&o));
 }

@@ -78,7 +78,8 @@ pub fn unused(keys: &[Option<MaterialKeys>], models: &[Option<&str>], main: &str
         let model = models.get(n).copied().flatten().unwrap_or(main);
         let used = used_by(model);
         for (key, at) in &given.keys {
-            if used.contains(key) {
+            // `metal` is a name for an `eta` and a `k`: a model that reads them reads it.
+            if used.contains(key) || (*key == "metal" && used.contains(&"eta")) {
                 continue;
             }
             let same =

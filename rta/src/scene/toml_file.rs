@@ -283,6 +283,9 @@ struct MaterialT {
     f0: Option<Spanned<Unit3>>,
     absorption: Option<Spanned<NonNeg3>>,
     emission: Option<Spanned<NonNeg3>>,
+    eta: Option<Spanned<Pos3>>,
+    k: Option<Spanned<NonNeg3>>,
+    metal: Option<Spanned<String>>,
 }
 
 /// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is
@@ -791,6 +794,31 @@ impl Builder<'_> {
                 )
             })?),
         };
+        // A named metal is its complex index, which `eta` and `k` would give again.
+        let (eta, k) = match &m.metal {
+            None => (m.eta.as_ref().map(|s| s.get_ref().0), m.k.as_ref().map(|s| s.get_ref().0)),
+            Some(name) => {
+                let metals = rta1::illum::pathtrace::conductor::METALS;
+                let names: Vec<&str> = metals.iter().map(|m| m.0).collect();
+                let Some((eta, k)) = rta1::illum::pathtrace::conductor::metal(name.get_ref())
+                else {
+                    return Err(self.err(
+                        name.span(),
+                        &format!(
+                            "expected a metal ({}), found \"{}\"",
+                            names.join(", "),
+                            name.get_ref()
+                        ),
+                    ));
+                };
+                if m.eta.is_some() || m.k.is_some() {
+                    return Err(
+                        self.err(name.span(), "expected either metal or eta and k, found both")
+                    );
+                }
+                (Some(eta), Some(k))
+            }
+        };
         // What the surface type holds (ks, kd of a mixed surface; η of a transparent one)
         // is not repeated in the parameters.
         let mixed = matches!(surface, Surface::Mixed { .. });
@@ -804,6 +832,8 @@ impl Builder<'_> {
             f0: m.f0.as_ref().map(|s| s.get_ref().0),
             absorption: m.absorption.as_ref().map(|s| s.get_ref().0),
             emission: m.emission.as_ref().map(|s| s.get_ref().0),
+            eta,
+            k,
         };
         // Where each key the parameters hold is written, for the report of unused keys.
         let spans = [
@@ -816,11 +846,15 @@ impl Builder<'_> {
             ("f0", m.f0.as_ref().map(Spanned::span)),
             ("absorption", m.absorption.as_ref().map(Spanned::span)),
             ("emission", m.emission.as_ref().map(Spanned::span)),
+            ("eta", m.eta.as_ref().map(Spanned::span)),
+            ("k", m.k.as_ref().map(Spanned::span)),
+            // A named metal gives `eta` and `k`; the report names it as written.
+            ("metal", m.metal.as_ref().map(Spanned::span)),
         ];
         let given = params.given();
         let keys = spans
             .into_iter()
-            .filter(|(k, _)| given.contains(k))
+            .filter(|(k, _)| given.contains(k) || *k == "metal")
             .filter_map(|(k, s)| s.map(|s| (k, self.key_location(k, s.start))))
             .collect();
         Ok((Material { colour, surface, params, ..Material::default() }, keys))
@@ -1134,7 +1168,13 @@ pub fn write(scene: &Scene) -> Result<String, String> {
             if let Some(d) = p.distribution {
                 let _ = writeln!(out, "distribution = \"{}\"", d.name());
             }
-            for (k, x) in [("f0", p.f0), ("absorption", p.absorption), ("emission", p.emission)] {
+            for (k, x) in [
+                ("f0", p.f0),
+                ("absorption", p.absorption),
+                ("emission", p.emission),
+                ("eta", p.eta),
+                ("k", p.k),
+            ] {
                 if let Some(x) = x {
                     let _ = writeln!(out, "{k} = {}", v(x));
                 }

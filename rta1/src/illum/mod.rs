@@ -96,6 +96,18 @@ pub trait IlluminationModel: Send + Sync {
     fn material_keys(&self) -> &'static [&'static str] {
         &[]
     }
+
+    /// What a camera ray that meets a lamp's sphere shows. Defaults to the lamp's glow
+    /// (its colour scaled to a largest channel of 1); a physical model shows radiance.
+    fn lamp_seen(&self, lamp: &crate::scene::Lamp) -> Rgb {
+        lamp.glow()
+    }
+
+    /// The depth limit when the user gives none: 5 (recursion of mirror and refracted
+    /// rays); a path tracer asks for more.
+    fn default_max_depth(&self) -> u32 {
+        5
+    }
 }
 
 /// One illumination model in the registry: declared in its model's file, beside its code,

@@ -117,6 +117,11 @@ impl<'t> Context<'t> {
         self.depth
     }
 
+    /// The render's depth limit (`--max-depth`).
+    pub fn max_depth(&self) -> u32 {
+        self.tracer.max_depth
+    }
+
     /// The weight of the path being shaded: the product of the branch weights passed to
     /// [`trace_weighted`](Self::trace_weighted) on the way here (1 for a camera ray).
     /// It bounds how much this hit can change the pixel, when light does not exceed 1.
@@ -396,7 +401,7 @@ impl<'t> Context<'t> {
         let scene = self.tracer.scene;
         match found {
             None => self.sky(ray.dir),
-            Some((_, HitId::Lamp(n))) => scene.lamps[n as usize].glow(),
+            Some((_, HitId::Lamp(n))) => self.tracer.model.lamp_seen(&scene.lamps[n as usize]),
             Some((t, HitId::Light(n))) => {
                 scene.lights[n as usize].emitter().radiance(ray.at(t), ray.dir)
             }
