@@ -61,6 +61,9 @@ pub struct Settings {
     pub atmosphere: Atmosphere,
     /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
     pub checkpoint: Option<checkpoint::Spec>,
+    /// On an interrupt, store the image of the finished tiles (the others black)
+    /// through the sink (`--write-partial`).
+    pub write_partial: bool,
     /// Render in passes over the whole image, each adding samples to every pixel
     /// (1, 2, 4, … so far), instead of tile by tile; the final image is the same bits.
     pub progressive: bool,
@@ -82,6 +85,7 @@ impl Default for Settings {
             progress: false,
             atmosphere: Atmosphere::None,
             checkpoint: None,
+            write_partial: false,
             progressive: false,
             scene: String::new(),
             model: String::new(),
@@ -207,6 +211,7 @@ pub fn render_with(
     }
     let loaded = saved.len();
     let mut received = 0usize;
+    let mut saver = s.checkpoint.as_ref().map(|c| checkpoint::Saver::new(c, s.width, s.height));
     let mut last_save = Instant::now();
     let mut save_failure = None;
 
@@ -253,7 +258,7 @@ pub fn render_with(
                 if let Some(b) = &bar {
                     b.inc(1);
                 }
-                if let (Some(spec), true) = (&s.checkpoint, last) {
+                if let (Some(saver), true) = (&mut saver, last) {
                     saved.push(SavedTile {
                         x: tile.x,
                         y: tile.y,
@@ -261,8 +266,8 @@ pub fn render_with(
                         height: tile.height,
                         pixels: tile.pixels,
                     });
-                    if last_save.elapsed() >= spec.every && save_failure.is_none() {
-                        save_failure = checkpoint::save(spec, s.width, s.height, &saved).err();
+                    if last_save.elapsed() >= saver.spec().every && save_failure.is_none() {
+                        save_failure = saver.save(&saved).err();
                         last_save = Instant::now();
                     }
                 }
@@ -280,13 +285,19 @@ pub fn render_with(
     }
     let finished = loaded + if s.progressive { 0 } else { received };
     if let Some(reason) = feed.stopped.take() {
-        feed.sink.abort_frame(&reason, &feed.report);
-        let kept = match &s.checkpoint {
-            Some(spec) => {
-                checkpoint::save(spec, s.width, s.height, &saved)?;
+        if s.write_partial && !matches!(reason, Abort::Failed(_)) {
+            // The sinks get the frame of the finished tiles (the others black) as if it
+            // were whole, so the file output stores it.
+            feed.sink.finish_frame(&Frame::new(&feed.frame, &feed.report)).map_err(sink_err)?;
+        } else {
+            feed.sink.abort_frame(&reason, &feed.report);
+        }
+        let kept = match &mut saver {
+            Some(saver) => {
+                saver.save(&saved)?;
                 format!(
                     "{finished} of {total_tiles} tiles saved in {} (continue with --resume)",
-                    spec.path.display()
+                    saver.spec().path.display()
                 )
             }
             _ => "(--checkpoint FILE keeps finished tiles)".to_owned(),
