@@ -59,7 +59,10 @@ fn render_in(model: &str, material: &str, sky: f64) -> Vec<f64> {
     let loaded = rta::scene::toml_file::parse("params.toml", &scene_text_in(material, sky), None)
         .unwrap_or_else(|e| panic!("{e}"));
     let m = create(model).unwrap_or_else(|e| panic!("{e}"));
-    let s = Settings { width: 64, height: 48, threads: Some(2), ..Settings::default() };
+    // The path tracer's estimate needs samples for a parameter's effect to stand above its
+    // noise; the other models are exact at one sample.
+    let spp = if model == "pathtrace" { 16 } else { 1 };
+    let s = Settings { width: 64, height: 48, spp, threads: Some(2), ..Settings::default() };
     let mut image = ImageSink::new();
     render(&loaded.scene, m.as_ref(), &s, &mut image).unwrap_or_else(|e| panic!("{e}"));
     image.pixels.iter().map(|p| p.iter().map(|&c| f64::from(c)).sum()).collect()
@@ -99,18 +102,23 @@ fn brighter(model: &str, sky: f64, lo: &str, hi: &str) -> (f64, f64) {
     (a, b)
 }
 
-/// The models other than `pathtrace` among `models`: the physically based model's own
-/// parameters (all but `roughness`) are tested with it, by whoever implements them.
-fn local(models: Vec<&'static str>) -> impl Iterator<Item = &'static str> {
-    models.into_iter().filter(|m| *m != "pathtrace")
-}
-
 const TS: [&str; 4] = [
     "torrance-sparrow",
     "torrance-sparrow-gaussian",
     "torrance-sparrow-trowbridge-reitz",
     "torrance-sparrow-multiscale",
 ];
+
+/// A material whose light is all specular under `model`: the thesis-family models'
+/// highlight without its diffuse part; for `pathtrace`, which reads neither `kd` nor `ks`,
+/// a conductor (type 1), whose reflection is all microfacets and Fresnel.
+fn specular(model: &str) -> &'static str {
+    if model == "pathtrace" {
+        "surface = \"mirror\""
+    } else {
+        "surface = \"highlight\"\nkd = 0"
+    }
+}
 
 #[test]
 fn higher_kd_brightens_every_model_that_reads_it() {
@@ -182,14 +190,13 @@ fn higher_roughness_dims_the_peak_of_every_microfacet_model() {
 fn trowbridge_reitz_spreads_a_highlight_further_than_beckmann_in_every_model_that_reads_distribution(
 ) {
     let expected = [&TS[..], &["cook-torrance", "pathtrace"][..]].concat();
-    for model in local(readers("distribution", &expected)) {
-        let dark = render_with(model, "surface = \"highlight\"\nkd = 0\nks = 0");
+    for model in readers("distribution", &expected) {
+        // No specular light: ks = 0, or a black conductor for pathtrace.
+        let dark = render_with(model, &format!("{}\nks = 0\ncolour = [0, 0, 0]", specular(model)));
         let lit = |d: &str| {
             let img = render_with(
                 model,
-                &format!(
-                    "surface = \"highlight\"\nkd = 0\nroughness = 0.2\ndistribution = \"{d}\""
-                ),
+                &format!("{}\nroughness = 0.2\ndistribution = \"{d}\"", specular(model)),
             );
             above(&img, &dark, 0.002)
         };
@@ -205,23 +212,33 @@ fn trowbridge_reitz_spreads_a_highlight_further_than_beckmann_in_every_model_tha
 #[test]
 fn higher_f0_brightens_the_reflection_of_every_model_that_reads_it() {
     let expected = [&TS[..], &["cook-torrance", "hall", "pathtrace"][..]].concat();
-    for model in local(readers("f0", &expected)) {
-        let f0 = |f: f64| format!("surface = \"highlight\"\nkd = 0\nf0 = [{f}, {f}, {f}]");
-        brighter(model, 0.0, &f0(0.02), &f0(0.5));
+    for model in readers("f0", &expected) {
+        let f0 = |f: f64| format!("{}\nf0 = [{f}, {f}, {f}]", specular(model));
+        // A smooth conductor shows what it mirrors: the sky, for pathtrace.
+        let sky = if model == "pathtrace" { 0.5 } else { 0.0 };
+        brighter(model, sky, &f0(0.02), &f0(0.5));
     }
 }
 
 #[test]
-fn a_higher_ior_of_an_opaque_surface_brightens_halls_highlights() {
-    for model in local(readers("ior", &["hall", "pathtrace"])) {
-        let ior = |n: f64| format!("surface = \"highlight\"\nkd = 0\nior = {n}");
+fn a_higher_ior_of_an_opaque_surface_brightens_its_highlights() {
+    for model in readers("ior", &["hall", "pathtrace"]) {
+        // pathtrace reads the index of the type 2 coat; over a black base the coat's
+        // reflection is all the light (over a bright one, a higher index would also keep
+        // more light from the base).
+        let surface = if model == "pathtrace" {
+            "surface = \"highlight\"\ncolour = [0, 0, 0]"
+        } else {
+            "surface = \"highlight\"\nkd = 0"
+        };
+        let ior = |n: f64| format!("{surface}\nior = {n}");
         brighter(model, 0.0, &ior(1.2), &ior(2.5));
     }
 }
 
 #[test]
-fn absorption_darkens_what_is_seen_through_halls_glass() {
-    for model in local(readers("absorption", &["hall", "pathtrace"])) {
+fn absorption_darkens_what_is_seen_through_glass() {
+    for model in readers("absorption", &["hall", "pathtrace"]) {
         let glass = |a: f64| {
             format!("colour = [1, 1, 1]\nsurface = \"transparent\"\nior = 1.5\nabsorption = [{a}, {a}, {a}]")
         };
@@ -401,4 +418,19 @@ fn a_named_metal_is_reported_as_written_and_read_by_pathtrace_only() {
     );
     let o = render_cli(&path, out, &["--model", "pathtrace", "--strict"]);
     assert!(o.status.success() && stderr(&o).is_empty(), "{}", stderr(&o));
+}
+
+#[test]
+fn a_higher_extinction_k_or_index_eta_brightens_a_conductor_under_every_model_that_reads_them() {
+    // Normal-incidence reflectance of η + ik: ((η−1)² + k²)/((η+1)² + k²); from (η, k) =
+    // (1.5, 0.5) it rises with k (to 3) and with η (to 4).
+    let metal = |eta: f64, k: f64| {
+        format!("colour = [1, 1, 1]\nsurface = \"mirror\"\neta = [{eta}, {eta}, {eta}]\nk = [{k}, {k}, {k}]")
+    };
+    for model in readers("k", &["pathtrace"]) {
+        brighter(model, 0.5, &metal(1.5, 0.5), &metal(1.5, 3.0));
+    }
+    for model in readers("eta", &["pathtrace"]) {
+        brighter(model, 0.5, &metal(1.5, 0.5), &metal(4.0, 0.5));
+    }
 }
