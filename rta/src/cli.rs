@@ -46,6 +46,8 @@ pub enum Command {
     },
     /// Measure every model's error against a reference, and its time (speed vs error).
     Compare(crate::compare::CompareArgs),
+    /// Put the parts of a split frame (`rta render --crop`/`--tile`) back together.
+    Stitch(crate::split::stitch::StitchArgs),
     /// Write the scene for another renderer: POV-Ray (a twin for side-by-side
     /// benchmarks) or Mitsuba 3 (to cross-check against a physically based renderer).
     Export(ExportArgs),
@@ -152,6 +154,26 @@ pub struct RenderArgs {
     /// black) at `-o`.
     #[arg(long)]
     pub write_partial: bool,
+
+    /// Render only the pixels x0 ≤ x < x1, y0 ≤ y < y1 of the frame (pbrt's pixel bounds,
+    /// half-open) into an .exr part for `rta stitch`; the pixels are the whole frame's.
+    #[arg(long, value_name = "x0,x1,y0,y1", conflicts_with = "tile")]
+    pub crop: Option<String>,
+
+    /// Render part K of N (counted from 0) into an .exr part for `rta stitch`: the frame
+    /// is cut into N bands of rows of near-equal estimated cost.
+    #[arg(long, value_name = "K/N")]
+    pub tile: Option<String>,
+
+    /// Render frame F of an animated scene (`[animation]`, scenes/README.md) [default: 0].
+    /// A `%04d` in `--output` becomes the frame number.
+    #[arg(long, value_name = "F", conflicts_with = "frames")]
+    pub frame: Option<u32>,
+
+    /// Render frames A to B − 1 of an animated scene, each to `--output` with its number
+    /// in place of `%04d` (or `_NNNN` before the extension): `-o out_%04d.png`.
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<String>,
 
     /// Resource limits.
     #[command(flatten)]

@@ -71,6 +71,8 @@ pub struct Settings {
     pub scene: String,
     /// The model's name, told to the display ([`FrameInfo::model`]).
     pub model: String,
+    /// Render only these pixels of the frame (a part, see [`crate::split`]); `None`: all.
+    pub region: Option<crate::split::Region>,
 }
 
 impl Default for Settings {
@@ -89,6 +91,7 @@ impl Default for Settings {
             progressive: false,
             scene: String::new(),
             model: String::new(),
+            region: None,
         }
     }
 }
@@ -162,9 +165,9 @@ pub fn render_with(
     let pool =
         builder.build().map_err(|e| Error::Runtime(format!("cannot start worker threads: {e}")))?;
     let threads = pool.current_num_threads();
-    let all: Vec<(u32, u32)> = (0..s.height.div_ceil(TILE))
-        .flat_map(|ty| (0..s.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
-        .collect();
+    // The frame's grid of tiles, clipped to the part when there is one.
+    let region = s.region.unwrap_or(crate::split::Region::full(s.width, s.height));
+    let all: Vec<(u32, u32, u32, u32)> = region.tiles(TILE).collect();
     let total_tiles = all.len();
     let passes = passes(s.spp, s.progressive);
     let mut info = FrameInfo::new(s.width, s.height);
@@ -196,7 +199,7 @@ pub fn render_with(
     let mut tiles = all.clone();
     let mut saved: Vec<SavedTile> = Vec::new();
     if let Some(spec) = s.checkpoint.as_ref().filter(|c| c.resume) {
-        saved = checkpoint::load(spec, s.width, s.height)?;
+        saved = checkpoint::load(spec, s.width, s.height, region)?;
         for t in &saved {
             let mut block = Block::new(t.x, t.y, t.width, t.height, &t.pixels);
             block.samples = info.spp;
@@ -204,7 +207,7 @@ pub fn render_with(
         }
         let done: std::collections::HashSet<(u32, u32)> =
             saved.iter().map(|t| (t.x, t.y)).collect();
-        tiles.retain(|t| !done.contains(t));
+        tiles.retain(|t| !done.contains(&(t.0, t.1)));
         if let Some(b) = &bar {
             b.inc(saved.len() as u64);
         }
@@ -232,9 +235,9 @@ pub fn render_with(
             scope.spawn(move || {
                 pool.install(|| {
                     use rayon::prelude::*;
-                    let go = |tx: &mut mpsc::Sender<Tile>, &(x, y), state| {
+                    let go = |tx: &mut mpsc::Sender<Tile>, &t, state| {
                         if !stop.load(Ordering::Relaxed) && !checkpoint::interrupted() {
-                            let _ = tx.send(render_tile(tracer, s, x, y, until, state));
+                            let _ = tx.send(render_tile(tracer, s, t, until, state));
                         }
                     };
                     if states.is_empty() {
@@ -315,7 +318,7 @@ pub fn render_with(
         // The image is stored: the checkpoint has done its work.
         let _ = std::fs::remove_file(&spec.path);
     }
-    let pixels = u64::from(s.width) * u64::from(s.height);
+    let pixels = u64::from(region.width()) * u64::from(region.height());
     Ok(Report {
         counts,
         build,
@@ -405,18 +408,16 @@ struct Tile {
     counts: RayCounts,
 }
 
-/// The tile at `(x, y)`, its pixels' samples taken up to `until`; a progressive render
-/// passes the pixels' `state` from the last pass.
+/// The tile `(x, y, width, height)`, its pixels' samples taken up to `until`; a
+/// progressive render passes the pixels' `state` from the last pass.
 fn render_tile(
     tracer: &Tracer<'_>,
     s: &Settings,
-    x: u32,
-    y: u32,
+    tile: (u32, u32, u32, u32),
     until: u32,
     state: Option<&mut Vec<PixelSamples>>,
 ) -> Tile {
-    let width = TILE.min(s.width - x);
-    let height = TILE.min(s.height - y);
+    let (x, y, width, height) = tile;
     let mut counts = RayCounts::default();
     let mut pixels = Vec::with_capacity((width * height) as usize);
     // One shadow cache for the tile: neighbouring pixels meet the same blockers.

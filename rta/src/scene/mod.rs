@@ -1,7 +1,8 @@
 //! The scene database: loading scene files into an [`rta1::scene::Scene`].
 //!
 //! - [`rta_file`] — the thesis's `.rta` text format (thesis §4.2).
-//! - [`toml_file`] — the TOML scene format (`scenes/README.md`).
+//! - [`toml_file`] — the TOML scene format (`scenes/README.md`); [`animation`] — its
+//!   keyframes, evaluated into the scene of one frame.
 //! - [`obj`] and [`gltf`] — mesh files; rendered on their own they are placed by
 //!   [`import::frame`] (automatic camera, lamps, floor and sky).
 //!
@@ -15,6 +16,7 @@
 //! file a scene refers to is read through [`files::Files`], which confines it to the
 //! scene's directory and counts it against the scene-wide limits.
 
+pub mod animation;
 pub mod files;
 pub mod gltf;
 mod image_file;
