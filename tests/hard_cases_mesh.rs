@@ -7,7 +7,6 @@
 
 use glam::DVec3;
 use rta::render::{render, Settings};
-use rta1::accel::SceneIndex;
 use rta1::primitives::mesh::{Mesh, Shading};
 use rta1::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
 use rta1::primitives::Primitive;
@@ -16,6 +15,7 @@ use rta1::sampling::Rng;
 use rta1::scene::material::{Material, Surface};
 use rta1::scene::Query;
 use rta1::scene::{HitId, Object, Scene};
+use rta1::trace::accel::SceneIndex;
 use rta2::image::ImageSink;
 use std::sync::Arc;
 

@@ -11,7 +11,6 @@
 //! only the mesh tables.
 
 use glam::DVec3;
-use rta1::accel::bvh::SlabRay;
 use rta1::camera::Camera;
 use rta1::primitives::floor::Floor;
 use rta1::primitives::mesh::Mesh;
@@ -21,6 +20,7 @@ use rta1::ray::Ray;
 use rta1::sampling::Rng;
 use rta1::scene::material::{Material, Surface};
 use rta1::scene::{Lamp, Object, Scene, Sky};
+use rta1::trace::accel::bvh::SlabRay;
 use rta1::trace::{Frame, RayCounts, Tracer};
 use std::hint::black_box;
 use std::io::Write;

@@ -19,8 +19,9 @@
 //! 5. [`illum`] — illumination models; [`illum::thesis`] is the thesis's own (§4.4).
 //! 6. [`sampling`] — pixel samples, Sobol sequences and warps for distributed ray tracing.
 //!
-//! [`accel`] holds the acceleration structures: speed only — every answer equals the
-//! plain loop's; skip it on a first reading.
+//! [`trace::accel`] holds the acceleration structures: speed only — every answer equals
+//! the plain loop's; skip it on a first reading. It sits inside `trace` because only the
+//! tracer uses it, so the crate's module list reads as the thesis's sentence.
 //!
 //! The walkthrough (`rta::book` in `cargo doc --open -p rta`, English and Spanish) tours this
 //! crate in its chapter 2, with runnable programs in `rta/examples/`.
@@ -35,7 +36,7 @@
 //! and the cost on a CPU is small: the hot loops are bound by branches and memory, not by
 //! vector width. Pixels leave this crate as `f32` linear RGB.
 //!
-//! One exception, by measurement: triangle meshes ([`primitives::mesh`], [`accel::mesh_bvh`]) keep their
+//! One exception, by measurement: triangle meshes ([`primitives::mesh`], [`trace::accel::mesh_bvh`]) keep their
 //! vertices in `f32` about the mesh's centre — the precision of the OBJ and glTF files
 //! they come from — and trace them in four-lane `f32`, with the same watertightness and
 //! self-intersection guarantees (`f32` error bounds) and the ray origin kept to `f64`
@@ -60,8 +61,6 @@ pub mod trace;
 pub mod illum;
 
 pub mod sampling;
-
-pub mod accel;
 
 pub use glam::DVec3;
 

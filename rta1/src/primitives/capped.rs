@@ -7,10 +7,10 @@
 //! the caps and a ray along the rim cannot slip through the seam (hard cases C1, C2).
 //! An open one is a tube: only side roots inside the slab count.
 
-use crate::accel::bvh::Aabb;
 use crate::primitives::quadric::unit_roots;
 use crate::primitives::{Shape, SurfacePoint};
 use crate::ray::{point_error, Ray};
+use crate::trace::accel::bvh::Aabb;
 use glam::DVec3;
 
 /// A cylinder of radius `radius` around the vertical line through `centre` (x, y),

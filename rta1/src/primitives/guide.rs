@@ -25,7 +25,7 @@
 //! ```
 //!
 //! ```
-//! use rta1::accel::bvh::Aabb;
+//! use rta1::trace::accel::bvh::Aabb;
 //! use rta1::primitives::{Shape, SurfacePoint};
 //! use rta1::ray::Ray;
 //! use rta1::DVec3;

@@ -2,7 +2,7 @@
 //! BVH over the triangles.
 //!
 //! The acceleration structure (an 8-wide BVH over blocks of four `f32` triangles, and the
-//! watertight test over a block) is [`crate::accel::mesh_bvh`].
+//! watertight test over a block) is [`crate::trace::accel::mesh_bvh`].
 //!
 //! A mesh is stored once in [`Scene::meshes`](crate::scene::Scene::meshes) and placed in
 //! the scene by an object whose primitive is [`Primitive::Mesh`](crate::primitives::Primitive::Mesh).
@@ -15,10 +15,10 @@
 //! colours interpolated) and Phong (the normals interpolated, the model evaluated at
 //! every point).
 
-use crate::accel::bvh::Aabb;
-use crate::accel::mesh_bvh::{self, MeshBvh, WideRay};
 use crate::primitives::triangle::{self, RayShear, TriangleHit};
 use crate::ray::Ray;
+use crate::trace::accel::bvh::Aabb;
+use crate::trace::accel::mesh_bvh::{self, MeshBvh, WideRay};
 use glam::{DVec3, Vec3};
 
 /// How a mesh's surface is shaded.
@@ -54,7 +54,7 @@ impl Shading {
 ///
 /// Positions are kept in `f32` relative to the mesh's centre (itself an `f32`-rounded
 /// point), the precision of the `f32` files meshes come from, and exactly the numbers the
-/// triangle blocks of [`crate::accel::mesh_bvh`] test: [`Mesh::positions`] returns them in `f64`.
+/// triangle blocks of [`crate::trace::accel::mesh_bvh`] test: [`Mesh::positions`] returns them in `f64`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     centre: DVec3,

@@ -21,8 +21,8 @@ pub mod plane;
 pub mod quadric;
 pub mod triangle;
 
-use crate::accel::bvh::Aabb;
 use crate::ray::Ray;
+use crate::trace::accel::bvh::Aabb;
 use capped::CappedCylinder;
 use glam::DVec3;
 use mesh::Mesh;

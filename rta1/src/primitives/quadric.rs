@@ -18,8 +18,8 @@
 //! (see [`crate::ray`]).
 
 use super::{nearest, Shape, SurfacePoint};
-use crate::accel::bvh::Aabb;
 use crate::ray::{point_error, Ray};
+use crate::trace::accel::bvh::Aabb;
 use glam::DVec3;
 
 /// True when the ray `f + t·d` (`f`: origin minus centre) certainly has no hit with
@@ -50,7 +50,7 @@ pub(crate) fn ball_r2(r: f64) -> f64 {
 }
 
 /// [`misses_ball`] on components, with `r2` from [`ball_r2`]: the one formula, run by
-/// each primitive's `intersect` and by [`crate::accel::light_buffer::BoundingBalls`]'s loop over
+/// each primitive's `intersect` and by [`crate::trace::accel::light_buffer::BoundingBalls`]'s loop over
 /// every primitive — the same operations in the same order, so the same answer to the
 /// bit.
 ///

@@ -6,7 +6,6 @@ pub mod lights;
 pub mod material;
 pub mod medium;
 
-use crate::accel::Prepared;
 use crate::camera::Camera;
 use crate::primitives::floor::Floor;
 use crate::primitives::mesh::{Mesh, Shading};
@@ -14,6 +13,7 @@ use crate::primitives::quadric::Sphere;
 use crate::primitives::{Primitive, Shape, SurfacePoint};
 use crate::ray::Ray;
 use crate::scene::material::{Material, Params, Surface};
+use crate::trace::accel::Prepared;
 use crate::{Rgb, ZENITH};
 use glam::DVec3;
 use std::sync::Arc;
@@ -260,7 +260,7 @@ impl Scene {
     /// where its velocity puts it at the query's time. Ties keep the lower index, so the
     /// winner is deterministic; lamp spheres count only when the query sees lamps.
     ///
-    /// [`SceneIndex::closest`](crate::accel::SceneIndex::closest) answers the same, faster;
+    /// [`SceneIndex::closest`](crate::trace::accel::SceneIndex::closest) answers the same, faster;
     /// this loop is the reference it is tested against.
     pub fn closest(&self, q: &Query<'_>) -> Option<(f64, HitId)> {
         let Query { ray, t_max, see_lamps, time } = *q;
@@ -312,7 +312,7 @@ impl Scene {
         let mut through = Rgb::ONE;
         for o in &self.objects {
             let moved = o.ray_at(ray, time);
-            if crate::accel::object_blocks(o, &self.meshes, &Prepared::new(&moved), t_max) {
+            if crate::trace::accel::object_blocks(o, &self.meshes, &Prepared::new(&moved), t_max) {
                 if refraction && o.material.surface.is_transparent() {
                     through *= o.material.colour;
                 } else {

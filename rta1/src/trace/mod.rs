@@ -18,6 +18,7 @@
 //! A path also carries a weight ([`Context::weight`]), the product of the branch
 //! weights given to [`Context::trace_weighted`], for Hall's adaptive depth control.
 
+pub mod accel;
 pub mod atmosphere;
 mod context;
 mod counts;
@@ -25,8 +26,6 @@ mod counts;
 pub use context::{Cast, Context, LampLight, ShadowCache};
 pub use counts::{RayCounts, RayKind};
 
-use crate::accel::light_buffer::ShadowMemo;
-use crate::accel::SceneIndex;
 use crate::illum::IlluminationModel;
 use crate::ray::Ray;
 use crate::sampling::sobol::{PathSampler, Sampling};
@@ -36,6 +35,8 @@ use crate::scene::lights::Light;
 use crate::scene::{HitId, Plan, Scene, SurfaceHit};
 use crate::trace::atmosphere::Atmosphere;
 use crate::Rgb;
+use accel::light_buffer::ShadowMemo;
+use accel::SceneIndex;
 use glam::DVec3;
 
 /// What a render traces: the scene, its plan, the model and the depth limit.

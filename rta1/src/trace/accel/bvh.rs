@@ -5,7 +5,7 @@
 //! primitive, intersect, keep the nearest"). That is linear in the number of
 //! primitives; many objects need a tree of boxes. This [`Bvh`] is the tree over the
 //! scene's bounded objects (spheres, ellipsoids, meshes) in [`crate::scene`]; the
-//! triangles of each mesh have an 8-wide tree made for them, [`crate::accel::mesh_bvh`]. Infinite
+//! triangles of each mesh have an 8-wide tree made for them, [`crate::trace::accel::mesh_bvh`]. Infinite
 //! primitives (the thesis cylinder, the floor) have no box and stay outside it.
 //!
 //! **Build** (Wald, "On fast construction of SAH-based BVHs", 2007): at each node the
@@ -219,7 +219,7 @@ const ROBUST: f64 = 1.0 + 2.0 * ((3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::
 
 /// Distances within this relative margin of the best hit are still searched, so that a
 /// primitive tying with it (and of lower key) is never pruned by rounding. The margin is
-/// that of the meshes' own trees ([`crate::accel::mesh_bvh::prune_limit`]): a mesh reports the
+/// that of the meshes' own trees ([`crate::trace::accel::mesh_bvh::prune_limit`]): a mesh reports the
 /// `f32` distance of its triangle test, which may lie below the exact one by more than
 /// `f64` rounding, and a mesh whose box is entered just beyond it may hold a tie.
 fn prune_limit(t: f64) -> f64 {

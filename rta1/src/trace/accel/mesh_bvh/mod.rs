@@ -2,7 +2,7 @@
 //! six blocks of four triangles stored in leaf order, and the 4-lane watertight
 //! ray/triangle test over a block.
 //!
-//! The generic binary tree of [`crate::accel::bvh`] serves the scene's few hundred objects; a
+//! The generic binary tree of [`crate::trace::accel::bvh`] serves the scene's few hundred objects; a
 //! mesh of a million triangles needs a layout made for it (the design of Embree's BVH8
 //! with `Triangle4` leaves: Wald, Woop et al., "Embree: a kernel framework for efficient
 //! CPU ray tracing", 2014):

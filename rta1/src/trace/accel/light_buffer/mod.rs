@@ -37,10 +37,10 @@ mod cells;
 #[cfg(test)]
 mod tests;
 
-use crate::accel::SceneIndex;
 use crate::primitives::Primitive;
 use crate::ray::Ray;
 use crate::scene::{HitId, Query, Scene};
+use crate::trace::accel::SceneIndex;
 use crate::Rgb;
 pub use balls::BoundingBalls;
 use cells::{cube_cells, Cell, EyeGrid, LightBuffer};

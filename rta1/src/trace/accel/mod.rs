@@ -15,13 +15,13 @@ pub mod bvh;
 pub mod light_buffer;
 pub mod mesh_bvh;
 
-use crate::accel::bvh::{Bvh, SlabRay};
-use crate::accel::light_buffer::LightBuffers;
 use crate::primitives::mesh::Mesh;
 use crate::primitives::Primitive;
 use crate::ray::Ray;
 use crate::scene::Object;
 use crate::scene::{HitId, Query, Scene};
+use crate::trace::accel::bvh::{Bvh, SlabRay};
+use crate::trace::accel::light_buffer::LightBuffers;
 use crate::Rgb;
 use std::fmt;
 use std::sync::Arc;
