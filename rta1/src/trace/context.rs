@@ -276,6 +276,10 @@ impl<'t> Context<'t> {
     /// The lights of [`Tracer::lights`] as lamps (after the scene's lamps, whose
     /// indices they continue): each one as a lamp at its centre, or at a point drawn on
     /// it when `sampled` ([`crate::scene::lights`] says what each kind gives).
+    // Inlined, and calling the model's closure only here: a closure handed to a function
+    // that is not inlined has its captured state kept in memory, which slowed every
+    // model's lamp loop by a fifth even in scenes without lights.
+    #[inline(always)]
     fn lights_on_side(
         &mut self,
         hit: &SurfaceHit,
@@ -283,29 +287,40 @@ impl<'t> Context<'t> {
         sampled: bool,
         mut f: impl FnMut(LampLight),
     ) {
-        let n = side * hit.facing_normal();
-        let first = self.tracer.scene.lamps.len();
-        for (k, light) in self.tracer.lights.iter().enumerate() {
-            let e = light.emitter();
-            let incident = if sampled {
-                e.sample(hit.point, self.sampler.next_2d())
-            } else {
-                e.at_centre(hit.point)
-            };
-            let Some(s) = incident else { continue };
-            if !(n.dot(s.dir) > 0.0) {
-                continue;
-            }
-            self.counts.shadow += 1;
-            let ray = hit.spawn(s.dir);
-            let t_max = s.dist - (ray.origin - hit.point).length();
-            let q = Query::new(&ray).within(t_max).at(self.time);
-            let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
-            if shadow != Rgb::ZERO {
-                let (intensity, dist2) = s.as_lamp();
-                f(LampLight { index: first + k, dir: s.dir, dist2, intensity, shadow });
+        for k in 0..self.tracer.lights.len() {
+            if let Some(light) = self.light_as_lamp(hit, side, k, sampled) {
+                f(light);
             }
         }
+    }
+
+    /// Light number `k` of [`Tracer::lights`] as a lamp for `hit`, on the side `side` of
+    /// its facing normal, if its shadow ray is not fully blocked.
+    fn light_as_lamp(
+        &mut self,
+        hit: &SurfaceHit,
+        side: f64,
+        k: usize,
+        sampled: bool,
+    ) -> Option<LampLight> {
+        let n = side * hit.facing_normal();
+        let e = self.tracer.lights.get(k)?.emitter();
+        let s = if sampled {
+            e.sample(hit.point, self.sampler.next_2d())
+        } else {
+            e.at_centre(hit.point)
+        }?;
+        if !(n.dot(s.dir) > 0.0) {
+            return None;
+        }
+        self.counts.shadow += 1;
+        let ray = hit.spawn(s.dir);
+        let t_max = s.dist - (ray.origin - hit.point).length();
+        let q = Query::new(&ray).within(t_max).at(self.time);
+        let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
+        let (intensity, dist2) = s.as_lamp();
+        let index = self.tracer.scene.lamps.len() + k;
+        (shadow != Rgb::ZERO).then_some(LampLight { index, dir: s.dir, dist2, intensity, shadow })
     }
 
     /// The lights sampled besides the lamps ([`Tracer::lights`]).
