@@ -10,13 +10,14 @@
 use glam::DVec3;
 use rta1::camera::Camera;
 use rta1::illum::microfacet::fresnel;
+use rta1::illum::pathtrace::vndf::{Kind, Microfacet};
 use rta1::illum::pathtrace::{Bsdf, Lobe, PathTrace};
 use rta1::illum::IlluminationModel;
 use rta1::primitives::floor::Floor;
 use rta1::primitives::quadric::{Ellipsoid, Sphere};
 use rta1::primitives::Primitive;
 use rta1::sampling::sobol::Sampling;
-use rta1::scene::material::{Material, Surface};
+use rta1::scene::material::{Material, Params, Surface};
 use rta1::scene::Query;
 use rta1::scene::{Lamp, Object, Scene, Sky};
 use rta1::trace::{Frame, RayCounts, Tracer};
@@ -33,7 +34,7 @@ fn render(
     seed: u64,
     sampling: Sampling,
 ) -> Vec<Rgb> {
-    let mut tracer = Tracer::new(scene, model, 5);
+    let mut tracer = Tracer::new(scene, model, model.default_max_depth());
     tracer.sampling = sampling;
     let tracer = &tracer;
     let mut rows: Vec<(u32, Vec<Rgb>)> = std::thread::scope(|s| {
@@ -126,6 +127,11 @@ fn worst_in_row_1(img: &[Rgb], size: (u32, u32), f: impl Fn(f64, f64) -> f64) ->
     (0..size.0)
         .map(|i| (img[(size.0 + i) as usize].x - pixel_mean(i, 1, 256, &f)).abs())
         .fold(0.0, f64::max)
+}
+
+/// Material parameters with roughness `alpha` (GGX) and nothing else.
+fn rough(alpha: f64) -> Params {
+    Params { roughness: (alpha > 0.0).then_some(alpha), ..Params::default() }
 }
 
 fn furnace_scene(surface: Surface, colour: Rgb) -> Scene {
@@ -428,7 +434,13 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
     for face in [1.0, -1.0] {
         // face −1: light arriving from inside the glass (the normal points away from ωo).
         let outward = DVec3::Z * face;
-        let bsdf = pt.bsdf_for(Surface::Transparent { ior: 1.5 }, Rgb::ONE, 0.3, DVec3::Z, outward);
+        let bsdf = pt.bsdf_for(
+            Surface::Transparent { ior: 1.5 },
+            Rgb::ONE,
+            &rough(0.3),
+            DVec3::Z,
+            outward,
+        );
         let (_, _, mc, _) = estimate(&bsdf, 400_000, &mut rng);
         let (nt, np) = (800, 400);
         let mut q = 0.0;
@@ -444,8 +456,14 @@ fn translucency_lobe_matches_quadrature_and_the_smooth_limit() {
         eprintln!("translucency (side {face}): sampled {mc:.5}, quadrature {q:.5}");
         assert!((mc - q).abs() <= 0.01 * q, "side {face}: sampled {mc}, quadrature {q}");
     }
-    let smooth =
-        Bsdf { lobe: Lobe::Dielectric { tint: Rgb::ONE, ior: 1.5, alpha: 0.002 }, n: DVec3::Z };
+    let smooth = Bsdf {
+        lobe: Lobe::Dielectric {
+            tint: Rgb::ONE,
+            ior: 1.5,
+            facet: Microfacet::new(Kind::Ggx, 0.002),
+        },
+        n: DVec3::Z,
+    };
     let (refl, trans, _, dir) = estimate(&smooth, 200_000, &mut rng);
     let f = fresnel(th_o.cos(), 1.5);
     let snell = rta1::optics::refract(-wo, DVec3::Z, 1.0 / 1.5).unwrap();
@@ -470,7 +488,7 @@ fn glass_samples_report_the_radiance_scaling_of_their_crossing() {
             let bsdf = pt.bsdf_for(
                 Surface::Transparent { ior: 1.5 },
                 tint,
-                alpha,
+                &rough(alpha),
                 DVec3::Z,
                 DVec3::Z * face,
             );
@@ -579,7 +597,7 @@ fn pathtrace_images_do_not_depend_on_the_thread_count() {
     let scene = rta::scene::load(None).unwrap();
     let pt = PathTrace::default();
     let a = render(&scene, &pt, (20, 12), 8, 3, Sampling::Sobol);
-    let mut tracer = Tracer::new(&scene, &pt, 5);
+    let mut tracer = Tracer::new(&scene, &pt, pt.default_max_depth());
     tracer.sampling = Sampling::Sobol;
     let mut counts = RayCounts::default();
     let b: Vec<Rgb> = (0..12)
@@ -650,4 +668,85 @@ fn area_lamps_give_any_model_a_penumbra() {
     eprintln!("area lamps for any model: worst relative error of mirrored sums {worst:.2e}; {penumbra} penumbra pixels");
     // One shadow ray per sample, 1024 samples: about 0.5 % standard deviation; 2 % is 4σ.
     assert!(worst <= 0.02 && penumbra >= 16, "worst {worst}, penumbra pixels {penumbra}");
+}
+
+/// The pixel `(i, j)` of an `nx × ny` render of `scene` by `model` with the depth limit
+/// `depth`, on this thread.
+fn pixel_at(
+    scene: &Scene,
+    model: &dyn IlluminationModel,
+    depth: u32,
+    (nx, ny): (u32, u32),
+    (i, j): (u32, u32),
+    spp: u32,
+) -> Rgb {
+    let tracer = Tracer::new(scene, model, depth);
+    tracer.pixel(
+        i,
+        j,
+        rta1::trace::Frame { width: nx, height: ny, spp, seed: 1 },
+        &mut RayCounts::default(),
+    )
+}
+
+/// A lamp ball seen by the camera shows its radiance `I/r²` under `pathtrace` (the
+/// thesis models show its glow, the colour scaled to a largest channel of 1).
+#[test]
+fn a_lamp_seen_by_the_camera_shows_its_radiance_under_pathtrace() {
+    let scene = Scene {
+        camera: Camera::thesis(DVec3::ZERO, DVec3::Y, 1.0),
+        lamps: vec![Lamp {
+            position: DVec3::new(0.0, 5.0, 0.0),
+            colour: Rgb::new(3.0, 2.0, 1.0),
+            radius: 2.0,
+        }],
+        ..Scene::default()
+    };
+    let pt = PathTrace::default();
+    let seen = pixel_at(&scene, &pt, pt.default_max_depth(), (8, 8), (4, 4), 4);
+    assert_eq!(seen, Rgb::new(3.0, 2.0, 1.0) / 4.0);
+    let thesis = rta1::illum::create("thesis").unwrap();
+    let glow = pixel_at(&scene, thesis.as_ref(), 5, (8, 8), (4, 4), 4);
+    assert_eq!(glow, Rgb::new(1.0, 2.0 / 3.0, 1.0 / 3.0));
+}
+
+/// Under `pathtrace` a lamp ball is opaque to the other lamps' light: a black ball
+/// (I = 0, r = 1) halfway between a point lamp and the floor leaves the floor below it
+/// in its shadow (black, with a black sky), which is lit as `ρ I cos θ / d²` without it.
+#[test]
+fn a_lamp_ball_casts_a_shadow_of_the_other_lamps_light() {
+    let point =
+        Lamp { position: DVec3::new(0.0, 0.0, 10.0), colour: Rgb::splat(100.0), radius: 0.0 };
+    let ball = Lamp { position: DVec3::new(0.0, 0.0, 5.0), colour: Rgb::ZERO, radius: 1.0 };
+    let scene = |lamps: Vec<Lamp>| Scene {
+        camera: Camera::thesis(DVec3::new(0.0, -3.0, 2.0), DVec3::new(0.0, 3.0, -2.0), 1.0),
+        lamps,
+        floor: Some(Floor { colour1: Rgb::ONE, colour2: Rgb::ONE }),
+        ..Scene::default()
+    };
+    let pt = PathTrace::default();
+    let at = |lamps| pixel_at(&scene(lamps), &pt, pt.default_max_depth(), (9, 9), (4, 4), 16);
+    let shadowed = at(vec![point, ball]);
+    let lit = at(vec![point]);
+    // The centre pixel sees the floor around the origin: 100 · cos / d² ≈ 1.
+    eprintln!("floor under a lamp ball: {shadowed:?}; without the ball: {lit:?}");
+    assert_eq!(shadowed, Rgb::ZERO);
+    assert!((lit.x - 1.0).abs() < 0.02, "{lit:?}");
+}
+
+/// `--max-depth D` counts bounces after the camera's hit: smooth glass (index 1.5) in a
+/// furnace of radiance 1 shows at D = 0 only its reflection, the Fresnel factor (0.04 at
+/// the sphere's centre), and never less with a bounce more, up to 1.
+#[test]
+fn max_depth_counts_the_bounces_after_the_camera_hit() {
+    let scene = furnace_scene(Surface::Transparent { ior: 1.5 }, Rgb::ONE);
+    let pt = PathTrace::default();
+    let centre = |d| pixel_at(&scene, &pt, d, (15, 15), (7, 7), 1024).x;
+    let by_depth: Vec<f64> = [0, 1, 2, 3, 256].iter().map(|&d| centre(d)).collect();
+    eprintln!("glass furnace, centre pixel by depth 0, 1, 2, 3, 256: {by_depth:?}");
+    assert!((by_depth[0] - fresnel(1.0, 1.5)).abs() < 5e-3, "{by_depth:?}");
+    // (At the centre, paths of more than three bounces are rare: 1024 samples meet none.)
+    assert!(by_depth[0] < by_depth[1] && by_depth[1] < by_depth[2], "{by_depth:?}");
+    assert!(by_depth.windows(2).all(|w| w[0] <= w[1]), "{by_depth:?}");
+    assert!((by_depth[4] - 1.0).abs() < 2e-3, "{by_depth:?}");
 }

@@ -197,6 +197,8 @@ fn set_params(p: &Params) -> Vec<&'static str> {
         ("f0", p.f0.is_some()),
         ("absorption", p.absorption.is_some()),
         ("emission", p.emission.is_some()),
+        ("eta", p.eta.is_some()),
+        ("k", p.k.is_some()),
     ];
     let listed: Vec<&str> = named.iter().filter(|(_, set)| *set).map(|(k, _)| *k).collect();
     if listed.is_empty() && *p != Params::default() {

@@ -22,9 +22,9 @@
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
 //! - [`material_keys`] — which model reads which material key; warnings for the rest.
-//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish.
+//! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish,
+//!   and its exercises' solutions ([`book::solutions`], compiled always so tests can run them).
 
-#[cfg(any(doc, doctest))]
 pub mod book;
 pub mod checkpoint;
 pub mod cli;
@@ -226,7 +226,7 @@ fn render_scene(
         width,
         height,
         spp: args.spp.or(file.spp).unwrap_or(1),
-        max_depth: args.max_depth.or(file.max_depth).unwrap_or(5),
+        max_depth: args.max_depth.or(file.max_depth).unwrap_or(model.default_max_depth()),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
         progress: !args.quiet && std::io::stderr().is_terminal(),

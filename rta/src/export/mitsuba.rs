@@ -13,24 +13,27 @@
 //! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
-//! | type 1 | `conductor` (`material = none`, `specular_reflectance = C`); `roughconductor` (GGX, `alpha`) when rough |
-//! | type 2 | `roughplastic` (GGX, α, index 1.5) — close to, not the same as, rta's coat (Mitsuba adds internal reflections) |
-//! | type 3 | `blendbsdf` of `diffuse` and `conductor` with weight ks/(ks+kd) — equal when ks + kd = 1 |
-//! | type 4 | `dielectric` (`int_ior`, `specular_transmittance = C`); `roughdielectric` when rough |
-//! | lamp, radius r > 0 | `sphere` with an `area` emitter of radiance `I/r²` |
+//! | type 1 | `conductor` (`specular_reflectance = C`; `material = none` without optical constants, else `eta`, `k` — from `eta`/`k`/`metal`, or `f0`'s real index); `roughconductor` (`distribution` ggx or beckmann, `alpha`) when rough |
+//! | type 2 | `roughplastic` (α or 0.2, `int_ior` = `ior` or 1.5) — close to, not the same as, rta's coat (Mitsuba adds internal reflections) |
+//! | type 3 | `blendbsdf` of `diffuse` and the type 1 conductor with weight ks/(ks+kd) — equal when ks + kd = 1 |
+//! | type 4 | `dielectric` (`int_ior`, `specular_transmittance = C`); `roughdielectric` when rough; with `absorption` σ an interior `homogeneous` medium (`sigma_t = σ`, `albedo = 0`) and the `volpath` integrator |
+//! | lamp, radius r > 0 | `sphere` with an `area` emitter of radiance `I/r²` and a black `diffuse` BSDF (rta's lamp ball reflects nothing) |
 //! | lamp, radius 0 | `point` emitter of intensity `π I` |
 //! | quad, disc and spot lights, emission | see [`super::lights`] |
 //! | sky | `constant` emitter when uniform, else `envmap` (lat-long EXR side file, rotated to z-up) |
+//! | depth limit D | `max_depth = D + 2`; `-1` (unlimited) when none is given, as `pathtrace`'s default |
 //!
 //! Not exported: velocities and the shutter (Mitsuba 3 has no motion blur), ambient
-//! light (no physical counterpart). A camera ray that sees a lamp sphere shows its
-//! radiance in Mitsuba but the lamp's glow in rta; twin scenes for the cross-check keep
-//! lamps out of view.
+//! light (no physical counterpart). A camera ray that meets a lamp sphere shows its
+//! radiance in both renderers under `pathtrace`.
 
 use glam::DVec3;
+use rta1::illum::microfacet::Distribution;
+use rta1::illum::pathtrace::conductor::eta_from_f0;
+use rta1::illum::pathtrace::vndf::Microfacet;
 use rta1::primitives::mesh::Shading;
 use rta1::primitives::Primitive;
-use rta1::scene::material::Surface;
+use rta1::scene::material::{Material, Surface};
 use rta1::scene::Scene;
 use rta2::image::{Encoding, ImageSink};
 use std::f64::consts::PI;
@@ -47,6 +50,9 @@ pub struct Options {
     pub spp: u32,
     /// Name stem of the side files.
     pub stem: String,
+    /// The depth limit D of `pathtrace` (`--max-depth`), written as Mitsuba's
+    /// `max_depth = D + 2`; none: unlimited (`-1`), as `pathtrace`'s own 256.
+    pub max_depth: Option<u32>,
 }
 
 /// The twin: the XML text, its side files (name, bytes) and what could not be carried.
@@ -73,18 +79,22 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     let _ = writeln!(x, "<?xml version=\"1.0\" encoding=\"utf-8\"?>");
     let _ = writeln!(x, "<!-- Written by rta export --to mitsuba: the physical interpretation of the pathtrace model. -->");
     let _ = writeln!(x, "<scene version=\"3.0.0\">");
+    // Beer–Lambert absorption needs Mitsuba's volumetric path tracer (its media); a
+    // depth limit D of rta is Mitsuba's D + 2 (see the pathtrace module documentation).
+    let media = scene.objects.iter().any(|o| {
+        o.material.params.absorption.is_some()
+            && matches!(o.material.surface, Surface::Transparent { .. })
+    });
+    let depth = o.max_depth.map_or(-1, |d| i64::from(d) + 2);
     let _ = writeln!(
         x,
-        "  <integrator type=\"path\"><integer name=\"max_depth\" value=\"-1\"/></integrator>"
+        "  <integrator type=\"{}\"><integer name=\"max_depth\" value=\"{depth}\"/></integrator>",
+        if media { "volpath" } else { "path" }
     );
     sensor(x, scene, o);
     for (n, obj) in scene.objects.iter().enumerate() {
-        let pure = bsdf(
-            &obj.material.surface,
-            obj.material.colour,
-            obj.material.params.roughness.unwrap_or(0.0),
-        );
         let emitter = super::lights::mitsuba_emission(obj.material.params.emission);
+        let pure = bsdf(&obj.material);
         let bsdf = format!("{pure}{emitter}");
         match obj.shape {
             Primitive::Sphere(s) => {
@@ -170,7 +180,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
     }
     for l in &scene.lamps {
         if l.radius > 0.0 {
-            let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/><emitter type=\"area\"><rgb name=\"radiance\" value=\"{}\"/></emitter></shape>", v3(l.position), l.radius, v3(l.colour / (l.radius * l.radius)));
+            let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/><bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"0\"/></bsdf><emitter type=\"area\"><rgb name=\"radiance\" value=\"{}\"/></emitter></shape>", v3(l.position), l.radius, v3(l.colour / (l.radius * l.radius)));
         } else {
             let _ = writeln!(x, "  <emitter type=\"point\"><point name=\"position\" value=\"{}\"/><rgb name=\"intensity\" value=\"{}\"/></emitter>", v3(l.position), v3(PI * l.colour));
         }
@@ -254,24 +264,46 @@ fn sensor(x: &mut String, scene: &Scene, o: &Options) {
     let _ = writeln!(x, "  </sensor>");
 }
 
-fn bsdf(s: &Surface, c: DVec3, alpha: f64) -> String {
-    let rough = alpha >= 1e-3;
+/// The Mitsuba BSDF of a material, as `pathtrace` reads it (see the module table).
+fn bsdf(m: &Material) -> String {
+    let (c, p) = (m.colour, &m.params);
+    let alpha = p.roughness.unwrap_or(0.0);
+    let rough = alpha >= Microfacet::SMOOTH_BELOW;
+    let distribution = match p.distribution {
+        None | Some(Distribution::TrowbridgeReitz) => "ggx",
+        Some(Distribution::Beckmann | Distribution::Gaussian) => "beckmann",
+    };
+    let facets = |alpha: f64| {
+        format!("<string name=\"distribution\" value=\"{distribution}\"/><float name=\"alpha\" value=\"{alpha}\"/>")
+    };
+    let optics = match (p.eta, p.k, p.f0) {
+        (None, None, None) => "<string name=\"material\" value=\"none\"/>".to_owned(),
+        (eta, k, f0) => {
+            let eta = eta.or(f0.filter(|_| k.is_none()).map(eta_from_f0)).unwrap_or(DVec3::ONE);
+            format!(
+                "<rgb name=\"eta\" value=\"{}\"/><rgb name=\"k\" value=\"{}\"/>",
+                v3(eta),
+                v3(k.unwrap_or(DVec3::ZERO))
+            )
+        }
+    };
     let conductor = |c: DVec3| {
         if rough {
-            format!("<bsdf type=\"roughconductor\"><string name=\"material\" value=\"none\"/><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"{alpha}\"/><rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
+            format!("<bsdf type=\"roughconductor\">{optics}{}<rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", facets(alpha), v3(c))
         } else {
-            format!("<bsdf type=\"conductor\"><string name=\"material\" value=\"none\"/><rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
+            format!("<bsdf type=\"conductor\">{optics}<rgb name=\"specular_reflectance\" value=\"{}\"/></bsdf>", v3(c))
         }
     };
     let diffuse = |c: DVec3| {
         format!("<bsdf type=\"diffuse\"><rgb name=\"reflectance\" value=\"{}\"/></bsdf>", v3(c))
     };
-    match *s {
+    match m.surface {
         Surface::Diffuse => diffuse(c),
         Surface::Mirror => conductor(c),
         Surface::Highlight => format!(
-            "<bsdf type=\"roughplastic\"><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"{}\"/><float name=\"int_ior\" value=\"1.5\"/><rgb name=\"diffuse_reflectance\" value=\"{}\"/></bsdf>",
-            if rough { alpha } else { 0.2 },
+            "<bsdf type=\"roughplastic\">{}<float name=\"int_ior\" value=\"{}\"/><rgb name=\"diffuse_reflectance\" value=\"{}\"/></bsdf>",
+            facets(if rough { alpha } else { 0.2 }),
+            p.ior.unwrap_or(1.5),
             v3(c)
         ),
         Surface::Mixed { ks, kd } => {
@@ -279,11 +311,18 @@ fn bsdf(s: &Surface, c: DVec3, alpha: f64) -> String {
             format!("<bsdf type=\"blendbsdf\"><float name=\"weight\" value=\"{w}\"/>{}{}</bsdf>", diffuse(c * (ks + kd)), conductor(c * (ks + kd)))
         }
         Surface::Transparent { ior } => {
-            if rough {
-                format!("<bsdf type=\"roughdielectric\"><string name=\"distribution\" value=\"ggx\"/><float name=\"alpha\" value=\"{alpha}\"/><float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>", v3(c))
-            } else {
-                format!("<bsdf type=\"dielectric\"><float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>", v3(c))
-            }
+            let kind = if rough { "roughdielectric" } else { "dielectric" };
+            let facets = if rough { facets(alpha) } else { String::new() };
+            let inside = match p.absorption {
+                // Mitsuba reads an RGB `sigma_t` as a reflectance (each channel ≤ 1): the
+                // largest channel goes into `scale`.
+                Some(sigma) => {
+                    let top = sigma.max_element().max(f64::MIN_POSITIVE);
+                    format!("<medium type=\"homogeneous\" name=\"interior\"><rgb name=\"sigma_t\" value=\"{}\"/><float name=\"scale\" value=\"{top}\"/><rgb name=\"albedo\" value=\"0, 0, 0\"/></medium>", v3(sigma / top))
+                }
+                None => String::new(),
+            };
+            format!("<bsdf type=\"{kind}\">{facets}<float name=\"int_ior\" value=\"{ior}\"/><float name=\"ext_ior\" value=\"1\"/><rgb name=\"specular_transmittance\" value=\"{}\"/></bsdf>{inside}", v3(c))
         }
     }
 }
@@ -396,256 +435,4 @@ fn sky_exr(scene: &Scene) -> Vec<u8> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_default_scene_exports_every_kind_of_thing() {
-        let scene = crate::scene::load(None).unwrap_or_default();
-        let t = write(&scene, &Options { width: 64, height: 48, spp: 16, stem: "twin".into() });
-        for want in [
-            "type=\"perspective\"",
-            "type=\"sphere\"",
-            "type=\"cylinder\"",
-            "type=\"ply\"",
-            "type=\"dielectric\"",
-            "type=\"conductor\"",
-            "type=\"blendbsdf\"",
-            "type=\"roughplastic\"",
-            "type=\"point\"",
-            "type=\"envmap\"",
-            "checkerboard",
-        ] {
-            assert!(t.xml.contains(want), "missing {want}");
-        }
-        assert_eq!(t.files.len(), 2, "an ellipsoid mesh and the sky map");
-        assert!(t.files.iter().all(|(_, b)| !b.is_empty()));
-    }
-
-    /// Reads back a PLY written by [`ply`]: the header lines and the vertex and face
-    /// records as numbers.
-    fn read_ply(b: &[u8]) -> (Vec<String>, Vec<f32>, Vec<[i32; 3]>) {
-        let end =
-            b.windows(11).position(|w| w == b"end_header\n").map(|i| i + 11).unwrap_or(b.len());
-        let header: Vec<String> =
-            String::from_utf8_lossy(&b[..end]).lines().map(str::to_owned).collect();
-        let count = |what: &str| {
-            header
-                .iter()
-                .find_map(|l| l.strip_prefix(what))
-                .and_then(|n| n.trim().parse::<usize>().ok())
-                .unwrap_or(0)
-        };
-        let (nv, nf) = (count("element vertex "), count("element face "));
-        let floats = header.iter().filter(|l| l.starts_with("property float")).count();
-        let f32_at = |i: usize| f32::from_le_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
-        let verts: Vec<f32> = (0..nv * floats).map(|k| f32_at(end + 4 * k)).collect();
-        let faces_at = end + 4 * nv * floats;
-        let faces = (0..nf)
-            .map(|k| {
-                let o = faces_at + 13 * k;
-                assert_eq!(b[o], 3, "face {k} has three corners");
-                [0, 1, 2].map(|c| {
-                    i32::from_le_bytes([
-                        b[o + 1 + 4 * c],
-                        b[o + 2 + 4 * c],
-                        b[o + 3 + 4 * c],
-                        b[o + 4 + 4 * c],
-                    ])
-                })
-            })
-            .collect();
-        assert_eq!(b.len(), faces_at + 13 * nf, "no bytes after the faces");
-        (header, verts, faces)
-    }
-
-    fn tetrahedron_scene(shading: Shading) -> Scene {
-        let p = vec![
-            DVec3::new(0.0, 0.0, 0.5),
-            DVec3::new(1.0, 0.0, 0.5),
-            DVec3::new(0.0, 1.0, 0.5),
-            DVec3::new(0.0, 0.0, 1.5),
-        ];
-        let tris = vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]];
-        let mesh = rta1::primitives::mesh::Mesh::new(p, tris, None);
-        let obj = rta1::scene::Object {
-            shape: Primitive::Mesh(0),
-            material: rta1::scene::material::Material {
-                colour: DVec3::new(0.7, 0.5, 0.3),
-                surface: Surface::Mirror,
-                params: rta1::scene::material::Params {
-                    roughness: Some(0.3),
-                    ..Default::default()
-                },
-            },
-            ..Default::default()
-        };
-        Scene {
-            objects: vec![obj],
-            meshes: vec![std::sync::Arc::new(mesh)],
-            shading,
-            ..Scene::default()
-        }
-    }
-
-    #[test]
-    fn a_mesh_is_written_as_a_ply_side_file_with_its_world_positions_indices_and_normals() {
-        let scene = tetrahedron_scene(Shading::Phong);
-        let t = write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
-        assert!(t.warnings.is_empty(), "{:?}", t.warnings);
-        let shape = "<shape type=\"ply\"><string name=\"filename\" value=\"tw_mesh0.ply\"/><bsdf type=\"roughconductor\">";
-        assert!(t.xml.contains(shape), "{}", t.xml);
-        assert!(t.xml.contains("<float name=\"alpha\" value=\"0.3\"/><rgb name=\"specular_reflectance\" value=\"0.7, 0.5, 0.3\"/>"));
-        let (name, bytes) = &t.files[0];
-        assert_eq!(name, "tw_mesh0.ply");
-        let (header, v, f) = read_ply(bytes);
-        assert_eq!(header[1], "format binary_little_endian 1.0");
-        assert!(
-            header.contains(&"element vertex 4".to_owned())
-                && header.contains(&"element face 4".to_owned())
-        );
-        assert!(header.contains(&"property float nx".to_owned()));
-        let mesh = &scene.meshes[0];
-        assert_eq!(f, mesh.triangles().iter().map(|t| t.map(|i| i as i32)).collect::<Vec<_>>());
-        for (k, (p, n)) in mesh.positions().iter().zip(mesh.normals()).enumerate() {
-            let want = [p.x, p.y, p.z, n.x, n.y, n.z].map(|c| c as f32);
-            assert_eq!(v[6 * k..6 * k + 6], want, "vertex {k}");
-        }
-        // The corner at the origin has its smooth normal along −(1, 1, 1) minus the
-        // apex: not a face normal, so the normals really are the mesh's.
-        assert!(
-            (mesh.normals()[0].x - mesh.normals()[0].y).abs() < 1e-12 && mesh.normals()[0].z < 0.0
-        );
-    }
-
-    #[test]
-    fn a_flat_shaded_mesh_has_no_normals_and_asks_mitsuba_for_face_normals() {
-        let t = write(
-            &tetrahedron_scene(Shading::Flat),
-            &Options { width: 8, height: 8, spp: 1, stem: "tw".into() },
-        );
-        assert!(
-            t.xml.contains(
-                "value=\"tw_mesh0.ply\"/><boolean name=\"face_normals\" value=\"true\"/>"
-            ),
-            "{}",
-            t.xml
-        );
-        let (header, v, f) = read_ply(&t.files[0].1);
-        assert!(!header.iter().any(|l| l.contains("nx")));
-        assert_eq!((v.len(), f.len()), (12, 4));
-        let g = write(
-            &tetrahedron_scene(Shading::Gouraud),
-            &Options { width: 8, height: 8, spp: 1, stem: "tw".into() },
-        );
-        assert_eq!(g.warnings, ["Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)"]);
-    }
-
-    /// The `to_world` matrices of the shapes of `kind` in `xml`, as rows.
-    fn matrices(xml: &str, kind: &str) -> Vec<[[f64; 4]; 4]> {
-        xml.lines()
-            .filter(|l| l.contains(&format!("<shape type=\"{kind}\">")))
-            .filter_map(|l| {
-                l.split("<matrix value=\"").nth(1)?.split('"').next().map(str::to_owned)
-            })
-            .map(|m| {
-                let v: Vec<f64> = m.split(' ').filter_map(|x| x.parse().ok()).collect();
-                std::array::from_fn(|i| {
-                    std::array::from_fn(|j| v.get(4 * i + j).copied().unwrap_or(f64::NAN))
-                })
-            })
-            .collect()
-    }
-
-    fn apply(m: &[[f64; 4]; 4], p: DVec3, w: f64) -> DVec3 {
-        let r = |i: usize| m[i][0] * p.x + m[i][1] * p.y + m[i][2] * p.z + m[i][3] * w;
-        DVec3::new(r(0), r(1), r(2))
-    }
-
-    #[test]
-    fn planes_and_capped_cylinders_are_placed_by_their_frames() {
-        use rta1::primitives::capped::CappedCylinder;
-        use rta1::primitives::plane::Plane;
-        let n = DVec3::new(0.0, -0.6, 0.8);
-        let thing = |shape, surface| rta1::scene::Object {
-            shape,
-            material: rta1::scene::material::Material { surface, ..Default::default() },
-            ..Default::default()
-        };
-        let scene = Scene {
-            objects: vec![
-                thing(
-                    Primitive::Plane(Plane { point: DVec3::new(1.0, 2.0, 3.0), normal: n }),
-                    Surface::Diffuse,
-                ),
-                thing(
-                    Primitive::CappedCylinder(CappedCylinder {
-                        centre: DVec3::new(0.5, -1.0, 7.0),
-                        radius: 0.25,
-                        z0: 0.5,
-                        z1: 2.0,
-                        caps: true,
-                    }),
-                    Surface::Mirror,
-                ),
-            ],
-            ..Scene::default()
-        };
-        let t = write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into() });
-        assert!(t.warnings.is_empty(), "{:?}", t.warnings);
-        let [plane] = matrices(&t.xml, "rectangle")[..] else { panic!("one rectangle: {}", t.xml) };
-        // The rectangle's centre is the plane's point, its normal the plane's, and it
-        // spans FLOOR_HALF along two directions in the plane.
-        assert!((apply(&plane, DVec3::ZERO, 1.0) - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-12);
-        assert!((apply(&plane, DVec3::Z, 0.0) - n).length() < 1e-12);
-        for a in [DVec3::X, DVec3::Y] {
-            let e = apply(&plane, a, 0.0);
-            assert!(e.dot(n).abs() < 1e-9 && (e.length() - FLOOR_HALF).abs() < 1e-9, "{e:?}");
-        }
-        let cross = apply(&plane, DVec3::X, 0.0).cross(apply(&plane, DVec3::Y, 0.0));
-        assert!(cross.dot(n) > 0.0, "right-handed: the rectangle faces the normal");
-        assert!(t.xml.contains("<bsdf type=\"twosided\"><bsdf type=\"diffuse\">"));
-        assert!(t.xml.contains("<shape type=\"cylinder\"><point name=\"p0\" value=\"0.5, -1, 0.5\"/><point name=\"p1\" value=\"0.5, -1, 2\"/><float name=\"radius\" value=\"0.25\"/>"), "{}", t.xml);
-        let disks = matrices(&t.xml, "disk");
-        assert_eq!(disks.len(), 2);
-        for (m, z, up) in [(&disks[0], 2.0, 1.0), (&disks[1], 0.5, -1.0)] {
-            assert_eq!(apply(m, DVec3::ZERO, 1.0), DVec3::new(0.5, -1.0, z));
-            assert_eq!(
-                apply(m, DVec3::Z, 0.0),
-                DVec3::new(0.0, 0.0, up),
-                "the cap at z = {z} faces out"
-            );
-            assert_eq!(apply(m, DVec3::X, 0.0).length(), 0.25);
-            assert!(apply(m, DVec3::X, 0.0).cross(apply(m, DVec3::Y, 0.0)).z * up > 0.0);
-        }
-    }
-
-    #[test]
-    fn the_ellipsoid_tessellation_is_closed_and_wound_outward() {
-        let (c, r) = (DVec3::new(1.0, -2.0, 0.5), DVec3::new(1.2, 0.7, 0.8));
-        let (p, tris, n) = ellipsoid_mesh(c, r);
-        // Closed: every edge (between corner positions: the pole's copies coincide) is
-        // used once in each direction. Outward: the signed volume (divergence theorem) is
-        // positive and close to 4/3 π abc.
-        let key = |i: u32| p[i as usize].to_array().map(f64::to_bits);
-        let mut edges = std::collections::HashMap::new();
-        let mut volume = 0.0;
-        for t in &tris {
-            for k in 0..3 {
-                *edges.entry((key(t[k]), key(t[(k + 1) % 3]))).or_insert(0) += 1;
-            }
-            let [a, b, d] = t.map(|i| p[i as usize] - c);
-            volume += a.dot(b.cross(d)) / 6.0;
-        }
-        assert!(
-            edges.iter().all(|(&(a, b), &k)| k == 1 && edges.get(&(b, a)) == Some(&1)),
-            "not a closed 2-manifold"
-        );
-        let exact = 4.0 / 3.0 * PI * r.x * r.y * r.z;
-        assert!((volume - exact).abs() < 1e-3 * exact, "{volume} vs {exact}");
-        assert!(p
-            .iter()
-            .zip(&n)
-            .all(|(q, m)| (m.length() - 1.0).abs() < 1e-12 && m.dot(*q - c) > 0.0));
-    }
-}
+mod tests;

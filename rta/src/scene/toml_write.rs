@@ -263,7 +263,13 @@ fn write_material(out: &mut String, i: usize, m: &Material) {
         if let Some(d) = p.distribution {
             let _ = writeln!(out, "distribution = \"{}\"", d.name());
         }
-        for (k, x) in [("f0", p.f0), ("absorption", p.absorption), ("emission", p.emission)] {
+        for (k, x) in [
+            ("f0", p.f0),
+            ("absorption", p.absorption),
+            ("emission", p.emission),
+            ("eta", p.eta),
+            ("k", p.k),
+        ] {
             if let Some(x) = x {
                 let _ = writeln!(out, "{k} = {}", v(x));
             }

@@ -238,6 +238,10 @@ pub fn g_torrance_sparrow(n_h: f64, n_v: f64, n_l: f64, v_h: f64) -> f64 {
 /// the index is `1/eta`. Beyond the critical angle (`g² < 0`, light inside a denser
 /// medium) all light is reflected: 1. This is the one Fresnel function of the crate;
 /// [`Fresnel`] builds the models' variants on it.
+///
+/// Note the convention: this `eta` (Cook and Torrance's) is the inverse of the one
+/// [`crate::optics::refract`] and the thesis's §4.4 take (`n_i / n_t`): into glass of
+/// index 1.5 it is 1.5 here and 1/1.5 there.
 pub fn fresnel(c: f64, eta: f64) -> f64 {
     let (c, eta) = if c < 0.0 { (-c, 1.0 / eta) } else { (c, eta) };
     let c = c.min(1.0);

@@ -82,10 +82,11 @@ pub struct Params {
     pub ks: Option<f64>,
     /// Phong exponent `n` (shininess).
     pub shininess: Option<f64>,
-    /// Microfacet roughness `m` (RMS slope) of the microfacet models' D. The `pathtrace` model reads it as the
-    /// Trowbridge–Reitz (GGX) α of its physical interpretation: unset keeps the type's
-    /// own default (smooth mirror and glass, α = 0.2 for the type 2 coat); > 0 makes a
-    /// type 1 a rough conductor, a type 4 a rough (translucent) dielectric.
+    /// Microfacet roughness `m` (RMS slope) of the microfacet models' D. The `pathtrace`
+    /// model reads it as the α of its physical interpretation, of the distribution
+    /// `distribution` (GGX when none): unset keeps the type's own default (smooth mirror
+    /// and glass, α = 0.2 for the type 2 coat); > 0 makes a type 1 a rough conductor, a
+    /// type 4 a rough (translucent) dielectric.
     pub roughness: Option<f64>,
     /// Microfacet distribution `D`.
     pub distribution: Option<Distribution>,
@@ -95,13 +96,28 @@ pub struct Params {
     pub f0: Option<Rgb>,
     /// Absorption per unit length inside the material, per channel.
     pub absorption: Option<Rgb>,
+    /// Real part η of a conductor's complex refractive index, per channel.
+    pub eta: Option<Rgb>,
+    /// Extinction coefficient k of a conductor's complex refractive index, per channel.
+    pub k: Option<Rgb>,
     /// Emitted light, per channel.
     pub emission: Option<Rgb>,
 }
 
 /// The names of the [`Params`] fields, as scene files spell the keys, in field order.
-pub const KEYS: &[&str] =
-    &["kd", "ks", "shininess", "roughness", "distribution", "ior", "f0", "absorption", "emission"];
+pub const KEYS: &[&str] = &[
+    "kd",
+    "ks",
+    "shininess",
+    "roughness",
+    "distribution",
+    "ior",
+    "f0",
+    "absorption",
+    "eta",
+    "k",
+    "emission",
+];
 
 impl Params {
     /// The keys ([`KEYS`]) this material gives, in field order.
@@ -115,6 +131,8 @@ impl Params {
             self.ior.is_some(),
             self.f0.is_some(),
             self.absorption.is_some(),
+            self.eta.is_some(),
+            self.k.is_some(),
             self.emission.is_some(),
         ];
         KEYS.iter().zip(set).filter(|(_, s)| *s).map(|(k, _)| *k).collect()

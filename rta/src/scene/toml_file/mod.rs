@@ -339,6 +339,9 @@ struct MaterialT {
     f0: Option<Spanned<Unit3>>,
     absorption: Option<Spanned<NonNeg3>>,
     emission: Option<Spanned<NonNeg3>>,
+    eta: Option<Spanned<Pos3>>,
+    k: Option<Spanned<NonNeg3>>,
+    metal: Option<Spanned<String>>,
 }
 
 /// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is

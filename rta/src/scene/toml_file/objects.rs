@@ -63,6 +63,31 @@ impl Builder<'_> {
                 )
             })?),
         };
+        // A named metal is its complex index, which `eta` and `k` would give again.
+        let (eta, k) = match &m.metal {
+            None => (m.eta.as_ref().map(|s| s.get_ref().0), m.k.as_ref().map(|s| s.get_ref().0)),
+            Some(name) => {
+                let metals = rta1::illum::pathtrace::conductor::METALS;
+                let names: Vec<&str> = metals.iter().map(|m| m.0).collect();
+                let Some((eta, k)) = rta1::illum::pathtrace::conductor::metal(name.get_ref())
+                else {
+                    return Err(self.err(
+                        name.span(),
+                        &format!(
+                            "expected a metal ({}), found \"{}\"",
+                            names.join(", "),
+                            name.get_ref()
+                        ),
+                    ));
+                };
+                if m.eta.is_some() || m.k.is_some() {
+                    return Err(
+                        self.err(name.span(), "expected either metal or eta and k, found both")
+                    );
+                }
+                (Some(eta), Some(k))
+            }
+        };
         // What the surface type holds (ks, kd of a mixed surface; η of a transparent one)
         // is not repeated in the parameters.
         let mixed = matches!(surface, Surface::Mixed { .. });
@@ -76,6 +101,8 @@ impl Builder<'_> {
             f0: m.f0.as_ref().map(|s| s.get_ref().0),
             absorption: m.absorption.as_ref().map(|s| s.get_ref().0),
             emission: m.emission.as_ref().map(|s| s.get_ref().0),
+            eta,
+            k,
         };
         // Where each key the parameters hold is written, for the report of unused keys.
         let spans = [
@@ -88,11 +115,15 @@ impl Builder<'_> {
             ("f0", m.f0.as_ref().map(Spanned::span)),
             ("absorption", m.absorption.as_ref().map(Spanned::span)),
             ("emission", m.emission.as_ref().map(Spanned::span)),
+            ("eta", m.eta.as_ref().map(Spanned::span)),
+            ("k", m.k.as_ref().map(Spanned::span)),
+            // A named metal gives `eta` and `k`; the report names it as written.
+            ("metal", m.metal.as_ref().map(Spanned::span)),
         ];
         let given = params.given();
         let keys = spans
             .into_iter()
-            .filter(|(k, _)| given.contains(k))
+            .filter(|(k, _)| given.contains(k) || *k == "metal")
             .filter_map(|(k, s)| s.map(|s| (k, self.key_location(k, s.start))))
             .collect();
         Ok((Material { colour, surface, params, ..Material::default() }, keys))
