@@ -219,9 +219,22 @@ fn write_partial_stores_the_finished_tiles_on_an_interrupt() {
     assert_eq!(code, Some(130));
     let (w, h, px) = crate::support::read_exr(&out);
     assert_eq!((w, h), (320, 240));
-    // The first tile (top left, rendered first on one thread) is there; the last is black.
-    let first = px[0];
-    let last = px[px.len() - 1];
-    println!("partial image: first pixel {first:?}, last pixel {last:?}");
-    assert!(first != [0.0; 3] && last == [0.0; 3], "{first:?} {last:?}");
+    // Tiles are traced in a shuffled order: some 16 × 16 tiles are there, the others
+    // are black.
+    let (mut drawn, mut black) = (0, 0);
+    for ty in 0..h / 16 {
+        for tx in 0..w / 16 {
+            let lit = (0..16 * 16).any(|k| {
+                let (x, y) = (tx * 16 + k % 16, ty * 16 + k / 16);
+                px[(y * w + x) as usize] != [0.0; 3]
+            });
+            if lit {
+                drawn += 1;
+            } else {
+                black += 1;
+            }
+        }
+    }
+    println!("partial image: {drawn} tiles drawn, {black} black");
+    assert!(drawn > 0 && black > 0, "{drawn} drawn, {black} black");
 }

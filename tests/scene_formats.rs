@@ -87,11 +87,11 @@ fn an_unknown_key_is_reported_at_its_position_with_the_allowed_keys() {
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradus = 1.0\n")),
-        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale"
+        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale, velocity"
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nradii = [1, 2, 3]\n")),
-        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, centre, radius"
+        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, velocity, centre, radius"
     );
 }
 
@@ -178,7 +178,7 @@ fn a_named_metal_is_its_complex_index_and_converts_losslessly() {
     let (eta, k) = rta1::illum::pathtrace::conductor::metal("Au").unwrap();
     assert_eq!((p.eta, p.k), (Some(eta), Some(k)));
     assert_eq!(eta, glam::DVec3::new(0.18299, 0.42108, 1.3734));
-    let written = toml_file::write(&l.scene).unwrap();
+    let written = rta::scene::toml_write::write(&l, std::path::Path::new("."));
     assert!(written.contains("eta = [0.18299, 0.42108, 1.3734]"), "{written}");
     let again: Loaded = toml_file::parse("w.toml", &written, None).unwrap();
     assert_eq!(again.scene.objects[0].material, l.scene.objects[0].material);

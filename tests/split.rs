@@ -411,5 +411,8 @@ fn bad_keyframes_point_at_themselves_and_convert_refuses_to_drop_them() {
     let orbit = root().join("scenes/orbit.toml").display().to_string();
     let (code, _, err) =
         rta_out(&["convert", &orbit, "-o", &dir.join("o.toml").display().to_string()]);
-    assert_eq!((code, err), (2, format!("rta: {orbit}: cannot convert an [animation] (rta convert would drop its keyframes)\n")));
+    let out = dir.join("o.toml").display().to_string();
+    let want = format!("rta: {orbit} → {out}: a .toml file cannot hold:\n  the [animation] keyframes\nnothing written (--lossy writes the rest)\n");
+    assert_eq!((code, err), (2, want));
+    assert!(!dir.join("o.toml").exists());
 }

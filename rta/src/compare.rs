@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 /// Flags of `rta compare`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct CompareArgs {
-    /// The scene file (.rta). Without one, the embedded default scene.
+    /// The scene file (.rta, .toml or a mesh file). Without one, the embedded default scene.
     pub scene: Option<PathBuf>,
 
     /// Models to compare, comma-separated (see `rta models`).
@@ -53,12 +53,12 @@ pub struct CompareArgs {
     pub reference_image: Option<PathBuf>,
 
     /// Output directory (created if missing).
-    #[arg(long, required_unless_present = "collect")]
+    #[arg(short = 'o', long = "output", alias = "out", required_unless_present = "collect")]
     pub out: Option<PathBuf>,
 
     /// Render nothing: write FILE, one shell command line per render (the reference,
     /// then each model, spp and run), for GNU parallel or a Slurm array to run; then
-    /// `rta compare --collect DIR` (DIR = `--out`) makes the tables and plots.
+    /// `rta compare --collect DIR` (DIR = `--output`) makes the tables and plots.
     #[arg(long, value_name = "FILE")]
     pub jobs_file: Option<PathBuf>,
 
@@ -109,17 +109,27 @@ pub struct Row {
     pub rel_mse: f64,
 }
 
-/// Runs `rta compare`.
+/// Runs `rta compare`. A run that fails removes the output directory if it created
+/// it, so a failed start leaves nothing behind.
 pub fn run(a: &CompareArgs) -> Result<(), Error> {
     if let Some(dir) = &a.collect {
         return sweep::collect(dir);
     }
     let Some(out) = a.out.as_deref() else {
-        return Err(Error::Input("rta compare needs --out DIR".to_owned()));
+        return Err(Error::Input("rta compare needs --output DIR".to_owned()));
     };
     if let Some(file) = &a.jobs_file {
         return sweep::jobs_file(a, out, file);
     }
+    let created = !out.exists();
+    let result = run_in(a, out);
+    if result.is_err() && created {
+        let _ = std::fs::remove_dir_all(out);
+    }
+    result
+}
+
+fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
     let mut models = Vec::new();
     for name in &a.models {
@@ -390,23 +400,14 @@ fn parse_reference(s: &str) -> Result<(String, u32), Error> {
 }
 
 pub(crate) fn load_reference(path: &Path, w: u32, h: u32) -> Result<Vec<Linear>, Error> {
-    let name = path.display();
-    let img = image::open(path)
-        .map_err(|e| Error::Input(format!("{name}: cannot read the reference image: {e}")))?;
-    if img.width() != w || img.height() != h {
+    let (iw, ih, pixels) = crate::diff::read_linear(path)?;
+    if (iw, ih) != (w, h) {
         return Err(Error::Input(format!(
-            "{name}: expected a {w}×{h} reference image, found {}×{}",
-            img.width(),
-            img.height()
+            "{}: expected a {w}×{h} reference image, found {iw}×{ih}",
+            path.display()
         )));
     }
-    let exr =
-        path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-    Ok(if exr {
-        img.to_rgb32f().pixels().map(|p| p.0).collect()
-    } else {
-        img.to_rgb8().pixels().map(|p| p.0.map(|c| Encoding::Srgb.decode(c))).collect()
-    })
+    Ok(pixels)
 }
 
 fn save_linear(img: &ImageSink, path: &Path, format: Format) -> Result<(), Error> {

@@ -23,13 +23,14 @@ pub fn build<'a>(
     args: &RenderArgs,
     format: Format,
     encoding: Encoding,
+    options: rta2::store::Options,
     stdout: &'a mut dyn Write,
 ) -> Result<Display<'a>, Error> {
     let (width, height) = args.size();
     let mut display = screen_display(&args.screen, &args.palette, &args.dither, encoding)?;
     display.on_warning(|w| eprintln!("rta: {w}"));
     // The file first: it is stored before a window waits to be closed.
-    display.add(FileSink::new(&args.output, format, encoding));
+    display.add(FileSink::with_options(&args.output, format, encoding, options));
     let choice = &args.display;
     let mut setup = Setup::new(width, height, stdout);
     setup.encoding = encoding;
@@ -39,6 +40,7 @@ pub fn build<'a>(
     match choice.open(setup) {
         Ok(sink) => display.add_live(choice.entry.name, sink),
         Err(OpenError::Options(e)) => return Err(Error::Input(e)),
+        Err(OpenError::Unavailable(_)) if args.quiet => {}
         Err(OpenError::Unavailable(e)) => eprintln!(
             "rta: {e}; going on without the {} display (the image still goes to {})",
             choice.entry.name,

@@ -29,13 +29,17 @@ pub mod book;
 pub mod checkpoint;
 pub mod cli;
 pub mod compare;
+pub mod convert;
+pub mod diff;
 pub mod display;
 pub mod error;
 pub mod export;
 pub mod fuzzing;
 pub mod material_keys;
+pub mod output;
 pub mod preflight;
 pub mod render;
+pub mod report;
 pub mod scene;
 pub mod split;
 pub mod walkthrough;
@@ -85,14 +89,19 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
 pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
         Command::Render(args) => render_command(args, stdout),
-        Command::Check { scene, limits } => {
-            let s = scene::load_source(scene::Source::Path(scene), &limits.options())?;
+        Command::Check { scene, limits, json } => {
+            let s = scene::load_arg(Some(scene), &limits.options())?;
             warn(&s.inputs);
-            print!("{}", summary(&scene.display().to_string(), &s.scene));
+            if *json {
+                print!("{}", report::check_json(&scene.display().to_string(), &s.scene));
+            } else {
+                print!("{}", summary(&scene.display().to_string(), &s.scene));
+            }
             Ok(())
         }
-        Command::Convert { scene, output } => convert_command(scene, output),
+        Command::Convert { scene, output, lossy } => convert::run(Some(scene), output, *lossy),
         Command::Compare(args) => compare::run(args),
+        Command::Diff(args) => diff::run(args, stdout),
         Command::Export(args) => export::run(args),
         Command::Stitch(args) => split::stitch::run(args),
         Command::Models { params } => {
@@ -113,8 +122,7 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
 fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     let format = preflight::before_scene(args)?;
     let t0 = Instant::now();
-    let source = args.scene.as_deref().map_or(scene::Source::Default, scene::Source::Path);
-    let mut loaded = scene::load_source(source, &args.limits.options())?;
+    let mut loaded = scene::load_arg(args.scene.as_deref(), &args.limits.options())?;
     let parse_time = t0.elapsed();
     warn(&loaded.inputs);
     preflight::after_scene(args, &loaded.inputs)?;
@@ -221,7 +229,7 @@ fn render_scene(
         max_depth: args.max_depth.or(file.max_depth).unwrap_or(model.default_max_depth()),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
-        progress: std::io::stderr().is_terminal(),
+        progress: !args.quiet && std::io::stderr().is_terminal(),
         atmosphere,
         checkpoint: None,
         write_partial: args.write_partial,
@@ -272,28 +280,100 @@ fn render_scene(
     });
     let settings = render::Settings { checkpoint, region, ..settings };
     let built = t_build.elapsed();
+    if args.verbose {
+        let p = tracer.plan;
+        let yn = |b: bool| if b { "yes" } else { "skipped" };
+        eprintln!(
+            "rta: rendering {}×{} at {} spp, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
+            settings.width,
+            settings.height,
+            settings.spp,
+            settings.max_depth,
+            settings.seed,
+            args.output.display(),
+            parse_time.as_secs_f64(),
+            yn(p.reflection),
+            yn(p.refraction),
+            yn(p.highlights),
+            yn(p.visible_lamps)
+        );
+    }
     if let Some((region, meta)) = part {
         let mut sink = split::part::PartSink::new(&args.output, region, meta);
         let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
         let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
         report.build += built;
         stored_then_interrupted(args)?;
-        if args.stats {
-            eprint!("{}", render::stats_text(&report, parse_time));
-        }
+        print_stats(args, &report, parse_time, "");
         return Ok(());
     }
-    let mut sink = display::build(args, format, encoding, stdout)?;
+    let options = store_options(args, &scene, &settings, format);
+    let mut sink = display::build(args, format, encoding, options, stdout)?;
     let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
     let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
     stored_then_interrupted(args)?;
-    if args.stats {
-        eprint!("{}", render::stats_text(&report, parse_time));
-        eprint!("{}", sink.stats_text());
-    }
+    print_stats(args, &report, parse_time, &sink.stats_text());
     Ok(())
+}
+
+/// What the file stores beyond its pixels: 16 bits (`--bit-depth 16`), the alpha of
+/// `--alpha`, and in an EXR the render settings.
+fn store_options(
+    args: &RenderArgs,
+    scene: &Scene,
+    settings: &render::Settings,
+    format: rta2::store::Format,
+) -> rta2::store::Options {
+    let mut options = rta2::store::Options {
+        sixteen_bit: args.bit_depth == 16,
+        alpha: args
+            .alpha
+            .then(|| output::coverage(scene, settings.width, settings.height, settings.spp)),
+        metadata: Vec::new(),
+    };
+    if format == rta2::store::Format::Exr {
+        let name = args.scene.as_ref().map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| {
+            if p.as_os_str() == "-" {
+                scene::STDIN_NAME.to_owned()
+            } else {
+                p.display().to_string()
+            }
+        });
+        options.metadata = output::metadata(&[
+            ("scene", name),
+            ("model", settings.model.clone()),
+            ("width", settings.width.to_string()),
+            ("height", settings.height.to_string()),
+            ("spp", settings.spp.to_string()),
+            ("max_depth", settings.max_depth.to_string()),
+            ("seed", settings.seed.to_string()),
+            ("shading", rta1::primitives::mesh::Shading::NAMES[scene.shading as usize].to_owned()),
+            ("atmosphere", args.atmosphere.clone()),
+            ("surface_models", args.surface_model.join(" ")),
+        ]);
+    }
+    options
+}
+
+/// `--stats` (as text, with the display's own lines `display`, or `--json`), or with
+/// `--verbose` the time of each phase.
+fn print_stats(
+    args: &RenderArgs,
+    report: &render::Report,
+    parse_time: std::time::Duration,
+    display: &str,
+) {
+    if args.stats && args.json {
+        eprint!("{}", report::stats_json(report, parse_time));
+    } else if args.stats {
+        eprint!("{}", render::stats_text(report, parse_time));
+        eprint!("{display}");
+    } else if args.verbose {
+        let text = render::stats_text(report, parse_time);
+        eprintln!("rta: {}", text.lines().find(|l| l.starts_with("time")).unwrap_or(""));
+    }
 }
 
 /// An interrupt that came after the image was stored (a window waiting to be closed,
@@ -313,36 +393,6 @@ fn warn(inputs: &scene::Inputs) {
     for w in &inputs.warnings {
         eprintln!("rta: warning: {w}");
     }
-}
-
-/// `rta convert`: reads a scene and writes it in the format of `output`'s extension.
-fn convert_command(input: &std::path::Path, output: &std::path::Path) -> Result<(), Error> {
-    let loaded = scene::load_source(scene::Source::Path(input), &scene::Options::default())?;
-    if loaded.animation.is_some() {
-        return Err(Error::Input(format!(
-            "{}: cannot convert an [animation] (rta convert would drop its keyframes)",
-            input.display()
-        )));
-    }
-    let s = loaded.scene;
-    let text = match output.extension().and_then(|e| e.to_str()) {
-        Some("toml") => {
-            let body = scene::toml_file::write(&s)
-                .map_err(|e| Error::Input(format!("{}: cannot convert: {e}", input.display())))?;
-            let file =
-                input.file_name().map_or(String::new(), |f| f.to_string_lossy().into_owned());
-            format!("# {file}, converted by `rta convert`. Format: scenes/README.md.\n{body}")
-        }
-        Some("rta") => scene::rta_file::write(&s),
-        _ => {
-            return Err(Error::Input(format!(
-                "{}: unknown output format; known: .toml, .rta",
-                output.display()
-            )))
-        }
-    };
-    rta2::store::write_atomic(output, |w| w.write_all(text.as_bytes()))
-        .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", output.display())))
 }
 
 /// The models `--surface-model TYPE=NAME` gives each `.rta` surface type (index = type).
@@ -428,6 +478,16 @@ pub fn summary(name: &str, s: &Scene) -> String {
             l.radius
         );
     }
+    for (n, (lo, hi)) in report::mesh_bounds(s) {
+        let b = |d: glam::DVec3| format!("({:.3}, {:.3}, {:.3})", d.x, d.y, d.z);
+        let _ = writeln!(
+            out,
+            "mesh      object {n}: bounds {} to {}  (size {})",
+            b(lo),
+            b(hi),
+            b(hi - lo)
+        );
+    }
     let p = s.plan();
     let yn = |b: bool| if b { "yes" } else { "no" };
     let _ = writeln!(
@@ -438,5 +498,8 @@ pub fn summary(name: &str, s: &Scene) -> String {
         yn(p.highlights),
         yn(p.visible_lamps)
     );
+    for w in report::warnings(s) {
+        let _ = writeln!(out, "warning   {w}");
+    }
     out
 }

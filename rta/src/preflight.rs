@@ -1,7 +1,8 @@
 //! Checks a render makes before its work, cheapest first: what the flags alone decide
-//! is checked before the scene is read (the output's extension, `--model`, an image
-//! size given by flags against `--max-pixels`, the checkpoint's path), and the
-//! checkpoint is checked against every file the scene read once it is loaded.
+//! is checked before the scene is read (the output's path and format,
+//! [`crate::output::image_format`]; `--model`, an image size given by flags against
+//! `--max-pixels`, the checkpoint's path), and the checkpoint is checked against every
+//! file the scene read once it is loaded.
 
 use crate::cli::RenderArgs;
 use crate::scene::Inputs;
@@ -10,13 +11,7 @@ use rta2::store::Format;
 
 /// What the flags alone decide: the output format, and refusals that need no scene.
 pub fn before_scene(args: &RenderArgs) -> Result<Format, Error> {
-    let format = Format::from_path(&args.output).ok_or_else(|| {
-        Error::Input(format!(
-            "{}: unknown image format; known extensions: {}",
-            args.output.display(),
-            Format::EXTENSIONS.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
-        ))
-    })?;
+    let format = crate::output::image_format(args)?;
     if let Some(m) = &args.model {
         rta1::illum::create(m).map_err(|e| Error::Input(e.to_string()))?;
     }

@@ -24,12 +24,14 @@ pub mod import;
 pub mod mtl;
 pub mod obj;
 pub mod rta_file;
+pub mod source;
 pub mod toml_file;
+pub mod toml_write;
 
 use crate::Error;
 pub use files::{Files, Inputs, Options};
 use rta1::scene::Scene;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 pub use toml_file::{Loaded, RenderSettings};
 
 /// The scene rendered when no file is given: `scenes/default.rta`, built into the binary.
@@ -147,10 +149,11 @@ pub type ScanMaker = fn(&str, &Files) -> Box<dyn files::Scan>;
 pub const FORMATS: &[&Format] =
     &[&rta_file::FORMAT, &toml_file::FORMAT, &obj::FORMAT, &gltf::FORMAT];
 
-/// The format of the file `name`, by its extension (none: `.rta`).
-pub fn format_of(name: &str) -> Result<&'static Format, Error> {
+/// The format of the file `name`, by its extension; without one, by its content
+/// `bytes` ([`sniff`]; no bytes: `.rta`).
+pub fn format_of(name: &str, bytes: Option<&[u8]>) -> Result<&'static Format, Error> {
     let ext = Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-    let ext = ext.as_deref().unwrap_or("rta");
+    let ext = ext.as_deref().unwrap_or_else(|| bytes.map_or("rta", sniff));
     FORMATS.iter().copied().find(|f| f.extensions.contains(&ext)).ok_or_else(|| {
         let known: Vec<String> =
             FORMATS.iter().flat_map(|f| f.extensions).map(|e| format!(".{e}")).collect();
@@ -173,18 +176,26 @@ pub fn load_source(source: Source<'_>, options: &Options) -> Result<Loaded, Erro
         }
         Source::Path(path) => {
             let name = path.display().to_string();
-            let format = format_of(&name)?;
             let dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
             let files = Files::new(&Options { base: Some(dir.clone()), ..options.clone() })?;
-            let scan = format.scan.map(|s| s(&name, &files));
-            let bytes = files.read_scene(path, scan)?;
+            let bytes = if path.extension().is_some() {
+                let scan = format_of(&name, None)?.scan.map(|s| s(&name, &files));
+                files.read_scene(path, scan)?
+            } else {
+                // Known by its content: read first, then checked as its format.
+                let bytes = files.read_scene(path, None)?;
+                if let Some(scan) = format_of(&name, Some(&bytes))?.scan {
+                    scan(&name, &files).feed(&bytes)?;
+                }
+                bytes
+            };
             (name, std::borrow::Cow::Owned(bytes), Some(dir), files)
         }
         Source::Bytes { name, bytes } => {
             let files = Files::new(options)?;
             files.charge_bytes(name, bytes.len() as u64)?;
             files.hash_bytes(bytes);
-            if let Some(scan) = format_of(name)?.scan {
+            if let Some(scan) = format_of(name, Some(bytes))?.scan {
                 scan(name, &files).feed(bytes)?;
             }
             let dir = options.base.clone();
@@ -192,9 +203,15 @@ pub fn load_source(source: Source<'_>, options: &Options) -> Result<Loaded, Erro
         }
     };
     let input = Input { name: &name, bytes: &bytes, dir: dir.as_deref(), files: &files };
-    let mut loaded = match format_of(&name)?.reader {
+    let mut loaded = match format_of(&name, Some(&bytes))?.reader {
         Reader::Scene(read) => read(&input)?,
-        Reader::Mesh(read) => framed(&name, read(&input)?)?,
+        Reader::Mesh(read) => {
+            let file = match source {
+                Source::Path(p) => Some(p),
+                _ => None,
+            };
+            framed(&name, read(&input)?, file)?
+        }
     };
     loaded.inputs = files.into_inputs();
     Ok(loaded)
@@ -210,7 +227,7 @@ pub fn read_mesh(
 ) -> Result<import::Imported, Error> {
     let path = files.resolve(at, "mesh", dir, reference)?;
     let name = path.display().to_string();
-    let format = format_of(&name)?;
+    let format = format_of(&name, None)?;
     let Reader::Mesh(read) = format.reader else {
         return Err(Error::Input(format!(
             "{at}: expected a mesh file (.obj, .gltf, .glb), found {}",
@@ -234,6 +251,73 @@ pub fn load_with(path: Option<&Path>, limits: &Limits) -> Result<Scene, Error> {
     load_source(source, &Options { limits: *limits, ..Options::default() }).map(|l| l.scene)
 }
 
+/// The name standard input goes by in messages (`-` as the scene).
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// Loads the scene a command line names: none is the default scene, `-` standard input
+/// (its references start in the current directory), else the file — with what the
+/// file says beyond the scene. A file without an extension (and standard input) is
+/// recognised by its content ([`sniff`]).
+pub fn load_arg(path: Option<&Path>, options: &Options) -> Result<Loaded, Error> {
+    match path {
+        None => load_source(Source::Default, options),
+        Some(p) if p.as_os_str() == "-" => {
+            let bytes = read_stdin(&options.limits)?;
+            let options = Options { base: Some(PathBuf::from(".")), ..options.clone() };
+            load_source(Source::Bytes { name: STDIN_NAME, bytes: &bytes }, &options)
+        }
+        Some(p) => load_source(Source::Path(p), options),
+    }
+}
+
+/// [`load_arg`] under `limits`, with no directory allowed beyond the scene's own.
+pub fn load_full(path: Option<&Path>, limits: &Limits) -> Result<Loaded, Error> {
+    load_arg(path, &Options { limits: *limits, ..Options::default() })
+}
+
+/// The format of a scene from its content, for a file without an extension: `glb` (the
+/// binary glTF magic), `gltf` (a JSON object), `toml` (a `[table]` or `key = value`
+/// line first), `obj` (a `v`, `f`, `o`, `g`, `vn`, `vt`, `mtllib` or `usemtl`
+/// statement first), else `rta` (the thesis's numbers). Comments (`#`) and blank
+/// lines are skipped.
+pub fn sniff(bytes: &[u8]) -> &'static str {
+    if bytes.starts_with(b"glTF") {
+        return "glb";
+    }
+    let text = String::from_utf8_lossy(&bytes[..bytes.len().min(4096)]);
+    let first =
+        text.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#')).unwrap_or("");
+    let word = first.split_whitespace().next().unwrap_or("");
+    if first.starts_with('{') {
+        "gltf"
+    } else if first.starts_with('[') || first.split_once('=').is_some_and(|(k, _)| is_key(k)) {
+        "toml"
+    } else if ["v", "vn", "vt", "f", "o", "g", "s", "mtllib", "usemtl"].contains(&word) {
+        "obj"
+    } else {
+        "rta"
+    }
+}
+
+/// A TOML bare key: letters, digits, `_` and `-` (dotted keys too).
+fn is_key(k: &str) -> bool {
+    let k = k.trim();
+    !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
+/// Standard input, read up to one byte past `--max-scene-bytes` (the load refuses more,
+/// as for any file).
+fn read_stdin(limits: &Limits) -> Result<Vec<u8>, Error> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    std::io::stdin()
+        .lock()
+        .take(limits.max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::Input(format!("{STDIN_NAME}: cannot read scene: {e}")))?;
+    Ok(bytes)
+}
+
 /// Parses the scene file contents `bytes`; `name` (a path) chooses the format by its
 /// extension and is used in messages; references are errors. Never panics, whatever
 /// the bytes.
@@ -242,13 +326,26 @@ pub fn load_bytes(name: &str, bytes: &[u8], limits: &Limits) -> Result<Scene, Er
         .map(|l| l.scene)
 }
 
-/// A mesh file shown on its own: placed by [`import::frame`]; a file without triangles
-/// is an error.
-fn framed(name: &str, imported: import::Imported) -> Result<Loaded, Error> {
+/// A mesh file shown on its own: placed by [`import::frame`], and known by its `file`
+/// when there is one; a file without triangles is an error.
+fn framed(name: &str, imported: import::Imported, file: Option<&Path>) -> Result<Loaded, Error> {
     if imported.parts.iter().all(|p| p.triangles.is_empty()) {
         return Err(Error::Input(format!("{name}: expected a mesh with triangles, found none")));
     }
-    Ok(scene_only(import::frame(imported, true)))
+    let (translate, scale) = import::frame_placement(&imported, true);
+    let mut loaded = scene_only(import::frame(imported, true));
+    if let Some(file) = file {
+        loaded.source.meshes.push(source::MeshRef {
+            file: file.to_path_buf(),
+            y_up: true,
+            translate,
+            rotate: glam::DVec3::ZERO,
+            scale: glam::DVec3::splat(scale),
+            material: false,
+            objects: 0..loaded.scene.objects.len(),
+        });
+    }
+    Ok(loaded)
 }
 
 /// A scene with nothing else from its file.
