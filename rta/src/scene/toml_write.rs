@@ -266,9 +266,9 @@ fn write_material(out: &mut String, i: usize, m: &Material) {
         for (k, x) in [
             ("f0", p.f0),
             ("absorption", p.absorption),
-            ("emission", p.emission),
             ("eta", p.eta),
             ("k", p.k),
+            ("emission", p.emission),
         ] {
             if let Some(x) = x {
                 let _ = writeln!(out, "{k} = {}", v(x));
