@@ -160,34 +160,33 @@ fn flip(a: &[Linear], b: &[Linear], w: u32, h: u32) -> Result<f64, String> {
                 .to_owned(),
         );
     }
-    let dir = std::env::temp_dir();
-    let id = std::process::id();
-    let files =
-        [dir.join(format!("rta-diff-{id}-a.f32")), dir.join(format!("rta-diff-{id}-b.f32"))];
-    let result = (|| {
-        for (file, img) in files.iter().zip([a, b]) {
-            let bytes: Vec<u8> = img
-                .iter()
-                .flat_map(|p| p.map(|v| Encoding::Srgb.encode_exact(v) as f32 / 255.0))
-                .flat_map(f32::to_le_bytes)
-                .collect();
-            std::fs::write(file, bytes)
-                .map_err(|e| format!("cannot write {}: {e}", file.display()))?;
-        }
-        let o = std::process::Command::new("python3")
-            .arg("-c")
-            .arg(SCRIPT)
-            .args(&files)
-            .args([w.to_string(), h.to_string()])
-            .output()
-            .map_err(|e| format!("cannot run python3: {e}"))?;
-        let text = String::from_utf8_lossy(&o.stdout);
-        text.trim().parse::<f64>().map_err(|_| {
-            format!("flip_evaluator failed: {}", String::from_utf8_lossy(&o.stderr).trim())
-        })
-    })();
-    for f in &files {
-        let _ = std::fs::remove_file(f);
+    // The images go to the script through temporary files of random names, created
+    // exclusively (a planted symlink is never followed) and removed when dropped.
+    let mut files = Vec::new();
+    for img in [a, b] {
+        let bytes: Vec<u8> = img
+            .iter()
+            .flat_map(|p| p.map(|v| Encoding::Srgb.encode_exact(v) as f32 / 255.0))
+            .flat_map(f32::to_le_bytes)
+            .collect();
+        let mut file = tempfile::Builder::new()
+            .prefix("rta-diff-")
+            .suffix(".f32")
+            .tempfile()
+            .map_err(|e| format!("cannot make a temporary file: {e}"))?;
+        std::io::Write::write_all(&mut file, &bytes)
+            .map_err(|e| format!("cannot write {}: {e}", file.path().display()))?;
+        files.push(file);
     }
-    result
+    let o = std::process::Command::new("python3")
+        .arg("-c")
+        .arg(SCRIPT)
+        .args(files.iter().map(|f| f.path()))
+        .args([w.to_string(), h.to_string()])
+        .output()
+        .map_err(|e| format!("cannot run python3: {e}"))?;
+    let text = String::from_utf8_lossy(&o.stdout);
+    text.trim().parse::<f64>().map_err(|_| {
+        format!("flip_evaluator failed: {}", String::from_utf8_lossy(&o.stderr).trim())
+    })
 }

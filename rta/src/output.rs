@@ -15,8 +15,9 @@ pub fn is_stdout(path: &Path) -> bool {
     path.as_os_str() == "-"
 }
 
-/// Checks that a file can be written at `path` (see the module docs): a file is
-/// created beside it, exclusively, and removed again.
+/// Checks that a file can be written at `path` (see the module docs): a temporary file
+/// of a random name is created beside it, exclusively, and removed again
+/// ([`rta2::store::probe_writable`]), so renders started together never collide.
 pub fn probe_dir(path: &Path) -> Result<(), Error> {
     if is_stdout(path) {
         return Ok(());
@@ -45,18 +46,13 @@ pub fn probe_dir(path: &Path) -> Result<(), Error> {
         Ok(_) => {}
     }
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let probe = dir.join(format!(".{name}.probe{}", std::process::id()));
-    match std::fs::OpenOptions::new().write(true).create_new(true).open(&probe) {
-        Ok(_) => {
-            let _ = std::fs::remove_file(&probe);
-            Ok(())
-        }
-        Err(e) => Err(Error::Input(format!(
+    rta2::store::probe_writable(dir, &name).map_err(|e| {
+        Error::Input(format!(
             "{shown}: cannot write the output in {}: {}",
             dir.display(),
             io_reason(&e)
-        ))),
-    }
+        ))
+    })
 }
 
 /// An I/O error's reason without the OS's error number.

@@ -115,6 +115,17 @@ pub fn create_atomic(
     tmp.persist(path).map_err(|e| e.error)
 }
 
+/// Whether `dir` takes a new file beside the file `name`: a temporary file of rta's
+/// naming is created there (random name, exclusively: concurrent probes never meet,
+/// whatever their process ids) and removed at once.
+pub fn probe_writable(dir: &Path, name: &str) -> io::Result<()> {
+    tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(TEMP_SUFFIX)
+        .tempfile_in(dir)
+        .map(drop)
+}
+
 /// Removes temporary files of rta's naming in `dir` older than [`STALE_AFTER`]
 /// (regular files only; links and other files are left alone). Failures are ignored:
 /// this is tidying, not the write.

@@ -101,11 +101,15 @@ failures += len(damaged) - refused
 for f in ["full.exr", "part.exr", "c.ckpt"]:
     if os.path.exists(f):
         os.remove(f)
+start = time.monotonic()
 p = subprocess.run([rta] + ARGS + ["-o", "full.exr"], capture_output=True, timeout=300)
 assert p.returncode == 0, p.stderr
+# Each run is interrupted after a twentieth of the uninterrupted render's time, so the
+# twelve cycles cover some three fifths of the image however fast the machine is.
+slice_s = (time.monotonic() - start) / 20
 cycles, rc = 0, 130
 while cycles < 12 and rc == 130:
-    rc, err = render("part.exr", "c.ckpt", resume=cycles > 0, interrupt_after=1.2)
+    rc, err = render("part.exr", "c.ckpt", resume=cycles > 0, interrupt_after=slice_s)
     if rc == 130:
         cycles += 1
         print(f"  cycle {cycles}: {err}")
