@@ -70,13 +70,8 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
 pub fn run(a: &ExportArgs) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
     let file = a.output.file_name().map_or("twin.pov".into(), |f| f.to_string_lossy().into_owned());
-    let work = Work {
-        width: a.width,
-        height: a.height,
-        spp: a.spp,
-        max_depth: a.max_depth.unwrap_or(5),
-        file,
-    };
+    let max_depth = a.max_depth.unwrap_or(5);
+    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth, file };
     match a.to {
         ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
         ExportFormat::Mitsuba => {
