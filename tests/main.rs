@@ -102,3 +102,6 @@ mod book;
 // Beyond one machine: --tile/--crop parts stitched to the bits of one render, the
 // stitcher's refusals word for word, animation frames alone and in a sequence.
 mod split;
+
+// Shell completions and manual pages, generated from the command line.
+mod shell;

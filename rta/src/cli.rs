@@ -66,6 +66,19 @@ pub enum Command {
     /// Write the scene for another renderer: POV-Ray (a twin for side-by-side
     /// benchmarks) or Mitsuba 3 (to cross-check against a physically based renderer).
     Export(ExportArgs),
+    /// Print the completion script of a shell for rta (bash, zsh, fish, elvish,
+    /// powershell): for example `rta completions bash > ~/.local/share/bash-completion/completions/rta`.
+    Completions {
+        /// The shell.
+        shell: clap_complete::Shell,
+    },
+    /// Print rta's manual page (roff), or with -o DIR write it and one page per command
+    /// (rta.1, rta-render.1, …) into DIR: `rta man | man -l -`.
+    Man {
+        /// The directory to write the pages into (it must exist).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
 }
 
 /// Flags of `rta render`.
@@ -113,7 +126,9 @@ pub struct RenderArgs {
     #[arg(short, long, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp: Option<u32>,
 
-    /// Maximum recursion depth of mirror and refracted rays [default: 5].
+    /// Maximum recursion depth of mirror and refracted rays; for pathtrace, the bounces
+    /// after the camera's hit [default: the scene's [render] max_depth, else 5; pathtrace
+    /// 256].
     #[arg(long, value_parser = clap::value_parser!(u32).range(0..=256))]
     pub max_depth: Option<u32>,
 

@@ -21,6 +21,7 @@
 //! - [`display`] — the display the flags ask for (`--display`, `--screen`, …), an
 //!   [`rta2::PixelSink`]: the only thing the main loop talks to.
 //! - [`export`] — twins of a scene for other renderers.
+//! - [`shell`] — shell completions and manual pages, generated from [`cli`].
 //! - [`material_keys`] — which model reads which material key; warnings for the rest.
 //! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish,
 //!   and its exercises' solutions ([`book::solutions`], compiled always so tests can run them).
@@ -41,6 +42,7 @@ pub mod preflight;
 pub mod render;
 pub mod report;
 pub mod scene;
+pub mod shell;
 pub mod split;
 pub mod walkthrough;
 
@@ -116,6 +118,8 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
             print!("{}", rta2::registry::list_text());
             Ok(())
         }
+        Command::Completions { shell: sh } => shell::completions(*sh, stdout),
+        Command::Man { output } => shell::man(output.as_deref(), stdout),
     }
 }
 
