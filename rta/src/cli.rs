@@ -127,7 +127,7 @@ pub struct RenderArgs {
     pub spp: Option<u32>,
 
     /// Maximum recursion depth of mirror and refracted rays; for pathtrace, the bounces
-    /// after the camera's hit [default: the scene's [render] max_depth, else 5; pathtrace
+    /// after the camera's hit [default: the scene's `[render]` max_depth, else 5; pathtrace
     /// 256].
     #[arg(long, value_parser = clap::value_parser!(u32).range(0..=256))]
     pub max_depth: Option<u32>,
