@@ -10,26 +10,43 @@ impl<'t> Context<'t> {
     /// The context of a camera ray (depth 0, weight 1), counted.
     pub(super) fn camera(
         tracer: &'t Tracer<'t>,
-        dropped: &'t mut f64,
-        counts: &'t mut RayCounts,
-        sampler: &'t mut PathSampler,
+        sample: Sample<'t>,
         time: f64,
-        shadow_cache: &'t mut ShadowCache,
         camera_candidates: Option<&'t [u32]>,
     ) -> Context<'t> {
-        counts.camera += 1;
+        sample.counts.camera += 1;
         Context {
             tracer,
             depth: 0,
             weight: 1.0,
-            dropped,
-            counts,
-            sampler,
+            sample,
             time,
-            shadow_cache,
             camera_candidates,
             from_object: None,
             shading_object: None,
+        }
+    }
+}
+
+/// What one sample changes while it is traced, lent to each context of its ray tree in
+/// turn: its ray counts, its path sampler (a new dimension each call), the shadow memos
+/// a pixel's samples share, and the path weight the adaptive depth dropped.
+pub(super) struct Sample<'t> {
+    /// Sum of the path weights of the branches this sample dropped (adaptive depth).
+    pub(super) dropped: &'t mut f64,
+    pub(super) counts: &'t mut RayCounts,
+    pub(super) sampler: &'t mut PathSampler,
+    pub(super) shadow_cache: &'t mut ShadowCache,
+}
+
+impl Sample<'_> {
+    /// The same state lent to a child context (a secondary ray).
+    fn reborrow(&mut self) -> Sample<'_> {
+        Sample {
+            dropped: &mut *self.dropped,
+            counts: &mut *self.counts,
+            sampler: &mut *self.sampler,
+            shadow_cache: &mut *self.shadow_cache,
         }
     }
 }
@@ -55,12 +72,9 @@ pub struct Context<'t> {
     tracer: &'t Tracer<'t>,
     depth: u32,
     weight: f64,
-    /// Sum of the path weights of the branches this sample dropped (adaptive depth).
-    dropped: &'t mut f64,
-    counts: &'t mut RayCounts,
-    sampler: &'t mut PathSampler,
+    /// The state the sample's whole ray tree shares.
+    sample: Sample<'t>,
     time: f64,
-    shadow_cache: &'t mut ShadowCache,
     /// For a camera ray from a pinhole camera: the primitives it can meet
     /// ([`LightBuffers::camera_candidates`]); `None` for every other ray.
     camera_candidates: Option<&'t [u32]>,
@@ -143,9 +157,9 @@ impl<'t> Context<'t> {
     /// exceed 1 — Hall's assumption of a normalised medium.
     pub fn drop_branch(&mut self, weight: f64, min_weight: f64) -> bool {
         let w = self.weight * weight;
-        if w < min_weight && *self.dropped + w < min_weight {
-            *self.dropped += w;
-            self.counts.adaptive_saved += 1;
+        if w < min_weight && *self.sample.dropped + w < min_weight {
+            *self.sample.dropped += w;
+            self.sample.counts.adaptive_saved += 1;
             true
         } else {
             false
@@ -154,7 +168,7 @@ impl<'t> Context<'t> {
 
     /// The ray counters.
     pub fn counts(&mut self) -> &mut RayCounts {
-        self.counts
+        self.sample.counts
     }
 
     /// Follows a secondary ray one level deeper and returns the light it brings back;
@@ -167,23 +181,20 @@ impl<'t> Context<'t> {
     /// (say `ks·Fr`): the new path's [`weight`](Self::weight) is this one's times it.
     pub fn trace_weighted(&mut self, ray: Ray, kind: RayKind, weight: f64) -> Rgb {
         if self.depth >= self.tracer.max_depth {
-            self.counts.depth_limited += 1;
+            self.sample.counts.depth_limited += 1;
             return Rgb::ZERO;
         }
         match kind {
-            RayKind::Reflection => self.counts.reflection += 1,
-            RayKind::Refraction => self.counts.refraction += 1,
-            RayKind::Scatter => self.counts.scattered += 1,
+            RayKind::Reflection => self.sample.counts.reflection += 1,
+            RayKind::Refraction => self.sample.counts.refraction += 1,
+            RayKind::Scatter => self.sample.counts.scattered += 1,
         }
         let weight = self.weight * weight;
         Context {
             tracer: self.tracer,
             depth: self.depth + 1,
             weight,
-            dropped: &mut *self.dropped,
-            counts: &mut *self.counts,
-            shadow_cache: &mut *self.shadow_cache,
-            sampler: &mut *self.sampler,
+            sample: self.sample.reborrow(),
             time: self.time,
             camera_candidates: None,
             from_object: self.shading_object,
@@ -194,12 +205,12 @@ impl<'t> Context<'t> {
 
     /// The next sample value in [0, 1) of this path (a new dimension each call).
     pub fn sample_1d(&mut self) -> f64 {
-        self.sampler.next_1d()
+        self.sample.sampler.next_1d()
     }
 
     /// The next sample point in [0, 1)² of this path (a new pair of dimensions each call).
     pub fn sample_2d(&mut self) -> (f64, f64) {
-        self.sampler.next_2d()
+        self.sample.sampler.next_2d()
     }
 
     /// The instant of the shutter interval this path sees (motion blur).
@@ -212,9 +223,9 @@ impl<'t> Context<'t> {
     /// than recursing through [`Context::trace`]; the depth limit does not apply.
     pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast {
         match kind {
-            RayKind::Reflection => self.counts.reflection += 1,
-            RayKind::Refraction => self.counts.refraction += 1,
-            RayKind::Scatter => self.counts.scattered += 1,
+            RayKind::Reflection => self.sample.counts.reflection += 1,
+            RayKind::Refraction => self.sample.counts.refraction += 1,
+            RayKind::Scatter => self.sample.counts.scattered += 1,
         }
         let scene = self.tracer.scene;
         match self.tracer.index.closest(&Query::new(ray).seeing_lamps(true).at(self.time)) {
@@ -229,7 +240,7 @@ impl<'t> Context<'t> {
     /// the unit direction `dir` for a distance `dist` (a shadow ray, counted). Lamp
     /// spheres do not block.
     pub fn unoccluded(&mut self, hit: &SurfaceHit, dir: DVec3, dist: f64) -> bool {
-        self.counts.shadow += 1;
+        self.sample.counts.shadow += 1;
         let ray = hit.spawn(dir);
         let t_max = dist - (ray.origin - hit.point).length();
         let q = Query::new(&ray).within(t_max).at(self.time);
@@ -251,14 +262,14 @@ impl<'t> Context<'t> {
                 continue;
             };
             let dir = if lamp.radius > 0.0 {
-                uniform_cone(axis, cos_max, self.sampler.next_2d())
+                uniform_cone(axis, cos_max, self.sample.sampler.next_2d())
             } else {
                 axis
             };
             if n.dot(dir).is_nan() || n.dot(dir) <= 0.0 {
                 continue;
             }
-            self.counts.shadow += 1;
+            self.sample.counts.shadow += 1;
             let ray = hit.spawn(dir);
             // Up to the near side of the lamp's sphere along `dir`.
             let b = dir.dot(lamp.position - ray.origin);
@@ -306,14 +317,14 @@ impl<'t> Context<'t> {
         let n = side * hit.facing_normal();
         let e = self.tracer.lights.get(k)?.emitter();
         let s = if sampled {
-            e.sample(hit.point, self.sampler.next_2d())
+            e.sample(hit.point, self.sample.sampler.next_2d())
         } else {
             e.at_centre(hit.point)
         }?;
         if !(n.dot(s.dir) > 0.0) {
             return None;
         }
-        self.counts.shadow += 1;
+        self.sample.counts.shadow += 1;
         let ray = hit.spawn(s.dir);
         let t_max = s.dist - (ray.origin - hit.point).length();
         let q = Query::new(&ray).within(t_max).at(self.time);
@@ -363,7 +374,7 @@ impl<'t> Context<'t> {
             if !(n.dot(dir) > 0.0) {
                 continue;
             }
-            self.counts.shadow += 1;
+            self.sample.counts.shadow += 1;
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
             let refraction = self.tracer.plan.refraction;
@@ -374,7 +385,7 @@ impl<'t> Context<'t> {
                     .index
                     .transmittance(&Query::new(&ray).within(t_max).at(self.time), refraction)
             } else {
-                match self.shadow_cache.0.get_mut(index) {
+                match self.sample.shadow_cache.0.get_mut(index) {
                     Some(memos) => {
                         let memo = &mut memos[usize::from(self.depth > 0)];
                         let ix = &self.tracer.index;

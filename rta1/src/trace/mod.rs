@@ -23,6 +23,7 @@ pub mod atmosphere;
 mod context;
 mod counts;
 
+use context::Sample;
 pub use context::{Cast, Context, LampLight, ShadowCache};
 pub use counts::{RayCounts, RayKind};
 
@@ -167,16 +168,9 @@ impl<'a> Tracer<'a> {
             };
             let time = if close > open { open + (close - open) * px.path.next_1d() } else { open };
             let mut dropped = 0.0;
-            let c = Context::camera(
-                self,
-                &mut dropped,
-                counts,
-                &mut px.path,
-                time,
-                shadow_cache,
-                candidates,
-            )
-            .radiance(&ray);
+            let sample =
+                Sample { dropped: &mut dropped, counts, sampler: &mut px.path, shadow_cache };
+            let c = Context::camera(self, sample, time, candidates).radiance(&ray);
             px.sum += finite_or_counted(c, counts);
         }
     }
@@ -217,15 +211,9 @@ impl<'a> Tracer<'a> {
             for l in 0..m as usize {
                 px.path.start(crate::sampling::permute(first + l as u32, n, px.shuffle));
                 let mut dropped = 0.0;
-                let mut ctx = Context::camera(
-                    self,
-                    &mut dropped,
-                    counts,
-                    &mut px.path,
-                    0.0,
-                    shadow_cache,
-                    None,
-                );
+                let sample =
+                    Sample { dropped: &mut dropped, counts, sampler: &mut px.path, shadow_cache };
+                let mut ctx = Context::camera(self, sample, 0.0, None);
                 let c = ctx.light_from(&rays[l], found[l]);
                 px.sum += finite_or_counted(c, counts);
             }
