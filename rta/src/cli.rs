@@ -221,6 +221,10 @@ pub struct RenderArgs {
     #[arg(long, value_name = "A..B")]
     pub frames: Option<String>,
 
+    /// Antialiasing.
+    #[command(flatten)]
+    pub aa: crate::antialias::AaArgs,
+
     /// Resource limits.
     #[command(flatten)]
     pub limits: LimitArgs,

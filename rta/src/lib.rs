@@ -25,6 +25,7 @@
 //! - [`book`] — the walkthrough, a teaching tour of all three modules in English and Spanish,
 //!   and its exercises' solutions ([`book::solutions`], compiled always so tests can run them).
 
+pub mod antialias;
 pub mod book;
 pub mod checkpoint;
 pub mod cli;
@@ -222,10 +223,11 @@ fn render_scene(
     let width = if args.width.is_none() { file.width.unwrap_or(width) } else { width };
     let height = if args.height.is_none() { file.height.unwrap_or(height) } else { height };
     preflight::check_pixels(width, height, args.limits.max_pixels)?;
+    let spp = args.spp.or(file.spp).unwrap_or(1);
     let settings = render::Settings {
         width,
         height,
-        spp: args.spp.or(file.spp).unwrap_or(1),
+        spp,
         max_depth: args.max_depth.or(file.max_depth).unwrap_or(model.default_max_depth()),
         threads: args.threads.map(|t| t as usize),
         seed: args.seed,
@@ -240,11 +242,12 @@ fn render_scene(
             .map_or("the default scene".to_owned(), |p| p.display().to_string()),
         model: model_name.clone(),
         region: None,
+        adaptive: args.aa.resolve(spp)?,
     };
     // Everything that decides the pixels besides the scene's files (their content hash):
     // models, size, samples, depth, seed, the frame, and the flags that change the scene.
     let content = format!(
-        "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}",
+        "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}{}",
         args.shading,
         file,
         model_name,
@@ -256,7 +259,9 @@ fn render_scene(
         settings.spp,
         settings.max_depth,
         settings.seed,
-        args.frame
+        args.frame,
+        // Only adaptive renders add their settings: other keys stay as they were.
+        settings.adaptive.map(|a| format!("|{a:?}")).unwrap_or_default()
     );
     let hash = loaded.inputs.hash;
     checkpoint::catch_interrupts();

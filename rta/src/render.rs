@@ -22,6 +22,7 @@ use crate::checkpoint::{self, SavedTile};
 use crate::Error;
 use rta1::illum::IlluminationModel;
 use rta1::scene::Scene;
+use rta1::trace::adaptive::Adaptive;
 use rta1::trace::atmosphere::Atmosphere;
 use rta1::trace::{PixelSamples, RayCounts, ShadowCache, Tracer};
 use rta2::image::ImageSink;
@@ -73,6 +74,9 @@ pub struct Settings {
     pub model: String,
     /// Render only these pixels of the frame (a part, see [`crate::split`]); `None`: all.
     pub region: Option<crate::split::Region>,
+    /// Adaptive supersampling (`--aa adaptive`) instead of `spp` samples per pixel;
+    /// `None`: `spp` stratified samples (`--aa none`).
+    pub adaptive: Option<Adaptive>,
 }
 
 impl Default for Settings {
@@ -92,6 +96,7 @@ impl Default for Settings {
             scene: String::new(),
             model: String::new(),
             region: None,
+            adaptive: None,
         }
     }
 }
@@ -114,6 +119,8 @@ pub struct Report {
     pub pixels: u64,
     /// What the scene needed (the machinery it did not need was skipped).
     pub plan: rta1::scene::Plan,
+    /// The adaptive supersampling the render used, if any.
+    pub adaptive: Option<Adaptive>,
 }
 
 /// Renders `scene` with `model` into `sink`.
@@ -152,6 +159,11 @@ pub fn render_with(
     s: &Settings,
     sink: &mut dyn PixelSink,
 ) -> Result<Report, Error> {
+    if s.progressive && s.adaptive.is_some() {
+        return Err(Error::Input(
+            "--progressive and --aa adaptive do not go together: adaptive supersampling decides a pixel's samples from its corners, not in passes".to_owned(),
+        ));
+    }
     if s.progressive && s.checkpoint.is_some() {
         return Err(Error::Input(
             "--progressive and --checkpoint do not go together: a checkpoint keeps finished tiles, and a progressive render finishes none before its last pass".to_owned(),
@@ -328,6 +340,7 @@ pub fn render_with(
         threads,
         pixels,
         plan: tracer.plan,
+        adaptive: s.adaptive,
     })
 }
 
@@ -440,8 +453,12 @@ fn render_tile(
     // One shadow cache for the tile: neighbouring pixels meet the same blockers.
     let mut cache = ShadowCache::default();
     let frame = rta1::trace::Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };
-    match state {
-        None => {
+    match (state, s.adaptive) {
+        (None, Some(aa)) => {
+            let block = tracer.adaptive_block(&aa, frame, tile, &mut counts, &mut cache);
+            pixels.extend(block.iter().map(|c| c.to_array().map(to_f32)));
+        }
+        (None, None) => {
             for j in y..y + height {
                 for i in x..x + width {
                     let c = tracer.pixel_with(i, j, frame, &mut counts, &mut cache);
@@ -449,7 +466,7 @@ fn render_tile(
                 }
             }
         }
-        Some(state) => {
+        (Some(state), _) => {
             if state.is_empty() {
                 *state = (y..y + height)
                     .flat_map(|j| (x..x + width).map(move |i| (i, j)))
@@ -545,6 +562,20 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
     }
     if c.scattered > 0 {
         let _ = writeln!(out, "sampled   scattered (diffuse and glossy bounces) {}", c.scattered);
+    }
+    if let Some(aa) = &r.adaptive {
+        let how = match aa.contrast {
+            Some([r, g, b]) => format!("contrast {r},{g},{b}"),
+            None => format!("threshold {}", aa.threshold),
+        };
+        let _ = writeln!(
+            out,
+            "antialias adaptive {how}  depth {}{}: {:.2} samples per pixel (at most {})",
+            aa.depth,
+            if aa.jitter { "  jitter" } else { "" },
+            per(c.camera),
+            aa.max_samples_per_pixel()
+        );
     }
     if c.adaptive_saved > 0 {
         let _ = writeln!(out, "adaptive  rays saved by adaptive depth {}", c.adaptive_saved);

@@ -19,6 +19,7 @@
 //! weights given to [`Context::trace_weighted`], for Hall's adaptive depth control.
 
 pub mod accel;
+pub mod adaptive;
 pub mod atmosphere;
 mod context;
 mod counts;
