@@ -102,3 +102,6 @@ mod book;
 // Beyond one machine: --tile/--crop parts stitched to the bits of one render, the
 // stitcher's refusals word for word, animation frames alone and in a sequence.
 mod split;
+
+// --aa adaptive: split and thread invariance, a disc edge's coverage, exact sample counts, bad flags.
+mod aa;
