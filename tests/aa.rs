@@ -138,6 +138,16 @@ fn threshold_zero_traces_every_lattice_point_once_per_tile() {
         let want = (16 * s + 1) * (12 * s + 1) + (4 * s + 1) * (12 * s + 1);
         assert_eq!(report.counts.camera, want, "depth {depth}");
     }
+    // The deepest lattice, 256 points per pixel side, on a 2 × 1 image: 513 × 257 points.
+    let set = Settings {
+        width: 2,
+        height: 1,
+        threads: Some(1),
+        adaptive: adaptive(0.0, 9),
+        ..Settings::default()
+    };
+    let (_, report) = image(&scene, "thesis", &set);
+    assert_eq!(report.counts.camera, 513 * 257);
 }
 
 #[test]

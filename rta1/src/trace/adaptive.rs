@@ -27,8 +27,8 @@
 //! way, so neighbours never swap) and its path sampler (lens, shutter, a model's
 //! samples) are seeded by the render seed and the point's index. Within a block every
 //! point is traced once — a pixel shares its corners and its edges' samples with its
-//! neighbours — and a point on a block's border, traced by both blocks, has the same
-//! colour in each. So the image is the same bits for any split of the frame into
+//! neighbours (POV-Ray shares only the corners) — and a point on a block's border, traced
+//! by both blocks, has the same colour in each. So the image is the same bits for any split of the frame into
 //! blocks, tiles, crops or threads, and only the ray count depends on the blocks.
 
 use super::{finite_or_counted, Context, Frame, RayCounts, ShadowCache, Tracer};
@@ -114,7 +114,12 @@ struct Lattice<'t, 'c> {
     frame: Frame,
     /// Points per pixel side.
     s: u32,
-    traced: HashMap<u64, Rgb>,
+    /// The points on pixel borders (shared with the neighbours), for the whole block.
+    borders: HashMap<u64, Rgb>,
+    /// The points inside the current pixel, which no other pixel uses: emptied after
+    /// each pixel, so a block at depth 9 holds one pixel's 255² inner points, not the
+    /// block's 4097².
+    inner: HashMap<u64, Rgb>,
     counts: &'c mut RayCounts,
     shadow_cache: &'c mut ShadowCache,
 }
@@ -128,11 +133,13 @@ impl Lattice<'_, '_> {
     /// The colour at lattice point `(x, y)`, traced the first time it is asked for.
     fn at(&mut self, x: u32, y: u32) -> Rgb {
         let index = self.index(x, y);
-        if let Some(&c) = self.traced.get(&index) {
+        let border = x % self.s == 0 || y % self.s == 0;
+        let known = if border { &self.borders } else { &self.inner };
+        if let Some(&c) = known.get(&index) {
             return c;
         }
         let c = self.trace(x, y, index);
-        self.traced.insert(index, c);
+        if border { &mut self.borders } else { &mut self.inner }.insert(index, c);
         c
     }
 
@@ -221,7 +228,8 @@ impl Tracer<'_> {
             aa: *aa,
             frame,
             s,
-            traced: HashMap::new(),
+            borders: HashMap::new(),
+            inner: HashMap::new(),
             counts,
             shadow_cache,
         };
@@ -229,6 +237,7 @@ impl Tracer<'_> {
         for j in y0..y0 + h {
             for i in x0..x0 + w {
                 out.push(lattice.square(i * s, j * s, s, cuts));
+                lattice.inner.clear();
             }
         }
         out
