@@ -289,10 +289,13 @@ fn render_scene(
         let p = tracer.plan;
         let yn = |b: bool| if b { "yes" } else { "skipped" };
         eprintln!(
-            "rta: rendering {}×{} at {} spp, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
+            "rta: rendering {}×{} at {}, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
             settings.width,
             settings.height,
-            settings.spp,
+            match settings.adaptive {
+                Some(aa) => format!("adaptive supersampling (depth {})", aa.depth),
+                None => format!("{} spp", settings.spp),
+            },
             settings.max_depth,
             settings.seed,
             args.output.display(),
