@@ -276,3 +276,32 @@ fn bad_antialiasing_flags_exit_2_with_the_reason() {
         assert!(!dir.join("x.png").exists(), "{flags:?}: no image");
     }
 }
+
+/// A glowing vertical cylinder 0.29 pixels wide, slanted by a camera pitched down, on a
+/// black sky (the scene of `rta/benches/results-aa.md` §3).
+const THIN: &str = "ambient = [0.0, 0.0, 0.0]\n\n[camera]\neye = [0.0, 0.0, 0.0]\n\
+direction = [0.0, 1.0, -0.4]\nfocal = 1.0\n\n[sky]\nkind = \"constant\"\ncolour = [0.0, 0.0, 0.0]\n\n\
+[material.glow]\ncolour = [0.0, 0.0, 0.0]\nsurface = \"diffuse\"\nemission = [1.0, 1.0, 1.0]\n\n\
+[[object]]\nkind = \"cylinder\"\ncentre = [2.5, 10.0, 0.0]\nradius = 0.0075\nmaterial = \"glow\"\n";
+
+#[test]
+fn a_cylinder_thinner_than_a_pixel_is_missed_where_it_slips_between_the_corners() {
+    let dir = scratch("aa-thin");
+    let scene = scene(Path::new(&write(&dir, "thin.toml", THIN)));
+    let (w, h) = (200u32, 200u32);
+    // The fraction of rows the cylinder crosses (every row here) left black.
+    let missed = |s: &Settings| {
+        let (img, _) = image(&scene, "thesis", s);
+        let black = (0..h).filter(|&j| (0..w).all(|i| img.get(i, j) == [0.0; 3])).count() as f64;
+        black / f64::from(h)
+    };
+    let base = Settings { width: w, height: h, threads: Some(2), ..Settings::default() };
+    let adaptive = missed(&Settings { adaptive: adaptive(0.3, 3), ..base.clone() });
+    let jitter = missed(&Settings { spp: 16, ..base.clone() });
+    println!("rows missed: adaptive {adaptive:.3}, --spp 16 {jitter:.3}");
+    // Measured 0.635, as POV-Ray's +AM2 on the twin: a row is lost when the cylinder
+    // passes between the corners of both its corner rows (about 1 − 0.29 for a line of
+    // small slope, (1 − 0.29)² = 0.50 for independent rows).
+    assert!((0.5..=0.72).contains(&adaptive), "adaptive misses {adaptive}");
+    assert_eq!(jitter, 0.0, "16 jittered samples find it in every row");
+}
