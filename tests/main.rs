@@ -105,3 +105,6 @@ mod split;
 
 // --aa adaptive: split and thread invariance, a disc edge's coverage, exact sample counts, bad flags.
 mod aa;
+
+// Shell completions and manual pages, generated from the command line.
+mod shell;
