@@ -133,7 +133,7 @@ impl Lattice<'_, '_> {
     /// The colour at lattice point `(x, y)`, traced the first time it is asked for.
     fn at(&mut self, x: u32, y: u32) -> Rgb {
         let index = self.index(x, y);
-        let border = x % self.s == 0 || y % self.s == 0;
+        let border = x.is_multiple_of(self.s) || y.is_multiple_of(self.s);
         let known = if border { &self.borders } else { &self.inner };
         if let Some(&c) = known.get(&index) {
             return c;
