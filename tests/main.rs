@@ -103,5 +103,8 @@ mod book;
 // stitcher's refusals word for word, animation frames alone and in a sequence.
 mod split;
 
+// --aa adaptive: split and thread invariance, a disc edge's coverage, exact sample counts, bad flags.
+mod aa;
+
 // Shell completions and manual pages, generated from the command line.
 mod shell;
