@@ -31,7 +31,7 @@
 //! by both blocks, has the same colour in each. So the image is the same bits for any split of the frame into
 //! blocks, tiles, crops or threads, and only the ray count depends on the blocks.
 
-use super::{finite_or_counted, Context, Frame, RayCounts, ShadowCache, Tracer};
+use super::{finite_or_counted, Context, Frame, RayCounts, Sample, ShadowCache, Tracer};
 use crate::sampling::sobol::PathSampler;
 use crate::sampling::warps::concentric_disc;
 use crate::sampling::Rng;
@@ -167,16 +167,13 @@ impl Lattice<'_, '_> {
         let (open, close) = camera.shutter;
         let time = if close > open { open + (close - open) * path.next_1d() } else { open };
         let mut dropped = 0.0;
-        let c = Context::camera(
-            tracer,
-            &mut dropped,
-            self.counts,
-            &mut path,
-            time,
-            self.shadow_cache,
-            None,
-        )
-        .radiance(&ray);
+        let sample = Sample {
+            dropped: &mut dropped,
+            counts: &mut *self.counts,
+            sampler: &mut path,
+            shadow_cache: &mut *self.shadow_cache,
+        };
+        let c = Context::camera(tracer, sample, time, None).radiance(&ray);
         finite_or_counted(c, self.counts)
     }
 
