@@ -195,16 +195,87 @@ struct Frame<'a> {
     parse_time: std::time::Duration,
 }
 
-/// Renders one frame as `args` and the file's `[render]` settings say.
+/// Renders one frame as `args` and the file's `[render]` settings say, in three steps:
+/// the flags and the file resolved into a plan ([`plan_frame`]), the tracer and the part
+/// or checkpoint prepared from it, and the render into the chosen sink.
 fn render_scene(
     args: &RenderArgs,
     frame: Frame<'_>,
     stdout: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
     let Frame { loaded, mut scene, format, parse_time } = frame;
+    let plan = plan_frame(args, loaded, &mut scene)?;
+    checkpoint::catch_interrupts();
+    let t_build = Instant::now();
+    let mut tracer = rta1::trace::Tracer::new(&scene, plan.model.as_ref(), plan.settings.max_depth);
+    tracer.atmosphere = plan.settings.atmosphere;
+    if plan.per_object.iter().any(Option::is_some) {
+        tracer.object_models = plan
+            .per_object
+            .iter()
+            .map(|name| name.and_then(|n| rta1::illum::create(n).ok()))
+            .collect();
+    }
+    let hash = loaded.inputs.hash;
+    // A part's pixels are scaled by the exposure before it stores them: parts of other
+    // exposures are parts of another image.
+    let part_key = checkpoint::key(hash, &format!("{}|exposure {}", plan.content, args.exposure));
+    let part = split::requested(args, &tracer, &plan.settings, part_key)?;
+    let region = part.as_ref().map(|p| p.0);
+    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
+        path: path.clone(),
+        resume: args.resume,
+        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
+        key: checkpoint::key(hash, &format!("{}|{region:?}", plan.content)),
+    });
+    let settings = render::Settings { checkpoint, region, ..plan.settings };
+    let built = t_build.elapsed();
+    if args.verbose {
+        print_plan(args, &settings, &tracer.plan, &plan.model_name, parse_time);
+    }
+    if let Some((region, meta)) = part {
+        let mut sink = split::part::PartSink::new(&args.output, region, meta);
+        let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
+        let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
+        report.build += built;
+        stored_then_interrupted(args)?;
+        print_stats(args, &report, parse_time, "");
+        return Ok(());
+    }
+    let options = store_options(args, &scene, &settings, format);
+    let mut sink = display::build(args, format, plan.encoding, options, stdout)?;
+    let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
+    let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
+    // The build phase includes the tracer's own preparation (plan, light buffers).
+    report.build += built;
+    stored_then_interrupted(args)?;
+    print_stats(args, &report, parse_time, &sink.stats_text());
+    Ok(())
+}
+
+/// A frame's render, resolved from the flags and the scene file before any work.
+struct FramePlan<'a> {
+    /// The render's settings (without its part and checkpoint, which need the tracer).
+    settings: render::Settings,
+    model_name: String,
+    model: Box<dyn rta1::illum::IlluminationModel>,
+    /// Each object's own model, if it has one.
+    per_object: Vec<Option<&'a str>>,
+    encoding: Encoding,
+    /// Everything that decides the pixels besides the scene's files (their content
+    /// hash), for the keys of parts and checkpoints.
+    content: String,
+}
+
+/// Resolves `args` over the scene file's `[render]` settings (flags override the file,
+/// which overrides the defaults); applies `--shading` to `scene`.
+fn plan_frame<'a>(
+    args: &'a RenderArgs,
+    loaded: &'a scene::Loaded,
+    scene: &mut Scene,
+) -> Result<FramePlan<'a>, Error> {
     let file = &loaded.settings;
     let file_models = &loaded.object_models;
-    // Flags override the scene file's [render] settings, which override the defaults.
     if let Some(s) = args.shading {
         scene.shading = match s {
             ShadingArg::Flat => rta1::primitives::mesh::Shading::Flat,
@@ -218,7 +289,7 @@ fn render_scene(
         rta1::trace::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
     // Per-object models: `--surface-model` (a flag) first, then the scene file's `model` keys.
-    let per_object = material_keys::per_object(&scene, &by_type, file_models);
+    let per_object = material_keys::per_object(scene, &by_type, file_models);
     let encoding = match args.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
         EncodingArg::Direct => Encoding::Direct,
@@ -248,8 +319,7 @@ fn render_scene(
         region: None,
         adaptive: args.aa.resolve(spp)?,
     };
-    // Everything that decides the pixels besides the scene's files (their content hash):
-    // models, size, samples, depth, seed, the frame, and the flags that change the scene.
+    // Models, size, samples, depth, seed, the frame, and the flags that change the scene.
     let content = format!(
         "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}{}",
         args.shading,
@@ -267,67 +337,35 @@ fn render_scene(
         // Only adaptive renders add their settings: other keys stay as they were.
         settings.adaptive.map(|a| format!("|{a:?}")).unwrap_or_default()
     );
-    let hash = loaded.inputs.hash;
-    checkpoint::catch_interrupts();
-    let t_build = Instant::now();
-    let mut tracer = rta1::trace::Tracer::new(&scene, model.as_ref(), settings.max_depth);
-    tracer.atmosphere = settings.atmosphere;
-    if per_object.iter().any(Option::is_some) {
-        tracer.object_models =
-            per_object.iter().map(|name| name.and_then(|n| rta1::illum::create(n).ok())).collect();
-    }
-    // A part's pixels are scaled by the exposure before it stores them: parts of other
-    // exposures are parts of another image.
-    let part_key = checkpoint::key(hash, &format!("{content}|exposure {}", args.exposure));
-    let part = split::requested(args, &tracer, &settings, part_key)?;
-    let region = part.as_ref().map(|p| p.0);
-    let checkpoint = args.checkpoint.as_ref().map(|path| checkpoint::Spec {
-        path: path.clone(),
-        resume: args.resume,
-        every: std::time::Duration::from_secs_f64(args.checkpoint_every),
-        key: checkpoint::key(hash, &format!("{content}|{region:?}")),
-    });
-    let settings = render::Settings { checkpoint, region, ..settings };
-    let built = t_build.elapsed();
-    if args.verbose {
-        let p = tracer.plan;
-        let yn = |b: bool| if b { "yes" } else { "skipped" };
-        eprintln!(
-            "rta: rendering {}×{} at {}, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
-            settings.width,
-            settings.height,
-            match settings.adaptive {
-                Some(aa) => format!("adaptive supersampling (depth {})", aa.depth),
-                None => format!("{} spp", settings.spp),
-            },
-            settings.max_depth,
-            settings.seed,
-            args.output.display(),
-            parse_time.as_secs_f64(),
-            yn(p.reflection),
-            yn(p.refraction),
-            yn(p.highlights),
-            yn(p.visible_lamps)
-        );
-    }
-    if let Some((region, meta)) = part {
-        let mut sink = split::part::PartSink::new(&args.output, region, meta);
-        let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
-        let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
-        report.build += built;
-        stored_then_interrupted(args)?;
-        print_stats(args, &report, parse_time, "");
-        return Ok(());
-    }
-    let options = store_options(args, &scene, &settings, format);
-    let mut sink = display::build(args, format, encoding, options, stdout)?;
-    let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
-    let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
-    // The build phase includes the tracer's own preparation (plan, light buffers).
-    report.build += built;
-    stored_then_interrupted(args)?;
-    print_stats(args, &report, parse_time, &sink.stats_text());
-    Ok(())
+    Ok(FramePlan { settings, model_name, model, per_object, encoding, content })
+}
+
+/// `-v`: what the render will do, and what of the tracer's machinery the scene needs.
+fn print_plan(
+    args: &RenderArgs,
+    settings: &render::Settings,
+    p: &rta1::scene::Plan,
+    model_name: &str,
+    parse_time: std::time::Duration,
+) {
+    let yn = |b: bool| if b { "yes" } else { "skipped" };
+    eprintln!(
+        "rta: rendering {}×{} at {}, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
+        settings.width,
+        settings.height,
+        match settings.adaptive {
+            Some(aa) => format!("adaptive supersampling (depth {})", aa.depth),
+            None => format!("{} spp", settings.spp),
+        },
+        settings.max_depth,
+        settings.seed,
+        args.output.display(),
+        parse_time.as_secs_f64(),
+        yn(p.reflection),
+        yn(p.refraction),
+        yn(p.highlights),
+        yn(p.visible_lamps)
+    );
 }
 
 /// What the file stores beyond its pixels: 16 bits (`--bit-depth 16`), the alpha of
