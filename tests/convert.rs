@@ -211,7 +211,10 @@ fn a_mesh_file_converts_to_a_toml_scene_that_refers_to_it() {
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
         let text = std::fs::read_to_string(&out).unwrap();
         assert_eq!(text.matches("kind = \"mesh\"").count(), 1, "{text}");
-        assert!(text.contains(&format!("mesh = \"{}\"", input.display())), "{text}");
+        // The path as the converter writes it: relative to the new file's directory when
+        // the two share more than the root, else absolute.
+        let expected = rta::scene::references::relative_to(&input, &dir);
+        assert!(text.contains(&format!("mesh = \"{}\"", expected.display())), "{text}");
         // The framed file and the scene referring to it are the same scene, bit for bit.
         assert_eq!(load(&out).scene, load(&input).scene, "{mesh}");
     }
