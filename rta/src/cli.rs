@@ -187,7 +187,8 @@ pub struct RenderArgs {
     #[arg(long, requires = "stats")]
     pub json: bool,
 
-    /// Print nothing but errors: no progress bar, no notes.
+    /// Print nothing but errors and warnings (a warning is about the scene, and a script
+    /// that renders it should see it): no progress bar, no notes.
     #[arg(short, long, conflicts_with = "verbose")]
     pub quiet: bool,
 
