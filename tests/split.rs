@@ -163,6 +163,8 @@ fn crops_stitch_to_the_one_render_and_resume_from_a_checkpoint() {
     let parts: Vec<&str> = parts.iter().map(String::as_str).collect();
     run(&[&["stitch"], &parts[..], &["-o", &p("st.exr")]].concat());
     assert_eq!(exr_values(&dir.join("st.exr")), exr_values(&dir.join("one.exr")));
+    // The whole file, header included: the parts carry the frame's render settings.
+    assert!(bytes(&dir.join("st.exr")) == bytes(&dir.join("one.exr")), "the EXR bytes differ");
     // A part's header: the frame as display window, the crop as data window.
     let part = rta::split::part::read(&dir.join("c3.exr")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(part.frame, (30, 21));

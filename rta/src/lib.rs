@@ -368,6 +368,34 @@ fn print_plan(
     );
 }
 
+/// The render settings an EXR of this render stores (`rta:settings`); a part of the frame
+/// carries them for `rta stitch` to write.
+pub(crate) fn exr_settings(
+    args: &RenderArgs,
+    scene: &Scene,
+    settings: &render::Settings,
+) -> Vec<(String, String)> {
+    let name = args.scene.as_ref().map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| {
+        if p.as_os_str() == "-" {
+            scene::STDIN_NAME.to_owned()
+        } else {
+            p.display().to_string()
+        }
+    });
+    output::metadata(&[
+        ("scene", name),
+        ("model", settings.model.clone()),
+        ("width", settings.width.to_string()),
+        ("height", settings.height.to_string()),
+        ("spp", settings.spp.to_string()),
+        ("max_depth", settings.max_depth.to_string()),
+        ("seed", settings.seed.to_string()),
+        ("shading", rta1::primitives::mesh::Shading::NAMES[scene.shading as usize].to_owned()),
+        ("atmosphere", args.atmosphere.clone()),
+        ("surface_models", args.surface_model.join(" ")),
+    ])
+}
+
 /// What the file stores beyond its pixels: 16 bits (`--bit-depth 16`), the alpha of
 /// `--alpha`, and in an EXR the render settings.
 fn store_options(
@@ -384,25 +412,7 @@ fn store_options(
         metadata: Vec::new(),
     };
     if format == rta2::store::Format::Exr {
-        let name = args.scene.as_ref().map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| {
-            if p.as_os_str() == "-" {
-                scene::STDIN_NAME.to_owned()
-            } else {
-                p.display().to_string()
-            }
-        });
-        options.metadata = output::metadata(&[
-            ("scene", name),
-            ("model", settings.model.clone()),
-            ("width", settings.width.to_string()),
-            ("height", settings.height.to_string()),
-            ("spp", settings.spp.to_string()),
-            ("max_depth", settings.max_depth.to_string()),
-            ("seed", settings.seed.to_string()),
-            ("shading", rta1::primitives::mesh::Shading::NAMES[scene.shading as usize].to_owned()),
-            ("atmosphere", args.atmosphere.clone()),
-            ("surface_models", args.surface_model.join(" ")),
-        ]);
+        options.metadata = exr_settings(args, scene, settings);
     }
     options
 }

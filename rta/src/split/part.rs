@@ -29,6 +29,9 @@ use std::path::{Path, PathBuf};
 /// The header attribute (a list of texts `key=value`) that holds the `rta.*` keys.
 const ATTRIBUTE: &str = "rta";
 
+/// The prefix of the keys that carry the frame's render settings.
+const SETTING: &str = "rta.setting.";
+
 /// What a part belongs to (its EXR header's `rta.*` attributes).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Meta {
@@ -42,6 +45,10 @@ pub struct Meta {
     pub part: String,
     /// `rta.cuts`: the band rows of a `--tile` split (empty for a crop).
     pub cuts: Vec<u32>,
+    /// `rta.setting.KEY`: the render settings the frame's own EXR stores (its
+    /// `rta:settings`), in order; the stitcher writes them into the whole frame, so a
+    /// stitched EXR is the one-process EXR byte for byte.
+    pub settings: Vec<(String, String)>,
 }
 
 /// A part read back.
@@ -137,6 +144,7 @@ pub fn encode(
     if !meta.cuts.is_empty() {
         keys.push(format!("rta.cuts={}", super::cuts_text(&meta.cuts)));
     }
+    keys.extend(meta.settings.iter().map(|(k, v)| format!("{SETTING}{k}={v}")));
     let keys = keys.iter().map(|k| Text::from(k.as_str())).collect();
     attributes.other.insert(Text::from(ATTRIBUTE), AttributeValue::TextVector(keys));
     let layer =
@@ -171,7 +179,7 @@ pub fn read(path: &Path) -> Result<Part, Error> {
         .all_attributes()
         .from_file(path)
         .map_err(|e| bad(format!("cannot read as an EXR part: {e}")))?;
-    let keys: HashMap<String, String> =
+    let pairs: Vec<(String, String)> =
         match image.layer_data.attributes.other.get(&Text::from(ATTRIBUTE)) {
             Some(AttributeValue::TextVector(v)) => v
                 .iter()
@@ -180,8 +188,13 @@ pub fn read(path: &Path) -> Result<Part, Error> {
                     t.split_once('=').map(|(k, v)| (k.to_owned(), v.to_owned()))
                 })
                 .collect(),
-            _ => HashMap::new(),
+            _ => Vec::new(),
         };
+    let settings = pairs
+        .iter()
+        .filter_map(|(k, v)| k.strip_prefix(SETTING).map(|k| (k.to_owned(), v.clone())))
+        .collect();
+    let keys: HashMap<String, String> = pairs.into_iter().collect();
     let text = |key: &str| -> Result<String, Error> {
         keys.get(key).cloned().ok_or_else(|| {
             bad(format!(
@@ -202,7 +215,8 @@ pub fn read(path: &Path) -> Result<Part, Error> {
             .map_err(|_| bad(format!("rta.cuts \"{t}\" is not a list of rows")))?,
         None => Vec::new(),
     };
-    let meta = Meta { version: text("rta.version")?, hash, seed, part: text("rta.part")?, cuts };
+    let meta =
+        Meta { version: text("rta.version")?, hash, seed, part: text("rta.part")?, cuts, settings };
     let display = image.attributes.display_window;
     let layer = &image.layer_data;
     let pos = layer.attributes.layer_position;

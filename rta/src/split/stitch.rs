@@ -105,7 +105,13 @@ pub fn run(args: &StitchArgs) -> Result<(), Error> {
     };
     let mut display =
         crate::display::screen_display(&args.screen, &args.palette, &args.dither, encoding)?;
-    display.add(FileSink::new(output, format, encoding));
+    // The frame's render settings, as its parts carry them: an EXR stitched from parts
+    // is the one a single process writes.
+    let options = rta2::store::Options {
+        metadata: if format == Format::Exr { parts[0].meta.settings.clone() } else { Vec::new() },
+        ..rta2::store::Options::default()
+    };
+    display.add(FileSink::with_options(output, format, encoding, options));
     let sink_err = |e: rta2::SinkError| Error::Runtime(e.to_string());
     let info = FrameInfo::new(frame.width, frame.height);
     display.begin_frame(&info).map_err(sink_err)?;
