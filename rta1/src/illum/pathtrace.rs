@@ -140,9 +140,7 @@ impl IlluminationModel for PathTrace {
         let mut hit = *first;
         for bounce in 0..=limit {
             let wo = -hit.incident;
-            let params = hit.params;
-            let bsdf =
-                self.bsdf_for(hit.surface, hit.colour, &params, hit.facing_normal(), hit.normal);
+            let bsdf = self.bsdf(&hit);
             if !bsdf.is_delta() {
                 l += beta * direct(&hit, &bsdf, wo, ctx);
                 l += beta * lights::direct(&hit, bsdf.n, |wi| bsdf.eval(wo, wi), ctx);
@@ -169,7 +167,7 @@ impl IlluminationModel for PathTrace {
             };
             // The new segment runs inside the glass when it leaves against the outward
             // normal (refracted in, or reflected inside).
-            let sigma = match (bsdf.lobe, params.absorption) {
+            let sigma = match (bsdf.lobe, hit.params.absorption) {
                 (Lobe::Dielectric { .. }, Some(a)) if s.wi.dot(hit.normal) < 0.0 => Some(a),
                 _ => None,
             };
