@@ -5,7 +5,7 @@
 //! pdf_ω = d²/(A cos θe),  value = Le A cos θe/d²
 //! ```
 
-use super::quad::{area_pdf, area_sample};
+use super::quad::{area_pdf, area_sample, one_sided};
 use super::{Emitter, Incident};
 use crate::ray::Ray;
 use crate::sampling::warps::{basis, concentric_disc};
@@ -60,11 +60,7 @@ impl Emitter for Disc {
     }
 
     fn radiance(&self, _q: DVec3, dir: DVec3) -> Rgb {
-        if dir.dot(self.normal) < 0.0 {
-            self.radiance
-        } else {
-            Rgb::ZERO
-        }
+        one_sided(self.radiance, self.normal, dir)
     }
 }
 

@@ -58,6 +58,16 @@ pub(super) fn area_sample(p: DVec3, q: DVec3, n: DVec3, area: f64, le: Rgb) -> O
     Some(Incident { dir, dist: d * SHORTEN, value: le / pdf, pdf })
 }
 
+/// The radiance a flat emitter of normal `n` and radiance `le` sends along `-dir`: `le`
+/// on the emitting side, nothing behind (shared by the quad and the disc).
+pub(super) fn one_sided(le: Rgb, n: DVec3, dir: DVec3) -> Rgb {
+    if dir.dot(n) < 0.0 {
+        le
+    } else {
+        Rgb::ZERO
+    }
+}
+
 /// The density of [`area_sample`] for the point `q`.
 pub(super) fn area_pdf(p: DVec3, q: DVec3, n: DVec3, area: f64) -> f64 {
     let to = q - p;
@@ -103,11 +113,7 @@ impl Emitter for Quad {
     }
 
     fn radiance(&self, q: DVec3, dir: DVec3) -> Rgb {
-        if dir.dot(self.normal(q)) < 0.0 {
-            self.radiance
-        } else {
-            Rgb::ZERO
-        }
+        one_sided(self.radiance, self.normal(q), dir)
     }
 }
 
