@@ -55,12 +55,28 @@ fn interrupt_after_progress(
         }
         std::thread::sleep(Duration::from_millis(20));
     }
+    signal_and_wait(child, signal)
+}
+
+/// Sends `signal` to `child` and waits for it; returns its exit code and stderr.
+fn signal_and_wait(child: Child, signal: &str) -> (Option<i32>, String) {
     let _ = Command::new("kill").args([signal, &child.id().to_string()]).status();
-    let out = child.wait_with_output();
-    let (code, err) = out
+    child
+        .wait_with_output()
         .map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned()))
-        .unwrap_or_default();
-    (code, err)
+        .unwrap_or_default()
+}
+
+/// Starts `rta ARGS` (stdout dropped, stderr kept), lets it run for `run`, then
+/// interrupts it with SIGINT; returns its exit code and stderr.
+fn interrupted_after(args: &[&str], run: Duration) -> (Option<i32>, String) {
+    let child = rta_command(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
+    std::thread::sleep(run);
+    signal_and_wait(child, "-INT")
 }
 
 /// "interrupted; N of 300 tiles saved" → N.
@@ -162,29 +178,23 @@ fn an_interrupt_without_a_checkpoint_exits_130_and_stores_nothing() {
     let dir = scratch("no-ckpt");
     let out = dir.join("o.png");
     // About a minute of work on one thread; it is interrupted after 1.5 s.
-    let child = rta_command([
-        "render",
-        "--width",
-        "320",
-        "--height",
-        "240",
-        "--spp",
-        "1000",
-        "--threads",
-        "1",
-        "-o",
-        &out.display().to_string(),
-    ])
-    .stdout(std::process::Stdio::null())
-    .stderr(std::process::Stdio::piped())
-    .spawn()
-    .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
-    std::thread::sleep(Duration::from_millis(1500));
-    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
-    let o = child.wait_with_output();
-    let (code, msg) = o
-        .map(|o| (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned()))
-        .unwrap_or_default();
+    let out_arg = out.display().to_string();
+    let (code, msg) = interrupted_after(
+        &[
+            "render",
+            "--width",
+            "320",
+            "--height",
+            "240",
+            "--spp",
+            "1000",
+            "--threads",
+            "1",
+            "-o",
+            &out_arg,
+        ],
+        Duration::from_millis(1500),
+    );
     assert_eq!(code, Some(130), "{msg}");
     assert_eq!(msg, "rta: interrupted (--checkpoint FILE keeps finished tiles)\n");
     assert!(!out.exists());
@@ -194,28 +204,24 @@ fn an_interrupt_without_a_checkpoint_exits_130_and_stores_nothing() {
 fn write_partial_stores_the_finished_tiles_on_an_interrupt() {
     let dir = scratch("write-partial");
     let out = dir.join("o.exr");
-    let child = rta_command([
-        "render",
-        "--width",
-        "320",
-        "--height",
-        "240",
-        "--spp",
-        "1000",
-        "--threads",
-        "1",
-        "--write-partial",
-        "-o",
-        &out.display().to_string(),
-    ])
-    .stdout(std::process::Stdio::null())
-    .stderr(std::process::Stdio::piped())
-    .spawn()
-    .unwrap_or_else(|e| panic!("cannot start the child: {e}"));
-    std::thread::sleep(Duration::from_millis(2500));
-    let _ = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
-    let o = child.wait_with_output();
-    let code = o.map(|o| o.status.code()).unwrap_or_default();
+    let out_arg = out.display().to_string();
+    let (code, _) = interrupted_after(
+        &[
+            "render",
+            "--width",
+            "320",
+            "--height",
+            "240",
+            "--spp",
+            "1000",
+            "--threads",
+            "1",
+            "--write-partial",
+            "-o",
+            &out_arg,
+        ],
+        Duration::from_millis(2500),
+    );
     assert_eq!(code, Some(130));
     let (w, h, px) = crate::support::read_exr(&out);
     assert_eq!((w, h), (320, 240));
