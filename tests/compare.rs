@@ -57,6 +57,8 @@ fn compare_writes_the_csv_table_contact_sheet_and_plots() {
     for f in [
         "contact.png",
         "relmse_vs_time.png",
+        "relmse_vs_time.svg",
+        "rmse_vs_time.svg",
         "rmse_vs_time.png",
         "reference.exr",
         "reference.png",
@@ -64,6 +66,17 @@ fn compare_writes_the_csv_table_contact_sheet_and_plots() {
         "images/thesis_4_1.exr",
     ] {
         assert!(dir.join(f).metadata().map(|m| m.len() > 100).unwrap_or(false), "{f} written");
+    }
+    // The plots say what they show: a title, both axes and a legend entry per model.
+    let svg = std::fs::read_to_string(dir.join("rmse_vs_time.svg")).unwrap();
+    for t in [
+        ">RMSE against render time: the default scene, 24×16</text>",
+        ">render time (s)</text>",
+        ">RMSE (mean over 2 run(s); bars: smallest to largest)</text>",
+        ">thesis</text>",
+        ">pathtrace</text>",
+    ] {
+        assert!(svg.contains(t), "{t} in the SVG plot");
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

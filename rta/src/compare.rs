@@ -5,7 +5,7 @@
 //! reference   = pathtrace at many samples (or --reference-image)
 //! for model in --models, spp in --spp, run in 0..--runs (seed + run):
 //!     render, time it, count rays, measure RMSE and relMSE against the reference
-//! write results.csv, results.md (table), contact.png, relmse_vs_time.png, rmse_vs_time.png
+//! write results.csv, results.md (table), contact.png, relmse_vs_time.{svg,png}, rmse_vs_time.{svg,png}
 //! ```
 //!
 //! Metrics: [`metrics`] (relMSE is pbrt-v4's `(v − ref)² / (ref + 0.01)²`). FLIP is
@@ -14,6 +14,7 @@
 
 pub mod metrics;
 pub mod plot;
+pub mod raster;
 pub mod sheet;
 pub mod sweep;
 
@@ -257,9 +258,11 @@ fn report(
     write_file(&out.join("results.md"), table.as_bytes())?;
     print!("{table}");
 
-    let mut columns = vec![sheet::Column { image: reference, error: None }];
-    for (_, img) in finals {
+    let mut columns =
+        vec![sheet::Column { label: "reference".to_owned(), image: reference, error: None }];
+    for (name, img) in finals {
         columns.push(sheet::Column {
+            label: format!("{name} {max_spp} spp"),
             image: &img.pixels,
             error: Some(metrics::rel_error_map(&img.pixels, reference)),
         });
@@ -267,13 +270,28 @@ fn report(
     let (buf, w, h) = sheet::contact_sheet(&columns, a.width, a.height);
     save_rgb8(&buf, w, h, &out.join("contact.png"))?;
 
-    for (metric, file) in
-        [(Metric::RelMse, "relmse_vs_time.png"), (Metric::Rmse, "rmse_vs_time.png")]
-    {
+    let scene =
+        a.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string());
+    for (metric, name) in [(Metric::RelMse, "relmse"), (Metric::Rmse, "rmse")] {
         let series = series(rows, &a.models, &a.spp, metric);
-        let buf = plot::error_vs_time(&series, 800, 560)
-            .map_err(|e| Error::Runtime(format!("cannot draw the plot: {e}")))?;
-        save_rgb8(&buf, 800, 560, &out.join(file))?;
+        let what = match metric {
+            Metric::RelMse => "relMSE",
+            Metric::Rmse => "RMSE",
+        };
+        let title = format!("{what} against render time: {scene}, {}×{}", a.width, a.height);
+        let y = format!("{what} (mean over {} run(s); bars: smallest to largest)", a.runs);
+        let labels = plot::Labels { title: &title, x: "render time (s)", y: &y };
+        let (pw, ph) = (800, 560);
+        save_rgb8(
+            &plot::png(&series, &labels, pw, ph),
+            pw,
+            ph,
+            &out.join(format!("{name}_vs_time.png")),
+        )?;
+        write_file(
+            &out.join(format!("{name}_vs_time.svg")),
+            plot::svg(&series, &labels, pw, ph).as_bytes(),
+        )?;
     }
     eprintln!("wrote {}", out.display());
     Ok(())
@@ -381,7 +399,7 @@ fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> S
             );
         }
     }
-    let _ = writeln!(out, "\nFiles: `results.csv`; `contact.png` (columns: reference, {}; top: images at {max_spp} spp, bottom: relative error, black 0 → red → yellow → white ≥ 1); `relmse_vs_time.png`, `rmse_vs_time.png` (log-log; lines: {}).", models.join(", "), models.iter().enumerate().map(|(k, m)| format!("{m} {}", plot::PALETTE[k % plot::PALETTE.len()].1)).collect::<Vec<_>>().join(", "));
+    let _ = writeln!(out, "\nFiles: `results.csv`; `contact.png` (columns, labelled: reference, {}; top: images at {max_spp} spp, bottom: relative error, black 0 → red → yellow → white ≥ 1); `relmse_vs_time.svg`, `rmse_vs_time.svg` and their PNGs (log-log, with a legend; lines: {}).", models.join(", "), models.iter().enumerate().map(|(k, m)| format!("{m} {}", plot::PALETTE[k % plot::PALETTE.len()].1)).collect::<Vec<_>>().join(", "));
     out
 }
 
