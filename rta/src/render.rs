@@ -507,7 +507,9 @@ fn remaining(state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write) {
         let _ = w.write_str("--:--:--");
         return;
     }
-    let s = (state.elapsed().as_secs_f64() * (len - done.min(len)) as f64 / done as f64) as u64;
+    // Rounded, not truncated: near the end a truncated ETA reads a whole second low.
+    let s =
+        (state.elapsed().as_secs_f64() * (len - done.min(len)) as f64 / done as f64).round() as u64;
     let _ = write!(w, "{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
 }
 
