@@ -502,15 +502,19 @@ fn to_f32(v: f64) -> f32 {
 /// rest (indicatif's own ETA follows the recent rate, which wanders with the tiles
 /// that happen to finish together).
 fn remaining(state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write) {
-    let (done, len) = (state.pos(), state.len().unwrap_or(0));
+    let _ = w.write_str(&eta_text(state.elapsed().as_secs_f64(), state.pos(), state.len()));
+}
+
+/// `hh:mm:ss` left when `done` of `len` tiles took `elapsed` seconds, or `--:--:--`
+/// before the first tile. Rounded, not truncated: near the end a truncated ETA reads a
+/// whole second low.
+fn eta_text(elapsed: f64, done: u64, len: Option<u64>) -> String {
+    let len = len.unwrap_or(0);
     if done == 0 || len == 0 {
-        let _ = w.write_str("--:--:--");
-        return;
+        return "--:--:--".to_owned();
     }
-    // Rounded, not truncated: near the end a truncated ETA reads a whole second low.
-    let s =
-        (state.elapsed().as_secs_f64() * (len - done.min(len)) as f64 / done as f64).round() as u64;
-    let _ = write!(w, "{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
+    let s = (elapsed * (len - done.min(len)) as f64 / done as f64).round() as u64;
+    format!("{:02}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
 }
 
 fn progress_bar(show: bool, len: u64) -> Option<indicatif::ProgressBar> {
@@ -609,4 +613,18 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
         if rate > 0.0 { 1e3 * r.threads.max(1) as f64 / rate } else { 0.0 }
     );
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::eta_text;
+
+    #[test]
+    fn the_eta_is_the_mean_rate_so_far_rounded_to_the_second() {
+        assert_eq!(eta_text(3.0, 0, Some(10)), "--:--:--");
+        // 95 of 100 tiles in 36 s: 1.89 s left, shown as 2 s (truncation showed 1 s).
+        assert_eq!(eta_text(36.0, 95, Some(100)), "00:00:02");
+        assert_eq!(eta_text(3600.0, 1, Some(3)), "02:00:00");
+        assert_eq!(eta_text(5.0, 7, Some(7)), "00:00:00");
+    }
 }
