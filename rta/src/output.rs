@@ -128,7 +128,7 @@ fn name(f: Format) -> &'static str {
 
 /// The alpha of every pixel (`--alpha`): the fraction of an `n × n` grid of rays through
 /// the pixel (`n = ⌈√spp⌉`, at most 4) that meet the floor, an object or a lamp's
-/// sphere — 0 where only the sky shows.
+/// sphere — 0 where only the sky shows, and outside a fisheye's image circle.
 pub fn coverage(scene: &Scene, width: u32, height: u32, spp: u32) -> Vec<f32> {
     use rayon::prelude::*;
     let n = (f64::from(spp).sqrt().ceil() as u32).clamp(1, 4);
@@ -141,7 +141,11 @@ pub fn coverage(scene: &Scene, width: u32, height: u32, spp: u32) -> Vec<f32> {
                 for k in 0..n * n {
                     let dx = (f64::from(k % n) + 0.5) / f64::from(n);
                     let dy = (f64::from(k / n) + 0.5) / f64::from(n);
-                    let ray = c.ray(f64::from(i) + dx, f64::from(j) + dy, width, height);
+                    let (px, py) = (f64::from(i) + dx, f64::from(j) + dy);
+                    if !c.covers(px, py, width, height) {
+                        continue;
+                    }
+                    let ray = c.ray(px, py, width, height);
                     let q = rta1::scene::Query { see_lamps: true, ..rta1::scene::Query::new(&ray) };
                     if scene.closest(&q).is_some() {
                         hits += 1;

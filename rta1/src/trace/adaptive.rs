@@ -158,6 +158,10 @@ impl Lattice<'_, '_> {
         let mut path = PathSampler::new(tracer.sampling, seed ^ 0x3C6E_F372_FE94_F82B, index);
         path.start(0);
         let camera = &tracer.scene.camera;
+        if !camera.covers(px, py, width, height) {
+            // Outside a fisheye's circle no ray is traced: the corner is black.
+            return Rgb::ZERO;
+        }
         let ray = if camera.aperture > 0.0 {
             let lens = concentric_disc(path.next_2d());
             camera.ray_through_lens(px, py, width, height, lens)

@@ -161,6 +161,10 @@ impl<'a> Tracer<'a> {
                 Sampling::Sobol => px.sampler.offset(k, &mut px.rng),
             };
             let (x, y) = (f64::from(i) + dx, f64::from(j) + dy);
+            if !camera.covers(x, y, frame.width, frame.height) {
+                // Outside a fisheye's circle no ray is traced: the sample is black.
+                continue;
+            }
             let ray = if camera.aperture > 0.0 {
                 let lens = concentric_disc(px.path.next_2d());
                 camera.ray_through_lens(x, y, frame.width, frame.height, lens)

@@ -166,7 +166,8 @@ impl LightBuffers {
     /// cells' margin). One lookup serves every sample of the pixel, and the lists are
     /// far shorter than the eye's cube cells (a block of a 1024-pixel-high image spans
     /// a fraction of a degree). `None` when the scene has no such lists (see
-    /// [`LightBuffers::new`]), for a camera with a lens, and for an image size other
+    /// [`LightBuffers::new`]), for a camera with a lens or another projection than the
+    /// perspective (whose blocks are not cones from the eye), and for an image size other
     /// than the first one asked (the blocks are built for that one, on first use).
     pub fn camera_candidates(
         &self,
@@ -176,7 +177,9 @@ impl LightBuffers {
         nx: u32,
         ny: u32,
     ) -> Option<&[u32]> {
-        if !self.thesis_like || scene.camera.aperture > 0.0 || nx == 0 || ny == 0 {
+        let pinhole = scene.camera.projection == crate::camera::Projection::Perspective
+            && scene.camera.aperture <= 0.0;
+        if !self.thesis_like || !pinhole || nx == 0 || ny == 0 {
             return None;
         }
         let grid = self.grid.get_or_init(|| EyeGrid::new(scene, nx, ny));
