@@ -129,6 +129,10 @@ pub fn rta_losses(l: &Loaded) -> Vec<String> {
     if (thesis.dir, thesis.u, thesis.v) != (c.dir, c.u, c.v) {
         out.push("the camera's up vector".to_owned());
     }
+    if c.projection != rta1::camera::Projection::Perspective {
+        let kind = c.projection.name();
+        out.push(format!("the {kind} camera (the format has the thesis's perspective one)"));
+    }
     if l.lens.is_some() || c.aperture > 0.0 {
         out.push("the camera's lens (aperture, focus_distance)".to_owned());
     }

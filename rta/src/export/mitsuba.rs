@@ -5,6 +5,8 @@
 //! | rta | Mitsuba 3 |
 //! |---|---|
 //! | camera (eye, direction, focal distance) | `perspective` (`thinlens` with an aperture), `lookat` with up = the camera's `v`, vertical `fov = 2 atan(1/(2 df))`, box pixel filter |
+//! | orthographic camera, view height h | `orthographic`, `to_world` = `lookat` after `scale` by `h · width/height / 2` in x and y (Mitsuba's view is [−1, 1] × [−1/aspect, 1/aspect]) |
+//! | panorama, fisheye camera | refused by name ([`refusal`]): Mitsuba 3 has neither |
 //! | sphere | `sphere` |
 //! | ellipsoid | a triangle mesh (`ply` side file, 96 × 192 vertices with the exact normals): Mitsuba's sphere allows no non-uniform scale |
 //! | triangle mesh | `ply` side file (binary, `f32`) with the world-space positions and triangles, and the vertex normals unless the scene's shading is flat or a vertex has none ([`super::smooth_normals`]; then `face_normals`); Gouraud shading has no Mitsuba form and is written as Phong's interpolated normals, with a warning |
@@ -28,6 +30,7 @@
 //! radiance in both renderers under `pathtrace`.
 
 use glam::DVec3;
+use rta1::camera::Projection;
 use rta1::illum::microfacet::Distribution;
 use rta1::illum::pathtrace::conductor::eta_from_f0;
 use rta1::illum::pathtrace::vndf::Microfacet;
@@ -237,6 +240,15 @@ pub(super) fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVe
     let _ = writeln!(x, "  <shape type=\"{kind}\"><transform name=\"to_world\"><matrix value=\"{}\"/></transform>{bsdf}</shape>", m.join(" "));
 }
 
+/// Why Mitsuba 3 cannot hold `scene`'s camera, if it cannot: it has perspective,
+/// thin-lens and orthographic sensors, and no panorama or fisheye.
+pub fn refusal(scene: &Scene) -> Option<String> {
+    let kind = scene.camera.projection.name();
+    matches!(scene.camera.projection, Projection::Panorama | Projection::Fisheye { .. }).then(|| {
+        format!("Mitsuba 3 has no {kind} camera (its sensors: perspective, thinlens, orthographic); export this scene --to povray, which has one")
+    })
+}
+
 fn sensor(x: &mut String, scene: &Scene, o: &Options) {
     let c = &scene.camera;
     let (kind, lens) = if c.aperture > 0.0 {
@@ -244,17 +256,29 @@ fn sensor(x: &mut String, scene: &Scene, o: &Options) {
     } else {
         ("perspective", String::new())
     };
+    // Mitsuba's orthographic sensor sees x in [−1, 1] and y in [−1/a, 1/a] of its own
+    // frame (a the film's aspect): scaled by h·a/2 it is the view h tall, and as wide
+    // as the image.
+    let (kind, scale) = match c.projection {
+        Projection::Orthographic { height } => {
+            let s = height * f64::from(o.width) / f64::from(o.height.max(1)) / 2.0;
+            ("orthographic", format!("<scale x=\"{s}\" y=\"{s}\"/>"))
+        }
+        _ => (kind, String::new()),
+    };
     let _ = writeln!(x, "  <sensor type=\"{kind}\">");
-    let _ = writeln!(
-        x,
-        "    <float name=\"fov\" value=\"{}\"/><string name=\"fov_axis\" value=\"y\"/>{lens}",
-        c.vertical_fov_degrees()
-    );
+    if kind != "orthographic" {
+        let _ = writeln!(
+            x,
+            "    <float name=\"fov\" value=\"{}\"/><string name=\"fov_axis\" value=\"y\"/>{lens}",
+            c.vertical_fov_degrees()
+        );
+    }
     let _ = writeln!(
         x,
         "    <float name=\"near_clip\" value=\"0.001\"/><float name=\"far_clip\" value=\"1e7\"/>"
     );
-    let _ = writeln!(x, "    <transform name=\"to_world\"><lookat origin=\"{}\" target=\"{}\" up=\"{}\"/></transform>", v3(c.eye), v3(c.eye + c.dir), v3(c.v));
+    let _ = writeln!(x, "    <transform name=\"to_world\">{scale}<lookat origin=\"{}\" target=\"{}\" up=\"{}\"/></transform>", v3(c.eye), v3(c.eye + c.dir), v3(c.v));
     let _ = writeln!(
         x,
         "    <sampler type=\"independent\"><integer name=\"sample_count\" value=\"{}\"/></sampler>",

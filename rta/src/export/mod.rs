@@ -75,6 +75,9 @@ pub fn run(a: &ExportArgs) -> Result<(), Error> {
     match a.to {
         ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
         ExportFormat::Mitsuba => {
+            if let Some(why) = mitsuba::refusal(&scene) {
+                return Err(Error::Input(format!("rta export --to mitsuba: {why}")));
+            }
             let stem = a.output.file_stem().and_then(|s| s.to_str()).unwrap_or("twin").to_owned();
             let twin = mitsuba::write(
                 &scene,

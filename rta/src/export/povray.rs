@@ -11,6 +11,13 @@
 //! vector `v` (rta1::camera). POV-Ray's perspective camera takes exactly these vectors:
 //! `direction` = `df·DIRVISION`, `up` = `v` (length 1: the plane is one unit tall),
 //! `right` = `u · image_width/image_height` (square pixels; a wider image sees more).
+//! The other projections have POV-Ray cameras of the same construction: `orthographic`
+//! with `up` = `h·v` and `right` = `h·u · image_width/image_height` (a view `h` tall),
+//! `spherical angle 360 180` for the panorama (longitude along `right`, latitude along
+//! `up`, the centre along `direction`), and `fisheye angle fov` with `up` = `v` and
+//! `right` = `u · image_width/image_height`: POV-Ray scales the image's half-sides by
+//! these lengths, so its image circle is as tall as the image, as rta's, and outside
+//! it traces no ray (black).
 //!
 //! **Primitives.** Spheres are spheres; an axis-aligned ellipsoid is a unit sphere
 //! scaled by its radii; the infinite z cylinder is a POV-Ray `quadric`
@@ -37,6 +44,7 @@
 
 use super::Work;
 use glam::DVec3;
+use rta1::camera::{Camera, Projection};
 use rta1::primitives::Primitive;
 use rta1::scene::material::Surface;
 use rta1::scene::Scene;
@@ -78,15 +86,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
         work.max_depth.max(1),
         rgb(scene.ambient)
     );
-    let c = &scene.camera;
-    let _ = writeln!(
-        out,
-        "camera {{ perspective location {} direction {} up {} right {}*image_width/image_height }}",
-        vec(c.eye),
-        vec(c.dir * c.focal),
-        vec(c.v),
-        vec(c.u)
-    );
+    let _ = writeln!(out, "{}", camera(&scene.camera));
     let sky = &scene.sky;
     let _ = writeln!(
         out,
@@ -240,6 +240,38 @@ pub(super) fn num(x: f64) -> String {
         s
     } else {
         s.trim_end_matches(".0").to_owned()
+    }
+}
+
+/// The POV-Ray camera of `c` (see the module docs).
+fn camera(c: &Camera) -> String {
+    let (eye, aspect) = (vec(c.eye), "*image_width/image_height");
+    match c.projection {
+        Projection::Perspective => format!(
+            "camera {{ perspective location {eye} direction {} up {} right {}{aspect} }}",
+            vec(c.dir * c.focal),
+            vec(c.v),
+            vec(c.u)
+        ),
+        Projection::Orthographic { height } => format!(
+            "camera {{ orthographic location {eye} direction {} up {} right {}{aspect} }}",
+            vec(c.dir),
+            vec(c.v * height),
+            vec(c.u * height)
+        ),
+        Projection::Panorama => format!(
+            "camera {{ spherical location {eye} direction {} up {} right {} angle 360 180 }}",
+            vec(c.dir),
+            vec(c.v),
+            vec(c.u)
+        ),
+        Projection::Fisheye { fov } => format!(
+            "camera {{ fisheye location {eye} direction {} up {} right {}{aspect} angle {} }}",
+            vec(c.dir),
+            vec(c.v),
+            vec(c.u),
+            num(fov)
+        ),
     }
 }
 

@@ -111,6 +111,8 @@ impl Animation {
             cam.aperture = c.aperture;
             cam.focus_distance = c.focus_distance;
             cam.shutter = c.shutter;
+            // It keeps its kind: an orthographic camera stays orthographic as it moves.
+            cam.projection = c.projection;
             s.camera = cam;
         }
         if self.shutter > 0.0 {

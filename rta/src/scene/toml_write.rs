@@ -9,7 +9,7 @@ use super::references::relative_to;
 use super::toml_file::SURFACES;
 use super::Loaded;
 use glam::DVec3;
-use rta1::camera::Camera;
+use rta1::camera::{Camera, Projection};
 use rta1::primitives::mesh::Shading;
 use rta1::primitives::Primitive;
 use rta1::scene::material::{Material, Params, Surface};
@@ -78,14 +78,27 @@ pub fn write(l: &Loaded, base: &Path) -> String {
         }
         out.push('\n');
     }
-    let _ = writeln!(out, "[camera]\neye = {}", v(c.eye));
+    out.push_str("[camera]\n");
+    match c.projection {
+        Projection::Perspective => {}
+        Projection::Orthographic { height } => {
+            let _ = writeln!(out, "kind = \"orthographic\"\nview_height = {height:?}");
+        }
+        Projection::Panorama => out.push_str("kind = \"panorama\"\n"),
+        Projection::Fisheye { fov } => {
+            let _ = writeln!(out, "kind = \"fisheye\"\nfov = {fov:?}");
+        }
+    }
+    let _ = writeln!(out, "eye = {}", v(c.eye));
+    // Only the perspective camera has a focal distance; the others are read with 1.
+    let perspective = c.projection == Projection::Perspective;
+    let focal = if perspective { format!("\nfocal = {:?}", c.focal) } else { String::new() };
     match l.references.camera_up {
         Some(up) => {
-            let _ =
-                writeln!(out, "direction = {}\nfocal = {:?}\nup = {}", v(c.look), c.focal, v(up));
+            let _ = writeln!(out, "direction = {}{focal}\nup = {}", v(c.look), v(up));
         }
         None => {
-            let _ = writeln!(out, "direction = {}\nfocal = {:?}", v(direction_for(c)), c.focal);
+            let _ = writeln!(out, "direction = {}{focal}", v(direction_for(c)));
         }
     }
     if let Some(lens) = &l.lens {
@@ -283,7 +296,13 @@ fn write_material(out: &mut String, i: usize, m: &Material) {
 /// nearby scalings are tried (the stored one first).
 fn direction_for(c: &Camera) -> DVec3 {
     // The lens and the shutter are written apart; the basis is what is matched here.
-    let c = &Camera { aperture: 0.0, focus_distance: 1.0, shutter: (0.0, 0.0), ..*c };
+    let c = &Camera {
+        aperture: 0.0,
+        focus_distance: 1.0,
+        shutter: (0.0, 0.0),
+        projection: Projection::Perspective,
+        ..*c
+    };
     if Camera::thesis(c.eye, c.look, c.focal) == *c {
         return c.look;
     }

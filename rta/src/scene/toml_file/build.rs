@@ -1,5 +1,5 @@
-//! From the file's structure to the scene: the scene-level tables (camera, sky,
-//! floor, `[render]`) and the loop over the objects and lights, whose own tables
+//! From the file's structure to the scene: the scene-level tables (sky, floor,
+//! `[render]`; the camera is [`super::camera`]'s) and the loop over the objects and lights, whose own tables
 //! [`super::objects`] reads.
 
 use super::*;
@@ -164,91 +164,6 @@ impl Builder<'_> {
                 ),
             ))
         }
-    }
-
-    pub(super) fn camera(&self, c: &Spanned<CameraT>) -> Result<(Camera, Option<Lens>), Error> {
-        let span = c.span();
-        let c = c.get_ref();
-        let thesis = c.eye.is_some() || c.direction.is_some() || c.focal.is_some();
-        // `up` belongs to both forms.
-        let modern = c.position.is_some() || c.look_at.is_some() || c.fov.is_some();
-        let camera = match (thesis, modern) {
-            (true, true) => {
-                let s = c.position.as_ref().map_or(span.clone(), Spanned::span);
-                return Err(self.err(s, "expected either the thesis camera (eye, direction, focal) or position, look_at, fov, found keys of both"));
-            }
-            (true, false) => {
-                let need = |what: &str| {
-                    self.err(span.clone(), &format!("the camera needs the key \"{what}\" (thesis form: eye, direction, focal)"))
-                };
-                let eye = c.eye.as_ref().ok_or_else(|| need("eye"))?.get_ref().0;
-                let dir = c.direction.as_ref().ok_or_else(|| need("direction"))?;
-                let focal = c.focal.ok_or_else(|| need("focal"))?.0;
-                if dir.get_ref().0 == DVec3::ZERO {
-                    return Err(
-                        self.err(dir.span(), "expected a non-zero view direction, found [0, 0, 0]")
-                    );
-                }
-                self.oriented(eye, dir.get_ref().0, focal, c.up.as_ref())?
-            }
-            (false, _) => {
-                let need = |what: &str| {
-                    self.err(span.clone(), &format!("the camera needs the key \"{what}\" (position, look_at, fov; up is optional)"))
-                };
-                let eye = c.position.as_ref().ok_or_else(|| need("position"))?.get_ref().0;
-                let look = c.look_at.as_ref().ok_or_else(|| need("look_at"))?;
-                let fov = c.fov.as_ref().ok_or_else(|| need("fov"))?;
-                let f = *fov.get_ref();
-                if !(f > 0.0 && f < 180.0) {
-                    return Err(self.err(fov.span(), &format!("expected a vertical field of view in degrees, between 0 and 180, found {f}")));
-                }
-                let dir = look.get_ref().0 - eye;
-                if dir == DVec3::ZERO || !dir.is_finite() {
-                    return Err(self
-                        .err(look.span(), "expected a look_at point different from the position"));
-                }
-                let focal = 0.5 / (0.5 * f.to_radians()).tan();
-                self.oriented(eye, dir, focal, c.up.as_ref())?
-            }
-        };
-        let lens = match (c.aperture, c.focus_distance) {
-            (None, None) => None,
-            (a, fd) => Some(Lens {
-                aperture: a.map_or(0.0, |a| a.0),
-                focus_distance: fd.map_or(camera.focal, |f| f.0),
-            }),
-        };
-        Ok((camera, lens))
-    }
-
-    /// The camera at `eye` looking along `dir`: the thesis's (up is the zenith) or, with
-    /// an `up` key, one whose image-plane `v` is `up` made perpendicular to `dir`.
-    pub(super) fn oriented(
-        &self,
-        eye: DVec3,
-        dir: DVec3,
-        focal: f64,
-        up: Option<&Spanned<Vec3>>,
-    ) -> Result<Camera, Error> {
-        let Some(up) = up else { return Ok(Camera::thesis(eye, dir, focal)) };
-        let d = dir.normalize();
-        let u = d.cross(up.get_ref().0);
-        if !(u.length() > 1e-9) {
-            return Err(
-                self.err(up.span(), "expected an up vector not parallel to the view direction")
-            );
-        }
-        self.references.borrow_mut().camera_up = Some(up.get_ref().0);
-        let u = u.normalize();
-        Ok(Camera {
-            eye,
-            dir: d,
-            look: dir,
-            u,
-            v: u.cross(d).normalize(),
-            focal,
-            ..Camera::default()
-        })
     }
 
     /// `[sky] kind = "image"`: a lat-long EXR or HDR file (see [`rta1::scene::environment`]).

@@ -32,6 +32,7 @@ use std::path::Path;
 use toml::Spanned;
 
 mod build;
+mod camera;
 mod include;
 pub(super) mod lights;
 mod objects;
@@ -297,15 +298,17 @@ struct RenderT {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct CameraT {
+    kind: Option<Spanned<String>>,
     eye: Option<Spanned<Vec3>>,
     direction: Option<Spanned<Vec3>>,
-    focal: Option<Positive>,
+    focal: Option<Spanned<Positive>>,
     position: Option<Spanned<Vec3>>,
     look_at: Option<Spanned<Vec3>>,
     up: Option<Spanned<Vec3>>,
     fov: Option<Spanned<f64>>,
-    aperture: Option<NonNeg>,
-    focus_distance: Option<Positive>,
+    view_height: Option<Spanned<Positive>>,
+    aperture: Option<Spanned<NonNeg>>,
+    focus_distance: Option<Spanned<Positive>>,
 }
 
 #[derive(Deserialize)]
