@@ -7,7 +7,7 @@
 use crate::hard_cases_mesh::icosphere;
 use glam::DVec3;
 use rta::render::{render, Settings};
-use rta::scene::import::Imported;
+use rta::scene::import::{FileLens as Lens, Imported};
 use rta1::primitives::mesh::{Mesh, Shading};
 use rta1::primitives::Primitive;
 use rta1::scene::material::Surface;
@@ -135,10 +135,17 @@ fn the_khronos_samples_load_with_their_structure() {
     let sp = load("SimpleSparseAccessor.gltf");
     let ymax = sp.parts[0].positions.iter().map(|p| p.y).fold(f64::MIN, f64::max);
     assert!(ymax > 1.5, "sparse values not applied: max y = {ymax}");
-    // Cameras: one perspective camera (the orthographic one is left out).
+    // Cameras, in node order: a perspective camera and an orthographic one 2·ymag = 2
+    // tall, both at (0.5, 0.5, 3) looking along −z, the orthographic one from its near
+    // plane 0.01 on.
     let cams = load("Cameras.gltf");
-    assert_eq!(cams.cameras.len(), 1);
-    assert!((cams.cameras[0].yfov - 0.7).abs() < 1e-6);
+    assert_eq!(cams.cameras.len(), 2);
+    let Lens::Perspective { yfov } = cams.cameras[0].lens else { panic!("{cams:?}") };
+    assert!((yfov - 0.7).abs() < 1e-6);
+    let ortho = cams.cameras[1];
+    assert_eq!(ortho.lens, Lens::Orthographic { height: 2.0 });
+    assert!((ortho.eye - DVec3::new(0.5, 0.5, 2.99)).length() < 1e-6, "{ortho:?}");
+    assert_eq!(ortho.dir, DVec3::NEG_Z);
     // OrientationTest: 13 meshes' worth of arrows and boxes in a hierarchy.
     assert!(load("OrientationTest.gltf").parts.len() >= 13);
     for n in [

@@ -16,8 +16,11 @@
 //!   `KHR_materials_transmission` > 0; mixed (`ks = metallic·(1 − roughness)`) for a
 //!   metal; highlights for a smooth dielectric (roughness < 0.5); else diffuse.
 //!   Textures are not read (colour factors only).
-//! - **Cameras**: perspective cameras become [`FileCamera`]s (looking along the node's
-//!   −z, `yfov`); orthographic ones are left out.
+//! - **Cameras**: perspective and orthographic cameras become [`FileCamera`]s looking
+//!   along the node's −z: `yfov`, or a view `2·ymag` tall whose rays start on the near
+//!   plane (`znear` along the view). rta's pixels are square, so the image's width
+//!   follows `--width`/`--height` and `xmag` (like `aspectRatio`) is not read; nor is
+//!   `zfar` (rta does not clip far away).
 //! - **Lights** (`KHR_lights_punctual`): point lights become lamps of intensity
 //!   `colour × intensity` (candela; lamps fall off as 1/d², as glTF's do); spot lights
 //!   become spot lights ([`rta1::scene::lights::Spot`]) of that intensity along the node's −z,
@@ -30,7 +33,7 @@
 //! JSON syntax errors give `path:line:col`.
 
 use super::files::{percent_decode, Files};
-use super::import::{FileCamera, Imported, Part};
+use super::import::{FileCamera, FileLens, Imported, Part};
 use crate::error::{clean, quote};
 use crate::Error;
 use glam::{DMat4, DVec3};
@@ -95,6 +98,7 @@ fn parse_in(
     let mut stack: Vec<(gltf::Node<'_>, DMat4, usize)> =
         scene.nodes().map(|n| (n, DMat4::IDENTITY, 0)).collect();
     let mut visited = 0usize;
+    let mut cameras = Vec::new();
     // Counted from what the scene's other files already hold.
     let max_objects = files.limits().max_objects;
     let mut objects = files.objects();
@@ -135,10 +139,23 @@ fn parse_in(
             }
         }
         if let Some(cam) = node.camera() {
-            if let gltf::camera::Projection::Perspective(p) = cam.projection() {
-                let eye = world.transform_point3(DVec3::ZERO);
-                let dir = world.transform_vector3(-DVec3::Z);
-                out.cameras.push(FileCamera { eye, dir, yfov: f64::from(p.yfov()) });
+            let dir = world.transform_vector3(-DVec3::Z);
+            match cam.projection() {
+                gltf::camera::Projection::Perspective(p) => {
+                    let eye = world.transform_point3(DVec3::ZERO);
+                    let lens = FileLens::Perspective { yfov: f64::from(p.yfov()) };
+                    cameras.push((node.index(), FileCamera { eye, dir, lens }));
+                }
+                gltf::camera::Projection::Orthographic(o) => {
+                    // Rays start on the near plane, which is what clipping there does to
+                    // parallel rays; the view's size scales with the node's transform.
+                    let near = f64::from(o.znear()).max(0.0);
+                    let eye = world.transform_point3(-near * DVec3::Z);
+                    let scale = world.transform_vector3(DVec3::Y).length();
+                    let height = 2.0 * f64::from(o.ymag()).abs() * scale;
+                    let lens = FileLens::Orthographic { height };
+                    cameras.push((node.index(), FileCamera { eye, dir, lens }));
+                }
             }
         }
         if let Some(light) = node.light() {
@@ -204,6 +221,10 @@ fn parse_in(
             stack.push((child, world, depth + 1));
         }
     }
+    // The nodes are walked from a stack, last first; the cameras are kept in the file's
+    // node order, so that "the first camera" is the one the file lists first.
+    cameras.sort_by_key(|(n, _)| *n);
+    out.cameras = cameras.into_iter().map(|(_, c)| c).collect();
     let triangles: usize = out.parts.iter().map(|p| p.triangles.len()).sum();
     files.charge_objects(name, (triangles + out.lamps.len()) as u64)?;
     Ok(out)

@@ -10,8 +10,8 @@
 //! 2. The model is scaled uniformly so that its largest side is [`FRAME_SIZE`] units
 //!    (the floor's squares are 1 unit), centred over the origin and set on the floor
 //!    (its lowest point at z = 0).
-//! 3. If the file has a perspective camera, the first one is used (moved with the
-//!    model); otherwise a thesis camera (focal distance 1.2) looks at the model's centre
+//! 3. If the file has a camera, the first one is used (moved with the model):
+//!    perspective, or orthographic (its view height scaled with the model); otherwise a thesis camera (focal distance 1.2) looks at the model's centre
 //!    from the front (−y), 20° above, far enough that its bounding sphere fits the
 //!    image height with a 15 % margin.
 //! 4. If the file has lights (glTF `KHR_lights_punctual`), they are used; otherwise two
@@ -50,12 +50,27 @@ pub struct Part {
 /// A camera from the file.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FileCamera {
-    /// Position.
+    /// Position (an orthographic camera's: on its near plane).
     pub eye: DVec3,
     /// Viewing direction.
     pub dir: DVec3,
-    /// Vertical field of view, radians.
-    pub yfov: f64,
+    /// How it projects.
+    pub lens: FileLens,
+}
+
+/// A file camera's projection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FileLens {
+    /// Perspective, with this vertical field of view in radians.
+    Perspective {
+        /// Vertical field of view, radians.
+        yfov: f64,
+    },
+    /// Orthographic, with a view this many units tall (glTF's `2·ymag`).
+    Orthographic {
+        /// The view's height.
+        height: f64,
+    },
 }
 
 /// Everything a mesh file holds.
@@ -117,6 +132,9 @@ impl Imported {
         for c in &mut self.cameras {
             c.eye = m.transform_point3(c.eye);
             c.dir = m.transform_vector3(c.dir);
+            if let FileLens::Orthographic { height } = &mut c.lens {
+                *height *= scale;
+            }
         }
         for l in &mut self.lamps {
             l.position = m.transform_point3(l.position);
@@ -188,10 +206,21 @@ pub fn frame(mut imported: Imported, y_up: bool) -> Scene {
     let target = 0.5 * (lo + hi);
     let radius = (0.5 * (hi - lo).length()).max(1e-9);
     let focal: f64 = 1.2;
-    let camera = match imported.cameras.first() {
-        Some(c) if c.yfov > 0.0 && c.yfov < std::f64::consts::PI && c.dir != DVec3::ZERO => {
-            Camera::thesis(c.eye, c.dir, 0.5 / (0.5 * c.yfov).tan())
+    let usable = |c: &&FileCamera| {
+        c.dir != DVec3::ZERO
+            && match c.lens {
+                FileLens::Perspective { yfov } => yfov > 0.0 && yfov < std::f64::consts::PI,
+                FileLens::Orthographic { height } => height > 0.0 && height.is_finite(),
+            }
+    };
+    let camera = match imported.cameras.first().filter(usable) {
+        Some(&FileCamera { eye, dir, lens: FileLens::Perspective { yfov } }) => {
+            Camera::thesis(eye, dir, 0.5 / (0.5 * yfov).tan())
         }
+        Some(&FileCamera { eye, dir, lens: FileLens::Orthographic { height } }) => Camera {
+            projection: rta1::camera::Projection::Orthographic { height },
+            ..Camera::thesis(eye, dir, 1.0)
+        },
         _ => {
             let half = (0.5 / focal).atan();
             let dist = 1.15 * radius / half.sin();
