@@ -487,19 +487,34 @@ pub fn models_text() -> String {
 
 /// The one-screen summary `rta check` prints.
 pub fn summary(name: &str, s: &Scene) -> String {
+    use rta1::camera::Projection;
     let v = |d: glam::DVec3| format!("({}, {}, {})", d.x, d.y, d.z);
     let c = &s.camera;
     let mut out = String::new();
     let _ = writeln!(out, "{name}: ok");
-    let _ = writeln!(
-        out,
-        "camera    eye {}  direction {}  focal {}  (vertical fov {:.1}°{})",
-        v(c.eye),
-        v(c.dir),
-        c.focal,
-        c.vertical_fov_degrees(),
-        if c.uses_fallback_up() { ", looking along the zenith: up is +Y" } else { "" }
-    );
+    let up = if c.uses_fallback_up() { ", looking along the zenith: up is +Y" } else { "" };
+    let (eye, dir) = (v(c.eye), v(c.dir));
+    let _ = match c.projection {
+        Projection::Perspective => writeln!(
+            out,
+            "camera    eye {eye}  direction {dir}  focal {}  (vertical fov {:.1}°{up})",
+            c.focal,
+            c.vertical_fov_degrees(),
+        ),
+        Projection::Orthographic { height } => writeln!(
+            out,
+            "camera    orthographic  eye {eye}  direction {dir}  (view {height} units tall{up})"
+        ),
+        Projection::Panorama => {
+            writeln!(out, "camera    panorama  eye {eye}  direction {dir}  (360° × 180°{up})")
+        }
+        Projection::Fisheye { fov } => {
+            writeln!(
+                out,
+                "camera    fisheye  eye {eye}  direction {dir}  (field of view {fov}°{up})"
+            )
+        }
+    };
     let count = |kind: &str| s.objects.iter().filter(|o| o.shape.kind() == kind).count();
     let _ = writeln!(
         out,

@@ -73,6 +73,23 @@ pub fn string(s: &str) -> String {
     out
 }
 
+/// What `--json` reports of a camera beyond its kind, eye and direction: the
+/// perspective's focal distance and vertical field of view, the orthographic view's
+/// height, the fisheye's field of view; the panorama has nothing more.
+fn camera_keys(c: &rta1::camera::Camera) -> String {
+    use rta1::camera::Projection;
+    match c.projection {
+        Projection::Perspective => format!(
+            ", \"focal\": {}, \"vertical_fov\": {}",
+            num(c.focal),
+            num(c.vertical_fov_degrees())
+        ),
+        Projection::Orthographic { height } => format!(", \"view_height\": {}", num(height)),
+        Projection::Panorama => String::new(),
+        Projection::Fisheye { fov } => format!(", \"fov\": {}", num(fov)),
+    }
+}
+
 /// `rta check --json`.
 pub fn check_json(name: &str, s: &Scene) -> String {
     let c = &s.camera;
@@ -105,12 +122,12 @@ pub fn check_json(name: &str, s: &Scene) -> String {
     let warnings: Vec<String> = warnings(s).iter().map(|w| string(w)).collect();
     let p = s.plan();
     format!(
-        "{{\"scene\": {}, \"ok\": true, \"camera\": {{\"eye\": {}, \"direction\": {}, \"focal\": {}, \"vertical_fov\": {}}}, \"objects\": {{{}}}, \"lamps\": [{}], \"meshes\": [{}], \"plan\": {{\"reflection\": {}, \"refraction\": {}, \"highlights\": {}, \"visible_lamps\": {}}}, \"warnings\": [{}]}}\n",
+        "{{\"scene\": {}, \"ok\": true, \"camera\": {{\"kind\": {}, \"eye\": {}, \"direction\": {}{}}}, \"objects\": {{{}}}, \"lamps\": [{}], \"meshes\": [{}], \"plan\": {{\"reflection\": {}, \"refraction\": {}, \"highlights\": {}, \"visible_lamps\": {}}}, \"warnings\": [{}]}}\n",
         string(name),
+        string(c.projection.name()),
         v(c.eye),
         v(c.dir),
-        num(c.focal),
-        num(c.vertical_fov_degrees()),
+        camera_keys(c),
         kinds.join(", "),
         lamps.join(", "),
         meshes.join(", "),
