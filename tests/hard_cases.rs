@@ -12,6 +12,7 @@
 // fields added later never break them (as in the workspace lints).
 #![allow(clippy::needless_update)]
 
+pub mod cameras;
 pub mod dd;
 pub mod rough;
 
@@ -1107,6 +1108,8 @@ fn catalogue() {
         rough::inside_the_sphere,
         k1_up_parallel_to_view,
         k2_fov_extremes,
+        cameras::k3_panorama_poles_and_seam,
+        cameras::k4_fisheye_rim,
         n1_nan_and_inf_inputs,
         n2_denormals,
     ];
