@@ -30,6 +30,10 @@ mod conventions;
 // `rta convert`: whole or refused with the list; mesh references rebased.
 mod convert;
 
+// The camera kinds: orthographic, panorama and fisheye against their closed forms, their
+// keys' refusals word for word, threads and splits, conversion, keyframes, twins, glTF.
+mod cameras;
+
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 
