@@ -94,7 +94,8 @@ mod pathtrace;
 mod compare;
 
 // `rta export --to povray`: every scene's POV-Ray twin renders (the mesh scene's mesh2 with
-// normals) through the same camera, a sphere and the bunny where rta sees them.
+// normals) through the same camera, a sphere and the bunny where rta sees them, and the
+// orthographic, panorama and fisheye cameras as POV-Ray's orthographic, spherical, fisheye.
 mod povray_twins;
 
 // `rta export --to mitsuba`: a mesh file's twin carries its triangles in a PLY side file.

@@ -1,6 +1,7 @@
 //! `rta export --to povray`: every scene in `scenes/` has a POV-Ray twin that POV-Ray
 //! renders without errors, and the twin sees the scene through
-//! the same camera (axes, handedness and field of view mapped correctly).
+//! the same camera (axes, handedness and field of view mapped correctly; also the
+//! orthographic, spherical and fisheye cameras of the other camera kinds).
 //!
 //! These tests need the `povray` command (Debian package `povray`, installed by
 //! `.ci/run`); without it they print `skipped: …` and pass, unless `RTA_REQUIRE_PEERS=1`
@@ -209,4 +210,41 @@ fn the_twin_sees_the_mesh_where_rta_sees_it() {
         coverage(&a, &mirrored).1 > 4 * differ.max(1),
         "the bunny is not left-right symmetric enough to tell"
     );
+}
+
+#[test]
+fn the_twin_sees_through_the_same_orthographic_panorama_and_fisheye_cameras() {
+    let test = "the_twin_sees_through_the_same_orthographic_panorama_and_fisheye_cameras";
+    if !super::support::peer(test, "povray", POVRAY_INSTALL) {
+        return;
+    }
+    // White diffuse spheres around the eye, lit from it, on black: in front, to the
+    // right, behind-left, above (a panorama and a 270° fisheye see them all; the
+    // orthographic view those in front of it). A mirrored, turned or rescaled camera
+    // moves them.
+    let dir = scratch("povray-cameras");
+    let spheres = "[material.white]\ncolour = [1, 1, 1]\n\n\
+        [[object]]\nkind = \"sphere\"\ncentre = [1.2, 5, 1.8]\nradius = 1.3\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"sphere\"\ncentre = [5, 1, 0.5]\nradius = 1.6\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"sphere\"\ncentre = [-3, -4, 1]\nradius = 1.7\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"sphere\"\ncentre = [-0.8, 3, 4.5]\nradius = 1.1\nmaterial = \"white\"\n\n\
+        [[light]]\nposition = [0, 0, 1]\nintensity = [40, 40, 40]\n";
+    let place = "position = [0, 0, 1]\nlook_at = [0, 1, 1]";
+    for (kind, keys) in
+        [("orthographic", "view_height = 5"), ("panorama", ""), ("fisheye", "fov = 270")]
+    {
+        let text = format!("[camera]\nkind = \"{kind}\"\n{place}\n{keys}\n\n{spheres}");
+        let path = write(&dir, &format!("{kind}.toml"), &text);
+        let (a, b) = silhouettes(&dir, &path);
+        let (covered, differ) = coverage(&a, &b);
+        println!("{kind}: rta shows {covered} sphere pixels of 4 800; its POV-Ray twin differs in {differ}");
+        assert!(covered > 100, "{kind}: rta shows the spheres: {covered} pixels");
+        assert!(
+            differ * 20 < covered,
+            "{kind}: {differ} of {covered} sphere pixels differ between rta and its POV-Ray twin"
+        );
+        // Mirrored left to right the silhouettes would differ far more.
+        let mirrored: Vec<bool> = (0..a.len()).map(|k| b[k - k % 80 + 79 - k % 80]).collect();
+        assert!(coverage(&a, &mirrored).1 > 4 * differ.max(1), "{kind}: too symmetric to tell");
+    }
 }
