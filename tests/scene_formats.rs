@@ -83,7 +83,7 @@ fn error(text: &str) -> String {
 fn an_unknown_key_is_reported_at_its_position_with_the_allowed_keys() {
     assert_eq!(
         error("[camera]\neye = [0, -5, 1]\ndirection = [0, 1, 0]\nfocal = 1.0\ncolour = 3\n"),
-        "s.toml:5:1: unknown key \"colour\"; allowed keys here: eye, direction, focal, position, look_at, up, fov, aperture, focus_distance"
+        "s.toml:5:1: unknown key \"colour\"; allowed keys here: kind, eye, direction, focal, position, look_at, up, fov, view_height, aperture, focus_distance"
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradus = 1.0\n")),
