@@ -328,36 +328,18 @@ fn a_gltf_orthographic_camera_is_used() {
         .iter()
         .flat_map(|v| v.to_le_bytes())
         .collect();
-    let b64 = base64_of(&positions);
-    let gltf = format!(
-        r#"{{"asset": {{"version": "2.0"}}, "scene": 0, "scenes": [{{"nodes": [0, 1]}}],
-"nodes": [{{"mesh": 0}}, {{"camera": 0, "translation": [0.5, 0.5, 3]}}],
-"cameras": [{{"type": "orthographic", "orthographic": {{"xmag": 0.75, "ymag": 0.5, "znear": 0.25, "zfar": 100}}}}],
-"meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}],
-"accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}}],
-"bufferViews": [{{"buffer": 0, "byteLength": 36}}],
-"buffers": [{{"byteLength": 36, "uri": "data:application/octet-stream;base64,{b64}"}}]}}"#
-    );
-    let path = write(&dir, "ortho.gltf", &gltf);
+    std::fs::write(dir.join("tri.bin"), &positions).unwrap_or_else(|e| panic!("{e}"));
+    let gltf = r#"{"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1]}],
+"nodes": [{"mesh": 0}, {"camera": 0, "translation": [0.5, 0.5, 3]}],
+"cameras": [{"type": "orthographic", "orthographic": {"xmag": 0.75, "ymag": 0.5, "znear": 0.25, "zfar": 100}}],
+"meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+"accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}],
+"bufferViews": [{"buffer": 0, "byteLength": 36}],
+"buffers": [{"byteLength": 36, "uri": "tri.bin"}]}"#;
+    let path = write(&dir, "ortho.gltf", gltf);
     let o = rta(&["check", "--json", &path]);
     assert!(o.status.success(), "{}", stderr(&o));
     let json = stdout(&o);
     assert!(json.contains("\"camera\": {\"kind\": \"orthographic\", "), "{json}");
     assert!(json.contains("\"view_height\": 4}"), "{json}");
-}
-
-/// Standard base64 of `bytes`, for a glTF data URI.
-fn base64_of(bytes: &[u8]) -> String {
-    const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut out = String::new();
-    for chunk in bytes.chunks(3) {
-        let n = chunk.iter().enumerate().fold(0u32, |n, (k, &b)| n | u32::from(b) << (16 - 8 * k));
-        for k in 0..=chunk.len() {
-            out.push(char::from(ABC[(n >> (18 - 6 * k) & 63) as usize]));
-        }
-    }
-    while out.len() % 4 != 0 {
-        out.push('=');
-    }
-    out
 }
