@@ -28,28 +28,16 @@ fn owner_of(key: &str) -> &'static str {
     }
 }
 
-/// A key of another kind, refused where it is written.
-struct Refused {
-    message: String,
-    span: Range<usize>,
-}
-
-fn refused(kind: &str, key: &str, span: Range<usize>) -> Refused {
-    let message = format!(
-        "expected the {kind} camera's keys ({}), found \"{key}\" ({})",
-        keys_of(kind),
-        owner_of(key)
-    );
-    Refused { message, span }
-}
-
-impl Refused {
-    fn at(self, b: &Builder<'_>) -> Error {
-        b.err(self.span, &self.message)
-    }
-}
-
 impl Builder<'_> {
+    /// `key`, written at `span`, refused on a `kind` camera, naming the kinds it belongs to.
+    fn refuse(&self, kind: &str, key: &str, span: Range<usize>) -> Error {
+        let (keys, owner) = (keys_of(kind), owner_of(key));
+        self.err(
+            span,
+            &format!("expected the {kind} camera's keys ({keys}), found \"{key}\" ({owner})"),
+        )
+    }
+
     /// The `[camera]` table: its kind, then the keys of that kind.
     pub(super) fn camera(&self, c: &Spanned<CameraT>) -> Result<(Camera, Option<Lens>), Error> {
         let span = c.span();
@@ -74,7 +62,7 @@ impl Builder<'_> {
             return Ok((self.projected(kind, span, c)?, None));
         }
         if let Some(h) = &c.view_height {
-            return Err(refused("perspective", "view_height", h.span()).at(self));
+            return Err(self.refuse("perspective", "view_height", h.span()));
         }
         let thesis = c.eye.is_some() || c.direction.is_some() || c.focal.is_some();
         // `up` belongs to both forms.
@@ -172,7 +160,7 @@ impl Builder<'_> {
             ),
         ];
         if let Some((key, Some(s))) = spans.into_iter().find(|(_, s)| s.is_some()) {
-            return Err(refused(kind, key, s).at(self));
+            return Err(self.refuse(kind, key, s));
         }
         let need = |what: &str| {
             let keys = keys_of(kind);
