@@ -30,6 +30,10 @@ mod conventions;
 // `rta convert`: whole or refused with the list; mesh references rebased.
 mod convert;
 
+// The camera kinds: orthographic, panorama and fisheye against their closed forms, their
+// keys' refusals word for word, threads and splits, conversion, keyframes, twins, glTF.
+mod cameras;
+
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 
@@ -90,7 +94,8 @@ mod pathtrace;
 mod compare;
 
 // `rta export --to povray`: every scene's POV-Ray twin renders (the mesh scene's mesh2 with
-// normals) through the same camera, a sphere and the bunny where rta sees them.
+// normals) through the same camera, a sphere and the bunny where rta sees them, and the
+// orthographic, panorama and fisheye cameras as POV-Ray's orthographic, spherical, fisheye.
 mod povray_twins;
 
 // `rta export --to mitsuba`: a mesh file's twin carries its triangles in a PLY side file.
