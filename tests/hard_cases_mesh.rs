@@ -151,7 +151,7 @@ fn t2_a_ray_spawned_from_a_triangle_never_hits_it_again() {
     let (mut spawned, mut rehits, mut tested) = (0u64, 0u64, 0u64);
     for _ in 0..1000 {
         let (a, b, c) = (p_exp(&mut rng), p_exp(&mut rng), p_exp(&mut rng));
-        let mut scene = Scene { shading: Shading::Flat, ..Scene::default() };
+        let mut scene = Scene::default();
         mesh_object(
             &mut scene,
             Mesh::new(vec![a, b, c], vec![[0, 1, 2]], None),
@@ -170,7 +170,7 @@ fn t2_a_ray_spawned_from_a_triangle_never_hits_it_again() {
             }
             tested += 1;
             let Some((t, id)) = scene.closest(&Query::new(&ray)) else { continue };
-            let hit = scene.surface_hit(&ray, t, id);
+            let hit = scene.surface_hit_at(&ray, t, id, 0.0, Shading::Flat);
             let out = hit.spawn(random_dir(&mut rng));
             spawned += 1;
             if scene.closest(&Query::new(&out)).is_some() {

@@ -63,7 +63,7 @@ fn model_in_view(file: &Path, min: usize) {
     let s = rta::scene::load(Some(file)).unwrap();
     let mut empty = s.clone();
     empty.objects.clear();
-    let (a, b) = (pixels(&s, 80, 60), pixels(&empty, 80, 60));
+    let (a, b) = (pixels(&s, Shading::Phong, 80, 60), pixels(&empty, Shading::Phong, 80, 60));
     let changed = a.iter().zip(&b).filter(|(x, y)| x != y).count();
     println!(
         "{}: {} triangles, model covers {changed} of {} pixels",
@@ -74,10 +74,10 @@ fn model_in_view(file: &Path, min: usize) {
     assert!(changed >= min, "{}: the model covers only {changed} pixels", file.display());
 }
 
-fn pixels(scene: &Scene, w: u32, h: u32) -> Vec<[f32; 3]> {
+fn pixels(scene: &Scene, shading: Shading, w: u32, h: u32) -> Vec<[f32; 3]> {
     let model = rta1::illum::create("thesis").unwrap();
     let mut sink = ImageSink::new();
-    let s = Settings { width: w, height: h, threads: Some(2), ..Settings::default() };
+    let s = Settings { width: w, height: h, threads: Some(2), shading, ..Settings::default() };
     render(scene, model.as_ref(), &s, &mut sink).unwrap();
     sink.pixels
 }
@@ -251,7 +251,7 @@ fn loader_errors_point_at_the_input() {
 }
 
 /// A sphere approximated by an icosphere (level 1: 80 faces), lit by one lamp.
-fn sphere_scene(mesh: bool, shading: Shading) -> Scene {
+fn sphere_scene(mesh: bool) -> Scene {
     let (v, f) = icosphere(1);
     let centre = DVec3::new(0.0, 0.0, 1.2);
     let mut s = Scene {
@@ -262,7 +262,6 @@ fn sphere_scene(mesh: bool, shading: Shading) -> Scene {
             radius: 0.0,
         }],
         ambient: DVec3::splat(0.2),
-        shading,
         ..Scene::default()
     };
     let material = rta1::scene::material::Material {
@@ -288,9 +287,9 @@ fn sphere_scene(mesh: bool, shading: Shading) -> Scene {
 #[test]
 fn phong_and_gouraud_shading_approach_the_true_sphere_better_than_flat() {
     let (w, h) = (96, 96);
-    let truth = pixels(&sphere_scene(false, Shading::Phong), w, h);
+    let truth = pixels(&sphere_scene(false), Shading::Phong, w, h);
     let err = |sh: Shading| {
-        let img = pixels(&sphere_scene(true, sh), w, h);
+        let img = pixels(&sphere_scene(true), sh, w, h);
         let mut sum = 0.0;
         let mut n = 0;
         for (a, b) in img.iter().zip(&truth) {

@@ -284,7 +284,7 @@ fn a_complete_scene_loads_every_feature_and_its_settings() {
     assert_eq!(l.object_models, vec![Some("thesis".to_owned()), None, None]);
     assert_eq!(l.settings.width, Some(33));
     assert_eq!(l.settings.max_depth, Some(3));
-    assert_eq!(s.shading, rta1::primitives::mesh::Shading::Flat);
+    assert_eq!(l.settings.shading, Some(rta1::primitives::mesh::Shading::Flat));
     assert_eq!(s.sky.horizon, s.sky.zenith);
     assert_eq!(l.lens.map(|x| x.focus_distance), Some(9.5));
     // fov 40° ⇔ focal distance 0.5 / tan 20°.

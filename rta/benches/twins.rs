@@ -365,6 +365,7 @@ fn main() {
                         spp: 64,
                         stem: "twin".into(),
                         max_depth: None,
+                        shading: Default::default(),
                     },
                 );
                 let ok = std::fs::create_dir_all(&d).is_ok()

@@ -236,7 +236,6 @@ fn differences(a: &Loaded, b: &Loaded) -> Vec<String> {
     part("the ambient light".into(), sa.ambient == sb.ambient);
     part("the sky".into(), sa.sky == sb.sky && sa.environment == sb.environment);
     part("the floor".into(), sa.floor == sb.floor);
-    part("the mesh shading".into(), sa.shading == sb.shading);
     part("the [render] settings".into(), a.settings == b.settings);
     part("the lens".into(), a.lens == b.lens);
     part(

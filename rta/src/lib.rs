@@ -203,12 +203,11 @@ fn render_scene(
     frame: Frame<'_>,
     stdout: &mut dyn std::io::Write,
 ) -> Result<(), Error> {
-    let Frame { loaded, mut scene, format, parse_time } = frame;
-    let plan = plan_frame(args, loaded, &mut scene)?;
+    let Frame { loaded, scene, format, parse_time } = frame;
+    let plan = plan_frame(args, loaded, &scene)?;
     checkpoint::catch_interrupts();
     let t_build = Instant::now();
-    let mut tracer = rta1::trace::Tracer::new(&scene, plan.model.as_ref(), plan.settings.max_depth);
-    tracer.atmosphere = plan.settings.atmosphere;
+    let mut tracer = render::tracer(&scene, plan.model.as_ref(), &plan.settings);
     if plan.per_object.iter().any(Option::is_some) {
         tracer.object_models = plan
             .per_object
@@ -268,21 +267,19 @@ struct FramePlan<'a> {
 }
 
 /// Resolves `args` over the scene file's `[render]` settings (flags override the file,
-/// which overrides the defaults); applies `--shading` to `scene`.
+/// which overrides the defaults).
 fn plan_frame<'a>(
     args: &'a RenderArgs,
     loaded: &'a scene::Loaded,
-    scene: &mut Scene,
+    scene: &Scene,
 ) -> Result<FramePlan<'a>, Error> {
     let file = &loaded.settings;
     let file_models = &loaded.object_models;
-    if let Some(s) = args.shading {
-        scene.shading = match s {
-            ShadingArg::Flat => rta1::primitives::mesh::Shading::Flat,
-            ShadingArg::Gouraud => rta1::primitives::mesh::Shading::Gouraud,
-            ShadingArg::Phong => rta1::primitives::mesh::Shading::Phong,
-        };
-    }
+    let shading = args.shading.map(|s| match s {
+        ShadingArg::Flat => rta1::primitives::mesh::Shading::Flat,
+        ShadingArg::Gouraud => rta1::primitives::mesh::Shading::Gouraud,
+        ShadingArg::Phong => rta1::primitives::mesh::Shading::Phong,
+    });
     let model_name = model_name(args, file);
     let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
     let atmosphere =
@@ -308,6 +305,7 @@ fn plan_frame<'a>(
         seed: args.seed,
         progress: !args.quiet && std::io::stderr().is_terminal(),
         atmosphere,
+        shading: shading.or(file.shading).unwrap_or_default(),
         checkpoint: None,
         write_partial: args.write_partial,
         progressive: args.progressive,
@@ -372,7 +370,6 @@ fn print_plan(
 /// carries them for `rta stitch` to write.
 pub(crate) fn exr_settings(
     args: &RenderArgs,
-    scene: &Scene,
     settings: &render::Settings,
 ) -> Vec<(String, String)> {
     let name = args.scene.as_ref().map_or(scene::DEFAULT_SCENE_NAME.to_owned(), |p| {
@@ -390,7 +387,7 @@ pub(crate) fn exr_settings(
         ("spp", settings.spp.to_string()),
         ("max_depth", settings.max_depth.to_string()),
         ("seed", settings.seed.to_string()),
-        ("shading", rta1::primitives::mesh::Shading::NAMES[scene.shading as usize].to_owned()),
+        ("shading", rta1::primitives::mesh::Shading::NAMES[settings.shading as usize].to_owned()),
         ("atmosphere", args.atmosphere.clone()),
         ("surface_models", args.surface_model.join(" ")),
     ])
@@ -412,7 +409,7 @@ fn store_options(
         metadata: Vec::new(),
     };
     if format == rta2::store::Format::Exr {
-        options.metadata = exr_settings(args, scene, settings);
+        options.metadata = exr_settings(args, settings);
     }
     options
 }

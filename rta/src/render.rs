@@ -21,6 +21,7 @@
 use crate::checkpoint::{self, SavedTile};
 use crate::Error;
 use rta1::illum::IlluminationModel;
+use rta1::primitives::mesh::Shading;
 use rta1::scene::Scene;
 use rta1::trace::adaptive::Adaptive;
 use rta1::trace::atmosphere::Atmosphere;
@@ -60,6 +61,8 @@ pub struct Settings {
     pub progress: bool,
     /// Atmospheric attenuation, applied whatever the model (thesis §3.5.2).
     pub atmosphere: Atmosphere,
+    /// How triangle meshes are shaded (`--shading`, a TOML scene's `[render] shading`).
+    pub shading: Shading,
     /// Save finished tiles to a checkpoint (and resume from it); see [`crate::checkpoint`].
     pub checkpoint: Option<checkpoint::Spec>,
     /// On an interrupt, store the image of the finished tiles (the others black)
@@ -90,6 +93,7 @@ impl Default for Settings {
             seed: 0,
             progress: false,
             atmosphere: Atmosphere::None,
+            shading: Shading::default(),
             checkpoint: None,
             write_partial: false,
             progressive: false,
@@ -131,12 +135,20 @@ pub fn render(
     sink: &mut dyn PixelSink,
 ) -> Result<Report, Error> {
     let t0 = Instant::now();
-    let mut tracer = Tracer::new(scene, model, s.max_depth);
-    tracer.atmosphere = s.atmosphere;
+    let tracer = tracer(scene, model, s);
     let built = t0.elapsed();
     let mut report = render_with(&tracer, s, sink)?;
     report.build += built;
     Ok(report)
+}
+
+/// The tracer `s` describes for `scene` and `model`: its depth limit, atmosphere and
+/// shading (per-object models, when a render has them, are set on it afterwards).
+pub fn tracer<'a>(scene: &'a Scene, model: &'a dyn IlluminationModel, s: &Settings) -> Tracer<'a> {
+    let mut tracer = Tracer::new(scene, model, s.max_depth);
+    tracer.atmosphere = s.atmosphere;
+    tracer.shading = s.shading;
+    tracer
 }
 
 /// The samples per pixel reached after each pass: `[spp]` for a render tile by tile;

@@ -53,6 +53,8 @@ pub struct Options {
     /// The depth limit D of `pathtrace` (`--max-depth`), written as Mitsuba's
     /// `max_depth = D + 2`; none: unlimited (`-1`), as `pathtrace`'s own 256.
     pub max_depth: Option<u32>,
+    /// How the render shades meshes: flat ones are written without vertex normals.
+    pub shading: Shading,
 }
 
 /// The twin: the XML text, its side files (name, bytes) and what could not be carried.
@@ -117,7 +119,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                     t.warnings.push(format!("object {n}: mesh {m} does not exist; left out"));
                     continue;
                 };
-                let normals = super::smooth_normals(scene, mesh);
+                let normals = super::smooth_normals(o.shading, mesh);
                 ply_shape(
                     &mut t,
                     x,
@@ -208,7 +210,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
         );
     }
     let _ = writeln!(x, "</scene>");
-    if scene.shading == Shading::Gouraud
+    if o.shading == Shading::Gouraud
         && scene.objects.iter().any(|o| matches!(o.shape, Primitive::Mesh(_)))
     {
         t.warnings.push("Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)".to_owned());

@@ -13,6 +13,7 @@ pub mod mitsuba;
 pub mod povray;
 
 use crate::cli::{ExportArgs, ExportFormat};
+use crate::scene::Source;
 use crate::Error;
 use glam::DVec3;
 use rta1::primitives::mesh::{Mesh, Shading};
@@ -33,17 +34,19 @@ pub struct Work {
     pub max_depth: u32,
     /// The twin's file name, for the render command its header gives.
     pub file: String,
+    /// How the render shades meshes: flat ones are written without vertex normals.
+    pub shading: Shading,
 }
 
-/// The vertex normals a twin gives `mesh` under `scene`'s shading: `None` for flat
+/// The vertex normals a twin gives `mesh` under the render's `shading`: `None` for flat
 /// shading, and for a mesh with a vertex that has no unit normal (a vertex of no
 /// triangle, or of degenerate ones only), which is then written flat rather than with
 /// a zero normal the other renderer would normalize to NaN.
-pub fn smooth_normals(scene: &Scene, mesh: &Mesh) -> Option<Vec<DVec3>> {
+pub fn smooth_normals(shading: Shading, mesh: &Mesh) -> Option<Vec<DVec3>> {
     let normals = mesh.normals();
     let usable = normals.len() == mesh.vertex_count()
         && normals.iter().all(|n| n.is_finite() && *n != DVec3::ZERO);
-    (scene.shading != Shading::Flat && usable).then_some(normals)
+    (shading != Shading::Flat && usable).then_some(normals)
 }
 
 /// The POV-Ray text of `scene`.
@@ -59,6 +62,7 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
                     spp: work.spp,
                     stem: "twin".into(),
                     max_depth: None,
+                    shading: work.shading,
                 },
             );
             twin.xml
@@ -68,10 +72,14 @@ pub fn export(scene: &Scene, format: ExportFormat, work: &Work) -> String {
 
 /// Runs `rta export`: writes the twin (atomically) and, for Mitsuba, its side files.
 pub fn run(a: &ExportArgs) -> Result<(), Error> {
-    let scene = crate::scene::load(a.scene.as_deref())?;
+    let source = a.scene.as_deref().map_or(Source::Default, Source::Path);
+    let loaded = crate::scene::load_source(source, &crate::scene::Options::default())?;
+    let scene = loaded.scene;
+    // The mesh shading is a render setting: a TOML scene's `[render] shading`.
+    let shading = loaded.settings.shading.unwrap_or_default();
     let file = a.output.file_name().map_or("twin.pov".into(), |f| f.to_string_lossy().into_owned());
     let max_depth = a.max_depth.unwrap_or(5);
-    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth, file };
+    let work = Work { width: a.width, height: a.height, spp: a.spp, max_depth, file, shading };
     match a.to {
         ExportFormat::Povray => write(&a.output, povray::write(&scene, &work).as_bytes()),
         ExportFormat::Mitsuba => {
@@ -84,6 +92,7 @@ pub fn run(a: &ExportArgs) -> Result<(), Error> {
                     spp: a.spp,
                     stem,
                     max_depth: a.max_depth,
+                    shading,
                 },
             );
             write(&a.output, twin.xml.as_bytes())?;
@@ -111,7 +120,7 @@ mod tests {
     use rta1::scene::Object;
 
     /// A tetrahedron, with a fifth vertex of no triangle when `stray`.
-    fn tetrahedron(shading: Shading, stray: bool) -> Scene {
+    fn tetrahedron(stray: bool) -> Scene {
         let mut p = vec![
             DVec3::new(0.0, 0.0, 0.5),
             DVec3::new(1.0, 0.0, 0.5),
@@ -125,25 +134,31 @@ mod tests {
         Scene {
             objects: vec![Object { shape: Primitive::Mesh(0), ..Default::default() }],
             meshes: vec![std::sync::Arc::new(mesh)],
-            shading,
             ..Scene::default()
         }
     }
 
     #[test]
     fn both_twins_carry_the_normals_only_when_every_vertex_has_one() {
-        let work = Work { width: 8, height: 8, spp: 1, max_depth: 1, file: "tw.pov".into() };
-        let options =
-            mitsuba::Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None };
         for (shading, stray, smooth) in [
             (Shading::Phong, false, true),
             (Shading::Gouraud, false, true),
             (Shading::Flat, false, false),
             (Shading::Phong, true, false),
         ] {
-            let scene = tetrahedron(shading, stray);
+            let scene = tetrahedron(stray);
+            let work =
+                Work { width: 8, height: 8, spp: 1, max_depth: 1, file: "tw.pov".into(), shading };
+            let options = mitsuba::Options {
+                width: 8,
+                height: 8,
+                spp: 1,
+                stem: "tw".into(),
+                max_depth: None,
+                shading,
+            };
             assert_eq!(
-                smooth_normals(&scene, &scene.meshes[0]).is_some(),
+                smooth_normals(shading, &scene.meshes[0]).is_some(),
                 smooth,
                 "{shading:?}, stray vertex {stray}"
             );

@@ -173,7 +173,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
                         let _ = writeln!(out, "  {}", vec(p));
                     }
                     // Smooth shading (rta's Phong and Gouraud) needs the vertex normals.
-                    if let Some(normals) = super::smooth_normals(scene, mesh) {
+                    if let Some(normals) = super::smooth_normals(work.shading, mesh) {
                         let _ = writeln!(out, "}} normal_vectors {{ {}", normals.len());
                         for n in normals {
                             let _ = writeln!(out, "  {}", vec(n));

@@ -137,7 +137,7 @@ pub fn requested(
     s: &crate::render::Settings,
     hash: u64,
 ) -> Result<Option<(Region, part::Meta)>, Error> {
-    let settings = crate::exr_settings(args, tracer.scene, s);
+    let settings = crate::exr_settings(args, s);
     let meta = |part: String, cuts: Vec<u32>| part::Meta {
         version: env!("CARGO_PKG_VERSION").to_owned(),
         hash,

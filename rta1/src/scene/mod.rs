@@ -40,8 +40,6 @@ pub struct Scene {
     pub sky: Sky,
     /// Triangle meshes, referred to by objects of kind [`Primitive::Mesh`].
     pub meshes: Vec<Arc<Mesh>>,
-    /// How meshes are shaded (quadrics are always shaded with their exact normal).
-    pub shading: Shading,
     /// An environment image that replaces the sky's colours when present.
     pub environment: Option<Arc<crate::scene::environment::Environment>>,
 }
@@ -372,13 +370,10 @@ impl Scene {
     }
 
     /// For Gouraud shading of a mesh hit: the three vertices as surface points (vertex
-    /// position and normal) with their barycentric weights; `None` for other hits or
-    /// other shadings.
+    /// position and normal) with their barycentric weights; `None` for hits that are not
+    /// on a triangle. The tracer asks only when its shading is [`Shading::Gouraud`].
     pub fn gouraud_corners(&self, ray: &Ray, hit: &SurfaceHit) -> Option<[(SurfaceHit, f64); 3]> {
         let HitId::Triangle { object, triangle } = hit.id else { return None };
-        if self.shading != Shading::Gouraud {
-            return None;
-        }
         let Primitive::Mesh(m) = self.objects.get(object as usize)?.shape else { return None };
         let mesh = self.meshes.get(m as usize)?;
         let b = mesh.hit_triangle(ray, triangle).map_or([1.0 / 3.0; 3], |h| h.b);
@@ -392,13 +387,23 @@ impl Scene {
         Some([corner(0), corner(1), corner(2)])
     }
 
-    /// Everything an illumination model needs about the hit `(t, id)` of `ray`.
+    /// Everything an illumination model needs about the hit `(t, id)` of `ray`, with a
+    /// mesh's vertex normals interpolated ([`Shading::Phong`], the default).
     pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
-        self.surface_hit_at(ray, t, id, 0.0)
+        self.surface_hit_at(ray, t, id, 0.0, Shading::Phong)
     }
 
-    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] with a query at `time`.
-    pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] with a query at `time`,
+    /// a mesh's normal chosen by `shading` (a render setting: the scene is the same
+    /// whichever way its meshes are shaded).
+    pub fn surface_hit_at(
+        &self,
+        ray: &Ray,
+        t: f64,
+        id: HitId,
+        time: f64,
+        shading: Shading,
+    ) -> SurfaceHit {
         let p = ray.at(t);
         let plain = Params::default();
         let (sp, colour, surface, params) = match id {
@@ -431,7 +436,7 @@ impl Scene {
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
                 (
-                    self.triangle_point(ray, &o.shape, triangle, p),
+                    self.triangle_point(ray, &o.shape, triangle, p, shading),
                     o.material.colour,
                     o.material.surface,
                     o.material.params,
@@ -453,13 +458,14 @@ impl Scene {
 
     /// The surface point of triangle `triangle` of mesh object `shape` hit by `ray`
     /// near `p`: barycentric point with its error bound, and the normal chosen by
-    /// [`Scene::shading`].
+    /// `shading` (the geometric one when flat, else the interpolated vertex normals).
     fn triangle_point(
         &self,
         ray: &Ray,
         shape: &Primitive,
         triangle: u32,
         p: DVec3,
+        shading: Shading,
     ) -> SurfacePoint {
         let fallback =
             SurfacePoint { point: p, normal: -ray.dir, err: crate::ray::point_error(p, 0.0) };
@@ -471,7 +477,7 @@ impl Scene {
         let Some(ng) = crate::primitives::triangle::geometric_normal(a, b, c) else {
             return fallback;
         };
-        if self.shading == Shading::Flat {
+        if shading == Shading::Flat {
             return SurfacePoint { point, normal: ng, err };
         }
         let t = mesh.triangles()[triangle as usize];

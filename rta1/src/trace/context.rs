@@ -232,7 +232,9 @@ impl<'t> Context<'t> {
             None => Cast::Sky,
             Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
             Some((t, HitId::Light(n))) => Cast::Light(n as usize, t),
-            Some((t, id)) => Cast::Surface(scene.surface_hit_at(ray, t, id, self.time)),
+            Some((t, id)) => {
+                Cast::Surface(scene.surface_hit_at(ray, t, id, self.time, self.tracer.shading))
+            }
         }
     }
 
@@ -436,10 +438,15 @@ impl<'t> Context<'t> {
                     HitId::Object(n) => Some(n),
                     _ => None,
                 };
-                let hit = scene.surface_hit_at(ray, t, id, self.time);
+                let shading = self.tracer.shading;
+                let hit = scene.surface_hit_at(ray, t, id, self.time, shading);
                 // Gouraud shading of a mesh: the model at the three vertices, blended.
                 let model = self.tracer.model_for(id);
-                let light = match scene.gouraud_corners(ray, &hit) {
+                let corners = match shading {
+                    Shading::Gouraud => scene.gouraud_corners(ray, &hit),
+                    _ => None,
+                };
+                let light = match corners {
                     Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
                     None => model.shade(&hit, self),
                 };

@@ -29,6 +29,7 @@ pub use context::{Cast, Context, LampLight, ShadowCache};
 pub use counts::{RayCounts, RayKind};
 
 use crate::illum::IlluminationModel;
+use crate::primitives::mesh::Shading;
 use crate::ray::Ray;
 use crate::sampling::sobol::{PathSampler, Sampling};
 use crate::sampling::warps::{concentric_disc, sphere_cone, uniform_cone};
@@ -63,6 +64,9 @@ pub struct Tracer<'a> {
     pub atmosphere: Atmosphere,
     /// How the dimensions of distributed ray tracing are sampled.
     pub sampling: Sampling,
+    /// How triangle meshes are shaded (thesis §3.5.5–3.5.6; quadrics always have their
+    /// exact normal). [`Shading::Phong`] by default.
+    pub shading: Shading,
     /// The lights sampled besides the lamps: the scene's, then its emissive spheres
     /// ([`crate::scene::lights::collect`]).
     pub lights: Vec<Light>,
@@ -80,6 +84,7 @@ impl<'a> Tracer<'a> {
             object_models: Vec::new(),
             atmosphere: Atmosphere::None,
             sampling: Sampling::default(),
+            shading: Shading::default(),
             lights: crate::scene::lights::collect(scene),
         }
     }

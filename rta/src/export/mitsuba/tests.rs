@@ -7,7 +7,14 @@ fn the_default_scene_exports_every_kind_of_thing() {
     let scene = crate::scene::load(None).unwrap_or_default();
     let t = write(
         &scene,
-        &Options { width: 64, height: 48, spp: 16, stem: "twin".into(), max_depth: None },
+        &Options {
+            width: 64,
+            height: 48,
+            spp: 16,
+            stem: "twin".into(),
+            max_depth: None,
+            shading: Shading::Phong,
+        },
     );
     for want in [
         "type=\"perspective\"",
@@ -64,7 +71,14 @@ fn physical_parameters_reach_the_twin() {
         lamps: vec![Lamp { position: DVec3::new(0.0, 0.0, 9.0), colour: DVec3::ONE, radius: 0.5 }],
         ..Scene::default()
     };
-    let o = Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: Some(5) };
+    let o = Options {
+        width: 8,
+        height: 8,
+        spp: 1,
+        stem: "tw".into(),
+        max_depth: Some(5),
+        shading: Shading::Phong,
+    };
     let xml = write(&scene, &o).xml;
     for want in [
         "<integrator type=\"volpath\"><integer name=\"max_depth\" value=\"7\"/>",
@@ -116,7 +130,12 @@ fn read_ply(b: &[u8]) -> (Vec<String>, Vec<f32>, Vec<[i32; 3]>) {
     (header, verts, faces)
 }
 
-fn tetrahedron_scene(shading: Shading) -> Scene {
+/// An 8 × 8 twin at 1 sample, side files named `tw_…`, its meshes shaded by `shading`.
+fn tiny(shading: Shading) -> Options {
+    Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None, shading }
+}
+
+fn tetrahedron_scene() -> Scene {
     let p = vec![
         DVec3::new(0.0, 0.0, 0.5),
         DVec3::new(1.0, 0.0, 0.5),
@@ -134,19 +153,13 @@ fn tetrahedron_scene(shading: Shading) -> Scene {
         },
         ..Default::default()
     };
-    Scene {
-        objects: vec![obj],
-        meshes: vec![std::sync::Arc::new(mesh)],
-        shading,
-        ..Scene::default()
-    }
+    Scene { objects: vec![obj], meshes: vec![std::sync::Arc::new(mesh)], ..Scene::default() }
 }
 
 #[test]
 fn a_mesh_is_written_as_a_ply_side_file_with_its_world_positions_indices_and_normals() {
-    let scene = tetrahedron_scene(Shading::Phong);
-    let t =
-        write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None });
+    let scene = tetrahedron_scene();
+    let t = write(&scene, &tiny(Shading::Phong));
     assert!(t.warnings.is_empty(), "{:?}", t.warnings);
     let shape = "<shape type=\"ply\"><string name=\"filename\" value=\"tw_mesh0.ply\"/><bsdf type=\"roughconductor\">";
     assert!(t.xml.contains(shape), "{}", t.xml);
@@ -173,10 +186,7 @@ fn a_mesh_is_written_as_a_ply_side_file_with_its_world_positions_indices_and_nor
 
 #[test]
 fn a_flat_shaded_mesh_has_no_normals_and_asks_mitsuba_for_face_normals() {
-    let t = write(
-        &tetrahedron_scene(Shading::Flat),
-        &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None },
-    );
+    let t = write(&tetrahedron_scene(), &tiny(Shading::Flat));
     assert!(
         t.xml.contains("value=\"tw_mesh0.ply\"/><boolean name=\"face_normals\" value=\"true\"/>"),
         "{}",
@@ -185,10 +195,7 @@ fn a_flat_shaded_mesh_has_no_normals_and_asks_mitsuba_for_face_normals() {
     let (header, v, f) = read_ply(&t.files[0].1);
     assert!(!header.iter().any(|l| l.contains("nx")));
     assert_eq!((v.len(), f.len()), (12, 4));
-    let g = write(
-        &tetrahedron_scene(Shading::Gouraud),
-        &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None },
-    );
+    let g = write(&tetrahedron_scene(), &tiny(Shading::Gouraud));
     assert_eq!(g.warnings, ["Gouraud shading has no Mitsuba form: meshes are written with interpolated normals (Phong)"]);
 }
 
@@ -240,8 +247,7 @@ fn planes_and_capped_cylinders_are_placed_by_their_frames() {
         ],
         ..Scene::default()
     };
-    let t =
-        write(&scene, &Options { width: 8, height: 8, spp: 1, stem: "tw".into(), max_depth: None });
+    let t = write(&scene, &tiny(Shading::Phong));
     assert!(t.warnings.is_empty(), "{:?}", t.warnings);
     let [plane] = matrices(&t.xml, "rectangle")[..] else { panic!("one rectangle: {}", t.xml) };
     // The rectangle's centre is the plane's point, its normal the plane's, and it

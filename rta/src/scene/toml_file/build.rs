@@ -135,9 +135,6 @@ impl Builder<'_> {
                 })?);
             }
         }
-        if let Some(s) = settings.shading {
-            scene.shading = s;
-        }
         let animation = crate::scene::animation::parse(self.name, self.text, &scene)?;
         Ok(Loaded {
             scene,
