@@ -124,7 +124,7 @@ impl CookTorrance {
     /// whether it is smooth.
     pub fn lobe(&self, hit: &SurfaceHit) -> (CtLobe, bool) {
         let c = hit.colour;
-        let p = &hit.params;
+        let p = hit.params;
         let lobe = |kd: f64, ks: f64, m: f64, f: Fresnel| CtLobe {
             kd: p.kd.unwrap_or(kd),
             ks: p.ks.unwrap_or(ks),

@@ -128,7 +128,7 @@ pub const PARAMS: &[&str] = &["kd", "ks", "shininess", "ior", "f0", "absorption"
 impl Hall {
     fn coefficients(&self, hit: &SurfaceHit) -> Coefficients {
         let mut k = self.type_coefficients(hit);
-        let p = &hit.params;
+        let p = hit.params;
         k.kd = p.kd.unwrap_or(k.kd);
         k.ks = p.ks.unwrap_or(k.ks);
         k.n = p.shininess.unwrap_or(k.n);

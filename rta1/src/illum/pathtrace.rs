@@ -235,7 +235,7 @@ impl IlluminationModel for PathTrace {
 impl PathTrace {
     /// The physical material at `hit` (see the table in the module documentation).
     pub fn bsdf(&self, hit: &SurfaceHit) -> Bsdf {
-        self.bsdf_for(hit.surface, hit.colour, &hit.params, hit.facing_normal(), hit.normal)
+        self.bsdf_for(hit.surface, hit.colour, hit.params, hit.facing_normal(), hit.normal)
     }
 
     /// The material of surface type `surface` with colour `c` and parameters `p`;

@@ -71,7 +71,7 @@ pub(crate) fn local_coefficients(hit: &SurfaceHit, n: f64, n_polished: f64) -> (
         Surface::Mixed { ks, kd } => (kd, ks, n),
         Surface::Transparent { .. } => (0.1, 0.9, n_polished),
     };
-    let p = &hit.params;
+    let p = hit.params;
     (p.kd.unwrap_or(kd), p.ks.unwrap_or(ks), p.shininess.unwrap_or(n))
 }
 

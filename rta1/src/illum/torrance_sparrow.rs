@@ -194,7 +194,7 @@ impl TorranceSparrow {
         own: &'a mut Option<Microfacets>,
     ) -> (Lobe<'a>, bool) {
         let c = hit.colour;
-        let p = &hit.params;
+        let p = hit.params;
         let smooth = matches!(hit.surface, Surface::Mirror | Surface::Transparent { .. });
         let base = if smooth { &self.polished } else { &self.distribution };
         let d: &Microfacets = if p.distribution.is_some() || p.roughness.is_some() {

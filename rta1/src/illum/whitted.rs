@@ -73,7 +73,7 @@ pub const PARAMS: &[&str] = &["kd", "ks", "shininess"];
 impl Whitted {
     fn coefficients(&self, hit: &SurfaceHit) -> Coefficients {
         let mut k = self.type_coefficients(&hit.surface);
-        let p = &hit.params;
+        let p = hit.params;
         k.kd = p.kd.unwrap_or(k.kd);
         if let Some(ks) = p.ks {
             (k.kh, k.ks) = (ks, ks);

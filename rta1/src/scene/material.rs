@@ -120,6 +120,21 @@ pub const KEYS: &[&str] = &[
 ];
 
 impl Params {
+    /// No parameter given: what the floor, lamps and lights carry.
+    pub const NONE: Params = Params {
+        kd: None,
+        ks: None,
+        shininess: None,
+        roughness: None,
+        distribution: None,
+        ior: None,
+        f0: None,
+        absorption: None,
+        eta: None,
+        k: None,
+        emission: None,
+    };
+
     /// The keys ([`KEYS`]) this material gives, in field order.
     pub fn given(&self) -> Vec<&'static str> {
         let set = [

@@ -140,9 +140,10 @@ pub enum HitId {
     },
 }
 
-/// A hit, fully described for an illumination model.
+/// A hit, fully described for an illumination model; it borrows its material's
+/// parameters from the scene (`'s`), so that a hit stays a few words to copy.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SurfaceHit {
+pub struct SurfaceHit<'s> {
     /// What was hit.
     pub id: HitId,
     /// Distance along the ray.
@@ -162,10 +163,10 @@ pub struct SurfaceHit {
     pub surface: Surface,
     /// The material's explicit model parameters (none for the floor and lamps, and
     /// for `.rta` scenes): what a model reads instead of its own defaults.
-    pub params: Params,
+    pub params: &'s Params,
 }
 
-impl SurfaceHit {
+impl SurfaceHit<'_> {
     /// The normal turned to face the incoming ray: the side that is lit and seen.
     pub fn facing_normal(&self) -> DVec3 {
         if self.normal.dot(self.incident) > 0.0 {
@@ -372,7 +373,11 @@ impl Scene {
     /// For Gouraud shading of a mesh hit: the three vertices as surface points (vertex
     /// position and normal) with their barycentric weights; `None` for hits that are not
     /// on a triangle. The tracer asks only when its shading is [`Shading::Gouraud`].
-    pub fn gouraud_corners(&self, ray: &Ray, hit: &SurfaceHit) -> Option<[(SurfaceHit, f64); 3]> {
+    pub fn gouraud_corners<'s>(
+        &'s self,
+        ray: &Ray,
+        hit: &SurfaceHit<'s>,
+    ) -> Option<[(SurfaceHit<'s>, f64); 3]> {
         let HitId::Triangle { object, triangle } = hit.id else { return None };
         let Primitive::Mesh(m) = self.objects.get(object as usize)?.shape else { return None };
         let mesh = self.meshes.get(m as usize)?;
@@ -389,7 +394,7 @@ impl Scene {
 
     /// Everything an illumination model needs about the hit `(t, id)` of `ray`, with a
     /// mesh's vertex normals interpolated ([`Shading::Phong`], the default).
-    pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
+    pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit<'_> {
         self.surface_hit_at(ray, t, id, 0.0, Shading::Phong)
     }
 
@@ -403,16 +408,16 @@ impl Scene {
         id: HitId,
         time: f64,
         shading: Shading,
-    ) -> SurfaceHit {
+    ) -> SurfaceHit<'_> {
         let p = ray.at(t);
-        let plain = Params::default();
+        let plain = &Params::NONE;
         let (sp, colour, surface, params) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
                 let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
                 let mut sp = o.shape.shape().surface_at(p - shift);
                 sp.point += shift;
-                (sp, o.material.colour, o.material.surface, o.material.params)
+                (sp, o.material.colour, o.material.surface, &o.material.params)
             }
             HitId::Floor => match &self.floor {
                 Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse, plain),
@@ -439,7 +444,7 @@ impl Scene {
                     self.triangle_point(ray, &o.shape, triangle, p, shading),
                     o.material.colour,
                     o.material.surface,
-                    o.material.params,
+                    &o.material.params,
                 )
             }
         };

@@ -88,8 +88,7 @@ pub struct Context<'t> {
 
 /// What a ray cast by [`Context::cast`] met first.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[allow(clippy::large_enum_variant)] // a hit with its material's parameters, returned once per ray and matched at once: boxing would allocate per ray
-pub enum Cast {
+pub enum Cast<'s> {
     /// Nothing: the ray leaves the scene and sees the sky.
     Sky,
     /// The sphere of lamp number `n` (of [`Scene::lamps`]) at distance `t`.
@@ -97,7 +96,7 @@ pub enum Cast {
     /// The surface of light number `n` (of [`Scene::lights`]) at distance `t`.
     Light(usize, f64),
     /// A surface.
-    Surface(SurfaceHit),
+    Surface(SurfaceHit<'s>),
 }
 
 /// What the shadow rays towards each lamp remember from one ray to the next
@@ -221,7 +220,7 @@ impl<'t> Context<'t> {
     /// Finds what `ray` meets first, lamp spheres included, and counts it as a ray of
     /// `kind`. For models that follow a whole path themselves (a path tracer) rather
     /// than recursing through [`Context::trace`]; the depth limit does not apply.
-    pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast {
+    pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast<'t> {
         match kind {
             RayKind::Reflection => self.sample.counts.reflection += 1,
             RayKind::Refraction => self.sample.counts.refraction += 1,
@@ -450,7 +449,7 @@ impl<'t> Context<'t> {
                     Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
                     None => model.shade(&hit, self),
                 };
-                let light = light + crate::scene::lights::emission(scene, &hit);
+                let light = light + crate::scene::lights::emission(&hit);
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }

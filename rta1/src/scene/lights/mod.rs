@@ -169,14 +169,11 @@ pub fn collect(scene: &Scene) -> Vec<Light> {
     lights
 }
 
-/// The radiance a surface emits towards the ray that hit it: its material's emission,
-/// from the outside of the surface only.
-pub fn emission(scene: &Scene, hit: &SurfaceHit) -> Rgb {
-    let n = match hit.id {
-        HitId::Object(n) | HitId::Triangle { object: n, .. } => n,
-        _ => return Rgb::ZERO,
-    };
-    match scene.objects.get(n as usize).and_then(|o| o.material.params.emission) {
+/// The radiance a surface emits towards the ray that hit it: its material's emission
+/// (the hit carries it; the floor, lamps and lights have none), from the outside of the
+/// surface only.
+pub fn emission(hit: &SurfaceHit) -> Rgb {
+    match hit.params.emission {
         Some(e) if hit.normal.dot(hit.incident) < 0.0 => e,
         _ => Rgb::ZERO,
     }
@@ -230,7 +227,7 @@ pub fn reached(ctx: &Context<'_>, n: usize, ray: &Ray, t: f64, pdf: f64, delta: 
 /// (density `pdf`; `delta`: a delta lobe) meets the surface `hit`: weighted against
 /// [`direct`] when the surface is one of the sampled lights, else in full.
 pub fn emitted(ctx: &Context<'_>, hit: &SurfaceHit, from: DVec3, pdf: f64, delta: bool) -> Rgb {
-    let le = emission(ctx.scene(), hit);
+    let le = emission(hit);
     if delta || le == Rgb::ZERO {
         return le;
     }
