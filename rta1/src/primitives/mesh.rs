@@ -156,11 +156,6 @@ impl Mesh {
             + self.wide.bytes()
     }
 
-    /// The mesh's 8-wide BVH.
-    pub fn bvh(&self) -> &MeshBvh {
-        &self.wide
-    }
-
     /// The nearest triangle hit with `0 < t ≤ t_max`: `(t, triangle)`; ties go to the
     /// lower triangle index. `t` is the `f32` distance of the block test (relative error
     /// about 10⁻⁷; [`Mesh::hit_triangle`] gives the `f64` weights). A ray starting beyond
@@ -173,7 +168,7 @@ impl Mesh {
     /// [`Mesh::closest`] for a packet of `N` coherent rays (a camera's rays through a
     /// tile of neighbouring pixels), with the same results: the packet is culled against
     /// the mesh's tree as a whole before each ray's own traversal (see
-    /// [`MeshBvh::closest_packet`]).
+    /// `MeshBvh::closest_packet`).
     pub fn closest_packet<const N: usize>(
         &self,
         rays: &[Ray; N],
@@ -185,7 +180,7 @@ impl Mesh {
     }
 
     /// True when some triangle is hit with `0 < t < t_max`.
-    pub fn occludes(&self, ray: &Ray, t_max: f64) -> bool {
+    pub(crate) fn occludes(&self, ray: &Ray, t_max: f64) -> bool {
         WideRay::new(ray, self.centre).is_some_and(|r| self.wide.occludes(&r, t_max))
     }
 

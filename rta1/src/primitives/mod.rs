@@ -137,7 +137,7 @@ impl Primitive {
 
     /// The primitive's box, or `None` when it is unbounded; a mesh's box comes from
     /// `meshes`, the scene's list its index points into.
-    pub fn bounds_in(&self, meshes: &[Arc<Mesh>]) -> Option<Aabb> {
+    pub(crate) fn bounds_in(&self, meshes: &[Arc<Mesh>]) -> Option<Aabb> {
         match self {
             Primitive::Mesh(m) => {
                 Some(meshes.get(*m as usize).map_or(Aabb::EMPTY, |m| m.bounds().padded()))

@@ -34,7 +34,7 @@ use glam::DVec3;
 
 /// A ray prepared for triangle tests: its permutation and shear (computed once per ray).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RayShear {
+pub(crate) struct RayShear {
     /// Ray origin.
     pub origin: DVec3,
     /// Axis indices `kx, ky, kz`.
@@ -78,7 +78,13 @@ pub struct TriangleHit {
 /// The watertight test of the ray `r` against the triangle `p0 p1 p2`: a hit with
 /// `0 < t ≤ t_max` (inclusive, so that ties at equal distance are decided by index), or
 /// `None`.
-pub fn intersect(r: &RayShear, p0: DVec3, p1: DVec3, p2: DVec3, t_max: f64) -> Option<TriangleHit> {
+pub(crate) fn intersect(
+    r: &RayShear,
+    p0: DVec3,
+    p1: DVec3,
+    p2: DVec3,
+    t_max: f64,
+) -> Option<TriangleHit> {
     let [sx, sy, sz] = r.s;
     let kz = r.k[2];
     let tr = |p: DVec3| {
@@ -164,13 +170,13 @@ pub fn point_at(b: [f64; 3], p0: DVec3, p1: DVec3, p2: DVec3) -> (DVec3, f64) {
 
 /// The unit geometric normal `(p1 − p0) × (p2 − p0)` (counter-clockwise faces point
 /// at the viewer), or `None` for a zero-area triangle.
-pub fn geometric_normal(p0: DVec3, p1: DVec3, p2: DVec3) -> Option<DVec3> {
+pub(crate) fn geometric_normal(p0: DVec3, p1: DVec3, p2: DVec3) -> Option<DVec3> {
     (p1 - p0).cross(p2 - p0).try_normalize()
 }
 
 /// `a·b − c·d` with an error of at most 1.5 ULP and the exact sign (Kahan's algorithm
 /// with a fused multiply-add; pbrt-v4 `DifferenceOfProducts`).
-pub fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
+pub(crate) fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
     let cd = c * d;
     let err = (-c).mul_add(d, cd);
     let dop = a.mul_add(b, -cd);
@@ -179,7 +185,7 @@ pub fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
 
 /// pbrt's `γn = n·ε / (1 − n·ε)` with ε half an ULP of 1: the bound on the relative
 /// error of `n` rounded operations.
-pub const fn gamma(n: u32) -> f64 {
+pub(crate) const fn gamma(n: u32) -> f64 {
     let e = n as f64 * (f64::EPSILON * 0.5);
     e / (1.0 - e)
 }

@@ -59,7 +59,7 @@ pub struct Object {
 impl Object {
     /// `ray` in the frame of the object as it stands at `time`: the object moved by
     /// `velocity · time` is the object at rest seen from an origin moved back by it.
-    pub fn ray_at(&self, ray: &Ray, time: f64) -> Ray {
+    pub(crate) fn ray_at(&self, ray: &Ray, time: f64) -> Ray {
         if self.velocity == DVec3::ZERO || time == 0.0 {
             *ray
         } else {
@@ -323,14 +323,14 @@ impl Scene {
     }
 
     /// True when some object moves during the shutter interval (motion blur).
-    pub fn has_motion(&self) -> bool {
+    pub(crate) fn has_motion(&self) -> bool {
         self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
     }
 
     /// The rest of every closest-hit search: the floor, the lamp spheres and the
     /// surfaces of [`Scene::lights`] (when `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
-    pub fn floor_and_lamps(
+    pub(crate) fn floor_and_lamps(
         &self,
         ray: &Ray,
         mut best: Option<(f64, HitId)>,
@@ -373,7 +373,7 @@ impl Scene {
     /// For Gouraud shading of a mesh hit: the three vertices as surface points (vertex
     /// position and normal) with their barycentric weights; `None` for hits that are not
     /// on a triangle. The tracer asks only when its shading is [`Shading::Gouraud`].
-    pub fn gouraud_corners<'s>(
+    pub(crate) fn gouraud_corners<'s>(
         &'s self,
         ray: &Ray,
         hit: &SurfaceHit<'s>,

@@ -68,7 +68,7 @@ impl Default for Adaptive {
 
 impl Adaptive {
     /// Lattice points per pixel side: `2^(depth − 1)`.
-    pub fn points_per_pixel_side(&self) -> u32 {
+    pub(crate) fn points_per_pixel_side(&self) -> u32 {
         1 << (self.depth.clamp(1, MAX_DEPTH) - 1)
     }
 

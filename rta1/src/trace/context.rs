@@ -100,7 +100,7 @@ pub enum Cast<'s> {
 }
 
 /// What the shadow rays towards each lamp remember from one ray to the next
-/// ([`ShadowMemo`]: the last blocker, tried first — POV-Ray's shadow cache — and the
+/// (`ShadowMemo`: the last blocker, tried first — POV-Ray's shadow cache — and the
 /// last light-buffer cell): a pixel's samples land on nearly the same points, and so
 /// do their mirror rays, and a neighbouring pixel's nearly so. Camera-ray hits and
 /// deeper hits keep separate memos, so that the two do not evict each other. Only the

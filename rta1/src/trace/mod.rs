@@ -90,7 +90,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// The model that shades what `id` names: the object's own model if it has one.
-    pub fn model_for(&self, id: HitId) -> &dyn IlluminationModel {
+    pub(crate) fn model_for(&self, id: HitId) -> &dyn IlluminationModel {
         match id {
             HitId::Object(n) | HitId::Triangle { object: n, .. } => {
                 match self.object_models.get(n as usize) {

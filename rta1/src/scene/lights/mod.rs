@@ -119,7 +119,7 @@ impl Incident {
 }
 
 /// The factor by which [`Incident::dist`] is shortened.
-pub const SHORTEN: f64 = 1.0 - 1e-6;
+pub(crate) const SHORTEN: f64 = 1.0 - 1e-6;
 
 /// What a light can answer. Only [`sample`](Emitter::sample) is required; a light with
 /// a surface also says where rays meet it and what they see there.

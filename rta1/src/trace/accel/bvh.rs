@@ -3,16 +3,16 @@
 //!
 //! The thesis's scene database is a list walked once per ray (§4.3: "for every
 //! primitive, intersect, keep the nearest"). That is linear in the number of
-//! primitives; many objects need a tree of boxes. This [`Bvh`] is the tree over the
+//! primitives; many objects need a tree of boxes. This `Bvh` is the tree over the
 //! scene's bounded objects (spheres, ellipsoids, meshes) in [`crate::scene`]; the
 //! triangles of each mesh have an 8-wide tree made for them, [`crate::trace::accel::mesh_bvh`]. Infinite
 //! primitives (the thesis cylinder, the floor) have no box and stay outside it.
 //!
 //! **Build** (Wald, "On fast construction of SAH-based BVHs", 2007): at each node the
-//! primitives' centroids are sorted into [`BINS`] bins along each axis, and the split
+//! primitives' centroids are sorted into `BINS` bins along each axis, and the split
 //! plane with the least surface-area-heuristic cost
 //! `C = C_trav + (A_L·N_L + A_R·N_R)/A` is taken; a node becomes a leaf when splitting
-//! costs more than intersecting its `N` primitives and `N ≤` [`MAX_LEAF`]. Subtrees with
+//! costs more than intersecting its `N` primitives and `N ≤` `MAX_LEAF`. Subtrees with
 //! many primitives are built in parallel (`rayon::join`); the tree is the same whatever
 //! the number of threads, because every split depends only on the primitives.
 //!
@@ -24,17 +24,17 @@
 //!
 //! **Traversal**: front to back (the nearer child first); a box entered beyond the best
 //! hit so far is skipped. Ties at equal distance go to the lower key, so the answer is
-//! exactly the brute-force loop's. Shadow rays use [`Bvh::any`], which stops at the
+//! exactly the brute-force loop's. Shadow rays use `Bvh::any`, which stops at the
 //! first blocker.
 
 use crate::ray::Ray;
 use glam::DVec3;
 
 /// Number of bins per axis in the SAH build.
-pub const BINS: usize = 16;
+pub(crate) const BINS: usize = 16;
 
 /// Most primitives in a leaf.
-pub const MAX_LEAF: usize = 4;
+pub(crate) const MAX_LEAF: usize = 4;
 
 /// Cost of visiting a node, relative to one primitive test.
 const TRAVERSAL_COST: f64 = 1.0;
@@ -69,13 +69,8 @@ impl Aabb {
     }
 
     /// The box grown to contain `p`.
-    pub fn grow(&self, p: DVec3) -> Aabb {
+    pub(crate) fn grow(&self, p: DVec3) -> Aabb {
         Aabb { min: self.min.min(p), max: self.max.max(p) }
-    }
-
-    /// The box of points.
-    pub fn of_points(points: &[DVec3]) -> Aabb {
-        points.iter().fold(Aabb::EMPTY, |b, &p| b.grow(p))
     }
 
     /// The box widened by a few ULPs of its largest coordinate, so that it contains the
@@ -92,7 +87,7 @@ impl Aabb {
     }
 
     /// Half the surface area (enough for SAH ratios); 0 for an empty box.
-    pub fn half_area(&self) -> f64 {
+    pub(crate) fn half_area(&self) -> f64 {
         let d = self.max - self.min;
         if d.min_element() < 0.0 {
             0.0
@@ -117,14 +112,6 @@ struct Node {
 impl Node {
     fn new(b: &Aabb, start: u32, count: u32) -> Node {
         Node { min: b.min.to_array().map(down), max: b.max.to_array().map(up), start, count }
-    }
-
-    #[inline]
-    fn bounds(&self) -> Aabb {
-        Aabb {
-            min: DVec3::from_array(self.min.map(f64::from)),
-            max: DVec3::from_array(self.max.map(f64::from)),
-        }
     }
 }
 
@@ -160,7 +147,7 @@ fn step(f: f32, up: bool) -> f32 {
 
 /// A bounding volume hierarchy over primitives numbered `0..n`.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Bvh {
+pub(crate) struct Bvh {
     nodes: Vec<Node>,
     order: Vec<u32>,
 }
@@ -219,7 +206,7 @@ const ROBUST: f64 = 1.0 + 2.0 * ((3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::
 
 /// Distances within this relative margin of the best hit are still searched, so that a
 /// primitive tying with it (and of lower key) is never pruned by rounding. The margin is
-/// that of the meshes' own trees ([`crate::trace::accel::mesh_bvh::prune_limit`]): a mesh reports the
+/// that of the meshes' own trees (`mesh_bvh::traverse::prune_limit`): a mesh reports the
 /// `f32` distance of its triangle test, which may lie below the exact one by more than
 /// `f64` rounding, and a mesh whose box is entered just beyond it may hold a tie.
 fn prune_limit(t: f64) -> f64 {
@@ -242,38 +229,13 @@ impl Bvh {
         Bvh { nodes, order: refs.iter().map(|r| r.index).collect() }
     }
 
-    /// Number of primitives.
-    pub fn len(&self) -> usize {
-        self.order.len()
-    }
-
-    /// True when the tree has no primitives.
-    pub fn is_empty(&self) -> bool {
-        self.order.is_empty()
-    }
-
     /// Renumbers the primitives in leaf order (primitive `k` becomes the `k`-th one the
     /// leaves list) and returns, for each new number, the old one: a caller that stores
     /// its primitives in that order reads them contiguously during traversal.
-    pub fn renumber(&mut self) -> Vec<u32> {
+    pub(crate) fn renumber(&mut self) -> Vec<u32> {
         let old = std::mem::take(&mut self.order);
         self.order = (0..old.len() as u32).collect();
         old
-    }
-
-    /// Number of nodes.
-    pub fn node_count(&self) -> usize {
-        self.nodes.len()
-    }
-
-    /// Bytes held by the tree.
-    pub fn bytes(&self) -> usize {
-        self.nodes.capacity() * std::mem::size_of::<Node>() + self.order.capacity() * 4
-    }
-
-    /// The box of everything.
-    pub fn bounds(&self) -> Aabb {
-        self.nodes.first().map_or(Aabb::EMPTY, Node::bounds)
     }
 
     /// The nearest hit: `hit(prim, t_limit)` returns the primitive's nearest hit with

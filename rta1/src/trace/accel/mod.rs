@@ -205,7 +205,7 @@ pub(crate) fn object_blocks(
 }
 
 /// The smallest `f64` above `t` (for turning a strict `t < lim` test inclusive).
-pub fn next_up(t: f64) -> f64 {
+pub(crate) fn next_up(t: f64) -> f64 {
     if t.is_nan() || t == f64::INFINITY {
         t
     } else if t == 0.0 {

@@ -20,7 +20,7 @@ use crate::primitives::quadric::{ball_r2, misses_ball_parts};
 /// lanes was tried: the compiler vectorizes it, but with the lists this short it saved
 /// nothing measurable, so the plain loop stays.)
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct BoundingBalls {
+pub(crate) struct BoundingBalls {
     balls: Vec<Ball>,
 }
 
@@ -36,7 +36,7 @@ struct Ball {
 impl BoundingBalls {
     /// The balls of `scene`'s objects, which must all be spheres, ellipsoids or
     /// cylinders (see [`LightBuffers::new`]); anything else gets a ball never rejected.
-    pub fn new(scene: &Scene) -> BoundingBalls {
+    pub(crate) fn new(scene: &Scene) -> BoundingBalls {
         let ball = |o: &crate::scene::Object| {
             let (centre, zw, r2) = match o.shape {
                 Primitive::Sphere(s) => (s.centre, 1.0, ball_r2(s.radius)),
@@ -61,7 +61,7 @@ impl BoundingBalls {
     /// The nearest thing along `ray` closer than `t_max`: exactly [`Scene::closest`]'s
     /// answer (the loop over every object of [`Scene::closest`], which the BVH is tested to
     /// equal).
-    pub fn closest(
+    pub(crate) fn closest(
         &self,
         scene: &Scene,
         ray: &Ray,

@@ -22,15 +22,15 @@
 //! The same idea serves the other rays of such a scene:
 //!
 //! - **Camera rays** all start at the eye: per block of 8 × 8 pixels, the primitives
-//!   whose cone meets the block's cone of directions ([`LightBuffers::camera_candidates`]),
+//!   whose cone meets the block's cone of directions (`LightBuffers::camera_candidates`),
 //!   looked up once per pixel by its integer coordinates.
 //! - **Mirror and glass rays** start on the surface of the object they leave: around
 //!   each such object's ball, cells whose lists hold what a ray from anywhere in the
-//!   ball can meet ([`LightBuffers::closest_from`]).
+//!   ball can meet (`LightBuffers::closest_from`).
 //! - **Shadow rays of neighbouring points** fall in the same cell: the last cell's cone is
-//!   tested first (no division), with the last blocker ([`ShadowMemo`]).
-//! - **Anything else** in a scene of at most [`FLAT_PRIMITIVES`] objects loops over every
-//!   primitive's quick-rejection ball ([`BoundingBalls`]) instead of walking the BVH.
+//!   tested first (no division), with the last blocker (`ShadowMemo`).
+//! - **Anything else** in a scene of at most `FLAT_PRIMITIVES` objects loops over every
+//!   primitive's quick-rejection ball (`BoundingBalls`) instead of walking the BVH.
 
 mod balls;
 mod cells;
@@ -42,7 +42,7 @@ use crate::ray::Ray;
 use crate::scene::{HitId, Query, Scene};
 use crate::trace::accel::SceneIndex;
 use crate::Rgb;
-pub use balls::BoundingBalls;
+use balls::BoundingBalls;
 use cells::{cube_cells, Cell, EyeGrid, LightBuffer};
 use glam::DVec3;
 use std::sync::OnceLock;
@@ -55,7 +55,7 @@ use std::sync::OnceLock;
 /// Secondary rays of a small scene go through [`BoundingBalls`], the thesis's loop over every
 /// primitive with the quick rejections done four primitives at a time.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct LightBuffers {
+pub(crate) struct LightBuffers {
     lamps: Vec<LightBuffer>,
     eye: Option<LightBuffer>,
     /// The scene holds only the thesis's quadrics, standing still, at most
@@ -92,28 +92,28 @@ const OBJECT_RES: usize = 16;
 /// Largest number of primitives for which buffers are built; beyond it the cells would
 /// cost more to build than they save without a hierarchy, and shadow rays use
 /// [`Scene::transmittance`].
-pub const MAX_PRIMITIVES: usize = 4096;
+pub(crate) const MAX_PRIMITIVES: usize = 4096;
 
 /// Fewest primitives for which buffers are built: looking up a cell costs about as
 /// much as testing three or four primitives, so a scene with fewer tests them all.
-pub const MIN_PRIMITIVES: usize = 5;
+pub(crate) const MIN_PRIMITIVES: usize = 5;
 
 /// Largest number of primitives for which rays that do not start at the eye loop over
 /// every primitive ([`BoundingBalls`]) rather than walk the scene's BVH: a quick rejection costs
 /// a few instructions per primitive, four at a time, and a BVH walk of a few dozen
 /// primitives costs more than that loop (measured on `pcrt`: ~1 700 instructions per
 /// mirror ray through the BVH of 22 primitives against ~400 for the loop).
-pub const FLAT_PRIMITIVES: usize = 64;
+pub(crate) const FLAT_PRIMITIVES: usize = 64;
 
 /// Side, in pixels, of the square blocks of [`LightBuffers::camera_candidates`].
-pub const EYE_BLOCK: u32 = 8;
+pub(crate) const EYE_BLOCK: u32 = 8;
 
 impl LightBuffers {
     /// The buffers of `scene`'s lamps and eye (none when the scene has fewer than
     /// [`MIN_PRIMITIVES`] or more than [`MAX_PRIMITIVES`], or anything but the thesis's
     /// quadrics standing still), and its flat loop when it has at most
     /// [`FLAT_PRIMITIVES`].
-    pub fn new(scene: &Scene) -> LightBuffers {
+    pub(crate) fn new(scene: &Scene) -> LightBuffers {
         let n = scene.objects.len();
         // The cells bound the thesis's quadrics at rest; scenes with meshes, planes,
         // finite cylinders or moving objects go through the scene's BVH instead.
@@ -168,7 +168,7 @@ impl LightBuffers {
     /// a fraction of a degree). `None` when the scene has no such lists (see
     /// [`LightBuffers::new`]), for a camera with a lens, and for an image size other
     /// than the first one asked (the blocks are built for that one, on first use).
-    pub fn camera_candidates(
+    pub(crate) fn camera_candidates(
         &self,
         scene: &Scene,
         i: u32,
@@ -190,7 +190,7 @@ impl LightBuffers {
     /// The nearest thing along the camera ray `ray` closer than `t_max`, testing only
     /// `candidates` (from [`LightBuffers::camera_candidates`] for the pixel the ray
     /// leaves through): exactly [`Scene::closest`]'s answer.
-    pub fn closest_among(
+    pub(crate) fn closest_among(
         &self,
         scene: &Scene,
         candidates: &[u32],
@@ -217,7 +217,7 @@ impl LightBuffers {
     /// every ray in turn, so that the processor works on the rays' independent tests
     /// at once. Each ray meets the candidates in the same order as alone: the same
     /// answers.
-    pub fn closest_among_each(
+    pub(crate) fn closest_among_each(
         &self,
         scene: &Scene,
         candidates: &[u32],
@@ -254,7 +254,7 @@ impl LightBuffers {
     /// meet are tested (in scene order, with the same tie rule: the lower index keeps a
     /// tie); any other ray goes through the flat loop of a small scene, else to
     /// [`Scene::closest`].
-    pub fn closest(
+    pub(crate) fn closest(
         &self,
         index: &SceneIndex<'_>,
         ray: &Ray,
@@ -275,7 +275,7 @@ impl LightBuffers {
     /// mirror or glass ray): when that object has cells and the ray starts within its
     /// bounding ball, only the primitives the ray's direction can meet from anywhere in
     /// the ball are tested. Exactly [`Scene::closest`]'s answer.
-    pub fn closest_from(
+    pub(crate) fn closest_from(
         &self,
         index: &SceneIndex<'_>,
         from: Option<u32>,
@@ -297,7 +297,7 @@ impl LightBuffers {
     /// `from_lamp` is any vector from the lamp towards the ray's origin (`−ray.dir`, or
     /// the unnormalized vector the ray was made from: the cell is found without waiting
     /// for the normalization).
-    pub fn transmittance(
+    pub(crate) fn transmittance(
         &self,
         index: &SceneIndex<'_>,
         lamp: usize,
@@ -316,7 +316,7 @@ impl LightBuffers {
     /// else lies there, and a cell's list holds every primitive any direction of its
     /// cone can meet.
     #[allow(clippy::too_many_arguments)]
-    pub fn shadow(
+    pub(crate) fn shadow(
         &self,
         index: &SceneIndex<'_>,
         lamp: usize,
@@ -399,7 +399,7 @@ impl LightBuffers {
 /// blocker (POV-Ray's shadow cache) and the last cell, with its cone, so that a ray in
 /// the same cone finds its list without the division and rounding of `cell_of`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ShadowMemo {
+pub(crate) struct ShadowMemo {
     /// The primitive that blocked the lamp last, if any.
     blocker: Option<u32>,
     /// The last cell's list, `items[first..end]` (`end == 0`: no cell yet).

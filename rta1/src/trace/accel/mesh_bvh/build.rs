@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 impl MeshBvh {
     /// Builds the tree over `triangles` (indices into `local`, whose corners are finite).
-    pub fn build(local: &[[f32; 3]], triangles: &[[u32; 3]]) -> MeshBvh {
+    pub(crate) fn build(local: &[[f32; 3]], triangles: &[[u32; 3]]) -> MeshBvh {
         let mut refs: Vec<Ref> = triangles
             .par_iter()
             .enumerate()

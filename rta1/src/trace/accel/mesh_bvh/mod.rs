@@ -14,7 +14,7 @@
 //!   out of one `movmskps`, and so does the triangle test's "any lane inside?"). Eight
 //!   children rather than four halve the depth, and so the chain of dependent node loads
 //!   a ray waits on.
-//! - **Leaves** are runs of one to six [`Block`]s: four triangles' corners copied in `f32`,
+//! - **Leaves** are runs of one to six `Block`s: four triangles' corners copied in `f32`,
 //!   lane by lane, with their original indices. A leaf test reads contiguous blocks, with
 //!   no index buffer in between. A node's part of up to 24 triangles is a leaf rather than
 //!   a node of a few small leaves: one dependent load less, and testing a block a ray
@@ -29,14 +29,14 @@
 //! (the chosen plane moves by at most two triangles): every leaf but the last is then a
 //! full block, which keeps memory at about 40 bytes a triangle for the blocks. A node is
 //! split in two, then its larger children again, until it has eight; subtrees of at least
-//! [`PARALLEL_MIN`] triangles are built in parallel (rayon). Ties between equal
+//! `PARALLEL_MIN` triangles are built in parallel (rayon). Ties between equal
 //! centroids are broken by triangle index, so the tree is the same for any number of
 //! threads.
 //!
 //! **Slab test** (Ize, "Robust BVH Ray Traversal", JCGT 2013), in `f32` but conservative
 //! for the `f64` ray: the origin is bracketed by the `f32` neighbours of its rounding, the
 //! near plane uses the bracket end that makes the distance smaller and the far plane the
-//! other, and exit distances are scaled by [`ROBUST`]. A zero direction component gives an
+//! other, and exit distances are scaled by `ROBUST`. A zero direction component gives an
 //! infinite inverse; an origin on the slab plane gives `0·∞ = NaN`, which the lane-wise
 //! `max`/`min` (this module's, SSE's rule on every target) ignore, so that slab counts as
 //! unbounded (hard case B1).
@@ -57,23 +57,23 @@
 //! re-hits it (hard case T2).
 //!
 //! **Traversal**: nearest child first; a child entered beyond the best hit so far (plus a
-//! margin, [`prune_limit`], that keeps equal-distance ties) is skipped; among equal `t` the
+//! margin, `traverse::prune_limit`, that keeps equal-distance ties) is skipped; among equal `t` the
 //! lowest original index wins. Shadow rays stop at the first blocker. A ray's preparation
-//! is split in three, each part made only when needed: the `f64` ray ([`WideRay`]) and
+//! is split in three, each part made only when needed: the `f64` ray (`WideRay`) and
 //! one `f64` test against the mesh's box (most camera rays miss it, and stop there); the
 //! `f32` slab constants before the root; the triangle test's shear and origin split
-//! ([`Woop`]) when the first leaf is reached (most rays that enter the box still miss
+//! (`Woop`) when the first leaf is reached (most rays that enter the box still miss
 //! the mesh after a few nodes).
 //!
-//! **Packets** ([`MeshBvh::closest_packet`]): coherent rays (a camera's rays through a tile
+//! **Packets** (`MeshBvh::closest_packet`): coherent rays (a camera's rays through a tile
 //! of pixels) are first taken down the tree together, as intervals of origins and
 //! inverse directions (interval arithmetic on the slab test, in `f64`, with a margin
-//! [`FRUSTUM_MARGIN`] wider than the single-ray test's own widening, so the packet
+//! `FRUSTUM_MARGIN` wider than the single-ray test's own widening, so the packet
 //! enters every box one of its rays would). A subtree the packet cannot enter is skipped
 //! for all its rays at once; a packet that enters nothing is a miss for every ray,
 //! without preparing any of them; otherwise the (at most eight) subtrees it enters form
 //! the node each ray's own traversal starts from. The results are those of
-//! [`MeshBvh::closest`], ray by ray (test B1, packets).
+//! `MeshBvh::closest`, ray by ray (test B1, packets).
 
 use crate::ray::Ray;
 use glam::{DVec3, Vec4};
@@ -82,18 +82,18 @@ mod build;
 mod packet;
 mod traverse;
 
-pub use traverse::{brute_force, prune_limit};
+pub(crate) use traverse::brute_force;
 
 /// Triangles per block.
-pub const LANES: usize = 4;
+pub(crate) const LANES: usize = 4;
 
 /// Children per node: eight, as Embree's BVH8, so that a ray reaches a leaf through
 /// fewer nodes than in a 4-wide tree: fewer dependent loads to wait for and fewer turns
 /// of the loop. A node's eight boxes are tested in two four-lane halves.
-pub const WIDTH: usize = 8;
+pub(crate) const WIDTH: usize = 8;
 
 /// Subtrees with at least this many triangles are built in parallel.
-pub const PARALLEL_MIN: usize = 4096;
+pub(crate) const PARALLEL_MIN: usize = 4096;
 
 /// Bins per axis in the SAH build.
 const BINS: usize = 16;
@@ -124,7 +124,7 @@ const MISS: f32 = f32::INFINITY;
 
 /// Ize's factor on exit distances: `1 + 2γ` with room for the rounding of the inverse
 /// direction from `f64` to `f32` and of the product itself (`1 + 16·2⁻²⁴`).
-pub const ROBUST: f32 = 1.0 + 8.0 * f32::EPSILON;
+pub(crate) const ROBUST: f32 = 1.0 + 8.0 * f32::EPSILON;
 
 /// pbrt's `γn = n·ε/(1 − n·ε)` for `f32` (ε = 2⁻²⁴), rounded up.
 const fn gamma(n: u32) -> f32 {
@@ -180,7 +180,7 @@ impl Node {
 /// zero-area triangle is never hit).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]
-pub struct Block {
+pub(crate) struct Block {
     v: [[Vec4; 3]; 3],
     id: [u32; LANES],
 }
@@ -188,7 +188,7 @@ pub struct Block {
 impl Block {
     /// The block of triangles `ids` (at most four) of a mesh with local corner positions
     /// `local` and index buffer `triangles`.
-    pub fn new(
+    pub(crate) fn new(
         ids: impl IntoIterator<Item = u32>,
         local: &[[f32; 3]],
         triangles: &[[u32; 3]],
@@ -210,7 +210,7 @@ impl Block {
 /// it is; the slab constants of the node test and the triangle test's preparation
 /// ([`WideRay::woop`]) are made from it when a traversal gets that far.
 #[derive(Clone, Copy, Debug)]
-pub struct WideRay {
+pub(crate) struct WideRay {
     /// Origin in the mesh frame, direction and inverse direction, in `f64`.
     o: [f64; 3],
     d: [f64; 3],
@@ -238,7 +238,7 @@ struct Slabs {
 /// A ray prepared for the triangle test: the Woop shear and the origin split in two
 /// `f32` parts, in the mesh's frame.
 #[derive(Clone, Copy, Debug)]
-pub struct Woop {
+pub(crate) struct Woop {
     /// Origin in the mesh frame rounded to `f32`, permuted to `kx, ky, kz` …
     o: [Vec4; 3],
     /// … and what that rounding left out (`origin = o + r`, to `f64` precision).
@@ -252,15 +252,15 @@ pub struct Woop {
 /// The relative widening of `WideRay::may_enter`'s box and exit distance: far above
 /// the `f32` node test's own rounding (a few `2⁻²⁴`) and widening ([`ROBUST`] and the
 /// origin's bracket), so the `f64` test is the looser one.
-pub const REACH_MARGIN: f64 = 1.0 / 65536.0;
+pub(crate) const REACH_MARGIN: f64 = 1.0 / 65536.0;
 
 /// The least widening of `WideRay::may_enter`'s box: eight times the smallest normal
 /// `f32`, above every `f32` step near zero.
-pub const REACH_FLOOR: f64 = 8.0 * f32::MIN_POSITIVE as f64;
+pub(crate) const REACH_FLOOR: f64 = 8.0 * f32::MIN_POSITIVE as f64;
 
 /// The 8-wide BVH of a mesh and its triangle blocks.
 #[derive(Clone, Debug, PartialEq)]
-pub struct MeshBvh {
+pub(crate) struct MeshBvh {
     nodes: Vec<Node>,
     blocks: Vec<Block>,
     root: u32,
@@ -322,14 +322,9 @@ impl Bounds {
 
 impl MeshBvh {
     /// Bytes held by the nodes and blocks.
-    pub fn bytes(&self) -> usize {
+    pub(crate) fn bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<Node>()
             + self.blocks.capacity() * std::mem::size_of::<Block>()
-    }
-
-    /// Number of nodes and of blocks.
-    pub fn counts(&self) -> (usize, usize) {
-        (self.nodes.len(), self.blocks.len())
     }
 }
 
@@ -365,7 +360,7 @@ struct Frustum {
 /// The frustum test's relative margin: far above the rounding of the `f64` test, and
 /// above the `f32` single-ray test's own widening ([`ROBUST`] and the origin's bracket),
 /// so that every box a ray of the packet would enter alone, the packet enters.
-pub const FRUSTUM_MARGIN: f64 = 1e-5;
+pub(crate) const FRUSTUM_MARGIN: f64 = 1e-5;
 
 #[cfg(test)]
 mod tests {

@@ -11,7 +11,7 @@ impl MeshBvh {
     /// whole (interval arithmetic, see the module doc): a subtree no ray of the packet can
     /// enter is skipped for all of them at the cost of one box test, and the subtrees left
     /// (at most eight) are where each ray's own traversal starts.
-    pub fn closest_packet(
+    pub(crate) fn closest_packet(
         &self,
         rays: &[Ray],
         centre: DVec3,

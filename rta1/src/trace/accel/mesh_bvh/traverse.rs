@@ -9,7 +9,7 @@ impl WideRay {
     /// [valid](Ray::is_valid) or whose origin is beyond `f32` range in that frame (the sum
     /// of its coordinates' magnitudes at least `f32::MAX / 4`): such a ray is a miss.
     #[inline(always)]
-    pub fn new(ray: &Ray, centre: DVec3) -> Option<WideRay> {
+    pub(crate) fn new(ray: &Ray, centre: DVec3) -> Option<WideRay> {
         // `origin − centre` is rounded in f64 (2⁻⁵³ relative, far inside every f32 margin).
         let o = (ray.origin - centre).to_array();
         let d = ray.dir.to_array();
@@ -43,7 +43,7 @@ impl WideRay {
 
     /// The triangle-test half of the ray's preparation.
     #[inline]
-    pub fn woop(&self) -> Woop {
+    pub(crate) fn woop(&self) -> Woop {
         let (o, d) = (self.o, self.d);
         let ad = [d[0].abs(), d[1].abs(), d[2].abs()];
         let kz = if ad[0] > ad[1] && ad[0] > ad[2] {
@@ -126,7 +126,7 @@ impl Woop {
     /// The watertight test against the four triangles of `b`: per lane the hit distance
     /// with `δt < t ≤ t_max`, or `+∞` for a miss, and the bit mask of the lanes hit.
     #[inline(always)]
-    pub fn hit(&self, b: &Block, t_max: f32) -> (Vec4, u32) {
+    pub(crate) fn hit(&self, b: &Block, t_max: f32) -> (Vec4, u32) {
         let (ax, ay, az) = self.transform(&b.v[0]);
         let (bx, by, bz) = self.transform(&b.v[1]);
         let (cx, cy, cz) = self.transform(&b.v[2]);
@@ -264,14 +264,14 @@ fn f32_down(x: f64) -> f32 {
 /// rounding error, so a box entered a little beyond `t` may still hold a hit at `t` (a tie
 /// of lower index) or before it.
 #[inline(always)]
-pub fn prune_limit(t: f32) -> f32 {
+pub(crate) fn prune_limit(t: f32) -> f32 {
     (t * (1.0 + 1.0 / 4096.0)).min(f32::MAX)
 }
 
 impl MeshBvh {
     /// The nearest hit with `0 < t ≤ t_max`: `(t, original index)`; ties go to the lower
     /// index.
-    pub fn closest(&self, ray: &WideRay, t_max: f64) -> Option<(f32, u32)> {
+    pub(crate) fn closest(&self, ray: &WideRay, t_max: f64) -> Option<(f32, u32)> {
         if self.root == EMPTY || !ray.may_enter(&self.reach) {
             return None;
         }
@@ -339,7 +339,7 @@ impl MeshBvh {
     }
 
     /// True when some triangle is hit with `0 < t < t_max`.
-    pub fn occludes(&self, ray: &WideRay, t_max: f64) -> bool {
+    pub(crate) fn occludes(&self, ray: &WideRay, t_max: f64) -> bool {
         // The largest f32 strictly below t_max: `t < t_max ⇔ t ≤ limit` for f32 t.
         let below = inclusive_limit(t_max);
         let limit = if f64::from(below) == t_max { below.next_down() } else { below };
@@ -423,7 +423,7 @@ fn descend(n: &Node, (d, mut mask): ([f32; WIDTH], u32), stack: &mut Stack) -> u
 
 /// The nearest hit with `0 < t ≤ t_max` among triangles `triangles` (indices into
 /// `local`), testing every one in index order with the same block test as the tree.
-pub fn brute_force(
+pub(crate) fn brute_force(
     ray: &WideRay,
     t_max: f64,
     local: &[[f32; 3]],
