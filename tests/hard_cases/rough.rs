@@ -4,8 +4,9 @@
 
 use super::Row;
 use glam::DVec3;
+use rta1::illum::microfacet::fresnel;
 use rta1::illum::pathtrace::vndf::{Kind, Microfacet};
-use rta1::illum::pathtrace::{fresnel, Bsdf, Lobe};
+use rta1::illum::pathtrace::{Bsdf, Lobe};
 use rta1::optics::refract;
 use rta1::primitives::quadric::Sphere;
 use rta1::primitives::Primitive;

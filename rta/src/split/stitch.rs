@@ -135,15 +135,14 @@ pub struct Coverage {
     pub width: u32,
     /// Frame height.
     pub height: u32,
-    owner: Vec<u32>,
+    /// Per pixel, row by row, the index of the part that holds it.
+    owner: Vec<Option<u32>>,
 }
-
-const NONE: u32 = u32::MAX;
 
 impl Coverage {
     /// The first pixel (row by row) no part holds.
     pub fn first_gap(&self) -> Option<(u32, u32)> {
-        let n = self.owner.iter().position(|&o| o == NONE)? as u32;
+        let n = self.owner.iter().position(Option::is_none)? as u32;
         Some((n % self.width, n / self.width))
     }
 }
@@ -180,20 +179,20 @@ pub fn check_parts(parts: &[Part]) -> Result<Coverage, Error> {
             return Err(Error::Input(format!("{at}: {why}")));
         }
     }
-    let mut owner = vec![NONE; width as usize * height as usize];
+    let mut owner = vec![None; width as usize * height as usize];
     for (n, p) in parts.iter().enumerate() {
         let r = p.region;
         for j in r.y0..r.y1 {
             for i in r.x0..r.x1 {
                 let o = &mut owner[(j * width + i) as usize];
-                if *o != NONE {
+                if let Some(other) = *o {
                     return Err(Error::Input(format!(
                         "{}: pixel ({i}, {j}) is also in {}",
                         p.path.display(),
-                        parts[*o as usize].path.display()
+                        parts[other as usize].path.display()
                     )));
                 }
-                *o = n as u32;
+                *o = Some(n as u32);
             }
         }
     }
@@ -228,9 +227,9 @@ pub fn missing(parts: &[Part], frame: &Coverage) -> Vec<String> {
         let mut out = Vec::new();
         let mut i = 0;
         while i < w {
-            if row[i as usize] == NONE {
+            if row[i as usize].is_none() {
                 let start = i;
-                while i < w && row[i as usize] == NONE {
+                while i < w && row[i as usize].is_none() {
                     i += 1;
                 }
                 out.push((start, i));

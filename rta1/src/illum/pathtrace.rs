@@ -74,7 +74,6 @@ mod bsdf;
 pub mod conductor;
 pub mod vndf;
 
-pub use super::microfacet::fresnel;
 pub use bsdf::{reflect_out, Bsdf, BsdfSample, Conductor, Lobe};
 
 use super::microfacet::Distribution;

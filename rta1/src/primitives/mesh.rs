@@ -62,7 +62,7 @@ pub struct Mesh {
     triangles: Vec<[u32; 3]>,
     normals: Vec<[f32; 3]>,
     bounds: Aabb,
-    wide: MeshBvh,
+    bvh: MeshBvh,
 }
 
 impl Mesh {
@@ -102,10 +102,10 @@ impl Mesh {
             _ => smooth_normals(&canonical, &triangles),
         };
         let normals = normals.into_iter().map(|v| v.as_vec3().to_array()).collect();
-        let wide = MeshBvh::build(&local, &triangles);
+        let bvh = MeshBvh::build(&local, &triangles);
         let bounds =
             triangles.iter().flatten().fold(Aabb::EMPTY, |b, &i| b.grow(canonical[i as usize]));
-        Mesh { centre, local, triangles, normals, bounds, wide }
+        Mesh { centre, local, triangles, normals, bounds, bvh }
     }
 
     /// Vertex positions (a copy in `f64`; [`Mesh::position`] reads one).
@@ -153,7 +153,7 @@ impl Mesh {
     pub fn bytes(&self) -> usize {
         (self.local.capacity() + self.normals.capacity()) * 12
             + self.triangles.capacity() * 12
-            + self.wide.bytes()
+            + self.bvh.bytes()
     }
 
     /// The nearest triangle hit with `0 < t ≤ t_max`: `(t, triangle)`; ties go to the
@@ -162,7 +162,7 @@ impl Mesh {
     /// `f32` range from the mesh's centre (about 10³⁷ away) misses.
     pub fn closest(&self, ray: &Ray, t_max: f64) -> Option<(f64, u32)> {
         let r = WideRay::new(ray, self.centre)?;
-        self.wide.closest(&r, t_max).map(|(t, i)| (f64::from(t), i))
+        self.bvh.closest(&r, t_max).map(|(t, i)| (f64::from(t), i))
     }
 
     /// [`Mesh::closest`] for a packet of `N` coherent rays (a camera's rays through a
@@ -175,13 +175,13 @@ impl Mesh {
         t_max: f64,
     ) -> [Option<(f64, u32)>; N] {
         let mut out = [None; N];
-        self.wide.closest_packet(rays, self.centre, t_max, &mut out);
+        self.bvh.closest_packet(rays, self.centre, t_max, &mut out);
         out.map(|h| h.map(|(t, i)| (f64::from(t), i)))
     }
 
     /// True when some triangle is hit with `0 < t < t_max`.
     pub(crate) fn occludes(&self, ray: &Ray, t_max: f64) -> bool {
-        WideRay::new(ray, self.centre).is_some_and(|r| self.wide.occludes(&r, t_max))
+        WideRay::new(ray, self.centre).is_some_and(|r| self.bvh.occludes(&r, t_max))
     }
 
     /// The nearest hit by testing every triangle in index order with the same test (the

@@ -19,15 +19,15 @@ pub const AIR: f64 = 1.0;
 /// medium of the smallest transparent solid other than `own` containing the hit point.
 pub fn ior_beyond(scene: &Scene, hit: &SurfaceHit) -> f64 {
     let own = match hit.id {
-        HitId::Object(n) => n as usize,
-        _ => usize::MAX,
+        HitId::Object(n) => Some(n as usize),
+        _ => None,
     };
     let mut best: Option<(f64, f64)> = None;
     for (n, o) in scene.objects.iter().enumerate() {
         let crate::scene::material::Surface::Transparent { ior } = o.material.surface else {
             continue;
         };
-        if n == own {
+        if own == Some(n) {
             continue;
         }
         let shape = o.shape.shape();

@@ -105,7 +105,7 @@ mod tests {
         }
         for deg in [0.0, 30.0, 60.0, 80.0, 89.0] {
             let c = f64::to_radians(deg).cos();
-            let d = crate::illum::pathtrace::fresnel(c, 1.5);
+            let d = crate::illum::microfacet::fresnel(c, 1.5);
             assert!((complex(c, 1.5, 0.0) - d).abs() < 1e-12, "{deg}°");
         }
         let f0 = Rgb::new(0.04, 0.5, 0.9);

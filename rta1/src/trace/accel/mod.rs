@@ -33,14 +33,15 @@ use std::sync::Arc;
 pub struct SceneIndex<'s> {
     /// The scene indexed.
     pub scene: &'s Scene,
-    tlas: ObjectBvh,
+    /// The BVH over the bounded objects, and the unbounded ones kept beside it.
+    object_bvh: ObjectBvh,
     /// Per lamp and for the eye, the primitives each direction can meet.
     pub(crate) light_buffers: LightBuffers,
 }
 
 impl fmt::Debug for SceneIndex<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (b, u) = (self.tlas.bounded.len(), self.tlas.unbounded.len());
+        let (b, u) = (self.object_bvh.bounded.len(), self.object_bvh.unbounded.len());
         write!(f, "SceneIndex({b} bounded, {u} unbounded)")
     }
 }
@@ -48,8 +49,8 @@ impl fmt::Debug for SceneIndex<'_> {
 impl<'s> SceneIndex<'s> {
     /// Builds the index of `scene` (the BVH's subtrees in parallel).
     pub fn new(scene: &'s Scene) -> SceneIndex<'s> {
-        let tlas = build(&scene.objects, &scene.meshes);
-        SceneIndex { scene, tlas, light_buffers: LightBuffers::new(scene) }
+        let object_bvh = build(&scene.objects, &scene.meshes);
+        SceneIndex { scene, object_bvh, light_buffers: LightBuffers::new(scene) }
     }
 
     /// What [`Scene::closest`] answers for `q`, through the BVH. An instant of a moving
@@ -64,13 +65,19 @@ impl<'s> SceneIndex<'s> {
         if time != 0.0 && scene.has_motion() {
             return scene.closest(q);
         }
-        let tlas = &self.tlas;
+        let object_bvh = &self.object_bvh;
         let r = Prepared::new(ray);
         let (objects, meshes) = (&scene.objects, &scene.meshes);
-        let mut best = tlas.bvh.closest(&r.slab, t_max, |p, lim| {
-            object_hit(tlas.bounded[p as usize], &tlas.prims[p as usize], meshes, &r, lim)
+        let mut best = object_bvh.bvh.closest(&r.slab, t_max, |p, lim| {
+            object_hit(
+                object_bvh.bounded[p as usize],
+                &object_bvh.prims[p as usize],
+                meshes,
+                &r,
+                lim,
+            )
         });
-        for &n in &tlas.unbounded {
+        for &n in &object_bvh.unbounded {
             let lim = best.map_or(t_max, |b| b.0);
             if let Some((t, k)) = object_hit(n, &objects[n as usize].shape, meshes, &r, lim) {
                 if best.is_none_or(|(bt, bk)| t < bt || (t == bt && k < bk)) {
@@ -97,7 +104,7 @@ impl<'s> SceneIndex<'s> {
         if scene.floor.as_ref().and_then(|f| f.intersect(ray, t_max)).is_some() {
             return Rgb::ZERO;
         }
-        let tlas = &self.tlas;
+        let object_bvh = &self.object_bvh;
         let r = Prepared::new(ray);
         let mut glass: Vec<u32> = Vec::new();
         let mut blocks = |n: u32| {
@@ -112,10 +119,10 @@ impl<'s> SceneIndex<'s> {
                 true
             }
         };
-        if tlas.bvh.any(&r.slab, t_max, |p| blocks(tlas.bounded[p as usize])) {
+        if object_bvh.bvh.any(&r.slab, t_max, |p| blocks(object_bvh.bounded[p as usize])) {
             return Rgb::ZERO;
         }
-        if tlas.unbounded.iter().any(|&n| blocks(n)) {
+        if object_bvh.unbounded.iter().any(|&n| blocks(n)) {
             return Rgb::ZERO;
         }
         // Multiply in object order, as the scene's loop does (same bits).

@@ -101,6 +101,10 @@ const BINS: usize = 16;
 /// A child slot with nothing in it.
 const EMPTY: u32 = u32::MAX;
 
+/// The index in a block's lane that holds no triangle (its corners are zero, so it is
+/// never hit; a lane keeps a plain `u32` so that a block stays four words of ids).
+const EMPTY_LANE: u32 = u32::MAX;
+
 /// The bit that marks a child as a leaf (bits 28–30 are its number of blocks less one,
 /// the rest its first block).
 const LEAF: u32 = 1 << 31;
@@ -176,7 +180,7 @@ impl Node {
 }
 
 /// Four triangles, corner by corner, axis by axis, lane by lane, in the mesh's local `f32`
-/// frame, with their original indices (`u32::MAX` and zero corners for an empty lane: a
+/// frame, with their original indices ([`EMPTY_LANE`] and zero corners for an empty lane: a
 /// zero-area triangle is never hit).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(C, align(16))]
@@ -193,7 +197,7 @@ impl Block {
         local: &[[f32; 3]],
         triangles: &[[u32; 3]],
     ) -> Block {
-        let mut b = Block { v: [[Vec4::ZERO; 3]; 3], id: [u32::MAX; LANES] };
+        let mut b = Block { v: [[Vec4::ZERO; 3]; 3], id: [EMPTY_LANE; LANES] };
         for (l, i) in ids.into_iter().take(LANES).enumerate() {
             b.id[l] = i;
             for (k, &vi) in triangles[i as usize].iter().enumerate() {
@@ -382,7 +386,7 @@ mod tests {
         let (v, f) = grid(90);
         let w = MeshBvh::build(&v, &f);
         let mut ids: Vec<u32> =
-            w.blocks.iter().flat_map(|b| b.id).filter(|&i| i != u32::MAX).collect();
+            w.blocks.iter().flat_map(|b| b.id).filter(|&i| i != EMPTY_LANE).collect();
         ids.sort_unstable();
         assert_eq!(ids, (0..f.len() as u32).collect::<Vec<_>>());
         assert_eq!(w.blocks.len(), f.len().div_ceil(LANES));

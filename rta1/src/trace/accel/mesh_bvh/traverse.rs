@@ -288,7 +288,7 @@ impl MeshBvh {
         mut at: u32,
         first: Option<&Node>,
     ) -> Option<(f32, u32)> {
-        let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
+        let (mut best_t, mut best_id) = (inclusive_limit(t_max), None);
         let mut box_limit = prune_limit(best_t);
         let mut stack = Stack::new();
         // The triangle test's preparation, made when the first leaf is reached.
@@ -320,7 +320,7 @@ impl MeshBvh {
             // Pop the next subtree still worth visiting.
             loop {
                 match stack.pop() {
-                    None => return (best_id != u32::MAX).then_some((best_t, best_id)),
+                    None => return best_id.map(|id| (best_t, id)),
                     Some((d, c)) if d <= box_limit => {
                         at = c;
                         break;
@@ -429,14 +429,14 @@ pub(crate) fn brute_force(
     local: &[[f32; 3]],
     triangles: &[[u32; 3]],
 ) -> Option<(f32, u32)> {
-    let (mut best_t, mut best_id) = (inclusive_limit(t_max), u32::MAX);
+    let (mut best_t, mut best_id) = (inclusive_limit(t_max), None);
     let w = ray.woop();
     for start in (0..triangles.len() as u32).step_by(LANES) {
         let b =
             Block::new(start..(start + LANES as u32).min(triangles.len() as u32), local, triangles);
         keep_nearest(&w.hit(&b, best_t).0.to_array(), &b.id, &mut best_t, &mut best_id);
     }
-    (best_id != u32::MAX).then_some((best_t, best_id))
+    best_id.map(|id| (best_t, id))
 }
 
 /// The `f32` limit `l` with `t ≤ l ⇔ t ≤ t_max` for every `f32` `t` (at most `f32::MAX`).
@@ -447,11 +447,13 @@ fn inclusive_limit(t_max: f64) -> f32 {
 /// Takes lane hits `t` of triangles `id` into the best hit so far: nearer wins, and at
 /// equal distance the lower index.
 #[inline(always)]
-fn keep_nearest(t: &[f32; LANES], id: &[u32; LANES], best_t: &mut f32, best_id: &mut u32) {
+fn keep_nearest(t: &[f32; LANES], id: &[u32; LANES], best_t: &mut f32, best_id: &mut Option<u32>) {
     for l in 0..LANES {
-        if t[l] < *best_t || (t[l] == *best_t && id[l] < *best_id) {
+        // Equal distances go to the lower index. A miss is +∞ and `best_t` at most
+        // `f32::MAX`, so a missed lane (an empty one included) never ties.
+        if t[l] < *best_t || (t[l] == *best_t && best_id.is_none_or(|b| id[l] < b)) {
             *best_t = t[l];
-            *best_id = id[l];
+            *best_id = Some(id[l]);
         }
     }
 }
