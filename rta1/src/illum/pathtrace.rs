@@ -74,7 +74,6 @@ mod bsdf;
 pub mod conductor;
 pub mod vndf;
 
-pub use super::microfacet::fresnel;
 pub use bsdf::{reflect_out, Bsdf, BsdfSample, Conductor, Lobe};
 
 use super::microfacet::Distribution;
@@ -235,7 +234,7 @@ impl IlluminationModel for PathTrace {
 impl PathTrace {
     /// The physical material at `hit` (see the table in the module documentation).
     pub fn bsdf(&self, hit: &SurfaceHit) -> Bsdf {
-        self.bsdf_for(hit.surface, hit.colour, &hit.params, hit.facing_normal(), hit.normal)
+        self.bsdf_for(hit.surface, hit.colour, hit.params, hit.facing_normal(), hit.normal)
     }
 
     /// The material of surface type `surface` with colour `c` and parameters `p`;

@@ -40,8 +40,6 @@ pub struct Scene {
     pub sky: Sky,
     /// Triangle meshes, referred to by objects of kind [`Primitive::Mesh`].
     pub meshes: Vec<Arc<Mesh>>,
-    /// How meshes are shaded (quadrics are always shaded with their exact normal).
-    pub shading: Shading,
     /// An environment image that replaces the sky's colours when present.
     pub environment: Option<Arc<crate::scene::environment::Environment>>,
 }
@@ -61,7 +59,7 @@ pub struct Object {
 impl Object {
     /// `ray` in the frame of the object as it stands at `time`: the object moved by
     /// `velocity · time` is the object at rest seen from an origin moved back by it.
-    pub fn ray_at(&self, ray: &Ray, time: f64) -> Ray {
+    pub(crate) fn ray_at(&self, ray: &Ray, time: f64) -> Ray {
         if self.velocity == DVec3::ZERO || time == 0.0 {
             *ray
         } else {
@@ -142,9 +140,10 @@ pub enum HitId {
     },
 }
 
-/// A hit, fully described for an illumination model.
+/// A hit, fully described for an illumination model; it borrows its material's
+/// parameters from the scene (`'s`), so that a hit stays a few words to copy.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SurfaceHit {
+pub struct SurfaceHit<'s> {
     /// What was hit.
     pub id: HitId,
     /// Distance along the ray.
@@ -164,10 +163,10 @@ pub struct SurfaceHit {
     pub surface: Surface,
     /// The material's explicit model parameters (none for the floor and lamps, and
     /// for `.rta` scenes): what a model reads instead of its own defaults.
-    pub params: Params,
+    pub params: &'s Params,
 }
 
-impl SurfaceHit {
+impl SurfaceHit<'_> {
     /// The normal turned to face the incoming ray: the side that is lit and seen.
     pub fn facing_normal(&self) -> DVec3 {
         if self.normal.dot(self.incident) > 0.0 {
@@ -324,14 +323,14 @@ impl Scene {
     }
 
     /// True when some object moves during the shutter interval (motion blur).
-    pub fn has_motion(&self) -> bool {
+    pub(crate) fn has_motion(&self) -> bool {
         self.objects.iter().any(|o| o.velocity != DVec3::ZERO)
     }
 
     /// The rest of every closest-hit search: the floor, the lamp spheres and the
     /// surfaces of [`Scene::lights`] (when `see_lamps`), tested after the objects against the nearest hit so far (`best` at
     /// distance `t_best`, or `t_max` when none).
-    pub fn floor_and_lamps(
+    pub(crate) fn floor_and_lamps(
         &self,
         ray: &Ray,
         mut best: Option<(f64, HitId)>,
@@ -372,13 +371,14 @@ impl Scene {
     }
 
     /// For Gouraud shading of a mesh hit: the three vertices as surface points (vertex
-    /// position and normal) with their barycentric weights; `None` for other hits or
-    /// other shadings.
-    pub fn gouraud_corners(&self, ray: &Ray, hit: &SurfaceHit) -> Option<[(SurfaceHit, f64); 3]> {
+    /// position and normal) with their barycentric weights; `None` for hits that are not
+    /// on a triangle. The tracer asks only when its shading is [`Shading::Gouraud`].
+    pub(crate) fn gouraud_corners<'s>(
+        &'s self,
+        ray: &Ray,
+        hit: &SurfaceHit<'s>,
+    ) -> Option<[(SurfaceHit<'s>, f64); 3]> {
         let HitId::Triangle { object, triangle } = hit.id else { return None };
-        if self.shading != Shading::Gouraud {
-            return None;
-        }
         let Primitive::Mesh(m) = self.objects.get(object as usize)?.shape else { return None };
         let mesh = self.meshes.get(m as usize)?;
         let b = mesh.hit_triangle(ray, triangle).map_or([1.0 / 3.0; 3], |h| h.b);
@@ -392,22 +392,32 @@ impl Scene {
         Some([corner(0), corner(1), corner(2)])
     }
 
-    /// Everything an illumination model needs about the hit `(t, id)` of `ray`.
-    pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit {
-        self.surface_hit_at(ray, t, id, 0.0)
+    /// Everything an illumination model needs about the hit `(t, id)` of `ray`, with a
+    /// mesh's vertex normals interpolated ([`Shading::Phong`], the default).
+    pub fn surface_hit(&self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit<'_> {
+        self.surface_hit_at(ray, t, id, 0.0, Shading::Phong)
     }
 
-    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] with a query at `time`.
-    pub fn surface_hit_at(&self, ray: &Ray, t: f64, id: HitId, time: f64) -> SurfaceHit {
+    /// [`Scene::surface_hit`] for a hit found by [`Scene::closest`] with a query at `time`,
+    /// a mesh's normal chosen by `shading` (a render setting: the scene is the same
+    /// whichever way its meshes are shaded).
+    pub fn surface_hit_at(
+        &self,
+        ray: &Ray,
+        t: f64,
+        id: HitId,
+        time: f64,
+        shading: Shading,
+    ) -> SurfaceHit<'_> {
         let p = ray.at(t);
-        let plain = Params::default();
+        let plain = &Params::NONE;
         let (sp, colour, surface, params) = match id {
             HitId::Object(n) => {
                 let o = &self.objects[n as usize];
                 let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
                 let mut sp = o.shape.shape().surface_at(p - shift);
                 sp.point += shift;
-                (sp, o.material.colour, o.material.surface, o.material.params)
+                (sp, o.material.colour, o.material.surface, &o.material.params)
             }
             HitId::Floor => match &self.floor {
                 Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse, plain),
@@ -431,10 +441,10 @@ impl Scene {
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
                 (
-                    self.triangle_point(ray, &o.shape, triangle, p),
+                    self.triangle_point(ray, &o.shape, triangle, p, shading),
                     o.material.colour,
                     o.material.surface,
-                    o.material.params,
+                    &o.material.params,
                 )
             }
         };
@@ -453,13 +463,14 @@ impl Scene {
 
     /// The surface point of triangle `triangle` of mesh object `shape` hit by `ray`
     /// near `p`: barycentric point with its error bound, and the normal chosen by
-    /// [`Scene::shading`].
+    /// `shading` (the geometric one when flat, else the interpolated vertex normals).
     fn triangle_point(
         &self,
         ray: &Ray,
         shape: &Primitive,
         triangle: u32,
         p: DVec3,
+        shading: Shading,
     ) -> SurfacePoint {
         let fallback =
             SurfacePoint { point: p, normal: -ray.dir, err: crate::ray::point_error(p, 0.0) };
@@ -471,7 +482,7 @@ impl Scene {
         let Some(ng) = crate::primitives::triangle::geometric_normal(a, b, c) else {
             return fallback;
         };
-        if self.shading == Shading::Flat {
+        if shading == Shading::Flat {
             return SurfacePoint { point, normal: ng, err };
         }
         let t = mesh.triangles()[triangle as usize];

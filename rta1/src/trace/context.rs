@@ -88,8 +88,7 @@ pub struct Context<'t> {
 
 /// What a ray cast by [`Context::cast`] met first.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[allow(clippy::large_enum_variant)] // a hit with its material's parameters, returned once per ray and matched at once: boxing would allocate per ray
-pub enum Cast {
+pub enum Cast<'s> {
     /// Nothing: the ray leaves the scene and sees the sky.
     Sky,
     /// The sphere of lamp number `n` (of [`Scene::lamps`]) at distance `t`.
@@ -97,11 +96,11 @@ pub enum Cast {
     /// The surface of light number `n` (of [`Scene::lights`]) at distance `t`.
     Light(usize, f64),
     /// A surface.
-    Surface(SurfaceHit),
+    Surface(SurfaceHit<'s>),
 }
 
 /// What the shadow rays towards each lamp remember from one ray to the next
-/// ([`ShadowMemo`]: the last blocker, tried first — POV-Ray's shadow cache — and the
+/// (`ShadowMemo`: the last blocker, tried first — POV-Ray's shadow cache — and the
 /// last light-buffer cell): a pixel's samples land on nearly the same points, and so
 /// do their mirror rays, and a neighbouring pixel's nearly so. Camera-ray hits and
 /// deeper hits keep separate memos, so that the two do not evict each other. Only the
@@ -221,7 +220,7 @@ impl<'t> Context<'t> {
     /// Finds what `ray` meets first, lamp spheres included, and counts it as a ray of
     /// `kind`. For models that follow a whole path themselves (a path tracer) rather
     /// than recursing through [`Context::trace`]; the depth limit does not apply.
-    pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast {
+    pub fn cast(&mut self, ray: &Ray, kind: RayKind) -> Cast<'t> {
         match kind {
             RayKind::Reflection => self.sample.counts.reflection += 1,
             RayKind::Refraction => self.sample.counts.refraction += 1,
@@ -232,7 +231,9 @@ impl<'t> Context<'t> {
             None => Cast::Sky,
             Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
             Some((t, HitId::Light(n))) => Cast::Light(n as usize, t),
-            Some((t, id)) => Cast::Surface(scene.surface_hit_at(ray, t, id, self.time)),
+            Some((t, id)) => {
+                Cast::Surface(scene.surface_hit_at(ray, t, id, self.time, self.tracer.shading))
+            }
         }
     }
 
@@ -436,14 +437,19 @@ impl<'t> Context<'t> {
                     HitId::Object(n) => Some(n),
                     _ => None,
                 };
-                let hit = scene.surface_hit_at(ray, t, id, self.time);
+                let shading = self.tracer.shading;
+                let hit = scene.surface_hit_at(ray, t, id, self.time, shading);
                 // Gouraud shading of a mesh: the model at the three vertices, blended.
                 let model = self.tracer.model_for(id);
-                let light = match scene.gouraud_corners(ray, &hit) {
+                let corners = match shading {
+                    Shading::Gouraud => scene.gouraud_corners(ray, &hit),
+                    _ => None,
+                };
+                let light = match corners {
                     Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
                     None => model.shade(&hit, self),
                 };
-                let light = light + crate::scene::lights::emission(scene, &hit);
+                let light = light + crate::scene::lights::emission(&hit);
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }
