@@ -108,3 +108,7 @@ mod aa;
 
 // Shell completions and manual pages, generated from the command line.
 mod shell;
+
+// Radiosity (thesis §3.7.5): form factors against closed forms, a closed cube's row
+// sums and reciprocity, the furnace under three solvers, thread invariance.
+mod radiosity;

@@ -18,6 +18,8 @@
 //!    and the [`trace::Context`] a model asks for them.
 //! 5. [`illum`] — illumination models; [`illum::thesis`] is the thesis's own (§4.4).
 //! 6. [`sampling`] — pixel samples, Sobol sequences and warps for distributed ray tracing.
+//! 7. [`radiosity`] — the thesis's §3.7.5 and its future work: patches, form factors and
+//!    the diffuse system `Bᵢ = Eᵢ + ρᵢ Σⱼ Fᵢⱼ Bⱼ`, solved independently of the camera.
 //!
 //! [`trace::accel`] holds the acceleration structures: speed only — every answer equals
 //! the plain loop's; skip it on a first reading. It sits inside `trace` because only the
@@ -61,6 +63,8 @@ pub mod trace;
 pub mod illum;
 
 pub mod sampling;
+
+pub mod radiosity;
 
 pub use glam::DVec3;
 

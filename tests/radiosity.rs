@@ -1,0 +1,199 @@
+//! Radiosity (thesis §3.7.5) against closed forms (`cornell-box.md` §8): form factors of
+//! parallel, perpendicular and coaxial pairs by the three methods; a closed cube's row
+//! sums and reciprocity; the furnace `B = E/(1 − ρ)` under Jacobi, Gauss–Seidel and
+//! progressive refinement; the matrix bit-identical whatever the thread count. Each test
+//! prints its figures.
+
+use glam::DVec3;
+use rta1::radiosity::form_factor::{matrix, Method};
+use rta1::radiosity::solve::{gauss_seidel, jacobi, Progressive};
+use rta1::radiosity::Patch;
+use std::f64::consts::PI;
+
+/// A parallelogram `o, o + a, o + a + b, o + b` (lit side along `a × b`) cut into
+/// `k × k` patches.
+fn face(o: DVec3, a: DVec3, b: DVec3, k: usize) -> Vec<Patch> {
+    let mut out = Vec::new();
+    let (da, db) = (a / k as f64, b / k as f64);
+    for i in 0..k {
+        for j in 0..k {
+            let c = o + da * i as f64 + db * j as f64;
+            out.push(Patch::new([c, c + da, c + da + db, c + db]));
+        }
+    }
+    out
+}
+
+/// A disc of radius `r` at height `z`, facing up or down, as `n` pie slices.
+fn disc(r: f64, z: f64, up: bool, n: usize) -> Vec<Patch> {
+    let rim = |k: usize| {
+        let a = 2.0 * PI * k as f64 / n as f64;
+        DVec3::new(r * a.cos(), r * a.sin(), z)
+    };
+    let c = DVec3::new(0.0, 0.0, z);
+    (0..n)
+        .map(|k| {
+            if up {
+                Patch::triangle(c, rim(k), rim(k + 1))
+            } else {
+                Patch::triangle(c, rim(k + 1), rim(k))
+            }
+        })
+        .collect()
+}
+
+/// The factor from the first `n1` patches (as one surface) to the rest.
+fn group_factor(patches: &[Patch], n1: usize, method: Method) -> f64 {
+    let f = matrix(patches, method);
+    let a1: f64 = patches[..n1].iter().map(Patch::area).sum();
+    let mut s = 0.0;
+    for (i, row) in f.iter().enumerate().take(n1) {
+        s += patches[i].area() * row[n1..].iter().sum::<f64>();
+    }
+    s / a1
+}
+
+fn unit_cube(k: usize) -> Vec<Patch> {
+    let (o, x, y, z) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z);
+    [
+        face(o, x, y, k),
+        face(z, y, x, k),
+        face(o, y, z, k),
+        face(x, z, y, k),
+        face(o, z, x, k),
+        face(y, x, z, k),
+    ]
+    .concat()
+}
+
+const RAYS: Method = Method::RayCast { receiver: 16, source: 16 };
+const HEMICUBE: Method = Method::Hemicube { resolution: 128, placements: 3 };
+
+#[test]
+fn form_factors_match_the_closed_forms() {
+    let parallel =
+        [face(DVec3::ZERO, DVec3::X, DVec3::Y, 1), face(DVec3::Z, DVec3::Y, DVec3::X, 1)].concat();
+    // Unit squares sharing the edge x = 0..1 along y = 0: the floor and the wall y = 0.
+    let shared =
+        [face(DVec3::ZERO, DVec3::X, DVec3::Y, 1), face(DVec3::ZERO, DVec3::Z, DVec3::X, 1)]
+            .concat();
+    let discs = [disc(1.0, 0.0, true, 64), disc(1.0, 1.0, false, 64)].concat();
+    // (case, patches, how many belong to the first surface, closed form, methods with
+    // their limits).
+    type Case<'a> = (&'a str, &'a [Patch], usize, f64, &'a [(Method, f64)]);
+    let cases: [Case<'_>; 3] = [
+        (
+            "parallel unit squares, distance 1",
+            &parallel,
+            1,
+            0.199824895698,
+            &[(Method::Contour, 0.01), (RAYS, 0.01), (HEMICUBE, 0.03)],
+        ),
+        (
+            "perpendicular unit squares, shared edge",
+            &shared,
+            1,
+            0.200043776075,
+            &[(Method::Contour, 0.02), (RAYS, 0.02), (HEMICUBE, 0.02)],
+        ),
+        (
+            "coaxial discs r = h = 1 (64 slices each)",
+            &discs,
+            64,
+            0.381966011250,
+            &[(Method::Contour, 0.01), (Method::RayCast { receiver: 2, source: 2 }, 0.01)],
+        ),
+    ];
+    println!("| case | method | F | closed form | relative error | limit |");
+    for (name, patches, n1, exact, methods) in cases {
+        for &(m, limit) in methods {
+            let f = group_factor(patches, n1, m);
+            let err = (f - exact).abs() / exact;
+            assert!(f.is_finite(), "{name}, {m:?}: F = {f}");
+            println!("| {name} | {m:?} | {f:.6} | {exact:.6} | {err:.2e} | {limit} |");
+            assert!(err <= limit, "{name}, {m:?}: F = {f}, closed form {exact}");
+        }
+    }
+}
+
+#[test]
+fn a_closed_cube_sums_to_one_and_keeps_reciprocity() {
+    // Half-unit patches meet their neighbours at right angles along shared edges: one
+    // hemicube at a patch's centre sees such a neighbour quite differently from the
+    // patch's far side (27 % off reciprocity), so the hemicube row is the mean of 4 × 4.
+    let cube = unit_cube(2);
+    for (m, sum_limit, reciprocity_limit) in [
+        (Method::Contour, 1e-3, 1e-6),
+        (Method::Hemicube { resolution: 128, placements: 4 }, 1e-3, 0.02),
+    ] {
+        let f = matrix(&cube, m);
+        let worst_sum =
+            f.iter().map(|row| (row.iter().sum::<f64>() - 1.0).abs()).fold(0.0, f64::max);
+        let mut worst_rec = 0.0f64;
+        for i in 0..cube.len() {
+            for j in 0..cube.len() {
+                let (a, b) = (cube[i].area() * f[i][j], cube[j].area() * f[j][i]);
+                if a.max(b) > 0.0 {
+                    worst_rec = worst_rec.max((a - b).abs() / a.max(b));
+                }
+            }
+        }
+        println!("{m:?}: 24 patches, worst |Σⱼ Fᵢⱼ − 1| = {worst_sum:.2e}, worst reciprocity error {worst_rec:.2e}");
+        assert!(worst_sum <= sum_limit, "{m:?}: row sum off by {worst_sum}");
+        assert!(worst_rec <= reciprocity_limit, "{m:?}: reciprocity off by {worst_rec}");
+    }
+}
+
+#[test]
+fn the_furnace_gives_e_over_one_minus_rho_under_every_solver() {
+    let mut cube = unit_cube(2);
+    for p in &mut cube {
+        p.reflectance = DVec3::splat(0.5);
+        p.emission = DVec3::ONE;
+    }
+    let f = matrix(&cube, Method::Contour);
+    let j = jacobi(&cube, &f, 1e-9, 1000);
+    let g = gauss_seidel(&cube, &f, 1e-9, 1000);
+    let mut p = Progressive::new(&cube, &f);
+    let trace = p.run(1e-9, 100_000);
+    let worst = |b: &[DVec3]| {
+        b.iter().map(|x| (*x - DVec3::splat(2.0)).abs().max_element()).fold(0.0, f64::max)
+    };
+    let apart = |a: &[DVec3], b: &[DVec3]| {
+        a.iter().zip(b).map(|(x, y)| (*x - *y).abs().max_element()).fold(0.0, f64::max)
+    };
+    println!(
+        "furnace, ρ = 0.5, E = 1: |B − 2| Jacobi {:.1e}, Gauss–Seidel {:.1e}, progressive {:.1e} ({} shots); Jacobi vs GS {:.1e}, vs progressive {:.1e}",
+        worst(&j),
+        worst(&g),
+        worst(&p.b),
+        p.shots,
+        apart(&j, &g),
+        apart(&j, &p.b)
+    );
+    for b in [&j, &g, &p.b] {
+        assert!(worst(b) <= 1e-4);
+    }
+    assert!(apart(&j, &g) <= 1e-5 && apart(&j, &p.b) <= 1e-5 && apart(&g, &p.b) <= 1e-5);
+    assert!(trace.windows(2).all(|w| w[1] < w[0]), "the unshot power falls at every shot");
+    // The ambient term makes the first shots' picture close: after one shot per patch it
+    // is nearer 2 than the radiosity without it.
+    let mut early = Progressive::new(&cube, &f);
+    early.run(0.0, 24);
+    let (with, without) = (worst(&early.with_ambient()), worst(&early.b));
+    println!("after 24 shots: |B − 2| {without:.3} without the ambient term, {with:.3} with it");
+    assert!(with < without);
+}
+
+#[test]
+fn the_matrix_does_not_depend_on_the_thread_count() {
+    let cube = unit_cube(2);
+    let m = Method::Hemicube { resolution: 32, placements: 2 };
+    let run = |n: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+        pool.install(|| matrix(&cube, m))
+    };
+    let (one, two) = (run(1), run(2));
+    let bits = |f: &Vec<Vec<f64>>| f.iter().flatten().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    assert_eq!(bits(&one), bits(&two));
+}
