@@ -4,6 +4,7 @@
 //! progressive refinement; the matrix bit-identical whatever the thread count. Each test
 //! prints its figures.
 
+use crate::support;
 use glam::DVec3;
 use rta1::radiosity::form_factor::{matrix, Method};
 use rta1::radiosity::solve::{gauss_seidel, jacobi, Progressive};
@@ -196,4 +197,111 @@ fn the_matrix_does_not_depend_on_the_thread_count() {
     let (one, two) = (run(1), run(2));
     let bits = |f: &Vec<Vec<f64>>| f.iter().flatten().map(|x| x.to_bits()).collect::<Vec<u64>>();
     assert_eq!(bits(&one), bits(&two));
+}
+
+/// A floor 556 × 560 (two triangles, ρ = 0.5) under the Cornell light (x 213…343,
+/// y 227…332, 548.8 above it, radiance 1, emitting down), nothing else.
+fn floor_under_the_cornell_light(dir: &std::path::Path) -> std::path::PathBuf {
+    support::write(dir, "floor.mtl", "newmtl grey\nKd 0.5 0.5 0.5\n");
+    support::write(
+        dir,
+        "floor.obj",
+        "mtllib floor.mtl\nusemtl grey\nv 0 0 0\nv 556 0 0\nv 556 560 0\nv 0 560 0\nf 1 2 3\nf 1 3 4\n",
+    );
+    let scene = support::write(
+        dir,
+        "floor.toml",
+        "[camera]\nposition = [278, -900, 400]\nlook_at = [278, 280, 0]\nfov = 40\n\n[sky]\nkind = \"constant\"\ncolour = [0, 0, 0]\n\n[[object]]\nmesh = \"floor.obj\"\nup = \"z\"\n\n[[light]]\nkind = \"quad\"\ncorner = [213, 227, 548.8]\nedge1 = [0, 105, 0]\nedge2 = [130, 0, 0]\nradiance = [1, 1, 1]\n",
+    );
+    std::path::PathBuf::from(scene)
+}
+
+#[test]
+fn the_floor_under_the_cornell_light_has_the_closed_form_radiance() {
+    use rta1::radiosity::scene::{Options, Solution};
+    use rta1::scene::HitId;
+    let dir = support::scratch("radiosity-floor");
+    let scene = rta::scene::load(Some(&floor_under_the_cornell_light(&dir))).unwrap();
+    // The light's 4 × 4 patches (the most power each) shoot first; the floor sees only
+    // the black light, so what it would shoot on is lost to the open scene: stop after
+    // those 16 shots, without the ambient term (which assumes a closed scene).
+    let options = Options {
+        patch_size: Some(40.0),
+        resolution: 512,
+        threshold: 0.0,
+        max_shots: 16,
+        ambient: false,
+    };
+    let sol = Solution::solve(&scene, &options).unwrap();
+    // cornell-box.md §8.5: F(dA → light) at three floor points; L = ρ L_light F.
+    println!("| floor point | radiance | ρ L F (closed form) | relative error |");
+    for (x, y, f) in [
+        (278.0, 279.5, 0.014206957932),
+        (450.0, 100.0, 0.009868968933),
+        (100.0, 500.0, 0.008948280282),
+    ] {
+        let triangle = if y <= x * 560.0 / 556.0 { 0 } else { 1 };
+        let l =
+            sol.radiance(HitId::Triangle { object: 0, triangle }, DVec3::new(x, y, 0.0)).unwrap();
+        let exact = 0.5 * f;
+        let err = (l.x - exact).abs() / exact;
+        println!("| ({x}, {y}) | {:.6} | {exact:.6} | {err:.2e} |", l.x);
+        assert!(err <= 0.01, "({x}, {y}): {} against {exact}", l.x);
+        assert_eq!((l.x, l.x), (l.y, l.z), "a grey scene stays grey");
+    }
+}
+
+#[test]
+fn a_radiosity_render_is_the_same_whatever_the_thread_count() {
+    let dir = support::scratch("radiosity-threads");
+    let scene = floor_under_the_cornell_light(&dir);
+    let render = |threads: &str| {
+        let out = dir.join(format!("t{threads}.exr"));
+        let o = support::rta(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--model",
+            "radiosity",
+            "--patch-size",
+            "60",
+            "-W",
+            "48",
+            "-H",
+            "32",
+            "-s",
+            "1",
+            "-j",
+            threads,
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", support::stderr(&o));
+        std::fs::read(&out).unwrap()
+    };
+    assert_eq!(render("1"), render("2"));
+}
+
+#[test]
+fn what_radiosity_cannot_cut_into_patches_is_refused_by_name() {
+    let o =
+        support::rta(&["render", "--model", "radiosity", "-o", "/tmp/rta-radiosity-refused.png"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        support::stderr(&o),
+        "rta: radiosity: object 0 is a cylinder: only triangle meshes and quad lights are cut into patches yet\n"
+    );
+    let o = support::rta(&[
+        "render",
+        "--model",
+        "phong",
+        "--patch-size",
+        "3",
+        "-o",
+        "/tmp/rta-radiosity-refused.png",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        support::stderr(&o),
+        "rta: --model-option patch-size=3: model phong has no option patch-size\n"
+    );
 }

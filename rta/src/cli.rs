@@ -144,6 +144,17 @@ pub struct RenderArgs {
     #[arg(long)]
     pub model: Option<String>,
 
+    /// Set one of the model's options (`rta models --params` lists them); repeat for
+    /// several, e.g. `--model-option patch-size=20 --model-option hemicube=32` under
+    /// `--model radiosity`. A name the model does not have is an error.
+    #[arg(long = "model-option", value_name = "NAME=VALUE")]
+    pub model_option: Vec<String>,
+
+    /// Radiosity: the longest edge of a patch, in scene units (the same as
+    /// `--model-option patch-size=S`) [default: a 24th of the scene's diagonal].
+    #[arg(long, value_name = "S")]
+    pub patch_size: Option<f64>,
+
     /// How triangle meshes are shaded (thesis §3.5.5–3.5.6): `flat` (one normal per
     /// face), `gouraud` (the model at the vertices, colours interpolated) or `phong`
     /// (normals interpolated) [default: phong].

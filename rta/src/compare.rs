@@ -159,8 +159,10 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
         Some(path) => load_reference(path, a.width, a.height)?,
         None => {
             let (name, spp) = parse_reference(&a.reference)?;
-            let model = rta1::illum::create(&name)
-                .map_err(|e| Error::Input(format!("--reference: {e}")))?;
+            let model = crate::prepared_model(&name, &[], &scene).map_err(|e| match e {
+                Error::Input(m) => Error::Input(format!("--reference: {m}")),
+                e => e,
+            })?;
             if tty {
                 eprintln!("rendering the reference: {name} at {spp} spp, {}×{}", a.width, a.height);
             }
@@ -200,7 +202,7 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
     let mut rows = Vec::new();
     let mut finals: Vec<(String, ImageSink)> = Vec::new();
     let max_spp = a.spp.iter().copied().max().unwrap_or(1);
-    for (name, model) in &models {
+    for (name, _) in &models {
         for &spp in &a.spp {
             for run in 0..a.runs {
                 if let Some(b) = &bar {
@@ -208,13 +210,20 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
                 }
                 let seed = a.seed.wrapping_add(u64::from(run));
                 let mut sink = ImageSink::new();
+                // A model's preparation (radiosity's solve) is part of its time: it is
+                // redone for every render, so each row pays for it.
+                let t0 = std::time::Instant::now();
+                let mut model =
+                    rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?;
+                model.prepare(&scene).map_err(Error::Input)?;
+                let prepare = t0.elapsed();
                 let rep = render::render(&scene, model.as_ref(), &settings(spp, seed), &mut sink)?;
                 let row = Row {
                     model: name.clone(),
                     spp,
                     run,
                     seed,
-                    seconds: rep.render.as_secs_f64(),
+                    seconds: (prepare + rep.render).as_secs_f64(),
                     rays: rep.counts.total(),
                     rmse: metrics::rmse(&sink.pixels, &reference),
                     rel_mse: metrics::rel_mse(&sink.pixels, &reference),

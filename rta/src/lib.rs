@@ -213,7 +213,7 @@ fn render_scene(
         tracer.object_models = plan
             .per_object
             .iter()
-            .map(|name| name.and_then(|n| rta1::illum::create(n).ok()))
+            .map(|name| name.and_then(|n| prepared_model(n, &model_options(args), &scene).ok()))
             .collect();
     }
     let hash = loaded.inputs.hash;
@@ -231,13 +231,15 @@ fn render_scene(
     let settings = render::Settings { checkpoint, region, ..plan.settings };
     let built = t_build.elapsed();
     if args.verbose {
-        print_plan(args, &settings, &tracer.plan, &plan.model_name, parse_time);
+        let about = (plan.model_name.as_str(), plan.model.parameters());
+        print_plan(args, &settings, &tracer.plan, about, parse_time);
     }
     if let Some((region, meta)) = part {
         let mut sink = split::part::PartSink::new(&args.output, region, meta);
         let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
         let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
         report.build += built;
+        report.prepare = plan.prepare;
         stored_then_interrupted(args)?;
         print_stats(args, &report, parse_time, "");
         return Ok(());
@@ -248,6 +250,7 @@ fn render_scene(
     let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
+    report.prepare = plan.prepare;
     stored_then_interrupted(args)?;
     print_stats(args, &report, parse_time, &sink.stats_text());
     Ok(())
@@ -259,12 +262,45 @@ struct FramePlan<'a> {
     settings: render::Settings,
     model_name: String,
     model: Box<dyn rta1::illum::IlluminationModel>,
+    /// The time the model took to prepare (radiosity's solve).
+    prepare: std::time::Duration,
     /// Each object's own model, if it has one.
     per_object: Vec<Option<&'a str>>,
     encoding: Encoding,
     /// Everything that decides the pixels besides the scene's files (their content
     /// hash), for the keys of parts and checkpoints.
     content: String,
+}
+
+/// The model called `name` with its `options` (`NAME=VALUE`), prepared for `scene`
+/// (radiosity solves its system here; the other models have nothing to do).
+pub fn prepared_model(
+    name: &str,
+    options: &[String],
+    scene: &Scene,
+) -> Result<Box<dyn rta1::illum::IlluminationModel>, Error> {
+    let mut model = rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?;
+    for o in options {
+        let Some((key, value)) = o.split_once('=') else {
+            return Err(Error::Input(format!(
+                "--model-option: expected NAME=VALUE, found \"{o}\""
+            )));
+        };
+        model
+            .set_option(key, value)
+            .map_err(|e| Error::Input(format!("--model-option {o}: model {name} {e}")))?;
+    }
+    model.prepare(scene).map_err(Error::Input)?;
+    Ok(model)
+}
+
+/// `--model-option`s with the named flags that stand for options (`--patch-size`).
+fn model_options(args: &RenderArgs) -> Vec<String> {
+    let mut out = args.model_option.clone();
+    if let Some(s) = args.patch_size {
+        out.push(format!("patch-size={s}"));
+    }
+    out
 }
 
 /// Resolves `args` over the scene file's `[render]` settings (flags override the file,
@@ -284,7 +320,10 @@ fn plan_frame<'a>(
         };
     }
     let model_name = model_name(args, file);
-    let model = rta1::illum::create(&model_name).map_err(|e| Error::Input(e.to_string()))?;
+    let t_prepare = Instant::now();
+    let options = model_options(args);
+    let model = prepared_model(&model_name, &options, scene)?;
+    let prepare = t_prepare.elapsed();
     let atmosphere =
         rta1::trace::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;
     let by_type = surface_models(&args.surface_model)?;
@@ -321,10 +360,11 @@ fn plan_frame<'a>(
     };
     // Models, size, samples, depth, seed, the frame, and the flags that change the scene.
     let content = format!(
-        "{:?}|{:?}|{}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}{}",
+        "{:?}|{:?}|{}{:?}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}{}",
         args.shading,
         file,
         model_name,
+        options,
         args.surface_model,
         file_models,
         settings.atmosphere,
@@ -337,7 +377,7 @@ fn plan_frame<'a>(
         // Only adaptive renders add their settings: other keys stay as they were.
         settings.adaptive.map(|a| format!("|{a:?}")).unwrap_or_default()
     );
-    Ok(FramePlan { settings, model_name, model, per_object, encoding, content })
+    Ok(FramePlan { settings, model_name, model, prepare, per_object, encoding, content })
 }
 
 /// `-v`: what the render will do, and what of the tracer's machinery the scene needs.
@@ -345,7 +385,7 @@ fn print_plan(
     args: &RenderArgs,
     settings: &render::Settings,
     p: &rta1::scene::Plan,
-    model_name: &str,
+    (model_name, parameters): (&str, String),
     parse_time: std::time::Duration,
 ) {
     let yn = |b: bool| if b { "yes" } else { "skipped" };
@@ -366,6 +406,9 @@ fn print_plan(
         yn(p.highlights),
         yn(p.visible_lamps)
     );
+    if !parameters.is_empty() {
+        eprintln!("rta: model {model_name}: {parameters}");
+    }
 }
 
 /// The render settings an EXR of this render stores (`rta:settings`); a part of the frame

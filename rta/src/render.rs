@@ -109,6 +109,9 @@ pub struct Report {
     /// Time spent preparing the render: the scene's plan, the tracer, the worker
     /// threads and the list of tiles.
     pub build: Duration,
+    /// Time the model spent preparing for the scene before the render (radiosity's
+    /// solve; next to nothing for the other models).
+    pub prepare: Duration,
     /// Time spent tracing.
     pub render: Duration,
     /// Time the sink took to finish (store the file, say).
@@ -335,6 +338,7 @@ pub fn render_with(
     Ok(Report {
         counts,
         build,
+        prepare: Duration::ZERO,
         render: render_time,
         finish: t1.elapsed(),
         threads,
@@ -598,8 +602,13 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
     );
     let _ = writeln!(
         out,
-        "time      parse {:.3} s  build {:.3} s  render {:.3} s  write {:.3} s  ({} threads)",
+        "time      parse {:.3} s  {}build {:.3} s  render {:.3} s  write {:.3} s  ({} threads)",
         parse.as_secs_f64(),
+        if r.prepare.as_secs_f64() >= 5e-4 {
+            format!("prepare {:.3} s  ", r.prepare.as_secs_f64())
+        } else {
+            String::new()
+        },
         r.build.as_secs_f64(),
         secs,
         r.finish.as_secs_f64(),

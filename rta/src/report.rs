@@ -127,7 +127,7 @@ pub fn stats_json(r: &Report, parse: Duration) -> String {
     let c = &r.counts;
     let secs = r.render.as_secs_f64();
     format!(
-        "{{\"rays\": {{\"camera\": {}, \"shadow\": {}, \"reflection\": {}, \"refraction\": {}, \"scattered\": {}, \"total\": {}, \"depth_limited\": {}, \"non_finite\": {}, \"adaptive_saved\": {}}}, \"pixels\": {}, \"threads\": {}, \"seconds\": {{\"parse\": {}, \"build\": {}, \"render\": {}, \"write\": {}}}, \"mrays_per_second\": {}}}\n",
+        "{{\"rays\": {{\"camera\": {}, \"shadow\": {}, \"reflection\": {}, \"refraction\": {}, \"scattered\": {}, \"total\": {}, \"depth_limited\": {}, \"non_finite\": {}, \"adaptive_saved\": {}}}, \"pixels\": {}, \"threads\": {}, \"seconds\": {{\"parse\": {}, \"prepare\": {}, \"build\": {}, \"render\": {}, \"write\": {}}}, \"mrays_per_second\": {}}}\n",
         c.camera,
         c.shadow,
         c.reflection,
@@ -140,6 +140,7 @@ pub fn stats_json(r: &Report, parse: Duration) -> String {
         r.pixels,
         r.threads,
         num(parse.as_secs_f64()),
+        num(r.prepare.as_secs_f64()),
         num(r.build.as_secs_f64()),
         num(secs),
         num(r.finish.as_secs_f64()),

@@ -26,6 +26,7 @@
 //! | `cook-torrance` | [`cook_torrance`] | §3.7 |
 //! | `whitted` | [`whitted`] | §3.6.3 |
 //! | `hall` | [`hall`] | §3.6.4–3.6.5 |
+//! | `radiosity` | [`radiosity`] | §3.7.5 |
 //!
 //! ## `.rta` surface types in every model
 //!
@@ -68,6 +69,7 @@ pub mod hall;
 pub mod microfacet;
 pub mod pathtrace;
 pub mod phong;
+pub mod radiosity;
 pub mod terms;
 pub mod thesis;
 pub mod torrance_sparrow;
@@ -101,6 +103,20 @@ pub trait IlluminationModel: Send + Sync {
     /// (its colour scaled to a largest channel of 1); a physical model shows radiance.
     fn lamp_seen(&self, lamp: &crate::scene::Lamp) -> Rgb {
         lamp.glow()
+    }
+
+    /// Sets one of the model's options by name (`rta render --model-option NAME=VALUE`).
+    /// Defaults to refusing every name, so a model without options needs nothing; the
+    /// error completes the sentence "model NAME …".
+    fn set_option(&mut self, name: &str, _value: &str) -> Result<(), String> {
+        Err(format!("has no option {name}"))
+    }
+
+    /// Work the model does once per scene, before the first ray: radiosity solves its
+    /// system here. The render's plan calls it for every model it renders with; an error
+    /// is the user's (a scene the model cannot handle). Defaults to nothing.
+    fn prepare(&mut self, _scene: &crate::scene::Scene) -> Result<(), String> {
+        Ok(())
     }
 
     /// The depth limit when the user gives none: 5 (recursion of mirror and refracted
@@ -139,6 +155,7 @@ pub const MODELS: &[ModelEntry] = &[
     whitted::ENTRY,
     hall::ENTRY,
     pathtrace::ENTRY,
+    radiosity::ENTRY,
 ];
 
 /// The names of [`MODELS`], in order.

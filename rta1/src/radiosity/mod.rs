@@ -21,6 +21,7 @@
 
 pub mod form_factor;
 pub mod patch;
+pub mod scene;
 pub mod solve;
 pub mod visibility;
 

@@ -63,9 +63,14 @@ fn change(a: &[Rgb], b: &[Rgb]) -> f64 {
 }
 
 /// The state of a progressive-refinement solution.
+///
+/// Only the rows of the patches that shoot are ever needed, so they come from a function
+/// (a hemicube at the shooter, as in the paper) and are kept once computed: a scene of
+/// many patches never holds the whole matrix.
 pub struct Progressive<'a> {
     patches: &'a [Patch],
-    f: &'a [Vec<f64>],
+    rows: Box<dyn Fn(usize) -> Vec<f64> + 'a>,
+    cache: std::collections::HashMap<usize, Vec<(u32, f64)>>,
     /// The radiosity so far.
     pub b: Vec<Rgb>,
     /// The radiosity received but not yet shot.
@@ -75,10 +80,32 @@ pub struct Progressive<'a> {
 }
 
 impl<'a> Progressive<'a> {
-    /// Starts with every patch's emission unshot.
+    /// Starts with every patch's emission unshot, the rows taken from the matrix `f`.
     pub fn new(patches: &'a [Patch], f: &'a [Vec<f64>]) -> Progressive<'a> {
+        Progressive::with_rows(patches, Box::new(move |i| f[i].clone()))
+    }
+
+    /// Starts with every patch's emission unshot; `rows(i)` is row i of the matrix.
+    pub fn with_rows(
+        patches: &'a [Patch],
+        rows: Box<dyn Fn(usize) -> Vec<f64> + 'a>,
+    ) -> Progressive<'a> {
         let e: Vec<Rgb> = patches.iter().map(|p| p.emission).collect();
-        Progressive { patches, f, b: e.clone(), unshot: e, shots: 0 }
+        Progressive {
+            patches,
+            rows,
+            cache: std::collections::HashMap::new(),
+            b: e.clone(),
+            unshot: e,
+            shots: 0,
+        }
+    }
+
+    /// Adds radiosity `db` that patch `j` received from outside the patches (a point
+    /// lamp's first shot): it shows, and it will be shot on.
+    pub fn receive(&mut self, j: usize, db: Rgb) {
+        self.b[j] += db;
+        self.unshot[j] += db;
     }
 
     /// The unshot power `Σ ΔBᵢ Aᵢ`, summed over the channels.
@@ -100,14 +127,20 @@ impl<'a> Progressive<'a> {
         let shot = self.unshot[i];
         self.unshot[i] = Rgb::ZERO;
         let ai = self.patches[i].area();
-        for (j, &fij) in self.f[i].iter().enumerate() {
-            if fij == 0.0 || j == i {
-                continue;
-            }
-            let pj = &self.patches[j];
+        let rows = &self.rows;
+        let row = self.cache.entry(i).or_insert_with(|| {
+            rows(i)
+                .into_iter()
+                .enumerate()
+                .filter(|&(j, f)| f != 0.0 && j != i)
+                .map(|(j, f)| (j as u32, f))
+                .collect()
+        });
+        for &(j, fij) in row.iter() {
+            let pj = &self.patches[j as usize];
             let db = pj.reflectance * shot * (fij * ai / pj.area());
-            self.b[j] += db;
-            self.unshot[j] += db;
+            self.b[j as usize] += db;
+            self.unshot[j as usize] += db;
         }
         self.shots += 1;
         Some(i)

@@ -16,51 +16,61 @@
 //! the centre).
 
 use super::super::patch::Patch;
-use super::super::visibility::Occluders;
 use crate::DVec3;
+use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// Row `i` of the form-factor matrix by hemicubes of `resolution` cells across the top
-/// face, at `placements × placements` points of the receiver.
+/// face, at `placements × placements` points of patch `p`; `seen(origin, direction)` is
+/// the patch (among `count`) that a ray from a point of `p` meets first, if any.
 pub fn row(
-    patches: &[Patch],
-    occ: &Occluders<'_>,
-    i: usize,
+    p: &Patch,
+    count: usize,
+    seen: &(dyn Fn(DVec3, DVec3) -> Option<usize> + Sync),
     resolution: usize,
     placements: usize,
 ) -> Vec<f64> {
-    let p = &patches[i];
     let n = p.normal();
     let (t, b) = n.any_orthonormal_pair();
     let r = resolution.max(2) & !1;
     let cell = 2.0 / r as f64;
     let da = cell * cell;
-    let mut out = vec![0.0; patches.len()];
     let area = p.area();
+    let mut out = vec![0.0; count];
     for (x, w) in p.quadrature(placements) {
-        let eps = 1e-9 * x.abs().max_element().max(1.0);
-        let mut credit = |dir: DVec3, df: f64| {
-            if let Some((j, _)) = occ.first_hit(x, dir, eps, f64::INFINITY, &[i]) {
-                out[j] += w / area * df;
-            }
-        };
-        for a in 0..r {
-            let u = -1.0 + (a as f64 + 0.5) * cell;
-            for c in 0..r {
-                let v = -1.0 + (c as f64 + 0.5) * cell;
-                let s = u * u + v * v + 1.0;
-                credit(t * u + b * v + n, da / (PI * s * s));
-            }
-            // The four sides, each r cells along the edge and r/2 up.
-            for c in 0..r / 2 {
-                let z = (c as f64 + 0.5) * cell;
-                let s = u * u + z * z + 1.0;
-                let df = z * da / (PI * s * s);
-                for side in [t, -t, b, -b] {
-                    let along = if side.dot(t).abs() > 0.5 { b } else { t };
-                    credit(side + along * u + n * z, df);
+        // One strip of cells per `a` (the top face's column a and the sides' cells
+        // along it), traced in parallel; the strips' credits are then added in strip
+        // order, so the row does not depend on the thread count.
+        let strips: Vec<Vec<(usize, f64)>> = (0..r)
+            .into_par_iter()
+            .map(|a| {
+                let mut credits = Vec::new();
+                let mut credit = |dir: DVec3, df: f64| {
+                    if let Some(j) = seen(x, dir) {
+                        credits.push((j, df));
+                    }
+                };
+                let u = -1.0 + (a as f64 + 0.5) * cell;
+                for c in 0..r {
+                    let v = -1.0 + (c as f64 + 0.5) * cell;
+                    let s = u * u + v * v + 1.0;
+                    credit(t * u + b * v + n, da / (PI * s * s));
                 }
-            }
+                // The four sides, each r cells along the edge and r/2 up.
+                for c in 0..r / 2 {
+                    let z = (c as f64 + 0.5) * cell;
+                    let s = u * u + z * z + 1.0;
+                    let df = z * da / (PI * s * s);
+                    for side in [t, -t, b, -b] {
+                        let along = if side.dot(t).abs() > 0.5 { b } else { t };
+                        credit(side + along * u + n * z, df);
+                    }
+                }
+                credits
+            })
+            .collect();
+        for (j, df) in strips.into_iter().flatten() {
+            out[j] += w / area * df;
         }
     }
     out

@@ -21,6 +21,7 @@ pub mod raycast;
 
 use super::patch::Patch;
 use super::visibility::Occluders;
+use crate::DVec3;
 use rayon::prelude::*;
 
 /// How to compute the form factors.
@@ -82,7 +83,11 @@ pub fn row(patches: &[Patch], occ: &Occluders<'_>, i: usize, method: Method) -> 
             })
             .collect(),
         Method::Hemicube { resolution, placements } => {
-            hemicube::row(patches, occ, i, resolution, placements)
+            let seen = |x: DVec3, d: DVec3| {
+                let eps = 1e-9 * x.abs().max_element().max(1.0);
+                occ.first_hit(x, d, eps, f64::INFINITY, &[i]).map(|h| h.0)
+            };
+            hemicube::row(&patches[i], patches.len(), &seen, resolution, placements)
         }
     }
 }
