@@ -294,7 +294,7 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
     let out = dir.join("out.exr");
     let out = out.to_str().unwrap_or_default();
     // The keys each model ignores, as a reader of the models' files expects them.
-    let ignored: [(&str, &[&str]); 12] = [
+    let ignored: [(&str, &[&str]); 13] = [
         (
             "thesis",
             &["shininess", "roughness", "distribution", "ior", "f0", "absorption", "eta", "k"],
@@ -323,6 +323,21 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
         ("whitted", &["roughness", "distribution", "ior", "f0", "absorption", "eta", "k"]),
         ("hall", &["roughness", "distribution", "eta", "k"]),
         ("pathtrace", &["kd", "ks", "shininess"]),
+        (
+            "radiosity",
+            &[
+                "kd",
+                "ks",
+                "shininess",
+                "roughness",
+                "distribution",
+                "ior",
+                "f0",
+                "absorption",
+                "eta",
+                "k",
+            ],
+        ),
     ];
     assert_eq!(ignored.map(|(m, _)| m).to_vec(), names(), "one row per model");
     let line = |key: &str| {
@@ -330,11 +345,17 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
     };
     for (model, keys) in ignored {
         let o = render_cli(&path, out, &["--model", model]);
-        assert!(o.status.success(), "{model}: {}", stderr(&o));
-        let want: String = keys
+        let mut want: String = keys
             .iter()
             .map(|k| format!("rta: warning: {path}:{}:1: object 1 (sphere): key \"{k}\" of material \"m\" is not used by model \"{model}\"\n", line(k)))
             .collect();
+        if model == "radiosity" {
+            // The warnings come first; then radiosity refuses the sphere by name.
+            assert_eq!(o.status.code(), Some(2), "{model}: {}", stderr(&o));
+            want.push_str("rta: radiosity: object 1 (sphere) cannot be cut into patches yet: only triangle meshes and quad lights are\n");
+        } else {
+            assert!(o.status.success(), "{model}: {}", stderr(&o));
+        }
         assert_eq!(stderr(&o), want, "{model}");
         // The keys not warned about are exactly those the model declares.
         let used: Vec<&str> = KEYS.iter().copied().filter(|k| !keys.contains(k)).collect();

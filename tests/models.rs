@@ -102,8 +102,16 @@ fn every_registered_model_renders_the_default_scene_differently() {
     let s = settings(96, 72, 5);
     let images: Vec<(&str, ImageSink)> = names()
         .iter()
-        .map(|name| {
-            let (image, counts) = render_scene(&scene, model(name).as_ref(), &s);
+        .filter_map(|name| {
+            let mut m = model(name);
+            if let Err(why) = m.prepare(&scene) {
+                // Radiosity cuts only meshes into patches: it refuses the default
+                // scene's quadrics and floor by name (tested in `radiosity`).
+                println!("{name:<34} refused: {why}");
+                assert_eq!(*name, "radiosity", "{name}: {why}");
+                return None;
+            }
+            let (image, counts) = render_scene(&scene, m.as_ref(), &s);
             assert_eq!(counts.non_finite, 0, "{name}");
             assert!(
                 image.pixels.iter().all(|p| p.iter().all(|v| v.is_finite() && *v >= 0.0)),
@@ -115,7 +123,7 @@ fn every_registered_model_renders_the_default_scene_differently() {
             println!("{name:<34} mean {mean:.3}  rays {}", counts.total());
             // Not black, not blown out: every model renders the scene sensibly.
             assert!(mean > 0.15 && mean < 1.0, "{name}: mean {mean}");
-            (*name, image)
+            Some((*name, image))
         })
         .collect();
     let mut closest = (f32::INFINITY, "", "");

@@ -288,7 +288,7 @@ fn what_radiosity_cannot_cut_into_patches_is_refused_by_name() {
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         support::stderr(&o),
-        "rta: radiosity: object 0 is a cylinder: only triangle meshes and quad lights are cut into patches yet\n"
+        "rta: radiosity: object 1 (cylinder) cannot be cut into patches yet: only triangle meshes and quad lights are\n"
     );
     let o = support::rta(&[
         "render",

@@ -3,12 +3,13 @@
 //! first ray, and shown through the tracer's camera rays,
 //!
 //! ```text
-//! L(x) = B(x) / π,    B interpolated between the patch's corners (Gouraud),
+//! L(x) = B(x)/π = (B(x) − E)/π + Lₑ,   B interpolated between the patch's corners (Gouraud),
 //! Bᵢ = Eᵢ + ρᵢ Σⱼ Fᵢⱼ Bⱼ   solved by progressive refinement with hemicubes.
 //! ```
 //!
 //! The solve is this model's [`prepare`](IlluminationModel::prepare) step, which the
-//! render's plan runs for it; `shade` only looks the solution up. Every surface is
+//! render's plan runs for it; `shade` only looks the solution up (the tracer adds a
+//! surface's own emission Lₑ = E/π, as for every model). Every surface is
 //! ideal diffuse of its colour ρ: a material's other keys are reported as unused, and
 //! the surface types' mirrors and glass are not traced (the two-pass hybrid with ray
 //! tracing is the next step). What the solver cannot cut into patches is refused by name

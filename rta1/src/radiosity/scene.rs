@@ -3,6 +3,7 @@
 //! ```text
 //! mesh triangle ABC  →  k² patches  P(a, b) = A + (a/k)(B − A) + (b/k)(C − A),  k = ⌈longest edge / patch size⌉
 //! quad light         →  m² emitting patches, E = π L (a Lambertian emitter of radiance L)
+//! emissive material  →  its patches emit E = π L too
 //! point lamp I       →  a first shot: Bⱼ += ρⱼ π I cos θⱼ / d² where the lamp sees patch j
 //! ```
 //!
@@ -69,7 +70,8 @@ pub struct Solution {
     pub patches: Vec<Patch>,
     /// Each patch's radiosity.
     pub b: Vec<Rgb>,
-    /// Each patch's corners' radiosity after averaging with its neighbours.
+    /// Each patch's corners' reflected radiosity (B − E) after averaging with its
+    /// neighbours.
     corners: Vec<[Rgb; 4]>,
     /// Per object, per triangle of its mesh: its patches (empty for other objects).
     triangles: Vec<Vec<Cut>>,
@@ -86,7 +88,8 @@ pub fn unsupported(scene: &Scene) -> Option<String> {
     for (n, o) in scene.objects.iter().enumerate() {
         if !matches!(o.shape, crate::primitives::Primitive::Mesh(_)) {
             return Some(format!(
-                "radiosity: object {n} is a {}: only triangle meshes and quad lights are cut into patches yet",
+                "radiosity: object {} ({}) cannot be cut into patches yet: only triangle meshes and quad lights are",
+                n + 1,
                 o.shape.kind()
             ));
         }
@@ -132,8 +135,10 @@ impl Solution {
                 let longest = (b - a).length().max((c - b).length()).max((a - c).length());
                 let k = ((longest / size).ceil() as u32).clamp(1, 256);
                 triangles[n].push(Cut { first: patches.len(), k });
+                // An emissive material emits from its patches too (radiance L: E = π L).
+                let emission = o.material.params.emission.unwrap_or(Rgb::ZERO) * PI;
                 for p in cut_triangle(a, b, c, k) {
-                    patches.push(Patch { reflectance: o.material.colour, ..p });
+                    patches.push(Patch { reflectance: o.material.colour, emission, ..p });
                 }
             }
         }
@@ -198,17 +203,15 @@ impl Solution {
             }
         }
         let unshot = solver.run(options.threshold, options.max_shots);
-        eprintln!(
-            "DEBUG patches {} shots {} unshot {:?}",
-            patches.len(),
-            unshot.len(),
-            unshot.last()
-        );
         // What is still unshot is shown as Cohen et al.'s ambient term.
         let b = if options.ambient { solver.with_ambient() } else { solver.b.clone() };
         drop(solver);
         sol.unshot = unshot;
-        sol.corners = corner_values(&sol.patches, &b);
+        // The corners carry the reflected part B − E: the tracer adds a surface's own
+        // emission to every model's shading.
+        let reflected: Vec<Rgb> =
+            b.iter().zip(&sol.patches).map(|(b, p)| *b - p.emission).collect();
+        sol.corners = corner_values(&sol.patches, &reflected);
         sol.b = b;
         Ok(sol)
     }
@@ -261,8 +264,9 @@ impl Solution {
         }
     }
 
-    /// The radiance `B/π` that leaves the surface `id` at `point`, interpolated between
-    /// the corners of its patch (Gouraud).
+    /// The reflected radiance `(B − E)/π` that leaves the surface `id` at `point`,
+    /// interpolated between the corners of its patch (Gouraud); the surface's own
+    /// emission is the tracer's to add, as for every model.
     pub fn radiance(&self, id: HitId, point: DVec3) -> Option<Rgb> {
         let (i, s, t) = self.locate(id, point)?;
         let c = &self.corners[i];
