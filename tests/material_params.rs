@@ -293,7 +293,9 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
     let path = write(&dir, "all.toml", &scene_text(ALL_KEYS));
     let out = dir.join("out.exr");
     let out = out.to_str().unwrap_or_default();
-    // The keys each model ignores, as a reader of the models' files expects them.
+    // The keys each model ignores, as a reader of the models' files expects them
+    // (`emission` is the tracer's, read under every model).
+    let all_but_emission: Vec<&str> = KEYS.iter().copied().filter(|k| *k != "emission").collect();
     let ignored: [(&str, &[&str]); 13] = [
         (
             "thesis",
@@ -323,21 +325,8 @@ fn every_ignored_key_is_reported_once_with_its_place_the_object_and_the_model() 
         ("whitted", &["roughness", "distribution", "ior", "f0", "absorption", "eta", "k"]),
         ("hall", &["roughness", "distribution", "eta", "k"]),
         ("pathtrace", &["kd", "ks", "shininess"]),
-        (
-            "radiosity",
-            &[
-                "kd",
-                "ks",
-                "shininess",
-                "roughness",
-                "distribution",
-                "ior",
-                "f0",
-                "absorption",
-                "eta",
-                "k",
-            ],
-        ),
+        // Radiosity reads none of them (every surface is ideal diffuse of its colour).
+        ("radiosity", &all_but_emission),
     ];
     assert_eq!(ignored.map(|(m, _)| m).to_vec(), names(), "one row per model");
     let line = |key: &str| {

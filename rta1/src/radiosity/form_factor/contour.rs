@@ -44,20 +44,8 @@ pub fn area_form_factor(i: &Patch, j: &Patch) -> f64 {
 fn contour(p: &[DVec3], q: &[DVec3]) -> f64 {
     let g = gauss_legendre(POINTS);
     let mut total = 0.0;
-    for a in 0..p.len() {
-        let (p0, p1) = (p[a], p[(a + 1) % p.len()]);
-        let le = (p1 - p0).length();
-        if le == 0.0 {
-            continue;
-        }
-        let e = (p1 - p0) / le;
-        for b in 0..q.len() {
-            let (q0, q1) = (q[b], q[(b + 1) % q.len()]);
-            let lf = (q1 - q0).length();
-            if lf == 0.0 {
-                continue;
-            }
-            let f = (q1 - q0) / lf;
+    for (p0, e, le) in edges(p) {
+        for (q0, f, lf) in edges(q) {
             let c = e.dot(f);
             if c.abs() < 1e-14 {
                 continue;
@@ -68,6 +56,15 @@ fn contour(p: &[DVec3], q: &[DVec3]) -> f64 {
         }
     }
     total / (2.0 * std::f64::consts::PI)
+}
+
+/// A polygon's edges as (start, unit direction, length), without the zero-length ones.
+fn edges(p: &[DVec3]) -> impl Iterator<Item = (DVec3, DVec3, f64)> + '_ {
+    (0..p.len()).filter_map(move |a| {
+        let (p0, p1) = (p[a], p[(a + 1) % p.len()]);
+        let l = (p1 - p0).length();
+        (l > 0.0).then(|| (p0, (p1 - p0) / l, l))
+    })
 }
 
 /// `∫₀ᴸ ln |x − (q₀ + t f)| dt` in closed form (`f` a unit vector).
