@@ -125,6 +125,9 @@ fn rta_check_warns_about_no_lights_and_prints_mesh_bounds_and_json() {
         "{}",
         stdout(&o)
     );
+    // An area light is a light: the Cornell box with its quad light gets no warning.
+    let o = rta(&["check", "scenes/cornell-area.toml"]);
+    assert!(!stdout(&o).contains("no lights"), "{}", stdout(&o));
     let o = rta(&["check", "scenes/mesh.toml"]);
     let mesh = stdout(&o).lines().find(|l| l.starts_with("mesh ")).unwrap().to_owned();
     // The bunny scaled by 0.3 and rotated: a little under 3 units each way.

@@ -15,7 +15,7 @@ pub fn warnings(s: &Scene) -> Vec<String> {
     let mut out = Vec::new();
     let emissive =
         s.objects.iter().any(|o| o.material.params.emission.is_some_and(|e| e != DVec3::ZERO));
-    if s.lamps.is_empty() && !emissive {
+    if s.lamps.is_empty() && s.lights.is_empty() && !emissive {
         out.push(
             "no lights: only the ambient light and the sky will show (add a [[light]])".to_owned(),
         );
