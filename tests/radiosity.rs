@@ -305,3 +305,86 @@ fn what_radiosity_cannot_cut_into_patches_is_refused_by_name() {
         "rta: --model-option patch-size=3: model phong has no option patch-size\n"
     );
 }
+
+#[test]
+fn a_radiosity_cache_is_written_once_read_after_and_refused_when_it_does_not_fit() {
+    let dir = support::scratch("radiosity-cache");
+    let scene = floor_under_the_cornell_light(&dir);
+    let cache = dir.join("solution.cache");
+    let render = |patch: &str, out: &str| {
+        let out = dir.join(out);
+        let o = support::rta(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--model",
+            "radiosity",
+            "--patch-size",
+            patch,
+            "-W",
+            "32",
+            "-H",
+            "24",
+            "-s",
+            "1",
+            "-v",
+            "--radiosity-cache",
+            cache.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        (o, out)
+    };
+    let (o, first) = render("60", "first.exr");
+    assert!(o.status.success(), "{}", support::stderr(&o));
+    assert!(support::stderr(&o).contains("shots"), "solved: {}", support::stderr(&o));
+    let written = std::fs::read(&cache).unwrap();
+    let (o, second) = render("60", "second.exr");
+    assert!(support::stderr(&o).contains("restored from a cache"), "{}", support::stderr(&o));
+    assert_eq!(std::fs::read(&first).unwrap(), std::fs::read(&second).unwrap());
+    assert_eq!(std::fs::read(&cache).unwrap(), written, "the cache is read, not rewritten");
+    // Other options: another solution, refused; the file stays as it is.
+    let (o, _) = render("50", "third.exr");
+    assert_eq!(o.status.code(), Some(2));
+    let msg = support::stderr(&o);
+    assert!(
+        msg.starts_with(&format!(
+            "rta: {}: a model cache of another scene, model or options (key ",
+            cache.display()
+        )) && msg.ends_with("): remove it or name another file\n"),
+        "{msg}"
+    );
+    assert_eq!(std::fs::read(&cache).unwrap(), written);
+    // Damaged: cut short.
+    std::fs::write(&cache, &written[..written.len() - 5]).unwrap();
+    let (o, _) = render("60", "fourth.exr");
+    assert_eq!(o.status.code(), Some(2));
+    let header = String::from_utf8_lossy(&written[..96]).into_owned();
+    let announced: usize =
+        header.split("bytes ").nth(1).and_then(|t| t.split('\n').next()?.parse().ok()).unwrap();
+    assert_eq!(
+        support::stderr(&o),
+        format!(
+            "rta: {}: damaged model cache: {announced} bytes announced, {} found\n",
+            cache.display(),
+            announced - 5
+        )
+    );
+    // A model that prepares nothing has nothing to cache.
+    let none = dir.join("none.cache");
+    let png = dir.join("x.png");
+    let o = support::rta(&[
+        "render",
+        "--model",
+        "phong",
+        "--radiosity-cache",
+        none.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        support::stderr(&o),
+        "rta: --radiosity-cache: model phong prepares nothing to cache\n"
+    );
+    assert!(!none.exists());
+}

@@ -155,6 +155,13 @@ pub struct RenderArgs {
     #[arg(long, value_name = "S")]
     pub patch_size: Option<f64>,
 
+    /// Keep the model's prepared state (radiosity's solution) in FILE: the first render
+    /// solves and writes it, later ones of the same scene files, model and options read
+    /// it instead of solving (views, animation frames, the parts of a split frame); a
+    /// file of another scene or options, or a damaged one, is refused.
+    #[arg(long, value_name = "FILE")]
+    pub radiosity_cache: Option<std::path::PathBuf>,
+
     /// How triangle meshes are shaded (thesis §3.5.5–3.5.6): `flat` (one normal per
     /// face), `gouraud` (the model at the vertices, colours interpolated) or `phong`
     /// (normals interpolated) [default: phong].

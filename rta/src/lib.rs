@@ -38,6 +38,7 @@ pub mod error;
 pub mod export;
 pub mod fuzzing;
 pub mod material_keys;
+pub mod model_cache;
 pub mod output;
 pub mod preflight;
 pub mod render;
@@ -278,6 +279,16 @@ pub fn prepared_model(
     options: &[String],
     scene: &Scene,
 ) -> Result<Box<dyn rta1::illum::IlluminationModel>, Error> {
+    let mut model = configured_model(name, options)?;
+    model.prepare(scene).map_err(Error::Input)?;
+    Ok(model)
+}
+
+/// The model called `name` with its `options` set, not yet prepared.
+pub(crate) fn configured_model(
+    name: &str,
+    options: &[String],
+) -> Result<Box<dyn rta1::illum::IlluminationModel>, Error> {
     let mut model = rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?;
     for o in options {
         let Some((key, value)) = o.split_once('=') else {
@@ -289,7 +300,6 @@ pub fn prepared_model(
             .set_option(key, value)
             .map_err(|e| Error::Input(format!("--model-option {o}: model {name} {e}")))?;
     }
-    model.prepare(scene).map_err(Error::Input)?;
     Ok(model)
 }
 
@@ -319,7 +329,13 @@ fn plan_frame<'a>(
     let model_name = model_name(args, file);
     let t_prepare = Instant::now();
     let options = model_options(args);
-    let model = prepared_model(&model_name, &options, scene)?;
+    let model = match &args.radiosity_cache {
+        None => prepared_model(&model_name, &options, scene)?,
+        Some(path) => {
+            let key = checkpoint::key(loaded.inputs.hash, &format!("{model_name}|{options:?}"));
+            model_cache::prepared(&model_name, &options, scene, path, key)?
+        }
+    };
     let prepare = t_prepare.elapsed();
     let atmosphere =
         rta1::trace::atmosphere::Atmosphere::parse(&args.atmosphere).map_err(Error::Input)?;

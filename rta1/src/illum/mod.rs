@@ -119,6 +119,20 @@ pub trait IlluminationModel: Send + Sync {
         Ok(())
     }
 
+    /// What [`prepare`](Self::prepare) computed, as bytes a cache can keep (radiosity's
+    /// solution), or `None` when the model prepares nothing worth keeping. Defaults to
+    /// `None`.
+    fn prepared_state(&self) -> Option<Vec<u8>> {
+        None
+    }
+
+    /// Takes back what [`prepared_state`](Self::prepared_state) gave for this scene,
+    /// instead of preparing again; an error names what does not fit. Defaults to
+    /// refusing, for a model with nothing to restore.
+    fn restore(&mut self, _scene: &crate::scene::Scene, _state: &[u8]) -> Result<(), String> {
+        Err("has no prepared state to restore".to_owned())
+    }
+
     /// The depth limit when the user gives none: 5 (recursion of mirror and refracted
     /// rays); a path tracer asks for more.
     fn default_max_depth(&self) -> u32 {

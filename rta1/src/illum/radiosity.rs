@@ -55,7 +55,9 @@ impl IlluminationModel for Radiosity {
             self.options.threshold,
             if self.options.ambient { "on" } else { "off" }
         );
-        if let Some(s) = &self.solution {
+        if let Some(s) = self.solution.as_ref().filter(|s| s.unshot.is_empty()) {
+            out.push_str(&format!("; restored from a cache: {} patches", s.patches.len()));
+        } else if let Some(s) = &self.solution {
             out.push_str(&format!(
                 "; solved: {} patches of at most {:.4}, {} shots",
                 s.patches.len(),
@@ -97,6 +99,34 @@ impl IlluminationModel for Radiosity {
 
     fn prepare(&mut self, scene: &Scene) -> Result<(), String> {
         self.solution = Some(Arc::new(Solution::solve(scene, &self.options)?));
+        Ok(())
+    }
+
+    /// The patches' radiosity, three little-endian `f64` per patch: the patches
+    /// themselves follow from the scene and the options.
+    fn prepared_state(&self) -> Option<Vec<u8>> {
+        let s = self.solution.as_ref()?;
+        Some(s.b.iter().flat_map(|b| b.to_array()).flat_map(f64::to_le_bytes).collect())
+    }
+
+    fn restore(&mut self, scene: &Scene, state: &[u8]) -> Result<(), String> {
+        if !state.len().is_multiple_of(24) {
+            return Err(format!(
+                "{} bytes is not a whole number of patches (24 bytes each)",
+                state.len()
+            ));
+        }
+        let f = |k: usize| {
+            let mut w = [0u8; 8];
+            w.copy_from_slice(&state[8 * k..8 * k + 8]);
+            f64::from_le_bytes(w)
+        };
+        let b: Vec<Rgb> =
+            (0..state.len() / 24).map(|i| Rgb::new(f(3 * i), f(3 * i + 1), f(3 * i + 2))).collect();
+        if b.iter().any(|v| !v.is_finite()) {
+            return Err("a patch radiosity is not finite".to_owned());
+        }
+        self.solution = Some(Arc::new(Solution::with_radiosity(scene, &self.options, b)?));
         Ok(())
     }
 }

@@ -118,6 +118,44 @@ pub fn unsupported(scene: &Scene) -> Option<String> {
 impl Solution {
     /// Cuts `scene` into patches and solves it by progressive refinement with hemicubes.
     pub fn solve(scene: &Scene, options: &Options) -> Result<Solution, String> {
+        let mut sol = Solution::cut(scene, options)?;
+        let (b, unshot) = sol.refine(scene, options);
+        sol.unshot = unshot;
+        sol.set_radiosity(b);
+        Ok(sol)
+    }
+
+    /// The solution of `scene` cut as [`Solution::solve`] cuts it, with the radiosity
+    /// `b` of an earlier solve (a cache): an error when `b` has another patch count.
+    pub fn with_radiosity(
+        scene: &Scene,
+        options: &Options,
+        b: Vec<Rgb>,
+    ) -> Result<Solution, String> {
+        let mut sol = Solution::cut(scene, options)?;
+        if b.len() != sol.patches.len() {
+            return Err(format!(
+                "{} patch radiosities for the {} patches of this scene",
+                b.len(),
+                sol.patches.len()
+            ));
+        }
+        sol.set_radiosity(b);
+        Ok(sol)
+    }
+
+    /// Sets the radiosity and the Gouraud corners from it. The corners carry the
+    /// reflected part B − E: the tracer adds a surface's own emission to every model's
+    /// shading.
+    fn set_radiosity(&mut self, b: Vec<Rgb>) {
+        let reflected: Vec<Rgb> =
+            b.iter().zip(&self.patches).map(|(b, p)| *b - p.emission).collect();
+        self.corners = corner_values(&self.patches, &reflected);
+        self.b = b;
+    }
+
+    /// The patches of `scene`, unsolved.
+    fn cut(scene: &Scene, options: &Options) -> Result<Solution, String> {
         if let Some(why) = unsupported(scene) {
             return Err(why);
         }
@@ -157,7 +195,7 @@ impl Solution {
                 }
             }
         }
-        let mut sol = Solution {
+        Ok(Solution {
             b: Vec::new(),
             corners: Vec::new(),
             patches,
@@ -165,7 +203,14 @@ impl Solution {
             lights,
             patch_size: size,
             unshot: Vec::new(),
-        };
+        })
+    }
+
+    /// Progressive refinement over the cut patches: the radiosity to show and the unshot
+    /// power after each shot.
+    fn refine(&self, scene: &Scene, options: &Options) -> (Vec<Rgb>, Vec<f64>) {
+        let sol = self;
+        let size = self.patch_size;
         let index = SceneIndex::new(scene);
         let seen = |x: DVec3, d: DVec3| {
             let ray = Ray::new(x, d);
@@ -205,15 +250,7 @@ impl Solution {
         let unshot = solver.run(options.threshold, options.max_shots);
         // What is still unshot is shown as Cohen et al.'s ambient term.
         let b = if options.ambient { solver.with_ambient() } else { solver.b.clone() };
-        drop(solver);
-        sol.unshot = unshot;
-        // The corners carry the reflected part B − E: the tracer adds a surface's own
-        // emission to every model's shading.
-        let reflected: Vec<Rgb> =
-            b.iter().zip(&sol.patches).map(|(b, p)| *b - p.emission).collect();
-        sol.corners = corner_values(&sol.patches, &reflected);
-        sol.b = b;
-        Ok(sol)
+        (b, unshot)
     }
 
     /// The patch that `id` names at `point`.
