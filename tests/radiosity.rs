@@ -252,12 +252,12 @@ fn the_floor_under_the_cornell_light_has_the_closed_form_radiance() {
 }
 
 #[test]
-fn a_radiosity_render_is_the_same_whatever_the_thread_count() {
+fn a_radiosity_render_is_the_same_whatever_the_thread_count_or_the_split() {
     let dir = support::scratch("radiosity-threads");
     let scene = floor_under_the_cornell_light(&dir);
-    let render = |threads: &str| {
-        let out = dir.join(format!("t{threads}.exr"));
-        let o = support::rta(&[
+    let render = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let args = [
             "render",
             scene.to_str().unwrap(),
             "--model",
@@ -270,15 +270,27 @@ fn a_radiosity_render_is_the_same_whatever_the_thread_count() {
             "32",
             "-s",
             "1",
-            "-j",
-            threads,
             "-o",
             out.to_str().unwrap(),
-        ]);
+        ];
+        let o = support::rta(&[&args[..], extra].concat());
         assert!(o.status.success(), "{}", support::stderr(&o));
-        std::fs::read(&out).unwrap()
+        out
     };
-    assert_eq!(render("1"), render("2"));
+    let one = std::fs::read(render("t1.exr", &["-j", "1"])).unwrap();
+    assert_eq!(one, std::fs::read(render("t2.exr", &["-j", "2"])).unwrap());
+    // Two parts, each solving on its own, stitch to the one-process image byte for byte.
+    let parts = [render("p0.exr", &["--tile", "0/2"]), render("p1.exr", &["--tile", "1/2"])];
+    let full = dir.join("stitched.exr");
+    let o = support::rta(&[
+        "stitch",
+        parts[0].to_str().unwrap(),
+        parts[1].to_str().unwrap(),
+        "-o",
+        full.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", support::stderr(&o));
+    assert_eq!(one, std::fs::read(&full).unwrap());
 }
 
 #[test]
