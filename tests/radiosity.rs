@@ -316,6 +316,66 @@ fn what_radiosity_cannot_cut_into_patches_is_refused_by_name() {
         support::stderr(&o),
         "rta: --model-option patch-size=3: model phong has no option patch-size\n"
     );
+    let bad = |option: &str| {
+        let o = support::rta(&[
+            "render",
+            "scenes/cornell-area.toml",
+            "--model",
+            "radiosity",
+            "--model-option",
+            option,
+            "-o",
+            "/tmp/rta-radiosity-refused.png",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{option}");
+        support::stderr(&o)
+    };
+    assert_eq!(
+        bad("ambient=maybe"),
+        "rta: --model-option ambient=maybe: model radiosity expects on or off for ambient, found \"maybe\"\n"
+    );
+    assert_eq!(
+        bad("colour=1"),
+        "rta: --model-option colour=1: model radiosity has no option colour (it has patch-size, hemicube, threshold, ambient)\n"
+    );
+}
+
+#[test]
+fn every_radiosity_option_changes_the_solution() {
+    let dir = support::scratch("radiosity-options");
+    let scene = floor_under_the_cornell_light(&dir);
+    let render = |name: &str, options: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "render",
+            scene.to_str().unwrap(),
+            "--model",
+            "radiosity",
+            "-W",
+            "32",
+            "-H",
+            "24",
+            "-s",
+            "1",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        for o in options {
+            args.extend(["--model-option", o]);
+        }
+        let o = support::rta(&args);
+        assert!(o.status.success(), "{}", support::stderr(&o));
+        std::fs::read(&out).unwrap()
+    };
+    let base = ["patch-size=60", "hemicube=32", "threshold=0.5", "ambient=on"];
+    let reference = render("base.exr", &base);
+    for (k, changed) in
+        ["patch-size=80", "hemicube=64", "threshold=0.01", "ambient=off"].iter().enumerate()
+    {
+        let mut options = base;
+        options[k] = changed;
+        assert_ne!(render(&format!("{k}.exr"), &options), reference, "{changed} changes nothing");
+    }
 }
 
 #[test]

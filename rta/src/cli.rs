@@ -144,9 +144,10 @@ pub struct RenderArgs {
     #[arg(long)]
     pub model: Option<String>,
 
-    /// Set one of the model's options (`rta models --params` lists them); repeat for
-    /// several, e.g. `--model-option patch-size=20 --model-option hemicube=32` under
-    /// `--model radiosity`. A name the model does not have is an error.
+    /// Set one of the model's options; repeat for several, e.g. `--model-option
+    /// patch-size=20 --model-option hemicube=32` under `--model radiosity` (its options:
+    /// patch-size, hemicube, threshold, ambient=on|off). A name the model does not have
+    /// is an error that lists the ones it has.
     #[arg(long = "model-option", value_name = "NAME=VALUE")]
     pub model_option: Vec<String>,
 

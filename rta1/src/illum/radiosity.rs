@@ -88,9 +88,16 @@ impl IlluminationModel for Radiosity {
                 self.options.resolution = r as usize;
             }
             "threshold" => self.options.threshold = number("a positive fraction")?,
+            "ambient" => {
+                self.options.ambient = match value {
+                    "on" => true,
+                    "off" => false,
+                    _ => return Err(format!("expects on or off for ambient, found \"{value}\"")),
+                }
+            }
             _ => {
                 return Err(format!(
-                    "has no option {name} (it has patch-size, hemicube, threshold)"
+                    "has no option {name} (it has patch-size, hemicube, threshold, ambient)"
                 ))
             }
         }
