@@ -316,6 +316,19 @@ fn what_radiosity_cannot_cut_into_patches_is_refused_by_name() {
         support::stderr(&o),
         "rta: --model-option patch-size=3: model phong has no option patch-size\n"
     );
+    // An object's own model refuses the same way (no silent fallback to --model).
+    let o = support::rta(&[
+        "render",
+        "--surface-model",
+        "0=radiosity",
+        "-o",
+        "/tmp/rta-radiosity-refused.png",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        support::stderr(&o),
+        "rta: radiosity: object 1 (cylinder) cannot be cut into patches yet: only triangle meshes and quad lights are\n"
+    );
     let bad = |option: &str| {
         let o = support::rta(&[
             "render",

@@ -210,11 +210,13 @@ fn render_scene(
     let t_build = Instant::now();
     let mut tracer = render::tracer(&scene, plan.model.as_ref(), &plan.settings);
     if plan.per_object.iter().any(Option::is_some) {
+        // `--model-option`s are the main model's: an object's own model takes its
+        // defaults, and a scene it refuses is an error, not a silent fallback.
         tracer.object_models = plan
             .per_object
             .iter()
-            .map(|name| name.and_then(|n| prepared_model(n, &model_options(args), &scene).ok()))
-            .collect();
+            .map(|name| name.map(|n| prepared_model(n, &[], &scene)).transpose())
+            .collect::<Result<_, _>>()?;
     }
     let hash = loaded.inputs.hash;
     // A part's pixels are scaled by the exposure before it stores them: parts of other
