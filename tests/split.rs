@@ -418,3 +418,35 @@ fn bad_keyframes_point_at_themselves_and_convert_refuses_to_drop_them() {
     assert_eq!((code, err), (2, want));
     assert!(!dir.join("o.toml").exists());
 }
+
+#[test]
+fn a_part_is_the_same_bytes_run_after_run() {
+    // Many blocks compressed in parallel: written as they finished, they came out in
+    // another order (other bytes, the same pixels) from run to run.
+    let dir = scratch("split-part-bytes");
+    let scene = root().join("scenes/default.rta");
+    let part = |name: &str| {
+        let out = dir.join(name);
+        run(&[
+            "render",
+            scene.to_str().unwrap_or_default(),
+            "--width",
+            "1024",
+            "--height",
+            "512",
+            "--spp",
+            "1",
+            "--tile",
+            "1/2",
+            "--threads",
+            "2",
+            "-o",
+            out.to_str().unwrap_or_default(),
+        ]);
+        bytes(&out)
+    };
+    let first = part("a.exr");
+    for k in 0..3 {
+        assert!(first == part(&format!("b{k}.exr")), "run {k}: other bytes");
+    }
+}

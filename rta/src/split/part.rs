@@ -19,8 +19,8 @@ use super::Region;
 use crate::Error;
 use exr::meta::attribute::{AttributeValue, IntegerBounds, Text};
 use exr::prelude::{
-    Encoding, Image, Layer, LayerAttributes, ReadChannels, ReadLayers, SpecificChannels, Vec2,
-    WritableImage,
+    Encoding, Image, Layer, LayerAttributes, LineOrder, ReadChannels, ReadLayers, SpecificChannels,
+    Vec2, WritableImage,
 };
 use rta2::{Block, Flow, Frame, FrameInfo, Linear, PixelSink, SinkError};
 use std::collections::HashMap;
@@ -147,8 +147,11 @@ pub fn encode(
     keys.extend(meta.settings.iter().map(|(k, v)| format!("{SETTING}{k}={v}")));
     let keys = keys.iter().map(|k| Text::from(k.as_str())).collect();
     attributes.other.insert(Text::from(ATTRIBUTE), AttributeValue::TextVector(keys));
-    let layer =
-        Layer::new((w, region.height() as usize), attributes, Encoding::FAST_LOSSLESS, channels);
+    // Blocks in increasing order: with `FAST_LOSSLESS`'s unspecified order the blocks,
+    // compressed in parallel, are written as they finish, so the same part came out as
+    // other bytes run to run (a rerun Slurm task's part differed from the first).
+    let encoding = Encoding { line_order: LineOrder::Increasing, ..Encoding::FAST_LOSSLESS };
+    let layer = Layer::new((w, region.height() as usize), attributes, encoding, channels);
     let mut image = Image::from_layer(layer);
     image.attributes.display_window =
         IntegerBounds::new((0, 0), (frame.0 as usize, frame.1 as usize));
