@@ -216,6 +216,18 @@ fn floor_under_the_cornell_light(dir: &std::path::Path) -> std::path::PathBuf {
     std::path::PathBuf::from(scene)
 }
 
+/// `rta render SCENE --model radiosity -W w -H h -s 1 -o OUT EXTRA…`.
+fn render_radiosity(
+    scene: &std::path::Path,
+    (w, h): (&str, &str),
+    out: &std::path::Path,
+    extra: &[&str],
+) -> std::process::Output {
+    let (scene, out) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    let args = ["render", scene, "--model", "radiosity", "-W", w, "-H", h, "-s", "1", "-o", out];
+    support::rta(&[&args[..], extra].concat())
+}
+
 #[test]
 fn the_floor_under_the_cornell_light_has_the_closed_form_radiance() {
     use rta1::radiosity::scene::{Options, Solution};
@@ -257,23 +269,12 @@ fn a_radiosity_render_is_the_same_whatever_the_thread_count_or_the_split() {
     let scene = floor_under_the_cornell_light(&dir);
     let render = |name: &str, extra: &[&str]| {
         let out = dir.join(name);
-        let args = [
-            "render",
-            scene.to_str().unwrap(),
-            "--model",
-            "radiosity",
-            "--patch-size",
-            "60",
-            "-W",
-            "48",
-            "-H",
-            "32",
-            "-s",
-            "1",
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        let o = support::rta(&[&args[..], extra].concat());
+        let o = render_radiosity(
+            &scene,
+            ("48", "32"),
+            &out,
+            &[&["--patch-size", "60"], extra].concat(),
+        );
         assert!(o.status.success(), "{}", support::stderr(&o));
         out
     };
@@ -359,24 +360,8 @@ fn every_radiosity_option_changes_the_solution() {
     let scene = floor_under_the_cornell_light(&dir);
     let render = |name: &str, options: &[&str]| {
         let out = dir.join(name);
-        let mut args = vec![
-            "render",
-            scene.to_str().unwrap(),
-            "--model",
-            "radiosity",
-            "-W",
-            "32",
-            "-H",
-            "24",
-            "-s",
-            "1",
-            "-o",
-            out.to_str().unwrap(),
-        ];
-        for o in options {
-            args.extend(["--model-option", o]);
-        }
-        let o = support::rta(&args);
+        let extra: Vec<&str> = options.iter().flat_map(|o| ["--model-option", o]).collect();
+        let o = render_radiosity(&scene, ("32", "24"), &out, &extra);
         assert!(o.status.success(), "{}", support::stderr(&o));
         std::fs::read(&out).unwrap()
     };
@@ -398,26 +383,9 @@ fn a_radiosity_cache_is_written_once_read_after_and_refused_when_it_does_not_fit
     let cache = dir.join("solution.cache");
     let render = |patch: &str, out: &str| {
         let out = dir.join(out);
-        let o = support::rta(&[
-            "render",
-            scene.to_str().unwrap(),
-            "--model",
-            "radiosity",
-            "--patch-size",
-            patch,
-            "-W",
-            "32",
-            "-H",
-            "24",
-            "-s",
-            "1",
-            "-v",
-            "--radiosity-cache",
-            cache.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-        ]);
-        (o, out)
+        let cache = cache.to_str().unwrap();
+        let extra = ["--patch-size", patch, "-v", "--radiosity-cache", cache];
+        (render_radiosity(&scene, ("32", "24"), &out, &extra), out)
     };
     let (o, first) = render("60", "first.exr");
     assert!(o.status.success(), "{}", support::stderr(&o));

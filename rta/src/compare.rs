@@ -132,12 +132,9 @@ pub fn run(a: &CompareArgs) -> Result<(), Error> {
 
 fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
     let scene = crate::scene::load(a.scene.as_deref())?;
-    let mut models = Vec::new();
+    // Unknown names are refused before any render; each render creates its own model.
     for name in &a.models {
-        models.push((
-            name.clone(),
-            rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?,
-        ));
+        rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?;
     }
     let images = out.join("images");
     std::fs::create_dir_all(&images).map_err(|e| {
@@ -179,7 +176,7 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
         }
     };
 
-    let jobs = models.len() as u64 * a.spp.len() as u64 * u64::from(a.runs);
+    let jobs = a.models.len() as u64 * a.spp.len() as u64 * u64::from(a.runs);
     let bar = if tty {
         let b = indicatif::ProgressBar::new(jobs);
         let style = indicatif::ProgressStyle::with_template(
@@ -202,7 +199,7 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
     let mut rows = Vec::new();
     let mut finals: Vec<(String, ImageSink)> = Vec::new();
     let max_spp = a.spp.iter().copied().max().unwrap_or(1);
-    for (name, _) in &models {
+    for name in &a.models {
         for &spp in &a.spp {
             for run in 0..a.runs {
                 if let Some(b) = &bar {
@@ -213,9 +210,7 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
                 // A model's preparation (radiosity's solve) is part of its time: it is
                 // redone for every render, so each row pays for it.
                 let t0 = std::time::Instant::now();
-                let mut model =
-                    rta1::illum::create(name).map_err(|e| Error::Input(e.to_string()))?;
-                model.prepare(&scene).map_err(Error::Input)?;
+                let model = crate::prepared_model(name, &[], &scene)?;
                 let prepare = t0.elapsed();
                 let rep = render::render(&scene, model.as_ref(), &settings(spp, seed), &mut sink)?;
                 let row = Row {
