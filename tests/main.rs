@@ -34,6 +34,9 @@ mod convert;
 // keys' refusals word for word, threads and splits, conversion, keyframes, twins, glTF.
 mod cameras;
 
+// `rta inspect` and `--aov`: the inspected pixel is the rendered one, terms and layers sum to it.
+mod inspect;
+
 // The invariants written in ARCHITECTURE.md that a test can check.
 mod architecture;
 

@@ -497,7 +497,9 @@ pub struct Canvas {
 impl Canvas {
     /// A canvas of `width × height` pixels, all `fill`.
     pub fn new(width: u32, height: u32, fill: Linear) -> Canvas {
-        Canvas { image: ImageSink { width, height, pixels: vec![fill; (width * height) as usize] } }
+        Canvas {
+            image: ImageSink::from_pixels(width, height, vec![fill; (width * height) as usize]),
+        }
     }
 
     /// Sets one pixel; outside the canvas, nothing.

@@ -22,6 +22,11 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene to an image file.
     Render(RenderArgs),
+    /// Show why a pixel is its colour: the ray tree of each sample and, at every hit, the
+    /// illumination model's terms (they sum to the pixel, which is the rendered one to
+    /// the bit). Takes `rta render`'s flags that decide a pixel; those that only store
+    /// or show an image are refused.
+    Inspect(InspectArgs),
     /// Parse and validate a scene, and print a summary of it.
     Check {
         /// The scene file (.rta, .toml, or a mesh .obj/.gltf/.glb; `-`: standard input).
@@ -79,6 +84,23 @@ pub enum Command {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+}
+
+/// Flags of `rta inspect`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct InspectArgs {
+    /// The pixel to inspect, `X,Y` (column and row from the top left, from 0); give it
+    /// again for more pixels.
+    #[arg(long, value_name = "X,Y", required = true)]
+    pub pixel: Vec<String>,
+
+    /// Show only sample I of each pixel (the pixel's value stays the mean of them all).
+    #[arg(long, value_name = "I")]
+    pub sample: Option<u32>,
+
+    /// The render the pixels belong to.
+    #[command(flatten)]
+    pub render: RenderArgs,
 }
 
 /// Flags of `rta render`.
@@ -202,8 +224,18 @@ pub struct RenderArgs {
     #[arg(long)]
     pub strict: bool,
 
+    /// Store image layers beside the colour, in the same .exr (`ambient.R`, `depth.Y`, …):
+    /// the lighting layers of the model's terms, which sum to the image — ambient,
+    /// diffuse, highlight, reflection, transmission, emission, sky, atmosphere, other
+    /// (`lighting`: all) — and data about each pixel's first hit — albedo, normal,
+    /// depth, object, rays, time (`data`: all; `all`: everything). `rta models` lists
+    /// each model's lighting layers.
+    #[arg(long, value_name = "LIST")]
+    pub aov: Option<String>,
+
     /// With --stats: print the statistics as one JSON object instead (for scripts).
-    #[arg(long, requires = "stats")]
+    /// `rta inspect --json`: the ray trees as JSON (schema `rta/schema/inspect-v1.json`).
+    #[arg(long)]
     pub json: bool,
 
     /// Print nothing but errors and warnings (a warning is about the scene, and a script

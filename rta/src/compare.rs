@@ -439,7 +439,7 @@ fn save_linear(img: &ImageSink, path: &Path, format: Format) -> Result<(), Error
 
 fn save_rgb8(buf: &[u8], w: u32, h: u32, path: &Path) -> Result<(), Error> {
     let pixels = buf.chunks(3).map(|p| [0, 1, 2].map(|c| f32::from(p[c]) / 255.0)).collect();
-    let img = ImageSink { width: w, height: h, pixels };
+    let img = ImageSink::from_pixels(w, h, pixels);
     store::save(&img, path, Format::Png, Encoding::Direct)
         .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))
 }

@@ -118,7 +118,7 @@ pub fn run(a: &DiffArgs, out: &mut dyn std::io::Write) -> Result<(), Error> {
     if let Some(path) = &a.heatmap {
         let map = metrics::rel_error_map(&va, &vb);
         let pixels = map.iter().map(|e| sheet::heat(*e).map(|c| f32::from(c) / 255.0)).collect();
-        let img = ImageSink { width: w, height: h, pixels };
+        let img = ImageSink::from_pixels(w, h, pixels);
         store::save(&img, path, Format::Png, Encoding::Direct)
             .map_err(|e| Error::Runtime(format!("{}: cannot write: {e}", path.display())))?;
     }

@@ -27,6 +27,7 @@
 //!   and its exercises' solutions ([`book::solutions`], compiled always so tests can run them).
 
 pub mod antialias;
+pub mod aov;
 pub mod book;
 pub mod checkpoint;
 pub mod cli;
@@ -37,6 +38,7 @@ pub mod display;
 pub mod error;
 pub mod export;
 pub mod fuzzing;
+pub mod inspect;
 pub mod material_keys;
 pub mod model_cache;
 pub mod output;
@@ -93,6 +95,7 @@ pub fn run(cli: &Cli) -> Result<(), Error> {
 pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
     match &cli.command {
         Command::Render(args) => render_command(args, stdout),
+        Command::Inspect(args) => inspect::run(args, stdout),
         Command::Check { scene, limits, json } => {
             let s = scene::load_arg(Some(scene), &limits.options())?;
             warn(&s.inputs);
@@ -126,22 +129,18 @@ pub fn run_with_stdout(cli: &Cli, stdout: &mut dyn std::io::Write) -> Result<(),
 }
 
 fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<(), Error> {
+    if args.json && !args.stats {
+        return Err(Error::Input(
+            "--json prints the statistics of --stats as JSON: give --stats too".to_owned(),
+        ));
+    }
     let format = preflight::before_scene(args)?;
     let t0 = Instant::now();
     let mut loaded = scene::load_arg(args.scene.as_deref(), &args.limits.options())?;
     let parse_time = t0.elapsed();
     warn(&loaded.inputs);
     preflight::after_scene(args, &loaded.inputs)?;
-    // Material keys an object's model ignores: warned about (or refused) once, whatever
-    // the frames (keyframes move objects, never change their materials).
-    let model_name = model_name(args, &loaded.settings);
-    let by_type = surface_models(&args.surface_model)?;
-    let per_object = material_keys::per_object(&loaded.scene, &by_type, &loaded.object_models);
-    let unused = material_keys::unused(&loaded.material_keys, &per_object, &model_name);
-    match unused.first() {
-        Some(first) if args.strict => return Err(Error::Input(first.clone())),
-        _ => unused.iter().for_each(|w| eprintln!("rta: warning: {w}")),
-    }
+    material_warnings(args, &loaded)?;
     let Some(anim) = &loaded.animation else {
         if args.frame.is_some() || args.frames.is_some() {
             return Err(Error::Input(format!(
@@ -181,6 +180,40 @@ fn render_command(args: &RenderArgs, stdout: &mut dyn std::io::Write) -> Result<
     Ok(())
 }
 
+/// Material keys an object's model ignores: warned about (or, with `--strict`, refused)
+/// once, whatever the frames (keyframes move objects, never change their materials).
+pub(crate) fn material_warnings(args: &RenderArgs, loaded: &scene::Loaded) -> Result<(), Error> {
+    let model_name = model_name(args, &loaded.settings);
+    let by_type = surface_models(&args.surface_model)?;
+    let per_object = material_keys::per_object(&loaded.scene, &by_type, &loaded.object_models);
+    let unused = material_keys::unused(&loaded.material_keys, &per_object, &model_name);
+    match unused.first() {
+        Some(first) if args.strict => Err(Error::Input(first.clone())),
+        _ => {
+            unused.iter().for_each(|w| eprintln!("rta: warning: {w}"));
+            Ok(())
+        }
+    }
+}
+
+/// The tracer of a frame's plan: its model, and each object's own where it has one.
+pub(crate) fn frame_tracer<'a>(
+    plan: &'a FramePlan<'_>,
+    scene: &'a Scene,
+) -> Result<rta1::trace::Tracer<'a>, Error> {
+    let mut tracer = render::tracer(scene, plan.model.as_ref(), &plan.settings);
+    if plan.per_object.iter().any(Option::is_some) {
+        // `--model-option`s are the main model's: an object's own model takes its
+        // defaults, and a scene it refuses is an error, not a silent fallback.
+        tracer.object_models = plan
+            .per_object
+            .iter()
+            .map(|name| name.map(|n| prepared_model(n, &[], scene)).transpose())
+            .collect::<Result<_, _>>()?;
+    }
+    Ok(tracer)
+}
+
 /// The model the render uses where no object names its own: `--model`, else the scene
 /// file's, else the thesis's.
 fn model_name(args: &RenderArgs, file: &scene::RenderSettings) -> String {
@@ -208,16 +241,7 @@ fn render_scene(
     let plan = plan_frame(args, loaded, &scene)?;
     checkpoint::catch_interrupts();
     let t_build = Instant::now();
-    let mut tracer = render::tracer(&scene, plan.model.as_ref(), &plan.settings);
-    if plan.per_object.iter().any(Option::is_some) {
-        // `--model-option`s are the main model's: an object's own model takes its
-        // defaults, and a scene it refuses is an error, not a silent fallback.
-        tracer.object_models = plan
-            .per_object
-            .iter()
-            .map(|name| name.map(|n| prepared_model(n, &[], &scene)).transpose())
-            .collect::<Result<_, _>>()?;
-    }
+    let tracer = frame_tracer(&plan, &scene)?;
     let hash = loaded.inputs.hash;
     // A part's pixels are scaled by the exposure before it stores them: parts of other
     // exposures are parts of another image.
@@ -230,7 +254,7 @@ fn render_scene(
         every: std::time::Duration::from_secs_f64(args.checkpoint_every),
         key: checkpoint::key(hash, &format!("{}|{region:?}", plan.content)),
     });
-    let settings = render::Settings { checkpoint, region, ..plan.settings };
+    let settings = render::Settings { checkpoint, region, ..plan.settings.clone() };
     let built = t_build.elapsed();
     if args.verbose {
         let about = (plan.model_name.as_str(), plan.model.parameters());
@@ -259,10 +283,10 @@ fn render_scene(
 }
 
 /// A frame's render, resolved from the flags and the scene file before any work.
-struct FramePlan<'a> {
+pub(crate) struct FramePlan<'a> {
     /// The render's settings (without its part and checkpoint, which need the tracer).
-    settings: render::Settings,
-    model_name: String,
+    pub(crate) settings: render::Settings,
+    pub(crate) model_name: String,
     model: Box<dyn rta1::illum::IlluminationModel>,
     /// The time the model took to prepare (radiosity's solve).
     prepare: std::time::Duration,
@@ -316,7 +340,7 @@ fn model_options(args: &RenderArgs) -> Vec<String> {
 
 /// Resolves `args` over the scene file's `[render]` settings (flags override the file,
 /// which overrides the defaults).
-fn plan_frame<'a>(
+pub(crate) fn plan_frame<'a>(
     args: &'a RenderArgs,
     loaded: &'a scene::Loaded,
     scene: &Scene,
@@ -373,6 +397,10 @@ fn plan_frame<'a>(
         model: model_name.clone(),
         region: None,
         adaptive: args.aa.resolve(spp)?,
+        aov: match &args.aov {
+            Some(list) => aov::parse(list)?,
+            None => Vec::new(),
+        },
     };
     // Models, size, samples, depth, seed, the frame, and the flags that change the scene.
     let content = format!(
@@ -507,7 +535,7 @@ fn stored_then_interrupted(args: &RenderArgs) -> Result<(), Error> {
 }
 
 /// Prints the warnings of a scene load to stderr.
-fn warn(inputs: &scene::Inputs) {
+pub(crate) fn warn(inputs: &scene::Inputs) {
     for w in &inputs.warnings {
         eprintln!("rta: warning: {w}");
     }

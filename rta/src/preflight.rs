@@ -15,6 +15,20 @@ pub fn before_scene(args: &RenderArgs) -> Result<Format, Error> {
     if let Some(m) = &args.model {
         rta1::illum::create(m).map_err(|e| Error::Input(e.to_string()))?;
     }
+    if let Some(list) = &args.aov {
+        crate::aov::parse(list)?;
+        if format != Format::Exr {
+            return Err(Error::Input(format!(
+                "--aov: the layers are stored in a multi-layer .exr; {} is not one (give -o FILE.exr)",
+                args.output.display()
+            )));
+        }
+        if args.exposure != 0.0 {
+            return Err(Error::Input(
+                "--aov and --exposure do not go together: the lighting layers sum to the unexposed image".to_owned(),
+            ));
+        }
+    }
     if let (Some(w), Some(h)) = (args.width, args.height) {
         check_pixels(w, h, args.limits.max_pixels)?;
     }

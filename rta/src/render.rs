@@ -80,6 +80,8 @@ pub struct Settings {
     /// Adaptive supersampling (`--aa adaptive`) instead of `spp` samples per pixel;
     /// `None`: `spp` stratified samples (`--aa none`).
     pub adaptive: Option<Adaptive>,
+    /// Image layers to store beside the colour (`--aov`, [`crate::aov`]); empty: none.
+    pub aov: Vec<crate::aov::Aov>,
 }
 
 impl Default for Settings {
@@ -101,6 +103,7 @@ impl Default for Settings {
             model: String::new(),
             region: None,
             adaptive: None,
+            aov: Vec::new(),
         }
     }
 }
@@ -179,6 +182,19 @@ pub fn render_with(
             "--progressive and --aa adaptive do not go together: adaptive supersampling decides a pixel's samples from its corners, not in passes".to_owned(),
         ));
     }
+    if !s.aov.is_empty() {
+        let with = [
+            (s.progressive, "--progressive"),
+            (s.checkpoint.is_some(), "--checkpoint"),
+            (s.adaptive.is_some(), "--aa adaptive"),
+            (s.region.is_some(), "--crop and --tile"),
+        ];
+        if let Some((_, flag)) = with.iter().find(|(on, _)| *on) {
+            return Err(Error::Input(format!(
+                "--aov and {flag} do not go together: image layers are gathered per pixel from its own samples in one render of the whole frame"
+            )));
+        }
+    }
     if s.progressive && s.checkpoint.is_some() {
         return Err(Error::Input(
             "--progressive and --checkpoint do not go together: a checkpoint keeps finished tiles, and a progressive render finishes none before its last pass".to_owned(),
@@ -205,6 +221,7 @@ pub fn render_with(
     info.tiles = total_tiles as u32;
     info.scene = s.scene.clone();
     info.model = s.model.clone();
+    info.extra_channels = crate::aov::channels(&s.aov);
     let sink_err = |e: SinkError| Error::Runtime(e.to_string());
     sink.begin_frame(&info).map_err(sink_err)?;
     let stop = AtomicBool::new(false);
@@ -285,6 +302,7 @@ pub fn render_with(
                 feed.report.rays = counts.total();
                 let mut block = Block::new(tile.x, tile.y, tile.width, tile.height, &tile.pixels);
                 block.samples = until;
+                block.extra = &tile.extra;
                 feed.put(&block);
                 if let Some(b) = &bar {
                     b.inc(1);
@@ -451,6 +469,8 @@ struct Tile {
     width: u32,
     height: u32,
     pixels: Vec<Linear>,
+    /// The values of the render's image layers ([`Settings::aov`]), pixel after pixel.
+    extra: Vec<f32>,
     counts: RayCounts,
 }
 
@@ -469,7 +489,27 @@ fn render_tile(
     // One shadow cache for the tile: neighbouring pixels meet the same blockers.
     let mut cache = ShadowCache::default();
     let frame = rta1::trace::Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };
+    let mut extra = Vec::new();
     match (state, s.adaptive) {
+        (None, None) if !s.aov.is_empty() => {
+            // Each pixel traced with a record of its camera rays' terms: the same colour.
+            let mut record = rta1::trace::record::Record::camera_only();
+            for j in y..y + height {
+                for i in x..x + width {
+                    let (before, t0) = (counts.total(), Instant::now());
+                    let c =
+                        tracer.pixel_recorded(i, j, frame, &mut counts, &mut cache, &mut record);
+                    let seconds = t0.elapsed().as_secs_f64();
+                    pixels.push(c.to_array().map(to_f32));
+                    let data = crate::aov::PixelData {
+                        record: &record,
+                        rays: counts.total() - before,
+                        seconds,
+                    };
+                    crate::aov::push(&s.aov, &data, &mut extra);
+                }
+            }
+        }
         (None, Some(aa)) => {
             let block = tracer.adaptive_block(&aa, frame, tile, &mut counts, &mut cache);
             pixels.extend(block.iter().map(|c| c.to_array().map(to_f32)));
@@ -495,7 +535,7 @@ fn render_tile(
             }
         }
     }
-    Tile { x, y, width, height, pixels, counts }
+    Tile { x, y, width, height, pixels, extra, counts }
 }
 
 /// How long the calling thread sleeps when no tile is waiting.
@@ -505,7 +545,7 @@ const POLL: Duration = Duration::from_millis(1);
 /// of intensity 1e99 is legal in a scene) saturate at `±f32::MAX` instead of becoming
 /// infinite, and a NaN (which the tracer already replaces per sample) becomes 0, so no
 /// pixel is ever NaN or infinite (found by the `load_render` fuzzer).
-fn to_f32(v: f64) -> f32 {
+pub(crate) fn to_f32(v: f64) -> f32 {
     if v.is_nan() {
         0.0
     } else {

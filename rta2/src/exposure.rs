@@ -51,10 +51,12 @@ impl<S: PixelSink> PixelSink for Exposure<S> {
         }
         // The assembled frame is the tracer's; the sinks behind this one see it exposed,
         // as they saw every block.
+        // Extra channels (image layers) are data about the render, kept as they are.
         let image = ImageSink {
-            width: frame.image.width,
-            height: frame.image.height,
             pixels: self.scaled(&frame.image.pixels),
+            extra_channels: frame.image.extra_channels.clone(),
+            extra: frame.image.extra.clone(),
+            ..ImageSink::from_pixels(frame.image.width, frame.image.height, Vec::new())
         };
         self.inner.finish_frame(&Frame { image: &image, ..*frame })
     }

@@ -145,12 +145,22 @@ pub struct ImageSink {
     pub height: u32,
     /// `width × height` pixels, row by row from the top.
     pub pixels: Vec<Linear>,
+    /// The names of the channels stored beside the colour ([`FrameInfo::extra_channels`]).
+    pub extra_channels: Vec<String>,
+    /// Their values, pixel after pixel, each pixel's channels together.
+    pub extra: Vec<f32>,
 }
 
 impl ImageSink {
     /// An empty (0 × 0) image; [`PixelSink::begin_frame`] sizes it.
     pub fn new() -> ImageSink {
         ImageSink::default()
+    }
+
+    /// A `width × height` image of `pixels` (row by row from the top), without extra
+    /// channels.
+    pub fn from_pixels(width: u32, height: u32, pixels: Vec<Linear>) -> ImageSink {
+        ImageSink { width, height, pixels, ..ImageSink::default() }
     }
 
     /// The pixel at column `x`, row `y`.
@@ -169,6 +179,8 @@ impl PixelSink for ImageSink {
         self.width = info.width;
         self.height = info.height;
         self.pixels = vec![[0.0; 3]; info.width as usize * info.height as usize];
+        self.extra_channels = info.extra_channels.clone();
+        self.extra = vec![0.0; self.pixels.len() * self.extra_channels.len()];
         Ok(())
     }
 
@@ -177,6 +189,12 @@ impl PixelSink for ImageSink {
             let row = ((block.y + dy) * self.width + block.x) as usize;
             let src = &block.pixels[(dy * block.width) as usize..][..block.width as usize];
             self.pixels[row..row + block.width as usize].copy_from_slice(src);
+            let k = self.extra_channels.len();
+            if k > 0 && block.extra.len() == block.pixels.len() * k {
+                let src =
+                    &block.extra[(dy * block.width) as usize * k..][..block.width as usize * k];
+                self.extra[row * k..(row + block.width as usize) * k].copy_from_slice(src);
+            }
         }
         Ok(Flow::Continue)
     }

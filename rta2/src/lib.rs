@@ -95,6 +95,10 @@ pub struct FrameInfo {
     pub scene: String,
     /// The illumination model's name.
     pub model: String,
+    /// Channels stored beside the colour (image layers, `--aov`), by their EXR names
+    /// (`ambient.R`, `depth.Y`); every block carries their values ([`Block::extra`]).
+    /// Empty for a plain image.
+    pub extra_channels: Vec<String>,
 }
 
 impl FrameInfo {
@@ -135,12 +139,15 @@ pub struct Block<'a> {
     /// When the frame's palette is known ([`FrameInfo::palette`]): each pixel's index
     /// into it, as the palette screen shows the block.
     pub indices: Option<&'a [u8]>,
+    /// The values of [`FrameInfo::extra_channels`], pixel after pixel (each pixel's
+    /// channels together, in their order); empty when the frame has none.
+    pub extra: &'a [f32],
 }
 
 impl<'a> Block<'a> {
     /// A final block of `width × height` `pixels` at `(x, y)`, without indices.
     pub fn new(x: u32, y: u32, width: u32, height: u32, pixels: &'a [Linear]) -> Block<'a> {
-        Block { x, y, width, height, pixels, samples: 0, indices: None }
+        Block { x, y, width, height, pixels, samples: 0, indices: None, extra: &[] }
     }
 
     /// The pixel at `(dx, dy)` inside the block.

@@ -244,6 +244,9 @@ fn exr_bytes(
     }
     let at = |p: Vec2<usize>| p.y() * w + p.x();
     let mut cursor = Cursor::new(Vec::new());
+    if !image.extra_channels.is_empty() {
+        return layered_exr_bytes(image, alpha, attributes);
+    }
     let written = match alpha {
         Some(a) => Image::from_layer(Layer::new(
             (w, h),
@@ -269,6 +272,36 @@ fn exr_bytes(
         .to_buffered(&mut cursor),
     };
     written.map_err(io::Error::other)?;
+    Ok(cursor.into_inner())
+}
+
+/// An OpenEXR file of the colour (`R`, `G`, `B`, and `A`) and the image's extra channels
+/// by their names (`ambient.R`, …: layers, as tev and the OpenEXR tools group them).
+fn layered_exr_bytes(
+    image: &ImageSink,
+    alpha: Option<&[f32]>,
+    attributes: exr::prelude::LayerAttributes,
+) -> io::Result<Vec<u8>> {
+    use exr::prelude::*;
+    let (w, h) = (image.width as usize, image.height as usize);
+    let k = image.extra_channels.len();
+    let colour = |c: usize| image.pixels.iter().map(|p| p[c]).collect::<Vec<f32>>();
+    let mut list = vec![
+        AnyChannel::new("R", FlatSamples::F32(colour(0))),
+        AnyChannel::new("G", FlatSamples::F32(colour(1))),
+        AnyChannel::new("B", FlatSamples::F32(colour(2))),
+    ];
+    if let Some(a) = alpha {
+        list.push(AnyChannel::new("A", FlatSamples::F32(a.to_vec())));
+    }
+    for (n, name) in image.extra_channels.iter().enumerate() {
+        let values: Vec<f32> = image.extra.iter().skip(n).step_by(k).copied().collect();
+        list.push(AnyChannel::new(name.as_str(), FlatSamples::F32(values)));
+    }
+    let channels = AnyChannels::sort(list.into());
+    let layer = Layer::new((w, h), attributes, exr::prelude::Encoding::SMALL_LOSSLESS, channels);
+    let mut cursor = Cursor::new(Vec::new());
+    Image::from_layer(layer).write().to_buffered(&mut cursor).map_err(io::Error::other)?;
     Ok(cursor.into_inner())
 }
 

@@ -150,7 +150,7 @@ pub fn collect(dir: &Path) -> Result<(), Error> {
                 return Err(missing(&p));
             }
             let r = load_reference(&p, a.width, a.height)?;
-            let img = ImageSink { width: a.width, height: a.height, pixels: r.clone() };
+            let img = ImageSink::from_pixels(a.width, a.height, r.clone());
             save_linear(&img, &out.join("reference.png"), Format::Png)?;
             r
         }
@@ -179,7 +179,7 @@ pub fn collect(dir: &Path) -> Result<(), Error> {
                     rel_mse: super::metrics::rel_mse(&pixels, &reference),
                 });
                 if spp == max_spp && run == 0 {
-                    let img = ImageSink { width: a.width, height: a.height, pixels };
+                    let img = ImageSink::from_pixels(a.width, a.height, pixels);
                     save_linear(&img, &out.join(format!("{m}_{spp}spp.exr")), Format::Exr)?;
                     save_linear(&img, &out.join(format!("{m}_{spp}spp.png")), Format::Png)?;
                     finals.push((m.clone(), img));

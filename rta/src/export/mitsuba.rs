@@ -456,7 +456,7 @@ fn sky_exr(scene: &Scene) -> Vec<u8> {
             pixels.push([c.x as f32, c.y as f32, c.z as f32]);
         }
     }
-    let img = ImageSink { width: w, height: h, pixels };
+    let img = ImageSink::from_pixels(w, h, pixels);
     rta2::store::encode(&img, rta2::store::Format::Exr, Encoding::Direct).unwrap_or_default()
 }
 

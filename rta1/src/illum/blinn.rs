@@ -26,6 +26,7 @@ use super::phong::local_coefficients;
 use super::terms::{lamp_light, view};
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 
@@ -67,16 +68,27 @@ impl IlluminationModel for Blinn {
         let n = hit.facing_normal();
         let v = view(hit);
         let c = hit.colour;
-        let mut i = self.ka * ctx.scene().ambient * c;
+        let t = ctx.terms();
+        let mut i = t.add(Layer::Ambient, "ambient", self.ka * ctx.scene().ambient * c);
         ctx.for_each_lamp(hit, |light| {
             let e = lamp_light(&light);
-            i += kd * light.dir.dot(n).max(0.0) * e * c;
+            i += t.lamp(
+                Layer::Diffuse,
+                "diffuse",
+                light.index,
+                kd * light.dir.dot(n).max(0.0) * e * c,
+            );
             if ks > 0.0 {
                 let h = (light.dir + v).normalize_or_zero();
-                i += ks * n.dot(h).max(0.0).powf(n_exp) * e;
+                let s = ks * n.dot(h).max(0.0).powf(n_exp) * e;
+                i += t.lamp(Layer::Highlight, "specular", light.index, s);
             }
         });
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight]
     }
 
     fn parameters(&self) -> String {

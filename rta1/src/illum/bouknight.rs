@@ -18,6 +18,7 @@
 use super::terms::view;
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 
@@ -59,7 +60,13 @@ impl IlluminationModel for Bouknight {
         let l = view(hit);
         let c = hit.colour;
         let kd = hit.params.kd.unwrap_or(self.kd);
-        self.ka * ctx.scene().ambient * c + kd * n.dot(l).max(0.0) * self.light * c
+        let t = ctx.terms();
+        t.add(Layer::Ambient, "ambient", self.ka * ctx.scene().ambient * c)
+            + t.add(Layer::Diffuse, "diffuse", kd * n.dot(l).max(0.0) * self.light * c)
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse]
     }
 
     fn parameters(&self) -> String {

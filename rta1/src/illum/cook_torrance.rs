@@ -42,6 +42,7 @@ use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 use glam::DVec3;
@@ -103,18 +104,25 @@ impl CtLobe {
 
     /// `kd Rd + ks Rbd` for unit `n`, `l` (to the light) and `v` (to the viewer).
     pub fn brdf(&self, n: DVec3, l: DVec3, v: DVec3) -> Rgb {
+        let (diffuse, specular) = self.brdf_parts(n, l, v);
+        diffuse + specular
+    }
+
+    /// The BRDF's diffuse part `kd Rd` and specular part `ks Rbd`.
+    pub fn brdf_parts(&self, n: DVec3, l: DVec3, v: DVec3) -> (Rgb, Rgb) {
         let (nl, nv) = (n.dot(l), n.dot(v));
         if nl <= 0.0 || nv <= 0.0 {
-            return Rgb::ZERO;
+            return (Rgb::ZERO, Rgb::ZERO);
         }
-        let mut f = self.kd * self.colour / PI;
+        let diffuse = self.kd * self.colour / PI;
         if self.ks > 0.0 {
             let h = (l + v).normalize();
             let (nh, vh) = (n.dot(h), v.dot(h));
             let dg = self.d_ct(nh) * g_torrance_sparrow(nh, nv, nl, vh);
-            f += self.ks * dg * self.f.eval(vh) / (PI * nl * nv);
+            (diffuse, self.ks * dg * self.f.eval(vh) / (PI * nl * nv))
+        } else {
+            (diffuse, Rgb::ZERO)
         }
-        f
     }
 }
 
@@ -169,16 +177,27 @@ impl IlluminationModel for CookTorrance {
         let n = hit.facing_normal();
         let v = view(hit);
         // Ra = π Rd = C.
-        let mut i =
-            if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
+        let t = ctx.terms();
+        let mut i = if lobe.kd > 0.0 {
+            t.add(Layer::Ambient, "ambient", self.ka * ctx.scene().ambient * hit.colour)
+        } else {
+            Rgb::ZERO
+        };
         ctx.for_each_lamp(hit, |light| {
             let in_dw = PI * lamp_light(&light);
-            i += in_dw * n.dot(light.dir) * lobe.brdf(n, light.dir, v);
+            let (diffuse, specular) = lobe.brdf_parts(n, light.dir, v);
+            let e = in_dw * n.dot(light.dir);
+            i += t.lamp(Layer::Diffuse, "diffuse", light.index, e * diffuse);
+            i += t.lamp(Layer::Highlight, "specular", light.index, e * specular);
         });
         if smooth {
             i += fresnel_branches(hit, lobe.f.eval(n.dot(v)), ctx);
         }
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight, Layer::Reflection, Layer::Transmission]
     }
 
     fn parameters(&self) -> String {

@@ -50,6 +50,7 @@ use super::terms::{lamp_light, relative_eta, seen_from_inside, smooth_branches, 
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 use glam::DVec3;
@@ -184,16 +185,24 @@ impl IlluminationModel for Hall {
         let n = hit.facing_normal();
         let v = view(hit);
         let c = hit.colour;
-        let mut i = if k.kd > 0.0 { self.ka * c * ctx.scene().ambient } else { Rgb::ZERO };
+        let t = ctx.terms();
+        let mark = t.mark();
+        let mut i = if k.kd > 0.0 {
+            t.add(Layer::Ambient, "ambient", self.ka * c * ctx.scene().ambient)
+        } else {
+            Rgb::ZERO
+        };
         if k.kd > 0.0 || k.ks > 0.0 {
             ctx.for_each_lamp(hit, |light| {
                 let e = lamp_light(&light);
                 if k.kd > 0.0 {
-                    i += k.kd * c * n.dot(light.dir).max(0.0) * e;
+                    let d = k.kd * c * n.dot(light.dir).max(0.0) * e;
+                    i += t.lamp(Layer::Diffuse, "diffuse", light.index, d);
                 }
                 if k.ks > 0.0 {
                     let h = (light.dir + v).normalize_or_zero();
-                    i += k.ks * n.dot(h).max(0.0).powf(k.n) * k.f.eval(v.dot(h)) * e;
+                    let s = k.ks * n.dot(h).max(0.0).powf(k.n) * k.f.eval(v.dot(h)) * e;
+                    i += t.lamp(Layer::Highlight, "highlight", light.index, s);
                 }
             });
         }
@@ -210,7 +219,8 @@ impl IlluminationModel for Hall {
             ctx.for_each_lamp_behind(hit, |light| {
                 let h = transmission_half_vector(v, light.dir, nv, nl, n);
                 let ft = 1.0 - fresnel(v.dot(h).abs(), eta);
-                i += k.kt * n.dot(h).max(0.0).powf(n_exp) * ft * lamp_light(&light);
+                let s = k.kt * n.dot(h).max(0.0).powf(n_exp) * ft * lamp_light(&light);
+                i += t.lamp(Layer::Highlight, "transmission highlight", light.index, s);
             });
         }
         let wr = if k.mirror { k.ks * fr } else { Rgb::ZERO };
@@ -218,15 +228,25 @@ impl IlluminationModel for Hall {
         i += smooth_branches(hit, wr, wt, ior, self.min_weight, ctx);
         if seen_from_inside(hit) {
             // A^d: the light crossed hit.t of the material to get back to the previous point.
-            if let Some(a) = hit.params.absorption {
+            let kept = if let Some(a) = hit.params.absorption {
                 let d = hit.t;
-                i *= Rgb::new((-a.x * d).exp(), (-a.y * d).exp(), (-a.z * d).exp());
+                Rgb::new((-a.x * d).exp(), (-a.y * d).exp(), (-a.z * d).exp())
             } else if self.absorption_length > 0.0 {
                 let d = hit.t / self.absorption_length;
-                i *= Rgb::new(c.x.powf(d), c.y.powf(d), c.z.powf(d));
+                Rgb::new(c.x.powf(d), c.y.powf(d), c.z.powf(d))
+            } else {
+                Rgb::ONE
+            };
+            if kept != Rgb::ONE {
+                i *= kept;
+                t.scale_since(mark, kept);
             }
         }
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight, Layer::Reflection, Layer::Transmission]
     }
 
     fn parameters(&self) -> String {

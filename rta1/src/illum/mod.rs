@@ -133,6 +133,15 @@ pub trait IlluminationModel: Send + Sync {
         Err("has no prepared state to restore".to_owned())
     }
 
+    /// The lighting layers ([`Layer`](crate::trace::record::Layer)) the model's terms
+    /// belong to, for `rta models` and `--aov` (the tracer adds the sky, the emitters
+    /// seen and the atmosphere to any model's: [`Layer::TRACER`](crate::trace::record::Layer::TRACER)).
+    /// Defaults to none: a model that names no terms has all its light in the layer
+    /// `other` (see [`crate::trace::record`]).
+    fn layers(&self) -> &'static [crate::trace::record::Layer] {
+        &[]
+    }
+
     /// The depth limit when the user gives none: 5 (recursion of mirror and refracted
     /// rays); a path tracer asks for more.
     fn default_max_depth(&self) -> u32 {

@@ -82,6 +82,7 @@ use crate::sampling::warps::{cone_pdf, sphere_cone, uniform_cone};
 use crate::scene::lights;
 use crate::scene::material::{Params, Surface};
 use crate::scene::{Lamp, SurfaceHit};
+use crate::trace::record::{Layer, Stop};
 use crate::trace::{Cast, Context, RayKind};
 use crate::Rgb;
 use conductor::Fresnel;
@@ -137,28 +138,43 @@ impl IlluminationModel for PathTrace {
         let mut crossings = 1.0;
         let limit = ctx.max_depth().saturating_sub(ctx.depth());
         let mut hit = *first;
+        // The record's names (see `crate::trace::record`): the light gathered at the
+        // first hit is its direct light; everything later came along the first bounce,
+        // a reflection or a transmission.
+        let t = ctx.terms();
+        let mut layer = Layer::Diffuse;
         for bounce in 0..=limit {
             let wo = -hit.incident;
             let bsdf = self.bsdf(&hit);
             if !bsdf.is_delta() {
-                l += beta * direct(&hit, &bsdf, wo, ctx);
-                l += beta * lights::direct(&hit, bsdf.n, |wi| bsdf.eval(wo, wi), ctx);
+                let lamps = beta * direct(&hit, &bsdf, wo, ctx);
+                l += t.vertex(layer, "lamps (NEE)", bounce, lamps);
+                let lit = beta * lights::direct(&hit, bsdf.n, |wi| bsdf.eval(wo, wi), ctx);
+                l += t.vertex(layer, "lights (NEE)", bounce, lit);
             }
             let (u_lobe, u) = (ctx.sample_1d(), ctx.sample_2d());
-            let Some(s) = bsdf.sample(wo, u_lobe, u) else { break };
+            let Some(s) = bsdf.sample(wo, u_lobe, u) else {
+                t.path_end(Stop::Absorbed);
+                break;
+            };
             beta *= s.weight;
             crossings *= s.radiance_scale;
             if beta == Rgb::ZERO || !beta.is_finite() {
+                t.path_end(Stop::Absorbed);
                 break;
             }
             if bounce + 1 >= self.rr_start {
                 let q = (beta.max_element() / crossings).min(0.95);
                 if ctx.sample_1d() >= q {
+                    t.path_end(Stop::Roulette);
                     break;
                 }
                 beta /= q;
             }
             let through = s.wi.dot(hit.normal) * wo.dot(hit.normal) < 0.0;
+            if bounce == 0 {
+                layer = if through { Layer::Transmission } else { Layer::Reflection };
+            }
             let kind = match (s.delta, through) {
                 (false, _) => RayKind::Scatter,
                 (true, true) => RayKind::Refraction,
@@ -180,9 +196,10 @@ impl IlluminationModel for PathTrace {
                 };
                 beta *= beer_lambert(sigma, t);
             }
+            let vertex = bounce + 1;
             match cast {
                 Cast::Sky => {
-                    l += beta * ctx.sky(s.wi);
+                    l += t.vertex(layer, "sky", vertex, beta * ctx.sky(s.wi));
                     break;
                 }
                 Cast::Lamp(n, _) => {
@@ -195,17 +212,20 @@ impl IlluminationModel for PathTrace {
                                 power_heuristic(s.pdf, cone_pdf(cos_max))
                             })
                     };
-                    l += beta * w * emitted(&lamp);
+                    l += t.vertex(layer, "lamp reached (MIS)", vertex, beta * w * emitted(&lamp));
                     break;
                 }
-                Cast::Light(n, t) => {
-                    l += beta * lights::reached(ctx, n, &ray, t, s.pdf, s.delta);
+                Cast::Light(n, d) => {
+                    let e = beta * lights::reached(ctx, n, &ray, d, s.pdf, s.delta);
+                    l += t.vertex(layer, "light reached (MIS)", vertex, e);
                     break;
                 }
                 Cast::Surface(h) => {
-                    l += beta * lights::emitted(ctx, &h, hit.point, s.pdf, s.delta);
+                    let e = beta * lights::emitted(ctx, &h, hit.point, s.pdf, s.delta);
+                    l += t.vertex(layer, "emission reached (MIS)", vertex, e);
                     // A ray scattered at the last vertex brings only the light it sees.
                     if bounce == limit {
+                        t.path_end(Stop::DepthLimit);
                         break;
                     }
                     hit = h;
@@ -224,6 +244,10 @@ impl IlluminationModel for PathTrace {
 
     fn lamp_seen(&self, lamp: &Lamp) -> Rgb {
         emitted(lamp)
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Diffuse, Layer::Reflection, Layer::Transmission]
     }
 
     fn default_max_depth(&self) -> u32 {

@@ -29,6 +29,7 @@ use super::{IlluminationModel, ModelEntry};
 use crate::optics::reflect;
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 
@@ -85,15 +86,26 @@ impl IlluminationModel for Phong {
         let n = hit.facing_normal();
         let c = hit.colour;
         let rv = reflect(-view(hit), n);
-        let mut i = self.ka * ctx.scene().ambient * c;
+        let t = ctx.terms();
+        let mut i = t.add(Layer::Ambient, "ambient", self.ka * ctx.scene().ambient * c);
         ctx.for_each_lamp(hit, |light| {
             let e = lamp_light(&light);
-            i += kd * light.dir.dot(n).max(0.0) * e * c;
+            i += t.lamp(
+                Layer::Diffuse,
+                "diffuse",
+                light.index,
+                kd * light.dir.dot(n).max(0.0) * e * c,
+            );
             if ks > 0.0 {
-                i += ks * rv.dot(light.dir).max(0.0).powf(n_exp) * e;
+                let s = ks * rv.dot(light.dir).max(0.0).powf(n_exp) * e;
+                i += t.lamp(Layer::Highlight, "specular", light.index, s);
             }
         });
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight]
     }
 
     fn parameters(&self) -> String {

@@ -18,6 +18,7 @@
 use super::{IlluminationModel, ModelEntry};
 use crate::radiosity::scene::{Options, Solution};
 use crate::scene::{Scene, SurfaceHit};
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 use std::sync::Arc;
@@ -40,8 +41,13 @@ pub struct Radiosity {
 }
 
 impl IlluminationModel for Radiosity {
-    fn shade(&self, hit: &SurfaceHit, _ctx: &mut Context<'_>) -> Rgb {
-        self.solution.as_ref().and_then(|s| s.radiance(hit.id, hit.point)).unwrap_or(Rgb::ZERO)
+    fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+        let b = self.solution.as_ref().and_then(|s| s.radiance(hit.id, hit.point));
+        ctx.terms().add(Layer::Diffuse, "reflected radiosity (B − E)/π", b.unwrap_or(Rgb::ZERO))
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Diffuse]
     }
 
     fn parameters(&self) -> String {

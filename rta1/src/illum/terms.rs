@@ -3,6 +3,7 @@
 use crate::optics::{reflect, refract};
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::{Context, LampLight, RayKind};
 use crate::{Rgb, ZENITH};
 use glam::DVec3;
@@ -108,11 +109,13 @@ pub fn smooth_branches(
     min_weight: f64,
     ctx: &mut Context<'_>,
 ) -> Rgb {
+    let t = ctx.terms();
     let mut i = Rgb::ZERO;
     let wr_max = wr.max_element();
     if wr_max > 0.0 && !ctx.drop_branch(wr_max, min_weight) {
         let r = reflect(hit.incident, hit.facing_normal());
-        i += wr * ctx.trace_weighted(hit.spawn(r), RayKind::Reflection, wr_max);
+        let light = wr * ctx.trace_weighted(hit.spawn(r), RayKind::Reflection, wr_max);
+        i += t.add(Layer::Reflection, "mirror", light);
     }
     let wt_max = wt.max_element();
     if let (true, Some(ior)) = (wt_max > 0.0, ior) {
@@ -120,7 +123,8 @@ pub fn smooth_branches(
             let entering = hit.normal.dot(hit.incident) < 0.0;
             let (n, eta) = if entering { (hit.normal, 1.0 / ior) } else { (-hit.normal, ior) };
             let dir = refract(hit.incident, n, eta).unwrap_or_else(|| reflect(hit.incident, n));
-            i += wt * ctx.trace_weighted(hit.spawn(dir), RayKind::Refraction, wt_max);
+            let light = wt * ctx.trace_weighted(hit.spawn(dir), RayKind::Refraction, wt_max);
+            i += t.add(Layer::Transmission, "transmission", light);
         }
     }
     i

@@ -36,6 +36,7 @@ use super::terms::{ambient, in_highlight, lambert, mirror, transmitted};
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 use std::cell::Cell;
@@ -136,9 +137,14 @@ impl IlluminationModel for Thesis {
         let w = self.weights(hit);
         let n = hit.facing_normal();
         let c = hit.colour;
+        let t = ctx.terms();
         let mut i = Rgb::ZERO;
         if w.ambient {
-            i += ambient(n, self.k1, self.k2, ctx.scene().ambient, c);
+            i += t.add(
+                Layer::Ambient,
+                "ambient",
+                ambient(n, self.k1, self.k2, ctx.scene().ambient, c),
+            );
         }
         if w.kd > 0.0 || w.kh > 0.0 {
             let r = crate::optics::reflect(hit.incident, n);
@@ -146,21 +152,39 @@ impl IlluminationModel for Thesis {
             let cos_limit = if w.kh > 0.0 { cos_degrees(self.highlight_degrees) } else { 1.0 };
             ctx.for_each_lamp(hit, |light| {
                 if w.kh > 0.0 && in_highlight(light.dir, r, cos_limit) {
-                    i += w.kh * light.shadow * light.intensity;
+                    i += t.lamp(
+                        Layer::Highlight,
+                        "highlight",
+                        light.index,
+                        w.kh * light.shadow * light.intensity,
+                    );
                 } else if w.kd > 0.0 {
-                    i += w.kd * lambert(&light, n, c);
+                    i += t.lamp(
+                        Layer::Diffuse,
+                        "diffuse",
+                        light.index,
+                        w.kd * lambert(&light, n, c),
+                    );
                 }
             });
         }
         if w.ks > 0.0 {
-            i += w.ks * mirror(hit, ctx) * c;
+            i += t.add(Layer::Reflection, "mirror", w.ks * mirror(hit, ctx) * c);
         }
         if w.kt > 0.0 {
             if let Some(ior) = super::terms::ior(&hit.surface) {
-                i += w.kt * transmitted(hit, ior, ctx) * c;
+                i += t.add(
+                    Layer::Transmission,
+                    "transmission",
+                    w.kt * transmitted(hit, ior, ctx) * c,
+                );
             }
         }
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight, Layer::Reflection, Layer::Transmission]
     }
 
     fn parameters(&self) -> String {

@@ -41,6 +41,7 @@ use super::terms::{fresnel_branches, lamp_light, relative_eta, view};
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 use glam::DVec3;
@@ -149,18 +150,25 @@ impl Lobe<'_> {
     /// The BRDF `kd C/π + ks D G F / (4 (N·L)(N·V))` for unit `n`, `l` (to the light)
     /// and `v` (to the viewer); 0 unless both are above the surface.
     pub fn brdf(&self, n: DVec3, l: DVec3, v: DVec3) -> Rgb {
+        let (diffuse, specular) = self.brdf_parts(n, l, v);
+        diffuse + specular
+    }
+
+    /// The BRDF's diffuse part `kd C/π` and specular part `ks D G F / (4 (N·L)(N·V))`.
+    pub fn brdf_parts(&self, n: DVec3, l: DVec3, v: DVec3) -> (Rgb, Rgb) {
         let (nl, nv) = (n.dot(l), n.dot(v));
         if nl <= 0.0 || nv <= 0.0 {
-            return Rgb::ZERO;
+            return (Rgb::ZERO, Rgb::ZERO);
         }
-        let mut f = self.kd * self.colour / PI;
+        let diffuse = self.kd * self.colour / PI;
         if self.ks > 0.0 {
             let h = (l + v).normalize();
             let (nh, vh) = (n.dot(h), v.dot(h));
             let dg = self.d.eval(nh) * g_torrance_sparrow(nh, nv, nl, vh);
-            f += self.ks * dg * self.f.eval(vh) / (4.0 * nl * nv);
+            (diffuse, self.ks * dg * self.f.eval(vh) / (4.0 * nl * nv))
+        } else {
+            (diffuse, Rgb::ZERO)
         }
-        f
     }
 }
 
@@ -235,15 +243,26 @@ impl IlluminationModel for TorranceSparrow {
         let (lobe, smooth) = self.lobe(hit, &mut own);
         let n = hit.facing_normal();
         let v = view(hit);
-        let mut i =
-            if lobe.kd > 0.0 { self.ka * ctx.scene().ambient * hit.colour } else { Rgb::ZERO };
+        let t = ctx.terms();
+        let mut i = if lobe.kd > 0.0 {
+            t.add(Layer::Ambient, "ambient", self.ka * ctx.scene().ambient * hit.colour)
+        } else {
+            Rgb::ZERO
+        };
         ctx.for_each_lamp(hit, |light| {
-            i += lobe.brdf(n, light.dir, v) * (n.dot(light.dir) * PI) * lamp_light(&light);
+            let (diffuse, specular) = lobe.brdf_parts(n, light.dir, v);
+            let e = (n.dot(light.dir) * PI) * lamp_light(&light);
+            i += t.lamp(Layer::Diffuse, "diffuse", light.index, diffuse * e);
+            i += t.lamp(Layer::Highlight, "specular", light.index, specular * e);
         });
         if smooth {
             i += fresnel_branches(hit, lobe.f.eval(n.dot(v)), ctx);
         }
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight, Layer::Reflection, Layer::Transmission]
     }
 
     fn parameters(&self) -> String {

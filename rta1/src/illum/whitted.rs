@@ -25,6 +25,7 @@ use super::terms::{lamp_light, mirror, transmitted, view};
 use super::{IlluminationModel, ModelEntry};
 use crate::scene::material::Surface;
 use crate::scene::SurfaceHit;
+use crate::trace::record::Layer;
 use crate::trace::Context;
 use crate::Rgb;
 
@@ -111,28 +112,40 @@ impl IlluminationModel for Whitted {
         let n = hit.facing_normal();
         let v = view(hit);
         let c = hit.colour;
-        let mut i = if k.kd > 0.0 { self.ka * ctx.scene().ambient * c } else { Rgb::ZERO };
+        let t = ctx.terms();
+        let mut i = if k.kd > 0.0 {
+            t.add(Layer::Ambient, "ambient", self.ka * ctx.scene().ambient * c)
+        } else {
+            Rgb::ZERO
+        };
         if k.kd > 0.0 || k.kh > 0.0 {
             ctx.for_each_lamp(hit, |light| {
                 let e = lamp_light(&light);
                 if k.kd > 0.0 {
-                    i += k.kd * light.dir.dot(n).max(0.0) * e * c;
+                    let d = k.kd * light.dir.dot(n).max(0.0) * e * c;
+                    i += t.lamp(Layer::Diffuse, "diffuse", light.index, d);
                 }
                 if k.kh > 0.0 {
                     let h = (light.dir + v).normalize_or_zero();
-                    i += k.kh * n.dot(h).max(0.0).powf(k.n) * e;
+                    let s = k.kh * n.dot(h).max(0.0).powf(k.n) * e;
+                    i += t.lamp(Layer::Highlight, "highlight", light.index, s);
                 }
             });
         }
         if k.ks > 0.0 {
-            i += k.ks * mirror(hit, ctx) * c;
+            i += t.add(Layer::Reflection, "mirror", k.ks * mirror(hit, ctx) * c);
         }
         if k.kt > 0.0 {
             if let Surface::Transparent { ior } = hit.surface {
-                i += k.kt * transmitted(hit, ior, ctx) * c;
+                let tr = k.kt * transmitted(hit, ior, ctx) * c;
+                i += t.add(Layer::Transmission, "transmission", tr);
             }
         }
         i
+    }
+
+    fn layers(&self) -> &'static [Layer] {
+        &[Layer::Ambient, Layer::Diffuse, Layer::Highlight, Layer::Reflection, Layer::Transmission]
     }
 
     fn parameters(&self) -> String {

@@ -176,6 +176,7 @@ impl Lattice<'_, '_> {
             counts: &mut *self.counts,
             sampler: &mut path,
             shadow_cache: &mut *self.shadow_cache,
+            record: None,
         };
         let c = Context::camera(tracer, sample, time, None).radiance(&ray);
         finite_or_counted(c, self.counts)

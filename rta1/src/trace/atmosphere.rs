@@ -83,6 +83,21 @@ impl Atmosphere {
         }
     }
 
+    /// [`apply`](Self::apply) as `i0 · clear + added`: the fraction of the light that
+    /// crosses the distance `d` and what the atmosphere adds (fog's colour), for the
+    /// record of a pixel's terms; `None` when it changes nothing.
+    pub fn parts(&self, d: f64, fog: Rgb) -> Option<(f64, Rgb)> {
+        match *self {
+            Atmosphere::None => None,
+            Atmosphere::Warnock { d0 } => Some((clear_fraction(d0, d, 1.0), Rgb::ZERO)),
+            Atmosphere::Romney { x, d0 } => Some((clear_fraction(d0, d, x), Rgb::ZERO)),
+            Atmosphere::Fog { near, far } => {
+                let w = ((d - near) / (far - near)).clamp(0.0, 1.0);
+                w.is_finite().then(|| (1.0 - w, fog * w))
+            }
+        }
+    }
+
     /// Reads `none`, `warnock`, `warnock:D0`, `romney:X`, `romney:X,D0` or
     /// `fog:NEAR,FAR`. The message of an error names the accepted forms.
     pub fn parse(spec: &str) -> Result<Atmosphere, String> {

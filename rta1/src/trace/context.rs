@@ -3,8 +3,10 @@
 //! weight. The framework owns the loop; a model writes `shade` and gets recursion,
 //! shadows, the sky and the depth limit from here.
 
+use super::record::{HitRecord, Layer, Mark, RayRecord, Record, Role, Stop, Terms};
 use super::*;
 use crate::scene::Query;
+use std::cell::RefCell;
 
 impl<'t> Context<'t> {
     /// The context of a camera ray (depth 0, weight 1), counted.
@@ -37,6 +39,8 @@ pub(super) struct Sample<'t> {
     pub(super) counts: &'t mut RayCounts,
     pub(super) sampler: &'t mut PathSampler,
     pub(super) shadow_cache: &'t mut ShadowCache,
+    /// The pixel's record, when it is inspected or its layers are wanted.
+    pub(super) record: Option<&'t RefCell<Record>>,
 }
 
 impl Sample<'_> {
@@ -47,6 +51,7 @@ impl Sample<'_> {
             counts: &mut *self.counts,
             sampler: &mut *self.sampler,
             shadow_cache: &mut *self.shadow_cache,
+            record: self.record,
         }
     }
 }
@@ -159,6 +164,7 @@ impl<'t> Context<'t> {
         if w < min_weight && *self.sample.dropped + w < min_weight {
             *self.sample.dropped += w;
             self.sample.counts.adaptive_saved += 1;
+            self.leaf(Role::Branch, None, Some(Stop::AdaptiveCutoff(w)));
             true
         } else {
             false
@@ -181,12 +187,16 @@ impl<'t> Context<'t> {
     pub fn trace_weighted(&mut self, ray: Ray, kind: RayKind, weight: f64) -> Rgb {
         if self.depth >= self.tracer.max_depth {
             self.sample.counts.depth_limited += 1;
+            self.leaf(role(kind), Some(&ray), Some(Stop::DepthLimit));
             return Rgb::ZERO;
         }
         match kind {
             RayKind::Reflection => self.sample.counts.reflection += 1,
             RayKind::Refraction => self.sample.counts.refraction += 1,
             RayKind::Scatter => self.sample.counts.scattered += 1,
+        }
+        if let Some(r) = self.sample.record {
+            r.borrow_mut().next_role(role(kind));
         }
         let weight = self.weight * weight;
         Context {
@@ -227,13 +237,71 @@ impl<'t> Context<'t> {
             RayKind::Scatter => self.sample.counts.scattered += 1,
         }
         let scene = self.tracer.scene;
-        match self.tracer.index.closest(&Query::new(ray).seeing_lamps(true).at(self.time)) {
-            None => Cast::Sky,
-            Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
-            Some((t, HitId::Light(n))) => Cast::Light(n as usize, t),
-            Some((t, id)) => {
-                Cast::Surface(scene.surface_hit_at(ray, t, id, self.time, self.tracer.shading))
-            }
+        let cast =
+            match self.tracer.index.closest(&Query::new(ray).seeing_lamps(true).at(self.time)) {
+                None => Cast::Sky,
+                Some((t, HitId::Lamp(n))) => Cast::Lamp(n as usize, t),
+                Some((t, HitId::Light(n))) => Cast::Light(n as usize, t),
+                Some((t, id)) => {
+                    Cast::Surface(scene.surface_hit_at(ray, t, id, self.time, self.tracer.shading))
+                }
+            };
+        if let Some(r) = self.sample.record {
+            let (hit, lamp, stop) = match cast {
+                Cast::Sky => (None, None, Some(Stop::Sky)),
+                Cast::Lamp(n, _) => (None, Some(n), Some(Stop::Emitter)),
+                Cast::Light(n, _) => (None, Some(scene.lamps.len() + n), Some(Stop::Emitter)),
+                Cast::Surface(h) => (Some(HitRecord::of(scene, &h)), None, None),
+            };
+            let mut leaf = self.leaf_record(Role::Segment, Some(ray), stop);
+            leaf.hit = hit;
+            leaf.lamp = lamp;
+            r.borrow_mut().leaf(leaf);
+        }
+        cast
+    }
+
+    /// The handle a model records its terms through (see [`super::record`]): every
+    /// term the model adds to its colour, named as its documentation writes it. Without
+    /// a record (a render) its calls do nothing but return their value.
+    pub fn terms(&self) -> Terms<'t> {
+        Terms(self.sample.record)
+    }
+
+    /// A ray of this context's tree that is not traced further: `role`, along `ray`.
+    fn leaf_record(&self, role: Role, ray: Option<&Ray>, stop: Option<Stop>) -> RayRecord {
+        RayRecord {
+            parent: None,
+            role,
+            depth: self.depth + 1,
+            origin: ray.map_or(DVec3::ZERO, |r| r.origin),
+            dir: ray.map_or(DVec3::ZERO, |r| r.dir),
+            weight: self.weight,
+            hit: None,
+            lamp: None,
+            t_max: None,
+            shadow: None,
+            stop,
+            value: None,
+        }
+    }
+
+    /// Records a ray that is not traced further (depth limit, adaptive cutoff).
+    fn leaf(&self, role: Role, ray: Option<&Ray>, stop: Option<Stop>) {
+        if let Some(r) = self.sample.record {
+            let leaf = self.leaf_record(role, ray, stop);
+            r.borrow_mut().leaf(leaf);
+        }
+    }
+
+    /// Records the shadow ray `ray` towards lamp `lamp` (of length `t_max`), which let
+    /// through `shadow`.
+    #[inline(always)]
+    fn note_shadow(&self, lamp: usize, ray: &Ray, t_max: f64, shadow: Rgb) {
+        if let Some(r) = self.sample.record {
+            let mut leaf = self.leaf_record(Role::Shadow, Some(ray), None);
+            (leaf.lamp, leaf.t_max, leaf.shadow) = (Some(lamp), Some(t_max), Some(shadow));
+            r.borrow_mut().leaf(leaf);
         }
     }
 
@@ -245,7 +313,13 @@ impl<'t> Context<'t> {
         let ray = hit.spawn(dir);
         let t_max = dist - (ray.origin - hit.point).length();
         let q = Query::new(&ray).within(t_max).at(self.time);
-        self.tracer.index.transmittance(&q, false) != Rgb::ZERO
+        let shadow = self.tracer.index.transmittance(&q, false);
+        if let Some(r) = self.sample.record {
+            let mut leaf = self.leaf_record(Role::Shadow, Some(&ray), None);
+            (leaf.t_max, leaf.shadow) = (Some(t_max), Some(shadow));
+            r.borrow_mut().leaf(leaf);
+        }
+        shadow != Rgb::ZERO
     }
 
     /// [`Context::for_each_lamp`] with lamps of radius > 0 treated as spherical area
@@ -278,6 +352,7 @@ impl<'t> Context<'t> {
             let t_max = (b - (b * b - c).max(0.0).sqrt()).max(0.0);
             let q = Query::new(&ray).within(t_max).at(self.time);
             let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
+            self.note_shadow(index, &ray, t_max, shadow);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
             }
@@ -332,6 +407,7 @@ impl<'t> Context<'t> {
         let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
         let (intensity, dist2) = s.as_lamp();
         let index = self.tracer.scene.lamps.len() + k;
+        self.note_shadow(index, &ray, t_max, shadow);
         (shadow != Rgb::ZERO).then_some(LampLight { index, dir: s.dir, dist2, intensity, shadow })
     }
 
@@ -398,6 +474,7 @@ impl<'t> Context<'t> {
                     }
                 }
             };
+            self.note_shadow(index, &ray, t_max, shadow);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
@@ -425,6 +502,18 @@ impl<'t> Context<'t> {
 
     /// The light arriving along `ray`, whose nearest hit is `found`.
     pub(super) fn light_from(&mut self, ray: &Ray, found: Option<(f64, HitId)>) -> Rgb {
+        let Some(record) = self.sample.record else {
+            return self.light_unrecorded(ray, found);
+        };
+        record.borrow_mut().begin(ray, self.depth, self.weight);
+        let light = self.light_recorded(record, ray, found);
+        record.borrow_mut().end(light);
+        light
+    }
+
+    /// [`light_from`](Self::light_from) without a record: a render.
+    #[inline(always)]
+    fn light_unrecorded(&mut self, ray: &Ray, found: Option<(f64, HitId)>) -> Rgb {
         let scene = self.tracer.scene;
         match found {
             None => self.sky(ray.dir),
@@ -433,19 +522,9 @@ impl<'t> Context<'t> {
                 scene.lights[n as usize].emitter().radiance(ray.at(t), ray.dir)
             }
             Some((t, id)) => {
-                self.shading_object = match id {
-                    HitId::Object(n) => Some(n),
-                    _ => None,
-                };
-                let shading = self.tracer.shading;
-                let hit = scene.surface_hit_at(ray, t, id, self.time, shading);
-                // Gouraud shading of a mesh: the model at the three vertices, blended.
+                let hit = self.surface(ray, t, id);
                 let model = self.tracer.model_for(id);
-                let corners = match shading {
-                    Shading::Gouraud => scene.gouraud_corners(ray, &hit),
-                    _ => None,
-                };
-                let light = match corners {
+                let light = match self.gouraud_corners(ray, &hit) {
                     Some(corners) => corners.iter().map(|(h, w)| *w * model.shade(h, self)).sum(),
                     None => model.shade(&hit, self),
                 };
@@ -453,5 +532,109 @@ impl<'t> Context<'t> {
                 self.tracer.atmosphere.apply(light, t, scene.sky.horizon)
             }
         }
+    }
+
+    /// The surface `id` at distance `t` along `ray`, which this context then shades.
+    fn surface(&mut self, ray: &Ray, t: f64, id: HitId) -> SurfaceHit<'t> {
+        self.shading_object = match id {
+            HitId::Object(n) => Some(n),
+            _ => None,
+        };
+        self.tracer.scene.surface_hit_at(ray, t, id, self.time, self.tracer.shading)
+    }
+
+    /// Gouraud shading of a mesh: the model at the three vertices, to be blended.
+    fn gouraud_corners(
+        &self,
+        ray: &Ray,
+        hit: &SurfaceHit<'t>,
+    ) -> Option<[(SurfaceHit<'t>, f64); 3]> {
+        match self.tracer.shading {
+            Shading::Gouraud => self.tracer.scene.gouraud_corners(ray, hit),
+            _ => None,
+        }
+    }
+
+    /// [`light_from`](Self::light_from) with every term recorded: the same colour, by
+    /// the same operations, as [`light_unrecorded`](Self::light_unrecorded).
+    #[inline(never)]
+    fn light_recorded(
+        &mut self,
+        record: &RefCell<Record>,
+        ray: &Ray,
+        found: Option<(f64, HitId)>,
+    ) -> Rgb {
+        let scene = self.tracer.scene;
+        let terms = self.terms();
+        let stop = |why, lamp| record.borrow_mut().stop(why, lamp);
+        match found {
+            None => {
+                stop(Stop::Sky, None);
+                terms.add(Layer::Sky, "sky", self.sky(ray.dir))
+            }
+            Some((_, HitId::Lamp(n))) => {
+                stop(Stop::Emitter, Some(n as usize));
+                let seen = self.tracer.model.lamp_seen(&scene.lamps[n as usize]);
+                terms.lamp(Layer::Emission, "lamp seen", n as usize, seen)
+            }
+            Some((t, HitId::Light(n))) => {
+                stop(Stop::Emitter, Some(scene.lamps.len() + n as usize));
+                let seen = scene.lights[n as usize].emitter().radiance(ray.at(t), ray.dir);
+                terms.lamp(Layer::Emission, "light seen", scene.lamps.len() + n as usize, seen)
+            }
+            Some((t, id)) => {
+                let hit = self.surface(ray, t, id);
+                record.borrow_mut().hit(scene, &hit);
+                let model = self.tracer.model_for(id);
+                let start = record.borrow().mark();
+                let light = match self.gouraud_corners(ray, &hit) {
+                    Some(corners) => corners
+                        .iter()
+                        .map(|(h, w)| {
+                            let mark = record.borrow().mark();
+                            let light = *w * self.shade_named(record, model, h);
+                            record.borrow_mut().scale_since(mark, Rgb::splat(*w));
+                            light
+                        })
+                        .sum(),
+                    None => self.shade_named(record, model, &hit),
+                };
+                let light = light
+                    + terms.add(Layer::Emission, "emission", crate::scene::lights::emission(&hit));
+                let out = self.tracer.atmosphere.apply(light, t, scene.sky.horizon);
+                if let Some((clear, added)) = self.tracer.atmosphere.parts(t, scene.sky.horizon) {
+                    record.borrow_mut().scale_since(start, Rgb::splat(clear));
+                    terms.add(Layer::Atmosphere, "atmosphere", added);
+                }
+                out
+            }
+        }
+    }
+
+    /// `model.shade(hit)`, and what it returned beyond the terms it named recorded as
+    /// `unattributed` (see [`super::record`]).
+    fn shade_named(
+        &mut self,
+        record: &RefCell<Record>,
+        model: &dyn IlluminationModel,
+        hit: &SurfaceHit,
+    ) -> Rgb {
+        let mark: Mark = record.borrow().mark();
+        let light = model.shade(hit, self);
+        let rest = light - record.borrow().sum_since(mark);
+        // Rounding of the same sum in another order stays far under this.
+        if rest.abs().max_element() > 1e-9 * light.abs().max_element().max(1e-300) {
+            self.terms().add(Layer::Other, "unattributed", rest);
+        }
+        light
+    }
+}
+
+/// The tree's role of a secondary ray of `kind`.
+fn role(kind: RayKind) -> Role {
+    match kind {
+        RayKind::Reflection => Role::Reflection,
+        RayKind::Refraction => Role::Refraction,
+        RayKind::Scatter => Role::Scatter,
     }
 }

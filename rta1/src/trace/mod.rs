@@ -23,6 +23,7 @@ pub mod adaptive;
 pub mod atmosphere;
 mod context;
 mod counts;
+pub mod record;
 
 use context::Sample;
 pub use context::{Cast, Context, LampLight, ShadowCache};
@@ -41,6 +42,8 @@ use crate::Rgb;
 use accel::light_buffer::ShadowMemo;
 use accel::SceneIndex;
 use glam::DVec3;
+use record::Record;
+use std::cell::RefCell;
 
 /// What a render traces: the scene, its plan, the model and the depth limit.
 pub struct Tracer<'a> {
@@ -130,6 +133,27 @@ impl<'a> Tracer<'a> {
         px.mean()
     }
 
+    /// [`pixel_with`](Self::pixel_with), recording into `record` every sample's ray
+    /// tree and the terms of the model at each hit ([`record`]): the same colour, to the
+    /// bit. `record` is cleared first.
+    pub fn pixel_recorded(
+        &self,
+        i: u32,
+        j: u32,
+        frame: Frame,
+        counts: &mut RayCounts,
+        shadow_cache: &mut ShadowCache,
+        record: &mut Record,
+    ) -> Rgb {
+        record.clear();
+        let cell = RefCell::new(std::mem::take(record));
+        let mut px = PixelSamples::new(self, i, j, frame);
+        let n = px.n;
+        self.samples_into(&mut px, n, counts, shadow_cache, Some(&cell));
+        *record = cell.into_inner();
+        px.mean()
+    }
+
     /// Takes the samples of `px`'s pixel from the next one not yet taken up to `until`
     /// (of its `spp`), adding them to its sum: a progressive render takes a few samples
     /// of every pixel per pass. Samples taken in any number of calls give the same bits
@@ -141,6 +165,19 @@ impl<'a> Tracer<'a> {
         until: u32,
         counts: &mut RayCounts,
         shadow_cache: &mut ShadowCache,
+    ) {
+        self.samples_into(px, until, counts, shadow_cache, None);
+    }
+
+    /// [`pixel_samples`](Self::pixel_samples), recording into `record` when there is one.
+    #[inline(always)]
+    fn samples_into(
+        &self,
+        px: &mut PixelSamples,
+        until: u32,
+        counts: &mut RayCounts,
+        shadow_cache: &mut ShadowCache,
+        record: Option<&RefCell<Record>>,
     ) {
         let (i, j, frame) = (px.i, px.j, px.frame);
         let (n, samples) = (px.n, px.taken..until.min(px.n));
@@ -157,9 +194,12 @@ impl<'a> Tracer<'a> {
         if let (Some(candidates), Sampling::Sobol, false, false) =
             (candidates, self.sampling, camera.aperture > 0.0, close > open || open != 0.0)
         {
-            return self.pinhole_packets(px, samples, candidates, counts, shadow_cache);
+            return self.pinhole_packets(px, samples, candidates, counts, shadow_cache, record);
         }
         for k in samples {
+            if let Some(r) = record {
+                r.borrow_mut().begin_sample();
+            }
             px.path.start(crate::sampling::permute(k, n, px.shuffle));
             let (dx, dy) = match self.sampling {
                 Sampling::Independent => px.path.next_2d(),
@@ -168,6 +208,9 @@ impl<'a> Tracer<'a> {
             let (x, y) = (f64::from(i) + dx, f64::from(j) + dy);
             if !camera.covers(x, y, frame.width, frame.height) {
                 // Outside a fisheye's circle no ray is traced: the sample is black.
+                if let Some(r) = record {
+                    r.borrow_mut().end_sample(false, Rgb::ZERO, true);
+                }
                 continue;
             }
             let ray = if camera.aperture > 0.0 {
@@ -178,10 +221,19 @@ impl<'a> Tracer<'a> {
             };
             let time = if close > open { open + (close - open) * px.path.next_1d() } else { open };
             let mut dropped = 0.0;
-            let sample =
-                Sample { dropped: &mut dropped, counts, sampler: &mut px.path, shadow_cache };
-            let c = Context::camera(self, sample, time, candidates).radiance(&ray);
-            px.sum += finite_or_counted(c, counts);
+            let sample = Sample {
+                dropped: &mut dropped,
+                counts,
+                sampler: &mut px.path,
+                shadow_cache,
+                record,
+            };
+            let traced = Context::camera(self, sample, time, candidates).radiance(&ray);
+            let c = finite_or_counted(traced, counts);
+            if let Some(r) = record {
+                r.borrow_mut().end_sample(true, c, traced.is_finite());
+            }
+            px.sum += c;
         }
     }
 
@@ -197,6 +249,7 @@ impl<'a> Tracer<'a> {
         candidates: &[u32],
         counts: &mut RayCounts,
         shadow_cache: &mut ShadowCache,
+        record: Option<&RefCell<Record>>,
     ) {
         const PACKET: u32 = 4;
         let camera = &self.scene.camera;
@@ -220,12 +273,24 @@ impl<'a> Tracer<'a> {
             );
             for l in 0..m as usize {
                 px.path.start(crate::sampling::permute(first + l as u32, n, px.shuffle));
+                if let Some(r) = record {
+                    r.borrow_mut().begin_sample();
+                }
                 let mut dropped = 0.0;
-                let sample =
-                    Sample { dropped: &mut dropped, counts, sampler: &mut px.path, shadow_cache };
+                let sample = Sample {
+                    dropped: &mut dropped,
+                    counts,
+                    sampler: &mut px.path,
+                    shadow_cache,
+                    record,
+                };
                 let mut ctx = Context::camera(self, sample, 0.0, None);
-                let c = ctx.light_from(&rays[l], found[l]);
-                px.sum += finite_or_counted(c, counts);
+                let traced = ctx.light_from(&rays[l], found[l]);
+                let c = finite_or_counted(traced, counts);
+                if let Some(r) = record {
+                    r.borrow_mut().end_sample(true, c, traced.is_finite());
+                }
+                px.sum += c;
             }
         }
     }
