@@ -574,6 +574,32 @@ fn chapter_3_quotes_the_line_printer_page_the_program_prints() {
     }
 }
 
+/// Chapter 2 quotes `rta inspect`'s trees of two pixels of the default scene: the
+/// committed text is what the command prints today.
+#[test]
+fn chapter_2_quotes_the_trees_rta_inspect_prints() {
+    for (file, args) in [
+        ("ch2_inspect_shadow.txt", &["inspect", "--pixel", "500,300"][..]),
+        ("ch2_inspect_glass.txt", &["inspect", "--pixel", "240,240", "--max-depth", "1"][..]),
+    ] {
+        let committed = fs::read_to_string(repo().join("rta/src/book/figures").join(file)).unwrap();
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_rta-under-test"))
+            .args(args)
+            .output()
+            .unwrap_or_else(|e| panic!("cannot run rta: {e}"));
+        assert_eq!(String::from_utf8_lossy(&o.stdout), committed, "{file}: rta {args:?}");
+        for lang in ["en", "es"] {
+            let text =
+                fs::read_to_string(repo().join("rta/src/book").join(lang).join("02_rta1.md"))
+                    .unwrap();
+            assert!(
+                text.contains(&format!("```text\n{committed}```")),
+                "{lang}/02_rta1.md: {file}"
+            );
+        }
+    }
+}
+
 /// Chapters 2 and 3 show an image after each step: count them, and the glossary's rows.
 #[test]
 fn chapters_2_and_3_show_their_images_and_the_glossary_has_forty_terms() {

@@ -642,3 +642,63 @@ fn stats_report_the_quantisation_error_against_true_colour() {
     assert!((psnr - 20.0 * (255.0 / want).log10()).abs() < 0.005 + 1e-9, "reported PSNR {psnr}");
     assert!(rmse > 0.5, "a 256-colour image of a render is not exact: RMSE {rmse}");
 }
+
+#[test]
+fn a_click_in_an_inspecting_window_prints_that_pixels_tree() {
+    let _one = X_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let test = "a_click_in_an_inspecting_window_prints_that_pixels_tree";
+    let Some(x) = x_server(test) else { return };
+    if !super::support::peer(test, "xdotool", "apt-get install xdotool, as .ci/run does") {
+        return;
+    }
+    let out = scratch("inspect-window.png");
+    let _ = std::fs::remove_file(&out);
+    let out_s = out.to_string_lossy().into_owned();
+    let args = ["render", "--display", "window:inspect", "-W", "96", "-H", "64", "-o", &out_s];
+    let cli = <rta::cli::Cli as clap::Parser>::try_parse_from(std::iter::once("rta").chain(args))
+        .unwrap();
+    let rta::cli::Command::Render(render_args) = &cli.command else { unreachable!() };
+    assert!(rta::display::window_title(render_args).contains("inspect-window"));
+    let mut running = Running(spawn_rta(&x.display, &args));
+    let xdotool = |a: &[&str]| {
+        Command::new("xdotool")
+            .args(a)
+            .env("DISPLAY", &x.display)
+            .output()
+            .unwrap_or_else(|e| panic!("xdotool: {e}"))
+    };
+    // The window, once the image is stored and it waits for clicks.
+    let t0 = Instant::now();
+    let id = loop {
+        assert!(t0.elapsed() < Duration::from_secs(60), "no window after 60 s");
+        // `--name` is a regular expression: the file name alone, no parentheses.
+        let found = xdotool(&["search", "--name", "inspect-window"]);
+        let id = String::from_utf8_lossy(&found.stdout).lines().next().map(str::to_owned);
+        match id {
+            Some(id) if out.exists() => break id,
+            _ => std::thread::sleep(Duration::from_millis(50)),
+        }
+    };
+    std::thread::sleep(Duration::from_millis(300));
+    // Press and hold past a redraw (the window sees the button's state at each redraw).
+    xdotool(&["mousemove", "--window", &id, "40", "30"]);
+    xdotool(&["mousedown", "1"]);
+    std::thread::sleep(Duration::from_millis(300));
+    xdotool(&["mouseup", "1"]);
+    std::thread::sleep(Duration::from_millis(300));
+    let child = &mut running.0;
+    assert_eq!(child.try_wait().unwrap(), None, "window:inspect waits to be closed");
+    let _ = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
+    let _ = wait_with_timeout(child, Duration::from_secs(20));
+    let mut err = String::new();
+    if let Some(mut e) = child.stderr.take() {
+        let _ = std::io::Read::read_to_string(&mut e, &mut err);
+    }
+    println!("{err}");
+    assert!(err.contains("done; Esc or Q closes the window; click a pixel to inspect it"), "{err}");
+    // The tree printed is `rta inspect`'s for that pixel.
+    let inspect = super::support::rta(&["inspect", "-W", "96", "-H", "64", "--pixel", "40,30"]);
+    let tree = String::from_utf8_lossy(&inspect.stdout).into_owned();
+    assert!(tree.starts_with("pixel (40, 30) of the default scene"), "{tree}");
+    assert!(err.contains(&tree), "the click printed no tree of (40, 30):\n{err}");
+}

@@ -187,9 +187,15 @@ fn a_known_palette_reaches_the_display_from_the_first_block() {
     let dir = scratch("known-palette");
     let args = rta::cli::RenderArgs { output: dir.join("v.png"), ..args.clone() };
     let options = rta2::store::Options::default();
-    let mut display =
-        rta::display::build(&args, rta2::store::Format::Png, Encoding::Srgb, options, &mut out)
-            .unwrap_or_else(|e| panic!("{e}"));
+    let mut display = rta::display::build(
+        &args,
+        rta2::store::Format::Png,
+        Encoding::Srgb,
+        options,
+        &mut out,
+        None,
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     display.add_live("probe", Box::new(&mut probe));
     let settings =
         rta::render::Settings { width: 64, height: 40, threads: Some(2), ..Default::default() };

@@ -120,6 +120,12 @@ fn every_model_on_every_scene_inspects_to_the_rendered_pixel_and_its_terms_sum_t
                 continue;
             }
             assert!(inspect.status.success(), "{scene} {model}: {}", stderr(&inspect));
+            let created = rta1::illum::create(model).ok();
+            let declared: Vec<&str> = created
+                .iter()
+                .flat_map(|m| m.layers().iter().chain(&rta1::trace::record::Layer::TRACER))
+                .map(|l| l.name())
+                .collect();
             let json: Value = serde_json::from_str(&stdout(&inspect))
                 .unwrap_or_else(|e| panic!("{scene} {model}: not JSON: {e}"));
             let (_, _, channels) = exr_channels(&out);
@@ -155,10 +161,12 @@ fn every_model_on_every_scene_inspects_to_the_rendered_pixel_and_its_terms_sum_t
                     let by_layer: f64 = layers.iter().map(|l| l[k]).sum();
                     assert!(close(by_layer, value[k], 1e-6), "{scene} {model} layers");
                 }
-                // Every model of the catalogue names all its light.
+                // Every model of the catalogue names all its light, in the layers it declares.
                 for ray in pixel["rays"].as_array().cloned().unwrap_or_default() {
                     for t in ray["terms"].as_array().cloned().unwrap_or_default() {
                         assert_ne!(t["name"], "unattributed", "{scene} {model} ({x}, {y}): {t}");
+                        let layer = t["layer"].as_str().unwrap_or("");
+                        assert!(declared.contains(&layer), "{scene} {model}: {layer} undeclared");
                     }
                 }
                 checked += 1;
@@ -489,5 +497,49 @@ fn what_does_not_apply_is_refused_word_for_word() {
     let dir = scratch("aov-refuse");
     let out = dir.join("p.exr").display().to_string();
     let o = rta(&["render", "-W", "8", "-H", "8", "--aov", "all", "--progressive", "-o", &out]);
-    assert_eq!(stderr(&o).trim_end(), "rta: --aov and --progressive do not go together: image layers are gathered per pixel from its own samples in one render of the whole frame");
+    assert_eq!(stderr(&o).trim_end(), "rta: --aov (and --denoise) and --progressive do not go together: image layers are gathered per pixel from its own samples in one render of the whole frame");
+}
+
+/// relMSE of `a` against the reference `r`: the mean of (a − r)² / (r² + 0.01).
+fn rel_mse(a: &[[f32; 3]], r: &[[f32; 3]]) -> f64 {
+    let sum: f64 = a
+        .iter()
+        .zip(r)
+        .flat_map(|(p, q)| (0..3).map(move |k| (f64::from(p[k]), f64::from(q[k]))))
+        .map(|(x, y)| (x - y).powi(2) / (y * y + 0.01))
+        .sum();
+    sum / (3 * a.len()) as f64
+}
+
+#[test]
+fn denoising_a_16_spp_path_traced_box_cuts_its_error_fivefold() {
+    let dir = scratch("denoise");
+    let out = |n: &str| dir.join(n).display().to_string();
+    let base =
+        ["render", "scenes/cornell-area.toml", "--model", "pathtrace", "-W", "96", "-H", "96"];
+    let run = |extra: &[&str], file: &str| {
+        let mut args = base.to_vec();
+        let path = out(file);
+        args.extend(extra);
+        args.extend(["-q", "-o", path.as_str()]);
+        rta(&args)
+    };
+    let denoised = run(&["--spp", "16", "--denoise"], "denoised.exr");
+    if stderr(&denoised).contains("--denoise needs rta built with the cargo feature oidn") {
+        // Optional by design (issue 20): never required, whatever RTA_REQUIRE_PEERS says.
+        println!("skipped: no OIDN (build with --features rta/oidn and OIDN_DIR; see rta/benches/results-inspect.md)");
+        return;
+    }
+    assert!(denoised.status.success(), "{}", stderr(&denoised));
+    assert!(run(&["--spp", "16"], "noisy.exr").status.success());
+    assert!(run(&["--spp", "2048"], "reference.exr").status.success());
+    let read = |f: &str| support::read_exr(&dir.join(f)).2;
+    let reference = read("reference.exr");
+    let noisy = rel_mse(&read("noisy.exr"), &reference);
+    let clean = rel_mse(&read("denoised.exr"), &reference);
+    println!(
+        "denoise: relMSE at 16 spp {noisy:.5}, denoised {clean:.5} (ratio {:.2})",
+        noisy / clean
+    );
+    assert!(clean <= noisy / 5.0, "denoised {clean} vs noisy {noisy}");
 }

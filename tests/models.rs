@@ -72,6 +72,9 @@ fn at_least_ten_models_are_registered_and_rta_models_lists_each_with_section_and
         let params = model(name).parameters();
         assert!(!params.is_empty(), "{name} documents no parameters");
         assert!(text.contains(&format!("parameters: {params}")), "{name}");
+        let layers: Vec<&str> = model(name).layers().iter().map(|l| l.name()).collect();
+        assert!(!layers.is_empty(), "{name} declares no lighting layers");
+        assert!(text.contains(&format!("layers: {}", layers.join(", "))), "{name}");
     }
     for name in [
         "thesis",

@@ -233,6 +233,12 @@ pub struct RenderArgs {
     #[arg(long, value_name = "LIST")]
     pub aov: Option<String>,
 
+    /// Denoise the image with Intel Open Image Denoise, guided by the albedo and normal of
+    /// each pixel's first hits, before it is stored (live displays show it noisy). Needs
+    /// rta built with the cargo feature `oidn`; refused otherwise.
+    #[arg(long)]
+    pub denoise: bool,
+
     /// With --stats: print the statistics as one JSON object instead (for scripts).
     /// `rta inspect --json`: the ray trees as JSON (schema `rta/schema/inspect-v1.json`).
     #[arg(long)]

@@ -25,6 +25,7 @@ pub fn build<'a>(
     encoding: Encoding,
     options: rta2::store::Options,
     stdout: &'a mut dyn Write,
+    on_click: Option<Box<dyn FnMut(u32, u32) + 'a>>,
 ) -> Result<Display<'a>, Error> {
     let (width, height) = args.size();
     let mut display = screen_display(&args.screen, &args.palette, &args.dither, encoding)?;
@@ -37,6 +38,7 @@ pub fn build<'a>(
     setup.title = window_title(args);
     setup.wait = args.wait;
     setup.interrupted = crate::checkpoint::interrupted;
+    setup.on_click = on_click;
     match choice.open(setup) {
         Ok(sink) => display.add_live(choice.entry.name, sink),
         Err(OpenError::Options(e)) => return Err(Error::Input(e)),

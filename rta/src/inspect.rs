@@ -91,6 +91,27 @@ pub fn inspect(tracer: &Tracer<'_>, frame: Frame, x: u32, y: u32) -> Inspected {
     Inspected { x, y, value, record, counts }
 }
 
+/// What `--display window:inspect` does with a click on pixel `(x, y)`: prints its tree
+/// (the text form) to standard error.
+pub fn click_printer<'a>(
+    tracer: &'a Tracer<'_>,
+    s: &'a render::Settings,
+) -> Box<dyn FnMut(u32, u32) + 'a> {
+    Box::new(move |x, y| {
+        if x >= s.width || y >= s.height {
+            return;
+        }
+        if s.adaptive.is_some() {
+            eprintln!("rta: pixel ({x}, {y}): --aa adaptive is not inspected (its samples are shared between pixels)");
+            return;
+        }
+        let frame = Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };
+        let p = inspect(tracer, frame, x, y);
+        let about = About { scene: s.scene.clone(), model: s.model.clone(), settings: s };
+        eprint!("{}", text(&about, &p, None));
+    })
+}
+
 /// What the header of the output says about the render.
 struct About<'a> {
     scene: String,
@@ -118,7 +139,9 @@ fn refuse_image_flags(r: &RenderArgs) -> Result<(), Error> {
     else {
         return Ok(());
     };
-    let given: [(&str, bool); 20] = [
+    let given: [(&str, bool); 22] = [
+        ("--aov", r.aov.is_some()),
+        ("--denoise", r.denoise),
         ("--output", r.output != d.output),
         ("--format", r.format.is_some()),
         ("--bit-depth", r.bit_depth != d.bit_depth),

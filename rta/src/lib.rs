@@ -33,6 +33,7 @@ pub mod checkpoint;
 pub mod cli;
 pub mod compare;
 pub mod convert;
+pub mod denoise;
 pub mod diff;
 pub mod display;
 pub mod error;
@@ -271,9 +272,17 @@ fn render_scene(
         return Ok(());
     }
     let options = store_options(args, &scene, &settings, format);
-    let mut sink = display::build(args, format, plan.encoding, options, stdout)?;
-    let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
-    let mut report = render::render_with(&tracer, &settings, &mut exposed)?;
+    let on_click = inspect::click_printer(&tracer, &settings);
+    let mut sink = display::build(args, format, plan.encoding, options, stdout, Some(on_click))?;
+    let mut report = if args.denoise {
+        let keep = aov::channels(&plan.asked_layers);
+        let mut denoised = denoise::Denoise::new(&mut sink, keep);
+        let mut exposed = rta2::exposure::Exposure::new(&mut denoised, args.exposure);
+        render::render_with(&tracer, &settings, &mut exposed)?
+    } else {
+        let mut exposed = rta2::exposure::Exposure::new(&mut sink, args.exposure);
+        render::render_with(&tracer, &settings, &mut exposed)?
+    };
     // The build phase includes the tracer's own preparation (plan, light buffers).
     report.build += built;
     report.prepare = plan.prepare;
@@ -296,6 +305,8 @@ pub(crate) struct FramePlan<'a> {
     /// Everything that decides the pixels besides the scene's files (their content
     /// hash), for the keys of parts and checkpoints.
     content: String,
+    /// The image layers `--aov` asked for (without `--denoise`'s guides).
+    asked_layers: Vec<aov::Aov>,
 }
 
 /// The model called `name` with its `options` (`NAME=VALUE`), prepared for `scene`
@@ -377,7 +388,11 @@ pub(crate) fn plan_frame<'a>(
     let height = if args.height.is_none() { file.height.unwrap_or(height) } else { height };
     preflight::check_pixels(width, height, args.limits.max_pixels)?;
     let spp = args.spp.or(file.spp).unwrap_or(1);
-    let settings = render::Settings {
+    let asked_layers = match &args.aov {
+        Some(list) => aov::parse(list)?,
+        None => Vec::new(),
+    };
+    let mut settings = render::Settings {
         width,
         height,
         spp,
@@ -397,11 +412,16 @@ pub(crate) fn plan_frame<'a>(
         model: model_name.clone(),
         region: None,
         adaptive: args.aa.resolve(spp)?,
-        aov: match &args.aov {
-            Some(list) => aov::parse(list)?,
-            None => Vec::new(),
-        },
+        aov: asked_layers.clone(),
     };
+    if args.denoise {
+        // OIDN's guides, computed beside the colour; the file keeps only what --aov named.
+        for g in denoise::GUIDES {
+            if !settings.aov.contains(&g) {
+                settings.aov.push(g);
+            }
+        }
+    }
     // Models, size, samples, depth, seed, the frame, and the flags that change the scene.
     let content = format!(
         "{:?}|{:?}|{}{:?}|{:?}|{:?}|{:?}|{}x{}|{}|{}|{}|{:?}{}",
@@ -421,7 +441,16 @@ pub(crate) fn plan_frame<'a>(
         // Only adaptive renders add their settings: other keys stay as they were.
         settings.adaptive.map(|a| format!("|{a:?}")).unwrap_or_default()
     );
-    Ok(FramePlan { settings, model_name, model, prepare, per_object, encoding, content })
+    Ok(FramePlan {
+        settings,
+        model_name,
+        model,
+        prepare,
+        per_object,
+        encoding,
+        content,
+        asked_layers,
+    })
 }
 
 /// `-v`: what the render will do, and what of the tracer's machinery the scene needs.
@@ -559,15 +588,25 @@ fn surface_models(specs: &[String]) -> Result<[Option<&'static str>; 5], Error> 
     Ok(by_type)
 }
 
-/// What `rta models` prints: per model its name, thesis section and description, and
-/// on the next line its parameters with their default values.
+/// What `rta models` prints: per model its name, thesis section and description, on the
+/// next line its parameters with their default values, and on the third its lighting
+/// layers (`--aov`).
 pub fn models_text() -> String {
     let mut out = String::new();
     for e in rta1::illum::MODELS {
         let (name, section, about) = (e.name, e.section, e.description);
         let _ = writeln!(out, "{name:<34} {section:<16} {about}");
-        let _ = writeln!(out, "{:<34} parameters: {}", "", (e.create)().parameters());
+        let model = (e.create)();
+        let _ = writeln!(out, "{:<34} parameters: {}", "", model.parameters());
+        let layers: Vec<&str> = model.layers().iter().map(|l| l.name()).collect();
+        let _ = writeln!(out, "{:<34} layers: {}", "", layers.join(", "));
     }
+    let tracer: Vec<&str> = rta1::trace::record::Layer::TRACER.iter().map(|l| l.name()).collect();
+    let _ = writeln!(
+        out,
+        "\nEvery model's image also has the layers the tracer adds: {} (rta render --aov).",
+        tracer.join(", ")
+    );
     out
 }
 

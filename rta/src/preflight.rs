@@ -15,6 +15,15 @@ pub fn before_scene(args: &RenderArgs) -> Result<Format, Error> {
     if let Some(m) = &args.model {
         rta1::illum::create(m).map_err(|e| Error::Input(e.to_string()))?;
     }
+    if args.denoise && !crate::denoise::AVAILABLE {
+        return Err(Error::Input(crate::denoise::REFUSAL.to_owned()));
+    }
+    if args.denoise && args.screen != "truecolor" {
+        return Err(Error::Input(format!(
+            "--denoise and --screen {} do not go together: the palette is made from the image before it is denoised",
+            args.screen
+        )));
+    }
     if let Some(list) = &args.aov {
         crate::aov::parse(list)?;
         if format != Format::Exr {

@@ -191,7 +191,7 @@ pub fn render_with(
         ];
         if let Some((_, flag)) = with.iter().find(|(on, _)| *on) {
             return Err(Error::Input(format!(
-                "--aov and {flag} do not go together: image layers are gathered per pixel from its own samples in one render of the whole frame"
+                "--aov (and --denoise) and {flag} do not go together: image layers are gathered per pixel from its own samples in one render of the whole frame"
             )));
         }
     }

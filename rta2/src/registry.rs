@@ -77,6 +77,10 @@ pub struct Setup<'a> {
     pub interrupted: fn() -> bool,
     /// The program's standard output, for a display that draws in the terminal.
     pub stdout: &'a mut dyn Write,
+    /// What a click on a pixel of the image does, for a display that can be clicked
+    /// (`--display window:inspect`: the program prints the pixel's ray tree); `None`:
+    /// clicks do nothing.
+    pub on_click: Option<Box<dyn FnMut(u32, u32) + 'a>>,
 }
 
 impl<'a> Setup<'a> {
@@ -91,6 +95,7 @@ impl<'a> Setup<'a> {
             wait: false,
             interrupted: || false,
             stdout,
+            on_click: None,
         }
     }
 }

@@ -6,6 +6,14 @@
 //! or the program is interrupted (Ctrl-C, SIGTERM). Closing the window (or Escape, Q)
 //! while the render runs stops the render.
 //!
+//! `--display window:inspect` keeps the window open when the image is done, like
+//! `--wait`, and hands each left click on a pixel to the program's
+//! [`Setup::on_click`](crate::registry::Setup::on_click) (rta prints that pixel's ray tree,
+//! `rta inspect`'s text, to standard error); minifb reports the button's state and the
+//! pointer's position at each redraw, so a click is a press seen at one redraw and not at
+//! the one before (a click shorter than a redraw, 40 ms while rendering and 50 ms after,
+//! can be missed).
+//!
 //! The window is opened with [`WindowSink::open`], which fails with a readable message
 //! when there is no display server, so the caller can go on without it.
 
@@ -13,25 +21,33 @@ use crate::image::Encoding;
 use crate::palette::Palette;
 use crate::registry::{DisplayEntry, OpenError};
 use crate::{Block, Flow, Frame, FrameInfo, PixelSink, RenderReport, SinkError};
-use minifb::{Key, Window, WindowOptions};
+use minifb::{Key, MouseButton, MouseMode, Window, WindowOptions};
 use std::time::{Duration, Instant};
 
 /// The registry's entry: `--display window`.
 pub const DISPLAY: DisplayEntry = DisplayEntry {
     name: "window",
     about: "a window (X11) showing the image as it renders; closes when done unless --wait",
-    usage: "window",
+    usage: "window[:inspect]",
     open: |options, setup| {
-        options.only(&[], 0)?;
-        let mut w = WindowSink::open(
-            &setup.title,
-            setup.width,
-            setup.height,
-            setup.encoding,
-            setup.wait,
-        )
-        .map_err(|e| OpenError::Unavailable(e.0))?;
+        options.only(&[], 1)?;
+        let inspect = match options.values.first().map(String::as_str) {
+            None => false,
+            Some("inspect") => true,
+            Some(other) => {
+                return Err(OpenError::Options(format!(
+                    "--display window:{other}: unknown mode; known: inspect (a click prints the pixel's ray tree)"
+                )))
+            }
+        };
+        let hold = setup.wait || inspect;
+        let mut w =
+            WindowSink::open(&setup.title, setup.width, setup.height, setup.encoding, hold)
+                .map_err(|e| OpenError::Unavailable(e.0))?;
         w.interrupted = setup.interrupted;
+        if inspect {
+            w.on_click = setup.on_click;
+        }
         Ok(Box::new(w))
     },
 };
@@ -41,7 +57,7 @@ pub const DISPLAY: DisplayEntry = DisplayEntry {
 const REDRAW_EVERY: Duration = Duration::from_millis(40);
 
 /// A window showing the frame.
-pub struct WindowSink {
+pub struct WindowSink<'a> {
     window: Window,
     title: String,
     width: usize,
@@ -53,9 +69,13 @@ pub struct WindowSink {
     /// Whether the program was interrupted: ends the wait for the window to be closed.
     pub interrupted: fn() -> bool,
     last_redraw: Instant,
+    /// What a left click on pixel `(x, y)` does (`window:inspect`).
+    pub on_click: Option<Box<dyn FnMut(u32, u32) + 'a>>,
+    /// Whether the left button was down at the last redraw.
+    was_down: bool,
 }
 
-impl WindowSink {
+impl<'a> WindowSink<'a> {
     /// Opens a `width × height` window titled `title`. With `hold`, finishing the frame
     /// waits until the window is closed; without, it returns at once.
     pub fn open(
@@ -64,7 +84,7 @@ impl WindowSink {
         height: u32,
         encoding: Encoding,
         hold: bool,
-    ) -> Result<WindowSink, SinkError> {
+    ) -> Result<WindowSink<'a>, SinkError> {
         let (w, h) = (width as usize, height as usize);
         let mut window = Window::new(title, w, h, WindowOptions::default()).map_err(|e| {
             let display = std::env::var("DISPLAY").unwrap_or_default();
@@ -89,6 +109,8 @@ impl WindowSink {
             hold,
             interrupted: || false,
             last_redraw: Instant::now(),
+            on_click: None,
+            was_down: false,
         };
         sink.redraw()?;
         Ok(sink)
@@ -101,7 +123,21 @@ impl WindowSink {
         }
         self.window
             .update_with_buffer(&self.buffer, self.width, self.height)
-            .map_err(|e| SinkError(format!("cannot draw in the window: {e}")))
+            .map_err(|e| SinkError(format!("cannot draw in the window: {e}")))?;
+        self.clicks();
+        Ok(())
+    }
+
+    /// A left click seen since the last redraw goes to [`on_click`](Self::on_click).
+    fn clicks(&mut self) {
+        let Some(on_click) = self.on_click.as_mut() else { return };
+        let down = self.window.get_mouse_down(MouseButton::Left);
+        if down && !self.was_down {
+            if let Some((x, y)) = self.window.get_mouse_pos(MouseMode::Discard) {
+                on_click(x as u32, y as u32);
+            }
+        }
+        self.was_down = down;
     }
 
     /// Whether the user closed the window or pressed Escape or Q.
@@ -125,7 +161,7 @@ fn pack(c: [u8; 3]) -> u32 {
     (u32::from(c[0]) << 16) | (u32::from(c[1]) << 8) | u32::from(c[2])
 }
 
-impl PixelSink for WindowSink {
+impl PixelSink for WindowSink<'_> {
     fn begin_frame(&mut self, info: &FrameInfo) -> Result<(), SinkError> {
         if (info.width as usize, info.height as usize) != (self.width, self.height) {
             return Err(SinkError(format!(
@@ -173,7 +209,8 @@ impl PixelSink for WindowSink {
         }
         self.redraw()?;
         if self.hold {
-            eprintln!("{}: done; Esc or Q closes the window", self.title);
+            let click = if self.on_click.is_some() { "; click a pixel to inspect it" } else { "" };
+            eprintln!("{}: done; Esc or Q closes the window{click}", self.title);
             self.window.set_target_fps(20);
             while !self.closed() && !(self.interrupted)() {
                 self.redraw()?;

@@ -229,3 +229,40 @@
 //! }
 //! # assert_eq!(Flat.material_keys(), ["kd"]);
 //! ```
+//!
+//! ## 6. Naming the terms
+//!
+//! `rta inspect` shows, at every hit, the terms of the model with their values, and
+//! `rta render --aov` stores each lighting layer of them as an image. A model names a
+//! term by passing its value through the [`Terms`](crate::trace::record::Terms) its
+//! context lends it, which returns the value unchanged (without a record, a render, each
+//! call is one branch), and declares the layers it uses. A model that names nothing still
+//! renders and is still inspected: what it returns shows as one term, `unattributed`.
+//!
+//! ```
+//! # use rta1::illum::IlluminationModel;
+//! # use rta1::scene::SurfaceHit;
+//! # use rta1::trace::record::Layer;
+//! # use rta1::trace::Context;
+//! # use rta1::Rgb;
+//! /// Ambient light plus Lambert's term from each lamp.
+//! struct Named;
+//!
+//! impl IlluminationModel for Named {
+//!     fn shade(&self, hit: &SurfaceHit, ctx: &mut Context<'_>) -> Rgb {
+//!         let t = ctx.terms();
+//!         let n = hit.facing_normal();
+//!         let mut i = t.add(Layer::Ambient, "ambient", ctx.scene().ambient * hit.colour);
+//!         ctx.for_each_lamp(hit, |light| {
+//!             let d = rta1::illum::terms::lambert(&light, n, hit.colour);
+//!             i += t.lamp(Layer::Diffuse, "diffuse", light.index, d);
+//!         });
+//!         i
+//!     }
+//!
+//!     fn layers(&self) -> &'static [Layer] {
+//!         &[Layer::Ambient, Layer::Diffuse]
+//!     }
+//! }
+//! # assert_eq!(Named.layers().len(), 2);
+//! ```
