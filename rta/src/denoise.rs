@@ -101,7 +101,7 @@ fn filter(
     let fail = |e: oidn::Error| SinkError(format!("--denoise: Open Image Denoise: {e}"));
     let device = oidn::Device::new().map_err(fail)?;
     let mut out = vec![0.0; colour.len()];
-    let mut f = oidn::RayTracing::new(&device);
+    let mut f = oidn::RayTracing::try_new(&device).map_err(fail)?;
     f.srgb(false).hdr(true).image_dimensions(width, height).albedo_normal(albedo, normal);
     f.filter(colour, &mut out).map_err(fail)?;
     device.get_error().map_err(fail)?;

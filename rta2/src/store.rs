@@ -294,12 +294,24 @@ fn layered_exr_bytes(
     if let Some(a) = alpha {
         list.push(AnyChannel::new("A", FlatSamples::F32(a.to_vec())));
     }
-    for (n, name) in image.extra_channels.iter().enumerate() {
-        let values: Vec<f32> = image.extra.iter().skip(n).step_by(k).copied().collect();
+    // The pixel-interleaved values, one plane per channel, in one pass.
+    let mut planes = vec![Vec::with_capacity(w * h); k];
+    for pixel in image.extra.chunks_exact(k) {
+        for (plane, v) in planes.iter_mut().zip(pixel) {
+            plane.push(*v);
+        }
+    }
+    for (name, values) in image.extra_channels.iter().zip(planes) {
         list.push(AnyChannel::new(name.as_str(), FlatSamples::F32(values)));
     }
     let channels = AnyChannels::sort(list.into());
-    let layer = Layer::new((w, h), attributes, exr::prelude::Encoding::SMALL_LOSSLESS, channels);
+    // Run-length coding, in increasing line order (the same bytes run after run): the
+    // layers are many and zip compression of them all cost twice the render.
+    let encoding = exr::prelude::Encoding {
+        line_order: LineOrder::Increasing,
+        ..exr::prelude::Encoding::FAST_LOSSLESS
+    };
+    let layer = Layer::new((w, h), attributes, encoding, channels);
     let mut cursor = Cursor::new(Vec::new());
     Image::from_layer(layer).write().to_buffered(&mut cursor).map_err(io::Error::other)?;
     Ok(cursor.into_inner())

@@ -287,6 +287,7 @@ impl<'t> Context<'t> {
     }
 
     /// Records a ray that is not traced further (depth limit, adaptive cutoff).
+    #[cold]
     fn leaf(&self, role: Role, ray: Option<&Ray>, stop: Option<Stop>) {
         if let Some(r) = self.sample.record {
             let leaf = self.leaf_record(role, ray, stop);
@@ -298,6 +299,14 @@ impl<'t> Context<'t> {
     /// through `shadow`.
     #[inline(always)]
     fn note_shadow(&self, lamp: usize, ray: &Ray, t_max: f64, shadow: Rgb) {
+        if self.sample.record.is_some() {
+            self.record_shadow(lamp, ray, t_max, shadow);
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn record_shadow(&self, lamp: usize, ray: &Ray, t_max: f64, shadow: Rgb) {
         if let Some(r) = self.sample.record {
             let mut leaf = self.leaf_record(Role::Shadow, Some(ray), None);
             (leaf.lamp, leaf.t_max, leaf.shadow) = (Some(lamp), Some(t_max), Some(shadow));

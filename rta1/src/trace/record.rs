@@ -348,10 +348,11 @@ impl Record {
     /// adds nothing to the pixel.
     pub fn layers(&self) -> [Rgb; Layer::ALL.len()] {
         let mut sum = [Rgb::ZERO; Layer::ALL.len()];
-        let finite: Vec<Option<usize>> =
-            self.samples.iter().filter(|s| s.finite).map(|s| s.ray).collect();
+        // A sample that was not finite is rare: only then are its rays looked up.
+        let dropped: Vec<usize> =
+            self.samples.iter().filter(|s| !s.finite).filter_map(|s| s.ray).collect();
         for t in &self.terms {
-            if self.rays[t.ray].depth == 0 && finite.contains(&Some(t.ray)) {
+            if self.rays[t.ray].depth == 0 && !dropped.contains(&t.ray) {
                 sum[t.layer.index()] += t.value;
             }
         }
@@ -498,14 +499,7 @@ impl Terms<'_> {
     #[inline(always)]
     pub fn add(self, layer: Layer, name: &'static str, value: Rgb) -> Rgb {
         if let Some(r) = self.0 {
-            r.borrow_mut().term(TermRecord {
-                ray: 0,
-                layer,
-                name,
-                lamp: None,
-                vertex: None,
-                value,
-            });
+            record(r, TermRecord { ray: 0, layer, name, lamp: None, vertex: None, value });
         }
         value
     }
@@ -516,7 +510,7 @@ impl Terms<'_> {
     pub fn lamp(self, layer: Layer, name: &'static str, lamp: usize, value: Rgb) -> Rgb {
         if let Some(r) = self.0 {
             let lamp = Some(lamp);
-            r.borrow_mut().term(TermRecord { ray: 0, layer, name, lamp, vertex: None, value });
+            record(r, TermRecord { ray: 0, layer, name, lamp, vertex: None, value });
         }
         value
     }
@@ -527,7 +521,7 @@ impl Terms<'_> {
     pub fn vertex(self, layer: Layer, name: &'static str, vertex: u32, value: Rgb) -> Rgb {
         if let Some(r) = self.0 {
             let vertex = Some(vertex);
-            r.borrow_mut().term(TermRecord { ray: 0, layer, name, lamp: None, vertex, value });
+            record(r, TermRecord { ray: 0, layer, name, lamp: None, vertex, value });
         }
         value
     }
@@ -551,6 +545,14 @@ impl Terms<'_> {
     pub fn mark(self) -> TermsMark {
         TermsMark(self.0.map(|r| r.borrow().mark()))
     }
+}
+
+/// Records `t` in `r`: out of the way of the render, which never comes here (a call
+/// kept out of line leaves a model's formula as compact as it was without the record).
+#[cold]
+#[inline(never)]
+fn record(r: &RefCell<Record>, t: TermRecord) {
+    r.borrow_mut().term(t);
 }
 
 /// A place in the current hit's terms ([`Terms::mark`]).
