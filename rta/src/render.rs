@@ -494,12 +494,16 @@ fn render_tile(
         (None, None) if !s.aov.is_empty() => {
             // Each pixel traced with a record of its camera rays' terms: the same colour.
             let mut record = rta1::trace::record::Record::camera_only();
+            // One clock read per pixel: a pixel ends when the next begins.
+            let mut last = Instant::now();
             for j in y..y + height {
                 for i in x..x + width {
-                    let (before, t0) = (counts.total(), Instant::now());
+                    let before = counts.total();
                     let c =
                         tracer.pixel_recorded(i, j, frame, &mut counts, &mut cache, &mut record);
-                    let seconds = t0.elapsed().as_secs_f64();
+                    let now = Instant::now();
+                    let seconds = (now - last).as_secs_f64();
+                    last = now;
                     pixels.push(c.to_array().map(to_f32));
                     let data = crate::aov::PixelData {
                         record: &record,
