@@ -9,6 +9,7 @@
 //! [`SCHEMA`] (`rta/schema/inspect-v1.json`).
 
 use crate::cli::{InspectArgs, RenderArgs};
+use crate::report::{num, string};
 use crate::{render, scene, Error};
 use rta1::trace::record::{Layer, Record};
 use rta1::trace::{Frame, RayCounts, ShadowCache, Tracer};
@@ -302,15 +303,6 @@ fn ray_text(record: &Record, n: usize, depth: usize, out: &mut String) {
     }
 }
 
-/// A JSON number (`null` when not finite; JSON has no infinities).
-fn num(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v:?}")
-    } else {
-        "null".to_owned()
-    }
-}
-
 fn jrgb(c: Rgb) -> String {
     format!("[{},{},{}]", num(c.x), num(c.y), num(c.z))
 }
@@ -323,30 +315,14 @@ fn jopt<T>(v: Option<T>, f: impl Fn(T) -> String) -> String {
     v.map_or("null".to_owned(), f)
 }
 
-fn jstr(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(out, "\\u{:04x}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
 /// The JSON form of the inspected pixels (schema [`SCHEMA_JSON`]).
 fn json(about: &About<'_>, pixels: &[Inspected], only: Option<u32>) -> String {
     let s = about.settings;
     let mut out = format!(
         "{{\"schema\":{},\"scene\":{},\"model\":{},\"width\":{},\"height\":{},\"spp\":{},\"seed\":{},\"max_depth\":{},\"pixels\":[",
-        jstr(SCHEMA),
-        jstr(&about.scene),
-        jstr(&about.model),
+        string(SCHEMA),
+        string(&about.scene),
+        string(&about.model),
         s.width,
         s.height,
         s.spp.max(1),
@@ -368,7 +344,7 @@ fn pixel_json(p: &Inspected, only: Option<u32>, out: &mut String) {
     let layers: Vec<String> = Layer::ALL
         .iter()
         .zip(p.record.layers())
-        .map(|(l, v)| format!("{}:{}", jstr(l.name()), jrgb(v)))
+        .map(|(l, v)| format!("{}:{}", string(l.name()), jrgb(v)))
         .collect();
     let _ = write!(
         out,
@@ -416,7 +392,7 @@ fn ray_json(record: &Record, n: usize, r: &rta1::trace::record::RayRecord) -> St
             "{{\"object\":{},\"triangle\":{},\"kind\":{},\"t\":{},\"point\":{},\"normal\":{},\"colour\":{},\"ior\":{}}}",
             jopt(object, |o| o.to_string()),
             jopt(triangle, |t| t.to_string()),
-            jstr(h.kind),
+            string(h.kind),
             num(h.t),
             jv3(h.point),
             jv3(h.normal),
@@ -429,8 +405,8 @@ fn ray_json(record: &Record, n: usize, r: &rta1::trace::record::RayRecord) -> St
         .map(|t| {
             format!(
                 "{{\"name\":{},\"layer\":{},\"lamp\":{},\"vertex\":{},\"value\":{}}}",
-                jstr(t.name),
-                jstr(t.layer.name()),
+                string(t.name),
+                string(t.layer.name()),
                 jopt(t.lamp, |l| l.to_string()),
                 jopt(t.vertex, |v| v.to_string()),
                 jrgb(t.value)
@@ -440,7 +416,7 @@ fn ray_json(record: &Record, n: usize, r: &rta1::trace::record::RayRecord) -> St
     format!(
         "{{\"id\":{n},\"parent\":{},\"role\":{},\"depth\":{},\"origin\":{},\"dir\":{},\"weight\":{},\"hit\":{hit},\"lamp\":{},\"t_max\":{},\"shadow\":{},\"stop\":{},\"stop_text\":{},\"value\":{},\"terms\":[{}]}}",
         jopt(r.parent, |p| p.to_string()),
-        jstr(r.role.name()),
+        string(r.role.name()),
         r.depth,
         jv3(r.origin),
         jv3(r.dir),
@@ -448,8 +424,8 @@ fn ray_json(record: &Record, n: usize, r: &rta1::trace::record::RayRecord) -> St
         jopt(r.lamp, |l| l.to_string()),
         jopt(r.t_max, num),
         jopt(r.shadow, jrgb),
-        jopt(r.stop, |s| jstr(s.key())),
-        jopt(r.stop, |s| jstr(&s.describe())),
+        jopt(r.stop, |s| string(s.key())),
+        jopt(r.stop, |s| string(&s.describe())),
         jopt(r.value, jrgb),
         terms.join(",")
     )

@@ -48,7 +48,7 @@ fn v(d: DVec3) -> String {
 }
 
 /// A JSON number (JSON has no infinities or NaN: those become null).
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     if x.is_finite() {
         format!("{x}")
     } else {
