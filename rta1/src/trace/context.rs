@@ -246,19 +246,29 @@ impl<'t> Context<'t> {
                     Cast::Surface(scene.surface_hit_at(ray, t, id, self.time, self.tracer.shading))
                 }
             };
+        if self.sample.record.is_some() {
+            self.record_segment(ray, &cast);
+        }
+        cast
+    }
+
+    /// Records the path segment `ray`, which met `cast`.
+    #[cold]
+    #[inline(never)]
+    fn record_segment(&self, ray: &Ray, cast: &Cast<'_>) {
+        let scene = self.tracer.scene;
         if let Some(r) = self.sample.record {
             let (hit, lamp, stop) = match cast {
                 Cast::Sky => (None, None, Some(Stop::Sky)),
-                Cast::Lamp(n, _) => (None, Some(n), Some(Stop::Emitter)),
+                Cast::Lamp(n, _) => (None, Some(*n), Some(Stop::Emitter)),
                 Cast::Light(n, _) => (None, Some(scene.lamps.len() + n), Some(Stop::Emitter)),
-                Cast::Surface(h) => (Some(HitRecord::of(scene, &h)), None, None),
+                Cast::Surface(h) => (Some(HitRecord::of(scene, h)), None, None),
             };
             let mut leaf = self.leaf_record(Role::Segment, Some(ray), stop);
             leaf.hit = hit;
             leaf.lamp = lamp;
             r.borrow_mut().leaf(leaf);
         }
-        cast
     }
 
     /// The handle a model records its terms through (see [`super::record`]): every
@@ -287,8 +297,16 @@ impl<'t> Context<'t> {
     }
 
     /// Records a ray that is not traced further (depth limit, adaptive cutoff).
-    #[cold]
+    #[inline(always)]
     fn leaf(&self, role: Role, ray: Option<&Ray>, stop: Option<Stop>) {
+        if self.sample.record.is_some() {
+            self.record_leaf(role, ray, stop);
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn record_leaf(&self, role: Role, ray: Option<&Ray>, stop: Option<Stop>) {
         if let Some(r) = self.sample.record {
             let leaf = self.leaf_record(role, ray, stop);
             r.borrow_mut().leaf(leaf);
@@ -298,7 +316,7 @@ impl<'t> Context<'t> {
     /// Records the shadow ray `ray` towards lamp `lamp` (of length `t_max`), which let
     /// through `shadow`.
     #[inline(always)]
-    fn note_shadow(&self, lamp: usize, ray: &Ray, t_max: f64, shadow: Rgb) {
+    fn note_shadow(&self, lamp: Option<usize>, ray: &Ray, t_max: f64, shadow: Rgb) {
         if self.sample.record.is_some() {
             self.record_shadow(lamp, ray, t_max, shadow);
         }
@@ -306,10 +324,10 @@ impl<'t> Context<'t> {
 
     #[cold]
     #[inline(never)]
-    fn record_shadow(&self, lamp: usize, ray: &Ray, t_max: f64, shadow: Rgb) {
+    fn record_shadow(&self, lamp: Option<usize>, ray: &Ray, t_max: f64, shadow: Rgb) {
         if let Some(r) = self.sample.record {
             let mut leaf = self.leaf_record(Role::Shadow, Some(ray), None);
-            (leaf.lamp, leaf.t_max, leaf.shadow) = (Some(lamp), Some(t_max), Some(shadow));
+            (leaf.lamp, leaf.t_max, leaf.shadow) = (lamp, Some(t_max), Some(shadow));
             r.borrow_mut().leaf(leaf);
         }
     }
@@ -323,11 +341,7 @@ impl<'t> Context<'t> {
         let t_max = dist - (ray.origin - hit.point).length();
         let q = Query::new(&ray).within(t_max).at(self.time);
         let shadow = self.tracer.index.transmittance(&q, false);
-        if let Some(r) = self.sample.record {
-            let mut leaf = self.leaf_record(Role::Shadow, Some(&ray), None);
-            (leaf.t_max, leaf.shadow) = (Some(t_max), Some(shadow));
-            r.borrow_mut().leaf(leaf);
-        }
+        self.note_shadow(None, &ray, t_max, shadow);
         shadow != Rgb::ZERO
     }
 
@@ -361,7 +375,7 @@ impl<'t> Context<'t> {
             let t_max = (b - (b * b - c).max(0.0).sqrt()).max(0.0);
             let q = Query::new(&ray).within(t_max).at(self.time);
             let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
-            self.note_shadow(index, &ray, t_max, shadow);
+            self.note_shadow(Some(index), &ray, t_max, shadow);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2: dist * dist, intensity: lamp.colour, shadow });
             }
@@ -416,7 +430,7 @@ impl<'t> Context<'t> {
         let shadow = self.tracer.index.transmittance(&q, self.tracer.plan.refraction);
         let (intensity, dist2) = s.as_lamp();
         let index = self.tracer.scene.lamps.len() + k;
-        self.note_shadow(index, &ray, t_max, shadow);
+        self.note_shadow(Some(index), &ray, t_max, shadow);
         (shadow != Rgb::ZERO).then_some(LampLight { index, dir: s.dir, dist2, intensity, shadow })
     }
 
@@ -483,7 +497,7 @@ impl<'t> Context<'t> {
                     }
                 }
             };
-            self.note_shadow(index, &ray, t_max, shadow);
+            self.note_shadow(Some(index), &ray, t_max, shadow);
             if shadow != Rgb::ZERO {
                 f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
             }
