@@ -255,9 +255,9 @@ fn differences(a: &Loaded, b: &Loaded) -> Vec<String> {
         sa.lights.len() == sb.lights.len(),
     );
     for (n, (x, y)) in sa.objects.iter().zip(&sb.objects).enumerate() {
-        let same_mesh = match (x.shape, y.shape) {
+        let same_mesh = match (&x.shape, &y.shape) {
             (Primitive::Mesh(i), Primitive::Mesh(j)) => {
-                sa.meshes.get(i as usize) == sb.meshes.get(j as usize)
+                sa.meshes.get(*i as usize) == sb.meshes.get(*j as usize)
             }
             _ => true,
         };

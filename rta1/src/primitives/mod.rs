@@ -7,28 +7,42 @@
 //!
 //! One file per shape: [`quadric`] (the thesis's sphere, ellipsoid and infinite cylinder,
 //! one stable root finder for all three), [`floor`] (the checkerboard plane z = 0),
-//! [`plane`], [`capped`] (a finite cylinder), [`triangle`] (the watertight test) and
-//! [`mesh`] (indexed triangles). [`Primitive`] is the closed list the scene stores, and
+//! [`plane`], [`capped`] (a finite cylinder), [`triangle`] (the watertight test),
+//! [`mesh`] (indexed triangles), [`cuboid`] (a box), [`disc`], [`torus`] (bracketed
+//! quartic roots), [`cone`] (a truncated cone), and [`csg`] (set operations over closed
+//! solids by interval lists). The last five are placed by a [`frame`] (scale, rotate,
+//! translate). [`Primitive`] is the closed list the scene stores, and
 //! its `impl Shape` is the one dispatch `match`: adding a primitive means its file, a
 //! variant here, and its keys in the loaders (the chapter "Adding a primitive" in
 //! [`guide`]).
 
 pub mod capped;
+pub mod cone;
+pub mod csg;
+pub mod cuboid;
+pub mod disc;
 pub mod floor;
+pub mod frame;
 pub mod guide;
 pub mod mesh;
 pub mod plane;
 pub mod quadric;
+pub mod torus;
 pub mod triangle;
 
 use crate::ray::Ray;
 use crate::trace::accel::bvh::Aabb;
 use capped::CappedCylinder;
+use cone::Cone;
+use csg::Csg;
+use cuboid::Cuboid;
+use disc::Disc;
 use glam::DVec3;
 use mesh::Mesh;
 use plane::Plane;
 use quadric::{Cylinder, Ellipsoid, Sphere};
 use std::sync::Arc;
+use torus::Torus;
 
 /// The surface point a ray hit, with the outward unit normal and an error bound.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -74,6 +88,18 @@ pub trait Shape {
     fn intersect(&self, ray: &Ray, t_max: f64) -> Option<f64> {
         nearest(self.roots(ray)?, t_max)
     }
+
+    /// The parameter intervals of the ray's whole line inside the solid, sorted and
+    /// disjoint, appended to `out`: what CSG combines ([`csg`]). The default, for a
+    /// convex solid, is the one interval between the two roots, or the whole line when
+    /// there is none and the origin is inside (a ray along an infinite cylinder).
+    fn spans(&self, ray: &Ray, out: &mut Vec<(f64, f64)>) {
+        match self.roots(ray) {
+            Some((t0, t1)) => out.push((t0, t1)),
+            None if self.contains(ray.origin) => out.push((f64::NEG_INFINITY, f64::INFINITY)),
+            None => {}
+        }
+    }
 }
 
 /// The nearest of two roots (nearest first) with `0 < t < t_max`.
@@ -87,8 +113,10 @@ pub(crate) fn nearest((t0, t1): (f64, f64), t_max: f64) -> Option<f64> {
     }
 }
 
-/// The thesis's three quadrics, and triangle meshes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The thesis's three quadrics, triangle meshes, and the shapes and CSG nodes added
+/// since. Shapes with a [`frame`] sit behind an `Arc`, so that the list the BVH walks
+/// stays as compact as the thesis's primitives need.
+#[derive(Clone, Debug, PartialEq)]
 pub enum Primitive {
     /// A sphere.
     Sphere(Sphere),
@@ -102,6 +130,16 @@ pub enum Primitive {
     Plane(Plane),
     /// A cylinder along z cut to a height range, open or with caps.
     CappedCylinder(CappedCylinder),
+    /// A box, axis-aligned or placed by its frame.
+    Cuboid(Arc<Cuboid>),
+    /// A disc.
+    Disc(Arc<Disc>),
+    /// A torus.
+    Torus(Arc<Torus>),
+    /// A cone or truncated cone.
+    Cone(Arc<Cone>),
+    /// A CSG node.
+    Csg(Arc<Csg>),
 }
 
 impl Default for Primitive {
@@ -121,6 +159,11 @@ impl Primitive {
             Primitive::Mesh(_) => "mesh",
             Primitive::Plane(_) => "plane",
             Primitive::CappedCylinder(_) => "finite cylinder",
+            Primitive::Cuboid(_) => "box",
+            Primitive::Disc(_) => "disc",
+            Primitive::Torus(_) => "torus",
+            Primitive::Cone(_) => "cone",
+            Primitive::Csg(c) => c.op.name(),
         }
     }
 
@@ -157,6 +200,11 @@ impl Shape for Primitive {
             Primitive::Mesh(_) => MeshShape.roots(ray),
             Primitive::Plane(q) => q.roots(ray),
             Primitive::CappedCylinder(c) => c.roots(ray),
+            Primitive::Cuboid(b) => b.roots(ray),
+            Primitive::Disc(d) => d.roots(ray),
+            Primitive::Torus(t) => t.roots(ray),
+            Primitive::Cone(c) => c.roots(ray),
+            Primitive::Csg(c) => c.roots(ray),
         }
     }
 
@@ -169,6 +217,11 @@ impl Shape for Primitive {
             Primitive::Mesh(_) => MeshShape.surface_at(p),
             Primitive::Plane(q) => q.surface_at(p),
             Primitive::CappedCylinder(c) => c.surface_at(p),
+            Primitive::Cuboid(b) => b.surface_at(p),
+            Primitive::Disc(d) => d.surface_at(p),
+            Primitive::Torus(t) => t.surface_at(p),
+            Primitive::Cone(c) => c.surface_at(p),
+            Primitive::Csg(c) => c.surface_at(p),
         }
     }
 
@@ -180,6 +233,11 @@ impl Shape for Primitive {
             Primitive::Mesh(_) => MeshShape.contains(p),
             Primitive::Plane(q) => q.contains(p),
             Primitive::CappedCylinder(c) => c.contains(p),
+            Primitive::Cuboid(b) => b.contains(p),
+            Primitive::Disc(d) => d.contains(p),
+            Primitive::Torus(t) => t.contains(p),
+            Primitive::Cone(c) => c.contains(p),
+            Primitive::Csg(c) => c.contains(p),
         }
     }
 
@@ -191,6 +249,11 @@ impl Shape for Primitive {
             Primitive::Mesh(_) => MeshShape.volume(),
             Primitive::Plane(q) => q.volume(),
             Primitive::CappedCylinder(c) => c.volume(),
+            Primitive::Cuboid(b) => b.volume(),
+            Primitive::Disc(d) => d.volume(),
+            Primitive::Torus(t) => t.volume(),
+            Primitive::Cone(c) => c.volume(),
+            Primitive::Csg(c) => c.volume(),
         }
     }
 
@@ -202,6 +265,28 @@ impl Shape for Primitive {
             Primitive::Mesh(_) => MeshShape.bounds(),
             Primitive::Plane(q) => q.bounds(),
             Primitive::CappedCylinder(c) => c.bounds(),
+            Primitive::Cuboid(b) => b.bounds(),
+            Primitive::Disc(d) => d.bounds(),
+            Primitive::Torus(t) => t.bounds(),
+            Primitive::Cone(c) => c.bounds(),
+            Primitive::Csg(c) => c.bounds(),
+        }
+    }
+
+    fn spans(&self, ray: &Ray, out: &mut Vec<(f64, f64)>) {
+        match self {
+            Primitive::Torus(t) => t.spans(ray, out),
+            Primitive::Csg(c) => c.spans(ray, out),
+            Primitive::Mesh(_) => {}
+            _ => {
+                match self.roots(ray) {
+                    Some((t0, t1)) => out.push((t0, t1)),
+                    None if self.contains(ray.origin) => {
+                        out.push((f64::NEG_INFINITY, f64::INFINITY))
+                    }
+                    None => {}
+                }
+            }
         }
     }
 
@@ -214,6 +299,11 @@ impl Shape for Primitive {
             Primitive::Mesh(_) => MeshShape.intersect(ray, t_max),
             Primitive::Plane(q) => q.intersect(ray, t_max),
             Primitive::CappedCylinder(c) => c.intersect(ray, t_max),
+            Primitive::Cuboid(b) => b.intersect(ray, t_max),
+            Primitive::Disc(d) => d.intersect(ray, t_max),
+            Primitive::Torus(t) => t.intersect(ray, t_max),
+            Primitive::Cone(c) => c.intersect(ray, t_max),
+            Primitive::Csg(c) => c.intersect(ray, t_max),
         }
     }
 }

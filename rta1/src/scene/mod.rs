@@ -45,7 +45,7 @@ pub struct Scene {
 }
 
 /// One primitive with its material.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Object {
     /// Its geometry.
     pub shape: Primitive,
@@ -364,7 +364,7 @@ impl Scene {
     /// The hit id of a BVH key: object index in the high half, triangle in the low half.
     pub(crate) fn hit_id(&self, key: u64) -> HitId {
         let n = (key >> 32) as u32;
-        match self.objects.get(n as usize).map(|o| o.shape) {
+        match self.objects.get(n as usize).map(|o| &o.shape) {
             Some(Primitive::Mesh(_)) => HitId::Triangle { object: n, triangle: key as u32 },
             _ => HitId::Object(n),
         }

@@ -162,8 +162,8 @@ pub fn collect(scene: &Scene) -> Vec<Light> {
     let mut lights = scene.lights.clone();
     for (n, o) in scene.objects.iter().enumerate() {
         let Some(radiance) = o.material.params.emission else { continue };
-        if let (Primitive::Sphere(sphere), true) = (o.shape, radiance.max_element() > 0.0) {
-            lights.push(Light::Sphere(EmissiveSphere { sphere, radiance, object: n as u32 }));
+        if let (Primitive::Sphere(sphere), true) = (&o.shape, radiance.max_element() > 0.0) {
+            lights.push(Light::Sphere(EmissiveSphere { sphere: *sphere, radiance, object: n as u32 }));
         }
     }
     lights

@@ -161,7 +161,7 @@ fn build(objects: &[Object], meshes: &[Arc<Mesh>]) -> ObjectBvh {
     }
     let mut bvh = Bvh::build(&boxes);
     let bounded: Vec<u32> = bvh.renumber().into_iter().map(|i| bounded[i as usize]).collect();
-    let prims = bounded.iter().map(|&n| objects[n as usize].shape).collect();
+    let prims = bounded.iter().map(|&n| objects[n as usize].shape.clone()).collect();
     ObjectBvh { bvh, bounded, prims, unbounded }
 }
 

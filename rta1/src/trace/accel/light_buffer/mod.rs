@@ -239,7 +239,7 @@ impl LightBuffers {
         }
         found.fill(None);
         for &n in candidates {
-            let shape = scene.objects[n as usize].shape;
+            let shape = &scene.objects[n as usize].shape;
             for ((ray, t_best), f) in rays.iter().zip(t_best.iter_mut()).zip(found.iter_mut()) {
                 if let Some(t) = shape.shape().intersect(ray, *t_best) {
                     *t_best = t;

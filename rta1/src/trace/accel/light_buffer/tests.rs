@@ -10,12 +10,12 @@ use crate::scene::{Lamp, Object};
 
 impl Object {
     fn shape_centre(&self) -> DVec3 {
-        match self.shape {
+        match &self.shape {
             Primitive::Sphere(s) => s.centre,
             Primitive::Ellipsoid(e) => e.centre,
             Primitive::Cylinder(c) => c.centre,
             // The test scenes hold quadrics only.
-            Primitive::Mesh(_) | Primitive::Plane(_) | Primitive::CappedCylinder(_) => DVec3::ZERO,
+            _ => DVec3::ZERO,
         }
     }
 }

@@ -1,0 +1,133 @@
+//! A shape's own frame: the affine map `x_local = A·x + b` from the scene into the
+//! coordinates where the shape has its simple form (a box `[lo, hi]`, a torus around z).
+//!
+//! The ray `o + t·d` maps to `(A·o + b) + t·(A·d)`: the local direction is *not*
+//! renormalized, so a root `t` found in the local frame is the same distance along the
+//! scene's ray, with no conversion and no rounding. Normals go back by the inverse
+//! transpose, `N = normalize(Aᵀ·n_local)`; points by the inverse map, computed at a hit
+//! only (a `3 × 3` inverse), so a frame holds one matrix.
+//!
+//! The scene formats give a frame as `translate`, `rotate` (degrees about x, then y,
+//! then z, the meshes' convention, [`Frame::placement`]) and `scale`, applied to the shape
+//! in the order scale, rotate, translate.
+
+use crate::trace::accel::bvh::Aabb;
+use glam::{DAffine3, DMat3, DVec3};
+
+/// The map from the scene into a shape's local frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    /// Scene → local.
+    pub to_local: DAffine3,
+}
+
+impl Default for Frame {
+    /// The identity: the local frame is the scene's.
+    fn default() -> Frame {
+        Frame { to_local: DAffine3::IDENTITY }
+    }
+}
+
+impl Frame {
+    /// The frame whose local → scene map is `m`; `None` when `m` is singular or not
+    /// finite.
+    pub fn from_world(m: DAffine3) -> Option<Frame> {
+        let det = m.matrix3.determinant();
+        (det.is_finite() && det != 0.0 && m.translation.is_finite())
+            .then(|| Frame { to_local: m.inverse() })
+    }
+
+    /// The local → scene map `T·R·S`: scale by `scale`, rotate by `rotate` (degrees about
+    /// x, then y, then z), translate by `translate`.
+    pub fn placement(translate: DVec3, rotate: DVec3, scale: DVec3) -> DAffine3 {
+        let r = rotate;
+        let rot = DMat3::from_euler(
+            glam::EulerRot::ZYX,
+            r.z.to_radians(),
+            r.y.to_radians(),
+            r.x.to_radians(),
+        );
+        DAffine3::from_mat3_translation(rot * DMat3::from_diagonal(scale), translate)
+    }
+
+    /// The local → scene map.
+    pub fn to_world(&self) -> DAffine3 {
+        self.to_local.inverse()
+    }
+
+    /// The ray in local coordinates, with the same parameter `t`.
+    #[inline]
+    pub fn ray(&self, origin: DVec3, dir: DVec3) -> (DVec3, DVec3) {
+        (self.to_local.transform_point3(origin), self.to_local.transform_vector3(dir))
+    }
+
+    /// The scene point of a local point.
+    pub fn point(&self, local: DVec3) -> DVec3 {
+        self.to_world().transform_point3(local)
+    }
+
+    /// The scene's unit normal of a local normal (the inverse transpose).
+    pub fn normal(&self, local: DVec3) -> DVec3 {
+        (self.to_local.matrix3.transpose() * local).normalize_or(DVec3::Z)
+    }
+
+    /// How much the local frame is enlarged in the scene: the largest column norm of
+    /// the local → scene matrix (a bound on its largest stretch, up to √3).
+    pub fn stretch(&self) -> f64 {
+        let m = self.to_world().matrix3;
+        m.x_axis.length().max(m.y_axis.length()).max(m.z_axis.length())
+    }
+
+    /// The factor by which volumes grow from local to scene, `|det|`.
+    pub fn volume_factor(&self) -> f64 {
+        self.to_world().matrix3.determinant().abs()
+    }
+
+    /// The scene box holding the local box `b` (its eight corners mapped), padded.
+    pub fn bounds(&self, b: &Aabb) -> Aabb {
+        let m = self.to_world();
+        let mut out = Aabb::EMPTY;
+        for k in 0..8 {
+            let c = DVec3::new(
+                if k & 1 == 0 { b.min.x } else { b.max.x },
+                if k & 2 == 0 { b.min.y } else { b.max.y },
+                if k & 4 == 0 { b.min.z } else { b.max.z },
+            );
+            let p = m.transform_point3(c);
+            out = Aabb { min: out.min.min(p), max: out.max.max(p) };
+        }
+        // The mapped corners are rounded: widen by a relative margin of the box's size.
+        let pad = 1e-12 * (out.max - out.min).max_element();
+        Aabb { min: out.min - pad, max: out.max + pad }.padded()
+    }
+
+    /// The error bound of a scene point mapped from a local point `local` of an exact
+    /// surface: a few ULPs of the magnitudes the map multiplies and adds.
+    pub fn point_error(&self, local: DVec3) -> f64 {
+        let m = self.to_world();
+        let mag = m.translation.abs().max_element() + self.stretch() * local.abs().max_element();
+        16.0 * f64::EPSILON * mag
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_placed_frame_maps_points_there_and_back() {
+        let m = Frame::placement(
+            DVec3::new(1.0, 2.0, 3.0),
+            DVec3::new(0.0, 0.0, 90.0),
+            DVec3::new(2.0, 1.0, 1.0),
+        );
+        let f = Frame::from_world(m).unwrap();
+        // x is scaled by 2, then turned onto y, then moved.
+        let p = f.point(DVec3::X);
+        assert!((p - DVec3::new(1.0, 4.0, 3.0)).length() < 1e-12, "{p}");
+        let (o, _) = f.ray(p, DVec3::X);
+        assert!((o - DVec3::X).length() < 1e-12);
+        assert!((f.volume_factor() - 2.0).abs() < 1e-12);
+        assert!(Frame::from_world(DAffine3::from_scale(DVec3::new(1.0, 0.0, 1.0))).is_none());
+    }
+}
