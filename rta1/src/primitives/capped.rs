@@ -99,6 +99,22 @@ impl Shape for CappedCylinder {
         let on = self.centre.truncate() + normal.truncate() * self.radius;
         SurfacePoint { point: DVec3::new(on.x, on.y, p.z.clamp(self.z0, self.z1)), normal, err }
     }
+
+    /// A closed cylinder is a solid (nested glass, CSG); an open one bounds none.
+    fn contains(&self, p: DVec3) -> bool {
+        self.caps
+            && p.z > self.z0
+            && p.z < self.z1
+            && (p - self.centre).truncate().length_squared() < self.radius * self.radius
+    }
+
+    fn volume(&self) -> f64 {
+        if self.caps {
+            std::f64::consts::PI * self.radius * self.radius * (self.z1 - self.z0)
+        } else {
+            f64::INFINITY
+        }
+    }
 }
 
 #[cfg(test)]
