@@ -12,6 +12,9 @@
 //! | triangle mesh | `ply` side file (binary, `f32`) with the world-space positions and triangles, and the vertex normals unless the scene's shading is flat or a vertex has none ([`super::smooth_normals`]; then `face_normals`); Gouraud shading has no Mitsuba form and is written as Phong's interpolated normals, with a warning |
 //! | cylinder (infinite along z) | `cylinder` from z = −1 to z = 10⁵ (open, like rta's) |
 //! | capped cylinder | `cylinder` from z0 to z1, and two `disk`s (outward) when it has caps |
+//! | box | `cube`, its `to_world` the box's frame after moving [−1, 1]³ onto the box |
+//! | disc | `disk` (`twosided`), its `to_world` the disc's frame scaled by the radius |
+//! | torus, cone, CSG | refused by name ([`refusal`]): Mitsuba 3 has none of them |
 //! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
@@ -101,7 +104,25 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
         let emitter = super::lights::mitsuba_emission(obj.material.params.emission);
         let pure = bsdf(&obj.material);
         let bsdf = format!("{pure}{emitter}");
-        match obj.shape {
+        match &obj.shape {
+            Primitive::Cuboid(b) => {
+                // Mitsuba's cube is [−1, 1]³: moved to the box's centre and scaled to its
+                // half-sizes, then placed by the box's frame.
+                let m = b.frame.to_world()
+                    * glam::DAffine3::from_scale_rotation_translation(
+                        0.5 * (b.hi - b.lo),
+                        glam::DQuat::IDENTITY,
+                        0.5 * (b.hi + b.lo),
+                    );
+                shape_at(x, "cube", [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis], m.translation, &bsdf);
+            }
+            Primitive::Disc(d) => {
+                let m = d.frame.to_world() * glam::DAffine3::from_scale(DVec3::new(d.radius, d.radius, 1.0));
+                let two_sided = format!("<bsdf type=\"twosided\">{pure}</bsdf>{emitter}");
+                shape_at(x, "disk", [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis], m.translation, &two_sided);
+            }
+            // Refused before writing ([`refusal`]).
+            Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_) => {}
             Primitive::Sphere(s) => {
                 let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(s.centre), s.radius);
             }
@@ -118,6 +139,7 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                 );
             }
             Primitive::Mesh(m) => {
+                let m = *m;
                 let Some(mesh) = scene.meshes.get(m as usize) else {
                     t.warnings.push(format!("object {n}: mesh {m} does not exist; left out"));
                     continue;
@@ -245,6 +267,12 @@ pub(super) fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVe
 /// Why Mitsuba 3 cannot hold `scene`'s camera, if it cannot: it has perspective,
 /// thin-lens and orthographic sensors, and no panorama or fisheye.
 pub fn refusal(scene: &Scene) -> Option<String> {
+    // Mitsuba 3 has cubes and disks, and no torus, cone or CSG.
+    for (n, o) in scene.objects.iter().enumerate() {
+        if matches!(o.shape, Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_)) {
+            return Some(format!("object {n} is a {}, which Mitsuba 3 does not have (its shapes: sphere, cube, disk, rectangle, cylinder, meshes); export this scene --to povray, which has it", o.shape.kind()));
+        }
+    }
     let kind = scene.camera.projection.name();
     matches!(scene.camera.projection, Projection::Panorama | Projection::Fisheye { .. }).then(|| {
         format!("Mitsuba 3 has no {kind} camera (its sensors: perspective, thinlens, orthographic); export this scene --to povray, which has one")

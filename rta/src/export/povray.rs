@@ -124,7 +124,12 @@ pub fn write(scene: &Scene, work: &Work) -> String {
         let m = &o.material;
         let look =
             super::lights::povray_emission(material(m.colour, &m.surface), m.params.emission);
-        let _ = match o.shape {
+        let _ = match &o.shape {
+            Primitive::Cuboid(_)
+            | Primitive::Disc(_)
+            | Primitive::Torus(_)
+            | Primitive::Cone(_)
+            | Primitive::Csg(_) => writeln!(out, "{}", solid(&o.shape, &look)),
             Primitive::Sphere(s) => {
                 writeln!(out, "sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius))
             }
@@ -165,7 +170,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
                     num(c.radius)
                 )
             }
-            Primitive::Mesh(m) => match scene.meshes.get(m as usize) {
+            Primitive::Mesh(m) => match scene.meshes.get(*m as usize) {
                 Some(mesh) => {
                     let positions = mesh.positions();
                     let _ = writeln!(out, "mesh2 {{ vertex_vectors {{ {}", positions.len());
@@ -224,6 +229,69 @@ fn material(c: Rgb, surface: &Surface) -> String {
 }
 
 /// An rta point or direction in POV-Ray's axes.
+/// The POV-Ray object of a shape other than a mesh, with `look` (its material, or
+/// nothing for a CSG operand) inside its braces: the shapes with a frame are written in
+/// their local form and placed by a `matrix` (its rows the images of POV-Ray's x, y, z
+/// and the translation, all through the axis swap); CSG nodes by their POV-Ray names.
+pub(super) fn solid(p: &Primitive, look: &str) -> String {
+    let m = |f: &rta1::primitives::frame::Frame| {
+        let w = f.to_world();
+        let rows = [w.matrix3.x_axis, w.matrix3.z_axis, w.matrix3.y_axis, w.translation];
+        let cells: Vec<String> = rows.iter().map(|r| vec(*r)[1..].trim_end_matches('>').to_owned()).collect();
+        format!("matrix <{}>", cells.join(", "))
+    };
+    match p {
+        Primitive::Sphere(s) => format!("sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius)),
+        Primitive::Ellipsoid(e) => format!(
+            "sphere {{ 0, 1 scale {} translate {} {look} }}",
+            vec(e.radii),
+            vec(e.centre)
+        ),
+        Primitive::Cylinder(cy) => {
+            let (cx, cz, r) = (cy.centre.x, cy.centre.y, cy.radius);
+            format!(
+                "quadric {{ <1, 0, 1>, <0, 0, 0>, <{}, 0, {}>, {} {look} }}",
+                num(-2.0 * cx),
+                num(-2.0 * cz),
+                num(cx * cx + cz * cz - r * r)
+            )
+        }
+        Primitive::Plane(q) => {
+            format!("plane {{ {}, {} {look} }}", vec(q.normal), num(q.normal.dot(q.point)))
+        }
+        Primitive::CappedCylinder(c) => {
+            let a = DVec3::new(c.centre.x, c.centre.y, c.z0);
+            let b = DVec3::new(c.centre.x, c.centre.y, c.z1);
+            let open = if c.caps { "" } else { " open" };
+            format!("cylinder {{ {}, {}, {}{open} {look} }}", vec(a), vec(b), num(c.radius))
+        }
+        Primitive::Cuboid(b) => {
+            format!("box {{ {}, {} {} {look} }}", vec(b.lo), vec(b.hi), m(&b.frame))
+        }
+        Primitive::Disc(d) => {
+            format!("disc {{ <0, 0, 0>, <0, 1, 0>, {} {} {look} }}", num(d.radius), m(&d.frame))
+        }
+        Primitive::Torus(t) => {
+            format!("torus {{ {}, {} {} {look} }}", num(t.major), num(t.minor), m(&t.frame))
+        }
+        Primitive::Cone(c) => format!(
+            "cone {{ <0, 0, 0>, {}, <0, {}, 0>, {}{} {} {look} }}",
+            num(c.r0),
+            num(c.height),
+            num(c.r1),
+            if c.caps { "" } else { " open" },
+            m(&c.frame)
+        ),
+        Primitive::Csg(c) => {
+            let inner: Vec<String> = c.children.iter().map(|k| solid(k, "")).collect();
+            format!("{} {{ {} {look} }}", c.op.name(), inner.join(" "))
+        }
+        // Meshes are written by the caller (they need the scene's mesh list) and are
+        // never CSG operands.
+        Primitive::Mesh(_) => String::new(),
+    }
+}
+
 pub(super) fn vec(p: DVec3) -> String {
     format!("<{}, {}, {}>", num(p.x), num(p.z), num(p.y))
 }

@@ -126,7 +126,8 @@ impl Animation {
                     Primitive::Ellipsoid(x) => x.centre = centre,
                     Primitive::Cylinder(x) => x.centre = centre,
                     Primitive::CappedCylinder(x) => x.centre = centre,
-                    Primitive::Mesh(_) | Primitive::Plane(_) => {}
+                    // The loader refuses keyframes for every other kind.
+                    _ => {}
                 }
                 if self.shutter > 0.0 {
                     o.velocity = velocity;
@@ -245,7 +246,13 @@ pub fn parse(name: &str, text: &str, scene: &Scene) -> Result<Option<Animation>,
                 ),
             ));
         };
-        if matches!(o.shape, Primitive::Mesh(_) | Primitive::Plane(_)) {
+        if !matches!(
+            o.shape,
+            Primitive::Sphere(_)
+                | Primitive::Ellipsoid(_)
+                | Primitive::Cylinder(_)
+                | Primitive::CappedCylinder(_)
+        ) {
             return Err(err(k.object.span(), &format!("object {n} is a {}; keyframes move spheres, ellipsoids and cylinders (by their centre)", o.shape.kind())));
         }
         last = last.max(*k.frame.get_ref());

@@ -147,7 +147,13 @@ pub fn write(l: &Loaded, base: &Path) -> String {
     for &n in &written {
         let o = &scene.objects[n];
         let _ = writeln!(out, "[[object]]");
-        match o.shape {
+        let mut operands = String::new();
+        match &o.shape {
+            Primitive::Cuboid(_)
+            | Primitive::Disc(_)
+            | Primitive::Torus(_)
+            | Primitive::Cone(_)
+            | Primitive::Csg(_) => solid(&o.shape, "object", &mut out, &mut operands),
             Primitive::Sphere(s) => {
                 let _ = writeln!(
                     out,
@@ -216,6 +222,8 @@ pub fn write(l: &Loaded, base: &Path) -> String {
         if o.velocity != DVec3::ZERO {
             let _ = writeln!(out, "velocity = {}", v(o.velocity));
         }
+        // A CSG object's operand tables come last: keys after them would be theirs.
+        out.push_str(&operands);
         out.push('\n');
     }
     super::toml_file::lights::write(&mut out, &scene.lights);
@@ -233,6 +241,87 @@ pub fn write(l: &Loaded, base: &Path) -> String {
         out.push('\n');
     }
     out.trim_end().to_owned() + "\n"
+}
+
+/// The keys of a shape other than a mesh into `head`, and a CSG node's operand tables
+/// (`[[path.operand]]`, nested) into `tail`. Shapes with a frame are written in their
+/// local form with the frame's `matrix`, which reads back to the same bits.
+fn solid(p: &Primitive, path: &str, head: &mut String, tail: &mut String) {
+    let v = |d: DVec3| format!("[{:?}, {:?}, {:?}]", d.x, d.y, d.z);
+    let matrix = |f: &rta1::primitives::frame::Frame| {
+        let w = f.to_world();
+        let row = |i: usize| {
+            format!(
+                "[{:?}, {:?}, {:?}, {:?}]",
+                w.matrix3.x_axis[i], w.matrix3.y_axis[i], w.matrix3.z_axis[i], w.translation[i]
+            )
+        };
+        format!("matrix = [{}, {}, {}]", row(0), row(1), row(2))
+    };
+    let _ = match p {
+        Primitive::Sphere(s) => {
+            writeln!(head, "kind = \"sphere\"\ncentre = {}\nradius = {:?}", v(s.centre), s.radius)
+        }
+        Primitive::Ellipsoid(e) => {
+            writeln!(head, "kind = \"ellipsoid\"\ncentre = {}\nradii = {}", v(e.centre), v(e.radii))
+        }
+        Primitive::Cylinder(c) => {
+            writeln!(head, "kind = \"cylinder\"\ncentre = {}\nradius = {:?}", v(c.centre), c.radius)
+        }
+        Primitive::CappedCylinder(c) => writeln!(
+            head,
+            "kind = \"cylinder\"\ncentre = {}\nradius = {:?}\nz_min = {:?}\nz_max = {:?}\ncaps = {}",
+            v(c.centre),
+            c.radius,
+            c.z0,
+            c.z1,
+            c.caps
+        ),
+        Primitive::Plane(q) => {
+            writeln!(head, "kind = \"plane\"\npoint = {}\nnormal = {}", v(q.point), v(q.normal))
+        }
+        Primitive::Cuboid(b) => writeln!(
+            head,
+            "kind = \"box\"\nmin = {}\nmax = {}\n{}",
+            v(b.lo),
+            v(b.hi),
+            matrix(&b.frame)
+        ),
+        Primitive::Disc(d) => writeln!(
+            head,
+            "kind = \"disc\"\ncentre = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nradius = {:?}\n{}",
+            d.radius,
+            matrix(&d.frame)
+        ),
+        Primitive::Torus(t) => writeln!(
+            head,
+            "kind = \"torus\"\ncentre = [0.0, 0.0, 0.0]\nmajor = {:?}\nminor = {:?}\n{}",
+            t.major,
+            t.minor,
+            matrix(&t.frame)
+        ),
+        Primitive::Cone(c) => writeln!(
+            head,
+            "kind = \"cone\"\nbase = [0.0, 0.0, 0.0]\nbase_radius = {:?}\ncap = [0.0, 0.0, {:?}]\ncap_radius = {:?}\ncaps = {}\n{}",
+            c.r0,
+            c.height,
+            c.r1,
+            c.caps,
+            matrix(&c.frame)
+        ),
+        Primitive::Csg(c) => {
+            let inner = format!("{path}.operand");
+            for k in &c.children {
+                let _ = writeln!(tail, "\n[[{inner}]]");
+                let mut sub = String::new();
+                solid(k, &inner, tail, &mut sub);
+                tail.push_str(&sub);
+            }
+            writeln!(head, "kind = \"{}\"", c.op.name())
+        }
+        // Never an operand, and written by the caller at the top.
+        Primitive::Mesh(_) => Ok(()),
+    };
 }
 
 /// `[material.mI]`: the surface type and every parameter the material sets.

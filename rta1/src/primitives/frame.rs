@@ -4,27 +4,40 @@
 //! The ray `o + t·d` maps to `(A·o + b) + t·(A·d)`: the local direction is *not*
 //! renormalized, so a root `t` found in the local frame is the same distance along the
 //! scene's ray, with no conversion and no rounding. Normals go back by the inverse
-//! transpose, `N = normalize(Aᵀ·n_local)`; points by the inverse map, computed at a hit
-//! only (a `3 × 3` inverse), so a frame holds one matrix.
+//! transpose, `N = normalize(Aᵀ·n_local)`; points by the inverse map. A frame holds
+//! both maps: the local → scene one as given (so a scene file written back gives the
+//! same bits, `matrix` in the TOML format) and its inverse, computed once.
 //!
 //! The scene formats give a frame as `translate`, `rotate` (degrees about x, then y,
 //! then z, the meshes' convention, [`Frame::placement`]) and `scale`, applied to the shape
 //! in the order scale, rotate, translate.
 
+use crate::primitives::capped::CappedCylinder;
+use crate::primitives::cone::Cone;
+use crate::primitives::csg::Csg;
+use crate::primitives::cuboid::Cuboid;
+use crate::primitives::disc::Disc;
+use crate::primitives::plane::Plane;
+use crate::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
+use crate::primitives::torus::Torus;
+use crate::primitives::Primitive;
 use crate::trace::accel::bvh::Aabb;
 use glam::{DAffine3, DMat3, DVec3};
+use std::sync::Arc;
 
-/// The map from the scene into a shape's local frame.
+/// The maps between the scene and a shape's local frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame {
-    /// Scene → local.
+    /// Scene → local: the inverse of `world`.
     pub to_local: DAffine3,
+    /// Local → scene, as given.
+    world: DAffine3,
 }
 
 impl Default for Frame {
     /// The identity: the local frame is the scene's.
     fn default() -> Frame {
-        Frame { to_local: DAffine3::IDENTITY }
+        Frame { to_local: DAffine3::IDENTITY, world: DAffine3::IDENTITY }
     }
 }
 
@@ -34,7 +47,7 @@ impl Frame {
     pub fn from_world(m: DAffine3) -> Option<Frame> {
         let det = m.matrix3.determinant();
         (det.is_finite() && det != 0.0 && m.translation.is_finite())
-            .then(|| Frame { to_local: m.inverse() })
+            .then(|| Frame { to_local: m.inverse(), world: m })
     }
 
     /// The local → scene map `T·R·S`: scale by `scale`, rotate by `rotate` (degrees about
@@ -52,7 +65,7 @@ impl Frame {
 
     /// The local → scene map.
     pub fn to_world(&self) -> DAffine3 {
-        self.to_local.inverse()
+        self.world
     }
 
     /// The ray in local coordinates, with the same parameter `t`.
@@ -108,6 +121,91 @@ impl Frame {
         let mag = m.translation.abs().max_element() + self.stretch() * local.abs().max_element();
         16.0 * f64::EPSILON * mag
     }
+}
+
+/// `shape` moved by the affine map `m` (scene → scene), or why it cannot be: the shapes
+/// with a frame take any map; the thesis's quadrics only the maps that keep their
+/// kind (a sphere a similarity, an ellipsoid a scale along its axes, a cylinder a map
+/// that keeps its axis vertical and its section round); a mesh is placed when it is
+/// read, not here.
+pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
+    let l = m.matrix3;
+    let det = l.determinant();
+    if !(det.is_finite() && det != 0.0 && m.translation.is_finite()) {
+        return Err("expected a placement that keeps the shape solid (no zero scale)".into());
+    }
+    let to_local = m.inverse();
+    let moved = |f: &Frame| Frame::from_world(m * f.world).unwrap_or(*f);
+    let size = l.x_axis.length().max(l.y_axis.length()).max(l.z_axis.length());
+    let tiny = |x: f64| x.abs() <= 1e-12 * size;
+    let diagonal = tiny(l.x_axis.y)
+        && tiny(l.x_axis.z)
+        && tiny(l.y_axis.x)
+        && tiny(l.y_axis.z)
+        && tiny(l.z_axis.x)
+        && tiny(l.z_axis.y);
+    let gram = l.transpose() * l;
+    let s2 = gram.x_axis.x;
+    let similar = (gram - DMat3::from_diagonal(DVec3::splat(s2))).to_cols_array().iter().all(|x| {
+        x.abs() <= 1e-12 * s2
+    });
+    // Keeps z vertical and the xy section round: a similarity of the xy plane.
+    let upright = tiny(l.z_axis.x)
+        && tiny(l.z_axis.y)
+        && tiny(l.x_axis.z)
+        && tiny(l.y_axis.z)
+        && (l.x_axis.truncate().length_squared() - l.y_axis.truncate().length_squared()).abs()
+            <= 1e-12 * s2.max(l.y_axis.length_squared())
+        && l.x_axis.truncate().dot(l.y_axis.truncate()).abs() <= 1e-12 * size * size;
+    let kind = shape.kind();
+    let refuse = |what: &str| Err(format!("a {kind} can only be {what}; use a shape with a frame (box, torus, cone) or leave out rotate and scale"));
+    Ok(match shape {
+        Primitive::Sphere(s) if similar => Primitive::Sphere(Sphere {
+            centre: m.transform_point3(s.centre),
+            radius: s.radius * s2.sqrt(),
+        }),
+        Primitive::Sphere(s) if diagonal => Primitive::Ellipsoid(Ellipsoid {
+            centre: m.transform_point3(s.centre),
+            radii: (s.radius * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
+        }),
+        Primitive::Sphere(_) => return refuse("moved, scaled, or turned and scaled evenly"),
+        Primitive::Ellipsoid(e) if diagonal => Primitive::Ellipsoid(Ellipsoid {
+            centre: m.transform_point3(e.centre),
+            radii: (e.radii * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
+        }),
+        Primitive::Ellipsoid(_) => return refuse("moved or scaled along x, y and z"),
+        Primitive::Cylinder(c) if upright => Primitive::Cylinder(Cylinder {
+            centre: m.transform_point3(c.centre) * DVec3::new(1.0, 1.0, 0.0),
+            radius: c.radius * l.x_axis.truncate().length(),
+        }),
+        Primitive::CappedCylinder(c) if upright => {
+            let a = m.transform_point3(DVec3::new(c.centre.x, c.centre.y, c.z0));
+            let b = m.transform_point3(DVec3::new(c.centre.x, c.centre.y, c.z1));
+            Primitive::CappedCylinder(CappedCylinder {
+                centre: a * DVec3::new(1.0, 1.0, 0.0),
+                radius: c.radius * l.x_axis.truncate().length(),
+                z0: a.z.min(b.z),
+                z1: a.z.max(b.z),
+                caps: c.caps,
+            })
+        }
+        Primitive::Cylinder(_) | Primitive::CappedCylinder(_) => {
+            return refuse("moved, turned about z, or scaled evenly across z")
+        }
+        Primitive::Plane(p) => Primitive::Plane(Plane {
+            point: m.transform_point3(p.point),
+            normal: (to_local.matrix3.transpose() * p.normal).normalize(),
+        }),
+        Primitive::Mesh(_) => return Err("a mesh is placed by its own keys".into()),
+        Primitive::Cuboid(b) => Primitive::Cuboid(Arc::new(Cuboid { frame: moved(&b.frame), ..**b })),
+        Primitive::Disc(d) => Primitive::Disc(Arc::new(Disc { frame: moved(&d.frame), ..**d })),
+        Primitive::Torus(t) => Primitive::Torus(Arc::new(Torus { frame: moved(&t.frame), ..**t })),
+        Primitive::Cone(c) => Primitive::Cone(Arc::new(Cone { frame: moved(&c.frame), ..**c })),
+        Primitive::Csg(c) => {
+            let children = c.children.iter().map(|k| place(k, m)).collect::<Result<_, _>>()?;
+            Primitive::Csg(Arc::new(Csg::new(c.op, children)))
+        }
+    })
 }
 
 #[cfg(test)]

@@ -36,6 +36,7 @@ mod camera;
 mod include;
 pub(super) mod lights;
 mod objects;
+mod shapes;
 
 /// A scene as a TOML file describes it: the scene, and what the scene database does not
 /// hold (illumination model per object, render settings, lens).
@@ -369,6 +370,16 @@ struct ObjectT {
     rotate: Option<Spanned<Vec3>>,
     scale: Option<Spanned<Scale>>,
     velocity: Option<Spanned<Vec3>>,
+    min: Option<Spanned<Vec3>>,
+    max: Option<Spanned<Vec3>>,
+    major: Option<Spanned<Positive>>,
+    minor: Option<Spanned<Positive>>,
+    base: Option<Spanned<Vec3>>,
+    base_radius: Option<Spanned<NonNeg>>,
+    cap: Option<Spanned<Vec3>>,
+    cap_radius: Option<Spanned<NonNeg>>,
+    operand: Option<Vec<Spanned<ObjectT>>>,
+    matrix: Option<Spanned<[[f64; 4]; 3]>>,
 }
 
 #[derive(Deserialize)]
@@ -389,14 +400,27 @@ struct LightT {
     outer_angle: Option<Spanned<NonNeg>>,
 }
 
-/// The object kinds, and the keys each takes besides `kind`, `material` and `model`.
+/// The object kinds, and the keys each takes besides `kind`, `material` and `model`
+/// (every kind also takes `translate`, `rotate` and `scale`, [`PLACEMENT`]).
 pub const KINDS: &[(&str, &[&str])] = &[
     ("sphere", &["centre", "radius"]),
     ("ellipsoid", &["centre", "radii"]),
     ("cylinder", &["centre", "radius", "z_min", "z_max", "caps"]),
     ("plane", &["point", "normal"]),
-    ("mesh", &["mesh", "up", "translate", "rotate", "scale"]),
+    ("mesh", &["mesh", "up"]),
+    ("box", &["min", "max"]),
+    ("disc", &["centre", "normal", "radius"]),
+    ("torus", &["centre", "major", "minor"]),
+    ("cone", &["base", "base_radius", "cap", "cap_radius", "caps"]),
+    ("union", &["operand"]),
+    ("merge", &["operand"]),
+    ("intersection", &["operand"]),
+    ("difference", &["operand"]),
 ];
+
+/// The keys that place any object: scale, then rotate (degrees about x, y, z), then
+/// translate; or the local → scene `matrix` (three rows `[a, b, c, t]`) instead.
+pub const PLACEMENT: &[&str] = &["translate", "rotate", "scale", "matrix"];
 
 fn kind_keys(kind: &str) -> Option<&'static [&'static str]> {
     KINDS.iter().find(|(k, _)| *k == kind).map(|(_, keys)| *keys)

@@ -2,6 +2,7 @@
 //! its model keys are written), an object of any kind, a mesh file placed by its
 //! object, a lamp.
 
+use super::shapes::placement_of;
 use super::*;
 
 impl Builder<'_> {
@@ -163,77 +164,24 @@ impl Builder<'_> {
                 &format!("expected an object kind ({}), found \"{kind}\"", kinds.join(", ")),
             ));
         };
-        // Keys of other kinds are errors, with the keys this kind allows.
-        let present: [(&str, Option<Range<usize>>); 13] = [
-            ("centre", o.centre.as_ref().map(Spanned::span)),
-            ("radius", o.radius.as_ref().map(Spanned::span)),
-            ("radii", o.radii.as_ref().map(Spanned::span)),
-            ("point", o.point.as_ref().map(Spanned::span)),
-            ("normal", o.normal.as_ref().map(Spanned::span)),
-            ("z_min", o.z_min.as_ref().map(Spanned::span)),
-            ("z_max", o.z_max.as_ref().map(Spanned::span)),
-            ("caps", o.caps.as_ref().map(Spanned::span)),
-            ("mesh", o.mesh.as_ref().map(Spanned::span)),
-            ("up", o.up.as_ref().map(Spanned::span)),
-            ("translate", o.translate.as_ref().map(Spanned::span)),
-            ("rotate", o.rotate.as_ref().map(Spanned::span)),
-            ("scale", o.scale.as_ref().map(Spanned::span)),
-        ];
-        for (key, s) in &present {
-            if let Some(s) = s {
-                if !allowed.contains(key) {
-                    return Err(self.err(
-                        s.clone(),
-                        &format!("the key \"{key}\" does not belong to a {kind}; allowed keys for a {kind}: kind, material, model, velocity, {}", allowed.join(", ")),
-                    ));
+        self.check_keys(o, kind, allowed)?;
+        match kind {
+            "mesh" => self.mesh(o, span, material, scene),
+            // A union as the object itself is a group: each operand is an object of
+            // the scene, with the union's material (its surfaces are all kept, and
+            // the scene's BVH holds them).
+            "union" => {
+                for shape in self.operands(o, span)? {
+                    scene.objects.push(Object { shape, material, ..Object::default() });
                 }
+                Ok(())
+            }
+            _ => {
+                let shape = self.shape(o, kind, span)?;
+                scene.objects.push(Object { shape, material, ..Object::default() });
+                Ok(())
             }
         }
-        let need = |key: &str| self.err(span.clone(), &format!("a {kind} needs the key \"{key}\""));
-        let shape = match kind {
-            "sphere" => Primitive::Sphere(Sphere {
-                centre: o.centre.as_ref().ok_or_else(|| need("centre"))?.get_ref().0,
-                radius: o.radius.as_ref().ok_or_else(|| need("radius"))?.get_ref().0,
-            }),
-            "ellipsoid" => Primitive::Ellipsoid(Ellipsoid {
-                centre: o.centre.as_ref().ok_or_else(|| need("centre"))?.get_ref().0,
-                radii: o.radii.as_ref().ok_or_else(|| need("radii"))?.get_ref().0,
-            }),
-            "cylinder" => {
-                let centre = o.centre.as_ref().ok_or_else(|| need("centre"))?.get_ref().0;
-                let radius = o.radius.as_ref().ok_or_else(|| need("radius"))?.get_ref().0;
-                match (&o.z_min, &o.z_max) {
-                    (None, None) => {
-                        if let Some(c) = &o.caps {
-                            return Err(self.err(c.span(), "an infinite cylinder has no caps; give z_min and z_max for a finite one"));
-                        }
-                        Primitive::Cylinder(Cylinder { centre, radius })
-                    }
-                    (Some(a), Some(b)) => {
-                        let (z0, z1) = (*a.get_ref(), *b.get_ref());
-                        if !(z0.is_finite() && z1.is_finite() && z0 < z1) {
-                            return Err(self.err(b.span(), &format!("expected z_max greater than z_min ({z0}), found {z1}")));
-                        }
-                        let caps = o.caps.as_ref().is_none_or(|c| *c.get_ref());
-                        Primitive::CappedCylinder(CappedCylinder { centre, radius, z0, z1, caps })
-                    }
-                    _ => return Err(self.err(span, "a finite cylinder needs both z_min and z_max (or neither, for the thesis's infinite one)")),
-                }
-            }
-            "plane" => {
-                let point = o.point.as_ref().ok_or_else(|| need("point"))?.get_ref().0;
-                let n = o.normal.as_ref().ok_or_else(|| need("normal"))?;
-                let normal = n
-                    .get_ref()
-                    .0
-                    .try_normalize()
-                    .ok_or_else(|| self.err(n.span(), "expected a non-zero normal"))?;
-                Primitive::Plane(Plane { point, normal })
-            }
-            _ => return self.mesh(o, span, material, scene),
-        };
-        scene.objects.push(Object { shape, material, ..Object::default() });
-        Ok(())
     }
 
     pub(super) fn mesh(
@@ -263,9 +211,10 @@ impl Builder<'_> {
                 }
             },
         };
-        let t = o.translate.as_ref().map_or(DVec3::ZERO, |t| t.get_ref().0);
-        let r = o.rotate.as_ref().map_or(DVec3::ZERO, |r| r.get_ref().0);
-        let s = o.scale.as_ref().map_or(DVec3::ONE, |s| s.get_ref().0);
+        if let Some(m) = &o.matrix {
+            return Err(self.err(m.span(), "a mesh is placed by translate, rotate and scale; expected no matrix"));
+        }
+        let (t, r, s) = placement_of(o);
         imported.transform(&crate::scene::import::placement(t, r, s, y_up));
         // An object's material replaces the file's own; without one the file's are kept.
         if o.material.is_some() {
