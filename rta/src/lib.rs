@@ -601,6 +601,13 @@ pub fn summary(name: &str, s: &Scene) -> String {
             count("finite cylinder")
         );
     }
+    let shapes = ["box", "disc", "torus", "cone"].map(count);
+    let ops = ["union", "merge", "intersection", "difference"].map(count);
+    if shapes.iter().chain(&ops).any(|&n| n > 0) {
+        let [b, d, t, c] = shapes;
+        let [u, m, i, f] = ops;
+        let _ = writeln!(out, "          {b} boxes, {d} discs, {t} tori, {c} cones; CSG: {u} unions, {m} merges, {i} intersections, {f} differences");
+    }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());
     for l in &s.lamps {
         let _ = writeln!(
