@@ -146,8 +146,8 @@ fn program_05_refracts_through_glass_and_lets_light_through_its_shadow() {
     // The shadow function of §4.4: a point under the glass still receives light.
     let s = ex05::scene();
     let lamp = s.lamps[0].position;
-    let centre = s.objects[0].shape;
-    let rta1::primitives::Primitive::Sphere(glass) = centre else {
+    let centre = &s.objects[0].shape;
+    let rta1::primitives::Primitive::Sphere(glass) = *centre else {
         panic!("object 0 is the glass sphere")
     };
     let d = glass.centre - lamp;

@@ -15,6 +15,7 @@
 pub mod cameras;
 pub mod dd;
 pub mod rough;
+pub mod shapes;
 
 use dd::{Dd, V3};
 use glam::DVec3;
@@ -1112,6 +1113,7 @@ fn catalogue() {
         cameras::k4_fisheye_rim,
         n1_nan_and_inf_inputs,
         n2_denormals,
+        shapes::all,
     ];
     for case in cases {
         case(&mut rows);

@@ -318,7 +318,7 @@ fn penumbra(outdir: &Path, quick: bool) -> Result<Figure, rta::Error> {
     let mut fig = Canvas::new(2 * w + 6, h, [1.0; 3]);
     let mut notes = Vec::new();
     for (k, radius) in [0.0, 1.0].into_iter().enumerate() {
-        let with = scene_with(radius, vec![ball]);
+        let with = scene_with(radius, vec![ball.clone()]);
         let img = render_with(&with, model.as_ref(), w, h, spp)?;
         let bare = render_with(&scene_with(radius, Vec::new()), model.as_ref(), w, h, spp)?;
         for y in 0..h {
