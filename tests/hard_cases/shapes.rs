@@ -1,4 +1,4 @@
-//! Rows U1–U4 (the torus's quartic) and G1–G4 (CSG) of the catalogue.
+//! Rows Q1–Q2 (the torus's quartic) and G1–G3 (CSG) of the catalogue.
 //!
 //! Every torus row places the torus in a random rigid frame (turned and moved), builds
 //! rays whose roots have a closed form in the torus's own frame (lines through its
@@ -85,7 +85,7 @@ fn through_the_axis(t: &mut Tally, rng: &mut Rng, big: f64, small: f64, dist: f6
     t.check(big, small, rigid(rng, 10.0), o, d, &want);
 }
 
-/// U1: rays tangent-close to the outer equator and over the top of the tube.
+/// Q1: rays tangent-close to the outer equator and over the top of the tube.
 fn u1_grazing(rows: &mut Vec<Row>) {
     let mut rng = Rng::for_pixel(21, 1);
     let mut t = Tally::default();
@@ -101,10 +101,10 @@ fn u1_grazing(rows: &mut Vec<Row>) {
         // Over the top of the tube, through the axis.
         through_the_axis(&mut t, &mut rng, big, small, dist, small * (1.0 - delta));
     }
-    t.rows("U1", "torus, grazing (equator and tube top, 1 − δ, δ to 1e-8)", rows);
+    t.rows("Q1", "torus, grazing (equator and tube top, 1 − δ, δ to 1e-8)", rows);
 }
 
-/// U2: rays parallel to the axis, through the tube and through the hole.
+/// Q1: rays parallel to the axis, through the tube and through the hole.
 fn u2_along_the_axis(rows: &mut Vec<Row>) {
     let mut rng = Rng::for_pixel(21, 2);
     let mut t = Tally::default();
@@ -123,15 +123,15 @@ fn u2_along_the_axis(rows: &mut Vec<Row>) {
         let o = DVec3::new(hole * phi.cos(), hole * phi.sin(), -dist);
         t.check(big, small, rigid(&mut rng, 10.0), o, DVec3::Z, &[]);
     }
-    t.rows("U2", "torus, rays along the axis (through the tube, the axis, the hole)", rows);
+    t.rows("Q1", "torus, rays along the axis (through the tube, the axis, the hole)", rows);
 }
 
-/// U3: a minor radius of 1e-4.
+/// Q1: thin and fat tubes, minor radius 0.5, 1e-2 and 1e-4.
 fn u3_thin_tube(rows: &mut Vec<Row>) {
     let mut rng = Rng::for_pixel(21, 3);
     let mut t = Tally::default();
-    let (big, small) = (1.0f64, 1e-4f64);
-    for _ in 0..4000 {
+    for k in 0..6000 {
+        let (big, small) = (1.0f64, [0.5, 1e-2, 1e-4][k % 3]);
         let z = small * 0.99 * (rng.next_f64() * 2.0 - 1.0);
         through_the_axis(&mut t, &mut rng, big, small, 3.0, z);
         let s = 0.99 * (rng.next_f64() * 2.0 - 1.0);
@@ -140,10 +140,10 @@ fn u3_thin_tube(rows: &mut Vec<Row>) {
         let w = ((small - (rho - big)) * (small + (rho - big))).sqrt();
         t.check(big, small, rigid(&mut rng, 10.0), o, DVec3::Z, &[2.0 - w, 2.0 + w]);
     }
-    t.rows("U3", "torus, minor radius 1e-4", rows);
+    t.rows("Q1", "torus, minor radius 0.5, 1e-2, 1e-4", rows);
 }
 
-/// U4: the origin 1e6 away.
+/// Q2: the origin 1e6 away.
 fn u4_far_origin(rows: &mut Vec<Row>) {
     let mut rng = Rng::for_pixel(21, 4);
     let mut t = Tally::default();
@@ -151,7 +151,38 @@ fn u4_far_origin(rows: &mut Vec<Row>) {
         let z = 0.25 * 0.99 * (rng.next_f64() * 2.0 - 1.0);
         through_the_axis(&mut t, &mut rng, 1.0, 0.25, 1e6, z);
     }
-    t.rows("U4", "torus, origin at 1e6", rows);
+    t.rows("Q2", "torus, origin at 1e6", rows);
+    // The image of a turned torus under a lamp, and the same scene moved by 1e6.
+    let image = |shift: DVec3| {
+        let frame = DAffine3::from_rotation_translation(DQuat::from_rotation_x(1.0), shift);
+        let torus = Torus { major: 1.0, minor: 0.3, frame: Frame::from_world(frame).unwrap() };
+        let scene = rta1::scene::Scene {
+            camera: rta1::camera::Camera::thesis(shift + DVec3::new(0.0, -4.0, 1.0), DVec3::new(0.0, 4.0, -1.0), 1.0),
+            objects: vec![super::opaque(Primitive::Torus(Arc::new(torus)))],
+            lamps: vec![rta1::scene::Lamp {
+                position: shift + DVec3::new(3.0, -3.0, 5.0),
+                colour: DVec3::splat(40.0),
+                radius: 0.0,
+            }],
+            ..rta1::scene::Scene::default()
+        };
+        super::render_image(&scene, 64, 64, 1, 2)
+    };
+    let (near, far) = (image(DVec3::ZERO), image(DVec3::new(1e6, -1e6, 1e6)));
+    let differ = near
+        .pixels
+        .iter()
+        .zip(&far.pixels)
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| (x - y).abs() > 1.0 / 255.0))
+        .count();
+    let lit = near.pixels.iter().filter(|p| p.iter().any(|&v| v > 0.0)).count();
+    assert!(lit > 200, "the torus is in view ({lit} pixels)");
+    rows.push(Row::new(
+        "Q2",
+        format!("torus scene moved by 1e6 vs at the origin, 64²: share of pixels off by > 1/255 ({differ} of {}; 0 NaN: {})", near.pixels.len(), super::non_finite(&far)),
+        differ as f64 / near.pixels.len() as f64 + f64::from(super::non_finite(&far)),
+        1e-3,
+    ));
 }
 
 // ---------------------------------------------------------------- CSG
@@ -407,7 +438,7 @@ fn g3_merge_refracts_twice(rows: &mut Vec<Row>) {
     ));
 }
 
-/// G4: glass (1.5) made by CSG holding water (1.33): the angle of incidence where a ray
+/// G3: glass (1.5) made by CSG holding water (1.33): the angle of incidence where a ray
 /// in the glass starts to be totally reflected at the water's surface, found by
 /// bisection on the tracer's own decision (the medium beyond the surface, Snell's law).
 fn g4_tir_in_csg_glass(rows: &mut Vec<Row>) {
@@ -439,7 +470,7 @@ fn g4_tir_in_csg_glass(rows: &mut Vec<Row>) {
     }
     let exact = (1.33f64 / 1.5).asin().to_degrees();
     rows.push(Row::new(
-        "G4",
+        "G3",
         format!("TIR at water (1.33) inside CSG glass (1.5) starts at {hi:.4}° (asin(1.33/1.5) = {exact:.4}°); figure = |onset − 62.46°|"),
         (hi - 62.46).abs(),
         0.01,

@@ -21,7 +21,7 @@
 //! The quartic is set up in a conditioned frame: the ray is moved to the point of its
 //! line nearest the centre and measured in units of `R` along its unit direction, so
 //! every coefficient is of order 1 and a root's absolute error is a few ULPs of `R`
-//! whatever the origin's distance (hard cases U1–U4 in `tests/HARD_CASES.md`). Every
+//! whatever the origin's distance (hard cases Q1–Q2 in `tests/HARD_CASES.md`). Every
 //! root lies within `R + r` of that point, which bounds the search.
 
 use crate::primitives::frame::Frame;
