@@ -119,3 +119,22 @@ fn resource_limits_are_checked_up_front_and_name_their_flag() {
     let o = run(&["check", &scene, "--max-objects", "4"], "1");
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+/// The new shapes' and CSG's refusals, word for word (the files are among
+/// `tests/data/bad/`, so they also pass the test above).
+#[test]
+fn shapes_and_csg_are_refused_word_for_word() {
+    let cases = [
+        ("csg_open_operand.toml", "13:8: expected a closed solid as an operand (sphere, ellipsoid, cylinder (infinite, or finite with caps), box, torus, cone with caps, union, merge, intersection, difference), found \"disc\""),
+        ("csg_operand_material.toml", "15:12: expected no \"material\" in an operand (an operand takes the material, model and velocity of its CSG object)"),
+        ("torus_minor.toml", "10:9: expected a minor radius below the major radius (1), found 1.5"),
+        ("box_inverted.toml", "9:7: expected max above min ([0, 0, 0]) on every axis, found [1, -1, 1]"),
+        ("ellipsoid_turned.toml", "10:10: expected a placement an ellipsoid can take: moved, or scaled along x, y and z (not turned) (a box, disc, torus or cone takes any)"),
+    ];
+    for (name, want) in cases {
+        let path = format!("tests/data/bad/{name}");
+        let o = run(&["check", &path], "0");
+        assert_eq!(o.status.code(), Some(2), "{name}");
+        assert_eq!(stderr(&o), format!("rta: {path}:{want}\n"));
+    }
+}

@@ -132,7 +132,7 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
     let l = m.matrix3;
     let det = l.determinant();
     if !(det.is_finite() && det != 0.0 && m.translation.is_finite()) {
-        return Err("expected a placement that keeps the shape solid (no zero scale)".into());
+        return Err("expected a placement with no zero scale".into());
     }
     let to_local = m.inverse();
     let moved = |f: &Frame| Frame::from_world(m * f.world).unwrap_or(*f);
@@ -158,7 +158,10 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
             <= 1e-12 * s2.max(l.y_axis.length_squared())
         && l.x_axis.truncate().dot(l.y_axis.truncate()).abs() <= 1e-12 * size * size;
     let kind = shape.kind();
-    let refuse = |what: &str| Err(format!("a {kind} can only be {what}; use a shape with a frame (box, torus, cone) or leave out rotate and scale"));
+    let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+    let refuse = |what: &str| {
+        Err(format!("expected a placement {article} {kind} can take: {what} (a box, disc, torus or cone takes any)"))
+    };
     Ok(match shape {
         Primitive::Sphere(s) if similar => Primitive::Sphere(Sphere {
             centre: m.transform_point3(s.centre),
@@ -168,12 +171,12 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
             centre: m.transform_point3(s.centre),
             radii: (s.radius * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
         }),
-        Primitive::Sphere(_) => return refuse("moved, scaled, or turned and scaled evenly"),
+        Primitive::Sphere(_) => return refuse("moved, turned, or scaled along x, y and z unturned"),
         Primitive::Ellipsoid(e) if diagonal => Primitive::Ellipsoid(Ellipsoid {
             centre: m.transform_point3(e.centre),
             radii: (e.radii * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
         }),
-        Primitive::Ellipsoid(_) => return refuse("moved or scaled along x, y and z"),
+        Primitive::Ellipsoid(_) => return refuse("moved, or scaled along x, y and z (not turned)"),
         Primitive::Cylinder(c) if upright => Primitive::Cylinder(Cylinder {
             centre: m.transform_point3(c.centre) * DVec3::new(1.0, 1.0, 0.0),
             radius: c.radius * l.x_axis.truncate().length(),
@@ -196,7 +199,7 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
             point: m.transform_point3(p.point),
             normal: (to_local.matrix3.transpose() * p.normal).normalize(),
         }),
-        Primitive::Mesh(_) => return Err("a mesh is placed by its own keys".into()),
+        Primitive::Mesh(_) => return Err("expected no mesh here (a mesh is placed when read)".into()),
         Primitive::Cuboid(b) => Primitive::Cuboid(Arc::new(Cuboid { frame: moved(&b.frame), ..**b })),
         Primitive::Disc(d) => Primitive::Disc(Arc::new(Disc { frame: moved(&d.frame), ..**d })),
         Primitive::Torus(t) => Primitive::Torus(Arc::new(Torus { frame: moved(&t.frame), ..**t })),

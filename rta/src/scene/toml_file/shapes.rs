@@ -197,7 +197,7 @@ impl Builder<'_> {
     pub(super) fn operands(&self, o: &ObjectT, span: Range<usize>) -> Result<Vec<Primitive>, Error> {
         let list = o.operand.as_deref().unwrap_or(&[]);
         if list.is_empty() {
-            return Err(self.err(span, "a CSG object needs at least one [[object.operand]] table"));
+            return Err(self.err(span, "expected at least one [[object.operand]] table in a CSG object"));
         }
         let mut out = Vec::with_capacity(list.len());
         for c in list {
@@ -209,12 +209,12 @@ impl Builder<'_> {
                 ("velocity", c.velocity.as_ref().map(Spanned::span)),
             ] {
                 if let Some(s) = s {
-                    return Err(self.err(s, &format!("an operand takes the material, model and velocity of its CSG object; expected no \"{key}\" here")));
+                    return Err(self.err(s, &format!("expected no \"{key}\" in an operand (an operand takes the material, model and velocity of its CSG object)")));
                 }
             }
             let (kind, ks) = match &c.kind {
                 Some(k) => (k.get_ref().as_str(), k.span()),
-                None => return Err(self.err(cs, &format!("an operand needs the key \"kind\" ({SOLIDS})"))),
+                None => return Err(self.err(cs, &format!("expected the key \"kind\" in an operand ({SOLIDS})"))),
             };
             let open = match kind {
                 "disc" | "plane" | "mesh" => true,
