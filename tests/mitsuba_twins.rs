@@ -56,3 +56,43 @@ fn the_bunny_twin_has_its_triangles_in_a_ply_beside_the_xml() {
         "six f32 per vertex, a count byte and three i32 per face"
     );
 }
+
+/// A box becomes a `cube` and a disc a `disk`, each with the `to_world` that puts
+/// Mitsuba's [−1, 1]³ and unit disc where rta's shapes are; a torus is refused by name.
+#[test]
+fn a_box_and_a_disc_export_as_cube_and_disk_and_a_torus_is_refused() {
+    let dir = scratch("mitsuba-shapes");
+    let camera = "[camera]\neye = [0, -6, 1]\ndirection = [0, 1, 0]\nfocal = 1.2\n";
+    let scene = super::support::write(
+        &dir,
+        "shapes.toml",
+        &format!(
+            "{camera}[[object]]\nkind = \"box\"\nmin = [1, 2, 3]\nmax = [3, 6, 4]\n\
+             [[object]]\nkind = \"disc\"\ncentre = [0, 0, 2]\nnormal = [0, 0, 1]\nradius = 0.5\n"
+        ),
+    );
+    let xml = dir.join("shapes.xml");
+    let o = rta(&["export", "--to", "mitsuba", &scene, "-o", &xml.display().to_string()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&xml).unwrap_or_default();
+    // The cube: half-sizes (1, 2, 0.5) on the diagonal, centre (2, 4, 3.5).
+    assert!(
+        text.contains("<shape type=\"cube\"><transform name=\"to_world\"><matrix value=\"1 0 0 2 0 2 0 4 0 0 0.5 3.5 0 0 0 1\"/>"),
+        "{text}"
+    );
+    assert!(
+        text.contains("<shape type=\"disk\"><transform name=\"to_world\"><matrix value=\"0.5 0 0 0 0 0.5 0 0 0 0 1 2 0 0 0 1\"/>"),
+        "{text}"
+    );
+    let torus = super::support::write(
+        &dir,
+        "torus.toml",
+        &format!("{camera}[[object]]\nkind = \"torus\"\ncentre = [0, 0, 0]\nmajor = 1\nminor = 0.2\n"),
+    );
+    let o = rta(&["export", "--to", "mitsuba", &torus, "-o", &dir.join("t.xml").display().to_string()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        stderr(&o),
+        "rta: rta export --to mitsuba: object 0 is a torus, which Mitsuba 3 does not have (its shapes: sphere, cube, disk, rectangle, cylinder, meshes); export this scene --to povray, which has it\n"
+    );
+}

@@ -248,3 +248,40 @@ fn the_twin_sees_through_the_same_orthographic_panorama_and_fisheye_cameras() {
         assert!(coverage(&a, &mirrored).1 > 4 * differ.max(1), "{kind}: too symmetric to tell");
     }
 }
+
+#[test]
+fn the_twin_sees_the_shapes_and_csg_where_rta_sees_them() {
+    if !super::support::peer(
+        "the_twin_sees_the_shapes_and_csg_where_rta_sees_them",
+        "povray",
+        POVRAY_INSTALL,
+    ) {
+        return;
+    }
+    // White shapes lit from the eye on black: a box with a hole (the cutter longer than
+    // the box, so POV-Ray's coincident-surface rule does not enter), a turned torus, a
+    // cone, a turned box and a disc. A wrong matrix (axes, handedness, order) in the
+    // twin would move or turn one of them.
+    let dir = scratch("povray-shapes");
+    let scene = "[camera]\nposition = [1.5, -7, 3]\nlook_at = [0, 0, 0.5]\nfov = 45\n\n\
+        [material.white]\ncolour = [1, 1, 1]\n\n\
+        [[object]]\nkind = \"difference\"\nmaterial = \"white\"\nrotate = [0, 0, 20]\n\
+        [[object.operand]]\nkind = \"box\"\nmin = [-1, -1, -1]\nmax = [1, 1, 1]\n\
+        [[object.operand]]\nkind = \"cylinder\"\ncentre = [0, 0, 0]\nradius = 0.5\nz_min = -2\nz_max = 2\n\n\
+        [[object]]\nkind = \"torus\"\ncentre = [0, 0, 0]\nmajor = 0.8\nminor = 0.25\nrotate = [70, 0, 20]\ntranslate = [2.5, 0, 1]\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"cone\"\nbase = [-2.5, 0, -1]\nbase_radius = 0.7\ncap = [-2.2, 0.3, 1.2]\ncap_radius = 0.1\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"box\"\nmin = [-0.4, -0.4, -0.4]\nmax = [0.4, 0.4, 0.4]\nrotate = [30, 40, 0]\ntranslate = [-1.2, -1, 2]\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"disc\"\ncentre = [1.3, -1, 2.2]\nnormal = [0.3, -1, 0.5]\nradius = 0.5\nmaterial = \"white\"\n\n\
+        [[light]]\nposition = [1.5, -7, 3]\nintensity = [80, 80, 80]\n";
+    let path = write(&dir, "shapes.toml", scene);
+    let (a, b) = silhouettes(&dir, &path);
+    let (covered, differ) = coverage(&a, &b);
+    println!("shapes and CSG: {differ} of {covered} silhouette pixels differ from the twin's");
+    assert!(covered > 600, "rta shows the shapes: {covered} pixels");
+    assert!(
+        differ * 20 < covered,
+        "{differ} of {covered} pixels differ between rta and its POV-Ray twin"
+    );
+    let mirrored: Vec<bool> = (0..a.len()).map(|k| b[k - k % 80 + 79 - k % 80]).collect();
+    assert!(coverage(&a, &mirrored).1 > 4 * differ.max(1), "the scene is too symmetric to tell");
+}

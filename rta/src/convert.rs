@@ -171,7 +171,9 @@ pub fn rta_losses(l: &Loaded) -> Vec<String> {
                 continue;
             }
             (shape, _) => {
-                out.push(format!("object {n}: a {}", shape.kind()));
+                let kind = shape.kind();
+                let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+                out.push(format!("object {n}: {article} {kind}"));
                 continue;
             }
         }
