@@ -333,7 +333,7 @@ fn the_complete_example_in_scenes_readme_loads() {
         l.scene.lamps.len(),
         l.scene.meshes.len()
     );
-    assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (5, 3, 1));
+    assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (9, 3, 1));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
