@@ -87,9 +87,12 @@ fn a_box_and_a_disc_export_as_cube_and_disk_and_a_torus_is_refused() {
     let torus = super::support::write(
         &dir,
         "torus.toml",
-        &format!("{camera}[[object]]\nkind = \"torus\"\ncentre = [0, 0, 0]\nmajor = 1\nminor = 0.2\n"),
+        &format!(
+            "{camera}[[object]]\nkind = \"torus\"\ncentre = [0, 0, 0]\nmajor = 1\nminor = 0.2\n"
+        ),
     );
-    let o = rta(&["export", "--to", "mitsuba", &torus, "-o", &dir.join("t.xml").display().to_string()]);
+    let o =
+        rta(&["export", "--to", "mitsuba", &torus, "-o", &dir.join("t.xml").display().to_string()]);
     assert_eq!(o.status.code(), Some(2));
     assert_eq!(
         stderr(&o),

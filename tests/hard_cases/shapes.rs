@@ -157,7 +157,11 @@ fn u4_far_origin(rows: &mut Vec<Row>) {
         let frame = DAffine3::from_rotation_translation(DQuat::from_rotation_x(1.0), shift);
         let torus = Torus { major: 1.0, minor: 0.3, frame: Frame::from_world(frame).unwrap() };
         let scene = rta1::scene::Scene {
-            camera: rta1::camera::Camera::thesis(shift + DVec3::new(0.0, -4.0, 1.0), DVec3::new(0.0, 4.0, -1.0), 1.0),
+            camera: rta1::camera::Camera::thesis(
+                shift + DVec3::new(0.0, -4.0, 1.0),
+                DVec3::new(0.0, 4.0, -1.0),
+                1.0,
+            ),
             objects: vec![super::opaque(Primitive::Torus(Arc::new(torus)))],
             lamps: vec![rta1::scene::Lamp {
                 position: shift + DVec3::new(3.0, -3.0, 5.0),
@@ -193,11 +197,8 @@ fn u4_far_origin(rows: &mut Vec<Row>) {
 /// (or miss) differs from it.
 fn g1_coincident_difference(rows: &mut Vec<Row>) {
     let csg = pov_example();
-    let cam = rta1::camera::Camera::thesis(
-        DVec3::new(1.2, -1.9, 4.0),
-        -DVec3::new(1.2, -1.9, 4.0),
-        1.2,
-    );
+    let cam =
+        rta1::camera::Camera::thesis(DVec3::new(1.2, -1.9, 4.0), -DVec3::new(1.2, -1.9, 4.0), 1.2);
     let n = 512;
     let mut speckles = 0;
     let mut hits = 0;
@@ -308,10 +309,10 @@ fn random_solid(rng: &mut Rng) -> Primitive {
             caps: true,
             frame,
         })),
-        _ => Primitive::Csg(Arc::new(Csg::new(Op::Merge, vec![Primitive::Sphere(Sphere {
-            centre: c,
-            radius: 0.7 * size,
-        })]))),
+        _ => Primitive::Csg(Arc::new(Csg::new(
+            Op::Merge,
+            vec![Primitive::Sphere(Sphere { centre: c, radius: 0.7 * size })],
+        ))),
     }
 }
 
@@ -343,7 +344,8 @@ fn leaf_events(p: &Primitive, ray: &Ray, out: &mut Vec<f64>) {
 /// between every two consecutive surface crossings of any leaf, and the normal at each
 /// visible hit against membership just behind and in front of it.
 fn g2_random_trees(rows: &mut Vec<Row>) {
-    let rays: usize = std::env::var("RTA_G2_RAYS").ok().and_then(|s| s.parse().ok()).unwrap_or(100_000);
+    let rays: usize =
+        std::env::var("RTA_G2_RAYS").ok().and_then(|s| s.parse().ok()).unwrap_or(100_000);
     let per_tree = 100;
     let mut rng = Rng::for_pixel(21, 5);
     let (mut mismatches, mut normals, mut tested, mut visible) = (0usize, 0usize, 0usize, 0usize);
@@ -426,7 +428,12 @@ fn g3_merge_refracts_twice(rows: &mut Vec<Row>) {
         let s = scene(op);
         let tracer = rta1::trace::Tracer::new(&s, &model, 20);
         let mut counts = rta1::trace::RayCounts::default();
-        tracer.pixel(0, 0, rta1::trace::Frame { width: 1, height: 1, spp: 1, seed: 0 }, &mut counts);
+        tracer.pixel(
+            0,
+            0,
+            rta1::trace::Frame { width: 1, height: 1, spp: 1, seed: 0 },
+            &mut counts,
+        );
         counts.refraction
     };
     let (merged, united) = (refractions("merge"), refractions("union"));

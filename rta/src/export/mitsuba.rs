@@ -114,12 +114,25 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                         glam::DQuat::IDENTITY,
                         0.5 * (b.hi + b.lo),
                     );
-                shape_at(x, "cube", [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis], m.translation, &bsdf);
+                shape_at(
+                    x,
+                    "cube",
+                    [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis],
+                    m.translation,
+                    &bsdf,
+                );
             }
             Primitive::Disc(d) => {
-                let m = d.frame.to_world() * glam::DAffine3::from_scale(DVec3::new(d.radius, d.radius, 1.0));
+                let m = d.frame.to_world()
+                    * glam::DAffine3::from_scale(DVec3::new(d.radius, d.radius, 1.0));
                 let two_sided = format!("<bsdf type=\"twosided\">{pure}</bsdf>{emitter}");
-                shape_at(x, "disk", [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis], m.translation, &two_sided);
+                shape_at(
+                    x,
+                    "disk",
+                    [m.matrix3.x_axis, m.matrix3.y_axis, m.matrix3.z_axis],
+                    m.translation,
+                    &two_sided,
+                );
             }
             // Refused before writing ([`refusal`]).
             Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_) => {}

@@ -237,16 +237,15 @@ pub(super) fn solid(p: &Primitive, look: &str) -> String {
     let m = |f: &rta1::primitives::frame::Frame| {
         let w = f.to_world();
         let rows = [w.matrix3.x_axis, w.matrix3.z_axis, w.matrix3.y_axis, w.translation];
-        let cells: Vec<String> = rows.iter().map(|r| vec(*r)[1..].trim_end_matches('>').to_owned()).collect();
+        let cells: Vec<String> =
+            rows.iter().map(|r| vec(*r)[1..].trim_end_matches('>').to_owned()).collect();
         format!("matrix <{}>", cells.join(", "))
     };
     match p {
         Primitive::Sphere(s) => format!("sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius)),
-        Primitive::Ellipsoid(e) => format!(
-            "sphere {{ 0, 1 scale {} translate {} {look} }}",
-            vec(e.radii),
-            vec(e.centre)
-        ),
+        Primitive::Ellipsoid(e) => {
+            format!("sphere {{ 0, 1 scale {} translate {} {look} }}", vec(e.radii), vec(e.centre))
+        }
         Primitive::Cylinder(cy) => {
             let (cx, cz, r) = (cy.centre.x, cy.centre.y, cy.radius);
             format!(

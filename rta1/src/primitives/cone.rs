@@ -134,7 +134,11 @@ impl Shape for Cone {
             if to_bottom.min(to_top) < to_side {
                 let (z, n) = if to_bottom <= to_top { (0.0, -DVec3::Z) } else { (h, DVec3::Z) };
                 let on = DVec3::new(q.x, q.y, z);
-                return SurfacePoint { point: self.frame.point(on), normal: self.frame.normal(n), err };
+                return SurfacePoint {
+                    point: self.frame.point(on),
+                    normal: self.frame.normal(n),
+                    err,
+                };
             }
         }
         let n2 = DVec2::new(h, r0 - r1).normalize();
@@ -157,16 +161,17 @@ impl Shape for Cone {
             return f64::INFINITY;
         }
         let (a, b) = (self.r0, self.r1);
-        std::f64::consts::PI * self.height / 3.0 * (a * a + a * b + b * b)
+        std::f64::consts::PI * self.height / 3.0
+            * (a * a + a * b + b * b)
             * self.frame.volume_factor()
     }
 
     fn bounds(&self) -> Option<Aabb> {
         let r = self.r0.max(self.r1);
-        Some(self.frame.bounds(&Aabb {
-            min: DVec3::new(-r, -r, 0.0),
-            max: DVec3::new(r, r, self.height),
-        }))
+        Some(
+            self.frame
+                .bounds(&Aabb { min: DVec3::new(-r, -r, 0.0), max: DVec3::new(r, r, self.height) }),
+        )
     }
 }
 

@@ -92,10 +92,11 @@ impl Csg {
             Op::Union | Op::Merge => {
                 boxes.iter().try_fold(Aabb::EMPTY, |acc, b| b.map(|b| acc.union(&b)))
             }
-            Op::Intersection => boxes.iter().flatten().copied().reduce(|a, b| Aabb {
-                min: a.min.max(b.min),
-                max: a.max.min(b.max),
-            }),
+            Op::Intersection => boxes
+                .iter()
+                .flatten()
+                .copied()
+                .reduce(|a, b| Aabb { min: a.min.max(b.min), max: a.max.min(b.max) }),
             Op::Difference => boxes.first().copied().flatten(),
         };
         Csg { op, children, bounds }

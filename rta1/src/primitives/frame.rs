@@ -146,9 +146,10 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
         && tiny(l.z_axis.y);
     let gram = l.transpose() * l;
     let s2 = gram.x_axis.x;
-    let similar = (gram - DMat3::from_diagonal(DVec3::splat(s2))).to_cols_array().iter().all(|x| {
-        x.abs() <= 1e-12 * s2
-    });
+    let similar = (gram - DMat3::from_diagonal(DVec3::splat(s2)))
+        .to_cols_array()
+        .iter()
+        .all(|x| x.abs() <= 1e-12 * s2);
     // Keeps z vertical and the xy section round: a similarity of the xy plane.
     let upright = tiny(l.z_axis.x)
         && tiny(l.z_axis.y)
@@ -171,7 +172,9 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
             centre: m.transform_point3(s.centre),
             radii: (s.radius * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
         }),
-        Primitive::Sphere(_) => return refuse("moved, turned, or scaled along x, y and z unturned"),
+        Primitive::Sphere(_) => {
+            return refuse("moved, turned, or scaled along x, y and z unturned")
+        }
         Primitive::Ellipsoid(e) if diagonal => Primitive::Ellipsoid(Ellipsoid {
             centre: m.transform_point3(e.centre),
             radii: (e.radii * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
@@ -199,8 +202,12 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
             point: m.transform_point3(p.point),
             normal: (to_local.matrix3.transpose() * p.normal).normalize(),
         }),
-        Primitive::Mesh(_) => return Err("expected no mesh here (a mesh is placed when read)".into()),
-        Primitive::Cuboid(b) => Primitive::Cuboid(Arc::new(Cuboid { frame: moved(&b.frame), ..**b })),
+        Primitive::Mesh(_) => {
+            return Err("expected no mesh here (a mesh is placed when read)".into())
+        }
+        Primitive::Cuboid(b) => {
+            Primitive::Cuboid(Arc::new(Cuboid { frame: moved(&b.frame), ..**b }))
+        }
         Primitive::Disc(d) => Primitive::Disc(Arc::new(Disc { frame: moved(&d.frame), ..**d })),
         Primitive::Torus(t) => Primitive::Torus(Arc::new(Torus { frame: moved(&t.frame), ..**t })),
         Primitive::Cone(c) => Primitive::Cone(Arc::new(Cone { frame: moved(&c.frame), ..**c })),

@@ -278,15 +278,11 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.spans(ray, out),
             Primitive::Csg(c) => c.spans(ray, out),
             Primitive::Mesh(_) => {}
-            _ => {
-                match self.roots(ray) {
-                    Some((t0, t1)) => out.push((t0, t1)),
-                    None if self.contains(ray.origin) => {
-                        out.push((f64::NEG_INFINITY, f64::INFINITY))
-                    }
-                    None => {}
-                }
-            }
+            _ => match self.roots(ray) {
+                Some((t0, t1)) => out.push((t0, t1)),
+                None if self.contains(ray.origin) => out.push((f64::NEG_INFINITY, f64::INFINITY)),
+                None => {}
+            },
         }
     }
 

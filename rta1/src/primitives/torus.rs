@@ -254,7 +254,9 @@ impl Shape for Torus {
     }
 
     fn volume(&self) -> f64 {
-        2.0 * std::f64::consts::PI.powi(2) * self.major * self.minor.powi(2)
+        2.0 * std::f64::consts::PI.powi(2)
+            * self.major
+            * self.minor.powi(2)
             * self.frame.volume_factor()
     }
 

@@ -212,7 +212,10 @@ impl Builder<'_> {
             },
         };
         if let Some(m) = &o.matrix {
-            return Err(self.err(m.span(), "expected no matrix for a mesh (a mesh is placed by translate, rotate and scale)"));
+            return Err(self.err(
+                m.span(),
+                "expected no matrix for a mesh (a mesh is placed by translate, rotate and scale)",
+            ));
         }
         let (t, r, s) = placement_of(o);
         imported.transform(&crate::scene::import::placement(t, r, s, y_up));

@@ -122,7 +122,10 @@ impl Builder<'_> {
                 let hi = o.max.as_ref().ok_or_else(|| need("max"))?;
                 let (a, b) = (lo.get_ref().0, hi.get_ref().0);
                 if !a.cmplt(b).all() {
-                    return Err(self.err(hi.span(), &format!("expected max above min ({a}) on every axis, found {b}")));
+                    return Err(self.err(
+                        hi.span(),
+                        &format!("expected max above min ({a}) on every axis, found {b}"),
+                    ));
                 }
                 Primitive::Cuboid(Arc::new(Cuboid::aligned(a, b)))
             }
@@ -144,7 +147,13 @@ impl Builder<'_> {
                 let major = o.major.as_ref().ok_or_else(|| need("major"))?.get_ref().0;
                 let minor = o.minor.as_ref().ok_or_else(|| need("minor"))?;
                 if minor.get_ref().0 >= major {
-                    return Err(self.err(minor.span(), &format!("expected a minor radius below the major radius ({major}), found {}", minor.get_ref().0)));
+                    return Err(self.err(
+                        minor.span(),
+                        &format!(
+                            "expected a minor radius below the major radius ({major}), found {}",
+                            minor.get_ref().0
+                        ),
+                    ));
                 }
                 let frame = frame(DAffine3::from_translation(centre));
                 Primitive::Torus(Arc::new(Torus { major, minor: minor.get_ref().0, frame }))
@@ -160,12 +169,20 @@ impl Builder<'_> {
                     return Err(self.err(cap.span(), "expected a cap away from the base"));
                 }
                 if r0 == 0.0 && r1.get_ref().0 == 0.0 {
-                    return Err(self.err(r1.span(), "expected a cap_radius or a base_radius above 0"));
+                    return Err(
+                        self.err(r1.span(), "expected a cap_radius or a base_radius above 0")
+                    );
                 }
                 let turn = glam::DQuat::from_rotation_arc(DVec3::Z, axis / height);
                 let m = DAffine3::from_rotation_translation(turn, base);
                 let caps = o.caps.as_ref().is_none_or(|c| *c.get_ref());
-                Primitive::Cone(Arc::new(Cone { r0, r1: r1.get_ref().0, height, caps, frame: frame(m) }))
+                Primitive::Cone(Arc::new(Cone {
+                    r0,
+                    r1: r1.get_ref().0,
+                    height,
+                    caps,
+                    frame: frame(m),
+                }))
             }
             op => {
                 let op = Op::ALL.into_iter().find(|o| o.name() == op).unwrap_or(Op::Union);
@@ -175,7 +192,9 @@ impl Builder<'_> {
         if let Some(m) = &o.matrix {
             let trs = [&o.translate, &o.rotate].iter().find_map(|k| k.as_ref().map(Spanned::span));
             if let Some(s) = trs.or(o.scale.as_ref().map(Spanned::span)) {
-                return Err(self.err(s, "expected either matrix or translate, rotate and scale, not both"));
+                return Err(
+                    self.err(s, "expected either matrix or translate, rotate and scale, not both")
+                );
             }
             let [a, b, c] = *m.get_ref();
             let world = DAffine3::from_cols_array(&[
@@ -194,10 +213,16 @@ impl Builder<'_> {
 
     /// The operands of a CSG table: at least one, each a closed solid, none with a
     /// material or a model of its own (the node's colours its whole surface).
-    pub(super) fn operands(&self, o: &ObjectT, span: Range<usize>) -> Result<Vec<Primitive>, Error> {
+    pub(super) fn operands(
+        &self,
+        o: &ObjectT,
+        span: Range<usize>,
+    ) -> Result<Vec<Primitive>, Error> {
         let list = o.operand.as_deref().unwrap_or(&[]);
         if list.is_empty() {
-            return Err(self.err(span, "expected at least one [[object.operand]] table in a CSG object"));
+            return Err(
+                self.err(span, "expected at least one [[object.operand]] table in a CSG object")
+            );
         }
         let mut out = Vec::with_capacity(list.len());
         for c in list {
@@ -214,7 +239,10 @@ impl Builder<'_> {
             }
             let (kind, ks) = match &c.kind {
                 Some(k) => (k.get_ref().as_str(), k.span()),
-                None => return Err(self.err(cs, &format!("expected the key \"kind\" in an operand ({SOLIDS})"))),
+                None => {
+                    return Err(self
+                        .err(cs, &format!("expected the key \"kind\" in an operand ({SOLIDS})")))
+                }
             };
             let open = match kind {
                 "disc" | "plane" | "mesh" => true,
@@ -222,7 +250,10 @@ impl Builder<'_> {
                 _ => false,
             };
             let Some(allowed) = kind_keys(kind).filter(|_| !open) else {
-                return Err(self.err(ks, &format!("expected a closed solid as an operand ({SOLIDS}), found \"{kind}\"")));
+                return Err(self.err(
+                    ks,
+                    &format!("expected a closed solid as an operand ({SOLIDS}), found \"{kind}\""),
+                ));
             };
             self.check_keys(c, kind, allowed)?;
             out.push(self.shape(c, kind, cs)?);

@@ -163,7 +163,11 @@ pub fn collect(scene: &Scene) -> Vec<Light> {
     for (n, o) in scene.objects.iter().enumerate() {
         let Some(radiance) = o.material.params.emission else { continue };
         if let (Primitive::Sphere(sphere), true) = (&o.shape, radiance.max_element() > 0.0) {
-            lights.push(Light::Sphere(EmissiveSphere { sphere: *sphere, radiance, object: n as u32 }));
+            lights.push(Light::Sphere(EmissiveSphere {
+                sphere: *sphere,
+                radiance,
+                object: n as u32,
+            }));
         }
     }
     lights
