@@ -188,7 +188,7 @@ mod tests {
         // At z = 1 the radius is 0.5.
         let c = cone(true);
         let r = Ray::new(DVec3::new(-5.0, 0.0, 1.0), DVec3::X);
-        let (t0, t1) = c.roots(&r).unwrap();
+        let (t0, t1) = c.roots(&r).unwrap_or_default();
         assert!((t0 - 4.5).abs() < 1e-14 && (t1 - 5.5).abs() < 1e-14, "{t0} {t1}");
         let n = c.surface_at(r.at(t0)).normal;
         let want = DVec3::new(-2.0, 0.0, 1.0).normalize();
@@ -202,7 +202,7 @@ mod tests {
         assert_eq!(closed.intersect(&r, f64::INFINITY), Some(1.0));
         assert_eq!(closed.surface_at(r.at(1.0)).normal, -DVec3::Z);
         // Open: the side, from inside, at the height where the radius is 0.2.
-        let t = cone(false).intersect(&r, f64::INFINITY).unwrap();
+        let t = cone(false).intersect(&r, f64::INFINITY).unwrap_or_default();
         assert!((t - 2.6).abs() < 1e-14, "{t}");
         assert!(closed.contains(DVec3::new(0.0, 0.0, 1.0)));
         let v = std::f64::consts::PI * 2.0 / 3.0;

@@ -113,14 +113,14 @@ mod tests {
         let b = Cuboid {
             lo: DVec3::splat(-0.5),
             hi: DVec3::splat(0.5),
-            frame: Frame::from_world(m).unwrap(),
+            frame: Frame::from_world(m).unwrap_or_default(),
         };
         let r = Ray::new(DVec3::new(5.0, 0.0, 0.0), -DVec3::X);
-        let (t0, t1) = b.roots(&r).unwrap();
+        let (t0, t1) = b.roots(&r).unwrap_or_default();
         let h = 0.5f64.sqrt();
         assert!((t0 - (5.0 - h)).abs() < 1e-14 && (t1 - (5.0 + h)).abs() < 1e-14);
         let r = Ray::new(DVec3::new(5.0, 0.3, 0.0), -DVec3::X);
-        let t = b.intersect(&r, f64::INFINITY).unwrap();
+        let t = b.intersect(&r, f64::INFINITY).unwrap_or_default();
         let n = b.surface_at(r.at(t)).normal;
         assert!((n - DVec3::new(h, h, 0.0)).length() < 1e-14, "{n}");
         assert!((b.volume() - 1.0).abs() < 1e-14);

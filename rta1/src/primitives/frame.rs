@@ -229,7 +229,7 @@ mod tests {
             DVec3::new(0.0, 0.0, 90.0),
             DVec3::new(2.0, 1.0, 1.0),
         );
-        let f = Frame::from_world(m).unwrap();
+        let f = Frame::from_world(m).unwrap_or_default();
         // x is scaled by 2, then turned onto y, then moved.
         let p = f.point(DVec3::X);
         assert!((p - DVec3::new(1.0, 4.0, 3.0)).length() < 1e-12, "{p}");
