@@ -87,11 +87,11 @@ fn an_unknown_key_is_reported_at_its_position_with_the_allowed_keys() {
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradus = 1.0\n")),
-        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale, velocity"
+        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale, velocity, min, max, major, minor, base, base_radius, cap, cap_radius, operand, matrix"
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nradii = [1, 2, 3]\n")),
-        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, velocity, centre, radius"
+        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, velocity, centre, radius, translate, rotate, scale, matrix"
     );
 }
 
@@ -150,8 +150,8 @@ fn out_of_range_values_and_unknown_names_are_reported_at_the_value() {
         format!("s.toml:9:9: unknown illumination model \"no-such-model\"; known models: {names}")
     );
     assert_eq!(
-        error(&format!("{CAMERA}[[object]]\nkind = \"cone\"\n")),
-        "s.toml:6:8: expected an object kind (sphere, ellipsoid, cylinder, plane, mesh), found \"cone\""
+        error(&format!("{CAMERA}[[object]]\nkind = \"prism\"\n")),
+        "s.toml:6:8: expected an object kind (sphere, ellipsoid, cylinder, plane, mesh, box, disc, torus, cone, union, merge, intersection, difference), found \"prism\""
     );
     assert_eq!(
         error(&format!("{CAMERA}[material.a]\nsurface = \"mixed\"\nks = 0.3\nkd = 0.6\n")),
