@@ -13,7 +13,12 @@
 //!
 //! Its defaulted hooks say more when the shape can: `bounds` (a box, so it goes into the
 //! BVH rather than being tested by every ray), `contains` and `volume` (a solid, so nested
-//! glass knows the medium inside it, [`crate::scene::medium`]).
+//! glass knows the medium inside it, [`crate::scene::medium`]), and `spans` (the intervals
+//! of the ray inside the solid, for CSG, [`super::csg`]: the default, one interval between
+//! the two roots, is right for a convex solid; a torus gives two). A shape placed by a
+//! [`super::frame::Frame`] works in its local coordinates and gets any scale, rotation
+//! and translation from the loader's `translate`/`rotate`/`scale` keys; the shipped
+//! [`super::disc`] is the example below in a frame.
 //!
 //! ## 1. The shape
 //!
