@@ -129,7 +129,7 @@ fn shapes_and_csg_are_refused_word_for_word() {
         ("csg_operand_material.toml", "15:12: expected no \"material\" in an operand (an operand takes the material, model and velocity of its CSG object)"),
         ("torus_minor.toml", "10:9: expected a minor radius below the major radius (1), found 1.5"),
         ("box_inverted.toml", "9:7: expected max above min ([0, 0, 0]) on every axis, found [1, -1, 1]"),
-        ("ellipsoid_turned.toml", "10:10: expected a placement an ellipsoid can take: moved, or scaled along x, y and z (not turned) (a box, disc, torus or cone takes any)"),
+        ("placement_twice.toml", "11:13: expected either matrix or translate, rotate and scale, not both"),
     ];
     for (name, want) in cases {
         let path = format!("tests/data/bad/{name}");

@@ -92,7 +92,7 @@ fn every_shipped_scene_converts_whole_or_is_refused_with_the_list() {
             "cornell-area.toml → .rta: refused: the [render] settings; the absence of a floor (a .rta scene always has one: it would be black); light 0: a quad light; objects 0–2: the mesh {}",
             box_.display()
         ),
-        "csg.toml → .rta: refused: object 0: a difference; object 1: a merge; object 2: an intersection; object 3: a torus; object 4: a cone; object 5: a disc".to_owned(),
+        "csg.toml → .rta: refused: object 0: a difference; object 1: a merge; object 2: an intersection; object 3: a torus; object 4: a cone; object 5: a disc; object 6: a placed ellipsoid".to_owned(),
         format!("mesh.toml → .rta: refused: object 0: the mesh {}", bunny.display()),
         "orbit.toml → .toml: refused: the [animation] keyframes".to_owned(),
         "orbit.toml → .rta: refused: the [animation] keyframes".to_owned(),

@@ -260,7 +260,8 @@ fn the_twin_sees_the_shapes_and_csg_where_rta_sees_them() {
     }
     // White shapes lit from the eye on black: a box with a hole (the cutter longer than
     // the box, so POV-Ray's coincident-surface rule does not enter), a turned torus, a
-    // cone, a turned box and a disc. A wrong matrix (axes, handedness, order) in the
+    // cone, a turned box, a disc, a tilted finite cylinder and a turned ellipsoid (placed
+    // quadrics). A wrong matrix (axes, handedness, order) in the
     // twin would move or turn one of them.
     let dir = scratch("povray-shapes");
     let scene = "[camera]\nposition = [1.5, -7, 3]\nlook_at = [0, 0, 0.5]\nfov = 45\n\n\
@@ -272,6 +273,8 @@ fn the_twin_sees_the_shapes_and_csg_where_rta_sees_them() {
         [[object]]\nkind = \"cone\"\nbase = [-2.5, 0, -1]\nbase_radius = 0.7\ncap = [-2.2, 0.3, 1.2]\ncap_radius = 0.1\nmaterial = \"white\"\n\n\
         [[object]]\nkind = \"box\"\nmin = [-0.4, -0.4, -0.4]\nmax = [0.4, 0.4, 0.4]\nrotate = [30, 40, 0]\ntranslate = [-1.2, -1, 2]\nmaterial = \"white\"\n\n\
         [[object]]\nkind = \"disc\"\ncentre = [1.3, -1, 2.2]\nnormal = [0.3, -1, 0.5]\nradius = 0.5\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"cylinder\"\ncentre = [0, 0, 0]\nradius = 0.2\nz_min = -0.8\nz_max = 0.8\nrotate = [50, 0, 0]\ntranslate = [0.4, -1.5, -0.6]\nmaterial = \"white\"\n\n\
+        [[object]]\nkind = \"ellipsoid\"\ncentre = [0, 0, 0]\nradii = [0.6, 0.3, 0.2]\nrotate = [0, 30, 60]\ntranslate = [-0.5, -1.8, 1.8]\nmaterial = \"white\"\n\n\
         [[light]]\nposition = [1.5, -7, 3]\nintensity = [80, 80, 80]\n";
     let path = write(&dir, "shapes.toml", scene);
     let (a, b) = silhouettes(&dir, &path);

@@ -274,7 +274,7 @@ fn random_solid(rng: &mut Rng) -> Primitive {
     let mut u = || rng.next_f64() * 2.0 - 1.0;
     let c = DVec3::new(u(), u(), u()) * 0.8;
     let size = 0.4 + 0.3 * (u() + 1.0);
-    let kind = ((u() + 1.0) * 3.5) as usize;
+    let kind = ((u() + 1.0) * 4.0) as usize;
     let turn = DQuat::from_axis_angle(DVec3::new(u(), u(), u()).normalize_or(DVec3::X), 3.0 * u());
     let frame = Frame::from_world(DAffine3::from_rotation_translation(turn, c)).unwrap();
     match kind {
@@ -307,6 +307,13 @@ fn random_solid(rng: &mut Rng) -> Primitive {
             r1: if u() > 0.0 { 0.0 } else { 0.4 * size },
             height: 1.5 * size,
             caps: true,
+            frame,
+        })),
+        6 => Primitive::Framed(Arc::new(rta1::primitives::framed::Framed {
+            inner: Primitive::Ellipsoid(Ellipsoid {
+                centre: DVec3::ZERO,
+                radii: DVec3::new(size, 0.4 * size, 0.7 * size),
+            }),
             frame,
         })),
         _ => Primitive::Csg(Arc::new(Csg::new(

@@ -14,7 +14,7 @@
 //! | capped cylinder | `cylinder` from z0 to z1, and two `disk`s (outward) when it has caps |
 //! | box | `cube`, its `to_world` the box's frame after moving [−1, 1]³ onto the box |
 //! | disc | `disk` (`twosided`), its `to_world` the disc's frame scaled by the radius |
-//! | torus, cone, CSG | refused by name ([`refusal`]): Mitsuba 3 has none of them |
+//! | torus, cone, CSG, a placed quadric (turned or scaled out of its kind) | refused by name ([`refusal`]): Mitsuba 3 has none of them |
 //! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
@@ -135,7 +135,8 @@ pub fn write(scene: &Scene, o: &Options) -> Twin {
                 );
             }
             // Refused before writing ([`refusal`]).
-            Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_) => {}
+            Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_) | Primitive::Framed(_) => {
+            }
             Primitive::Sphere(s) => {
                 let _ = writeln!(x, "  <shape type=\"sphere\"><point name=\"center\" value=\"{}\"/><float name=\"radius\" value=\"{}\"/>{bsdf}</shape>", v3(s.centre), s.radius);
             }
@@ -282,7 +283,10 @@ pub(super) fn shape_at(x: &mut String, kind: &str, axes: [DVec3; 3], origin: DVe
 pub fn refusal(scene: &Scene) -> Option<String> {
     // Mitsuba 3 has cubes and disks, and no torus, cone or CSG.
     for (n, o) in scene.objects.iter().enumerate() {
-        if matches!(o.shape, Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_)) {
+        if matches!(
+            o.shape,
+            Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_) | Primitive::Framed(_)
+        ) {
             return Some(format!("object {n} is a {}, which Mitsuba 3 does not have (its shapes: sphere, cube, disk, rectangle, cylinder, meshes); export this scene --to povray, which has it", o.shape.kind()));
         }
     }

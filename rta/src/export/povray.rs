@@ -129,7 +129,8 @@ pub fn write(scene: &Scene, work: &Work) -> String {
             | Primitive::Disc(_)
             | Primitive::Torus(_)
             | Primitive::Cone(_)
-            | Primitive::Csg(_) => writeln!(out, "{}", solid(&o.shape, &look)),
+            | Primitive::Csg(_)
+            | Primitive::Framed(_) => writeln!(out, "{}", solid(&o.shape, &look)),
             Primitive::Sphere(s) => {
                 writeln!(out, "sphere {{ {}, {} {look} }}", vec(s.centre), num(s.radius))
             }
@@ -284,6 +285,9 @@ pub(super) fn solid(p: &Primitive, look: &str) -> String {
         Primitive::Csg(c) => {
             let inner: Vec<String> = c.children.iter().map(|k| solid(k, "")).collect();
             format!("{} {{ {} {look} }}", c.op.name(), inner.join(" "))
+        }
+        Primitive::Framed(f) => {
+            format!("object {{ {} {} {look} }}", solid(&f.inner, ""), m(&f.frame))
         }
         // Meshes are written by the caller (they need the scene's mesh list) and are
         // never CSG operands.

@@ -153,7 +153,8 @@ pub fn write(l: &Loaded, base: &Path) -> String {
             | Primitive::Disc(_)
             | Primitive::Torus(_)
             | Primitive::Cone(_)
-            | Primitive::Csg(_) => solid(&o.shape, "object", &mut out, &mut operands),
+            | Primitive::Csg(_)
+            | Primitive::Framed(_) => solid(&o.shape, "object", &mut out, &mut operands),
             Primitive::Sphere(s) => {
                 let _ = writeln!(
                     out,
@@ -318,6 +319,10 @@ fn solid(p: &Primitive, path: &str, head: &mut String, tail: &mut String) {
                 tail.push_str(&sub);
             }
             writeln!(head, "kind = \"{}\"", c.op.name())
+        }
+        Primitive::Framed(f) => {
+            solid(&f.inner, path, head, tail);
+            writeln!(head, "{}", matrix(&f.frame))
         }
         // Never an operand, and written by the caller at the top.
         Primitive::Mesh(_) => Ok(()),

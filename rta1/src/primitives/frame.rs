@@ -17,6 +17,7 @@ use crate::primitives::cone::Cone;
 use crate::primitives::csg::Csg;
 use crate::primitives::cuboid::Cuboid;
 use crate::primitives::disc::Disc;
+use crate::primitives::framed::Framed;
 use crate::primitives::plane::Plane;
 use crate::primitives::quadric::{Cylinder, Ellipsoid, Sphere};
 use crate::primitives::torus::Torus;
@@ -124,10 +125,10 @@ impl Frame {
 }
 
 /// `shape` moved by the affine map `m` (scene → scene), or why it cannot be: the shapes
-/// with a frame take any map; the thesis's quadrics only the maps that keep their
-/// kind (a sphere a similarity, an ellipsoid a scale along its axes, a cylinder a map
-/// that keeps its axis vertical and its section round); a mesh is placed when it is
-/// read, not here.
+/// with a frame take any map; a thesis quadric stays one of its kind under the maps
+/// that keep it (a sphere a similarity, an ellipsoid a scale along its axes, a cylinder
+/// a map that keeps its axis vertical and its section round) and is [`Framed`] under
+/// any other; a mesh is placed when it is read, not here.
 pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
     let l = m.matrix3;
     let det = l.determinant();
@@ -135,7 +136,12 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
         return Err("expected a placement with no zero scale".into());
     }
     let to_local = m.inverse();
-    let moved = |f: &Frame| Frame::from_world(m * f.world).unwrap_or(*f);
+    // A shape in the scene's own frame takes `m` as it is (no product to round: a file
+    // written back reads to the same bits).
+    let moved = |f: &Frame| {
+        let world = if f.world == DAffine3::IDENTITY { m } else { m * f.world };
+        Frame::from_world(world).unwrap_or(*f)
+    };
     let size = l.x_axis.length().max(l.y_axis.length()).max(l.z_axis.length());
     let tiny = |x: f64| x.abs() <= 1e-12 * size;
     let diagonal = tiny(l.x_axis.y)
@@ -158,10 +164,11 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
         && (l.x_axis.truncate().length_squared() - l.y_axis.truncate().length_squared()).abs()
             <= 1e-12 * s2.max(l.y_axis.length_squared())
         && l.x_axis.truncate().dot(l.y_axis.truncate()).abs() <= 1e-12 * size * size;
-    let kind = shape.kind();
-    let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
-    let refuse = |what: &str| {
-        Err(format!("expected a placement {article} {kind} can take: {what} (a box, disc, torus or cone takes any)"))
+    let framed = |q: &Primitive| {
+        Frame::from_world(m).map_or_else(
+            || Err("expected a placement with no zero scale".to_owned()),
+            |frame| Ok(Primitive::Framed(Arc::new(Framed { inner: q.clone(), frame }))),
+        )
     };
     Ok(match shape {
         Primitive::Sphere(s) if similar => Primitive::Sphere(Sphere {
@@ -172,14 +179,12 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
             centre: m.transform_point3(s.centre),
             radii: (s.radius * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
         }),
-        Primitive::Sphere(_) => {
-            return refuse("moved, turned, or scaled along x, y and z unturned")
-        }
+        Primitive::Sphere(_) => return framed(shape),
         Primitive::Ellipsoid(e) if diagonal => Primitive::Ellipsoid(Ellipsoid {
             centre: m.transform_point3(e.centre),
             radii: (e.radii * DVec3::new(l.x_axis.x, l.y_axis.y, l.z_axis.z)).abs(),
         }),
-        Primitive::Ellipsoid(_) => return refuse("moved, or scaled along x, y and z (not turned)"),
+        Primitive::Ellipsoid(_) => return framed(shape),
         Primitive::Cylinder(c) if upright => Primitive::Cylinder(Cylinder {
             centre: m.transform_point3(c.centre) * DVec3::new(1.0, 1.0, 0.0),
             radius: c.radius * l.x_axis.truncate().length(),
@@ -195,8 +200,9 @@ pub fn place(shape: &Primitive, m: DAffine3) -> Result<Primitive, String> {
                 caps: c.caps,
             })
         }
-        Primitive::Cylinder(_) | Primitive::CappedCylinder(_) => {
-            return refuse("moved, turned about z, or scaled evenly across z")
+        Primitive::Cylinder(_) | Primitive::CappedCylinder(_) => return framed(shape),
+        Primitive::Framed(f) => {
+            Primitive::Framed(Arc::new(Framed { frame: moved(&f.frame), inner: f.inner.clone() }))
         }
         Primitive::Plane(p) => Primitive::Plane(Plane {
             point: m.transform_point3(p.point),

@@ -11,7 +11,7 @@
 //! [`mesh`] (indexed triangles), [`cuboid`] (a box), [`disc`], [`torus`] (bracketed
 //! quartic roots), [`cone`] (a truncated cone), and [`csg`] (set operations over closed
 //! solids by interval lists). The last five are placed by a [`frame`] (scale, rotate,
-//! translate). [`Primitive`] is the closed list the scene stores, and
+//! translate), and so is a quadric in [`framed`] when a placement would change its kind. [`Primitive`] is the closed list the scene stores, and
 //! its `impl Shape` is the one dispatch `match`: adding a primitive means its file, a
 //! variant here, and its keys in the loaders (the chapter "Adding a primitive" in
 //! [`guide`]).
@@ -23,6 +23,7 @@ pub mod cuboid;
 pub mod disc;
 pub mod floor;
 pub mod frame;
+pub mod framed;
 pub mod guide;
 pub mod mesh;
 pub mod plane;
@@ -37,6 +38,7 @@ use cone::Cone;
 use csg::Csg;
 use cuboid::Cuboid;
 use disc::Disc;
+use framed::Framed;
 use glam::DVec3;
 use mesh::Mesh;
 use plane::Plane;
@@ -140,6 +142,8 @@ pub enum Primitive {
     Cone(Arc<Cone>),
     /// A CSG node.
     Csg(Arc<Csg>),
+    /// A thesis quadric placed by a frame (turned or scaled out of its kind).
+    Framed(Arc<Framed>),
 }
 
 impl Default for Primitive {
@@ -164,6 +168,12 @@ impl Primitive {
             Primitive::Torus(_) => "torus",
             Primitive::Cone(_) => "cone",
             Primitive::Csg(c) => c.op.name(),
+            Primitive::Framed(f) => match f.inner {
+                Primitive::Sphere(_) => "placed sphere",
+                Primitive::Ellipsoid(_) => "placed ellipsoid",
+                Primitive::Cylinder(_) => "placed cylinder",
+                _ => "placed finite cylinder",
+            },
         }
     }
 
@@ -205,6 +215,7 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.roots(ray),
             Primitive::Cone(c) => c.roots(ray),
             Primitive::Csg(c) => c.roots(ray),
+            Primitive::Framed(f) => f.roots(ray),
         }
     }
 
@@ -222,6 +233,7 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.surface_at(p),
             Primitive::Cone(c) => c.surface_at(p),
             Primitive::Csg(c) => c.surface_at(p),
+            Primitive::Framed(f) => f.surface_at(p),
         }
     }
 
@@ -238,6 +250,7 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.contains(p),
             Primitive::Cone(c) => c.contains(p),
             Primitive::Csg(c) => c.contains(p),
+            Primitive::Framed(f) => f.contains(p),
         }
     }
 
@@ -254,6 +267,7 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.volume(),
             Primitive::Cone(c) => c.volume(),
             Primitive::Csg(c) => c.volume(),
+            Primitive::Framed(f) => f.volume(),
         }
     }
 
@@ -270,6 +284,7 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.bounds(),
             Primitive::Cone(c) => c.bounds(),
             Primitive::Csg(c) => c.bounds(),
+            Primitive::Framed(f) => f.bounds(),
         }
     }
 
@@ -277,6 +292,7 @@ impl Shape for Primitive {
         match self {
             Primitive::Torus(t) => t.spans(ray, out),
             Primitive::Csg(c) => c.spans(ray, out),
+            Primitive::Framed(f) => f.spans(ray, out),
             Primitive::Mesh(_) => {}
             _ => match self.roots(ray) {
                 Some((t0, t1)) => out.push((t0, t1)),
@@ -300,6 +316,7 @@ impl Shape for Primitive {
             Primitive::Torus(t) => t.intersect(ray, t_max),
             Primitive::Cone(c) => c.intersect(ray, t_max),
             Primitive::Csg(c) => c.intersect(ray, t_max),
+            Primitive::Framed(f) => f.intersect(ray, t_max),
         }
     }
 }
