@@ -196,33 +196,55 @@ fn u4_far_origin(rows: &mut Vec<Row>) {
 /// box's faces outside the hole and the hole's wall. A speckle is a pixel whose hit
 /// (or miss) differs from it.
 fn g1_coincident_difference(rows: &mut Vec<Row>) {
-    let csg = pov_example();
-    let cam =
-        rta1::camera::Camera::thesis(DVec3::new(1.2, -1.9, 4.0), -DVec3::new(1.2, -1.9, 4.0), 1.2);
-    let n = 512;
-    let mut speckles = 0;
-    let mut hits = 0;
-    for j in 0..n {
-        for i in 0..n {
-            let ray = cam.ray(i as f64 + 0.5, j as f64 + 0.5, n, n);
-            let got = csg.intersect(&ray, f64::INFINITY);
-            let want = closed_form_hit(&ray);
-            hits += usize::from(want.is_some());
-            let same = match (got, want) {
-                (None, None) => true,
-                (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * b,
-                _ => false,
-            };
-            speckles += usize::from(!same);
+    // As it stands (box and cutter compute the shared faces by the same formula, so the
+    // tie is exact), and scaled, turned about z and moved (the box in its frame, the
+    // cutter in the scene's: the tied distances differ by rounding, which is what the
+    // tie rule is for). The closed form is the solid's in its own frame; a rigid map
+    // times 1.1 scales every distance by 1.1, so a local distance is divided by it.
+    let placements = [
+        ("as it stands", DAffine3::IDENTITY),
+        (
+            "scaled by 1.1, turned 25° about z and moved",
+            DAffine3::from_scale_rotation_translation(
+                DVec3::splat(1.1),
+                DQuat::from_rotation_z(25f64.to_radians()),
+                DVec3::new(0.3, 0.1, 1.0),
+            ),
+        ),
+    ];
+    for (what, m) in placements {
+        let csg = rta1::primitives::frame::place(&Primitive::Csg(Arc::new(pov_example())), m)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let eye = m.transform_point3(DVec3::new(1.2, -1.9, 4.0));
+        let cam = rta1::camera::Camera::thesis(eye, m.translation - eye, 1.2);
+        let back = m.inverse();
+        let n = 512;
+        let mut speckles = 0;
+        let mut hits = 0;
+        for j in 0..n {
+            for i in 0..n {
+                let ray = cam.ray(i as f64 + 0.5, j as f64 + 0.5, n, n);
+                let got = csg.intersect(&ray, f64::INFINITY);
+                let dir = back.transform_vector3(ray.dir);
+                let local = Ray { origin: back.transform_point3(ray.origin), dir: dir.normalize() };
+                let want = closed_form_hit(&local).map(|t| t / dir.length());
+                hits += usize::from(want.is_some());
+                let same = match (got, want) {
+                    (None, None) => true,
+                    (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * b,
+                    _ => false,
+                };
+                speckles += usize::from(!same);
+            }
         }
+        assert!(hits > 10_000, "the camera sees the solid ({hits} hits)");
+        rows.push(Row::new(
+            "G1",
+            format!("difference {{ box {{-1, 1}} cylinder {{-z, z, 0.5}} }} {what}, 512² rays: speckle pixels ({hits} hits)"),
+            speckles as f64,
+            0.0,
+        ));
     }
-    assert!(hits > 10_000, "the camera sees the solid ({hits} hits)");
-    rows.push(Row::new(
-        "G1",
-        format!("difference {{ box {{-1, 1}} cylinder {{-z, z, 0.5}} }}, 512² rays: speckle pixels ({hits} hits)"),
-        speckles as f64,
-        0.0,
-    ));
 }
 
 fn pov_example() -> Csg {
