@@ -401,3 +401,13 @@ fn an_objects_model_key_shades_that_object_with_that_model() {
     assert_ne!(own, thesis);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn rta_check_counts_the_shapes_and_csg_nodes_of_the_csg_scene() {
+    let scene = root().join("scenes/csg.toml");
+    let o = crate::support::rta(&["check", &scene.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let want = "          0 boxes, 1 discs, 1 tori, 1 cones, 1 placed quadrics; CSG: 0 unions, 1 merges, 1 intersections, 1 differences\n";
+    assert!(text.contains(want), "{text}");
+}

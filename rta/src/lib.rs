@@ -603,10 +603,11 @@ pub fn summary(name: &str, s: &Scene) -> String {
     }
     let shapes = ["box", "disc", "torus", "cone"].map(count);
     let ops = ["union", "merge", "intersection", "difference"].map(count);
-    if shapes.iter().chain(&ops).any(|&n| n > 0) {
+    let placed = s.objects.iter().filter(|o| o.shape.kind().starts_with("placed ")).count();
+    if shapes.iter().chain(&ops).any(|&n| n > 0) || placed > 0 {
         let [b, d, t, c] = shapes;
         let [u, m, i, f] = ops;
-        let _ = writeln!(out, "          {b} boxes, {d} discs, {t} tori, {c} cones; CSG: {u} unions, {m} merges, {i} intersections, {f} differences");
+        let _ = writeln!(out, "          {b} boxes, {d} discs, {t} tori, {c} cones, {placed} placed quadrics; CSG: {u} unions, {m} merges, {i} intersections, {f} differences");
     }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());
     for l in &s.lamps {
