@@ -87,11 +87,11 @@ fn an_unknown_key_is_reported_at_its_position_with_the_allowed_keys() {
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradus = 1.0\n")),
-        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale, velocity"
+        "s.toml:9:1: unknown key \"radus\"; allowed keys here: kind, material, model, centre, radius, radii, point, normal, z_min, z_max, caps, mesh, up, translate, rotate, scale, velocity, min, max, major, minor, base, base_radius, cap, cap_radius, operand, matrix"
     );
     assert_eq!(
         error(&format!("{CAMERA}\n[[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1\nradii = [1, 2, 3]\n")),
-        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, velocity, centre, radius"
+        "s.toml:10:9: the key \"radii\" does not belong to a sphere; allowed keys for a sphere: kind, material, model, velocity, centre, radius, translate, rotate, scale, matrix"
     );
 }
 
@@ -150,8 +150,8 @@ fn out_of_range_values_and_unknown_names_are_reported_at_the_value() {
         format!("s.toml:9:9: unknown illumination model \"no-such-model\"; known models: {names}")
     );
     assert_eq!(
-        error(&format!("{CAMERA}[[object]]\nkind = \"cone\"\n")),
-        "s.toml:6:8: expected an object kind (sphere, ellipsoid, cylinder, plane, mesh), found \"cone\""
+        error(&format!("{CAMERA}[[object]]\nkind = \"prism\"\n")),
+        "s.toml:6:8: expected an object kind (sphere, ellipsoid, cylinder, plane, mesh, box, disc, torus, cone, union, merge, intersection, difference), found \"prism\""
     );
     assert_eq!(
         error(&format!("{CAMERA}[material.a]\nsurface = \"mixed\"\nks = 0.3\nkd = 0.6\n")),
@@ -333,7 +333,7 @@ fn the_complete_example_in_scenes_readme_loads() {
         l.scene.lamps.len(),
         l.scene.meshes.len()
     );
-    assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (5, 3, 1));
+    assert_eq!((l.scene.objects.len(), l.scene.lamps.len(), l.scene.meshes.len()), (9, 3, 1));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -400,4 +400,14 @@ fn an_objects_model_key_shades_that_object_with_that_model() {
     assert_eq!(own, global);
     assert_ne!(own, thesis);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn rta_check_counts_the_shapes_and_csg_nodes_of_the_csg_scene() {
+    let scene = root().join("scenes/csg.toml");
+    let o = crate::support::rta(&["check", &scene.display().to_string()]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&o.stdout);
+    let want = "          0 boxes, 1 discs, 1 tori, 1 cones, 1 placed quadrics; CSG: 0 unions, 1 merges, 1 intersections, 1 differences\n";
+    assert!(text.contains(want), "{text}");
 }

@@ -171,7 +171,9 @@ pub fn rta_losses(l: &Loaded) -> Vec<String> {
                 continue;
             }
             (shape, _) => {
-                out.push(format!("object {n}: a {}", shape.kind()));
+                let kind = shape.kind();
+                let article = if kind.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+                out.push(format!("object {n}: {article} {kind}"));
                 continue;
             }
         }
@@ -255,9 +257,9 @@ fn differences(a: &Loaded, b: &Loaded) -> Vec<String> {
         sa.lights.len() == sb.lights.len(),
     );
     for (n, (x, y)) in sa.objects.iter().zip(&sb.objects).enumerate() {
-        let same_mesh = match (x.shape, y.shape) {
+        let same_mesh = match (&x.shape, &y.shape) {
             (Primitive::Mesh(i), Primitive::Mesh(j)) => {
-                sa.meshes.get(i as usize) == sb.meshes.get(j as usize)
+                sa.meshes.get(*i as usize) == sb.meshes.get(*j as usize)
             }
             _ => true,
         };
