@@ -6,9 +6,13 @@
 //! (`+AM2 +A0.3 +R3`), implemented in [`rta1::trace::adaptive`]: `--aa-threshold`,
 //! `--aa-depth` and `--aa-jitter` are POV-Ray's `+A`, `+R` and `+J`, and
 //! `--aa-contrast` replaces the threshold with Mitchell's (1987) per-channel contrast.
+//! `--aa cone` is Amanatides' (1984) cone tracing, [`rta1::trace::cone`], resolved into
+//! [`crate::render::Settings::cone`]: `--aa-fragments` is the length of its fraction
+//! list, `--aa-hard-shadows` turns its shadow cones off.
 
 use crate::Error;
 use rta1::trace::adaptive::{Adaptive, MAX_DEPTH};
+use rta1::trace::cone::{Cone, MAX_FRAGMENTS};
 
 /// `--aa` values.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,6 +21,8 @@ pub enum Method {
     None,
     /// Adaptive supersampling from the pixel corners.
     Adaptive,
+    /// One cone per pixel (Amanatides 1984).
+    Cone,
 }
 
 /// The antialiasing flags of `rta render`.
@@ -26,7 +32,11 @@ pub struct AaArgs {
     /// pixel corners (shared with the neighbours, on a lattice of the whole frame, so a
     /// split frame is the same bits) and cuts a pixel in four, recursively, while its
     /// corners differ by `--aa-threshold` or more (POV-Ray's `+AM2`, Whitted 1980).
-    /// `--stats` prints the samples per pixel.
+    /// `--stats` prints the samples per pixel. `cone` traces one cone per pixel
+    /// (Amanatides 1984): the exact fractions of it that spheres, the floor and
+    /// cylinders cover, blended nearest first, each shaded by one ray, and shadow cones
+    /// towards lamps with a radius (penumbrae); pixels whose cone meets another
+    /// primitive take `--spp` rays instead (`--stats` counts them).
     #[arg(long, value_enum, default_value_t = Method::None)]
     pub aa: Method,
 
@@ -52,6 +62,17 @@ pub struct AaArgs {
     /// (Mitchell 1987, who used 0.4,0.3,0.6), instead of `--aa-threshold`.
     #[arg(long, value_name = "R,G,B", value_parser = parse_contrast, conflicts_with = "aa_threshold")]
     pub aa_contrast: Option<[f64; 3]>,
+
+    /// With `--aa cone`: keep at most N partial occluders per cone, nearest first
+    /// (Amanatides' fraction list; what lies behind the N-th is the ray along the
+    /// cone's axis) [default: 8].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=MAX_FRAGMENTS as i64))]
+    pub aa_fragments: Option<u32>,
+
+    /// With `--aa cone`: one shadow ray to each lamp's centre instead of a shadow cone
+    /// over its sphere (no penumbrae).
+    #[arg(long)]
+    pub aa_hard_shadows: bool,
 }
 
 impl AaArgs {
@@ -64,11 +85,11 @@ impl AaArgs {
             || self.aa_jitter
             || self.aa_contrast.is_some();
         match self.aa {
-            Method::None if tuned => Err(Error::Input(
+            Method::None | Method::Cone if tuned => Err(Error::Input(
                 "--aa-threshold, --aa-depth, --aa-jitter and --aa-contrast need --aa adaptive"
                     .to_owned(),
             )),
-            Method::None => Ok(None),
+            Method::None | Method::Cone => Ok(None),
             Method::Adaptive if spp > 1 => Err(Error::Input(format!(
                 "--aa adaptive chooses its own samples: drop --spp {spp} (or the scene's spp)"
             ))),
@@ -81,6 +102,26 @@ impl AaArgs {
                     contrast: self.aa_contrast,
                 }))
             }
+        }
+    }
+}
+
+impl AaArgs {
+    /// The cone tracing settings, or `None` without `--aa cone`; refuses the cone
+    /// flags without it.
+    pub fn cone(&self) -> Result<Option<Cone>, Error> {
+        match self.aa {
+            Method::Cone => {
+                let d = Cone::default();
+                Ok(Some(Cone {
+                    fragments: self.aa_fragments.map_or(d.fragments, |n| n as usize),
+                    shadows: !self.aa_hard_shadows,
+                }))
+            }
+            _ if self.aa_fragments.is_some() || self.aa_hard_shadows => {
+                Err(Error::Input("--aa-fragments and --aa-hard-shadows need --aa cone".to_owned()))
+            }
+            _ => Ok(None),
         }
     }
 }

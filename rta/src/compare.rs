@@ -3,15 +3,17 @@
 //!
 //! ```text
 //! reference   = pathtrace at many samples (or --reference-image)
-//! for model in --models, spp in --spp, run in 0..--runs (seed + run):
+//! for model in --models, spp in --spp (or method in --aa), run in 0..--runs (seed + run):
 //!     render, time it, count rays, measure RMSE and relMSE against the reference
 //! write results.csv, results.md (table), contact.png, relmse_vs_time.{svg,png}, rmse_vs_time.{svg,png}
 //! ```
 //!
 //! Metrics: [`metrics`] (relMSE is pbrt-v4's `(v − ref)² / (ref + 0.01)²`). FLIP is
 //! computed outside, by `rta/benches/flip.py` (PyPI `flip-evaluator`) over the images
-//! this command keeps in `DIR/images/MODEL_SPP_RUN.exr`.
+//! this command keeps in `DIR/images/MODEL_SPP_RUN.exr` (`MODEL_METHOD_RUN.exr` with
+//! `--aa`, [`methods`]).
 
+pub mod methods;
 pub mod metrics;
 pub mod plot;
 pub mod raster;
@@ -40,6 +42,14 @@ pub struct CompareArgs {
     /// Sample counts, comma-separated.
     #[arg(long, value_delimiter = ',', default_value = "1,4,16,64", value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub spp: Vec<u32>,
+
+    /// Antialiasing methods to compare instead of sample counts, comma-separated:
+    /// `none` (one ray per pixel), `adaptive` (`rta render --aa adaptive`), `cone`
+    /// (`--aa cone`), `jitter:N` (N stratified samples per pixel, as `--spp N`). Each
+    /// model is rendered with each method; the table, the CSV and the plots get a row
+    /// and a point per model and method.
+    #[arg(long, value_delimiter = ',', value_name = "METHODS", value_parser = methods::parse, conflicts_with_all = ["spp", "jobs_file", "collect"])]
+    pub aa: Vec<methods::AaMethod>,
 
     /// Runs per model and sample count, with seeds seed, seed+1, …: error bars.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000))]
@@ -96,6 +106,8 @@ pub struct Row {
     pub model: String,
     /// Samples per pixel.
     pub spp: u32,
+    /// The antialiasing method (`--aa`), or `None` when the sweep is over `--spp`.
+    pub aa: Option<String>,
     /// Run number.
     pub run: u32,
     /// Seed used.
@@ -176,7 +188,13 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
         }
     };
 
-    let jobs = a.models.len() as u64 * a.spp.len() as u64 * u64::from(a.runs);
+    // What varies besides the model: the sample counts, or the antialiasing methods.
+    let variants: Vec<(u32, Option<methods::AaMethod>)> = if a.aa.is_empty() {
+        a.spp.iter().map(|&spp| (spp, None)).collect()
+    } else {
+        a.aa.iter().map(|m| (m.spp(), Some(*m))).collect()
+    };
+    let jobs = a.models.len() as u64 * variants.len() as u64 * u64::from(a.runs);
     let bar = if tty {
         let b = indicatif::ProgressBar::new(jobs);
         let style = indicatif::ProgressStyle::with_template(
@@ -193,17 +211,24 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
         None => println!("{line}"),
     };
     say(&format!(
-        "{:<14} {:>6} {:>4} {:>10} {:>12} {:>11} {:>11}",
-        "model", "spp", "run", "time (s)", "rays", "RMSE", "relMSE"
+        "{:<14} {:>10} {:>4} {:>10} {:>12} {:>11} {:>11}",
+        "model",
+        if a.aa.is_empty() { "spp" } else { "aa" },
+        "run",
+        "time (s)",
+        "rays",
+        "RMSE",
+        "relMSE"
     ));
     let mut rows = Vec::new();
     let mut finals: Vec<(String, ImageSink)> = Vec::new();
     let max_spp = a.spp.iter().copied().max().unwrap_or(1);
     for name in &a.models {
-        for &spp in &a.spp {
+        for &(spp, method) in &variants {
+            let what = method.map_or(format!("{spp} spp"), |m| m.label());
             for run in 0..a.runs {
                 if let Some(b) = &bar {
-                    b.set_message(format!("{name} {spp} spp run {run}"));
+                    b.set_message(format!("{name} {what} run {run}"));
                 }
                 let seed = a.seed.wrapping_add(u64::from(run));
                 let mut sink = ImageSink::new();
@@ -212,10 +237,15 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
                 let t0 = std::time::Instant::now();
                 let model = crate::prepared_model(name, &[], &scene)?;
                 let prepare = t0.elapsed();
-                let rep = render::render(&scene, model.as_ref(), &settings(spp, seed), &mut sink)?;
+                let s = match method {
+                    Some(m) => m.apply(settings(spp, seed)),
+                    None => settings(spp, seed),
+                };
+                let rep = render::render(&scene, model.as_ref(), &s, &mut sink)?;
                 let row = Row {
                     model: name.clone(),
                     spp,
+                    aa: method.map(|m| m.label()),
                     run,
                     seed,
                     seconds: (prepare + rep.render).as_secs_f64(),
@@ -224,15 +254,30 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
                     rel_mse: metrics::rel_mse(&sink.pixels, &reference),
                 };
                 say(&format!(
-                    "{:<14} {:>6} {:>4} {:>10.4} {:>12} {:>11.4e} {:>11.4e}",
-                    row.model, row.spp, row.run, row.seconds, row.rays, row.rmse, row.rel_mse
+                    "{:<14} {:>10} {:>4} {:>10.4} {:>12} {:>11.4e} {:>11.4e}",
+                    row.model,
+                    row.aa.clone().unwrap_or(row.spp.to_string()),
+                    row.run,
+                    row.seconds,
+                    row.rays,
+                    row.rmse,
+                    row.rel_mse
                 ));
                 rows.push(row);
-                save_linear(&sink, &images.join(format!("{name}_{spp}_{run}.exr")), Format::Exr)?;
-                if spp == max_spp && run == 0 {
-                    save_linear(&sink, &out.join(format!("{name}_{spp}spp.exr")), Format::Exr)?;
-                    save_linear(&sink, &out.join(format!("{name}_{spp}spp.png")), Format::Png)?;
-                    finals.push((name.clone(), sink));
+                let (stem, last) = match method {
+                    Some(m) => (m.stem(), run == 0),
+                    None => (spp.to_string(), spp == max_spp && run == 0),
+                };
+                save_linear(&sink, &images.join(format!("{name}_{stem}_{run}.exr")), Format::Exr)?;
+                if last {
+                    // Each method's image, or the largest sample count's.
+                    let (file, label) = match method {
+                        Some(m) => (format!("{name}_{stem}"), format!("{name} {}", m.label())),
+                        None => (format!("{name}_{spp}spp"), format!("{name} {max_spp} spp")),
+                    };
+                    save_linear(&sink, &out.join(format!("{file}.exr")), Format::Exr)?;
+                    save_linear(&sink, &out.join(format!("{file}.png")), Format::Png)?;
+                    finals.push((label, sink));
                 }
                 if let Some(b) = &bar {
                     b.inc(1);
@@ -247,7 +292,7 @@ fn run_in(a: &CompareArgs, out: &Path) -> Result<(), Error> {
 }
 
 /// Writes the results of `rows` (measured against `reference`; `finals`: each model's
-/// image at the largest sample count) into `out`: the CSV, the table, the contact sheet
+/// image at the largest sample count, or at each `--aa` method, with its label) into `out`: the CSV, the table, the contact sheet
 /// and the plots.
 fn report(
     a: &CompareArgs,
@@ -264,9 +309,9 @@ fn report(
 
     let mut columns =
         vec![sheet::Column { label: "reference".to_owned(), image: reference, error: None }];
-    for (name, img) in finals {
+    for (label, img) in finals {
         columns.push(sheet::Column {
-            label: format!("{name} {max_spp} spp"),
+            label: label.clone(),
             image: &img.pixels,
             error: Some(metrics::rel_error_map(&img.pixels, reference)),
         });
@@ -278,6 +323,8 @@ fn report(
         a.scene.as_ref().map_or("the default scene".to_owned(), |p| p.display().to_string());
     for (metric, name) in [(Metric::RelMse, "relmse"), (Metric::Rmse, "rmse")] {
         let series = series(rows, &a.models, &a.spp, metric);
+        let series =
+            if a.aa.is_empty() { series } else { method_series(rows, &a.models, &a.aa, metric) };
         let what = match metric {
             Metric::RelMse => "relMSE",
             Metric::Rmse => "RMSE",
@@ -334,6 +381,38 @@ fn series(rows: &[Row], models: &[String], spps: &[u32], metric: Metric) -> Vec<
         .collect()
 }
 
+/// With `--aa`: one series per model and method, of one point (with the runs' bars).
+fn method_series(
+    rows: &[Row],
+    models: &[String],
+    aa: &[methods::AaMethod],
+    metric: Metric,
+) -> Vec<plot::Series> {
+    let mut out = Vec::new();
+    for m in models {
+        for method in aa {
+            let label = method.label();
+            let sel: Vec<&Row> =
+                rows.iter().filter(|r| &r.model == m && r.aa.as_ref() == Some(&label)).collect();
+            let v: Vec<f64> = sel
+                .iter()
+                .map(|r| match metric {
+                    Metric::RelMse => r.rel_mse,
+                    Metric::Rmse => r.rmse,
+                })
+                .collect();
+            let t = mean(&sel.iter().map(|r| r.seconds).collect::<Vec<_>>());
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().copied().fold(0.0, f64::max);
+            out.push(plot::Series {
+                name: format!("{m} {label}"),
+                points: vec![(t, mean(&v), lo, hi)],
+            });
+        }
+    }
+    out
+}
+
 fn mean(v: &[f64]) -> f64 {
     if v.is_empty() {
         0.0
@@ -351,12 +430,23 @@ fn std_dev(v: &[f64]) -> f64 {
 }
 
 /// `results.csv`: one line per render.
+/// With `--aa` the method is a column after the model.
 pub fn csv(rows: &[Row]) -> String {
-    let mut out = String::from("model,spp,run,seed,seconds,rays,rmse,relmse\n");
+    let methods = rows.iter().any(|r| r.aa.is_some());
+    let mut out = String::from(if methods {
+        "model,aa,spp,run,seed,seconds,rays,rmse,relmse\n"
+    } else {
+        "model,spp,run,seed,seconds,rays,rmse,relmse\n"
+    });
     for r in rows {
+        let aa = match (&r.aa, methods) {
+            (Some(m), _) => format!("{m},"),
+            (None, true) => ",".to_owned(),
+            (None, false) => String::new(),
+        };
         let _ = writeln!(
             out,
-            "{},{},{},{},{:.6},{},{:.6e},{:.6e}",
+            "{},{aa}{},{},{},{:.6},{},{:.6e},{:.6e}",
             r.model, r.spp, r.run, r.seed, r.seconds, r.rays, r.rmse, r.rel_mse
         );
     }
@@ -375,13 +465,26 @@ fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> S
         a.width, a.height, a.runs
     );
     let _ = writeln!(out, "relMSE = mean over pixels and channels of (v − ref)² / (ref + 0.01)²; ± is the standard deviation over runs.\n");
-    let _ = writeln!(out, "| model | spp | time (s) | rays | Mrays/s | RMSE | relMSE |");
-    let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
+    let by_method = !a.aa.is_empty();
+    if by_method {
+        let _ = writeln!(
+            out,
+            "| model | aa | rays/pixel | time (s) | rays | Mrays/s | RMSE | relMSE |"
+        );
+        let _ = writeln!(out, "|---|---|---:|---:|---:|---:|---:|---:|");
+    } else {
+        let _ = writeln!(out, "| model | spp | time (s) | rays | Mrays/s | RMSE | relMSE |");
+        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
+    }
+    let pixels = (f64::from(a.width) * f64::from(a.height)).max(1.0);
     for m in models {
-        let mut spps: Vec<u32> = rows.iter().filter(|r| &r.model == m).map(|r| r.spp).collect();
-        spps.dedup();
-        for spp in spps {
-            let sel: Vec<&Row> = rows.iter().filter(|r| &r.model == m && r.spp == spp).collect();
+        // A row per sample count, or per method.
+        let mut keys: Vec<(u32, Option<String>)> =
+            rows.iter().filter(|r| &r.model == m).map(|r| (r.spp, r.aa.clone())).collect();
+        keys.dedup();
+        for (spp, aa) in keys {
+            let sel: Vec<&Row> =
+                rows.iter().filter(|r| &r.model == m && r.spp == spp && r.aa == aa).collect();
             let t: Vec<f64> = sel.iter().map(|r| r.seconds).collect();
             let rmse: Vec<f64> = sel.iter().map(|r| r.rmse).collect();
             let rel: Vec<f64> = sel.iter().map(|r| r.rel_mse).collect();
@@ -394,16 +497,31 @@ fn markdown(rows: &[Row], models: &[String], a: &CompareArgs, max_spp: u32) -> S
                     format!("{:.3e}", mean(v))
                 }
             };
+            let first = match &aa {
+                Some(aa) => format!("{aa} | {:.2}", rays as f64 / pixels),
+                None => spp.to_string(),
+            };
             let _ = writeln!(
                 out,
-                "| {m} | {spp} | {:.4} | {rays} | {rate:.2} | {} | {} |",
+                "| {m} | {first} | {:.4} | {rays} | {rate:.2} | {} | {} |",
                 mean(&t),
                 pm(&rmse),
                 pm(&rel)
             );
         }
     }
-    let _ = writeln!(out, "\nFiles: `results.csv`; `contact.png` (columns, labelled: reference, {}; top: images at {max_spp} spp, bottom: relative error, black 0 → red → yellow → white ≥ 1); `relmse_vs_time.svg`, `rmse_vs_time.svg` and their PNGs (log-log, with a legend; lines: {}).", models.join(", "), models.iter().enumerate().map(|(k, m)| format!("{m} {}", plot::PALETTE[k % plot::PALETTE.len()].1)).collect::<Vec<_>>().join(", "));
+    // The plots' series: a model each, or a model and method each.
+    let names: Vec<String> = if by_method {
+        models.iter().flat_map(|m| a.aa.iter().map(move |x| format!("{m} {}", x.label()))).collect()
+    } else {
+        models.to_vec()
+    };
+    let images = if by_method {
+        "each model with each method".to_owned()
+    } else {
+        format!("images at {max_spp} spp")
+    };
+    let _ = writeln!(out, "\nFiles: `results.csv`; `contact.png` (columns, labelled: reference, {}; top: {images}, bottom: relative error, black 0 → red → yellow → white ≥ 1); `relmse_vs_time.svg`, `rmse_vs_time.svg` and their PNGs (log-log, with a legend; {}: {}).", names.join(", "), if by_method { "points" } else { "lines" }, names.iter().enumerate().map(|(k, m)| format!("{m} {}", plot::PALETTE[k % plot::PALETTE.len()].1)).collect::<Vec<_>>().join(", "));
     out
 }
 

@@ -373,6 +373,7 @@ fn plan_frame<'a>(
         model: model_name.clone(),
         region: None,
         adaptive: args.aa.resolve(spp)?,
+        cone: args.aa.cone()?,
     };
     // Models, size, samples, depth, seed, the frame, and the flags that change the scene.
     let content = format!(
@@ -390,8 +391,9 @@ fn plan_frame<'a>(
         settings.max_depth,
         settings.seed,
         args.frame,
-        // Only adaptive renders add their settings: other keys stay as they were.
+        // Only adaptive and cone renders add their settings: other keys stay as they were.
         settings.adaptive.map(|a| format!("|{a:?}")).unwrap_or_default()
+            + &settings.cone.map(|c| format!("|{c:?}")).unwrap_or_default()
     );
     Ok(FramePlan { settings, model_name, model, prepare, per_object, encoding, content })
 }
@@ -409,9 +411,10 @@ fn print_plan(
         "rta: rendering {}×{} at {}, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
         settings.width,
         settings.height,
-        match settings.adaptive {
-            Some(aa) => format!("adaptive supersampling (depth {})", aa.depth),
-            None => format!("{} spp", settings.spp),
+        match (settings.adaptive, settings.cone) {
+            (Some(aa), _) => format!("adaptive supersampling (depth {})", aa.depth),
+            (None, Some(c)) => format!("one cone per pixel ({} fragments, {} spp where rays)", c.fragments, settings.spp),
+            (None, None) => format!("{} spp", settings.spp),
         },
         settings.max_depth,
         settings.seed,

@@ -80,6 +80,8 @@ pub struct Settings {
     /// Adaptive supersampling (`--aa adaptive`) instead of `spp` samples per pixel;
     /// `None`: `spp` stratified samples (`--aa none`).
     pub adaptive: Option<Adaptive>,
+    /// Cone tracing (`--aa cone`): one cone per pixel, `spp` rays where it falls back.
+    pub cone: Option<rta1::trace::cone::Cone>,
 }
 
 impl Default for Settings {
@@ -101,6 +103,7 @@ impl Default for Settings {
             model: String::new(),
             region: None,
             adaptive: None,
+            cone: None,
         }
     }
 }
@@ -128,6 +131,8 @@ pub struct Report {
     pub plan: rta1::scene::Plan,
     /// The adaptive supersampling the render used, if any.
     pub adaptive: Option<Adaptive>,
+    /// The cone tracing the render used, if any.
+    pub cone: Option<rta1::trace::cone::Cone>,
 }
 
 /// Renders `scene` with `model` into `sink`.
@@ -151,6 +156,7 @@ pub fn tracer<'a>(scene: &'a Scene, model: &'a dyn IlluminationModel, s: &Settin
     let mut tracer = Tracer::new(scene, model, s.max_depth);
     tracer.atmosphere = s.atmosphere;
     tracer.shading = s.shading;
+    tracer.cone_shadows = s.cone.is_some_and(|c| c.shadows);
     tracer
 }
 
@@ -174,6 +180,11 @@ pub fn render_with(
     s: &Settings,
     sink: &mut dyn PixelSink,
 ) -> Result<Report, Error> {
+    if s.progressive && s.cone.is_some() {
+        return Err(Error::Input(
+            "--progressive and --aa cone do not go together: a cone is one sample per pixel, not passes".to_owned(),
+        ));
+    }
     if s.progressive && s.adaptive.is_some() {
         return Err(Error::Input(
             "--progressive and --aa adaptive do not go together: adaptive supersampling decides a pixel's samples from its corners, not in passes".to_owned(),
@@ -357,6 +368,7 @@ pub fn render_with(
         pixels,
         plan: tracer.plan,
         adaptive: s.adaptive,
+        cone: s.cone,
     })
 }
 
@@ -470,6 +482,11 @@ fn render_tile(
     let mut cache = ShadowCache::default();
     let frame = rta1::trace::Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };
     match (state, s.adaptive) {
+        (None, _) if s.cone.is_some() => {
+            let cone = s.cone.unwrap_or_default();
+            let block = tracer.cone_block(&cone, frame, tile, &mut counts, &mut cache);
+            pixels.extend(block.iter().map(|c| c.to_array().map(to_f32)));
+        }
         (None, Some(aa)) => {
             let block = tracer.adaptive_block(&aa, frame, tile, &mut counts, &mut cache);
             pixels.extend(block.iter().map(|c| c.to_array().map(to_f32)));
@@ -597,6 +614,16 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
             if aa.jitter { "  jitter" } else { "" },
             per(c.camera),
             aa.max_samples_per_pixel()
+        );
+    }
+    if let Some(cone) = &r.cone {
+        let _ = writeln!(
+            out,
+            "antialias cone  {} fragments{}: {} pixels by cone, {} by rays (fallback: a primitive other than spheres, the floor and cylinders, or interpenetrating ones, in the cone)",
+            cone.fragments,
+            if cone.shadows { "  shadow cones" } else { "" },
+            c.cone_pixels,
+            c.cone_fallback
         );
     }
     if c.adaptive_saved > 0 {

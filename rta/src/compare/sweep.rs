@@ -171,6 +171,7 @@ pub fn collect(dir: &Path) -> Result<(), Error> {
                 rows.push(Row {
                     model: m.clone(),
                     spp,
+                    aa: None,
                     run,
                     seed: a.seed.wrapping_add(u64::from(run)),
                     seconds,

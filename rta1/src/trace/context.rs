@@ -376,6 +376,13 @@ impl<'t> Context<'t> {
                 continue;
             }
             self.sample.counts.shadow += 1;
+            // A shadow cone (`--aa cone`): the fraction of the lamp in view.
+            if let Some(shadow) = self.tracer.cone_shadow(hit, lamp) {
+                if shadow != Rgb::ZERO {
+                    f(LampLight { index, dir, dist2, intensity: lamp.colour, shadow });
+                }
+                continue;
+            }
             let ray = hit.spawn(dir);
             let t_max = (lamp.position - ray.origin).length();
             let refraction = self.tracer.plan.refraction;

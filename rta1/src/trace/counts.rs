@@ -25,6 +25,10 @@ pub struct RayCounts {
     /// Rays scattered by sampling a non-specular lobe (a path tracer's diffuse and
     /// glossy bounces: [`RayKind::Scatter`]).
     pub scattered: u64,
+    /// Pixels cone-traced (`--aa cone`, [`crate::trace::cone`]).
+    pub cone_pixels: u64,
+    /// Pixels `--aa cone` left to rays (a primitive cones do not cover exactly).
+    pub cone_fallback: u64,
 }
 
 impl RayCounts {
@@ -44,6 +48,8 @@ impl AddAssign for RayCounts {
         self.non_finite += o.non_finite;
         self.adaptive_saved += o.adaptive_saved;
         self.scattered += o.scattered;
+        self.cone_pixels += o.cone_pixels;
+        self.cone_fallback += o.cone_fallback;
     }
 }
 

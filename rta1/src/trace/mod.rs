@@ -21,6 +21,7 @@
 pub mod accel;
 pub mod adaptive;
 pub mod atmosphere;
+pub mod cone;
 mod context;
 mod counts;
 
@@ -70,6 +71,9 @@ pub struct Tracer<'a> {
     /// The lights sampled besides the lamps: the scene's, then its emissive spheres
     /// ([`crate::scene::lights::collect`]).
     pub lights: Vec<Light>,
+    /// Shadow cones towards lamps with a radius (`--aa cone`, [`cone`]): the fraction
+    /// of the lamp in view instead of one shadow ray. Off by default.
+    pub cone_shadows: bool,
 }
 
 impl<'a> Tracer<'a> {
@@ -86,6 +90,7 @@ impl<'a> Tracer<'a> {
             sampling: Sampling::default(),
             shading: Shading::default(),
             lights: crate::scene::lights::collect(scene),
+            cone_shadows: false,
         }
     }
 
