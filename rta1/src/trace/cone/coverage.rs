@@ -208,6 +208,7 @@ mod tests {
     fn cap_overlap_agrees_with_monte_carlo() {
         let mut rng = Rng::for_pixel(7, 3);
         for &(a, b, theta) in &[
+            (0.3f64, 0.2f64, 0.25f64),
             (0.3, 0.2, 0.25),
             (0.5, 0.5, 0.9),
             (0.2, 1.5707963, 1.5),
@@ -237,7 +238,7 @@ mod tests {
     #[test]
     fn tiny_caps_keep_their_digits() {
         // Two equal caps half a radius apart, 1e-4 rad: the planar lens formula.
-        let (r, d) = (1e-4, 1e-4);
+        let (r, d) = (1e-4f64, 1e-4f64);
         let lens = 2.0 * r * r * (d / (2.0 * r)).acos() - 0.5 * d * (4.0 * r * r - d * d).sqrt();
         let f = cap_fraction(r, r, d);
         assert!((f - lens / (PI * r * r)).abs() < 1e-6, "{f}");
