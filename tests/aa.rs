@@ -305,3 +305,166 @@ fn a_cylinder_thinner_than_a_pixel_is_missed_where_it_slips_between_the_corners(
     assert!((0.5..=0.72).contains(&adaptive), "adaptive misses {adaptive}");
     assert_eq!(jitter, 0.0, "16 jittered samples find it in every row");
 }
+
+// ------------------------------------------------------------------ cone tracing
+
+fn cone() -> Option<rta1::trace::cone::Cone> {
+    Some(rta1::trace::cone::Cone::default())
+}
+
+/// The fraction of a 64 × 64 supersample of pixel `(i, j)`'s cone (its disc filter)
+/// whose rays meet `shape`.
+fn cone_supersample(
+    scene: &rta1::scene::Scene,
+    shape: &dyn rta1::primitives::Shape,
+    (i, j): (u32, u32),
+    (w, h): (u32, u32),
+) -> f64 {
+    use rta1::trace::cone::PixelCone;
+    let c = PixelCone::of_pixel(&scene.camera, f64::from(i) + 0.5, f64::from(j) + 0.5, w, h);
+    let n = 64u32;
+    let mut k = 0u32;
+    for a in 0..n {
+        for b in 0..n {
+            let d =
+                c.sample((f64::from(a) + 0.5) / f64::from(n), (f64::from(b) + 0.5) / f64::from(n));
+            let ray = rta1::ray::Ray::new(c.apex, d);
+            if shape.roots(&ray).is_some_and(|(t0, t1)| t0 > 0.0 || t1 > 0.0) {
+                k += 1;
+            }
+        }
+    }
+    f64::from(k) / f64::from(n * n)
+}
+
+#[test]
+fn a_cone_per_pixel_gives_every_pixel_its_disc_coverage() {
+    let dir = scratch("aa-cone-disc");
+    let scene = scene(Path::new(&write(&dir, "disc.toml", DISC)));
+    let (w, h) = (40u32, 30u32);
+    let set =
+        Settings { width: w, height: h, threads: Some(2), cone: cone(), ..Settings::default() };
+    let (img, report) = image(&scene, "thesis", &set);
+    let rta1::primitives::Primitive::Sphere(s) = scene.objects[0].shape else { panic!("a sphere") };
+    let (mut worst, mut edges, mut covered) = (0.0f64, 0, 0u64);
+    for j in 0..h {
+        for i in 0..w {
+            let want = cone_supersample(&scene, &s, (i, j), (w, h));
+            let got = f64::from(img.get(i, j)[0]);
+            worst = worst.max((got - want).abs());
+            if want > 0.0 && want < 1.0 {
+                edges += 1;
+            }
+            if got > 0.0 {
+                covered += 1;
+            }
+        }
+    }
+    println!("cone disc: {edges} edge pixels, largest |cone − 64×64 supersample| = {worst:.5}");
+    assert!(edges > 40, "{edges}");
+    assert!(worst <= 0.01, "{worst}");
+    // One cone per pixel, and one shading ray per pixel the sphere covers part of.
+    assert_eq!((report.counts.cone_pixels, report.counts.cone_fallback), (u64::from(w * h), 0));
+    assert_eq!(report.counts.camera, covered);
+    let text = rta::render::stats_text(&report, std::time::Duration::ZERO);
+    assert!(
+        text.contains("antialias cone  8 fragments  shadow cones: 1200 pixels by cone, 0 by rays"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_cone_never_misses_a_cylinder_thinner_than_a_pixel() {
+    let dir = scratch("aa-cone-thin");
+    let scene = scene(Path::new(&write(&dir, "thin.toml", THIN)));
+    let (w, h) = (200u32, 200u32);
+    let set =
+        Settings { width: w, height: h, threads: Some(2), cone: cone(), ..Settings::default() };
+    let (img, _) = image(&scene, "thesis", &set);
+    let black = (0..h).filter(|&j| (0..w).all(|i| img.get(i, j) == [0.0; 3])).count();
+    // Each row's sum is the cylinder's width in pixels there (0.29 at the centre).
+    let rta1::primitives::Primitive::Cylinder(c) = scene.objects[0].shape else {
+        panic!("a cylinder")
+    };
+    let mut worst = 0.0f64;
+    for j in (0..h).step_by(25) {
+        for i in 0..w {
+            let got = f64::from(img.get(i, j)[0]);
+            if got > 0.0 || i % 50 == 0 {
+                worst = worst.max((got - cone_supersample(&scene, &c, (i, j), (w, h))).abs());
+            }
+        }
+    }
+    println!(
+        "thin cylinder: rows missed by cones {black} of {h}; largest |cone − 64×64| = {worst:.5}"
+    );
+    assert_eq!(black, 0);
+    assert!(worst <= 0.01, "{worst}");
+}
+
+#[test]
+fn cones_are_the_same_bits_for_any_threads_crops_and_tiles() {
+    let default = root().join("scenes/default.toml");
+    let scene = scene(&default);
+    let (w, h) = (37u32, 29u32);
+    for model in ["thesis", "pathtrace"] {
+        let base = Settings { width: w, height: h, cone: cone(), ..Settings::default() };
+        let (whole, report) = image(&scene, model, &Settings { threads: Some(2), ..base.clone() });
+        assert!(report.counts.cone_pixels > u64::from(w * h) / 2, "{model}: {:?}", report.counts);
+        assert!(report.counts.cone_fallback > 0, "the ellipsoid falls back to rays");
+        let (one, _) = image(&scene, model, &Settings { threads: Some(1), ..base.clone() });
+        assert_eq!(one.pixels, whole.pixels, "{model}: 1 thread against 2");
+        for (x0, x1, y0, y1) in [(3, 22, 5, 18), (17, 37, 1, 2), (0, 1, 0, 29)] {
+            let region = Some(Region { x0, x1, y0, y1 });
+            let (part, _) =
+                image(&scene, model, &Settings { threads: Some(2), region, ..base.clone() });
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    assert_eq!(
+                        part.get(x, y).map(f32::to_bits),
+                        whole.get(x, y).map(f32::to_bits),
+                        "{model} crop ({x0},{x1},{y0},{y1}) pixel ({x}, {y})"
+                    );
+                }
+            }
+        }
+    }
+    // Through the command line: three --tile parts stitched give the bits of one render.
+    let dir = scratch("aa-cone-tiles");
+    let p = |name: &str| dir.join(name).display().to_string();
+    let d = default.display().to_string();
+    let common = [d.as_str(), "-W", "40", "-H", "30", "--aa", "cone"];
+    run(&[&["render"], &common[..], &["-o", &p("one.exr")]].concat());
+    let parts: Vec<String> = (0..3).map(|k| p(&format!("part{k}.exr"))).collect();
+    for (k, part) in parts.iter().enumerate() {
+        let tile = format!("{k}/3");
+        run(&[&["render"], &common[..], &["--tile", &tile, "--threads", "1", "-o", part]].concat());
+    }
+    let parts: Vec<&str> = parts.iter().map(String::as_str).collect();
+    run(&[&["stitch"], &parts[..], &["-o", &p("st.exr")]].concat());
+    assert_eq!(exr_bits(&dir.join("st.exr")), exr_bits(&dir.join("one.exr")));
+}
+
+#[test]
+fn bad_cone_flags_exit_2_with_the_reason() {
+    let cases: [(&[&str], &str); 4] = [
+        (&["--aa-fragments", "4"], "rta: --aa-fragments and --aa-hard-shadows need --aa cone\n"),
+        (&["--aa", "adaptive", "--aa-hard-shadows"], "rta: --aa-fragments and --aa-hard-shadows need --aa cone\n"),
+        (
+            &["--aa", "cone", "--progressive"],
+            "rta: --progressive and --aa cone do not go together: a cone is one sample per pixel, not passes\n",
+        ),
+        (
+            &["--aa", "cone", "--aa-fragments", "0"],
+            "error: invalid value '0' for '--aa-fragments <N>': 0 is not in 1..=64\n\nFor more information, try '--help'.\n",
+        ),
+    ];
+    let dir = scratch("aa-cone-bad");
+    let out = dir.join("x.png").display().to_string();
+    for (flags, want) in cases {
+        let o = rta(&[&["render", "-W", "8", "-H", "8", "-o", &out], flags].concat());
+        assert_eq!(o.status.code(), Some(2), "{flags:?}");
+        assert_eq!(stderr(&o), want, "{flags:?}");
+        assert!(!dir.join("x.png").exists(), "{flags:?}: no image");
+    }
+}

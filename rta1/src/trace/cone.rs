@@ -438,13 +438,14 @@ struct Fragment {
 
 impl Tracer<'_> {
     /// Whether cone tracing can run at all: a pinhole perspective camera, nothing
-    /// moving, no area lights (their surfaces are seen by rays only).
+    /// moving, no area lights (their surfaces are seen by rays only; spots have none,
+    /// and emissive spheres are spheres).
     fn cones_apply(&self) -> bool {
         let camera = &self.scene.camera;
         matches!(camera.projection, Projection::Perspective)
             && camera.aperture == 0.0
             && !self.scene.has_motion()
-            && self.lights.is_empty()
+            && self.scene.lights.iter().all(|l| matches!(l, crate::scene::lights::Light::Spot(_)))
     }
 
     /// The pixels of the block `(x, y, width, height)` of `frame` (row by row), each
