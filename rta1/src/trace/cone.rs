@@ -272,12 +272,16 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
     // The farthest axial depth whose footprint holds at most MAX_SQUARES squares.
     let mut far = 1e6 * h.max(1.0);
     let mut squares = None;
-    for _ in 0..80 {
+    let mut footprint = Vec::new();
+    for k in 0..80 {
         let p = near(far);
         if p.len() < 3 {
             break;
         }
         let pts: Vec<P2> = p.iter().map(|&q| onto_floor(q)).collect();
+        if k == 0 {
+            footprint = pts.clone();
+        }
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for q in &pts {
             x0 = x0.min(q.0);
@@ -293,14 +297,12 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
         }
         far *= 0.5;
     }
-    let footprint: Vec<P2> = near(1e6 * h.max(1.0)).iter().map(|&q| onto_floor(q)).collect();
     // Each square: on the floor, cut to the points well in front of the apex (every
     // point of the cone is, by cos α ≥ ½ of its distance ≥ h), then into the cross-section.
     let mut sums = [(0.0, (0.0, 0.0)); 2];
     let mut near_area = 0.0;
     if let Some((kx0, kx1, ky0, ky1)) = squares {
         let (an, ac) = ((-cone.axis.x, -cone.axis.y), -0.25 * h - cone.axis.dot(e));
-        let inner = coverage::clip(&coverage::circumscribed(16, r), n, c - h / far);
         for ky in ky0..=ky1 {
             for kx in kx0..=kx1 {
                 let (x, y) = (kx as f64, ky as f64);
@@ -318,18 +320,20 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
                         (q.dot(cone.u) / k, q.dot(cone.v) / k)
                     })
                     .collect();
+                // Squares wholly outside the disc's bounding square cover nothing.
+                if g.iter().all(|p| p.0 > r) || g.iter().all(|p| p.0 < -r) || g.iter().all(|p| p.1 > r) || g.iter().all(|p| p.1 < -r) {
+                    continue;
+                }
                 let g = coverage::clip(&g, n, c - h / far);
                 let area = coverage::disc_polygon(&g, r);
                 if area <= 0.0 {
                     continue;
                 }
-                // An aim into the square: the vertex mean of the square ∩ the disc's 16-gon.
+                // An aim into the square: the vertex mean of the square ∩ the disc's
+                // bounding square (inside the square, and at most r√2 off the disc).
                 let mut cut = g.clone();
-                for k in 0..inner.len() {
-                    let (p, q) = (inner[k], inner[(k + 1) % inner.len()]);
-                    // The edge p → q of an anticlockwise polygon: inside is to its left.
-                    let nn = (q.1 - p.1, p.0 - q.0);
-                    cut = coverage::clip(&cut, nn, nn.0 * p.0 + nn.1 * p.1);
+                for (nn, cc) in [((1.0, 0.0), r), ((-1.0, 0.0), r), ((0.0, 1.0), r), ((0.0, -1.0), r)] {
+                    cut = coverage::clip(&cut, nn, cc);
                 }
                 let aim = if cut.len() >= 3 {
                     coverage::vertex_mean(&cut)
