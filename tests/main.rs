@@ -75,6 +75,9 @@ mod models;
 // coplanar triangles, a far mesh, the BVH against the brute-force loop, and packets of rays
 // against single rays.
 mod hard_cases_mesh;
+
+// Hard cases V1–V3: cone tracing's coverage at tangency, on the horizon, of a thin cylinder.
+mod hard_cases_cone;
 // OBJ/MTL and glTF loading, automatic framing, flat/Gouraud/Phong shading.
 mod meshes;
 // The files a scene reads (confinement, FIFOs, scene-wide limits, MTL, includes, quoting)

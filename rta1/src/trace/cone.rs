@@ -263,9 +263,16 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
         let t = -e.z / d.z;
         (e.x + t * d.x, e.y + t * d.y)
     };
-    let mut floor_side = coverage::circumscribed(16, 2.0 * r);
-    floor_side = coverage::clip(&floor_side, n, c);
-    let floor_area = coverage::disc_polygon(&floor_side, r);
+    // The disc beyond the horizon line n·p = c (at distance c/|n| from the centre) is sky.
+    let nl = n.0.hypot(n.1);
+    let floor_area = disc
+        * if nl > 0.0 {
+            1.0 - coverage::segment(c / nl, r)
+        } else if c > 0.0 {
+            1.0
+        } else {
+            0.0
+        };
     if floor_area <= 0.0 {
         return Some((Vec::new(), Vec::new()));
     }
@@ -291,6 +298,54 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
         }
         let (kx0, kx1, ky0, ky1) =
             (x0.floor() as i64, x1.floor() as i64, y0.floor() as i64, y1.floor() as i64);
+        if k == 0 && kx0 == kx1 && ky0 == ky1 && floor_area >= disc {
+            // The whole cone on one square (the 16-gon holding the disc maps into it):
+            // one piece, aimed along the axis.
+            let odd = (kx0 + ky0).rem_euclid(2) == 1;
+            let piece = FloorPiece { fraction: 1.0, aim: cone.axis, colour: 1 + u8::from(odd) };
+            return Some((vec![piece], footprint));
+        }
+        if k == 0 && floor_area >= disc && (kx1 - kx0) + (ky1 - ky0) == 1 {
+            // Two squares, split by the one checker line x = X (or y = Y) between them:
+            // in the cross-section, the line of the plane through the apex and it.
+            let (normal, first) = if kx1 > kx0 {
+                let x = kx1 as f64;
+                (DVec3::new(-e.z, 0.0, e.x - x), DVec3::new(x - 0.5, 0.5 * (y0 + y1), 0.0))
+            } else {
+                let y = ky1 as f64;
+                (DVec3::new(0.0, -e.z, e.y - y), DVec3::new(0.5 * (x0 + x1), y - 0.5, 0.0))
+            };
+            let (nn, cc) = cone.half_plane(normal);
+            let nl = nn.0.hypot(nn.1);
+            if nl > 0.0 {
+                let d = cc / nl;
+                let m = (nn.0 / nl, nn.1 / nl);
+                let inside = 1.0 - coverage::segment(d, r);
+                let at = |t: f64| cone.direction((t * m.0, t * m.1));
+                // Which square lies on the side normal · dir ≤ 0: the first one's?
+                let first_in = normal.dot(first - e) <= 0.0;
+                let parity = |kx: i64, ky: i64| 1 + u8::from((kx + ky).rem_euclid(2) == 1);
+                let (c_first, c_second) = (parity(kx0, ky0), parity(kx1, ky1));
+                let (c_in, c_out) =
+                    if first_in { (c_first, c_second) } else { (c_second, c_first) };
+                let mut pieces = Vec::with_capacity(2);
+                if inside > 0.0 {
+                    pieces.push(FloorPiece {
+                        fraction: inside,
+                        aim: at(0.5 * (d.min(r) - r)),
+                        colour: c_in,
+                    });
+                }
+                if inside < 1.0 {
+                    pieces.push(FloorPiece {
+                        fraction: 1.0 - inside,
+                        aim: at(0.5 * (d.max(-r) + r)),
+                        colour: c_out,
+                    });
+                }
+                return Some((pieces, footprint));
+            }
+        }
         if (kx1 - kx0 + 1).saturating_mul(ky1 - ky0 + 1) <= MAX_SQUARES {
             squares = Some((kx0, kx1, ky0, ky1));
             break;
@@ -321,7 +376,11 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
                     })
                     .collect();
                 // Squares wholly outside the disc's bounding square cover nothing.
-                if g.iter().all(|p| p.0 > r) || g.iter().all(|p| p.0 < -r) || g.iter().all(|p| p.1 > r) || g.iter().all(|p| p.1 < -r) {
+                if g.iter().all(|p| p.0 > r)
+                    || g.iter().all(|p| p.0 < -r)
+                    || g.iter().all(|p| p.1 > r)
+                    || g.iter().all(|p| p.1 < -r)
+                {
                     continue;
                 }
                 let g = coverage::clip(&g, n, c - h / far);
@@ -332,7 +391,9 @@ pub fn floor_cover(cone: &PixelCone) -> Option<(Vec<FloorPiece>, Vec<P2>)> {
                 // An aim into the square: the vertex mean of the square ∩ the disc's
                 // bounding square (inside the square, and at most r√2 off the disc).
                 let mut cut = g.clone();
-                for (nn, cc) in [((1.0, 0.0), r), ((-1.0, 0.0), r), ((0.0, 1.0), r), ((0.0, -1.0), r)] {
+                for (nn, cc) in
+                    [((1.0, 0.0), r), ((-1.0, 0.0), r), ((0.0, 1.0), r), ((0.0, -1.0), r)]
+                {
                     cut = coverage::clip(&cut, nn, cc);
                 }
                 let aim = if cut.len() >= 3 {

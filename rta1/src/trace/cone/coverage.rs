@@ -4,8 +4,9 @@
 //! ```text
 //! two caps on the unit sphere (radii a, b, centres θ apart), Mazonka (2012), eq. (21):
 //!   Ω(a, b, θ) = 2 [π − γ − γa cos a − γb cos b]
-//!   γ  = acos((cos θ − cos a cos b) / (sin a sin b))
-//!   γa = acos((cos b − cos θ cos a) / (sin θ sin a)),   γb likewise with a ↔ b
+//!              = 2 [γa (1 − cos a) + γb (1 − cos b) − E]
+//!   γa, γb, γ: the angles at the centres and at a crossing of the rims of the
+//!   triangle with sides a, b, θ; E = γ + γa + γb − π its spherical excess
 //! a disc of radius r and a half-plane at signed distance d from its centre:
 //!   area beyond the line = r² acos(d/r) − d √(r² − d²)
 //! a disc and a polygon: Σ over the edges (p, q) of the disc ∩ triangle (0, p, q), signed
@@ -20,9 +21,11 @@
 //! disc weighs directions by cos³ of their angle from the axis: for a pixel's cone
 //! (α ≈ 0.005) the weights differ from uniform by 4·10⁻⁵ at the rim.
 //!
-//! Cancellation is avoided: `cos x − cos y` is formed as `−2 sin((x+y)/2) sin((x−y)/2)`
-//! and `1 − cos a` as `2 sin²(a/2)`, so caps of a pixel's size (10⁻⁶ sr) keep ~10
-//! significant digits.
+//! Cancellation is avoided: the angles come from the half-angle formulas
+//! (`tan(γa/2) = √(sin(s−θ) sin(s−a) / (sin s sin(s−b)))`, `s` the half perimeter), the
+//! excess from L'Huilier's theorem (`tan(E/4) = √(tan(s/2) tan((s−a)/2) tan((s−b)/2)
+//! tan((s−θ)/2))`) and `1 − cos a` as `2 sin²(a/2)`: the direct form loses all digits of
+//! a pixel's cone (10⁻⁸ sr) at tangency, this one keeps them (hard case V1).
 
 use std::f64::consts::PI;
 
@@ -30,11 +33,6 @@ use std::f64::consts::PI;
 pub fn cap_area(a: f64) -> f64 {
     let s = (0.5 * a.clamp(0.0, PI)).sin();
     4.0 * PI * s * s
-}
-
-/// `cos x − cos y`, without cancellation.
-fn cos_diff(x: f64, y: f64) -> f64 {
-    -2.0 * (0.5 * (x + y)).sin() * (0.5 * (x - y)).sin()
 }
 
 /// The solid angle of the intersection of two caps of angular radii `a` and `b` whose
@@ -47,16 +45,21 @@ pub fn cap_overlap(a: f64, b: f64, theta: f64) -> f64 {
     if theta <= (a - b).abs() {
         return cap_area(a.min(b));
     }
-    let (sa, sb, st) = (a.sin(), b.sin(), theta.sin());
-    // cos θ − cos a cos b = ½[(cos θ − cos(a − b)) + (cos θ − cos(a + b))].
-    let g = 0.5 * (cos_diff(theta, a - b) + cos_diff(theta, a + b)) / (sa * sb);
-    let ga = 0.5 * (cos_diff(b, theta - a) + cos_diff(b, theta + a)) / (st * sa);
-    let gb = 0.5 * (cos_diff(a, theta - b) + cos_diff(a, theta + b)) / (st * sb);
-    let (g, ga, gb) =
-        (g.clamp(-1.0, 1.0).acos(), ga.clamp(-1.0, 1.0).acos(), gb.clamp(-1.0, 1.0).acos());
-    // π − γ − γa cos a − γb cos b = (π − γ − γa − γb) + γa(1 − cos a) + γb(1 − cos b).
+    // The triangle of the two centres and a point where the rims cross: sides a, b
+    // and θ; its angles at the centres by the half-angle formulas and its spherical
+    // excess by L'Huilier's theorem, all free of cancellation at tangency.
+    let half = 0.5 * (a + b + theta);
+    let (sa, sb, st) = (half - a, half - b, half - theta);
+    let ratio = |x: f64, y: f64| (x / y).max(0.0).sqrt();
+    let ga = 2.0 * ratio(st.sin() * sa.sin(), half.sin() * sb.sin()).atan();
+    let gb = 2.0 * ratio(st.sin() * sb.sin(), half.sin() * sa.sin()).atan();
+    let excess = 4.0
+        * ((0.5 * half).tan() * (0.5 * sa).tan() * (0.5 * sb).tan() * (0.5 * st).tan())
+            .max(0.0)
+            .sqrt()
+            .atan();
     let one_minus = |x: f64| 2.0 * (0.5 * x).sin().powi(2);
-    let omega = 2.0 * ((PI - g - ga - gb) + ga * one_minus(a) + gb * one_minus(b));
+    let omega = 2.0 * (ga * one_minus(a) + gb * one_minus(b) - excess);
     omega.clamp(0.0, cap_area(a.min(b)))
 }
 
@@ -140,6 +143,10 @@ fn disc_triangle(p: P2, q: P2, r: f64) -> f64 {
 pub fn disc_polygon(poly: &[P2], r: f64) -> f64 {
     if poly.len() < 3 || r <= 0.0 {
         return 0.0;
+    }
+    if poly.iter().all(|&p| dot(p, p) <= r * r) {
+        // Inside the (convex) disc: the polygon's own area.
+        return polygon_area(poly);
     }
     let mut sum = 0.0;
     for k in 0..poly.len() {
