@@ -246,6 +246,15 @@ fn the_figures_program_draws_every_figure_and_measures_what_its_captions_say() {
         note("fig1_2_aliasing.png", "RMS error, jittered samples"),
     );
     assert!(many < 0.7 * one, "RMS error {many} with jittered samples vs {one} with one ray");
+    // Fig. 1.2 with each method: a cone is about one ray per pixel and beats one ray, as
+    // do adaptive supersampling and jittered samples (N camera rays for N samples).
+    let m = |name: &str| note("fig1_2_methods.png", name);
+    assert!(m("cone: camera rays per pixel") < 1.5, "{}", m("cone: camera rays per pixel"));
+    for k in ["cone", "adaptive", "jitter"] {
+        let e = m(&format!("{k}: RMS error"));
+        assert!(e < m("none: RMS error"), "{k}: RMS error {e} against one ray's");
+    }
+    assert_eq!(m("jitter: camera rays per pixel"), m("jitter: samples per pixel"));
     // TIR: asin(1/1.5) = 41.81°; the rays at 50° and 65° are totally reflected.
     assert!(
         (note("fig2_3_2_4_optics.svg", "critical angle of glass (1.5) to air, degrees")

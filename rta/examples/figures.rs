@@ -11,6 +11,7 @@
 //! | `ch2_*.png`, `ch3_*.png`, `ch3_08_new_display.txt` | the outputs of programs `02`–`08`, shown after each step of chapters 2 and 3 |
 //! | `ch2_camera.svg` | §4.3.1–4.3.3: the observer, labelled |
 //! | `fig1_2_aliasing.png` | fig. 1.2: stair steps at 320×200, and what jittered samples do |
+//! | `fig1_2_methods.png` | fig. 1.2 with each cure of chapter 3: one ray, adaptive supersampling, cones, jittered samples (`figures/antialias.rs`) |
 //! | `fig2_3_2_4_optics.svg` | figs. 2.3 and 2.4: reflection and refraction geometry, and total internal reflection, labelled |
 //! | `fig_pcrt_banding.png` | appendix A: the IBM PC RT's 16 levels per channel, and its banding |
 //! | `fig2_8_microfacets.svg`, `fig2_8_spheres.png` | fig. 2.8: microfacet distributions D side by side, and a sphere with each |
@@ -25,6 +26,8 @@ use rta2::Linear;
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
+#[path = "figures/antialias.rs"]
+pub mod antialias;
 #[path = "02_first_sphere.rs"]
 #[allow(dead_code, clippy::duplicate_mod)]
 mod ex02;
@@ -79,6 +82,7 @@ pub fn run(outdir: &Path, quick: bool) -> Result<Vec<Figure>, rta::Error> {
         steps::palettes(outdir, quick)?,
         steps::line_printer(outdir)?,
         aliasing(&scene, outdir, quick)?,
+        antialias::methods(&scene, outdir, quick)?,
         svg::optics(outdir)?,
         pcrt_banding(outdir, quick)?,
         svg::microfacet_curves(outdir)?,
