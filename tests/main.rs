@@ -76,6 +76,9 @@ mod models;
 // against single rays.
 mod hard_cases_mesh;
 
+// Cone tracing's coverage against supersampling: edges, horizon, penumbra, two occluders.
+mod cone;
+
 // Hard cases V1–V3: cone tracing's coverage at tangency, on the horizon, of a thin cylinder.
 mod hard_cases_cone;
 // OBJ/MTL and glTF loading, automatic framing, flat/Gouraud/Phong shading.
