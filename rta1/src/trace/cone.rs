@@ -36,6 +36,13 @@
 //! reflected and refracted cones by curvature and gloss (Amanatides §5); secondary rays
 //! are the tracer's rays.
 //!
+//! Performance: a cone meets the objects of the camera's candidate lists of its pixel's
+//! neighbourhood (the light buffers' per-block lists; every object on the frame's
+//! border), each tested by its exact coverage; the floor's checker squares, up to 64 per
+//! cone, are clipped against the disc, with fast paths for one square and for two split by
+//! one edge. Most of a cone's time is that arithmetic (`atan2` of the disc–polygon arcs),
+//! not its rays.
+//!
 //! A pixel's colour is a function of the pixel alone (its shading rays draw from a
 //! sampler seeded by the render seed and the pixel's index): the same bits for any
 //! split into threads, tiles or crops.
@@ -549,8 +556,37 @@ impl Tracer<'_> {
         out
     }
 
+    /// The objects pixel `(i, j)`'s cone can meet, in scene order: the union of the
+    /// camera's candidate lists ([`LightBuffers::camera_candidates`]) of the blocks of
+    /// the pixel's neighbours, since the cone's disc (radius 1/√π pixel) reaches past the
+    /// pixel's square but not past its neighbours'; `None`: every object (and for the
+    /// frame's border pixels, whose discs reach past it).
+    ///
+    /// [`LightBuffers::camera_candidates`]: crate::trace::accel::light_buffer::LightBuffers
+    fn cone_candidates(&self, i: u32, j: u32, frame: Frame) -> Option<Vec<u32>> {
+        let (w, h) = (frame.width, frame.height);
+        // A border pixel's disc reaches past the frame, which no block covers.
+        if i == 0 || j == 0 || i + 1 >= w || j + 1 >= h {
+            return None;
+        }
+        let mut out: Vec<u32> = Vec::new();
+        for (x, y) in [
+            (i.saturating_sub(1), j.saturating_sub(1)),
+            ((i + 1).min(w - 1), j.saturating_sub(1)),
+            (i.saturating_sub(1), (j + 1).min(h - 1)),
+            ((i + 1).min(w - 1), (j + 1).min(h - 1)),
+        ] {
+            out.extend_from_slice(
+                self.index.light_buffers.camera_candidates(self.scene, x, y, w, h)?,
+            );
+        }
+        out.sort_unstable();
+        out.dedup();
+        Some(out)
+    }
+
     /// The fraction list of `cone` (nearest first), or `None` when it cannot be made.
-    fn fragments(&self, cone: &PixelCone) -> Option<Vec<Fragment>> {
+    fn fragments(&self, cone: &PixelCone, candidates: Option<&[u32]>) -> Option<Vec<Fragment>> {
         let scene = self.scene;
         let mut list = Vec::new();
         let floor = match &scene.floor {
@@ -572,7 +608,16 @@ impl Tracer<'_> {
                     }
                 }
             };
-        for (n, o) in scene.objects.iter().enumerate() {
+        let all: Vec<u32>;
+        let indices = match candidates {
+            Some(c) => c,
+            None => {
+                all = (0..scene.objects.len() as u32).collect();
+                &all
+            }
+        };
+        for &n in indices {
+            let (n, o) = (n as usize, &scene.objects[n as usize]);
             let id = HitId::Object(n as u32);
             let cover = match &o.shape {
                 Primitive::Sphere(s) => {
@@ -691,7 +736,8 @@ impl Tracer<'_> {
             frame.width,
             frame.height,
         );
-        let list = self.fragments(&pc)?;
+        let candidates = self.cone_candidates(i, j, frame);
+        let list = self.fragments(&pc, candidates.as_deref())?;
         let index = u64::from(j) * u64::from(frame.width) + u64::from(i);
         let mut path = PathSampler::new(self.sampling, frame.seed ^ 0xC0E5_7A4C_E0F1_1A57, index);
         let mut remaining = 1.0;
