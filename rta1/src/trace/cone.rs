@@ -36,16 +36,16 @@
 //! reflected and refracted cones by curvature and gloss (Amanatides §5); secondary rays
 //! are the tracer's rays.
 //!
+//! A pixel's colour is a function of the pixel alone (its shading rays draw from a
+//! sampler seeded by the render seed and the pixel's index): the same bits for any
+//! split into threads, tiles or crops.
+//!
 //! Performance: a cone meets the objects of the camera's candidate lists of its pixel's
 //! neighbourhood (the light buffers' per-block lists; every object on the frame's
 //! border), each tested by its exact coverage; the floor's checker squares, up to 64 per
 //! cone, are clipped against the disc, with fast paths for one square and for two split by
 //! one edge. Most of a cone's time is that arithmetic (`atan2` of the disc–polygon arcs),
 //! not its rays.
-//!
-//! A pixel's colour is a function of the pixel alone (its shading rays draw from a
-//! sampler seeded by the render seed and the pixel's index): the same bits for any
-//! split into threads, tiles or crops.
 
 pub mod coverage;
 
