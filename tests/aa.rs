@@ -371,6 +371,9 @@ fn a_cone_per_pixel_gives_every_pixel_its_disc_coverage() {
         text.contains("antialias cone  8 fragments  shadow cones: 1200 pixels by cone, 0 by rays"),
         "{text}"
     );
+    let json = rta::report::stats_json(&report, std::time::Duration::ZERO);
+    let want = "\"pixels\": 1200, \"cone\": {\"pixels\": 1200, \"fallback\": 0}, \"threads\"";
+    assert!(json.contains(want), "{json}");
 }
 
 #[test]

@@ -144,7 +144,7 @@ pub fn stats_json(r: &Report, parse: Duration) -> String {
     let c = &r.counts;
     let secs = r.render.as_secs_f64();
     format!(
-        "{{\"rays\": {{\"camera\": {}, \"shadow\": {}, \"reflection\": {}, \"refraction\": {}, \"scattered\": {}, \"total\": {}, \"depth_limited\": {}, \"non_finite\": {}, \"adaptive_saved\": {}}}, \"pixels\": {}, \"threads\": {}, \"seconds\": {{\"parse\": {}, \"prepare\": {}, \"build\": {}, \"render\": {}, \"write\": {}}}, \"mrays_per_second\": {}}}\n",
+        "{{\"rays\": {{\"camera\": {}, \"shadow\": {}, \"reflection\": {}, \"refraction\": {}, \"scattered\": {}, \"total\": {}, \"depth_limited\": {}, \"non_finite\": {}, \"adaptive_saved\": {}}}, \"pixels\": {}, {}\"threads\": {}, \"seconds\": {{\"parse\": {}, \"prepare\": {}, \"build\": {}, \"render\": {}, \"write\": {}}}, \"mrays_per_second\": {}}}\n",
         c.camera,
         c.shadow,
         c.reflection,
@@ -155,6 +155,14 @@ pub fn stats_json(r: &Report, parse: Duration) -> String {
         c.non_finite,
         c.adaptive_saved,
         r.pixels,
+        // With --aa cone: its pixels and those left to rays.
+        match r.cone {
+            Some(_) => format!(
+                "\"cone\": {{\"pixels\": {}, \"fallback\": {}}}, ",
+                c.cone_pixels, c.cone_fallback
+            ),
+            None => String::new(),
+        },
         r.threads,
         num(parse.as_secs_f64()),
         num(r.prepare.as_secs_f64()),
