@@ -480,7 +480,7 @@ fn the_text_form_shows_the_tree_of_the_glass_sphere_before_the_mirror() {
 
 #[test]
 fn what_does_not_apply_is_refused_word_for_word() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["inspect", "--pixel", "1,1", "-o", "x.png"], "rta: rta inspect: --output does not apply: inspect prints the ray tree of pixels and stores no image (it takes the flags that decide a pixel: size, samples, seed, depth, models, atmosphere, shading, frame)"),
         (&["inspect", "--pixel", "640,2"], "rta: --pixel 640,2: outside the 640×480 image"),
         (&["inspect", "--pixel", "a,2"], "rta: --pixel \"a,2\": expected X,Y (column, row from the top left, from 0)"),
@@ -488,6 +488,7 @@ fn what_does_not_apply_is_refused_word_for_word() {
         (&["render", "--aov", "diffuse", "-o", "x.png"], "rta: --aov: the layers are stored in a multi-layer .exr; x.png is not one (give -o FILE.exr)"),
         (&["render", "--aov", "shine", "-o", "x.exr"], "rta: --aov: unknown layer \"shine\"; expected a comma-separated list of: ambient, diffuse, highlight, reflection, transmission, emission, sky, atmosphere, other, albedo, normal, depth, object, rays, time, lighting, data, all"),
         (&["render", "--json", "-o", "x.png"], "rta: --json prints the statistics of --stats as JSON: give --stats too"),
+        (&["inspect", "--pixel", "1,1", "--aa", "cone"], "rta: rta inspect: --aa cone is not inspected: a cone's pixel is a blend of the fragments it covers, not a tree of rays"),
     ];
     for (args, want) in cases {
         let o = rta(args);

@@ -78,6 +78,12 @@ mod models;
 // coplanar triangles, a far mesh, the BVH against the brute-force loop, and packets of rays
 // against single rays.
 mod hard_cases_mesh;
+
+// Cone tracing's coverage against supersampling: edges, horizon, penumbra, two occluders.
+mod cone;
+
+// Hard cases V1–V3: cone tracing's coverage at tangency, on the horizon, of a thin cylinder.
+mod hard_cases_cone;
 // OBJ/MTL and glTF loading, automatic framing, flat/Gouraud/Phong shading.
 mod meshes;
 // The files a scene reads (confinement, FIFOs, scene-wide limits, MTL, includes, quoting)

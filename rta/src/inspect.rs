@@ -54,6 +54,11 @@ pub fn run(args: &InspectArgs, out: &mut dyn std::io::Write) -> Result<(), Error
             "rta inspect: --aa adaptive is not inspected: adaptive supersampling shares each corner sample between four pixels, and a pixel has no samples of its own to show".to_owned(),
         ));
     }
+    if plan.settings.cone.is_some() {
+        return Err(Error::Input(
+            "rta inspect: --aa cone is not inspected: a cone's pixel is a blend of the fragments it covers, not a tree of rays".to_owned(),
+        ));
+    }
     let tracer = crate::frame_tracer(&plan, &scene)?;
     let s = &plan.settings;
     let frame = Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };
@@ -102,8 +107,8 @@ pub fn click_printer<'a>(
         if x >= s.width || y >= s.height {
             return;
         }
-        if s.adaptive.is_some() {
-            eprintln!("rta: pixel ({x}, {y}): --aa adaptive is not inspected (its samples are shared between pixels)");
+        if s.adaptive.is_some() || s.cone.is_some() {
+            eprintln!("rta: pixel ({x}, {y}): --aa adaptive and --aa cone are not inspected (rta inspect says why)");
             return;
         }
         let frame = Frame { width: s.width, height: s.height, spp: s.spp, seed: s.seed };

@@ -413,6 +413,7 @@ pub(crate) fn plan_frame<'a>(
         region: None,
         adaptive: args.aa.resolve(spp)?,
         aov: asked_layers.clone(),
+        cone: args.aa.cone()?,
     };
     if args.denoise {
         // OIDN's guides, computed beside the colour; the file keeps only what --aov named.
@@ -438,8 +439,9 @@ pub(crate) fn plan_frame<'a>(
         settings.max_depth,
         settings.seed,
         args.frame,
-        // Only adaptive renders add their settings: other keys stay as they were.
+        // Only adaptive and cone renders add their settings: other keys stay as they were.
         settings.adaptive.map(|a| format!("|{a:?}")).unwrap_or_default()
+            + &settings.cone.map(|c| format!("|{c:?}")).unwrap_or_default()
     );
     Ok(FramePlan {
         settings,
@@ -466,9 +468,10 @@ fn print_plan(
         "rta: rendering {}×{} at {}, depth {}, model {model_name}, seed {}, to {} (parsed in {:.3} s)\nrta: plan: reflection {}, refraction {}, highlights {}, visible lamps {}",
         settings.width,
         settings.height,
-        match settings.adaptive {
-            Some(aa) => format!("adaptive supersampling (depth {})", aa.depth),
-            None => format!("{} spp", settings.spp),
+        match (settings.adaptive, settings.cone) {
+            (Some(aa), _) => format!("adaptive supersampling (depth {})", aa.depth),
+            (None, Some(c)) => format!("one cone per pixel ({} fragments, {} spp where rays)", c.fragments, settings.spp),
+            (None, None) => format!("{} spp", settings.spp),
         },
         settings.max_depth,
         settings.seed,

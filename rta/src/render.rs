@@ -82,6 +82,8 @@ pub struct Settings {
     pub adaptive: Option<Adaptive>,
     /// Image layers to store beside the colour (`--aov`, [`crate::aov`]); empty: none.
     pub aov: Vec<crate::aov::Aov>,
+    /// Cone tracing (`--aa cone`): one cone per pixel, `spp` rays where it falls back.
+    pub cone: Option<rta1::trace::cone::Cone>,
 }
 
 impl Default for Settings {
@@ -104,6 +106,7 @@ impl Default for Settings {
             region: None,
             adaptive: None,
             aov: Vec::new(),
+            cone: None,
         }
     }
 }
@@ -131,6 +134,8 @@ pub struct Report {
     pub plan: rta1::scene::Plan,
     /// The adaptive supersampling the render used, if any.
     pub adaptive: Option<Adaptive>,
+    /// The cone tracing the render used, if any.
+    pub cone: Option<rta1::trace::cone::Cone>,
 }
 
 /// Renders `scene` with `model` into `sink`.
@@ -154,6 +159,7 @@ pub fn tracer<'a>(scene: &'a Scene, model: &'a dyn IlluminationModel, s: &Settin
     let mut tracer = Tracer::new(scene, model, s.max_depth);
     tracer.atmosphere = s.atmosphere;
     tracer.shading = s.shading;
+    tracer.cone_shadows = s.cone.is_some_and(|c| c.shadows);
     tracer
 }
 
@@ -177,6 +183,11 @@ pub fn render_with(
     s: &Settings,
     sink: &mut dyn PixelSink,
 ) -> Result<Report, Error> {
+    if s.progressive && s.cone.is_some() {
+        return Err(Error::Input(
+            "--progressive and --aa cone do not go together: a cone is one sample per pixel, not passes".to_owned(),
+        ));
+    }
     if s.progressive && s.adaptive.is_some() {
         return Err(Error::Input(
             "--progressive and --aa adaptive do not go together: adaptive supersampling decides a pixel's samples from its corners, not in passes".to_owned(),
@@ -187,6 +198,7 @@ pub fn render_with(
             (s.progressive, "--progressive"),
             (s.checkpoint.is_some(), "--checkpoint"),
             (s.adaptive.is_some(), "--aa adaptive"),
+            (s.cone.is_some(), "--aa cone"),
             (s.region.is_some(), "--crop and --tile"),
         ];
         if let Some((_, flag)) = with.iter().find(|(on, _)| *on) {
@@ -375,6 +387,7 @@ pub fn render_with(
         pixels,
         plan: tracer.plan,
         adaptive: s.adaptive,
+        cone: s.cone,
     })
 }
 
@@ -514,6 +527,11 @@ fn render_tile(
                 }
             }
         }
+        (None, _) if s.cone.is_some() => {
+            let cone = s.cone.unwrap_or_default();
+            let block = tracer.cone_block(&cone, frame, tile, &mut counts, &mut cache);
+            pixels.extend(block.iter().map(|c| c.to_array().map(to_f32)));
+        }
         (None, Some(aa)) => {
             let block = tracer.adaptive_block(&aa, frame, tile, &mut counts, &mut cache);
             pixels.extend(block.iter().map(|c| c.to_array().map(to_f32)));
@@ -641,6 +659,16 @@ pub fn stats_text(r: &Report, parse: Duration) -> String {
             if aa.jitter { "  jitter" } else { "" },
             per(c.camera),
             aa.max_samples_per_pixel()
+        );
+    }
+    if let Some(cone) = &r.cone {
+        let _ = writeln!(
+            out,
+            "antialias cone  {} fragments{}: {} pixels by cone, {} by rays (fallback: a primitive other than spheres, the floor and cylinders, or interpenetrating ones, in the cone)",
+            cone.fragments,
+            if cone.shadows { "  shadow cones" } else { "" },
+            c.cone_pixels,
+            c.cone_fallback
         );
     }
     if c.adaptive_saved > 0 {
