@@ -113,19 +113,7 @@ fn aliasing(scene: &Scene, outdir: &Path, quick: bool) -> Result<Figure, rta::Er
             }
         }
     }
-    // Differences of what a screen shows: values clamped to [0, 1].
-    let rms = |img: &ImageSink| {
-        let mut sum = 0.0;
-        for y in cy..cy + ch {
-            for x in cx..cx + cw {
-                let (a, b) = (img.get(x, y), reference.get(x, y));
-                sum += (0..3)
-                    .map(|k| f64::from(a[k].clamp(0.0, 1.0) - b[k].clamp(0.0, 1.0)).powi(2))
-                    .sum::<f64>();
-            }
-        }
-        (sum / f64::from(3 * cw * ch)).sqrt()
-    };
+    let rms = |img: &ImageSink| window_rms(img, &reference, (cx, cy, cw, ch));
     let notes = vec![
         ("RMS error, 1 ray per pixel", rms(&one)),
         ("RMS error, jittered samples", rms(&many)),
@@ -456,6 +444,22 @@ fn project(c: &rta1::camera::Camera, p: glam::DVec3, nx: u32, ny: u32) -> (u32, 
     let x = q.dot(c.u) * s * f64::from(ny) + f64::from(nx) / 2.0;
     let y = f64::from(ny) / 2.0 - q.dot(c.v) * s * f64::from(ny);
     (x.clamp(0.0, f64::from(nx - 1)) as u32, y.clamp(0.0, f64::from(ny - 1)) as u32)
+}
+
+/// The RMS difference of `img` and `reference` inside the window `(x, y, width,
+/// height)`, of what a screen shows: values clamped to [0, 1].
+fn window_rms(img: &ImageSink, reference: &ImageSink, window: (u32, u32, u32, u32)) -> f64 {
+    let (cx, cy, cw, ch) = window;
+    let mut sum = 0.0;
+    for y in cy..cy + ch {
+        for x in cx..cx + cw {
+            let (a, b) = (img.get(x, y), reference.get(x, y));
+            sum += (0..3)
+                .map(|k| f64::from(a[k].clamp(0.0, 1.0) - b[k].clamp(0.0, 1.0)).powi(2))
+                .sum::<f64>();
+        }
+    }
+    (sum / f64::from(3 * cw * ch)).sqrt()
 }
 
 fn luma(p: Linear) -> f64 {

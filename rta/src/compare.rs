@@ -364,21 +364,27 @@ fn series(rows: &[Row], models: &[String], spps: &[u32], metric: Metric) -> Vec<
                 .map(|&spp| {
                     let sel: Vec<&Row> =
                         rows.iter().filter(|r| &r.model == m && r.spp == spp).collect();
-                    let v: Vec<f64> = sel
-                        .iter()
-                        .map(|r| match metric {
-                            Metric::RelMse => r.rel_mse,
-                            Metric::Rmse => r.rmse,
-                        })
-                        .collect();
-                    let t = mean(&sel.iter().map(|r| r.seconds).collect::<Vec<_>>());
-                    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-                    let hi = v.iter().copied().fold(0.0, f64::max);
-                    (t, mean(&v), lo, hi)
+                    point(&sel, metric)
                 })
                 .collect(),
         })
         .collect()
+}
+
+/// The plot's point of the runs `sel`: their mean time, and the mean, least and largest
+/// of their `metric`.
+fn point(sel: &[&Row], metric: Metric) -> (f64, f64, f64, f64) {
+    let v: Vec<f64> = sel
+        .iter()
+        .map(|r| match metric {
+            Metric::RelMse => r.rel_mse,
+            Metric::Rmse => r.rmse,
+        })
+        .collect();
+    let t = mean(&sel.iter().map(|r| r.seconds).collect::<Vec<_>>());
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(0.0, f64::max);
+    (t, mean(&v), lo, hi)
 }
 
 /// With `--aa`: one series per model and method, of one point (with the runs' bars).
@@ -394,19 +400,9 @@ fn method_series(
             let label = method.label();
             let sel: Vec<&Row> =
                 rows.iter().filter(|r| &r.model == m && r.aa.as_ref() == Some(&label)).collect();
-            let v: Vec<f64> = sel
-                .iter()
-                .map(|r| match metric {
-                    Metric::RelMse => r.rel_mse,
-                    Metric::Rmse => r.rmse,
-                })
-                .collect();
-            let t = mean(&sel.iter().map(|r| r.seconds).collect::<Vec<_>>());
-            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = v.iter().copied().fold(0.0, f64::max);
             out.push(plot::Series {
                 name: format!("{m} {label}"),
-                points: vec![(t, mean(&v), lo, hi)],
+                points: vec![point(&sel, metric)],
             });
         }
     }

@@ -30,18 +30,7 @@ pub fn methods(scene: &Scene, outdir: &Path, quick: bool) -> Result<Figure, rta:
     let (cx, cy, cw, ch) = (40, 60, 110, 80);
     let zoom = 2;
     let mut fig = Canvas::new(4 * cw * zoom + 18, ch * zoom, [1.0; 3]);
-    let rms = |img: &ImageSink| {
-        let mut sum = 0.0;
-        for y in cy..cy + ch {
-            for x in cx..cx + cw {
-                let (a, b) = (img.get(x, y), reference.get(x, y));
-                sum += (0..3)
-                    .map(|k| f64::from(a[k].clamp(0.0, 1.0) - b[k].clamp(0.0, 1.0)).powi(2))
-                    .sum::<f64>();
-            }
-        }
-        (sum / f64::from(3 * cw * ch)).sqrt()
-    };
+    let rms = |img: &ImageSink| super::window_rms(img, &reference, (cx, cy, cw, ch));
     let mut notes = Vec::new();
     let pixels = f64::from(w * h);
     for (k, (name, s)) in panels.into_iter().enumerate() {
