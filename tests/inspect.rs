@@ -437,6 +437,18 @@ fn the_json_form_follows_its_schema() {
         broken["pixels"][0]["rays"][0]["role"] = Value::from("teleport");
         assert!(validate(&schema, &schema, &broken, "$").is_err());
     }
+    // --sample: one sample's tree, its rays all descending from its camera ray.
+    let o = rta(&["inspect", "--json", "--spp", "4", "--sample", "2", "--pixel", "240,240"]);
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap_or(Value::Null);
+    let pixel = &v["pixels"][0];
+    let samples = pixel["samples"].as_array().cloned().unwrap_or_default();
+    assert_eq!(samples.len(), 1);
+    assert_eq!(samples[0]["index"], 2);
+    let rays = pixel["rays"].as_array().cloned().unwrap_or_default();
+    let roots: Vec<&Value> = rays.iter().filter(|r| r["parent"].is_null()).collect();
+    assert_eq!(roots.len(), 1, "one camera ray");
+    assert_eq!(roots[0]["id"], samples[0]["ray"]);
+    assert!(validate(&schema, &schema, &v, "$").is_ok());
     // With Python's jsonschema (a full implementation) when the machine has it.
     if support::peer("inspect schema", "python3", "apt-get install python3-jsonschema") {
         let dir = scratch("inspect-schema");

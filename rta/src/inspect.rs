@@ -380,8 +380,21 @@ fn pixel_json(p: &Inspected, only: Option<u32>, out: &mut String) {
         .collect();
     out.push_str(&samples.join(","));
     out.push_str("],\"rays\":[");
-    let rays: Vec<String> =
-        record.rays.iter().enumerate().map(|(n, r)| ray_json(record, n, r)).collect();
+    // With --sample, the rays of that sample's tree only (ids stay the record's).
+    let shown = only.map(|k| record.samples.get(k as usize).and_then(|s| s.ray));
+    let root = |mut n: usize| {
+        while let Some(p) = record.rays[n].parent {
+            n = p;
+        }
+        n
+    };
+    let rays: Vec<String> = record
+        .rays
+        .iter()
+        .enumerate()
+        .filter(|(n, _)| shown.is_none_or(|s| s == Some(root(*n))))
+        .map(|(n, r)| ray_json(record, n, r))
+        .collect();
     out.push_str(&rays.join(","));
     out.push_str("]}");
 }
