@@ -58,6 +58,8 @@ pub mod primitives;
 
 pub mod scene;
 
+pub mod texture;
+
 pub mod trace;
 
 pub mod illum;
