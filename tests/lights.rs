@@ -34,6 +34,7 @@ fn emissive_sphere_scene() -> (Scene, Sphere) {
             colour: DVec3::ZERO,
             surface: Surface::Diffuse,
             params: Params { emission: Some(DVec3::splat(L)), ..Params::default() },
+            texture: None,
         },
         ..Object::default()
     };

@@ -43,6 +43,7 @@ fn object(shape: Primitive, colour: DVec3, surface: Surface, roughness: f64) -> 
                 roughness: (roughness > 0.0).then_some(roughness),
                 ..Params::default()
             },
+            texture: None,
         },
         ..Object::default()
     }
@@ -50,7 +51,11 @@ fn object(shape: Primitive, colour: DVec3, surface: Surface, roughness: f64) -> 
 
 /// An object with explicit material parameters.
 fn with(shape: Primitive, colour: DVec3, surface: Surface, params: Params) -> Object {
-    Object { shape, material: Material { colour, surface, params }, ..Object::default() }
+    Object {
+        shape,
+        material: Material { colour, surface, params, texture: None },
+        ..Object::default()
+    }
 }
 
 /// Roughness `alpha` of `distribution` (GGX when `None`).
@@ -198,6 +203,7 @@ fn bunny(scene: &mut Scene, at: DVec3) -> Option<()> {
             colour: DVec3::new(0.8, 0.55, 0.4),
             surface: Surface::Diffuse,
             params: Params::default(),
+            texture: None,
         };
     }
     (imported.add_to(scene) > 0).then_some(())

@@ -149,6 +149,7 @@ pub(super) fn inside_the_sphere(rows: &mut Vec<Row>) {
                         roughness: (alpha > 0.0).then_some(alpha),
                         ..Params::default()
                     },
+                    texture: None,
                 },
                 ..Object::default()
             }],

@@ -188,6 +188,21 @@ impl Primitive {
         self
     }
 
+    /// The point `p` of the scene in the primitive's own space, where a solid texture is
+    /// evaluated: through the placement frame of a placed shape (box, disc, torus, cone,
+    /// placed quadric), so the texture moves and turns with it; `p` itself otherwise.
+    pub fn texture_point(&self, p: DVec3) -> DVec3 {
+        let frame = match self {
+            Primitive::Cuboid(c) => &c.frame,
+            Primitive::Disc(d) => &d.frame,
+            Primitive::Torus(t) => &t.frame,
+            Primitive::Cone(c) => &c.frame,
+            Primitive::Framed(f) => &f.frame,
+            _ => return p,
+        };
+        frame.to_local.transform_point3(p)
+    }
+
     /// The primitive's box, or `None` when it is unbounded; a mesh's box comes from
     /// `meshes`, the scene's list its index points into.
     pub(crate) fn bounds_in(&self, meshes: &[Arc<Mesh>]) -> Option<Aabb> {

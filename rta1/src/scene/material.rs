@@ -1,6 +1,7 @@
 //! Surface types of the `.rta` format (thesis §4.2, §4.4).
 
 use crate::illum::microfacet::Distribution;
+use crate::texture::Texture;
 use crate::Rgb;
 
 /// How a surface responds to light: the thesis's surface type `t`.
@@ -67,6 +68,20 @@ pub struct Material {
     pub surface: Surface,
     /// Explicit model parameters (none for `.rta` scenes).
     pub params: Params,
+    /// A solid texture replacing the colour `C` by the pattern's colour at each hit
+    /// point: `C` is its colour at 0 ([`crate::texture`]). None for `.rta` scenes.
+    pub texture: Option<Texture>,
+}
+
+impl Material {
+    /// The surface colour at the hit point `local`, in the object's space: `C`, or the
+    /// texture's colour there.
+    pub fn colour_at(&self, local: glam::DVec3) -> Rgb {
+        match &self.texture {
+            None => self.colour,
+            Some(t) => t.colour_at(self.colour, local),
+        }
+    }
 }
 
 /// Explicit parameters for illumination models beyond the thesis's, as scene files

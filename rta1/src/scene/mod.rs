@@ -416,8 +416,9 @@ impl Scene {
                 let o = &self.objects[n as usize];
                 let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
                 let mut sp = o.shape.shape().surface_at(p - shift);
+                let colour = o.material.colour_at(o.shape.texture_point(sp.point));
                 sp.point += shift;
-                (sp, o.material.colour, o.material.surface, &o.material.params)
+                (sp, colour, o.material.surface, &o.material.params)
             }
             HitId::Floor => match &self.floor {
                 Some(f) => (f.surface_at(p, ray.origin), f.colour_at(p), Surface::Diffuse, plain),
@@ -440,12 +441,9 @@ impl Scene {
             }
             HitId::Triangle { object, triangle } => {
                 let o = &self.objects[object as usize];
-                (
-                    self.triangle_point(ray, &o.shape, triangle, p, shading),
-                    o.material.colour,
-                    o.material.surface,
-                    &o.material.params,
-                )
+                let sp = self.triangle_point(ray, &o.shape, triangle, p, shading);
+                let shift = if time == 0.0 { DVec3::ZERO } else { o.velocity * time };
+                (sp, o.material.colour_at(sp.point - shift), o.material.surface, &o.material.params)
             }
         };
         SurfaceHit {

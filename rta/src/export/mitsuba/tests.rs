@@ -50,7 +50,7 @@ fn physical_parameters_reach_the_twin() {
     };
     let object = |x: f64, surface: Surface, params: Params| Object {
         shape: sphere(x),
-        material: Material { colour: DVec3::ONE, surface, params },
+        material: Material { colour: DVec3::ONE, surface, params, texture: None },
         ..Object::default()
     };
     let gold = Params {
@@ -150,6 +150,7 @@ fn tetrahedron_scene() -> Scene {
             colour: DVec3::new(0.7, 0.5, 0.3),
             surface: Surface::Mirror,
             params: rta1::scene::material::Params { roughness: Some(0.3), ..Default::default() },
+            texture: None,
         },
         ..Default::default()
     };
