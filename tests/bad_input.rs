@@ -120,8 +120,9 @@ fn resource_limits_are_checked_up_front_and_name_their_flag() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
-/// The new shapes' and CSG's refusals, word for word (the files are among
-/// `tests/data/bad/`, so they also pass the test above).
+/// The new shapes', CSG's and textures' refusals, word for word (the files are among
+/// `tests/data/bad/`, so they also pass the test above; those in `tests/data/bad_keys/`
+/// are an unknown or missing key, whose message is not an "expected …").
 #[test]
 fn shapes_and_csg_are_refused_word_for_word() {
     let cases = [
@@ -130,6 +131,14 @@ fn shapes_and_csg_are_refused_word_for_word() {
         ("torus_minor.toml", "10:9: expected a minor radius below the major radius (1), found 1.5"),
         ("box_inverted.toml", "9:7: expected max above min ([0, 0, 0]) on every axis, found [1, -1, 1]"),
         ("placement_twice.toml", "11:13: expected either matrix or translate, rotate and scale, not both"),
+        ("texture_pattern.toml", "16:11: expected a pattern (checker, marble, wood, granite), found \"bozo\""),
+        ("texture_colour.toml", "17:10: expected three numbers from 0 to 1 [r, g, b], found 2 in it"),
+        ("texture_size.toml", "18:8: expected a number greater than 0, found 0"),
+        ("texture_turbulence.toml", "18:14: expected no turbulence for a granite texture (marble and wood take it)"),
+        ("texture_turbulence_negative.toml", "18:14: expected a number of at least 0, found -1"),
+        ("../bad_keys/texture_key.toml", "18:1: unknown key \"rings\"; allowed keys here: pattern, colour, size, turbulence"),
+        ("../bad_keys/texture_no_pattern.toml", "15:1: missing key \"pattern\""),
+        ("texture_not_table.toml", "15:11: expected a table, found string \"marble\""),
     ];
     for (name, want) in cases {
         let path = format!("tests/data/bad/{name}");

@@ -239,6 +239,8 @@ pub(super) fn rephrase(msg: &str) -> String {
             "u32" | "u64" | "i64" => "a whole number",
             "a boolean" => "true or false",
             "a string" => "a string in quotes",
+            // A table's struct (`struct TextureT`) is named as what the file writes.
+            e if e.starts_with("struct ") => "a table",
             e => e,
         };
         return format!("expected {expected}, found {}", found_of(msg));
@@ -346,6 +348,17 @@ struct MaterialT {
     eta: Option<Spanned<Pos3>>,
     k: Option<Spanned<NonNeg3>>,
     metal: Option<Spanned<String>>,
+    texture: Option<Spanned<TextureT>>,
+}
+
+/// A material's `texture` table: a solid pattern on its colour.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TextureT {
+    pattern: Spanned<String>,
+    colour: Unit3,
+    size: Option<Positive>,
+    turbulence: Option<Spanned<NonNeg>>,
 }
 
 /// Keys of an `[[object]]` table: all kinds' together; which ones a kind takes is

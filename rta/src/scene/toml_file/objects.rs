@@ -4,6 +4,7 @@
 
 use super::shapes::placement_of;
 use super::*;
+use rta1::texture::{Pattern, Texture};
 
 impl Builder<'_> {
     pub(super) fn material(
@@ -127,7 +128,35 @@ impl Builder<'_> {
             .filter(|(k, _)| given.contains(k) || *k == "metal")
             .filter_map(|(k, s)| s.map(|s| (k, self.key_location(k, s.start))))
             .collect();
-        Ok((Material { colour, surface, params, ..Material::default() }, keys))
+        let texture = match &m.texture {
+            None => None,
+            Some(t) => Some(self.texture(t.get_ref())?),
+        };
+        Ok((Material { colour, surface, params, texture }, keys))
+    }
+
+    /// A material's `texture` table.
+    fn texture(&self, t: &TextureT) -> Result<Texture, Error> {
+        let name = t.pattern.get_ref();
+        let pattern = Pattern::from_name(name).ok_or_else(|| {
+            self.err(
+                t.pattern.span(),
+                &format!("expected a pattern ({}), found \"{name}\"", Pattern::NAMES.join(", ")),
+            )
+        })?;
+        let turbulence = match &t.turbulence {
+            None => 0.0,
+            Some(tau) if matches!(pattern, Pattern::Marble | Pattern::Wood) => tau.get_ref().0,
+            Some(tau) => {
+                return Err(self.err(
+                    tau.span(),
+                    &format!(
+                        "expected no turbulence for a {name} texture (marble and wood take it)"
+                    ),
+                ))
+            }
+        };
+        Ok(Texture { pattern, colour: t.colour.0, size: t.size.map_or(1.0, |s| s.0), turbulence })
     }
 
     /// `path:line:col` of the key `key` whose value starts at byte `value`: the last
