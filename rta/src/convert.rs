@@ -181,6 +181,9 @@ pub fn rta_losses(l: &Loaded) -> Vec<String> {
         if !params.is_empty() {
             out.push(format!("object {n}: its material's {}", params.join(", ")));
         }
+        if let Some(t) = &o.material.texture {
+            out.push(format!("object {n}: its material's {} texture", t.pattern.name()));
+        }
         if let Some(Some(m)) = l.object_models.get(n) {
             out.push(format!("object {n}: its model \"{m}\""));
         }

@@ -679,6 +679,20 @@ pub fn summary(name: &str, s: &Scene) -> String {
         let [u, m, i, f] = ops;
         let _ = writeln!(out, "          {b} boxes, {d} discs, {t} tori, {c} cones, {placed} placed quadrics; CSG: {u} unions, {m} merges, {i} intersections, {f} differences");
     }
+    let textured: Vec<&str> =
+        s.objects.iter().filter_map(|o| o.material.texture.map(|t| t.pattern.name())).collect();
+    if !textured.is_empty() {
+        let n = |p: &str| textured.iter().filter(|&&t| t == p).count();
+        let _ = writeln!(
+            out,
+            "textures  {} textured objects: {} checker, {} marble, {} wood, {} granite",
+            textured.len(),
+            n("checker"),
+            n("marble"),
+            n("wood"),
+            n("granite")
+        );
+    }
     let _ = writeln!(out, "lamps     {}", s.lamps.len());
     for l in &s.lamps {
         let _ = writeln!(

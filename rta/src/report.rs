@@ -120,9 +120,10 @@ pub fn check_json(name: &str, s: &Scene) -> String {
         })
         .collect();
     let warnings: Vec<String> = warnings(s).iter().map(|w| string(w)).collect();
+    let textured = s.objects.iter().filter(|o| o.material.texture.is_some()).count();
     let p = s.plan();
     format!(
-        "{{\"scene\": {}, \"ok\": true, \"camera\": {{\"kind\": {}, \"eye\": {}, \"direction\": {}{}}}, \"objects\": {{{}}}, \"lamps\": [{}], \"meshes\": [{}], \"plan\": {{\"reflection\": {}, \"refraction\": {}, \"highlights\": {}, \"visible_lamps\": {}}}, \"warnings\": [{}]}}\n",
+        "{{\"scene\": {}, \"ok\": true, \"camera\": {{\"kind\": {}, \"eye\": {}, \"direction\": {}{}}}, \"objects\": {{{}}}, \"lamps\": [{}], \"meshes\": [{}], \"textured_objects\": {textured}, \"plan\": {{\"reflection\": {}, \"refraction\": {}, \"highlights\": {}, \"visible_lamps\": {}}}, \"warnings\": [{}]}}\n",
         string(name),
         string(c.projection.name()),
         v(c.eye),

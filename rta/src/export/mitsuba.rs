@@ -15,6 +15,7 @@
 //! | box | `cube`, its `to_world` the box's frame after moving [−1, 1]³ onto the box |
 //! | disc | `disk` (`twosided`), its `to_world` the disc's frame scaled by the radius |
 //! | torus, cone, CSG, a placed quadric (turned or scaled out of its kind) | refused by name ([`refusal`]): Mitsuba 3 has none of them |
+//! | a material's solid texture (checker, marble, wood, granite) | refused by name ([`refusal`]): Mitsuba 3's procedural texture is the 2-D checkerboard |
 //! | plane | `rectangle` of half-size 10⁴ on the plane, facing its normal; `twosided` unless glass (rta shades a plane from both sides) |
 //! | floor z = 0, checker | `rectangle` of half-size 10⁴ with a `checkerboard` texture of unit squares |
 //! | type 0 | `diffuse` |
@@ -288,6 +289,10 @@ pub fn refusal(scene: &Scene) -> Option<String> {
             Primitive::Torus(_) | Primitive::Cone(_) | Primitive::Csg(_) | Primitive::Framed(_)
         ) {
             return Some(format!("object {n} is a {}, which Mitsuba 3 does not have (its shapes: sphere, cube, disk, rectangle, cylinder, meshes); export this scene --to povray, which has it", o.shape.kind()));
+        }
+        // Mitsuba 3's procedural textures are 2-D (checkerboard over uv): no solid ones.
+        if let Some(t) = &o.material.texture {
+            return Some(format!("object {n}'s material has a {} texture, a solid texture, which Mitsuba 3 does not have (its procedural texture is the 2-D checkerboard); export this scene --to povray, which has it", t.pattern.name()));
         }
     }
     let kind = scene.camera.projection.name();

@@ -46,8 +46,9 @@ use super::Work;
 use glam::DVec3;
 use rta1::camera::{Camera, Projection};
 use rta1::primitives::Primitive;
-use rta1::scene::material::Surface;
+use rta1::scene::material::{Material, Surface};
 use rta1::scene::Scene;
+use rta1::texture::Pattern;
 use rta1::Rgb;
 use std::fmt::Write as _;
 
@@ -122,8 +123,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
     }
     for o in &scene.objects {
         let m = &o.material;
-        let look =
-            super::lights::povray_emission(material(m.colour, &m.surface), m.params.emission);
+        let look = super::lights::povray_emission(material(m), m.params.emission);
         let _ = match &o.shape {
             Primitive::Cuboid(_)
             | Primitive::Disc(_)
@@ -203,30 +203,52 @@ pub fn grid(spp: u32) -> u32 {
     (f64::from(spp.max(1)).sqrt().round() as u32).max(1)
 }
 
-/// Pigment, finish and interior of a surface type (the thesis model's weights).
-fn material(c: Rgb, surface: &Surface) -> String {
-    match *surface {
-        Surface::Diffuse => format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 }}", rgb(c)),
-        Surface::Mirror => format!("pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} }}", rgb(c), rgb(c)),
+/// Pigment, finish and interior of a material (the thesis model's weights).
+fn material(m: &Material) -> String {
+    let c = m.colour;
+    let p = |paint: &dyn Fn(Rgb) -> String| pigment(m, paint);
+    match m.surface {
+        Surface::Diffuse => format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 }}", p(&rgb)),
+        Surface::Mirror => format!("pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} }}", p(&rgb), rgb(c)),
         Surface::Highlight => {
-            format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 phong 1 phong_size 60 }}", rgb(c))
+            format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 phong 1 phong_size 60 }}", p(&rgb))
         }
         Surface::Mixed { ks, kd } => format!(
             "pigment {{ {} }} finish {{ ambient {} diffuse {} reflection {{ {} }} }}",
-            rgb(c),
+            p(&rgb),
             num(kd),
             num(kd),
             rgb(c * ks)
         ),
         Surface::Transparent { ior } => format!(
-            "pigment {{ rgbf <{}, {}, {}, 0.9> }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} phong 1 phong_size 60 }} interior {{ ior {} }}",
-            num(c.x),
-            num(c.y),
-            num(c.z),
+            "pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} phong 1 phong_size 60 }} interior {{ ior {} }}",
+            p(&|c: Rgb| format!("rgbf <{}, {}, {}, 0.9>", num(c.x), num(c.y), num(c.z))),
             rgb(c * 0.1),
             num(ior)
         ),
     }
+}
+
+/// The inside of a material's `pigment { … }`: its colour painted by `paint`, or its
+/// texture as POV-Ray's pattern of the same name with the colour map `[0 C₁] [1 C₂]`, the
+/// pattern scaled by the size and then mapped by the axis swap, so that POV-Ray evaluates
+/// it at the rta coordinates `P / size` (rta1::texture), in the object's own space (the
+/// object's `matrix` follows the pigment, so it moves the pattern too).
+fn pigment(m: &Material, paint: &dyn Fn(Rgb) -> String) -> String {
+    let Some(t) = &m.texture else { return paint(m.colour) };
+    let (a, b) = (paint(m.colour), paint(t.colour));
+    let pattern = match t.pattern {
+        Pattern::Checker => format!("checker {a}, {b}"),
+        other => {
+            let turb = if t.turbulence == 0.0 {
+                String::new()
+            } else {
+                format!(" turbulence {}", num(t.turbulence))
+            };
+            format!("{}{turb} color_map {{ [0 {a}] [1 {b}] }}", other.name())
+        }
+    };
+    format!("{pattern} scale {} matrix <1, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0>", num(t.size))
 }
 
 /// An rta point or direction in POV-Ray's axes.
@@ -266,16 +288,16 @@ pub(super) fn solid(p: &Primitive, look: &str) -> String {
             format!("cylinder {{ {}, {}, {}{open} {look} }}", vec(a), vec(b), num(c.radius))
         }
         Primitive::Cuboid(b) => {
-            format!("box {{ {}, {} {} {look} }}", vec(b.lo), vec(b.hi), m(&b.frame))
+            format!("box {{ {}, {} {look} {} }}", vec(b.lo), vec(b.hi), m(&b.frame))
         }
         Primitive::Disc(d) => {
-            format!("disc {{ <0, 0, 0>, <0, 1, 0>, {} {} {look} }}", num(d.radius), m(&d.frame))
+            format!("disc {{ <0, 0, 0>, <0, 1, 0>, {} {look} {} }}", num(d.radius), m(&d.frame))
         }
         Primitive::Torus(t) => {
-            format!("torus {{ {}, {} {} {look} }}", num(t.major), num(t.minor), m(&t.frame))
+            format!("torus {{ {}, {} {look} {} }}", num(t.major), num(t.minor), m(&t.frame))
         }
         Primitive::Cone(c) => format!(
-            "cone {{ <0, 0, 0>, {}, <0, {}, 0>, {}{} {} {look} }}",
+            "cone {{ <0, 0, 0>, {}, <0, {}, 0>, {}{} {look} {} }}",
             num(c.r0),
             num(c.height),
             num(c.r1),
@@ -287,7 +309,7 @@ pub(super) fn solid(p: &Primitive, look: &str) -> String {
             format!("{} {{ {} {look} }}", c.op.name(), inner.join(" "))
         }
         Primitive::Framed(f) => {
-            format!("object {{ {} {} {look} }}", solid(&f.inner, ""), m(&f.frame))
+            format!("object {{ {} {look} {} }}", solid(&f.inner, ""), m(&f.frame))
         }
         // Meshes are written by the caller (they need the scene's mesh list) and are
         // never CSG operands.

@@ -382,6 +382,18 @@ fn write_material(out: &mut String, i: usize, m: &Material) {
             }
         }
     }
+    if let Some(t) = &m.texture {
+        let _ = writeln!(
+            out,
+            "\n[material.m{i}.texture]\npattern = \"{}\"\ncolour = {}\nsize = {:?}",
+            t.pattern.name(),
+            v(t.colour),
+            t.size
+        );
+        if t.turbulence != 0.0 {
+            let _ = writeln!(out, "turbulence = {:?}", t.turbulence);
+        }
+    }
     out.push('\n');
 }
 
