@@ -96,6 +96,7 @@ fn every_shipped_scene_converts_whole_or_is_refused_with_the_list() {
         format!("mesh.toml → .rta: refused: object 0: the mesh {}", bunny.display()),
         "orbit.toml → .toml: refused: the [animation] keyframes".to_owned(),
         "orbit.toml → .rta: refused: the [animation] keyframes".to_owned(),
+        "textures.toml → .rta: refused: object 0: its material's checker texture; object 1: its material's marble texture; object 2: a box; object 3: a torus".to_owned(),
     ];
     assert_eq!(refused, want.iter().collect::<Vec<_>>(), "{}", table.join("\n"));
 }
