@@ -288,3 +288,92 @@ fn the_twin_sees_the_shapes_and_csg_where_rta_sees_them() {
     let mirrored: Vec<bool> = (0..a.len()).map(|k| b[k - k % 80 + 79 - k % 80]).collect();
     assert!(coverage(&a, &mirrored).1 > 4 * differ.max(1), "the scene is too symmetric to tell");
 }
+
+/// The pattern image of `png`: each pixel as the colour of the map end it is nearer to
+/// (`c1` or `c2`, by which of blue and red is larger), black where nothing is seen. The
+/// two renderers shade the same colour differently (their models differ, as the module
+/// says); the pattern is what is compared.
+fn pattern_image(png: &Path, out: &Path, c1: [u8; 3], c2: [u8; 3]) -> Vec<u8> {
+    let (w, h, px) = read_png(png);
+    let mut img = image::RgbImage::new(w, h);
+    let mut classes = Vec::new();
+    for (k, p) in px.iter().enumerate() {
+        let (class, c) = if p.iter().map(|&v| u32::from(v)).sum::<u32>() < 30 {
+            (0, [0, 0, 0])
+        } else if p[2] > p[0] {
+            (2, c2)
+        } else {
+            (1, c1)
+        };
+        classes.push(class);
+        img.put_pixel(k as u32 % w, k as u32 / w, image::Rgb(c));
+    }
+    img.save(out).unwrap_or_else(|e| panic!("cannot write {}: {e}", out.display()));
+    classes
+}
+
+#[test]
+fn the_checker_pattern_image_equals_povrays() {
+    if !super::support::peer("the_checker_pattern_image_equals_povrays", "povray", POVRAY_INSTALL) {
+        return;
+    }
+    // A checker of cubes of edge 0.4 on a sphere (scene space) and on a turned box (its
+    // own space: the pattern turns with it), yellow and blue, lit by the ambient light only.
+    let dir = scratch("povray-checker");
+    let scene = "ambient = [1, 1, 1]\n\
+        [camera]\nposition = [0.3, -6, 2.5]\nlook_at = [0, 0, 0.6]\nfov = 45\n\
+        [sky]\nkind = \"constant\"\ncolour = [0, 0, 0]\n\
+        [material.c]\ncolour = [0.9, 0.8, 0.2]\n\
+        [material.c.texture]\npattern = \"checker\"\ncolour = [0.1, 0.2, 0.7]\nsize = 0.4\n\
+        [[object]]\nkind = \"sphere\"\ncentre = [0, 0, 1]\nradius = 1.3\nmaterial = \"c\"\n\
+        [[object]]\nkind = \"box\"\nmin = [-0.5, -0.5, -0.5]\nmax = [0.5, 0.5, 0.5]\n\
+        rotate = [20, 30, 10]\ntranslate = [1.9, -1.0, 0.5]\nmaterial = \"c\"\n";
+    let path = write(&dir, "checker.toml", scene);
+    let (w, h) = (160, 120);
+    let rta_png = dir.join("rta.png");
+    let o = rta(&[
+        "render",
+        &path,
+        "-o",
+        &rta_png.display().to_string(),
+        "--width",
+        "160",
+        "--height",
+        "120",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let pov = dir.join("twin.pov");
+    let o = rta(&["export", "--to", "povray", &path, "-o", &pov.display().to_string()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&pov).unwrap_or_default();
+    assert!(
+        text.contains("pigment { checker rgb <0.9, 0.8, 0.2>, rgb <0.1, 0.2, 0.7> scale 0.4"),
+        "{text}"
+    );
+    let pov_png = dir.join("pov.png");
+    povray(&pov, &pov_png, w, h, false);
+    let (c1, c2) = ([230, 204, 51], [26, 51, 179]);
+    let a = pattern_image(&rta_png, &dir.join("rta-pattern.png"), c1, c2);
+    let b = pattern_image(&pov_png, &dir.join("pov-pattern.png"), c1, c2);
+    let seen = a.iter().filter(|&&c| c != 0).count();
+    let differ = a.iter().zip(&b).filter(|(x, y)| x != y).count();
+    let both = [1, 2].map(|c| a.iter().filter(|&&x| x == c).count());
+    println!("checker: {differ} of {seen} pattern pixels differ from POV-Ray's; classes {both:?}");
+    assert!(both[0] > 1000 && both[1] > 1000, "both colours show: {both:?}");
+    let o = rta(&[
+        "diff",
+        &dir.join("rta-pattern.png").display().to_string(),
+        &dir.join("pov-pattern.png").display().to_string(),
+    ]);
+    let report = super::support::stdout(&o);
+    println!("{report}");
+    match report
+        .lines()
+        .find_map(|l| l.strip_prefix("FLIP    "))
+        .and_then(|f| f.trim().parse::<f64>().ok())
+    {
+        Some(flip) => assert!(flip <= 0.01, "FLIP {flip} between the checker pattern images"),
+        None => println!("FLIP not computed ({report}); the pixel count decides"),
+    }
+    assert!(differ * 100 <= seen, "{differ} of {seen} pixels differ");
+}
