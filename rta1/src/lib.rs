@@ -20,6 +20,8 @@
 //! 6. [`sampling`] — pixel samples, Sobol sequences and warps for distributed ray tracing.
 //! 7. [`radiosity`] — the thesis's §3.7.5 and its future work: patches, form factors and
 //!    the diffuse system `Bᵢ = Eᵢ + ρᵢ Σⱼ Fᵢⱼ Bⱼ`, solved independently of the camera.
+//! 8. [`texture`] — procedural solid textures (Perlin's noise; checker, marble, wood,
+//!    granite) that give a hit its colour.
 //!
 //! [`trace::accel`] holds the acceleration structures: speed only — every answer equals
 //! the plain loop's; skip it on a first reading. It sits inside `trace` because only the

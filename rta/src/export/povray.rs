@@ -28,6 +28,13 @@
 //! vertex has none ([`super::smooth_normals`])
 //! (POV-Ray then interpolates them across each triangle, as rta's Phong shading does).
 //!
+//! **Textures.** A material's solid texture is POV-Ray's pattern of the same name
+//! (`checker`, `marble`, `wood`, `granite`, with `turbulence` for marble and wood) and the
+//! colour map `[0 C₁] [1 C₂]`, scaled by its size and mapped by the axis swap so that
+//! POV-Ray evaluates it at rta's coordinates; a placed shape's `matrix` follows its pigment,
+//! so the pattern moves with the object, as rta's does. The checker is the same image
+//! (`tests/povray_twins.rs`); the noise patterns differ in their noise (rta1::texture).
+//!
 //! **Work.** `max_trace_level` = `--max-depth` (POV-Ray's level 1 already traces one
 //! mirror bounce, as rta's depth 1 does; POV-Ray's minimum is 1), `adc_bailout 0` (rta
 //! never stops a ray because its weight is small), and fixed n × n supersampling
@@ -254,7 +261,7 @@ fn pigment(m: &Material, paint: &dyn Fn(Rgb) -> String) -> String {
 /// An rta point or direction in POV-Ray's axes.
 /// The POV-Ray object of a shape other than a mesh, with `look` (its material, or
 /// nothing for a CSG operand) inside its braces: the shapes with a frame are written in
-/// their local form and placed by a `matrix` (its rows the images of POV-Ray's x, y, z
+/// their local form and placed by a `matrix` after the look (so it moves a texture too) (its rows the images of POV-Ray's x, y, z
 /// and the translation, all through the axis swap); CSG nodes by their POV-Ray names.
 pub(super) fn solid(p: &Primitive, look: &str) -> String {
     let m = |f: &rta1::primitives::frame::Frame| {

@@ -144,7 +144,7 @@ mod tests {
     #[test]
     fn names_round_trip() {
         for &n in Pattern::NAMES {
-            assert_eq!(Pattern::from_name(n).unwrap().name(), n);
+            assert_eq!(Pattern::from_name(n).map(Pattern::name), Some(n));
         }
         assert_eq!(Pattern::from_name("bozo"), None);
     }
@@ -172,7 +172,7 @@ mod tests {
                 p.name()
             );
             assert!(hi - lo > 0.3, "{p:?} is nearly constant");
-            assert_eq!(t.value(DVec3::new(f64::NAN, 0.0, f64::INFINITY)).is_finite(), true);
+            assert!(t.value(DVec3::new(f64::NAN, 0.0, f64::INFINITY)).is_finite());
         }
     }
 }

@@ -126,6 +126,8 @@ mod tests {
     use super::*;
 
     #[test]
+    // 3.14 is Perlin's reference point, not π.
+    #[allow(clippy::approx_constant)]
     fn reference_value() {
         let v = noise(3.14, 42.0, 7.0);
         let err = (v - 0.13691995878400012).abs();
