@@ -126,3 +126,6 @@ mod shell;
 // Radiosity (thesis §3.7.5): form factors against closed forms, a closed cube's row
 // sums and reciprocity, the furnace under three solvers, thread invariance.
 mod radiosity;
+
+// Solid textures: Perlin's noise against its reference value, hard case X1.
+mod textures;

@@ -167,10 +167,6 @@ mod tests {
                     hi = hi.max(v);
                 }
             }
-            println!(
-                "{}: values over 15000 points (some 1e6 from the origin) in [{lo}, {hi}]",
-                p.name()
-            );
             assert!(hi - lo > 0.3, "{p:?} is nearly constant");
             assert!(t.value(DVec3::new(f64::NAN, 0.0, f64::INFINITY)).is_finite());
         }

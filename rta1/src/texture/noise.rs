@@ -131,8 +131,7 @@ mod tests {
     fn reference_value() {
         let v = noise(3.14, 42.0, 7.0);
         let err = (v - 0.13691995878400012).abs();
-        println!("noise(3.14, 42, 7) = {v:.17}, error {err:e}");
-        assert!(err <= 1e-12, "noise(3.14, 42, 7) = {v}");
+        assert!(err <= 1e-12, "noise(3.14, 42, 7) = {v}, error {err:e}");
     }
 
     #[test]
@@ -155,8 +154,7 @@ mod tests {
             lo = lo.min(v);
             hi = hi.max(v);
         }
-        println!("noise over 20000 points: [{lo}, {hi}]");
-        assert!(lo >= -1.0 && hi <= 1.0 && lo < -0.3 && hi > 0.3);
+        assert!(lo >= -1.0 && hi <= 1.0 && lo < -0.3 && hi > 0.3, "[{lo}, {hi}]");
     }
 
     #[test]
@@ -172,8 +170,7 @@ mod tests {
                 worst = worst.max(v.abs());
             }
         }
-        println!("largest |value| 1e6 and 1e15 from the origin: {worst}");
-        assert!(worst <= 2.0);
+        assert!(worst <= 2.0, "largest |value| {worst}");
         assert_eq!(noise(f64::NAN, 1.0, f64::INFINITY), noise(0.0, 1.0, 0.0));
     }
 
