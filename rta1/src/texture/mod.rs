@@ -13,7 +13,7 @@
 //! | [`Pattern::Checker`] | [`checker`] | `(⌊x⌋ + ⌊y⌋ + ⌊z⌋) mod 2` |
 //! | [`Pattern::Marble`] | [`marble`] | `tri(x + τ·turb(P))` |
 //! | [`Pattern::Wood`] | [`wood`] | `tri(√(x² + y²) + τ·turb(P))` |
-//! | [`Pattern::Granite`] | [`granite`] | `Σ_{i<6} |noise(4·2ⁱ P)| / 2ⁱ⁺¹` |
+//! | [`Pattern::Granite`] | [`granite`] | `Σ_{i<6} min(|noise(4·2ⁱ P)|, ½) / 2ⁱ` |
 //!
 //! with `tri` POV-Ray's triangle wave ([`tri`]), `τ` the texture's `turbulence` and
 //! `turb` Perlin's turbulence ([`noise::turbulence`], six octaves). The patterns are
@@ -43,7 +43,7 @@ pub enum Pattern {
     Marble,
     /// Wood: rings about the z axis, disturbed by turbulence.
     Wood,
-    /// Granite: six octaves of `|noise|` at four times the frequency.
+    /// Granite: six octaves of `|noise|` (each at most ½) at four times the frequency.
     Granite,
 }
 
