@@ -99,3 +99,25 @@ fn a_box_and_a_disc_export_as_cube_and_disk_and_a_torus_is_refused() {
         "rta: rta export --to mitsuba: object 0 is a torus, which Mitsuba 3 does not have (its shapes: sphere, cube, disk, rectangle, cylinder, meshes); export this scene --to povray, which has it\n"
     );
 }
+
+/// A solid texture has no Mitsuba 3 form: the export is refused naming it, and nothing is
+/// written.
+#[test]
+fn a_solid_texture_is_refused_by_name() {
+    let dir = super::support::scratch("mitsuba-texture");
+    let xml = dir.join("t.xml");
+    let o = rta(&[
+        "export",
+        "--to",
+        "mitsuba",
+        &super::support::root().join("scenes/textures.toml").display().to_string(),
+        "-o",
+        &xml.display().to_string(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(
+        stderr(&o),
+        "rta: rta export --to mitsuba: object 0's material has a checker texture, a solid texture, which Mitsuba 3 does not have (its procedural texture is the 2-D checkerboard); export this scene --to povray, which has it\n"
+    );
+    assert!(!xml.exists(), "nothing is written");
+}
