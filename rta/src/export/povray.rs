@@ -28,6 +28,13 @@
 //! vertex has none ([`super::smooth_normals`])
 //! (POV-Ray then interpolates them across each triangle, as rta's Phong shading does).
 //!
+//! **Textures.** A material's solid texture is POV-Ray's pattern of the same name
+//! (`checker`, `marble`, `wood`, `granite`, with `turbulence` for marble and wood) and the
+//! colour map `[0 C₁] [1 C₂]`, scaled by its size and mapped by the axis swap so that
+//! POV-Ray evaluates it at rta's coordinates; a placed shape's `matrix` follows its pigment,
+//! so the pattern moves with the object, as rta's does. The checker is the same image
+//! (`tests/povray_twins.rs`); the noise patterns differ in their noise (rta1::texture).
+//!
 //! **Work.** `max_trace_level` = `--max-depth` (POV-Ray's level 1 already traces one
 //! mirror bounce, as rta's depth 1 does; POV-Ray's minimum is 1), `adc_bailout 0` (rta
 //! never stops a ray because its weight is small), and fixed n × n supersampling
@@ -46,8 +53,9 @@ use super::Work;
 use glam::DVec3;
 use rta1::camera::{Camera, Projection};
 use rta1::primitives::Primitive;
-use rta1::scene::material::Surface;
+use rta1::scene::material::{Material, Surface};
 use rta1::scene::Scene;
+use rta1::texture::Pattern;
 use rta1::Rgb;
 use std::fmt::Write as _;
 
@@ -122,8 +130,7 @@ pub fn write(scene: &Scene, work: &Work) -> String {
     }
     for o in &scene.objects {
         let m = &o.material;
-        let look =
-            super::lights::povray_emission(material(m.colour, &m.surface), m.params.emission);
+        let look = super::lights::povray_emission(material(m), m.params.emission);
         let _ = match &o.shape {
             Primitive::Cuboid(_)
             | Primitive::Disc(_)
@@ -203,36 +210,58 @@ pub fn grid(spp: u32) -> u32 {
     (f64::from(spp.max(1)).sqrt().round() as u32).max(1)
 }
 
-/// Pigment, finish and interior of a surface type (the thesis model's weights).
-fn material(c: Rgb, surface: &Surface) -> String {
-    match *surface {
-        Surface::Diffuse => format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 }}", rgb(c)),
-        Surface::Mirror => format!("pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} }}", rgb(c), rgb(c)),
+/// Pigment, finish and interior of a material (the thesis model's weights).
+fn material(m: &Material) -> String {
+    let c = m.colour;
+    let p = |paint: &dyn Fn(Rgb) -> String| pigment(m, paint);
+    match m.surface {
+        Surface::Diffuse => format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 }}", p(&rgb)),
+        Surface::Mirror => format!("pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} }}", p(&rgb), rgb(c)),
         Surface::Highlight => {
-            format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 phong 1 phong_size 60 }}", rgb(c))
+            format!("pigment {{ {} }} finish {{ ambient 1 diffuse 1 phong 1 phong_size 60 }}", p(&rgb))
         }
         Surface::Mixed { ks, kd } => format!(
             "pigment {{ {} }} finish {{ ambient {} diffuse {} reflection {{ {} }} }}",
-            rgb(c),
+            p(&rgb),
             num(kd),
             num(kd),
             rgb(c * ks)
         ),
         Surface::Transparent { ior } => format!(
-            "pigment {{ rgbf <{}, {}, {}, 0.9> }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} phong 1 phong_size 60 }} interior {{ ior {} }}",
-            num(c.x),
-            num(c.y),
-            num(c.z),
+            "pigment {{ {} }} finish {{ ambient 0 diffuse 0 reflection {{ {} }} phong 1 phong_size 60 }} interior {{ ior {} }}",
+            p(&|c: Rgb| format!("rgbf <{}, {}, {}, 0.9>", num(c.x), num(c.y), num(c.z))),
             rgb(c * 0.1),
             num(ior)
         ),
     }
 }
 
+/// The inside of a material's `pigment { … }`: its colour painted by `paint`, or its
+/// texture as POV-Ray's pattern of the same name with the colour map `[0 C₁] [1 C₂]`, the
+/// pattern scaled by the size and then mapped by the axis swap, so that POV-Ray evaluates
+/// it at the rta coordinates `P / size` (rta1::texture), in the object's own space (the
+/// object's `matrix` follows the pigment, so it moves the pattern too).
+fn pigment(m: &Material, paint: &dyn Fn(Rgb) -> String) -> String {
+    let Some(t) = &m.texture else { return paint(m.colour) };
+    let (a, b) = (paint(m.colour), paint(t.colour));
+    let pattern = match t.pattern {
+        Pattern::Checker => format!("checker {a}, {b}"),
+        other => {
+            let turb = if t.turbulence == 0.0 {
+                String::new()
+            } else {
+                format!(" turbulence {}", num(t.turbulence))
+            };
+            format!("{}{turb} color_map {{ [0 {a}] [1 {b}] }}", other.name())
+        }
+    };
+    format!("{pattern} scale {} matrix <1, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0>", num(t.size))
+}
+
 /// An rta point or direction in POV-Ray's axes.
 /// The POV-Ray object of a shape other than a mesh, with `look` (its material, or
 /// nothing for a CSG operand) inside its braces: the shapes with a frame are written in
-/// their local form and placed by a `matrix` (its rows the images of POV-Ray's x, y, z
+/// their local form and placed by a `matrix` after the look (so it moves a texture too) (its rows the images of POV-Ray's x, y, z
 /// and the translation, all through the axis swap); CSG nodes by their POV-Ray names.
 pub(super) fn solid(p: &Primitive, look: &str) -> String {
     let m = |f: &rta1::primitives::frame::Frame| {
@@ -266,16 +295,16 @@ pub(super) fn solid(p: &Primitive, look: &str) -> String {
             format!("cylinder {{ {}, {}, {}{open} {look} }}", vec(a), vec(b), num(c.radius))
         }
         Primitive::Cuboid(b) => {
-            format!("box {{ {}, {} {} {look} }}", vec(b.lo), vec(b.hi), m(&b.frame))
+            format!("box {{ {}, {} {look} {} }}", vec(b.lo), vec(b.hi), m(&b.frame))
         }
         Primitive::Disc(d) => {
-            format!("disc {{ <0, 0, 0>, <0, 1, 0>, {} {} {look} }}", num(d.radius), m(&d.frame))
+            format!("disc {{ <0, 0, 0>, <0, 1, 0>, {} {look} {} }}", num(d.radius), m(&d.frame))
         }
         Primitive::Torus(t) => {
-            format!("torus {{ {}, {} {} {look} }}", num(t.major), num(t.minor), m(&t.frame))
+            format!("torus {{ {}, {} {look} {} }}", num(t.major), num(t.minor), m(&t.frame))
         }
         Primitive::Cone(c) => format!(
-            "cone {{ <0, 0, 0>, {}, <0, {}, 0>, {}{} {} {look} }}",
+            "cone {{ <0, 0, 0>, {}, <0, {}, 0>, {}{} {look} {} }}",
             num(c.r0),
             num(c.height),
             num(c.r1),
@@ -287,7 +316,7 @@ pub(super) fn solid(p: &Primitive, look: &str) -> String {
             format!("{} {{ {} {look} }}", c.op.name(), inner.join(" "))
         }
         Primitive::Framed(f) => {
-            format!("object {{ {} {} {look} }}", solid(&f.inner, ""), m(&f.frame))
+            format!("object {{ {} {look} {} }}", solid(&f.inner, ""), m(&f.frame))
         }
         // Meshes are written by the caller (they need the scene's mesh list) and are
         // never CSG operands.
